@@ -1,0 +1,322 @@
+"""Free vibration: damped state-space eigenanalysis and the undamped eigenproblem.
+
+Damped (the paper's Tables 1 and 3): the first-order form of Eq. 14,
+
+    x' = A x,   A = [[0, I], [-J^-1 K, -J^-1 C]],   x = [q, q'],
+
+has eigenvalues ``lambda = -zeta w_n +/- i w_n sqrt(1 - zeta^2)``; per mode
+``w_n = |lambda|``, ``zeta = -Re(lambda) / |lambda|`` and the damped frequency
+``Im(lambda)``. A pair of real eigenvalues ``r1, r2`` is an overdamped mode with
+``w_n = sqrt(r1 r2)``, ``zeta = -(r1 + r2) / (2 w_n)`` and damped frequency 0.
+Rigid-body modes (``lambda = 0``) are reported with frequency 0 and damping 0.
+
+Undamped: ``K phi = w^2 J phi``, solved as a symmetric problem after a Cholesky
+factorisation of J. Both work on a batch of systems in one vectorised call.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model import AssembledSystem
+
+__all__ = ["ModalResult", "UndampedModalResult", "modal_analysis", "undamped_modes",
+           "RIGID", "OSCILLATORY", "OVERDAMPED"]
+
+RIGID, OSCILLATORY, OVERDAMPED = 0, 1, 2
+_KIND_NAMES = {RIGID: "rigid", OSCILLATORY: "oscillatory", OVERDAMPED: "overdamped"}
+_TWO_PI = 2.0 * np.pi
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """Damped modes of one system or a batch of systems.
+
+    Attributes
+    ----------
+    dofs, labels : tuple of str
+        Degree-of-freedom names and the paper's element numbers.
+    frequency_hz : ndarray, shape (..., n_modes)
+        Damped natural frequency, Hz (0 for rigid and overdamped modes).
+    undamped_frequency_hz : ndarray, shape (..., n_modes)
+        ``|lambda| / 2 pi``, Hz.
+    damping_ratio : ndarray, shape (..., n_modes)
+        Fraction of critical (not %).
+    eigenvalue : ndarray, shape (..., n_modes), complex
+        The state-space eigenvalue, rad/s (upper half-plane one of each pair).
+    shape : ndarray, shape (..., n_dofs, n_modes), complex
+        Mode shapes, each scaled so that its largest component is 1 (real).
+    kind : ndarray of int, shape (..., n_modes)
+        RIGID, OSCILLATORY or OVERDAMPED.
+    coords : dict
+        Parameter arrays varying over the batch.
+    meta : dict
+        Description of the system.
+    """
+
+    dofs: tuple[str, ...]
+    labels: tuple[str, ...]
+    frequency_hz: np.ndarray
+    undamped_frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+    eigenvalue: np.ndarray
+    shape: np.ndarray
+    kind: np.ndarray
+    coords: dict = field(default_factory=dict)
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """Shape of the parameter batch."""
+        return self.frequency_hz.shape[:-1]
+
+    @property
+    def n_modes(self) -> int:
+        """Number of modes (= number of DOFs)."""
+        return self.frequency_hz.shape[-1]
+
+    def variant(self, index) -> ModalResult:
+        """The result of one variant of a batch."""
+        idx = np.unravel_index(index, self.batch_shape) if np.isscalar(index) else tuple(index)
+        idx = tuple(idx)
+        return ModalResult(
+            self.dofs, self.labels, self.frequency_hz[idx], self.undamped_frequency_hz[idx],
+            self.damping_ratio[idx], self.eigenvalue[idx], self.shape[idx], self.kind[idx],
+            {k: np.broadcast_to(v, self.batch_shape)[idx] for k, v in self.coords.items()},
+            dict(self.meta))
+
+    def to_dataframe(self):
+        """One row per (variant, mode): mode, frequency_hz, undamped_frequency_hz,
+        damping_ratio, kind, and the parameter columns of a batch."""
+        import pandas as pd
+
+        nb = int(np.prod(self.batch_shape)) if self.batch_shape else 1
+        nm = self.n_modes
+        data = {}
+        if self.batch_shape:
+            data["variant"] = np.repeat(np.arange(nb), nm)
+            for k, v in self.coords.items():
+                data[k] = np.repeat(np.broadcast_to(v, self.batch_shape).reshape(-1), nm)
+        data["mode"] = np.tile(np.arange(1, nm + 1), nb)
+        data["frequency_hz"] = self.frequency_hz.reshape(-1)
+        data["undamped_frequency_hz"] = self.undamped_frequency_hz.reshape(-1)
+        data["damping_ratio"] = self.damping_ratio.reshape(-1)
+        data["kind"] = [_KIND_NAMES[int(k)] for k in self.kind.reshape(-1)]
+        return pd.DataFrame(data)
+
+    def shapes_dataframe(self):
+        """Mode shapes of a single system: one row per (mode, dof) with
+        ``shape_real``, ``shape_imag``, ``shape_abs`` and ``shape_phase_rad``."""
+        import pandas as pd
+
+        if self.batch_shape:
+            raise ValueError("shapes_dataframe needs a single system: use .variant(i)")
+        rows = []
+        for m in range(self.n_modes):
+            for d, name in enumerate(self.dofs):
+                z = self.shape[d, m]
+                rows.append({"mode": m + 1, "dof": name, "element": self.labels[d],
+                             "shape_real": z.real, "shape_imag": z.imag,
+                             "shape_abs": abs(z), "shape_phase_rad": float(np.angle(z))})
+        return pd.DataFrame(rows)
+
+    def to_xarray(self):
+        """An xarray Dataset with dims (variant dims..., mode[, dof])."""
+        import xarray as xr
+
+        bdims = tuple(f"variant_{k}" for k in range(len(self.batch_shape)))
+        dims = bdims + ("mode",)
+        ds = xr.Dataset(
+            {
+                "frequency_hz": (dims, self.frequency_hz),
+                "undamped_frequency_hz": (dims, self.undamped_frequency_hz),
+                "damping_ratio": (dims, self.damping_ratio),
+                "shape_real": (bdims + ("dof", "mode"), self.shape.real),
+                "shape_imag": (bdims + ("dof", "mode"), self.shape.imag),
+            },
+            coords={"mode": np.arange(1, self.n_modes + 1), "dof": list(self.dofs)},
+            attrs={k: str(v) for k, v in self.meta.items()},
+        )
+        for k, v in self.coords.items():
+            ds = ds.assign_coords({k: (bdims, np.broadcast_to(v, self.batch_shape))})
+        return ds
+
+    def plot(self, ax=None, modes=None):
+        """Plot the mode shapes (magnitude with sign of the real part) of a single system."""
+        from ..plotting.modal import plot_mode_shapes
+
+        return plot_mode_shapes(self, ax=ax, modes=modes)
+
+
+@dataclass(frozen=True)
+class UndampedModalResult:
+    """Undamped modes, ``K phi = w^2 J phi``.
+
+    Attributes
+    ----------
+    frequency_hz : ndarray, shape (..., n)
+        Undamped natural frequencies, Hz, ascending (rigid-body modes 0).
+    shape : ndarray, shape (..., n, n)
+        Mass-normalised mode shapes (columns), ``phi^T J phi = I``.
+    """
+
+    dofs: tuple[str, ...]
+    frequency_hz: np.ndarray
+    shape: np.ndarray
+    coords: dict = field(default_factory=dict)
+    meta: dict = field(default_factory=dict)
+
+    def to_dataframe(self):
+        """One row per (variant, mode) with ``frequency_hz``."""
+        import pandas as pd
+
+        nm = self.frequency_hz.shape[-1]
+        flat = self.frequency_hz.reshape(-1, nm)
+        data = {"variant": np.repeat(np.arange(flat.shape[0]), nm),
+                "mode": np.tile(np.arange(1, nm + 1), flat.shape[0]),
+                "frequency_hz": flat.reshape(-1)}
+        return pd.DataFrame(data)
+
+    def plot(self, ax=None):
+        """Bar chart of the undamped natural frequencies of a single system."""
+        from ..plotting.modal import plot_undamped_frequencies
+
+        return plot_undamped_frequencies(self, ax=ax)
+
+
+def state_matrix(system: AssembledSystem) -> np.ndarray:
+    """A = [[0, I], [-J^-1 K, -J^-1 C]], shape (..., 2n, 2n), 1/s."""
+    n = system.n
+    JiK = np.linalg.solve(system.J, system.K)
+    JiC = np.linalg.solve(system.J, system.C)
+    A = np.zeros(system.batch_shape + (2 * n, 2 * n))
+    A[..., :n, n:] = np.eye(n)
+    A[..., n:, :n] = -JiK
+    A[..., n:, n:] = -JiC
+    return A
+
+
+def modal_analysis(system: AssembledSystem, rigid_tol: float = 1e-7) -> ModalResult:
+    """Damped natural frequencies, damping ratios and mode shapes (Tables 1, 3).
+
+    Parameters
+    ----------
+    system : AssembledSystem
+        One system or a batch (leading axes); solved in one vectorised call.
+    rigid_tol : float
+        Eigenvalues with ``|lambda| <= rigid_tol * max|lambda|`` are rigid-body (0 Hz).
+
+    Returns
+    -------
+    ModalResult
+        Modes sorted by undamped natural frequency.
+    """
+    n = system.n
+    A = state_matrix(system)
+    lam, vec = np.linalg.eig(A)
+    bshape = system.batch_shape
+    lam = lam.reshape((-1, 2 * n))
+    vec = vec.reshape((-1, 2 * n, 2 * n))[:, :n, :]  # displacement part
+    nb = lam.shape[0]
+    absl = np.abs(lam)
+    scale = absl.max(axis=1, keepdims=True)
+    rigid = absl <= rigid_tol * scale
+    # the two smallest-magnitude eigenvalues of each free sub-system are rigid, even when
+    # round-off lifts one past the tolerance
+    order_abs = np.argsort(absl, axis=1)
+    n_rigid_eig = 2 * system.n_rigid
+    if n_rigid_eig:
+        forced = np.zeros_like(rigid)
+        np.put_along_axis(forced, order_abs[:, :n_rigid_eig], True, axis=1)
+        rigid |= forced & (absl <= 1e-4 * scale)
+    lam = np.where(rigid, 0.0, lam)
+    is_real = rigid | (np.abs(lam.imag) <= 1e-9 * scale)
+
+    # oscillatory candidates: upper half-plane eigenvalues
+    upper = ~is_real & (lam.imag > 0)
+    wn_c = np.abs(lam)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        zeta_c = np.where(upper, -lam.real / np.where(wn_c > 0, wn_c, 1.0), 0.0)
+    wd_c = np.where(upper, lam.imag, 0.0)
+
+    # real eigenvalues: sort by magnitude, pair consecutive ones into modes
+    key = np.where(is_real, absl, np.inf)
+    ro = np.argsort(key, axis=1, kind="stable")
+    rvals = np.take_along_axis(lam.real, ro, axis=1)
+    n_real = is_real.sum(axis=1)
+    slots = np.arange(n)
+    r1 = rvals[:, 0::2][:, :n]
+    r2 = np.concatenate([rvals[:, 1::2], np.zeros((nb, 1))], axis=1)[:, :n]
+    pair_valid = (2 * slots[None, :] + 1) < n_real[:, None]
+    prod = np.clip(r1 * r2, 0.0, None)
+    wn_r = np.sqrt(prod)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        zeta_r = np.where(wn_r > 0, -(r1 + r2) / (2 * np.where(wn_r > 0, wn_r, 1.0)), 0.0)
+    pair_rigid = wn_r <= rigid_tol * scale
+    zeta_r = np.where(pair_rigid, 0.0, zeta_r)
+    wn_r = np.where(pair_rigid, 0.0, wn_r)
+    r_idx = ro[:, 0::2][:, :n]
+
+    valid = np.concatenate([upper, pair_valid], axis=1)
+    wn_all = np.concatenate([wn_c, wn_r], axis=1)
+    wd_all = np.concatenate([wd_c, np.zeros_like(wn_r)], axis=1)
+    z_all = np.concatenate([zeta_c, zeta_r], axis=1)
+    kind_all = np.concatenate([np.full(upper.shape, OSCILLATORY),
+                               np.where(pair_rigid, RIGID, OVERDAMPED)], axis=1)
+    src = np.concatenate([np.broadcast_to(np.arange(2 * n), (nb, 2 * n)), r_idx], axis=1)
+    lam_all = np.concatenate([lam, np.where(pair_rigid, 0.0, r1).astype(complex)], axis=1)
+
+    sort_key = np.where(valid, wn_all, np.inf)
+    pick = np.lexsort((np.where(valid, wd_all, np.inf), sort_key), axis=1)[:, :n]
+    if not np.all(np.take_along_axis(valid, pick, axis=1)):
+        from ..errors import SolverError
+
+        raise SolverError("eigenvalues could not be sorted into modes (defective system?)",
+                          field="modal", value=system.meta.get("network"))
+
+    def take(a):
+        return np.take_along_axis(a, pick, axis=1)
+
+    vsrc = take(src)
+    shapes = np.take_along_axis(vec, vsrc[:, None, :], axis=2)
+    shapes = _normalise_shapes(shapes)
+    out_shape = bshape + (n,)
+    return ModalResult(
+        dofs=system.dofs,
+        labels=system.labels,
+        frequency_hz=(take(wd_all) / _TWO_PI).reshape(out_shape),
+        undamped_frequency_hz=(take(wn_all) / _TWO_PI).reshape(out_shape),
+        damping_ratio=take(z_all).reshape(out_shape),
+        eigenvalue=take(lam_all).reshape(out_shape),
+        shape=shapes.reshape(bshape + (n, n)),
+        kind=take(kind_all).reshape(out_shape),
+        coords=dict(system.coords),
+        meta=dict(system.meta),
+    )
+
+
+def _normalise_shapes(shapes: np.ndarray) -> np.ndarray:
+    """Scale each column so that its largest-magnitude entry is exactly 1."""
+    mag = np.abs(shapes)
+    imax = np.argmax(mag, axis=-2)[..., None, :]
+    ref = np.take_along_axis(shapes, imax, axis=-2)
+    out = shapes / np.where(np.abs(ref) > 0, ref, 1.0)
+    return out
+
+
+def undamped_modes(system: AssembledSystem) -> UndampedModalResult:
+    """Solve ``K phi = w^2 J phi`` for one system or a batch (vectorised).
+
+    Returns frequencies (Hz, ascending, negative round-off clipped to 0) and
+    mass-normalised shapes.
+    """
+    L = np.linalg.cholesky(system.J)
+    Linv = np.linalg.inv(L)
+    S = Linv @ system.K @ np.swapaxes(Linv, -1, -2)
+    S = 0.5 * (S + np.swapaxes(S, -1, -2))
+    w2, y = np.linalg.eigh(S)
+    phi = np.swapaxes(Linv, -1, -2) @ y
+    f = np.sqrt(np.clip(w2, 0.0, None)) / _TWO_PI
+    return UndampedModalResult(system.dofs, f, phi, dict(system.coords), dict(system.meta))

@@ -1,0 +1,70 @@
+"""``dctvib modal``: natural frequencies, damping ratios and mode shapes."""
+
+from __future__ import annotations
+
+import click
+import numpy as np
+
+from ...analysis import modal_analysis
+from ...presets import powertrain
+from ..options import format_option, model_options, parse_sets
+from ..output import emit_csv, emit_json, emit_table
+
+
+def modal_payload(pt, result) -> dict:
+    """The JSON object of ``dctvib modal --format json``."""
+    modes = []
+    for m in range(result.n_modes):
+        shape = {d: [float(result.shape[i, m].real), float(result.shape[i, m].imag)]
+                 for i, d in enumerate(result.dofs)}
+        modes.append({
+            "index": m + 1,
+            "frequency_hz": float(result.frequency_hz[m]),
+            "undamped_frequency_hz": float(result.undamped_frequency_hz[m]),
+            "damping_ratio": float(result.damping_ratio[m]),
+            "kind": ["rigid", "oscillatory", "overdamped"][int(result.kind[m])],
+            "shape": shape,
+        })
+    return {
+        "model": pt.transmission.value,
+        "gear": pt.parameters.gear,
+        "grounded": pt.grounded,
+        "parameter_set": pt.parameters.set_name,
+        "parameters": pt.parameters.scalars(),
+        "dofs": {d: lab for d, lab in zip(result.dofs, result.labels, strict=True)},
+        "modes": modes,
+    }
+
+
+@click.command()
+@model_options
+@format_option()
+def modal(model, params, gear, sets, grounded, fmt):
+    """Free vibration: damped natural frequencies (Hz), damping ratios and mode shapes."""
+    pt = powertrain(model, params, gear, grounded, parse_sets(sets))
+    result = modal_analysis(pt.system)
+    if fmt == "json":
+        emit_json(modal_payload(pt, result))
+        return
+    df = result.to_dataframe()
+    shapes = result.shapes_dataframe()
+    for d in result.dofs:
+        sub = shapes[shapes["dof"] == d].set_index("mode")
+        df[f"shape_{d}_abs"] = sub["shape_abs"].to_numpy()
+        df[f"shape_{d}_phase_rad"] = sub["shape_phase_rad"].to_numpy()
+    if fmt == "csv":
+        emit_csv(df)
+        return
+    click.echo(f"{pt.description}, gear {pt.parameters.gear}, "
+               f"parameters {pt.parameters.set_name}")
+    table = df[["mode", "frequency_hz", "undamped_frequency_hz", "damping_ratio", "kind"]].copy()
+    table["damping_ratio_percent"] = 100 * table.pop("damping_ratio")
+    emit_table(table, floatfmt="{:.4g}")
+    click.echo("\nMode shapes |x| (largest = 1), elements " + ", ".join(
+        f"{d}={lab}" for d, lab in zip(result.dofs, result.labels, strict=True)))
+    mag = np.abs(result.shape)
+    header = "mode " + "".join(f"{d[:12]:>13}" for d in result.dofs)
+    click.echo(header)
+    for m in range(result.n_modes):
+        click.echo(f"{m + 1:>4} " + "".join(f"{mag[i, m]:>13.4f}" for i in
+                                            range(len(result.dofs))))

@@ -1,0 +1,57 @@
+"""The ``dctvib`` command: a click group and the one-line error handling.
+
+Any error caused by bad input prints one line ``dctvib: error: ...`` to
+standard error and exits with status 2; no traceback is shown.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import click
+
+from ..errors import DctvibError
+from .commands import COMMANDS
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="dctvib")
+def cli():
+    """dctvib: torsional vibration of DCT powertrains (Walker & Zhang 2014 and beyond).
+
+    SI units throughout: rad, rad/s, N m, N m/rad, N m s/rad, kg m^2.
+    """
+
+
+for _cmd in COMMANDS:
+    cli.add_command(_cmd)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: run the CLI, turning every expected error into one line and exit 2."""
+    try:
+        cli.main(args=argv, prog_name="dctvib", standalone_mode=False)
+    except DctvibError as exc:
+        _fail(str(exc))
+        return 2
+    except click.exceptions.Exit as exc:
+        return exc.exit_code
+    except click.ClickException as exc:
+        _fail(exc.format_message())
+        return 2
+    except click.exceptions.Abort:
+        _fail("aborted")
+        return 2
+    except BrokenPipeError:
+        return 0
+    return 0
+
+
+def _fail(message: str) -> None:
+    line = " ".join(str(message).split())
+    click.echo(f"dctvib: error: {line}", err=True)
+
+
+def run() -> None:
+    """Console-script wrapper: exit with :func:`main`'s status."""
+    sys.exit(main())

@@ -1,0 +1,90 @@
+"""Options shared by several commands and the parsing of their values."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import click
+import numpy as np
+
+from ..errors import InputError, ParameterError
+from ..parameters import DEFAULT_SET
+
+__all__ = ["model_options", "format_option", "parse_sets", "parse_range", "FORMATS"]
+
+FORMATS = ("table", "json", "csv")
+
+
+def parse_sets(items: Iterable[str]) -> dict[str, float]:
+    """Parse ``--set KEY=VALUE`` items into a dict of floats (SI units).
+
+    Raises
+    ------
+    ParameterError
+        If an item is not ``KEY=VALUE`` or the value is not a finite number.
+    """
+    out: dict[str, float] = {}
+    for item in items:
+        key, sep, val = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise ParameterError("expected KEY=VALUE", field="--set", value=item)
+        try:
+            num = float(val)
+        except ValueError:
+            raise ParameterError("value must be a number", field=key, value=val) from None
+        if not math.isfinite(num):
+            raise ParameterError("value must be finite", field=key, value=val)
+        out[key] = num
+    return out
+
+
+def parse_range(text: str, field: str = "--speed-range", default_n: int = 200) -> np.ndarray:
+    """Parse ``LOW:HIGH[:N]`` into N evenly spaced values; LOW < HIGH, N >= 2."""
+    parts = text.split(":")
+    if len(parts) not in (2, 3):
+        raise InputError("expected LOW:HIGH or LOW:HIGH:N", field=field, value=text)
+    try:
+        low, high = float(parts[0]), float(parts[1])
+        n = int(parts[2]) if len(parts) == 3 else default_n
+    except ValueError:
+        raise InputError("LOW and HIGH must be numbers and N an integer", field=field,
+                         value=text) from None
+    if not (math.isfinite(low) and math.isfinite(high)) or low >= high:
+        raise InputError("LOW must be smaller than HIGH", field=field, value=text)
+    if n < 2:
+        raise InputError("N must be at least 2", field=field, value=text)
+    return np.linspace(low, high, n)
+
+
+def model_options(func=None, *, grounded_flag: bool = True):
+    """--model, --params, --gear, [--grounded], --set."""
+
+    def wrap(f):
+        opts = [
+            click.option("--model", "model", type=click.Choice(["single", "dual"]),
+                         default="single", show_default=True,
+                         help="Transmission: single or dual lay-shaft."),
+            click.option("--params", "params", default=DEFAULT_SET, show_default=True,
+                         help="Shipped parameter set name or a TOML file."),
+            click.option("--gear", "gear", type=int, default=4, show_default=True,
+                         help="Engaged gear, 1-6 (sets i1)."),
+            click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
+                         help="Override one parameter (SI units), e.g. --set K1=10000."),
+        ]
+        if grounded_flag:
+            opts.append(click.option("--grounded", is_flag=True,
+                                     help="Vehicle grounded: the simplified model "
+                                          "(Eqs. 16-18)."))
+        for o in reversed(opts):
+            f = o(f)
+        return f
+
+    return wrap(func) if func is not None else wrap
+
+
+def format_option(choices=FORMATS, default="table"):
+    """--format with the given choices."""
+    return click.option("--format", "fmt", type=click.Choice(list(choices)), default=default,
+                        show_default=True, help="Output format.")

@@ -1,0 +1,259 @@
+"""Engine torque: mean torque plus engine-order harmonics (paper Eqs. 15 and 19, Table 2).
+
+Time form at constant speed Omega (Eq. 15, with a phase per order)::
+
+    T_E(t) = T_E0 + sum_k A_k T_E0 sin(n_k Omega t + p_k)
+
+Oscillating part only (Eq. 19): the same without ``T_E0``. Crank-angle form, for
+time-domain work where the excitation follows the engine's actual angle theta_1::
+
+    T_E(theta_1) = T_E0 (1 + sum_k A_k sin(n_k theta_1 + p_k))
+
+Orders n_k are counted per crankshaft revolution; A_k is a fraction of the mean
+torque. Units: N m, rad, rad/s, s.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from enum import Enum
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ExcitationError
+
+__all__ = ["Harmonic", "EngineModel", "EngineKind", "ENGINES", "engine",
+           "check_speed", "check_torque"]
+
+
+def check_speed(speed, field: str = "speed") -> float:
+    """Return an engine speed (rad/s) if finite and >= 0, else raise ExcitationError."""
+    try:
+        v = float(speed)
+    except (TypeError, ValueError):
+        raise ExcitationError("must be a number (rad/s)", field=field, value=speed) from None
+    if not math.isfinite(v) or v < 0:
+        raise ExcitationError("must be a finite speed >= 0 rad/s", field=field, value=speed)
+    return v
+
+
+def check_torque(torque, field: str = "torque") -> float:
+    """Return a torque (N m) if finite, else raise ExcitationError."""
+    try:
+        v = float(torque)
+    except (TypeError, ValueError):
+        raise ExcitationError("must be a number (N m)", field=field, value=torque) from None
+    if not math.isfinite(v):
+        raise ExcitationError("must be a finite torque in N m", field=field, value=torque)
+    return v
+
+
+@dataclass(frozen=True)
+class Harmonic:
+    """One engine order.
+
+    Parameters
+    ----------
+    order : float
+        Harmonic order n, per crankshaft revolution, > 0.
+    amplitude : float
+        A, fraction of mean torque, >= 0.
+    phase : float
+        p, rad.
+    """
+
+    order: float
+    amplitude: float
+    phase: float = 0.0
+
+    def __post_init__(self):
+        for name, bad in (("order", not (math.isfinite(self.order) and self.order > 0)),
+                          ("amplitude", not (math.isfinite(self.amplitude)
+                                             and self.amplitude >= 0)),
+                          ("phase", not math.isfinite(self.phase))):
+            if bad:
+                text = {"order": "must be > 0 (per crankshaft revolution)",
+                        "amplitude": "must be a number >= 0 (fraction of mean torque)",
+                        "phase": "must be finite (rad)"}[name]
+                raise ExcitationError(text, field=name, value=getattr(self, name))
+
+
+@dataclass(frozen=True)
+class EngineModel:
+    """An engine's torque as mean plus harmonics.
+
+    Attributes
+    ----------
+    name : str
+        Identifier.
+    harmonics : tuple of Harmonic
+        The orders with amplitude and phase.
+    description : str
+        Provenance (e.g. "Walker & Zhang 2014, Table 2").
+    cycle_revolutions : float
+        Crankshaft revolutions per engine cycle (2 for a four-stroke), for plots.
+    """
+
+    name: str
+    harmonics: tuple[Harmonic, ...]
+    description: str = ""
+    cycle_revolutions: float = 2.0
+
+    def __post_init__(self):
+        if not self.harmonics:
+            raise ExcitationError("an engine needs at least one harmonic", field="orders",
+                                  value=[])
+        orders = [h.order for h in self.harmonics]
+        if len(set(orders)) != len(orders):
+            raise ExcitationError("orders must be distinct", field="orders", value=orders)
+
+    @property
+    def orders(self) -> np.ndarray:
+        """Harmonic orders n_k (per revolution)."""
+        return np.array([h.order for h in self.harmonics])
+
+    @property
+    def amplitudes(self) -> np.ndarray:
+        """Amplitudes A_k (fraction of mean torque)."""
+        return np.array([h.amplitude for h in self.harmonics])
+
+    @property
+    def phases(self) -> np.ndarray:
+        """Phases p_k (rad)."""
+        return np.array([h.phase for h in self.harmonics])
+
+    def order_frequencies(self, speed) -> np.ndarray:
+        """Excitation frequencies n_k Omega (rad/s) at engine speed ``speed`` (rad/s)."""
+        return self.orders * check_speed(speed)
+
+    def torque_amplitudes(self, mean_torque) -> np.ndarray:
+        """Per-order torque amplitudes A_k T_E0 (N m)."""
+        return self.amplitudes * abs(check_torque(mean_torque, "mean_torque"))
+
+    def complex_amplitudes(self, mean_torque) -> np.ndarray:
+        """Complex amplitudes F_k (N m) with ``A_k T0 sin(w t + p) = Im(F_k e^{i w t})``."""
+        T0 = check_torque(mean_torque, "mean_torque")
+        return T0 * self.amplitudes * np.exp(1j * self.phases)
+
+    def oscillating_torque(self, t, mean_torque, speed):
+        """Eq. 19: sum_k A_k T_E0 sin(n_k Omega t + p_k), N m, at times ``t`` (s)."""
+        t = np.asarray(t, dtype=float)
+        w = self.order_frequencies(speed)
+        T0 = check_torque(mean_torque, "mean_torque")
+        arg = t[..., None] * w + self.phases
+        return T0 * np.sum(self.amplitudes * np.sin(arg), axis=-1)
+
+    def torque(self, t, mean_torque, speed):
+        """Eq. 15: T_E0 + oscillating part, N m, at times ``t`` (s)."""
+        return check_torque(mean_torque, "mean_torque") + self.oscillating_torque(
+            t, mean_torque, speed)
+
+    def torque_at_angle(self, theta, mean_torque):
+        """Crank-angle form T_E0 (1 + sum_k A_k sin(n_k theta + p_k)), N m; theta in rad."""
+        theta = np.asarray(theta, dtype=float)
+        T0 = check_torque(mean_torque, "mean_torque")
+        return T0 * (1.0 + np.sum(self.amplitudes * np.sin(theta[..., None] * self.orders
+                                                           + self.phases), axis=-1))
+
+    def cycle_torque_percent(self, n_points: int = 721):
+        """Paper Fig. 6: crank angle (rad) over one engine cycle and T_E / T_E0 in percent."""
+        theta = np.linspace(0.0, 2 * np.pi * self.cycle_revolutions, int(n_points))
+        return theta, 100.0 * self.torque_at_angle(theta, 1.0)
+
+    def fundamental_order(self, max_denominator: int = 1000) -> float:
+        """Largest order g with every n_k an integer multiple of g (the lowest common order).
+
+        Orders are read as fractions with denominators up to ``max_denominator``.
+        """
+        fr = [Fraction(h.order).limit_denominator(max_denominator) for h in self.harmonics]
+        num = 0
+        den = 1
+        for f in fr:
+            den = den * f.denominator // math.gcd(den, f.denominator)
+        for f in fr:
+            num = math.gcd(num, int(f * den))
+        return num / den
+
+    @classmethod
+    def from_toml(cls, path: str | Path) -> EngineModel:
+        """Read an engine from TOML: ``orders``, ``amplitudes`` and optional ``phases``
+        (rad), ``name``, ``description``, ``cycle_revolutions``.
+
+        Raises
+        ------
+        ExcitationError
+            If the file is missing or malformed, or the lists do not match.
+        """
+        label = str(path)
+        try:
+            raw = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise ExcitationError("no such engine preset or file (presets: "
+                                  f"{', '.join(ENGINES)})", field="engine",
+                                  value=label) from None
+        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+            raise ExcitationError(f"cannot read engine file: {exc}", field="engine",
+                                  value=label) from None
+        allowed = {"name", "orders", "amplitudes", "phases", "description",
+                   "cycle_revolutions"}
+        for key in raw:
+            if key not in allowed:
+                raise ExcitationError(f"unknown key in engine file (allowed: "
+                                      f"{', '.join(sorted(allowed))})", field=key,
+                                      value=raw[key])
+        for key in ("orders", "amplitudes"):
+            if key not in raw:
+                raise ExcitationError(f"missing key in engine file {label}", field=key,
+                                      value=None)
+        orders, amps = raw["orders"], raw["amplitudes"]
+        phases = raw.get("phases", [0.0] * len(orders) if isinstance(orders, list) else None)
+        for key, val in (("orders", orders), ("amplitudes", amps), ("phases", phases)):
+            if not isinstance(val, list) or not all(isinstance(x, int | float)
+                                                    and not isinstance(x, bool) for x in val):
+                raise ExcitationError("must be a list of numbers", field=key, value=val)
+        if not (len(orders) == len(amps) == len(phases)):
+            raise ExcitationError("orders, amplitudes and phases must have the same length",
+                                  field="amplitudes",
+                                  value=f"{len(orders)} orders, {len(amps)} amplitudes, "
+                                        f"{len(phases)} phases")
+        harmonics = tuple(Harmonic(float(o), float(a), float(p))
+                          for o, a, p in zip(orders, amps, phases, strict=True))
+        return cls(str(raw.get("name", Path(path).stem)), harmonics,
+                   str(raw.get("description", f"user file {label}")),
+                   float(raw.get("cycle_revolutions", 2.0)))
+
+
+class EngineKind(str, Enum):
+    """The engines of the paper's Table 2."""
+
+    INLINE4 = "inline4"
+    INLINE6 = "inline6"
+    V8 = "v8"
+
+
+def _table2(name, orders, amps, text):
+    return EngineModel(name, tuple(Harmonic(o, a) for o, a in zip(orders, amps, strict=True)),
+                       f"{text}; Walker & Zhang (2014), Table 2")
+
+
+#: The paper's Table 2 engines.
+ENGINES: dict[str, EngineModel] = {
+    EngineKind.INLINE4.value: _table2("inline4", (2, 4), (1.8, 0.7), "inline four-cylinder"),
+    EngineKind.INLINE6.value: _table2("inline6", (3, 6, 9), (1.2, 0.5, 0.2),
+                                      "inline six-cylinder"),
+    EngineKind.V8.value: _table2("v8", (4, 8, 16), (0.9, 0.15, 0.03), "V8, even firing"),
+}
+
+
+def engine(name_or_path: str | Path | EngineModel) -> EngineModel:
+    """An engine preset (``inline4``, ``inline6``, ``v8``), a TOML file, or pass-through."""
+    if isinstance(name_or_path, EngineModel):
+        return name_or_path
+    key = str(name_or_path)
+    if key in ENGINES:
+        return ENGINES[key]
+    return EngineModel.from_toml(key)

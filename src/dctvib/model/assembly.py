@@ -1,0 +1,228 @@
+"""Assembly of a torsional network into the matrices of Eq. 14, J t'' + C t' + K t = T.
+
+Gear meshes are rigid constraints ``theta_node = ratio * theta_reference``.
+Writing every node angle through the independent angles q (the degrees of
+freedom), ``theta = T q``, the kinetic and strain energies give
+
+    J = T^T diag(j) T,   K = sum_c k_c d_c d_c^T,   C = sum_c c_c d_c d_c^T,
+
+with ``d_c = T[b] - T[a]`` the relative-angle row of coupling c
+(``d_c = T[a]`` for a grounded one), and the input matrix ``B[:, m] = T[node_m]``
+by virtual work. This reproduces the reflected inertia ``i^2 J`` and the
+``i K (i t - t)`` terms of the paper's Eqs. 1-12. Every parameter may be an
+array: the matrices then carry the batch shape in front, ``(..., n, n)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .network import TorsionalNetwork
+
+__all__ = ["AssembledSystem", "assemble"]
+
+
+@dataclass(frozen=True)
+class AssembledSystem:
+    """Matrices of a network, reduced to its independent degrees of freedom.
+
+    Attributes
+    ----------
+    dofs : tuple of str
+        Degree-of-freedom names (the nodes not driven by a gear mesh).
+    labels : tuple of str
+        The element label of each DOF (the paper's element number for presets).
+    J, C, K : ndarray, shape (..., n, n)
+        Inertia (kg m^2), damping (N m s/rad) and stiffness (N m/rad) matrices,
+        symmetric; leading axes are the batch of parameter variants.
+    B : ndarray, shape (..., n, m)
+        Input matrix: generalized torque = B @ u for input torques u (N m).
+    inputs : tuple of str
+        Input names, one per column of B.
+    couplings : tuple of str
+        Coupling names, one per row of D.
+    D : ndarray, shape (..., nc, n)
+        Relative-angle operator: twist of coupling c (rad) is ``D[c] @ q``.
+    k, c : ndarray, shape (..., nc)
+        Linear stiffness (N m/rad) and damping (N m s/rad) of each coupling.
+    laws : tuple
+        Nonlinear law of each coupling, or None where it is linear.
+    T : ndarray, shape (..., N, n)
+        Node angles from DOF angles, ``theta_nodes = T @ q``.
+    nodes : tuple of str
+        All node names (rows of T).
+    n_rigid : int
+        Number of rigid-body modes (free sub-systems).
+    batch_shape : tuple of int
+        Shape of the parameter batch (``()`` for a single system).
+    coords : dict
+        Parameter arrays that vary over the batch, for labelled outputs.
+    meta : dict
+        Free-form description (model, gear, grounded, parameter set, ...).
+    """
+
+    dofs: tuple[str, ...]
+    labels: tuple[str, ...]
+    J: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    B: np.ndarray
+    inputs: tuple[str, ...]
+    couplings: tuple[str, ...]
+    D: np.ndarray
+    k: np.ndarray
+    c: np.ndarray
+    laws: tuple[Any, ...]
+    T: np.ndarray
+    nodes: tuple[str, ...]
+    n_rigid: int
+    batch_shape: tuple[int, ...]
+    coords: dict = field(default_factory=dict)
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def n(self) -> int:
+        """Number of degrees of freedom."""
+        return len(self.dofs)
+
+    def dof_index(self, name: str) -> int:
+        """Index of the DOF called ``name``; raises ModelError if unknown."""
+        from ..errors import ModelError
+
+        if name not in self.dofs:
+            raise ModelError(f"unknown degree of freedom (known: {', '.join(self.dofs)})",
+                             field="dof", value=name)
+        return self.dofs.index(name)
+
+    def coupling_index(self, name: str) -> int:
+        """Index of the coupling called ``name``; raises ModelError if unknown."""
+        from ..errors import ModelError
+
+        if name not in self.couplings:
+            raise ModelError(f"unknown coupling (known: {', '.join(self.couplings)})",
+                             field="coupling", value=name)
+        return self.couplings.index(name)
+
+    def input_index(self, name: str) -> int:
+        """Index of the input called ``name``; raises ModelError if unknown."""
+        from ..errors import ModelError
+
+        if name not in self.inputs:
+            raise ModelError(f"unknown input (known: {', '.join(self.inputs)})",
+                             field="input", value=name)
+        return self.inputs.index(name)
+
+    def variant(self, index) -> AssembledSystem:
+        """The single system at batch position ``index`` (an int or tuple)."""
+        if not self.batch_shape:
+            return self
+        idx = np.unravel_index(index, self.batch_shape) if np.isscalar(index) else index
+        idx = tuple(idx)
+
+        def pick(a):
+            return np.asarray(a)[idx]
+
+        return AssembledSystem(
+            dofs=self.dofs, labels=self.labels, J=pick(self.J), C=pick(self.C),
+            K=pick(self.K), B=pick(self.B), inputs=self.inputs, couplings=self.couplings,
+            D=pick(self.D), k=pick(self.k), c=pick(self.c), laws=self.laws, T=pick(self.T),
+            nodes=self.nodes, n_rigid=self.n_rigid, batch_shape=(),
+            coords={k: np.broadcast_to(v, self.batch_shape)[idx] for k, v in
+                    self.coords.items()},
+            meta=dict(self.meta),
+        )
+
+
+def _batch_shape(values) -> tuple[int, ...]:
+    shapes = [np.shape(v) for v in values]
+    try:
+        return np.broadcast_shapes(*shapes)
+    except ValueError:
+        from ..errors import ModelError
+
+        raise ModelError("parameter arrays do not broadcast together", field="shapes",
+                         value=sorted(set(shapes))) from None
+
+
+def assemble(network: TorsionalNetwork, *, coords: dict | None = None,
+             meta: dict | None = None) -> AssembledSystem:
+    """Assemble ``network`` into J, C, K (Eq. 14), the input matrix and coupling operators.
+
+    Parameters
+    ----------
+    network : TorsionalNetwork
+        The system; validated first.
+    coords : dict, optional
+        Parameter arrays that vary over the batch (kept for labelled outputs).
+    meta : dict, optional
+        Description carried to results.
+
+    Returns
+    -------
+    AssembledSystem
+
+    Raises
+    ------
+    ModelError
+        If the network is ill-formed or its parameter arrays do not broadcast.
+    """
+    network.validate()
+    nodes = network.node_names
+    follows = {g.node: g for g in network.gears}
+    dofs = tuple(n for n in nodes if n not in follows)
+    labels = {i.name: i.label for i in network.inertias}
+    shape = _batch_shape(
+        [i.inertia for i in network.inertias]
+        + [c.stiffness for c in network.couplings]
+        + [c.damping for c in network.couplings]
+        + [g.ratio for g in network.gears]
+    )
+    n, N = len(dofs), len(nodes)
+    T = np.zeros(shape + (N, n))
+    # each node: a product of ratios along its chain times the unit vector of its root
+    for r, node in enumerate(nodes):
+        gain = np.ones(shape)
+        cur = node
+        while cur in follows:
+            g = follows[cur]
+            gain = gain * g.ratio
+            cur = g.reference
+        T[..., r, dofs.index(cur)] = gain
+
+    row = {name: r for r, name in enumerate(nodes)}
+    j = np.stack([np.broadcast_to(i.inertia, shape) for i in network.inertias], axis=-1)
+    J = np.einsum("...ri,...r,...rj->...ij", T, j, T)
+
+    nc = len(network.couplings)
+    D = np.zeros(shape + (nc, n))
+    for m, cpl in enumerate(network.couplings):
+        ta = T[..., row[cpl.a], :]
+        D[..., m, :] = ta if cpl.b is None else T[..., row[cpl.b], :] - ta
+    kvec = np.stack([np.broadcast_to(c.stiffness, shape) for c in network.couplings],
+                    axis=-1) if nc else np.zeros(shape + (0,))
+    cvec = np.stack([np.broadcast_to(c.damping, shape) for c in network.couplings],
+                    axis=-1) if nc else np.zeros(shape + (0,))
+    K = np.einsum("...ci,...c,...cj->...ij", D, kvec, D)
+    C = np.einsum("...ci,...c,...cj->...ij", D, cvec, D)
+
+    B = np.zeros(shape + (n, len(network.inputs)))
+    for m, inp in enumerate(network.inputs):
+        B[..., :, m] = T[..., row[inp.node], :]
+
+    return AssembledSystem(
+        dofs=dofs,
+        labels=tuple(labels[d] for d in dofs),
+        J=J, C=C, K=K, B=B,
+        inputs=tuple(i.name for i in network.inputs),
+        couplings=tuple(c.name for c in network.couplings),
+        D=D, k=kvec, c=cvec,
+        laws=tuple(c.law for c in network.couplings),
+        T=T, nodes=nodes,
+        n_rigid=len(network.free_components()),
+        batch_shape=shape,
+        coords=dict(coords or {}),
+        meta=dict(meta or {}, network=network.name),
+    )

@@ -1,0 +1,227 @@
+"""A torsional network: inertias joined by couplings and rigid gear meshes.
+
+Build one element by element (like openTorsion's assemblies), then
+:func:`dctvib.model.assemble` turns it into the matrices of Eq. 14.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field, replace
+
+from ..errors import ModelError
+from .components import Coupling, GearMesh, Inertia, TorqueInput
+
+__all__ = ["TorsionalNetwork"]
+
+
+@dataclass(frozen=True)
+class TorsionalNetwork:
+    """An immutable description of a lumped torsional system.
+
+    Parameters
+    ----------
+    inertias, couplings, gears, inputs : tuple
+        The elements; see :mod:`dctvib.model.components`.
+    name : str
+        A title for outputs.
+    allow_disconnected : bool
+        If False (default), every inertia must be reachable from every other
+        through couplings, gear meshes or ground; if True, several independent
+        sub-systems are allowed (each free one adds a rigid-body mode). An inertia
+        touched by no element is an error either way.
+
+    Examples
+    --------
+    >>> net = (TorsionalNetwork(name="two-inertia")
+    ...        .add_inertia("a", 1.0).add_inertia("b", 2.0)
+    ...        .couple("k", "a", "b", stiffness=100.0))
+    """
+
+    inertias: tuple[Inertia, ...] = ()
+    couplings: tuple[Coupling, ...] = ()
+    gears: tuple[GearMesh, ...] = ()
+    inputs: tuple[TorqueInput, ...] = ()
+    name: str = "network"
+    allow_disconnected: bool = False
+    _names: frozenset = field(default=frozenset(), repr=False, compare=False)
+
+    # -- building -------------------------------------------------------------------------
+    def add_inertia(self, name: str, inertia, label: str = "") -> TorsionalNetwork:
+        """Return a copy with one more inertia (kg m^2)."""
+        self._unique(name)
+        return replace(self, inertias=self.inertias + (Inertia(name, inertia, label),),
+                       _names=self._names | {name})
+
+    def couple(self, name: str, a: str, b: str | None, stiffness=0.0, damping=0.0,
+               law=None) -> TorsionalNetwork:
+        """Return a copy with a shaft between ``a`` and ``b`` (``b=None``: to ground).
+
+        ``stiffness`` in N m/rad, ``damping`` in N m s/rad.
+        """
+        self._unique(name)
+        self._known(name, a)
+        if b is not None:
+            self._known(name, b)
+        return replace(self, couplings=self.couplings + (Coupling(name, a, b, stiffness,
+                                                                   damping, law),),
+                       _names=self._names | {name})
+
+    def ground(self, name: str, node: str, stiffness=0.0, damping=0.0) -> TorsionalNetwork:
+        """Return a copy with a coupling from ``node`` to ground."""
+        return self.couple(name, node, None, stiffness, damping)
+
+    def gear(self, name: str, node: str, reference: str, ratio) -> TorsionalNetwork:
+        """Return a copy in which ``theta[node] = ratio * theta[reference]``."""
+        self._unique(name)
+        self._known(name, node)
+        self._known(name, reference)
+        if any(g.node == node for g in self.gears):
+            raise ModelError("node is already driven by another gear mesh", field=name,
+                             value=node)
+        return replace(self, gears=self.gears + (GearMesh(name, node, reference, ratio),),
+                       _names=self._names | {name})
+
+    def add_input(self, name: str, node: str) -> TorsionalNetwork:
+        """Return a copy with a named external torque (N m) acting on ``node``."""
+        self._known(name, node)
+        if any(i.name == name for i in self.inputs):
+            raise ModelError("duplicate input name", field="input", value=name)
+        return replace(self, inputs=self.inputs + (TorqueInput(name, node),))
+
+    def with_coupling(self, name: str, **changes) -> TorsionalNetwork:
+        """Return a copy with coupling ``name`` changed (e.g. ``law=...``, ``stiffness=...``)."""
+        idx = self._coupling_index(name)
+        new = list(self.couplings)
+        new[idx] = replace(new[idx], **changes)
+        return replace(self, couplings=tuple(new))
+
+    def grounded(self, node: str) -> TorsionalNetwork:
+        """Return the network with ``node`` held fixed (Eq. 16: t = t' = t'' = 0).
+
+        The node is removed; couplings to it become grounded couplings, inputs on it
+        are dropped. Gear meshes involving it are not allowed.
+        """
+        self._known("grounded", node)
+        if any(node in (g.node, g.reference) for g in self.gears):
+            raise ModelError("cannot ground a node that is part of a gear mesh",
+                             field="grounded", value=node)
+        couplings = []
+        for c in self.couplings:
+            if c.a == node and c.b is None:
+                continue  # ground to ground: carries nothing
+            if c.a == node:
+                c = replace(c, a=c.b, b=None)
+            elif c.b == node:
+                c = replace(c, b=None)
+            couplings.append(c)
+        return replace(
+            self,
+            inertias=tuple(i for i in self.inertias if i.name != node),
+            couplings=tuple(couplings),
+            inputs=tuple(i for i in self.inputs if i.node != node),
+            name=f"{self.name} ({node} grounded)",
+            _names=self._names - {node},
+        )
+
+    # -- queries --------------------------------------------------------------------------
+    @property
+    def node_names(self) -> tuple[str, ...]:
+        """Names of all inertias, in insertion order."""
+        return tuple(i.name for i in self.inertias)
+
+    def coupling(self, name: str) -> Coupling:
+        """The coupling called ``name``."""
+        return self.couplings[self._coupling_index(name)]
+
+    def components(self) -> list[list[str]]:
+        """Connected sub-systems (lists of node names); ground joins all it touches."""
+        parent = {n: n for n in self.node_names}
+        parent["<ground>"] = "<ground>"
+
+        def find(x):
+            while parent[x] != x:
+                parent[x] = parent[parent[x]]
+                x = parent[x]
+            return x
+
+        def union(x, y):
+            parent[find(x)] = find(y)
+
+        for c in self.couplings:
+            union(c.a, c.b if c.b is not None else "<ground>")
+        for g in self.gears:
+            union(g.node, g.reference)
+        groups: dict[str, list[str]] = {}
+        for n in self.node_names:
+            groups.setdefault(find(n), []).append(n)
+        return list(groups.values())
+
+    def free_components(self) -> list[list[str]]:
+        """Sub-systems with no path to ground; each has one rigid-body mode."""
+        grounded = {c.a for c in self.couplings if c.b is None}
+        return [g for g in self.components() if not grounded.intersection(g)]
+
+    def validate(self) -> None:
+        """Raise :class:`ModelError` if the network cannot be assembled."""
+        if not self.inertias:
+            raise ModelError("a network needs at least one inertia", field="inertias", value=0)
+        touched = set()
+        for c in self.couplings:
+            touched.update({c.a, c.b} - {None})
+        for g in self.gears:
+            touched.update({g.node, g.reference})
+        lone = [n for n in self.node_names if n not in touched]
+        if lone and len(self.inertias) > 1:
+            raise ModelError("inertia is disconnected: no coupling or gear mesh joins it",
+                             field="inertia", value=lone[0])
+        comps = self.components()
+        if len(comps) > 1 and not self.allow_disconnected:
+            main = max(comps, key=len)
+            other = next(g for g in comps if g is not main)
+            raise ModelError("inertia is disconnected from the rest of the network",
+                             field="inertia", value=other[0])
+        self._check_gear_cycles()
+
+    # -- helpers --------------------------------------------------------------------------
+    def _check_gear_cycles(self) -> None:
+        follows = {g.node: g.reference for g in self.gears}
+        for start in follows:
+            seen, n = {start}, start
+            while n in follows:
+                n = follows[n]
+                if n in seen:
+                    raise ModelError("gear meshes form a closed loop", field="gear",
+                                     value=start)
+                seen.add(n)
+
+    def _unique(self, name: str) -> None:
+        if name in self._names:
+            raise ModelError("duplicate element name", field="name", value=name)
+
+    def _known(self, element: str, node: str) -> None:
+        if node not in self.node_names:
+            raise ModelError(f"unknown node in element {element!r}", field="node", value=node)
+
+    def _coupling_index(self, name: str) -> int:
+        for k, c in enumerate(self.couplings):
+            if c.name == name:
+                return k
+        raise ModelError("unknown coupling", field="coupling", value=name)
+
+    @classmethod
+    def from_elements(cls, inertias: Iterable[Inertia], couplings: Iterable[Coupling] = (),
+                      gears: Iterable[GearMesh] = (), inputs: Iterable[TorqueInput] = (),
+                      name: str = "network", allow_disconnected: bool = False
+                      ) -> TorsionalNetwork:
+        """Build a network from element lists, checking names as the builder does."""
+        net = cls(name=name, allow_disconnected=allow_disconnected)
+        for i in inertias:
+            net = net.add_inertia(i.name, i.inertia, i.label)
+        for g in gears:
+            net = net.gear(g.name, g.node, g.reference, g.ratio)
+        for c in couplings:
+            net = net.couple(c.name, c.a, c.b, c.stiffness, c.damping, c.law)
+        for i in inputs:
+            net = net.add_input(i.name, i.node)
+        return net

@@ -1,0 +1,285 @@
+"""Parameter sets: loading shipped or user TOML files and resolving them for one model.
+
+A parameter set is named after the paper it comes from (as PyBaMM names its
+sets) and every value carries its provenance: ``published``, ``fitted`` or
+``assumed``; values changed by the user are marked ``override``.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import ValidationError
+
+from ..errors import ParameterError
+from .schema import Entry, ParameterFile
+from .symbols import GEAR_KEYS, GEARS, MODEL_SYMBOLS, SYMBOLS, VEHICLE_SYMBOLS
+
+__all__ = ["ParameterSet", "Parameters", "shipped_sets", "load_parameter_set", "MODELS",
+           "DEFAULT_SET"]
+
+MODELS = ("single", "dual")
+DEFAULT_SET = "walker2014-table1-fit"
+
+
+def _data_dir():
+    return resources.files("dctvib").joinpath("data", "parameters")
+
+
+def shipped_sets() -> list[str]:
+    """Names of the parameter sets shipped with dctvib."""
+    return sorted(p.name[:-5] for p in _data_dir().iterdir() if p.name.endswith(".toml"))
+
+
+def check_model(model: str) -> str:
+    """Return ``model`` if it is ``"single"`` or ``"dual"``, else raise ParameterError."""
+    value = getattr(model, "value", model)
+    if value not in MODELS:
+        raise ParameterError("model must be one of: single, dual", field="model", value=model)
+    return value
+
+
+def check_gear(gear: Any) -> int:
+    """Return the gear as an int in 1..6, else raise ParameterError."""
+    try:
+        g = int(gear)
+        ok = g == gear or (isinstance(gear, str) and str(g) == gear.strip())
+    except (TypeError, ValueError):
+        ok = False
+    if not ok or g not in GEARS:
+        raise ParameterError("gear must be an integer from 1 to 6", field="gear", value=gear)
+    return g
+
+
+def check_value(symbol: str, value: Any) -> float | np.ndarray:
+    """Check a value (scalar or array) against the range of ``symbol``."""
+    if symbol not in SYMBOLS:
+        raise ParameterError(f"unknown parameter (known: {', '.join(SYMBOLS)})",
+                             field="parameter", value=symbol)
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError("must be a number", field=symbol, value=value) from None
+    flat = arr.reshape(-1)
+    bad = ~np.isfinite(flat)
+    if bad.any():
+        raise ParameterError("must be finite", field=symbol, value=float(flat[bad][0]))
+    bound = SYMBOLS[symbol].bound
+    for x in flat:
+        if not bound.admits(float(x)):
+            raise ParameterError(f"must be {bound.value} ({SYMBOLS[symbol].unit})",
+                                 field=symbol, value=float(x))
+    return float(arr) if arr.ndim == 0 else arr
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """Parameter values resolved for one model and gear.
+
+    Values may be scalars or arrays (a batch of variants); the arrays must
+    broadcast together. Units are those of :data:`dctvib.parameters.SYMBOLS`.
+
+    Attributes
+    ----------
+    model : str
+        ``"single"`` or ``"dual"``.
+    gear : int
+        Engaged gear (1-6) from which ``i1`` was taken.
+    values : dict
+        Symbol -> value (float or ndarray).
+    provenance : dict
+        Symbol -> ``published``/``fitted``/``assumed``/``override``.
+    set_name, citation : str
+        Where the values come from.
+    """
+
+    model: str
+    gear: int
+    values: Mapping[str, Any]
+    provenance: Mapping[str, str]
+    set_name: str = ""
+    citation: str = ""
+    notes: Mapping[str, str] = field(default_factory=dict)
+
+    def __getitem__(self, symbol: str):
+        try:
+            return self.values[symbol]
+        except KeyError:
+            raise ParameterError(f"missing parameter for the {self.model} model",
+                                 field=symbol, value=None) from None
+
+    def __contains__(self, symbol: str) -> bool:
+        return symbol in self.values
+
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """Broadcast shape of all array-valued parameters (``()`` if all scalar)."""
+        return np.broadcast_shapes(*(np.shape(v) for v in self.values.values()))
+
+    def varying(self) -> dict[str, np.ndarray]:
+        """The array-valued parameters (the batch coordinates)."""
+        return {k: np.asarray(v) for k, v in self.values.items() if np.ndim(v) > 0}
+
+    def scalars(self) -> dict[str, float]:
+        """The scalar parameters, as plain floats."""
+        return {k: float(v) for k, v in self.values.items() if np.ndim(v) == 0}
+
+    def with_values(self, overrides: Mapping[str, Any]) -> Parameters:
+        """Return a copy with ``overrides`` applied and checked.
+
+        Overriding the selected gear's ratio (``gear4`` in fourth gear) also
+        changes ``i1``, unless ``i1`` is given too.
+        """
+        allowed = set(MODEL_SYMBOLS[self.model]) | set(VEHICLE_SYMBOLS) | set(GEAR_KEYS)
+        values = dict(self.values)
+        prov = dict(self.provenance)
+        for key, val in overrides.items():
+            if key not in allowed:
+                raise ParameterError(
+                    f"unknown parameter for the {self.model} model "
+                    f"(known: {', '.join(sorted(allowed))})", field="parameter", value=key)
+            values[key] = check_value(key, val)
+            prov[key] = "override"
+        gkey = f"gear{self.gear}"
+        if gkey in overrides and "i1" not in overrides:
+            values["i1"] = values[gkey]
+            prov["i1"] = "override"
+        try:
+            np.broadcast_shapes(*(np.shape(v) for v in values.values()))
+        except ValueError:
+            raise ParameterError("parameter arrays do not broadcast together",
+                                 field="parameters",
+                                 value={k: np.shape(v) for k, v in values.items()
+                                        if np.ndim(v)}) from None
+        return Parameters(self.model, self.gear, values, prov, self.set_name, self.citation,
+                          self.notes)
+
+
+@dataclass(frozen=True)
+class ParameterSet:
+    """A named parameter set for both transmissions, as read from a TOML file.
+
+    Use :meth:`resolve` to get the values for one model and gear.
+    """
+
+    name: str
+    title: str
+    citation: str
+    description: str
+    source: str
+    tables: Mapping[str, Mapping[str, Entry]]
+    gear_ratios: Mapping[str, Entry]
+    vehicle: Mapping[str, Entry]
+
+    @classmethod
+    def load(cls, name_or_path: str | Path = DEFAULT_SET) -> ParameterSet:
+        """Load a shipped set by name, or a user's TOML file by path."""
+        return load_parameter_set(name_or_path)
+
+    def entries(self, model: str) -> dict[str, Entry]:
+        """All entries (model, gear ratios, vehicle) for ``model``."""
+        model = check_model(model)
+        return {**self.tables[model], **self.gear_ratios, **self.vehicle}
+
+    def resolve(self, model: str = "single", gear: int = 4,
+                overrides: Mapping[str, Any] | None = None) -> Parameters:
+        """Values for ``model`` in ``gear`` (i1 = that gear's ratio), with ``overrides``.
+
+        Raises
+        ------
+        ParameterError
+            For an unknown model, a gear outside 1-6, a missing or unknown
+            parameter, or a value out of range.
+        """
+        model = check_model(model)
+        gear = check_gear(gear)
+        table = self.tables[model]
+        for sym in MODEL_SYMBOLS[model]:
+            if sym != "i1" and sym not in table:
+                raise ParameterError(f"missing parameter for the {model} model in set "
+                                     f"{self.name!r}", field=sym, value=None)
+        gkey = f"gear{gear}"
+        if gkey not in self.gear_ratios and not (overrides and "i1" in overrides):
+            raise ParameterError(f"missing gear ratio in set {self.name!r}", field=gkey,
+                                 value=None)
+        entries = self.entries(model)
+        values = {k: check_value(k, e.value) for k, e in entries.items()}
+        prov = {k: e.provenance.value for k, e in entries.items()}
+        notes = {k: e.note for k, e in entries.items() if e.note}
+        if gkey in values:
+            values["i1"] = values[gkey]
+            prov["i1"] = prov[gkey]
+        params = Parameters(model, gear, values, prov, self.name, self.citation, notes)
+        return params.with_values(overrides) if overrides else params
+
+
+def _read_toml(path: Path, label: str) -> dict:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ParameterError("no such parameter set or file (shipped sets: "
+                             f"{', '.join(shipped_sets())})", field="params",
+                             value=label) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ParameterError(f"cannot read file: {exc}", field="params", value=label) from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"malformed TOML: {exc}", field="params", value=label) from None
+
+
+def _from_validation_error(exc: ValidationError, label: str) -> ParameterError:
+    err = exc.errors()[0]
+    loc = ".".join(str(x) for x in err["loc"])
+    return ParameterError(f"{err['msg']} in {label}", field=loc or "params",
+                          value=err.get("input"))
+
+
+def load_parameter_set(name_or_path: str | Path = DEFAULT_SET) -> ParameterSet:
+    """Load a parameter set: a shipped name (see :func:`shipped_sets`) or a TOML path.
+
+    Raises
+    ------
+    ParameterError
+        If the file does not exist, is malformed TOML, has unknown keys or symbols,
+        or has values out of range.
+    """
+    label = str(name_or_path)
+    if label in shipped_sets():
+        path = Path(str(_data_dir().joinpath(label + ".toml")))
+        source = "shipped"
+    else:
+        path = Path(label)
+        source = str(path)
+    raw = _read_toml(path, label)
+    try:
+        pf = ParameterFile.model_validate(raw)
+    except ValidationError as exc:
+        raise _from_validation_error(exc, label) from None
+    union = set(MODEL_SYMBOLS["single"]) | set(MODEL_SYMBOLS["dual"])
+    allowed = {"common": union, "single": set(MODEL_SYMBOLS["single"]),
+               "dual": set(MODEL_SYMBOLS["dual"]), "gear_ratios": set(GEAR_KEYS),
+               "vehicle": set(VEHICLE_SYMBOLS)}
+    for table, keys in allowed.items():
+        for key, entry in getattr(pf, table).items():
+            if key == "i1":
+                raise ParameterError("give i1 through [gear_ratios] gear1..gear6",
+                                     field=f"{table}.i1", value=entry.value)
+            if key not in keys:
+                raise ParameterError(f"unknown parameter in [{table}] of {label} "
+                                     f"(allowed: {', '.join(sorted(keys - {'i1'}))})",
+                                     field=f"{table}.{key}", value=entry.value)
+            check_value(key, entry.value)
+    tables = {m: {**{k: v for k, v in pf.common.items() if k in MODEL_SYMBOLS[m]},
+                  **getattr(pf, m)} for m in MODELS}
+    return ParameterSet(
+        name=pf.meta.name, title=pf.meta.title, citation=pf.meta.citation,
+        description=pf.meta.description, source=source, tables=tables,
+        gear_ratios=dict(pf.gear_ratios), vehicle=dict(pf.vehicle),
+    )

@@ -1,0 +1,77 @@
+"""Validation of parameter-set TOML files (pydantic models of the file layout).
+
+Layout::
+
+    [meta]          name, title, citation, description
+    [common]        symbols shared by both transmissions
+    [single]        symbols of the single lay-shaft model (override [common])
+    [dual]          symbols of the dual lay-shaft model (override [common])
+    [gear_ratios]   gear1 ... gear6
+    [vehicle]       mV rT CR CD AV rho g phi
+
+Every entry is ``SYMBOL = { value = ..., provenance = "published"|"fitted"|"assumed",
+note = "..." }`` or a bare number (provenance then "assumed").
+"""
+
+from __future__ import annotations
+
+from enum import Enum
+
+from pydantic import BaseModel, ConfigDict, field_validator
+
+__all__ = ["Provenance", "Entry", "Meta", "ParameterFile"]
+
+
+class Provenance(str, Enum):
+    """Where a value comes from."""
+
+    PUBLISHED = "published"
+    FITTED = "fitted"
+    ASSUMED = "assumed"
+
+
+class Entry(BaseModel):
+    """One parameter value with its provenance."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    value: float
+    provenance: Provenance = Provenance.ASSUMED
+    note: str = ""
+    unit: str | None = None
+
+    @field_validator("value")
+    @classmethod
+    def _finite(cls, v: float) -> float:
+        if v != v or v in (float("inf"), float("-inf")):
+            raise ValueError("must be finite")
+        return v
+
+
+class Meta(BaseModel):
+    """Identification of a parameter set."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    name: str
+    title: str = ""
+    citation: str = ""
+    description: str = ""
+
+
+class ParameterFile(BaseModel):
+    """The whole file."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    meta: Meta
+    common: dict[str, Entry] = {}
+    single: dict[str, Entry] = {}
+    dual: dict[str, Entry] = {}
+    gear_ratios: dict[str, Entry] = {}
+    vehicle: dict[str, Entry] = {}
+
+    @field_validator("common", "single", "dual", "gear_ratios", "vehicle", mode="before")
+    @classmethod
+    def _bare_numbers(cls, table):
+        if isinstance(table, dict):
+            return {k: ({"value": v} if isinstance(v, int | float) and not isinstance(v, bool)
+                        else v) for k, v in table.items()}
+        return table

@@ -1,0 +1,1 @@
+"""Plotting of result objects (matplotlib); never imported by the numerics."""

@@ -1,0 +1,9 @@
+"""Layer 2: the paper's powertrains (single and dual lay-shaft DCT) as presets."""
+
+from .dual_layshaft import dual_layshaft_network
+from .names import DOF_LABELS, ENGINE_INPUT, ROAD_LOAD_INPUT, Transmission
+from .powertrain import PRESETS, Powertrain, powertrain
+from .single_layshaft import single_layshaft_network
+
+__all__ = ["dual_layshaft_network", "single_layshaft_network", "DOF_LABELS", "ENGINE_INPUT",
+           "ROAD_LOAD_INPUT", "Transmission", "PRESETS", "Powertrain", "powertrain"]

@@ -1,0 +1,27 @@
+"""Degree-of-freedom names of the paper's powertrains and their element numbers."""
+
+from __future__ import annotations
+
+from enum import Enum
+
+__all__ = ["Transmission", "DOF_LABELS", "ENGINE", "CLUTCH", "GEAR", "SYNCHRONIZER",
+           "FINAL_DRIVE", "VEHICLE", "ENGINE_INPUT", "ROAD_LOAD_INPUT"]
+
+
+class Transmission(str, Enum):
+    """The two DCT layouts of the paper."""
+
+    SINGLE = "single"  # single lay-shaft, paper Fig. 4, Eqs. 1-6
+    DUAL = "dual"  # dual lay-shaft, paper Fig. 5, Eqs. 7-12
+
+
+ENGINE, CLUTCH, GEAR, SYNCHRONIZER, FINAL_DRIVE, VEHICLE = (
+    "engine", "clutch", "gear", "synchronizer", "final_drive", "vehicle")
+
+#: DOF name -> the paper's element number.
+DOF_LABELS = {ENGINE: "1", CLUTCH: "2", GEAR: "3B", SYNCHRONIZER: "4", FINAL_DRIVE: "5B",
+              VEHICLE: "6"}
+
+#: Input names: engine torque T_E (N m) on element 1; road load -T_V (N m) on element 6.
+ENGINE_INPUT = "engine"
+ROAD_LOAD_INPUT = "road_load"

@@ -1,0 +1,98 @@
+"""The paper's powertrains as ready-made presets: parameters + network + assembly."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+from ..model import AssembledSystem, TorsionalNetwork, assemble
+from ..parameters import DEFAULT_SET, Parameters, ParameterSet, load_parameter_set
+from .dual_layshaft import dual_layshaft_network
+from .names import VEHICLE, Transmission
+from .single_layshaft import single_layshaft_network
+
+__all__ = ["Powertrain", "powertrain", "PRESETS"]
+
+PRESETS = {
+    Transmission.SINGLE: (single_layshaft_network,
+                          "single lay-shaft DCT (Walker & Zhang 2014, Fig. 4, Eqs. 1-6)"),
+    Transmission.DUAL: (dual_layshaft_network,
+                        "dual lay-shaft DCT (Walker & Zhang 2014, Fig. 5, Eqs. 7-12)"),
+}
+
+
+@dataclass(frozen=True)
+class Powertrain:
+    """A preset powertrain with its resolved parameters.
+
+    Attributes
+    ----------
+    transmission : Transmission
+        Single or dual lay-shaft.
+    parameters : Parameters
+        Resolved values (may hold arrays: a batch of variants).
+    grounded : bool
+        True for the simplified model with the vehicle grounded (Eqs. 16-18).
+    """
+
+    transmission: Transmission
+    parameters: Parameters
+    grounded: bool = False
+
+    @cached_property
+    def network(self) -> TorsionalNetwork:
+        """The torsional network (vehicle removed if grounded)."""
+        build, _ = PRESETS[self.transmission]
+        net = build(self.parameters.values)
+        return net.grounded(VEHICLE) if self.grounded else net
+
+    @cached_property
+    def system(self) -> AssembledSystem:
+        """The assembled matrices (Eq. 14), batch coordinates and description."""
+        meta = {
+            "model": self.transmission.value,
+            "gear": self.parameters.gear,
+            "grounded": self.grounded,
+            "parameter_set": self.parameters.set_name,
+        }
+        return assemble(self.network, coords=self.parameters.varying(), meta=meta)
+
+    @property
+    def description(self) -> str:
+        """One-line description."""
+        text = PRESETS[self.transmission][1]
+        return text + (", vehicle grounded (Eqs. 16-18)" if self.grounded else "")
+
+
+def powertrain(model: str | Transmission = "single", params: str | Path | ParameterSet =
+               DEFAULT_SET, gear: int = 4, grounded: bool = False,
+               overrides: Mapping[str, Any] | None = None) -> Powertrain:
+    """Build a preset powertrain.
+
+    Parameters
+    ----------
+    model : {"single", "dual"}
+        Transmission layout.
+    params : str, Path or ParameterSet
+        A shipped set name, a TOML file, or a loaded set.
+    gear : int
+        Engaged gear 1-6 (sets i1 from the set's gear ratios).
+    grounded : bool
+        Vehicle held fixed: the simplified model of Eqs. 16-18.
+    overrides : mapping, optional
+        Symbol -> value (scalar or array, SI units), e.g. ``{"K1": [500, 1000]}``.
+
+    Examples
+    --------
+    >>> pt = powertrain("dual", gear=4, grounded=True)
+    >>> pt.system.dofs
+    ('engine', 'clutch', 'gear', 'synchronizer', 'final_drive')
+    """
+    from ..parameters import check_model
+
+    kind = Transmission(check_model(model))
+    pset = params if isinstance(params, ParameterSet) else load_parameter_set(params)
+    return Powertrain(kind, pset.resolve(kind.value, gear, overrides), bool(grounded))

@@ -1,0 +1,119 @@
+"""Assemble the reproduction report: run each section, write HTML, CSV and PNG atomically.
+
+The report is written to a temporary folder beside the target and moved into
+place only when complete, so a failed run never leaves a half-written report.
+"""
+
+from __future__ import annotations
+
+import html
+import os
+import shutil
+import tempfile
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+
+from ..errors import InputError
+from .document import ReportContext, Section, SectionBuilder
+
+__all__ = ["ReportResult", "build_report"]
+
+
+@dataclass(frozen=True)
+class ReportResult:
+    """Where the report went and what it holds."""
+
+    path: Path
+    files: tuple[str, ...]
+    sections: tuple[str, ...]
+    findings: tuple[tuple[str, bool | None], ...]
+
+
+def _render(sections: list[Section], params: str) -> str:
+    import jinja2
+    import markupsafe
+
+    from .. import __version__
+
+    env = jinja2.Environment(
+        loader=jinja2.PackageLoader("dctvib.reporting", "templates"),
+        autoescape=jinja2.select_autoescape(["html"]),
+    )
+    view = []
+    for s in sections:
+        tables = []
+        for t in s.tables:
+            body = t.frame.to_html(index=False, float_format=lambda x: f"{x:.6g}", border=0)
+            cut = body.index(">") + 1
+            body = body[:cut] + f"<caption>{html.escape(t.caption)}</caption>" + body[cut:]
+            tables.append({"name": t.name, "html": markupsafe.Markup(body)})
+        view.append({"key": s.key, "title": s.title, "paragraphs": s.paragraphs,
+                     "findings": s.findings, "tables": tables,
+                     "figures": [{"name": f.name, "caption": f.caption} for f in s.figures]})
+    tpl = env.get_template("report.html")
+    return tpl.render(sections=view, params=params, version=__version__,
+                      generated=datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"))
+
+
+def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-table1-fit",
+                 sections: Sequence[SectionBuilder] | None = None,
+                 progress: Callable[[str], None] | None = None) -> ReportResult:
+    """Build the report into ``out`` (a folder): ``index.html`` plus CSV and PNG files.
+
+    Parameters
+    ----------
+    out : path
+        Target folder; replaced as a whole when the new report is complete.
+    params : str
+        Parameter set (shipped name or TOML path).
+    sections : sequence of callables, optional
+        Section builders; default :data:`dctvib.reporting.sections.SECTIONS`.
+    progress : callable, optional
+        Called with each section title as it starts.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .sections import SECTIONS
+
+    out = Path(out)
+    parent = out.parent if str(out.parent) else Path(".")
+    if not parent.exists():
+        raise InputError("parent directory does not exist", field="--out", value=str(out))
+    if out.exists() and not out.is_dir():
+        raise InputError("exists and is not a directory", field="--out", value=str(out))
+    builders = list(SECTIONS if sections is None else sections)
+    ctx = ReportContext(params=params)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
+    try:
+        done: list[Section] = []
+        files: list[str] = ["index.html"]
+        for build in builders:
+            if progress:
+                progress(getattr(build, "title", build.__name__))
+            sec = build(ctx)
+            for t in sec.tables:
+                t.frame.to_csv(tmp / f"{t.name}.csv", index=False)
+                files.append(f"{t.name}.csv")
+            for f in sec.figures:
+                f.figure.savefig(tmp / f"{f.name}.png", dpi=110, bbox_inches="tight")
+                plt.close(f.figure)
+                files.append(f"{f.name}.png")
+            done.append(sec)
+        (tmp / "index.html").write_text(_render(done, params), encoding="utf-8")
+        old = None
+        if out.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
+            os.replace(out, old / "report")
+        os.replace(tmp, out)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    findings = tuple((f.statement, f.holds) for s in done for f in s.findings)
+    return ReportResult(out, tuple(files), tuple(s.key for s in done), findings)

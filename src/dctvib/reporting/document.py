@@ -1,0 +1,65 @@
+"""The building blocks of the reproduction report: sections, tables, figures, findings."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = ["Table", "Figure", "Finding", "Section", "ReportContext", "SectionBuilder"]
+
+
+@dataclass
+class Table:
+    """A table of the report; written as ``<name>.csv`` and shown as HTML.
+
+    Column names carry their unit (``frequency_hz``, ``angle_p2p_rad``, ...).
+    """
+
+    name: str
+    caption: str
+    frame: Any  # pandas.DataFrame
+
+
+@dataclass
+class Figure:
+    """A matplotlib figure; written as ``<name>.png``."""
+
+    name: str
+    caption: str
+    figure: Any  # matplotlib.figure.Figure
+
+
+@dataclass
+class Finding:
+    """A statement of the paper (or of dctvib) checked against computed numbers.
+
+    ``holds`` is True, False, or None when the numbers are shown but no verdict is drawn.
+    """
+
+    statement: str
+    evidence: str
+    holds: bool | None
+
+
+@dataclass
+class Section:
+    """One section of the report."""
+
+    key: str
+    title: str
+    paragraphs: list[str] = field(default_factory=list)
+    tables: list[Table] = field(default_factory=list)
+    figures: list[Figure] = field(default_factory=list)
+    findings: list[Finding] = field(default_factory=list)
+
+
+@dataclass
+class ReportContext:
+    """What section builders get: the parameter set and a cache for shared results."""
+
+    params: str
+    cache: dict = field(default_factory=dict)
+
+
+SectionBuilder = Callable[[ReportContext], Section]
