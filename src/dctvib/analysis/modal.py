@@ -303,6 +303,7 @@ def _normalise_shapes(shapes: np.ndarray) -> np.ndarray:
     imax = np.argmax(mag, axis=-2)[..., None, :]
     ref = np.take_along_axis(shapes, imax, axis=-2)
     out = shapes / np.where(np.abs(ref) > 0, ref, 1.0)
+    np.put_along_axis(out, imax, 1.0 + 0.0j, axis=-2)  # exactly 1, not 1 - eps
     return out
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 import tomllib
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 from fractions import Fraction
 from pathlib import Path
 
@@ -227,7 +227,7 @@ class EngineModel:
                    float(raw.get("cycle_revolutions", 2.0)))
 
 
-class EngineKind(str, Enum):
+class EngineKind(StrEnum):
     """The engines of the paper's Table 2."""
 
     INLINE4 = "inline4"

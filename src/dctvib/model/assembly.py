@@ -88,6 +88,19 @@ class AssembledSystem:
         """Number of degrees of freedom."""
         return len(self.dofs)
 
+    @property
+    def law_mask(self) -> np.ndarray:
+        """Boolean array over couplings: True where a nonlinear law replaces the spring."""
+        return np.array([law is not None for law in self.laws], dtype=bool)
+
+    def stiffness_matrix(self, exclude_laws: bool = False) -> np.ndarray:
+        """K (N m/rad); with ``exclude_laws`` the springs of couplings that carry a
+        nonlinear law are left out (their torque then comes from the law)."""
+        if not exclude_laws or not self.law_mask.any():
+            return self.K
+        k = np.where(self.law_mask, 0.0, self.k)
+        return np.einsum("...ci,...c,...cj->...ij", self.D, k, self.D)
+
     def dof_index(self, name: str) -> int:
         """Index of the DOF called ``name``; raises ModelError if unknown."""
         from ..errors import ModelError

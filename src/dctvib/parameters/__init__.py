@@ -1,5 +1,12 @@
 """Layer 2: parameter sets (TOML data with provenance) and their resolution per model."""
 
+from .paper_results import (
+    PAPER_DAMPING_PRECISION,
+    PAPER_FREQUENCY_PRECISION_HZ,
+    PaperTable,
+    operating_point,
+    paper_table,
+)
 from .parameter_set import (
     DEFAULT_SET,
     MODELS,
@@ -10,13 +17,6 @@ from .parameter_set import (
     check_value,
     load_parameter_set,
     shipped_sets,
-)
-from .paper_results import (
-    PAPER_DAMPING_PRECISION,
-    PAPER_FREQUENCY_PRECISION_HZ,
-    PaperTable,
-    operating_point,
-    paper_table,
 )
 from .schema import Provenance
 from .symbols import GEARS, MODEL_SYMBOLS, SYMBOLS, VEHICLE_SYMBOLS

@@ -15,14 +15,14 @@ note = "..." }`` or a bare number (provenance then "assumed").
 
 from __future__ import annotations
 
-from enum import Enum
+from enum import StrEnum
 
 from pydantic import BaseModel, ConfigDict, field_validator
 
 __all__ = ["Provenance", "Entry", "Meta", "ParameterFile"]
 
 
-class Provenance(str, Enum):
+class Provenance(StrEnum):
     """Where a value comes from."""
 
     PUBLISHED = "published"

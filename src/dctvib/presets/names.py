@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from enum import Enum
+from enum import StrEnum
 
 __all__ = ["Transmission", "DOF_LABELS", "ENGINE", "CLUTCH", "GEAR", "SYNCHRONIZER",
            "FINAL_DRIVE", "VEHICLE", "ENGINE_INPUT", "ROAD_LOAD_INPUT"]
 
 
-class Transmission(str, Enum):
+class Transmission(StrEnum):
     """The two DCT layouts of the paper."""
 
     SINGLE = "single"  # single lay-shaft, paper Fig. 4, Eqs. 1-6

@@ -12,7 +12,7 @@ import shutil
 import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 from ..errors import InputError
@@ -54,7 +54,7 @@ def _render(sections: list[Section], params: str) -> str:
                      "figures": [{"name": f.name, "caption": f.caption} for f in s.figures]})
     tpl = env.get_template("report.html")
     return tpl.render(sections=view, params=params, version=__version__,
-                      generated=datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"))
+                      generated=datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"))
 
 
 def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-table1-fit",
