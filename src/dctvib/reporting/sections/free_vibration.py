@@ -135,6 +135,8 @@ def build(ctx: ReportContext) -> Section:
             for r in viol.itertuples()) or "none") + ".",
         bool(len(viol) > 0)))
 
+    sec.findings.append(_gear_scan_finding(ctx.params))
+
     # -- Fig. 8: natural frequencies against gear ratio ------------------------------------
     fig, df8 = _figure8(ctx.params)
     sec.tables.append(Table("fig8_frequencies_vs_gear",
@@ -172,3 +174,35 @@ def _figure8(params: str):
             rows.append(row)
     fig.tight_layout()
     return fig, pd.DataFrame(rows)
+
+
+def _gear_scan_finding(params: str) -> Finding:
+    """Is Table 3 the grounded model in another gear? Scan i1 in one batched call."""
+    ratios = np.linspace(0.5, 5.0, 901)
+    parts = []
+    for model in ("single", "dual"):
+        target = paper_table("table3", model).frequency_hz
+        res = modal_analysis(powertrain(model, params, grounded=True,
+                                        overrides={"i1": ratios}).system)
+        err = np.abs(np.log(res.frequency_hz / target)).max(axis=1)
+        k = int(np.argmin(err))
+        parts.append(f"{model}: best i1 = {ratios[k]:.2f} gives "
+                     + ", ".join(f"{f:.0f}" for f in res.frequency_hz[k])
+                     + f" Hz against the paper's {', '.join(f'{t:g}' for t in target)} Hz "
+                     f"(worst mode off by {100 * (np.exp(err[k]) - 1):.0f} %); matched alone, "
+                     + ", ".join(_alone(res.frequency_hz[:, m], target[m], ratios, m)
+                                 for m in (2, 3)))
+    return Finding(
+        "Could Table 3 be the grounded model in another gear? A scan of the engaged ratio "
+        "i1 from 0.5 to 5 (901 variants in one batched call) finds the ratio that best "
+        "matches all five of its frequencies.",
+        "; ".join(parts) + ". No single gear ratio reproduces Table 3.", None)
+
+
+def _alone(f: np.ndarray, target: float, ratios: np.ndarray, m: int) -> str:
+    """Which i1 matches mode m+1 alone (or that none in the scan does)."""
+    k = int(np.argmin(np.abs(f - target)))
+    if abs(f[k] - target) > 0.02 * target:
+        return (f"mode {m + 1} ({target:g} Hz) is matched by no i1 in the scan "
+                f"(range {f.min():.0f}-{f.max():.0f} Hz)")
+    return f"mode {m + 1} needs i1 = {ratios[k]:.2f}"
