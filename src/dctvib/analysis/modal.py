@@ -244,6 +244,7 @@ def modal_analysis(system: AssembledSystem, rigid_tol: float = 1e-7) -> ModalRes
     # real eigenvalues: sort by magnitude, pair consecutive ones into modes
     key = np.where(is_real, absl, np.inf)
     ro = np.argsort(key, axis=1, kind="stable")
+    ro = _pair_overdamped(ro, rigid, is_real, absl, vec)
     rvals = np.take_along_axis(lam.real, ro, axis=1)
     n_real = is_real.sum(axis=1)
     slots = np.arange(n)
@@ -281,7 +282,7 @@ def modal_analysis(system: AssembledSystem, rigid_tol: float = 1e-7) -> ModalRes
 
     vsrc = take(src)
     shapes = np.take_along_axis(vec, vsrc[:, None, :], axis=2)
-    shapes = _normalise_shapes(shapes)
+    shapes = _normalise_shapes(shapes.astype(complex))
     out_shape = bshape + (n,)
     return ModalResult(
         dofs=system.dofs,
@@ -295,6 +296,35 @@ def modal_analysis(system: AssembledSystem, rigid_tol: float = 1e-7) -> ModalRes
         coords=dict(system.coords),
         meta=dict(system.meta),
     )
+
+
+def _pair_overdamped(ro, rigid, is_real, absl, vec):
+    """Reorder the real eigenvalues so that consecutive ones are the two roots of one mode.
+
+    Sorting by magnitude alone pairs the slow roots of two overdamped modes with each
+    other; the two roots of one mode share (nearly) one displacement shape, so with more
+    than one overdamped mode the roots are paired greedily by shape similarity.
+    """
+    for b in np.flatnonzero((is_real & ~rigid).sum(axis=1) > 2):
+        order = list(ro[b, :int(is_real[b].sum())])
+        rig = [i for i in order if rigid[b, i]]
+        rest = [i for i in order if not rigid[b, i]]
+        v = vec[b][:, rest]
+        v = v / np.linalg.norm(v, axis=0)
+        sim = np.abs(v.conj().T @ v)
+        np.fill_diagonal(sim, -1.0)
+        left, pairs = list(range(len(rest))), []
+        while len(left) > 1:
+            sub = sim[np.ix_(left, left)]
+            i, j = np.unravel_index(np.argmax(sub), sub.shape)
+            pair = sorted((rest[left[i]], rest[left[j]]), key=lambda k: absl[b, k])
+            pairs.append(pair)
+            left = [x for x in left if x not in (left[i], left[j])]
+        single = [rest[x] for x in left]
+        new = rig + single + [k for pr in sorted(pairs, key=lambda q: absl[b, q[0]])
+                              for k in pr]
+        ro[b, :len(new)] = new
+    return ro
 
 
 def _normalise_shapes(shapes: np.ndarray) -> np.ndarray:
@@ -319,5 +349,10 @@ def undamped_modes(system: AssembledSystem) -> UndampedModalResult:
     S = 0.5 * (S + np.swapaxes(S, -1, -2))
     w2, y = np.linalg.eigh(S)
     phi = np.swapaxes(Linv, -1, -2) @ y
-    f = np.sqrt(np.clip(w2, 0.0, None)) / _TWO_PI
+    # rigid-body modes: exactly 0 Hz, not sqrt(round-off)
+    scale = np.max(w2, axis=-1, keepdims=True)
+    zero = w2 <= 1e-14 * scale
+    if system.n_rigid:
+        zero[..., :system.n_rigid] |= w2[..., :system.n_rigid] <= 1e-8 * scale
+    f = np.sqrt(np.where(zero, 0.0, np.clip(w2, 0.0, None))) / _TWO_PI
     return UndampedModalResult(system.dofs, f, phi, dict(system.coords), dict(system.meta))

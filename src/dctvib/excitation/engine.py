@@ -71,15 +71,23 @@ class Harmonic:
     phase: float = 0.0
 
     def __post_init__(self):
-        for name, bad in (("order", not (math.isfinite(self.order) and self.order > 0)),
-                          ("amplitude", not (math.isfinite(self.amplitude)
-                                             and self.amplitude >= 0)),
-                          ("phase", not math.isfinite(self.phase))):
+        text = {"order": "must be a finite number > 0 (per crankshaft revolution)",
+                "amplitude": "must be a finite number >= 0 (fraction of mean torque)",
+                "phase": "must be a finite number (rad)"}
+        for name in ("order", "amplitude", "phase"):
+            raw = getattr(self, name)
+            try:
+                if isinstance(raw, bool | str | bytes):
+                    raise TypeError
+                val = float(raw)
+            except (TypeError, ValueError):
+                raise ExcitationError(text[name], field=name, value=raw) from None
+            bad = {"order": not (math.isfinite(val) and val > 0),
+                   "amplitude": not (math.isfinite(val) and val >= 0),
+                   "phase": not math.isfinite(val)}[name]
             if bad:
-                text = {"order": "must be > 0 (per crankshaft revolution)",
-                        "amplitude": "must be a number >= 0 (fraction of mean torque)",
-                        "phase": "must be finite (rad)"}[name]
-                raise ExcitationError(text, field=name, value=getattr(self, name))
+                raise ExcitationError(text[name], field=name, value=raw)
+            object.__setattr__(self, name, val)
 
 
 @dataclass(frozen=True)
@@ -107,9 +115,22 @@ class EngineModel:
         if not self.harmonics:
             raise ExcitationError("an engine needs at least one harmonic", field="orders",
                                   value=[])
+        object.__setattr__(self, "harmonics", tuple(self.harmonics))
+        if not all(isinstance(h, Harmonic) for h in self.harmonics):
+            raise ExcitationError("harmonics must be Harmonic objects", field="harmonics",
+                                  value=self.harmonics)
         orders = [h.order for h in self.harmonics]
         if len(set(orders)) != len(orders):
             raise ExcitationError("orders must be distinct", field="orders", value=orders)
+        try:
+            rev = float(self.cycle_revolutions)
+        except (TypeError, ValueError):
+            rev = math.nan
+        if isinstance(self.cycle_revolutions, bool) or not (math.isfinite(rev) and rev > 0):
+            raise ExcitationError("must be a finite number > 0 (crankshaft revolutions per "
+                                  "engine cycle)", field="cycle_revolutions",
+                                  value=self.cycle_revolutions)
+        object.__setattr__(self, "cycle_revolutions", rev)
 
     @property
     def orders(self) -> np.ndarray:
@@ -167,9 +188,21 @@ class EngineModel:
     def fundamental_order(self, max_denominator: int = 1000) -> float:
         """Largest order g with every n_k an integer multiple of g (the lowest common order).
 
-        Orders are read as fractions with denominators up to ``max_denominator``.
+        Orders are read as fractions with denominators up to ``max_denominator``. The
+        response to the engine then repeats exactly every ``2 pi / (g Omega)`` s.
+
+        Raises
+        ------
+        ExcitationError
+            If an order is not such a fraction to 1e-9 (the orders are not commensurate
+            and the torque is not periodic).
         """
         fr = [Fraction(h.order).limit_denominator(max_denominator) for h in self.harmonics]
+        for h, f in zip(self.harmonics, fr, strict=True):
+            if abs(float(f) - h.order) > 1e-9 * h.order:
+                raise ExcitationError(f"order is not a fraction with denominator <= "
+                                      f"{max_denominator}: the engine torque is not periodic",
+                                      field="orders", value=h.order)
         num = 0
         den = 1
         for f in fr:
@@ -220,11 +253,18 @@ class EngineModel:
                                   field="amplitudes",
                                   value=f"{len(orders)} orders, {len(amps)} amplitudes, "
                                         f"{len(phases)} phases")
-        harmonics = tuple(Harmonic(float(o), float(a), float(p))
-                          for o, a, p in zip(orders, amps, phases, strict=True))
+        harmonics = []
+        for k, (o, a, p) in enumerate(zip(orders, amps, phases, strict=True)):
+            try:
+                harmonics.append(Harmonic(float(o), float(a), float(p)))
+            except ExcitationError as exc:
+                key = {"order": "orders", "amplitude": "amplitudes", "phase": "phases"}
+                raise ExcitationError(f"{exc.message} (in engine file {label})",
+                                      field=f"{key[exc.field]}[{k}]", value=exc.value) from None
+        harmonics = tuple(harmonics)
         return cls(str(raw.get("name", Path(path).stem)), harmonics,
                    str(raw.get("description", f"user file {label}")),
-                   float(raw.get("cycle_revolutions", 2.0)))
+                   raw.get("cycle_revolutions", 2.0))
 
 
 class EngineKind(StrEnum):

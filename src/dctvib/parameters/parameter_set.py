@@ -47,6 +47,8 @@ def check_model(model: str) -> str:
 
 def check_gear(gear: Any) -> int:
     """Return the gear as an int in 1..6, else raise ParameterError."""
+    if isinstance(gear, bool):
+        raise ParameterError("gear must be an integer from 1 to 6", field="gear", value=gear)
     try:
         g = int(gear)
         ok = g == gear or (isinstance(gear, str) and str(g) == gear.strip())

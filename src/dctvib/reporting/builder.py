@@ -105,6 +105,9 @@ def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-ta
                 files.append(f"{f.name}.png")
             done.append(sec)
         (tmp / "index.html").write_text(_render(done, params), encoding="utf-8")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it 0700; a report is for sharing
         old = None
         if out.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))

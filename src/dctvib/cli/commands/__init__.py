@@ -1,9 +1,14 @@
 """The subcommands of ``dctvib``; each module holds one command."""
 
+from .campbell import campbell
 from .modal import modal
 from .models import models
 from .reproduce import reproduce
+from .response import response
+from .simulate import simulate_cmd
+from .sweep import sweep
+from .sweep_speed import sweep_speed
 
-COMMANDS = [models, modal, reproduce]
+COMMANDS = [models, modal, response, campbell, reproduce, simulate_cmd, sweep, sweep_speed]
 
 __all__ = ["COMMANDS"]

@@ -3,11 +3,26 @@
 Later capabilities append their builders here.
 """
 
-from . import free_vibration, parameters
+from . import (
+    campbell_chart,
+    design_sweep,
+    engine_harmonics,
+    forced_response,
+    free_vibration,
+    nonlinear,
+    parameters,
+    transient,
+)
 
 SECTIONS = [
     parameters.build,
     free_vibration.build,
+    engine_harmonics.build,
+    forced_response.build,
+    campbell_chart.build,
+    transient.build,
+    design_sweep.build,
+    nonlinear.build,
 ]
 
 __all__ = ["SECTIONS"]

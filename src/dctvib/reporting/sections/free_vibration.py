@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 
 from ...analysis import modal_analysis, undamped_modes
+from ...errors import ParameterError
 from ...parameters import GEARS, PAPER_FREQUENCY_PRECISION_HZ, load_parameter_set, paper_table
 from ...presets import powertrain
 from ..document import Figure, Finding, ReportContext, Section, Table
@@ -137,6 +138,11 @@ def build(ctx: ReportContext) -> Section:
 
     sec.findings.append(_gear_scan_finding(ctx.params))
 
+    sec.figures.append(Figure("mode_shapes", "Mode shapes of the full models in fourth gear "
+                              "(magnitude with the sign of the real part, each DOF in its own "
+                              "coordinate: the final drive turns 1/i2 as fast as the "
+                              "lay-shaft).", _mode_shape_figure(ctx.params)))
+
     # -- Fig. 8: natural frequencies against gear ratio ------------------------------------
     fig, df8 = _figure8(ctx.params)
     sec.tables.append(Table("fig8_frequencies_vs_gear",
@@ -155,6 +161,10 @@ def _figure8(params: str):
     import matplotlib.pyplot as plt
 
     ps = load_parameter_set(params)
+    missing = [f"gear{g}" for g in GEARS if f"gear{g}" not in ps.gear_ratios]
+    if missing:
+        raise ParameterError(f"missing gear ratio in set {ps.name!r} (Fig. 8 needs gears 1-6)",
+                             field=missing[0], value=None)
     ratios = np.array([ps.gear_ratios[f"gear{g}"].value for g in GEARS])
     rows = []
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=False)
@@ -206,3 +216,13 @@ def _alone(f: np.ndarray, target: float, ratios: np.ndarray, m: int) -> str:
         return (f"mode {m + 1} ({target:g} Hz) is matched by no i1 in the scan "
                 f"(range {f.min():.0f}-{f.max():.0f} Hz)")
     return f"mode {m + 1} needs i1 = {ratios[k]:.2f}"
+
+
+def _mode_shape_figure(params: str):
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
+    for ax, model in zip(axes, ("single", "dual"), strict=True):
+        modal_analysis(powertrain(model, params).system).plot(ax=ax)
+    fig.tight_layout()
+    return fig

@@ -27,7 +27,8 @@ def build(ctx: ReportContext) -> Section:
         f"Parameter set {ps.name}: {ps.description} Citation: {ps.citation}. "
         "A blank cell means the symbol does not occur in that model. The engaged gear "
         "ratio i1 is the ratio of the selected gear (fourth, 1.0, unless stated).")
-    sec.tables.append(Table("parameters", f"Parameter set {ps.name}", df.fillna("")))
+    shown = df.astype(object).where(df.notna(), "")
+    sec.tables.append(Table("parameters", f"Parameter set {ps.name}", shown))
     return sec
 
 

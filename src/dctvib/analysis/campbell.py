@@ -1,0 +1,196 @@
+"""Engine speed sweep and Campbell chart: order-resolved response and resonances crossed.
+
+Engine order n excites ``f = n Omega / 2 pi`` Hz at engine speed Omega (rad/s,
+Eq. 15). It crosses a mode of damped natural frequency f_m (Hz, from
+:func:`dctvib.analysis.modal_analysis`) at ``Omega = 2 pi f_m / n`` rad/s, i.e.
+``60 f_m / n`` rpm. The order-resolved amplitude of one DOF over the sweep is the
+steady state of Eq. 19, solved for all speeds in one batched call.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import ExcitationError
+from ..model import AssembledSystem
+from .modal import OSCILLATORY, modal_analysis
+from .steady_state import check_speeds, steady_state
+
+__all__ = ["CampbellResult", "campbell", "RAD_S_TO_RPM"]
+
+#: Multiply rad/s by this to get revolutions per minute.
+RAD_S_TO_RPM = 60.0 / (2.0 * np.pi)
+
+
+@dataclass(frozen=True)
+class CampbellResult:
+    """A speed sweep of one system.
+
+    Attributes
+    ----------
+    dof, element : str
+        The response DOF and its element number (paper's numbering).
+    engine : str
+        Engine name.
+    speed_rad_s : ndarray, shape (S,)
+        Engine speeds, rad/s (ascending).
+    orders : ndarray, shape (K,)
+        Harmonic orders (per revolution).
+    torque_amplitude_nm : ndarray, shape (K,)
+        Engine torque amplitude per order, N m.
+    angle_amplitude_rad, velocity_amplitude_rad_s, acceleration_amplitude_rad_s2 :
+        ndarray, shape (S, K)
+        Amplitude per speed and order at ``dof`` (rad, rad/s, rad/s^2).
+    angle_p2p_rad : ndarray, shape (S,)
+        Peak-to-peak angle of ``dof`` with all orders superposed, rad.
+    natural_frequency_hz, undamped_frequency_hz, damping_ratio : ndarray, shape (M,)
+        Oscillatory modes: damped and undamped natural frequency (Hz), damping ratio (-).
+    mode_index : ndarray of int, shape (M,)
+        1-based mode number in the modal analysis.
+    mean_torque_nm : float
+        Mean engine torque, N m.
+    meta : dict
+        Description of the system.
+    """
+
+    dof: str
+    element: str
+    engine: str
+    speed_rad_s: np.ndarray
+    orders: np.ndarray
+    torque_amplitude_nm: np.ndarray
+    angle_amplitude_rad: np.ndarray
+    velocity_amplitude_rad_s: np.ndarray
+    acceleration_amplitude_rad_s2: np.ndarray
+    angle_p2p_rad: np.ndarray
+    natural_frequency_hz: np.ndarray
+    undamped_frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+    mode_index: np.ndarray
+    mean_torque_nm: float
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def speed_rpm(self) -> np.ndarray:
+        """Engine speeds, rpm."""
+        return self.speed_rad_s * RAD_S_TO_RPM
+
+    def order_lines_hz(self) -> np.ndarray:
+        """Engine-order lines ``n Omega / 2 pi`` (Hz), shape (S, K), for the chart."""
+        return self.speed_rad_s[:, None] * self.orders[None, :] / (2 * np.pi)
+
+    def resonances(self):
+        """Resonances crossed in the speed range: one row per (order, mode) with
+        ``order``, ``mode``, ``natural_frequency_hz``, ``undamped_frequency_hz``,
+        ``damping_ratio``, ``speed_rad_s`` and ``speed_rpm``, sorted by speed."""
+        import pandas as pd
+
+        speed = 2 * np.pi * self.natural_frequency_hz[None, :] / self.orders[:, None]
+        lo, hi = self.speed_rad_s[0], self.speed_rad_s[-1]
+        inside = (speed >= lo) & (speed <= hi)
+        o, m = np.nonzero(inside)
+        df = pd.DataFrame({
+            "order": self.orders[o],
+            "mode": self.mode_index[m],
+            "natural_frequency_hz": self.natural_frequency_hz[m],
+            "undamped_frequency_hz": self.undamped_frequency_hz[m],
+            "damping_ratio": self.damping_ratio[m],
+            "speed_rad_s": speed[o, m],
+            "speed_rpm": speed[o, m] * RAD_S_TO_RPM,
+        })
+        return df.sort_values(["speed_rad_s", "order"]).reset_index(drop=True)
+
+    def to_dataframe(self):
+        """One row per (speed, order): ``speed_rad_s``, ``speed_rpm``, ``order``,
+        ``frequency_hz``, ``torque_amplitude_nm`` and the amplitudes at the DOF
+        (``angle_amplitude_rad``, ``velocity_amplitude_rad_s``,
+        ``acceleration_amplitude_rad_s2``), plus ``angle_p2p_rad`` of the speed."""
+        import pandas as pd
+
+        S, K = self.angle_amplitude_rad.shape
+        return pd.DataFrame({
+            "speed_rad_s": np.repeat(self.speed_rad_s, K),
+            "speed_rpm": np.repeat(self.speed_rpm, K),
+            "order": np.tile(self.orders, S),
+            "frequency_hz": self.order_lines_hz().reshape(-1),
+            "torque_amplitude_nm": np.tile(self.torque_amplitude_nm, S),
+            "angle_amplitude_rad": self.angle_amplitude_rad.reshape(-1),
+            "velocity_amplitude_rad_s": self.velocity_amplitude_rad_s.reshape(-1),
+            "acceleration_amplitude_rad_s2": self.acceleration_amplitude_rad_s2.reshape(-1),
+            "angle_p2p_rad": np.repeat(self.angle_p2p_rad, K),
+        })
+
+    def plot(self, axes=None):
+        """Campbell chart (order lines, natural frequencies, crossings) above the
+        order-resolved angle amplitude at the DOF; see :mod:`dctvib.plotting.campbell`."""
+        from ..plotting.campbell import plot_campbell
+
+        return plot_campbell(self, axes=axes)
+
+
+def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
+             dof: str = "synchronizer", input: str = "engine") -> CampbellResult:
+    """Sweep the engine speed: amplitudes per order at ``dof`` and resonances crossed.
+
+    Parameters
+    ----------
+    system : AssembledSystem
+        One system (no parameter batch), normally the grounded preset (Eqs. 16-18).
+    engine : EngineModel or str
+        Engine (Table 2 preset name, TOML file or model).
+    speeds : array_like
+        Engine speeds, rad/s (>= 0, at least two, strictly increasing).
+    mean_torque : float
+        Mean engine torque T_E0, N m.
+    dof : str
+        Degree of freedom whose response is swept (default the synchronizer, element 4).
+    input : str
+        Input on which the engine torque acts.
+
+    Returns
+    -------
+    CampbellResult
+
+    Raises
+    ------
+    ExcitationError
+        For bad speeds, torque or engine; ResonanceError if a speed of the grid sits
+        exactly on an undamped resonance.
+    """
+    from ..excitation import engine as get_engine
+
+    if system.batch_shape:
+        raise ExcitationError("a Campbell sweep needs a single system, not a batch",
+                              field="batch_shape", value=system.batch_shape)
+    spd = check_speeds(speeds, "speed_range").reshape(-1)
+    if spd.size < 2 or np.any(np.diff(spd) <= 0):
+        raise ExcitationError("needs at least two strictly increasing speeds (rad/s)",
+                              field="speed_range", value=spd[:4].tolist())
+    eng = get_engine(engine)
+    j = system.dof_index(dof)
+    res = steady_state(system, eng, spd, mean_torque, input=input)
+    modes = modal_analysis(system)
+    osc = modes.kind == OSCILLATORY
+    # peak-to-peak over one period; a zero-speed point is static (no oscillation): 0
+    pos = spd > 0
+    p2p = np.zeros(spd.shape)
+    if pos.all():
+        p2p = res.angle_p2p_rad[:, j]
+    elif pos.any():
+        p2p[pos] = steady_state(system, eng, spd[pos], mean_torque,
+                                input=input).angle_p2p_rad[:, j]
+    return CampbellResult(
+        dof=dof, element=system.labels[j], engine=eng.name, speed_rad_s=spd,
+        orders=eng.orders, torque_amplitude_nm=res.torque_amplitude_nm[0],
+        angle_amplitude_rad=np.abs(res.angle_rad[..., j]),
+        velocity_amplitude_rad_s=np.abs(res.velocity_rad_s[..., j]),
+        acceleration_amplitude_rad_s2=np.abs(res.acceleration_rad_s2[..., j]),
+        angle_p2p_rad=p2p,
+        natural_frequency_hz=modes.frequency_hz[osc],
+        undamped_frequency_hz=modes.undamped_frequency_hz[osc],
+        damping_ratio=modes.damping_ratio[osc],
+        mode_index=np.arange(1, modes.n_modes + 1)[osc],
+        mean_torque_nm=float(res.mean_torque_nm.reshape(-1)[0]),
+        meta=dict(system.meta, engine=eng.name))

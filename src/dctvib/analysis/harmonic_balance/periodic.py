@@ -1,0 +1,126 @@
+"""Public entry point: the periodic steady state of a system with coupling laws.
+
+    periodic_response(system, engine, mean_torque, speed, method="auto")
+
+``method="hbm"``: harmonic balance (:mod:`.solver`), the number of harmonics raised
+until converged; ``"time"``: time integration (:mod:`.time_reference`); ``"auto"``:
+harmonic balance, falling back on time integration if it does not converge. The
+engine torque is the oscillating part of Eq. 19 (the paper's simplified model,
+nonlinearities around the neutral displacement); with ``include_mean=True`` the mean
+torque T_E0 is applied as well (Eq. 15), winding the damper up to its operating region.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+
+from ...errors import ConvergenceError, InputError
+from ...excitation import engine as get_engine
+from .condensation import nonlinear_system
+from .solver import assemble_result, converge_harmonics, forcing_for
+from .time_reference import periodic_by_time_integration
+
+__all__ = ["Method", "periodic_response"]
+
+
+class Method(StrEnum):
+    """How the periodic steady state is computed."""
+
+    AUTO = "auto"
+    HBM = "hbm"
+    TIME = "time"
+
+
+def _check_int(name, value, low):
+    try:
+        v = int(value)
+    except (TypeError, ValueError):
+        raise InputError("must be an integer", field=name, value=value) from None
+    if v != value or v < low:
+        raise InputError(f"must be an integer >= {low}", field=name, value=value)
+    return v
+
+
+def periodic_response(system, engine, mean_torque: float, speed: float, *,
+                      method: str | Method = Method.AUTO, subharmonic: int = 1,
+                      include_mean: bool = False, harmonics: int | None = None,
+                      htol: float = 1e-5, rtol: float = 1e-10, max_harmonics: int = 512,
+                      stability: bool = True, input_name: str = "engine", **time_options):
+    """Periodic steady state at engine speed ``speed``.
+
+    Parameters
+    ----------
+    system : AssembledSystem
+        A single grounded system; couplings with a ``law`` are nonlinear
+        (e.g. :func:`dctvib.presets.dampers.damper_system`).
+    engine : EngineModel or str
+        Engine (orders, amplitudes; Eq. 19).
+    mean_torque : float
+        T_E0, N m (scales the harmonic amplitudes ``A_k T_E0``).
+    speed : float
+        Engine speed Omega, rad/s (> 0).
+    method : {"auto", "hbm", "time"}
+    subharmonic : int
+        Period as a multiple of the fundamental excitation period (1: no sub-harmonics).
+    include_mean : bool
+        Apply T_E0 as a static torque too (Eq. 15) instead of Eq. 19 alone.
+    harmonics : int, optional
+        Fix H instead of converging it (HBM).
+    htol : float
+        Relative change of the peak-to-peak values accepted between H and 2H.
+    rtol : float
+        Newton tolerance on the balance residual (relative to the twist amplitude).
+    max_harmonics : int
+        Largest H tried.
+    stability : bool
+        Compute Floquet multipliers (HBM).
+    **time_options
+        Passed to :func:`.time_reference.periodic_by_time_integration` (method "time").
+
+    Returns
+    -------
+    PeriodicResponse
+
+    Raises
+    ------
+    ConvergenceError
+        If no converged periodic solution is found (never returns an unconverged one).
+    InputError
+        For bad options.
+    """
+    try:
+        method = Method(str(method))
+    except ValueError:
+        raise InputError("unknown method (auto, hbm, time)", field="method",
+                         value=method) from None
+    from ...excitation.engine import check_speed, check_torque
+
+    speed = check_speed(speed)
+    if speed <= 0:
+        raise InputError("engine speed must be > 0 rad/s", field="speed", value=speed)
+    mean_torque = check_torque(mean_torque, "torque")
+    subharmonic = _check_int("subharmonic", subharmonic, 1)
+    eng = get_engine(engine)
+    ns = nonlinear_system(system, input_name)
+    omega, forcing = forcing_for(eng, mean_torque, speed, subharmonic, include_mean)
+    meta = dict(system.meta, engine=eng.name, mean_torque_nm=mean_torque,
+                include_mean=include_mean)
+    if method is Method.TIME:
+        return periodic_by_time_integration(ns, forcing, omega, speed,
+                                            subharmonic=subharmonic, meta=meta,
+                                            **time_options)
+    try:
+        sol, change = converge_harmonics(ns, forcing, omega, H=harmonics, htol=htol,
+                                         rtol=rtol, H_max=max_harmonics, speed=speed)
+    except ConvergenceError:
+        if method is Method.HBM:
+            raise
+        # auto: fall back on time integration; if that fails too, report the HBM failure
+        try:
+            return periodic_by_time_integration(ns, forcing, omega, speed,
+                                                subharmonic=subharmonic, meta=meta,
+                                                **time_options)
+        except ConvergenceError:
+            pass
+        raise
+    return assemble_result(ns, sol, speed, subharmonic, change, meta, stability=stability)

@@ -1,0 +1,97 @@
+"""``dctvib campbell``: engine speed sweep, Campbell chart and the resonances crossed."""
+
+from __future__ import annotations
+
+import click
+
+from ...analysis.campbell import campbell as campbell_sweep
+from ...excitation import check_torque
+from ...presets import powertrain
+from ..options import format_option, model_options, parse_range, parse_sets
+from ..output import emit_csv, emit_json, emit_table, save_figure
+from .response import engine_option, load_engine, plot_option, torque_option, vehicle_option
+
+__all__ = ["campbell", "campbell_payload"]
+
+
+def campbell_payload(pt, result) -> dict:
+    """The JSON object of ``dctvib campbell --format json``."""
+    res = result.resonances()
+    return {
+        "model": pt.transmission.value,
+        "gear": pt.parameters.gear,
+        "grounded": pt.grounded,
+        "parameter_set": pt.parameters.set_name,
+        "engine": result.engine,
+        "dof": result.dof,
+        "element": result.element,
+        "mean_torque_nm": result.mean_torque_nm,
+        "orders": [{"order": float(n), "torque_amplitude_nm": float(a)}
+                   for n, a in zip(result.orders, result.torque_amplitude_nm, strict=True)],
+        "modes": [{"mode": int(m), "natural_frequency_hz": float(f),
+                   "undamped_frequency_hz": float(u), "damping_ratio": float(z)}
+                  for m, f, u, z in zip(result.mode_index, result.natural_frequency_hz,
+                                        result.undamped_frequency_hz, result.damping_ratio,
+                                        strict=True)],
+        "resonances": res.to_dict(orient="records"),
+        "speed_rad_s": result.speed_rad_s,
+        "speed_rpm": result.speed_rpm,
+        "angle_amplitude_rad": {f"{n:g}": result.angle_amplitude_rad[:, k]
+                                for k, n in enumerate(result.orders)},
+        "angle_p2p_rad": result.angle_p2p_rad,
+    }
+
+
+@click.command()
+@model_options(grounded_flag=False)
+@vehicle_option
+@engine_option
+@click.option("--speed-range", "speed_range", required=True, metavar="LOW:HIGH[:N]",
+              help="Engine speeds, rad/s: N (default 200) evenly spaced from LOW to HIGH.")
+@click.option("--dof", "dof", default="synchronizer", show_default=True,
+              type=click.Choice(["engine", "clutch", "gear", "synchronizer", "final_drive"]),
+              help="Degree of freedom whose response is swept (synchronizer = element 4).")
+@torque_option
+@format_option()
+@plot_option
+def campbell(model, params, gear, sets, vehicle, engine_name, speed_range, dof, torque, fmt,
+             plot):
+    """Engine speed sweep: order-resolved amplitude at a DOF and the Campbell chart.
+
+    Vehicle grounded by default (the paper's simplified model, Eqs. 16-19). Lists every
+    resonance crossed: engine order n meets a mode of f Hz at 2 pi f / n rad/s.
+    """
+    speeds = parse_range(speed_range, "--speed-range")
+    torque = check_torque(torque, "--torque")
+    eng = load_engine(engine_name)
+    pt = powertrain(model, params, gear, grounded=(vehicle == "grounded"),
+                    overrides=parse_sets(sets))
+    result = campbell_sweep(pt.system, eng, speeds, torque, dof=dof)
+    if plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        axes = result.plot()
+        fig = axes[0].figure
+        try:
+            save_figure(fig, plot)
+        finally:
+            plt.close(fig)
+    if fmt == "json":
+        emit_json(campbell_payload(pt, result))
+        return
+    if fmt == "csv":
+        emit_csv(result.to_dataframe())
+        return
+    click.echo(f"{pt.description}, gear {pt.parameters.gear}, parameters "
+               f"{pt.parameters.set_name}; engine {eng.name}, {speeds[0]:g} to "
+               f"{speeds[-1]:g} rad/s, element {result.element} ({dof})")
+    res = result.resonances()
+    click.echo(f"\nResonances crossed ({len(res)}):")
+    if len(res):
+        emit_table(res)
+    peak = result.to_dataframe().sort_values("angle_amplitude_rad", ascending=False)
+    click.echo("\nLargest order amplitudes on the grid:")
+    emit_table(peak.head(5))

@@ -1,0 +1,223 @@
+"""``dctvib response``: steady-state response to the engine orders (paper Eqs. 15, 19).
+
+The option handling is split so that further methods (e.g. nonlinear dampers)
+can add options: :func:`excitation_options` (engine, speed, torque),
+:func:`history_options` (revolutions, points), :func:`build_linear` (model and
+result) and :func:`response_payload` (the JSON object from a result).
+"""
+
+from __future__ import annotations
+
+import click
+
+from ...analysis.steady_state import steady_state
+from ...excitation import ENGINES, check_speed, check_torque, engine
+from ...presets import powertrain
+from ..options import format_option, model_options, parse_sets
+from ..output import emit_csv, emit_json, emit_table, save_figure
+
+__all__ = ["response", "excitation_options", "history_options", "engine_option",
+           "torque_option", "vehicle_option", "plot_option", "build_linear",
+           "response_payload", "response_frame", "emit_result", "load_engine"]
+
+
+def load_engine(text: str):
+    """An engine preset (inline4, inline6, v8) or a TOML file; ExcitationError otherwise."""
+    return engine(text)
+
+
+def engine_option(f):
+    """--engine PRESET|FILE.toml."""
+    return click.option(
+        "--engine", "engine_name", default="inline4", show_default=True,
+        metavar="|".join(ENGINES) + "|FILE.toml",
+        help="Engine of the paper's Table 2, or a TOML file with 'orders', 'amplitudes' "
+             "and optional 'phases' (rad).")(f)
+
+
+def torque_option(f):
+    """--torque NM (mean engine torque)."""
+    return click.option("--torque", "torque", type=float, default=100.0, show_default=True,
+                        metavar="NM", help="Mean engine torque T_E0, N m (sets the "
+                                           "harmonic amplitudes A_k T_E0).")(f)
+
+
+def excitation_options(f):
+    """--engine, --speed RAD_S (required), --torque NM."""
+    f = torque_option(f)
+    f = click.option("--speed", "speed", type=float, required=True, metavar="RAD_S",
+                     help="Engine speed Omega, rad/s (> 0).")(f)
+    return engine_option(f)
+
+
+def history_options(f):
+    """--revolutions, --points (the time grid of the series)."""
+    f = click.option("--points", "points", type=click.IntRange(min=2), default=721,
+                     show_default=True, help="Number of time points of the series.")(f)
+    return click.option("--revolutions", "revolutions",
+                        type=click.FloatRange(min=0.0, min_open=True), default=2.0,
+                        show_default=True,
+                        help="Length of the series, in engine revolutions.")(f)
+
+
+def vehicle_option(f):
+    """--vehicle grounded|free (grounded: the paper's simplified model)."""
+    return click.option(
+        "--vehicle", "vehicle", type=click.Choice(["grounded", "free"]), default="grounded",
+        show_default=True,
+        help="grounded: the paper's simplified model, vehicle inertia held fixed (Eqs. "
+             "16-19); free: the full model (Eqs. 1-12) driven by the same oscillating "
+             "torque.")(f)
+
+
+def plot_option(f):
+    """--plot FILE.png."""
+    return click.option("--plot", "plot", default=None, metavar="FILE.png",
+                        help="Also save a figure (.png, .pdf or .svg), written atomically.")(f)
+
+
+def check_excitation(speed, torque) -> tuple[float, float]:
+    """Speed (> 0 rad/s) and mean torque (finite N m), or ExcitationError."""
+    from ...errors import ExcitationError
+
+    speed = check_speed(speed, "--speed")
+    if speed <= 0:
+        raise ExcitationError("must be > 0 rad/s for a steady-state response",
+                              field="--speed", value=speed)
+    return speed, check_torque(torque, "--torque")
+
+
+def build_linear(model, params, gear, sets, engine_name, speed, torque, vehicle="grounded"):
+    """The preset (grounded by default, Eqs. 16-18), the engine and the linear steady
+    state (Eq. 19)."""
+    speed, torque = check_excitation(speed, torque)
+    eng = load_engine(engine_name)
+    pt = powertrain(model, params, gear, grounded=(vehicle == "grounded"),
+                    overrides=parse_sets(sets))
+    return pt, eng, steady_state(pt.system, eng, speed, torque)
+
+
+def response_payload(pt, eng, result, history, method: str = "linear") -> dict:
+    """The JSON object of ``dctvib response --format json``.
+
+    Amplitudes are magnitudes of the per-order sinusoid (half its peak-to-peak);
+    ``angle_phase_rad`` is its phase in ``|X| sin(w t + phase)``.
+    """
+    mask = result.order_mask
+    orders = [{"order": float(result.orders[k]),
+               "frequency_hz": float(result.frequency_hz[k]),
+               "torque_amplitude_nm": float(result.torque_amplitude_nm[k])}
+              for k in range(result.n_orders) if mask[k]]
+    dofs = {}
+    for j, d in enumerate(result.dofs):
+        per = []
+        for k in range(result.n_orders):
+            if not mask[k]:
+                continue
+            per.append({"order": float(result.orders[k]),
+                        "angle_amplitude_rad": float(abs(result.angle_rad[k, j])),
+                        "velocity_amplitude_rad_s": float(abs(result.velocity_rad_s[k, j])),
+                        "acceleration_amplitude_rad_s2":
+                            float(abs(result.acceleration_rad_s2[k, j])),
+                        "angle_phase_rad": float(_phase(result.angle_rad[k, j]))})
+        dofs[d] = {"element": result.labels[j],
+                   "angle_p2p_rad": float(result.angle_p2p_rad[j]),
+                   "velocity_p2p_rad_s": float(result.velocity_p2p_rad_s[j]),
+                   "acceleration_p2p_rad_s2": float(result.acceleration_p2p_rad_s2[j]),
+                   "orders": per}
+    series = {k: v for k, v in history.series().items()}
+    return {
+        "model": pt.transmission.value,
+        "gear": pt.parameters.gear,
+        "grounded": pt.grounded,
+        "parameter_set": pt.parameters.set_name,
+        "method": method,
+        "engine": eng.name,
+        "speed_rad_s": float(result.speed_rad_s),
+        "mean_torque_nm": float(result.mean_torque_nm),
+        "fundamental_period_s": float(result.period_s),
+        "orders": orders,
+        "dofs": dofs,
+        "synchronizer_inertia_torque_amplitude_nm": [
+            float(abs(v)) for v, m in zip(result.synchronizer_inertia_torque_nm, mask,
+                                          strict=True) if m]
+        if "synchronizer" in result.dofs else [],
+        "time_s": history.time_s,
+        "series": series,
+    }
+
+
+def _phase(z) -> float:
+    import numpy as np
+
+    return float(np.angle(z)) if abs(z) > 0 else 0.0
+
+
+def response_frame(result):
+    """The table/CSV of ``dctvib response``: one row per (DOF, order) with the DOF's
+    peak-to-peak values (angle_p2p_rad, velocity_p2p_rad_s, acceleration_p2p_rad_s2)."""
+    df = result.to_dataframe().drop(columns=["variant"])
+    p2p = result.peak_to_peak_dataframe().set_index("dof")
+    for col in ("angle_p2p_rad", "velocity_p2p_rad_s", "acceleration_p2p_rad_s2"):
+        df[col] = df["dof"].map(p2p[col])
+    return df
+
+
+def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"):
+    """Write the result in ``fmt`` and, with ``plot``, the figure of element 4."""
+    history = result.time_history(revolutions, points)
+    if plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        dof = "synchronizer" if "synchronizer" in result.dofs else result.dofs[-1]
+        axes = result.plot(dof=dof, revolutions=revolutions, points=points)
+        axes[0].set_title(f"{pt.transmission.value} lay-shaft, {eng.name}, "
+                          f"{float(result.speed_rad_s):g} rad/s, "
+                          f"{float(result.mean_torque_nm):g} N m: element "
+                          f"{result.labels[result.dof_index(dof)]}")
+        fig = axes[0].figure
+        try:
+            save_figure(fig, plot)
+        finally:
+            plt.close(fig)
+    if fmt == "json":
+        emit_json(response_payload(pt, eng, result, history, method))
+        return
+    df = response_frame(result)
+    if fmt == "csv":
+        emit_csv(df)
+        return
+    click.echo(f"{pt.description}, gear {pt.parameters.gear}, parameters "
+               f"{pt.parameters.set_name}; {method} steady state, engine {eng.name}, "
+               f"{float(result.speed_rad_s):g} rad/s, mean torque "
+               f"{float(result.mean_torque_nm):g} N m")
+    click.echo("\nPeak-to-peak over one fundamental period:")
+    emit_table(result.peak_to_peak_dataframe().drop(
+        columns=["variant", "engine", "speed_rad_s", "mean_torque_nm"]))
+    click.echo("\nPer engine order (amplitude = half the peak-to-peak of the sinusoid):")
+    emit_table(df[["dof", "element", "order", "frequency_hz", "torque_amplitude_nm",
+                   "angle_amplitude_rad", "angle_phase_rad", "velocity_amplitude_rad_s",
+                   "acceleration_amplitude_rad_s2"]])
+
+
+@click.command()
+@model_options(grounded_flag=False)
+@vehicle_option
+@excitation_options
+@history_options
+@format_option()
+@plot_option
+def response(model, params, gear, sets, vehicle, engine_name, speed, torque, revolutions,
+             points, fmt, plot):
+    """Steady-state response to the engine harmonics (Eqs. 15, 19).
+
+    By default uses the paper's simplified model: the vehicle is grounded (Eqs. 16-18)
+    and only the oscillating engine torque drives it (Eq. 19). Linear superposition of
+    one exact harmonic solution per engine order. SI units: rad, rad/s, rad/s^2, N m.
+    """
+    pt, eng, result = build_linear(model, params, gear, sets, engine_name, speed, torque,
+                                   vehicle)
+    emit_result(pt, eng, result, revolutions, points, fmt, plot)

@@ -1,0 +1,160 @@
+"""``dctvib simulate``: time-domain simulation of the full powertrain (paper Eqs. 1-13, 15)."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import click
+import numpy as np
+
+from ...analysis.transient import ExcitationForm, operating_point, powertrain_loads, simulate
+from ...errors import InputError
+from ...excitation import ENGINES, check_incline, engine
+from ...presets import powertrain
+from ..options import format_option, model_options, parse_sets
+from ..output import emit_json, emit_table, save_figure
+
+__all__ = ["simulate_cmd", "simulate_payload"]
+
+_OUT_SUFFIXES = (".csv", ".nc")
+
+
+def _check_path(path: str | None, field: str, suffixes) -> Path | None:
+    if path is None:
+        return None
+    p = Path(path)
+    if p.suffix.lower() not in suffixes:
+        raise InputError(f"file must end in {' or '.join(suffixes)}", field=field, value=path)
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError("directory does not exist", field=field, value=path)
+    return p
+
+
+def last_cycle_p2p(result, dof: str, cycle_s: float, omegas=None) -> tuple[float, float]:
+    """Peak-to-peak of the angle (rad, mean motion removed, fitted jointly with the
+    engine orders ``omegas`` in rad/s) and of the speed (rad/s) of ``dof`` over the last
+    ``cycle_s`` seconds (the whole run if shorter)."""
+    t_from = max(result.time_s[-1] - cycle_s, result.time_s[0])
+    _, x = result.oscillation(dof, t_from=t_from, omegas=omegas)
+    v = result.speed_rad_s[result.time_s >= t_from, result.dof(dof)]
+    return float(np.ptp(x)), float(np.ptp(v))
+
+
+def simulate_payload(pt, result, eng, speed, incline) -> dict:
+    """The JSON summary of ``dctvib simulate --format json``."""
+    cycle = eng.cycle_revolutions * 2 * math.pi / speed if speed > 0 else result.time_s[-1]
+    p2p, vp2p = last_cycle_p2p(result, "synchronizer", cycle, eng.orders * speed)
+    return {
+        "model": pt.transmission.value, "gear": pt.parameters.gear,
+        "parameter_set": pt.parameters.set_name, "engine": eng.name,
+        "duration_s": float(result.time_s[-1] - result.time_s[0]),
+        "incline_rad": incline, "initial": result.initial,
+        "final_speed_rad_s": {d: float(result.speed_rad_s[-1, i])
+                              for i, d in enumerate(result.dofs)},
+        "synchronizer_angle_p2p_rad": p2p,
+        "synchronizer_speed_p2p_rad_s": vp2p,
+        "last_engine_cycle_s": float(min(cycle, result.time_s[-1] - result.time_s[0])),
+        "final_road_load_nm": float(result.road_load_nm[-1]),
+        "n_samples": int(result.time_s.size),
+        "solver": result.stats.as_dict(),
+    }
+
+
+@click.command("simulate")
+@model_options(grounded_flag=False)
+@click.option("--engine", "engine_name", default="inline4", show_default=True,
+              metavar="|".join(ENGINES) + "|FILE.toml",
+              help="Engine of the paper's Table 2 or a TOML file (orders, amplitudes, "
+                   "phases).")
+@click.option("--torque", "torque", type=float, default=100.0, show_default=True,
+              metavar="NM", help="Mean engine torque T_E0, N m.")
+@click.option("--speed", "speed", type=float, required=True, metavar="RAD_S",
+              help="Engine speed Omega, rad/s: the initial steady speed and the speed of "
+                   "the time-form harmonics (Eq. 15).")
+@click.option("--duration", "duration", type=float, default=1.0, show_default=True,
+              metavar="S", help="Simulated time, s (> 0).")
+@click.option("--from-rest", "from_rest", is_flag=True,
+              help="Start from rest instead of steady operation with pre-wound shafts.")
+@click.option("--incline", "incline", type=float, default=None, metavar="RAD",
+              help="Road incline phi, rad, in (-pi/2, pi/2) (default: the parameter set).")
+@click.option("--balance", "balance", is_flag=True,
+              help="Solve the incline so that the mean engine torque balances the road load "
+                   "(Eq. 13) at --speed (instead of --incline).")
+@click.option("--excitation", "form", type=click.Choice([f.value for f in ExcitationForm]),
+              default="time", show_default=True,
+              help="Engine harmonics in time (Eq. 15) or crank-angle form (follows theta_1).")
+@click.option("--rtol", "rtol", type=float, default=1e-10, show_default=True,
+              help="Relative local error tolerance.")
+@click.option("--atol", "atol", type=float, default=1e-10, show_default=True,
+              help="Absolute local error tolerance (rad, rad/s).")
+@click.option("--out", "out", default=None, metavar="FILE.csv|FILE.nc",
+              help="Write the time histories (CSV or netCDF), atomically.")
+@click.option("--plot", "plot", default=None, metavar="FILE.png",
+              help="Plot speeds and the synchronizer's oscillation.")
+@format_option(choices=("table", "json"))
+def simulate_cmd(model, params, gear, sets, engine_name, torque, speed, duration, from_rest,
+                 incline, balance, form, rtol, atol, out, plot, fmt):
+    """Transient simulation with engine harmonics and road load (Eqs. 1-13, 15)."""
+    out_path = _check_path(out, "--out", _OUT_SUFFIXES)
+    plot_path = _check_path(plot, "--plot", (".png", ".pdf", ".svg"))
+    if not (math.isfinite(duration) and duration > 0):
+        raise InputError("must be finite and > 0 s", field="--duration", value=duration)
+    if incline is not None:
+        if balance:
+            raise InputError("give either --incline or --balance", field="--balance",
+                             value=True)
+        check_incline(incline)
+    eng = engine(engine_name)
+    pt = powertrain(model, params, gear, False, parse_sets(sets))
+    if balance:
+        incline = operating_point(pt, torque, speed, balance="incline").incline
+    loads = powertrain_loads(pt, eng, torque, speed, form=form, incline=incline)
+    incline_used = float(loads[1].incline)
+
+    from tqdm import tqdm
+
+    with tqdm(total=float(duration), unit="s", file=sys.stderr, delay=1.0, leave=False,
+              disable=not sys.stderr.isatty(), desc="simulate",
+              bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3g}/{total:.3g} s "
+                         "[{elapsed}<{remaining}]") as bar:
+        def progress(done, total):
+            bar.update(done - bar.n)
+
+        result = simulate(pt.system, loads, duration,
+                          initial="rest" if from_rest else "steady", speed=speed,
+                          rtol=rtol, atol=atol, progress=progress)
+    if out_path is not None:
+        if out_path.suffix.lower() == ".csv":
+            result.to_csv(out_path)
+        else:
+            result.to_netcdf(out_path)
+    if plot_path is not None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        axes = result.plot()
+        save_figure(axes[0].figure, plot_path)
+        plt.close(axes[0].figure)
+    payload = simulate_payload(pt, result, eng, speed, incline_used)
+    if fmt == "json":
+        emit_json(payload)
+        return
+    click.echo(f"{pt.description}, gear {pt.parameters.gear}, {eng.name}, "
+               f"T_E0 {torque:g} N m, {speed:g} rad/s, incline {incline_used:.6g} rad, "
+               f"{duration:g} s ({result.initial})")
+    import pandas as pd
+
+    emit_table(pd.DataFrame({"dof": list(result.dofs), "element": list(result.labels),
+                             "final_speed_rad_s": result.speed_rad_s[-1],
+                             "final_angle_rad": result.angle_rad[-1]}))
+    s = result.stats
+    click.echo(f"synchronizer angle p2p over the last engine cycle: "
+               f"{payload['synchronizer_angle_p2p_rad']:.6g} rad; road load at the end "
+               f"{payload['final_road_load_nm']:.6g} N m")
+    click.echo(f"solver {s.method}, rtol {s.rtol:g}, atol {s.atol:g}: {s.n_steps} steps, "
+               f"{s.n_rejected} rejected, {s.nfev} evaluations, {s.wall_s:.3g} s")

@@ -1,0 +1,124 @@
+"""``dctvib sweep``: thousands of designs through the grounded model, batched, with
+rank-correlation sensitivities; optionally on a dask.distributed cluster."""
+
+from __future__ import annotations
+
+import sys
+
+import click
+
+from ...analysis.design_sweep import DesignSpace, Dimension, Sampling, design_sweep
+from ...errors import InputError
+from ...parameters import DEFAULT_SET
+from ..options import format_option, parse_range, parse_sets
+from ..output import atomic_write_bytes, emit_json, emit_table, save_figure
+from .response import engine_option, torque_option
+
+
+@click.command()
+@click.option("--model", type=click.Choice(["single", "dual"]), default="single",
+              show_default=True, help="Transmission: single or dual lay-shaft.")
+@click.option("--params", default=DEFAULT_SET, show_default=True,
+              help="Parameter set name or TOML file (values not varied).")
+@click.option("--gear", type=int, default=4, show_default=True, help="Engaged gear, 1-6.")
+@click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
+              help="Fix one parameter (SI units) for every design.")
+@click.option("--vary", "vary", multiple=True, required=True,
+              metavar="SYMBOL=LOW:HIGH[:log]",
+              help="A varied parameter and its range, e.g. --vary K1=500:50000:log.")
+@click.option("--samples", type=click.IntRange(min=1), default=10_000, show_default=True,
+              help="Number of designs (points per dimension with --sampling grid).")
+@click.option("--sampling", type=click.Choice([s.value for s in Sampling]), default="lhs",
+              show_default=True, help="Sampling plan.")
+@click.option("--seed", type=int, default=0, show_default=True, help="Random seed.")
+@engine_option
+@click.option("--speed", type=float, default=100.0, show_default=True, metavar="RAD_S",
+              help="Operating engine speed, rad/s.")
+@torque_option
+@click.option("--speed-range", "speed_range", default=None, metavar="LOW:HIGH[:N]",
+              help="Also the worst case over this engine speed range (rad/s).")
+@click.option("--dof", default="synchronizer", show_default=True,
+              help="Degree of freedom whose motion is the metric.")
+@click.option("--metric", default=None,
+              help="Metric to rank and plot (default: <dof>_acceleration_p2p_rad_s2).")
+@click.option("--chunk", "chunk", type=click.IntRange(min=1), default=2048, show_default=True,
+              help="Designs per batched call.")
+@click.option("--scheduler", default=None, metavar="local|ADDRESS",
+              help="Run chunks on dask.distributed: 'local' starts a local cluster, "
+                   "otherwise the address of a running scheduler (tcp://host:8786).")
+@click.option("--out", "out", default=None, metavar="FILE.csv|FILE.nc",
+              help="Write every design and metric (CSV or netCDF).")
+@click.option("--plot", "plot", default=None, metavar="FILE.png",
+              help="Scatter of the metric against each varied parameter.")
+@format_option(choices=("table", "json"))
+def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name, speed,
+          torque, speed_range, dof, metric, chunk, scheduler, out, plot, fmt):
+    """Sweep a design space: natural frequencies and the steady-state motion of a DOF."""
+    from tqdm import tqdm
+
+    space = DesignSpace(tuple(Dimension.parse(v) for v in vary))
+    fixed = parse_sets(sets)
+    overlap = set(fixed) & set(space.symbols)
+    if overlap:
+        raise InputError("a parameter is both fixed (--set) and varied (--vary)",
+                         field="--set", value=sorted(overlap)[0])
+    speeds = parse_range(speed_range, "--speed-range", 40) if speed_range else None
+    if out and not out.endswith((".csv", ".nc")):
+        raise InputError("output file must end in .csv or .nc", field="--out", value=out)
+    bar = tqdm(total=None, unit="chunk", disable=not sys.stderr.isatty(), file=sys.stderr)
+
+    def progress(done, total):
+        bar.total = total
+        bar.n = done
+        bar.refresh()
+
+    client = None
+    cluster = None
+    try:
+        if scheduler:
+            from dask.distributed import Client, LocalCluster
+
+            if scheduler == "local":
+                cluster = LocalCluster(dashboard_address=None)
+                client = Client(cluster)
+            else:
+                client = Client(scheduler, timeout="10s")
+        result = design_sweep(model, space, samples, params=params, gear=gear,
+                              engine_name=engine_name, speed=speed, mean_torque=torque,
+                              dof=dof, speed_range=speeds, sampling=sampling, seed=seed,
+                              chunk_size=chunk, client=client, progress=progress,
+                              fixed=fixed)
+    finally:
+        bar.close()
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+    metric = metric or f"{dof}_acceleration_p2p_rad_s2"
+    sens = result.sensitivity(metric)
+    if out:
+        if out.endswith(".csv"):
+            atomic_write_bytes(out, result.to_dataframe().to_csv(index=False).encode())
+        else:
+            atomic_write_bytes(out, result.to_xarray().to_netcdf())
+    if plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        axes = result.plot(metric)
+        save_figure(axes[0].figure, plot)
+    if fmt == "json":
+        df = result.to_dataframe()
+        emit_json({"meta": result.meta, "n_designs": result.n_designs, "metric": metric,
+                   "sensitivity": sens.to_dict(orient="records"),
+                   "summary": {c: {"min": float(df[c].min()), "max": float(df[c].max()),
+                                   "median": float(df[c].median())} for c in df.columns},
+                   "best": result.best(metric, 5).to_dict(orient="records")})
+        return
+    click.echo(f"{result.n_designs} designs, {model} lay-shaft, gear {gear}, "
+               f"{result.meta['engine']} at {speed:g} rad/s, {torque:g} N m "
+               f"({result.meta['chunks']} chunks, {result.meta['scheduler']})")
+    click.echo(f"\nRank correlation with {metric}:")
+    emit_table(sens[["parameter", "spearman_rho"]], floatfmt="{:+.3f}")
+    click.echo(f"\nFive designs with the smallest {metric}:")
+    emit_table(result.best(metric, 5))

@@ -1,0 +1,117 @@
+"""``dctvib sweep-speed``: response of element 4 over engine speed with a nonlinear damper.
+
+Pseudo-arc-length continuation of the harmonic-balance periodic solution (paper
+Eqs. 20-21 dampers, Fig. 13 generalised over speed) on the grounded model
+(Eqs. 16-18, Eq. 19 excitation), with the Floquet stability of every point.
+"""
+
+from __future__ import annotations
+
+import click
+
+from ...analysis.harmonic_balance import continue_speed
+from ...excitation import engine
+from ...excitation.engine import check_torque
+from ..nonlinear import build_damped, damper_option
+from ..options import format_option, model_options, parse_range
+from ..output import emit_csv, emit_json, emit_table, save_figure
+
+__all__ = ["sweep_speed", "sweep_payload"]
+
+
+def sweep_payload(pt, eng, dmp, res, dof: str, torque: float) -> dict:
+    """The JSON object of ``dctvib sweep-speed --format json``."""
+    k = res.dof(dof)
+    pts = [{"speed_rad_s": float(res.speed_rad_s[j]),
+            "angle_p2p_rad": float(res.angle_p2p_rad[j, k]),
+            "velocity_p2p_rad_s": float(res.velocity_p2p_rad_s[j, k]),
+            "acceleration_p2p_rad_s2": float(res.acceleration_p2p_rad_s2[j, k]),
+            "stable": bool(res.stable[j]),
+            "floquet_max_modulus": float(res.floquet_max_modulus[j])}
+           for j in range(len(res.speed_rad_s))]
+    lin = [{"speed_rad_s": float(res.linear_speed_rad_s[j]),
+            "angle_p2p_rad": float(res.linear_angle_p2p_rad[j, k]),
+            "acceleration_p2p_rad_s2": float(res.linear_acceleration_p2p_rad_s2[j, k])}
+           for j in range(len(res.linear_speed_rad_s))]
+    return {
+        "model": pt.transmission.value, "gear": pt.parameters.gear, "grounded": True,
+        "parameter_set": pt.parameters.set_name, "engine": eng.name,
+        "mean_torque_nm": float(torque), "damper": dmp.name,
+        "damper_description": dmp.description, "dof": res.dofs[k],
+        "element": res.labels[k], "method": res.method, "harmonics": int(res.harmonics),
+        "residual": float(res.max_residual), "coexisting_solutions": res.coexisting,
+        "turning_point_speeds_rad_s": [float(res.speed_rad_s[j])
+                                       for j in res.turning_points],
+        "points": pts, "linear": lin,
+    }
+
+
+@click.command("sweep-speed")
+@model_options(grounded_flag=False)
+@click.option("--engine", "engine_name", default="inline4", show_default=True,
+              metavar="inline4|inline6|v8|FILE.toml", help="Engine (paper Table 2) or file.")
+@click.option("--torque", "torque", type=float, default=100.0, show_default=True,
+              metavar="NM", help="Mean engine torque T_E0, N m (sets A_k T_E0).")
+@damper_option()
+@click.option("--speed-range", "speed_range", default="50:300:200", show_default=True,
+              metavar="LOW:HIGH[:N]", help="Engine speed range, rad/s; N sets the largest "
+                                           "speed step (HIGH-LOW)/(N-1).")
+@click.option("--dof", "dof", default="synchronizer", show_default=True,
+              help="Degree of freedom reported (name or element number).")
+@click.option("--include-mean", "include_mean", is_flag=True,
+              help="Also apply the mean torque T_E0 (Eq. 15): the damper works about its "
+                   "wound-up position instead of the neutral one.")
+@click.option("--subharmonic", "subharmonic", type=click.IntRange(min=1), default=1,
+              show_default=True, help="Look for solutions of N times the excitation's "
+                                      "fundamental period.")
+@format_option()
+@click.option("--plot", "plot", default=None, metavar="FILE.png",
+              help="Also save the response curve (.png, .pdf, .svg), written atomically.")
+def sweep_speed(model, params, gear, sets, engine_name, torque, damper_name, speed_range,
+                dof, include_mean, subharmonic, fmt, plot):
+    """Response curve of element 4 over engine speed with a (nonlinear) damper.
+
+    Harmonic balance continued in speed (pseudo-arc-length, passing folds), stability
+    of each solution by Floquet multipliers; coexisting solutions and jumps show as
+    folds. Grounded model (Eqs. 16-18), Eq. 19 excitation. SI units: rad, rad/s,
+    rad/s^2, N m.
+    """
+    torque = check_torque(torque, "--torque")
+    speeds = parse_range(speed_range)
+    if speeds[0] <= 0:
+        from ...errors import InputError
+
+        raise InputError("speeds must be > 0 rad/s", field="--speed-range", value=speed_range)
+    eng = engine(engine_name)
+    pt, dmp, system = build_damped(model, params, gear, sets, damper_name)
+    res = continue_speed(system, eng, torque, float(speeds[0]), float(speeds[-1]),
+                         n_points=len(speeds), linear_system=pt.system,
+                         include_mean=include_mean, subharmonic=subharmonic)
+    res.dof(dof)
+    if plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        ax = res.plot(dof=dof)
+        ax.set_title(f"{pt.transmission.value} lay-shaft, {eng.name}, {torque:g} N m, "
+                     f"damper {dmp.name}")
+        try:
+            save_figure(ax.figure, plot)
+        finally:
+            plt.close(ax.figure)
+    if fmt == "json":
+        emit_json(sweep_payload(pt, eng, dmp, res, dof, torque))
+        return
+    df = res.to_dataframe(dof)
+    if fmt == "csv":
+        emit_csv(df)
+        return
+    click.echo(f"{pt.description}, gear {pt.parameters.gear}; damper {dmp.name} "
+               f"({dmp.description}); engine {eng.name}, {torque:g} N m; harmonic balance "
+               f"H = {res.harmonics}, max residual {res.max_residual:.2g}")
+    if res.turning_points:
+        click.echo("folds (coexisting solutions, jumps) at " + ", ".join(
+            f"{res.speed_rad_s[j]:.4g}" for j in res.turning_points) + " rad/s")
+    emit_table(df)

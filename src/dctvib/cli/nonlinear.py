@@ -1,0 +1,156 @@
+"""CLI helpers for nonlinear dampers: the --damper option, building the damped grounded
+system, and the JSON of a nonlinear periodic response (``dctvib response --damper``)."""
+
+from __future__ import annotations
+
+import click
+import numpy as np
+
+from ..analysis.harmonic_balance import periodic_response
+from ..analysis.harmonic_balance.fourier import evaluate
+from ..presets import powertrain
+from ..presets.dampers import DamperKind, damper, damper_system
+from .options import parse_sets
+
+__all__ = ["damper_option", "method_option", "build_damped", "nonlinear_payload",
+           "solve_nonlinear", "run_nonlinear_response"]
+
+_KINDS = "|".join(k.value for k in DamperKind)
+
+
+def damper_option(default: str = "linear"):
+    """--damper linear|alt1|alt2|alt3|alt4|FILE.toml."""
+    return click.option(
+        "--damper", "damper_name", default=default, show_default=True,
+        metavar=f"{_KINDS}|FILE.toml",
+        help="Torsional damper K1: linear, the paper's alternatives 1-4 (Fig. 12: alt1 "
+             "piecewise stiffness Eq. 20, alt2/alt3 symmetric/asymmetric hysteresis "
+             "Eq. 21, alt4 both) or a TOML damper file.")
+
+
+def method_option(f):
+    """--method auto|hbm|time."""
+    return click.option("--method", "method", type=click.Choice(["auto", "hbm", "time"]),
+                        default="auto", show_default=True,
+                        help="Nonlinear steady state by harmonic balance (auto, hbm) or "
+                             "by time integration (time).")(f)
+
+
+def build_damped(model, params, gear, sets, damper_name):
+    """(grounded powertrain, Damper, assembled system with the damper's law)."""
+    pt = powertrain(model, params, gear, grounded=True, overrides=parse_sets(sets))
+    K1 = float(pt.parameters.values["K1"])
+    d = damper(damper_name, K1)
+    return pt, d, damper_system(pt, d)
+
+
+def solve_nonlinear(system, eng, speed, torque, method="auto"):
+    """The periodic steady state (HBM or time integration), PeriodicResponse."""
+    return periodic_response(system, eng, torque, speed, method=method)
+
+
+def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int = 721
+                      ) -> dict:
+    """The JSON of ``dctvib response --damper ...``: the linear response's keys plus
+    ``method``, ``harmonics``, ``residual``, ``stable`` and ``damper``.
+
+    Per-order amplitudes are those of the engine orders' harmonics of the periodic
+    solution (half their peak-to-peak), phases in ``|X| sin(w t + phase)``.
+    """
+    g = eng.fundamental_order() / res.subharmonic
+    w = res.base_frequency_rad_s
+    H = res.harmonics
+    orders = []
+    hs = []
+    F = eng.torque_amplitudes(float(res.meta.get("mean_torque_nm", 0.0)))
+    for n, amp in zip(eng.orders, F, strict=True):
+        h = int(round(n / g))
+        hs.append(h)
+        orders.append({"order": float(n), "frequency_hz": float(n * res.speed_rad_s
+                                                                 / (2 * np.pi)),
+                       "torque_amplitude_nm": float(amp)})
+    dofs = {}
+    for j, d in enumerate(res.dofs):
+        per = []
+        for n, h in zip(eng.orders, hs, strict=True):
+            X = res.angle_harmonics[j, h] if h <= H else 0j
+            per.append({"order": float(n),
+                        "angle_amplitude_rad": float(abs(X)),
+                        "velocity_amplitude_rad_s": float(abs(X) * h * w),
+                        "acceleration_amplitude_rad_s2": float(abs(X) * (h * w) ** 2),
+                        "angle_phase_rad": float(np.angle(X) + np.pi / 2) if abs(X) else 0.0})
+        dofs[d] = {"element": res.labels[j], "angle_p2p_rad": float(res.angle_p2p_rad[j]),
+                   "velocity_p2p_rad_s": float(res.velocity_p2p_rad_s[j]),
+                   "acceleration_p2p_rad_s2": float(res.acceleration_p2p_rad_s2[j]),
+                   "orders": per}
+    t = np.linspace(0.0, 2 * np.pi * revolutions / res.speed_rad_s, int(points))
+    series = {}
+    for j, d in enumerate(res.dofs):
+        series[f"{d}_angle_rad"] = evaluate(res.angle_harmonics[j], w * t)
+        series[f"{d}_velocity_rad_s"] = evaluate(res.velocity_harmonics[j], w * t)
+        series[f"{d}_acceleration_rad_s2"] = evaluate(res.acceleration_harmonics[j], w * t)
+    series["engine_torque_nm"] = eng.oscillating_torque(
+        t, float(res.meta.get("mean_torque_nm", 0.0)), res.speed_rad_s)
+    sync = []
+    if "synchronizer" in res.dofs:
+        k = res.dofs.index("synchronizer")
+        J4 = float(pt.system.J[k, k])
+        sync = [float(J4 * dofs["synchronizer"]["orders"][i]["acceleration_amplitude_rad_s2"])
+                for i in range(len(hs))]
+    return {
+        "model": pt.transmission.value, "gear": pt.parameters.gear, "grounded": pt.grounded,
+        "parameter_set": pt.parameters.set_name, "method": res.method,
+        "engine": eng.name, "speed_rad_s": float(res.speed_rad_s),
+        "mean_torque_nm": float(res.meta.get("mean_torque_nm", 0.0)),
+        "fundamental_period_s": float(res.period_s), "orders": orders, "dofs": dofs,
+        "synchronizer_inertia_torque_amplitude_nm": sync, "time_s": t, "series": series,
+        "harmonics": int(res.harmonics), "residual": float(res.residual),
+        "stable": bool(res.stable), "damper": dmp.name,
+        "damper_description": dmp.description,
+    }
+
+
+def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque,
+                           revolutions, points, fmt, plot, damper_name, method):
+    """``dctvib response --damper ... [--method ...]``: the periodic steady state with the
+    damper's law, written as JSON (the linear response's keys plus method, harmonics,
+    residual, stable), CSV or a table, and optionally the figure of element 4."""
+    from ..errors import ExcitationError
+    from ..excitation import check_speed, check_torque, engine
+    from .output import emit_csv, emit_json, emit_table, save_figure
+
+    speed = check_speed(speed, "--speed")
+    if speed <= 0:
+        raise ExcitationError("must be > 0 rad/s for a steady-state response",
+                              field="--speed", value=speed)
+    torque = check_torque(torque, "--torque")
+    eng = engine(engine_name)
+    pt, dmp, system = build_damped(model, params, gear, sets, damper_name)
+    res = solve_nonlinear(system, eng, speed, torque, method)
+    if plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        axes = res.plot(dof="synchronizer")
+        fig = axes[0].figure
+        try:
+            save_figure(fig, plot)
+        finally:
+            plt.close(fig)
+    if fmt == "json":
+        emit_json(nonlinear_payload(pt, eng, dmp, res, revolutions, points))
+        return
+    df = res.to_dataframe()
+    if fmt == "csv":
+        emit_csv(df)
+        return
+    click.echo(f"{pt.description}, gear {pt.parameters.gear}, parameters "
+               f"{pt.parameters.set_name}; damper {dmp.name} ({dmp.description}); "
+               f"{res.method} periodic steady state (H = {res.harmonics}, residual "
+               f"{res.residual:.2g}, {'stable' if res.stable else 'UNSTABLE'}), engine "
+               f"{eng.name}, {speed:g} rad/s, mean torque {torque:g} N m")
+    click.echo("\nPeak-to-peak over one period:")
+    emit_table(df[["dof", "element", "angle_p2p_rad", "velocity_p2p_rad_s",
+                   "acceleration_p2p_rad_s2"]])

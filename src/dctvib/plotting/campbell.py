@@ -1,0 +1,41 @@
+"""Campbell chart: engine-order lines, natural frequencies and the resonances crossed."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def plot_campbell(result, axes=None, title: str | None = None):
+    """Two panels: frequency (Hz) against engine speed (rpm) with the order lines,
+    natural frequencies and crossings; below, the angle amplitude (rad, log scale) per
+    order at the result's DOF. Returns the two axes."""
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        _, axes = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    ax, ax2 = axes
+    rpm = result.speed_rpm
+    lines = result.order_lines_hz()
+    fmax = float(lines.max()) * 1.05
+    for k, n in enumerate(result.orders):
+        ax.plot(rpm, lines[:, k], lw=1.2, label=f"order {n:g}")
+        ax2.semilogy(rpm, np.maximum(result.angle_amplitude_rad[:, k], 1e-300),
+                     lw=1.2, label=f"order {n:g}")
+    for m, f in zip(result.mode_index, result.natural_frequency_hz, strict=True):
+        if f <= fmax:
+            ax.axhline(f, color="0.6", lw=0.8, ls="--")
+            ax.text(rpm[0], f, f" mode {m}: {f:.1f} Hz", fontsize=7, va="bottom",
+                    color="0.3")
+    res = result.resonances()
+    if len(res):
+        ax.plot(res.speed_rpm, res.natural_frequency_hz, "ko", ms=4, label="resonance")
+    ax.set_ylim(0, fmax)
+    ax.set_ylabel("frequency (Hz)")
+    ax.set_title(title or f"Campbell chart, {result.engine}, {result.meta.get('model', '')}")
+    ax.legend(fontsize=7, loc="upper left")
+    ax.grid(True, lw=0.3)
+    ax2.set_xlabel("engine speed (rpm)")
+    ax2.set_ylabel(f"angle amplitude, element {result.element} (rad)")
+    ax2.grid(True, which="both", lw=0.3)
+    ax2.legend(fontsize=7)
+    return axes

@@ -1,0 +1,90 @@
+"""``dctvib sweep-speed`` and the nonlinear options: output formats and bad inputs."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+
+def test_sweep_speed_json(run_cli):
+    r = run_cli("sweep-speed", "--model", "dual", "--damper", "alt1", "--speed-range",
+                "90:110:5", "--format", "json")
+    assert r.code == 0, r.err
+    data = json.loads(r.out)
+    assert data["damper"] == "alt1" and data["element"] == "4"
+    assert data["method"] == "hbm-continuation" and data["harmonics"] >= 8
+    assert data["residual"] <= 1e-9
+    pts = data["points"]
+    assert pts[0]["speed_rad_s"] == 90.0 and pts[-1]["speed_rad_s"] == pytest.approx(110.0)
+    assert {"angle_p2p_rad", "velocity_p2p_rad_s", "acceleration_p2p_rad_s2", "stable"} <= set(
+        pts[0])
+    assert all(p["angle_p2p_rad"] > 0 for p in pts)
+    assert len(data["linear"]) == 5
+    # the nonlinear damper (softer below neutral) changes the response of element 4
+    assert pts[0]["angle_p2p_rad"] != pytest.approx(data["linear"][0]["angle_p2p_rad"],
+                                                    rel=1e-3)
+
+
+def test_sweep_speed_table_csv_and_plot(run_cli, tmp_path):
+    r = run_cli("sweep-speed", "--damper", "linear", "--speed-range", "80:120:5")
+    assert r.code == 0, r.err
+    assert "speed_rad_s" in r.out and "angle_p2p_rad" in r.out
+    r = run_cli("sweep-speed", "--damper", "alt2", "--speed-range", "95:105:3", "--format",
+                "csv", "--plot", tmp_path / "c.png")
+    assert r.code == 0, r.err
+    header = r.out.splitlines()[0].split(",")
+    assert header[:3] == ["point", "speed_rad_s", "angle_p2p_rad"]
+    assert (tmp_path / "c.png").stat().st_size > 1000
+
+
+def test_sweep_speed_damper_file(run_cli, tmp_path):
+    p = tmp_path / "d.toml"
+    p.write_text("stages = [4500.0, 3000.0]\nbreakpoints = [0.0]\nH1 = 5.0\nH2 = 5.0\n")
+    r = run_cli("sweep-speed", "--damper", p, "--speed-range", "95:105:3", "--format", "json")
+    assert r.code == 0, r.err
+    assert json.loads(r.out)["damper"] == "d"
+
+
+@pytest.mark.parametrize("text, needle", [
+    ("stages = [1.0, 2.0, 3.0]\nbreakpoints = [0.1, -0.1]\n", "breakpoints[1]"),
+    ("H1 = -2.0\n", "H1"),
+    ("stages = [4500.0, -10.0]\nbreakpoints = [0.0]\n", "stages[1]"),
+    ("bogus = 1\n", "bogus"),
+])
+def test_bad_damper_files_exit_2_one_line(run_cli, tmp_path, text, needle):
+    p = tmp_path / "bad.toml"
+    p.write_text(text)
+    r = run_cli("sweep-speed", "--damper", p, "--speed-range", "95:105:3")
+    assert r.code == 2
+    assert len(r.err_lines) == 1 and r.err_lines[0].startswith("dctvib: error:")
+    assert needle in r.err_lines[0]
+
+
+@pytest.mark.parametrize("args, needle", [
+    (("--damper", "alt7"), "--damper"),
+    (("--speed-range", "120:80"), "--speed-range"),
+    (("--speed-range", "0:80:4"), "--speed-range"),
+    (("--torque", "nan"), "--torque"),
+    (("--dof", "nothing"), "dof"),
+])
+def test_bad_options_exit_2_one_line(run_cli, args, needle):
+    base = {"--damper": "alt1", "--speed-range": "95:105:3"}
+    argv = ["sweep-speed"]
+    given = dict(zip(args[::2], args[1::2], strict=True))
+    for k, v in {**base, **given}.items():
+        argv += [k, v]
+    r = run_cli(*argv)
+    assert r.code == 2
+    assert len(r.err_lines) == 1 and needle in r.err_lines[0]
+
+
+def test_non_convergence_exit_2_one_line(run_cli, tmp_path):
+    """A hysteresis switching far too sharply for the harmonics allowed: the harmonic
+    count does not converge, reported as one line naming the speed and residual."""
+    p = tmp_path / "sharp.toml"
+    p.write_text("H1 = 10.0\nH2 = 10.0\nvelocity_smoothing = 1e-6\n")
+    r = run_cli("sweep-speed", "--damper", p, "--speed-range", "95:105:3")
+    assert r.code == 2
+    assert len(r.err_lines) == 1
+    assert "did not converge" in r.err_lines[0] and "rad/s" in r.err_lines[0]

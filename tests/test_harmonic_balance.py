@@ -1,0 +1,229 @@
+"""Periodic steady state by harmonic balance: against linear theory, time integration and
+closed forms (paper Eqs. 19-21)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from dctvib.analysis.harmonic_balance import periodic_response
+from dctvib.analysis.harmonic_balance.balance import evaluate_balance
+from dctvib.analysis.harmonic_balance.condensation import linear_part, nonlinear_system
+from dctvib.analysis.harmonic_balance.fourier import basis
+from dctvib.analysis.harmonic_balance.solver import forcing_for
+from dctvib.errors import ConvergenceError, InputError, SolverError
+from dctvib.excitation import engine
+from dctvib.excitation.engine import EngineModel, Harmonic
+from dctvib.model import TorsionalNetwork, assemble
+from dctvib.model.laws import CombinedLaw, CubicStiffness, Hysteresis, MultiStageStiffness
+from dctvib.parameters import operating_point
+from dctvib.presets import powertrain
+from dctvib.presets.dampers import DamperKind, damper, damper_system
+
+OP = operating_point()
+SPEED, TORQUE = OP["engine_speed_rad_s"], OP["mean_torque_nm"]
+
+
+def _system(model, kind, **kw):
+    pt = powertrain(model, grounded=True)
+    return pt, damper_system(pt, damper(kind, float(pt.parameters.values["K1"]), **kw))
+
+
+def _direct_linear(system, eng, torque, speed):
+    """(K - w^2 J + i w C) X = F per engine order, by np.linalg.solve; X[order, dof]."""
+    b = system.B[:, system.input_index("engine")]
+    out = []
+    for n, F in zip(eng.orders, eng.complex_amplitudes(torque), strict=True):
+        w = n * speed
+        Z = system.K - w ** 2 * system.J + 1j * w * system.C
+        out.append(np.linalg.solve(Z, b * (-1j * F)))  # Re(X e^{iwt}) convention
+    return np.array(out)
+
+
+@pytest.mark.parametrize("model", ["single", "dual"])
+def test_nonlinearities_off_equal_linear_solution(model):
+    """A law with every nonlinearity switched off (equal stages, zero hysteresis) gives the
+    linear frequency-domain solution to 1e-10."""
+    pt = powertrain(model, grounded=True)
+    K1 = float(pt.parameters.values["K1"])
+    law = CombinedLaw((MultiStageStiffness((K1, K1), (0.0,), 0.002), Hysteresis(0.0, 0.0)))
+    system = assemble(pt.network.with_coupling("K1", law=law), meta=pt.system.meta)
+    eng = engine("inline4")
+    res = periodic_response(system, eng, TORQUE, SPEED, method="hbm")
+    ref = _direct_linear(pt.system, eng, TORQUE, SPEED)
+    g = eng.fundamental_order()
+    for k, n in enumerate(eng.orders):
+        h = int(round(n / g))
+        np.testing.assert_allclose(res.angle_harmonics[:, h], ref[k], rtol=0,
+                                   atol=1e-10 * np.abs(ref).max())
+    others = np.delete(res.angle_harmonics, [int(round(n / g)) for n in eng.orders], axis=1)
+    assert np.abs(others).max() <= 1e-10 * np.abs(ref).max()
+    lin = periodic_response(pt.system, eng, TORQUE, SPEED)
+    np.testing.assert_allclose(res.angle_p2p_rad, lin.angle_p2p_rad, rtol=1e-10)
+    assert res.method == "hbm" and res.residual <= 1e-10 and res.stable
+
+
+def test_jacobian_is_exact():
+    """The AFT Jacobian equals finite differences of the residual."""
+    _, system = _system("single", "alt4")
+    ns = nonlinear_system(system)
+    w, forcing = forcing_for(engine("inline4"), TORQUE, SPEED)
+    H = 12
+    lp = linear_part(ns, w, H, forcing, derivative=True)
+    fb = basis(H)
+    rng = np.random.default_rng(3)
+    U = lp.U0 + 0.01 * rng.standard_normal(lp.U0.shape)
+    Phi, dPhi, dw, _ = evaluate_balance(ns, fb, lp, U, omega_derivative=True)
+    eps = 1e-7
+    fd = np.empty_like(dPhi)
+    for j in range(U.size):
+        dU = np.zeros(U.size)
+        dU[j] = eps
+        fd[:, j] = (evaluate_balance(ns, fb, lp, U + dU.reshape(U.shape), False)[0]
+                    - evaluate_balance(ns, fb, lp, U - dU.reshape(U.shape), False)[0]) / (2 * eps)
+    assert np.abs(dPhi - fd).max() <= 1e-6 * np.abs(fd).max()
+    dwe = 1e-4
+    lpp = linear_part(ns, w + dwe, H, forcing)
+    lpm = linear_part(ns, w - dwe, H, forcing)
+    fdw = (evaluate_balance(ns, fb, lpp, U, False)[0]
+           - evaluate_balance(ns, fb, lpm, U, False)[0]) / (2 * dwe)
+    assert np.abs(dw - fdw).max() <= 1e-5 * np.abs(fdw).max()
+
+
+def _duffing(k3=1.0, c=0.05):
+    net = (TorsionalNetwork(name="duffing").add_inertia("x", 1.0)
+           .couple("k", "x", None, stiffness=1.0, damping=c, law=CubicStiffness(1.0, k3))
+           .add_input("engine", "x"))
+    return assemble(net), EngineModel("unit", (Harmonic(1.0, 1.0),))
+
+
+@pytest.mark.parametrize("w", [0.6, 0.9, 1.1, 1.3, 2.0])
+def test_duffing_first_harmonic_frequency_amplitude_relation(w):
+    """HBM with one harmonic obeys the Duffing frequency-response relation
+    [(w0^2 - w^2 + 3/4 gamma a^2)^2 + (c w)^2] a^2 = F^2 (Nayfeh & Mook, Nonlinear
+    Oscillations, 1979, Sec. 4.1; unit inertia), whose c = 0, F = 0 limit is the
+    backbone w^2 = w0^2 + 3/4 gamma a^2."""
+    gamma, c, F = 0.5, 0.05, 0.1
+    system, eng = _duffing(gamma, c)
+    res = periodic_response(system, eng, F, w, harmonics=1)
+    a = abs(res.angle_harmonics[0, 1])
+    lhs = ((1.0 - w ** 2 + 0.75 * gamma * a ** 2) ** 2 + (c * w) ** 2) * a ** 2
+    assert lhs == pytest.approx(F ** 2, rel=1e-8)
+    assert res.harmonics == 1
+
+
+def test_duffing_converged_harmonics_against_time_integration():
+    system, eng = _duffing(1.0, 0.1)
+    hb = periodic_response(system, eng, 0.5, 1.4)
+    td = periodic_response(system, eng, 0.5, 1.4, method="time")
+    assert hb.harmonics >= 4 and hb.harmonic_change <= 1e-5
+    assert hb.angle_p2p_rad[0] == pytest.approx(td.angle_p2p_rad[0], rel=1e-6)
+    assert hb.acceleration_p2p_rad_s2[0] == pytest.approx(td.acceleration_p2p_rad_s2[0],
+                                                          rel=1e-5)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("model", ["single", "dual"])
+@pytest.mark.parametrize("kind", [k.value for k in DamperKind if k is not DamperKind.LINEAR])
+def test_hbm_equals_time_integration_at_operating_point(model, kind):
+    """Each alternative, both models, paper's operating point: HBM against the periodic
+    state by time integration (DOP853, shooting, successive periods agreeing) to 1e-4 in
+    element 4's peak-to-peak angle and acceleration."""
+    _, system = _system(model, kind)
+    hb = periodic_response(system, "inline4", TORQUE, SPEED, method="hbm")
+    td = periodic_response(system, "inline4", TORQUE, SPEED, method="time")
+    k = hb.dof("synchronizer")
+    assert td.method == "time" and td.residual <= 1e-8
+    assert hb.angle_p2p_rad[k] == pytest.approx(td.angle_p2p_rad[k], rel=1e-4)
+    assert hb.acceleration_p2p_rad_s2[k] == pytest.approx(td.acceleration_p2p_rad_s2[k],
+                                                          rel=1e-4)
+    assert hb.stable == td.stable
+
+
+def test_result_fields_units_and_dataframe():
+    _, system = _system("dual", "alt3")
+    res = periodic_response(system, "inline4", TORQUE, SPEED)
+    df = res.to_dataframe()
+    assert {"angle_p2p_rad", "velocity_p2p_rad_s", "acceleration_p2p_rad_s2", "method",
+            "harmonics", "residual", "stable"} <= set(df.columns)
+    assert np.all(np.isfinite(df.select_dtypes("number").to_numpy()))
+    t, q, v, a = res.time_history(256)
+    k = res.dof("4")
+    assert q[k].max() - q[k].min() == pytest.approx(res.angle_p2p_rad[k], rel=1e-3)
+    # a period of the engine's lowest common order: inline 4 -> order 2
+    assert res.period_s == pytest.approx(2 * np.pi / (2 * SPEED))
+    s, sd, T = res.coupling_history("K1")
+    assert s.shape == T.shape
+    tdf = res.time_dataframe(64)
+    assert "synchronizer_acceleration_rad_s2" in tdf.columns
+
+
+def test_mean_torque_winds_up_the_damper():
+    """With include_mean the static part of Eq. 15 deflects the damper: theta_1 - theta_2
+    = T0 / K1 for the linear spring."""
+    pt = powertrain("single", grounded=True)
+    K1 = float(pt.parameters.values["K1"])
+    law = CombinedLaw((MultiStageStiffness((K1, K1), (0.0,)), Hysteresis(0.0, 0.0)))
+    system = assemble(pt.network.with_coupling("K1", law=law))
+    res = periodic_response(system, "inline4", TORQUE, SPEED, include_mean=True)
+    K1 = float(pt.parameters.values["K1"])
+    assert -res.twist_harmonics[0, 0].real == pytest.approx(TORQUE / K1, rel=1e-6)
+
+
+def test_subharmonic_request_returns_same_orbit_when_none_exists():
+    _, system = _system("single", "alt1")
+    r1 = periodic_response(system, "inline4", TORQUE, SPEED, stability=False)
+    r2 = periodic_response(system, "inline4", TORQUE, SPEED, subharmonic=2, stability=False)
+    assert r2.base_frequency_rad_s == pytest.approx(r1.base_frequency_rad_s / 2)
+    assert r2.angle_p2p_rad[3] == pytest.approx(r1.angle_p2p_rad[3], rel=1e-6)
+
+
+def test_unconverged_raises_convergence_error_naming_speed_and_residual():
+    _, system = _system("single", "alt2", velocity_smoothing=1e-3)
+    with pytest.raises(ConvergenceError) as exc:
+        periodic_response(system, "inline4", TORQUE, SPEED, method="hbm", max_harmonics=16)
+    assert "100 rad/s" in str(exc.value) and exc.value.residual is not None
+    assert np.isfinite(exc.value.residual)
+
+
+def test_bad_inputs():
+    _, system = _system("single", "alt1")
+    with pytest.raises(InputError):
+        periodic_response(system, "inline4", TORQUE, 0.0)
+    with pytest.raises(InputError):
+        periodic_response(system, "inline4", TORQUE, SPEED, method="magic")
+    with pytest.raises(InputError):
+        periodic_response(system, "inline4", TORQUE, SPEED, subharmonic=0)
+    free = powertrain("single", grounded=False)
+    with pytest.raises(SolverError):
+        periodic_response(damper_system(free, damper("alt1", 4500.0)), "inline4", TORQUE,
+                          SPEED)
+
+
+def test_plots_return_axes():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from dctvib.plotting.nonlinear import plot_damper_law
+
+    _, system = _system("single", "alt4")
+    res = periodic_response(system, "inline4", TORQUE, SPEED, harmonics=32, htol=1.0)
+    axes = res.plot()
+    assert len(axes) == 3 and len(axes[0].lines) == 1
+    ax = plot_damper_law(damper("alt3", 4500.0).law, 0.05, label="alt3")
+    assert len(ax.lines) == 1
+    plt.close("all")
+
+
+def test_plain_time_integration_until_periods_agree():
+    """The plain (non-shooting) reference: integrate period after period until successive
+    periods agree; same periodic state as HBM."""
+    system, eng = _duffing(1.0, 0.2)
+    hb = periodic_response(system, eng, 0.3, 1.2)
+    td = periodic_response(system, eng, 0.3, 1.2, method="time", shooting=False, tol=1e-9)
+    assert td.meta["periods_integrated"] > 20
+    assert td.residual <= 1e-8
+    assert hb.angle_p2p_rad[0] == pytest.approx(td.angle_p2p_rad[0], rel=1e-6)
+    assert td.stable
