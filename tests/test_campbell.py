@@ -58,11 +58,12 @@ def test_amplitudes_equal_steady_state_and_peak_at_crossing():
             "angle_p2p_rad"} <= set(df.columns)
 
 
-def test_zero_speed_is_static():
+def test_zero_speed_is_rejected():
+    """At 0 rad/s the orders have no frequency: an amplitude there would be a static
+    deflection with zero peak-to-peak, so the sweep refuses it."""
     sys = powertrain("single", grounded=True).system
-    r = campbell(sys, "inline4", np.array([0.0, 50.0, 100.0]))
-    assert r.angle_p2p_rad[0] == 0.0
-    assert np.all(np.isfinite(r.angle_amplitude_rad))
+    with pytest.raises(ExcitationError, match="> 0"):
+        campbell(sys, "inline4", np.array([0.0, 50.0, 100.0]))
 
 
 def test_campbell_validation():

@@ -87,6 +87,36 @@ def test_failed_run_writes_no_file(run_cli, tmp_path):
     assert not out.exists() and os.listdir(tmp_path) == []
 
 
+@pytest.mark.parametrize("name", ["r.csv", "r.nc"])
+def test_write_failing_midway_leaves_nothing(run_cli, tmp_path, monkeypatch, name):
+    """The writer dies after writing part of the file: one error line, no file, no
+    temporary left, and an earlier file of that name is kept intact."""
+    from pathlib import Path
+
+    import xarray as xr
+
+    out = tmp_path / name
+    out.write_text("previous run")
+    real_write_text = Path.write_text
+
+    def half_then_fail(path, *args, **kwargs):
+        with open(path, "w") as fh:
+            fh.write("half a file")
+        raise OSError(28, "No space left on device", str(path))
+
+    def text_half_then_fail(self, *args, **kwargs):
+        if self.name.startswith(f".{name}"):
+            half_then_fail(self)
+        return real_write_text(self, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "write_text", text_half_then_fail)
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", lambda self, p, **kw: half_then_fail(p))
+    res = run_cli("simulate", "--speed", "100", "--duration", "0.05", "--out", out)
+    one_line_error(res, "No space left")
+    assert out.read_text() == "previous run"
+    assert os.listdir(tmp_path) == [name]
+
+
 def test_simulate_registered(run_cli):
     res = run_cli("--help")
     assert "simulate" in res.out

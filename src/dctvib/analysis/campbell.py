@@ -165,6 +165,9 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
         raise ExcitationError("a Campbell sweep needs a single system, not a batch",
                               field="batch_shape", value=system.batch_shape)
     spd = check_speeds(speeds, "speed_range").reshape(-1)
+    if spd[0] <= 0:
+        raise ExcitationError("engine speeds must be > 0 rad/s (at 0 the 'harmonics' are a "
+                              "static load)", field="speed_range", value=float(spd[0]))
     if spd.size < 2 or np.any(np.diff(spd) <= 0):
         raise ExcitationError("needs at least two strictly increasing speeds (rad/s)",
                               field="speed_range", value=spd[:4].tolist())

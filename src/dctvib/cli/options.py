@@ -15,6 +15,9 @@ __all__ = ["model_options", "format_option", "parse_sets", "parse_range", "FORMA
 
 FORMATS = ("table", "json", "csv")
 
+#: Most points a LOW:HIGH:N range may ask for (bounds memory: every point is a solve).
+MAX_RANGE_POINTS = 100_000
+
 
 def parse_sets(items: Iterable[str]) -> dict[str, float]:
     """Parse ``--set KEY=VALUE`` items into a dict of floats (SI units).
@@ -51,10 +54,12 @@ def parse_range(text: str, field: str = "--speed-range", default_n: int = 200) -
     except ValueError:
         raise InputError("LOW and HIGH must be numbers and N an integer", field=field,
                          value=text) from None
-    if not (math.isfinite(low) and math.isfinite(high)) or low >= high:
+    if not (math.isfinite(low) and math.isfinite(high)):
+        raise InputError("LOW and HIGH must be finite", field=field, value=text)
+    if low >= high:
         raise InputError("LOW must be smaller than HIGH", field=field, value=text)
-    if n < 2:
-        raise InputError("N must be at least 2", field=field, value=text)
+    if n < 2 or n > MAX_RANGE_POINTS:
+        raise InputError(f"N must be from 2 to {MAX_RANGE_POINTS}", field=field, value=text)
     return np.linspace(low, high, n)
 
 

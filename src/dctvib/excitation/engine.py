@@ -41,14 +41,23 @@ def check_speed(speed, field: str = "speed") -> float:
     return v
 
 
+#: Largest accepted torque magnitude, N m: far beyond any powertrain, small enough that
+#: harmonic amplitudes, responses and energies stay clear of floating-point overflow.
+MAX_TORQUE_NM = 1e9
+
+
 def check_torque(torque, field: str = "torque") -> float:
-    """Return a torque (N m) if finite, else raise ExcitationError."""
+    """Return a torque (N m) if finite and ``|torque| <= MAX_TORQUE_NM``, else raise
+    ExcitationError."""
     try:
         v = float(torque)
     except (TypeError, ValueError):
         raise ExcitationError("must be a number (N m)", field=field, value=torque) from None
     if not math.isfinite(v):
         raise ExcitationError("must be a finite torque in N m", field=field, value=torque)
+    if abs(v) > MAX_TORQUE_NM:
+        raise ExcitationError(f"must not exceed {MAX_TORQUE_NM:g} N m in magnitude",
+                              field=field, value=torque)
     return v
 
 

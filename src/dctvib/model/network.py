@@ -9,6 +9,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 
+import numpy as np
+
 from ..errors import ModelError
 from .components import Coupling, GearMesh, Inertia, TorqueInput
 
@@ -134,8 +136,12 @@ class TorsionalNetwork:
         """The coupling called ``name``."""
         return self.couplings[self._coupling_index(name)]
 
-    def components(self) -> list[list[str]]:
-        """Connected sub-systems (lists of node names); ground joins all it touches."""
+    def components(self, stiff_only: bool = False) -> list[list[str]]:
+        """Connected sub-systems (lists of node names); ground joins all it touches.
+
+        With ``stiff_only``, couplings whose stiffness is zero in every variant do not
+        join nodes (a damper alone does not hold two inertias together statically).
+        """
         parent = {n: n for n in self.node_names}
         parent["<ground>"] = "<ground>"
 
@@ -149,6 +155,8 @@ class TorsionalNetwork:
             parent[find(x)] = find(y)
 
         for c in self.couplings:
+            if stiff_only and not np.any(np.asarray(c.stiffness) != 0):
+                continue
             union(c.a, c.b if c.b is not None else "<ground>")
         for g in self.gears:
             union(g.node, g.reference)
@@ -158,9 +166,11 @@ class TorsionalNetwork:
         return list(groups.values())
 
     def free_components(self) -> list[list[str]]:
-        """Sub-systems with no path to ground; each has one rigid-body mode."""
-        grounded = {c.a for c in self.couplings if c.b is None}
-        return [g for g in self.components() if not grounded.intersection(g)]
+        """Sub-systems with no stiff path to ground; each has one rigid-body mode
+        (zero-stiffness couplings do not count as a path)."""
+        grounded = {c.a for c in self.couplings if c.b is None
+                    and np.any(np.asarray(c.stiffness) != 0)}
+        return [g for g in self.components(stiff_only=True) if not grounded.intersection(g)]
 
     def validate(self) -> None:
         """Raise :class:`ModelError` if the network cannot be assembled."""

@@ -100,7 +100,7 @@ def simulate(system: AssembledSystem, loads: Sequence[Load], duration: float, *,
              initial: str | InitialState = "steady", speed: float | None = None,
              t_start: float = 0.0, sample_interval: float | None = None,
              rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
-             method: str | Method = Method.AUTO, max_steps: int = 100_000_000,
+             method: str | Method = Method.AUTO, max_steps: int | None = None,
              n_chunks: int = 100,
              progress: Callable[[float, float], None] | None = None) -> TransientResult:
     """Simulate ``system`` under ``loads`` for ``duration`` seconds.
@@ -128,8 +128,10 @@ def simulate(system: AssembledSystem, loads: Sequence[Load], duration: float, *,
         Local error tolerances (atol in rad and rad/s).
     method : Method or str
         Integrator; ``auto`` picks numba-dop853 when possible.
-    max_steps : int
-        Limit on accepted steps.
+    max_steps : int, optional
+        Limit on accepted steps (default: 1e6 + 2e5 per simulated second for the
+        compiled integrator, 2e5 + 2e4 per second for the scipy methods, about 50 times
+        what the paper's powertrains need); reaching it raises SolverError.
     n_chunks : int
         The run is integrated in this many chunks; ``progress(t_done, duration)`` (s) is
         called after each.
@@ -183,6 +185,10 @@ def simulate(system: AssembledSystem, loads: Sequence[Load], duration: float, *,
     if method is Method.NUMBA_DOP853 and (not plan.compiled or dyn.has_laws):
         raise InputError("numba-dop853 needs compiled loads and no coupling laws; use "
                          "auto or a scipy method", field="method", value=method.value)
+    if max_steps is None:
+        base, per_s = (1_000_000, 200_000) if method is Method.NUMBA_DOP853 else (200_000,
+                                                                                  20_000)
+        max_steps = int(base + per_s * float(duration))
     wall = time.perf_counter()
     if method is Method.NUMBA_DOP853:
         Y, steps, rejected, nfev = _run_numba(dyn, y0, t_out, rtol, atol_vec, max_steps,
