@@ -88,3 +88,47 @@ def test_non_convergence_exit_2_one_line(run_cli, tmp_path):
     assert r.code == 2
     assert len(r.err_lines) == 1
     assert "did not converge" in r.err_lines[0] and "rad/s" in r.err_lines[0]
+
+
+def test_response_with_nonlinear_damper_json(run_cli):
+    r = run_cli("response", "--model", "single", "--speed", "100", "--damper", "alt4",
+                "--format", "json", "--points", "9")
+    assert r.code == 0, r.err
+    d = json.loads(r.out)
+    for key in ("model", "gear", "grounded", "parameter_set", "method", "engine",
+                "speed_rad_s", "mean_torque_nm", "fundamental_period_s", "orders", "dofs",
+                "time_s", "series", "harmonics", "residual", "stable"):
+        assert key in d
+    assert d["method"] == "hbm" and d["harmonics"] >= 8 and d["stable"] is True
+    assert d["residual"] <= 1e-9 and len(d["time_s"]) == 9
+    assert d["dofs"]["synchronizer"]["angle_p2p_rad"] == pytest.approx(0.0563113, rel=1e-4)
+
+
+def test_response_linear_damper_keeps_linear_path(run_cli):
+    r = run_cli("response", "--speed", "100", "--damper", "linear", "--format", "json")
+    assert r.code == 0, r.err
+    assert json.loads(r.out)["method"] == "linear"
+
+
+def test_response_method_time_matches_hbm(run_cli):
+    out = {}
+    for m in ("hbm", "time"):
+        r = run_cli("response", "--speed", "100", "--damper", "alt2", "--method", m,
+                    "--format", "json", "--points", "3")
+        assert r.code == 0, r.err
+        out[m] = json.loads(r.out)
+    assert out["time"]["method"] == "time"
+    a, b = (out[m]["dofs"]["synchronizer"]["acceleration_p2p_rad_s2"] for m in ("hbm", "time"))
+    assert a == pytest.approx(b, rel=1e-4)
+
+
+def test_response_bad_damper_exit_2(run_cli, tmp_path):
+    p = tmp_path / "bad.toml"
+    p.write_text("stages = [1.0, 2.0]\nbreakpoints = [0.0]\nH2 = -1.0\n")
+    r = run_cli("response", "--speed", "100", "--damper", p)
+    assert r.code == 2 and len(r.err_lines) == 1 and "H2" in r.err_lines[0]
+
+
+def test_response_nonlinear_needs_grounded_vehicle(run_cli):
+    r = run_cli("response", "--speed", "100", "--damper", "alt1", "--vehicle", "free")
+    assert r.code == 2 and len(r.err_lines) == 1 and "--vehicle" in r.err_lines[0]

@@ -167,6 +167,24 @@ class UndampedModalResult:
     shape: np.ndarray
     coords: dict = field(default_factory=dict)
     meta: dict = field(default_factory=dict)
+    labels: tuple[str, ...] = ()
+
+    def to_xarray(self):
+        """An xarray Dataset: ``frequency_hz`` (variant dims..., mode) and the
+        mass-normalised ``shape`` (variant dims..., dof, mode)."""
+        import xarray as xr
+
+        bdims = tuple(f"variant_{k}" for k in range(self.frequency_hz.ndim - 1))
+        ds = xr.Dataset(
+            {"frequency_hz": (bdims + ("mode",), self.frequency_hz),
+             "shape": (bdims + ("dof", "mode"), self.shape)},
+            coords={"mode": np.arange(1, self.frequency_hz.shape[-1] + 1),
+                    "dof": list(self.dofs)},
+            attrs={k: str(v) for k, v in self.meta.items()},
+        )
+        if self.labels:
+            ds = ds.assign_coords(element=("dof", list(self.labels)))
+        return ds
 
     def to_dataframe(self):
         """One row per (variant, mode) with ``frequency_hz``."""
@@ -355,4 +373,5 @@ def undamped_modes(system: AssembledSystem) -> UndampedModalResult:
     if system.n_rigid:
         zero[..., :system.n_rigid] |= w2[..., :system.n_rigid] <= 1e-8 * scale
     f = np.sqrt(np.where(zero, 0.0, np.clip(w2, 0.0, None))) / _TWO_PI
-    return UndampedModalResult(system.dofs, f, phi, dict(system.coords), dict(system.meta))
+    return UndampedModalResult(system.dofs, f, phi, dict(system.coords), dict(system.meta),
+                               system.labels)

@@ -98,6 +98,10 @@ class SteadyStateHistory:
         Oscillating engine torque of Eq. 19, N m.
     mean_torque_nm : ndarray, shape (...)
         Mean engine torque T_E0, N m.
+    couplings : tuple of str
+        Coupling names (K1 ... K5 for the presets).
+    coupling_torque_nm : ndarray, shape (..., P, nc)
+        Oscillating torque carried by each coupling, ``k twist + c twist_rate``, N m.
     """
 
     dofs: tuple[str, ...]
@@ -108,6 +112,8 @@ class SteadyStateHistory:
     engine_torque_nm: np.ndarray
     mean_torque_nm: np.ndarray
     meta: dict = field(default_factory=dict)
+    couplings: tuple[str, ...] = ()
+    coupling_torque_nm: np.ndarray | None = None
 
     @property
     def batch_shape(self) -> tuple[int, ...]:
@@ -122,6 +128,9 @@ class SteadyStateHistory:
             out[f"{d}_velocity_rad_s"] = self.velocity_rad_s[..., j]
             out[f"{d}_acceleration_rad_s2"] = self.acceleration_rad_s2[..., j]
         out["engine_torque_nm"] = self.engine_torque_nm
+        if self.coupling_torque_nm is not None:
+            for c, name in enumerate(self.couplings):
+                out[f"{name}_torque_nm"] = self.coupling_torque_nm[..., c]
         return out
 
     def to_dataframe(self):
@@ -149,8 +158,10 @@ class SteadyStateHistory:
              "angle_rad": (bd + ("time", "dof"), self.angle_rad),
              "velocity_rad_s": (bd + ("time", "dof"), self.velocity_rad_s),
              "acceleration_rad_s2": (bd + ("time", "dof"), self.acceleration_rad_s2),
-             "engine_torque_nm": (bd + ("time",), self.engine_torque_nm)},
-            coords={"dof": list(self.dofs)},
+             "engine_torque_nm": (bd + ("time",), self.engine_torque_nm),
+             **({"coupling_torque_nm": (bd + ("time", "coupling"), self.coupling_torque_nm)}
+                if self.coupling_torque_nm is not None else {})},
+            coords={"dof": list(self.dofs), "coupling": list(self.couplings)},
             attrs={k: str(v) for k, v in self.meta.items()})
 
 
@@ -334,6 +345,32 @@ class SteadyStateResult:
         """Peak-to-peak acceleration per DOF, rad/s^2, shape (..., n)."""
         return self.peak_to_peak("acceleration")
 
+    @cached_property
+    def coupling_torque_p2p_nm(self) -> np.ndarray:
+        """Peak-to-peak oscillating torque carried by each coupling, N m, shape (..., nc)."""
+        self._require_speed()
+        return peak_to_peak(self.coupling_torque_nm, self.omega_rad_s, self.period_s)
+
+    def coupling_dataframe(self):
+        """One row per (variant, coupling, order): ``torque_amplitude_nm``,
+        ``torque_phase_rad`` (sine convention) and the coupling's ``torque_p2p_nm``."""
+        import pandas as pd
+
+        nc, K = len(self.couplings), self.n_orders
+        cols = self._variant_columns()
+        nb = len(cols["variant"])
+        data = {k: np.repeat(v, nc * K) for k, v in cols.items()}
+        data["coupling"] = np.tile(np.repeat(np.array(self.couplings, dtype=object), K), nb)
+        data["order"] = np.broadcast_to(self.orders[..., None, :],
+                                        self.batch_shape + (nc, K)).reshape(-1)
+        z = np.swapaxes(self.coupling_torque_nm, -1, -2).reshape(-1)
+        data["torque_amplitude_nm"] = np.abs(z)
+        data["torque_phase_rad"] = np.where(np.abs(z) > 0, np.angle(z), 0.0)
+        data["torque_p2p_nm"] = np.repeat(self.coupling_torque_p2p_nm.reshape(-1), K)
+        keep = np.broadcast_to(self.order_mask[..., None, :],
+                               self.batch_shape + (nc, K)).reshape(-1)
+        return pd.DataFrame(data)[keep].reset_index(drop=True)
+
     # -- power balance --------------------------------------------------------------------
     def mean_input_power_w(self) -> np.ndarray:
         """Mean engine power over a period, ``sum_k Re(conj(b F_k) . i w_k X_k) / 2``, W."""
@@ -374,7 +411,9 @@ class SteadyStateResult:
             dofs=self.dofs, time_s=t, angle_rad=evaluate(X, w, t),
             velocity_rad_s=evaluate(self.velocity_rad_s, w, t),
             acceleration_rad_s2=evaluate(self.acceleration_rad_s2, w, t),
-            engine_torque_nm=torque, mean_torque_nm=self.mean_torque_nm, meta=dict(self.meta))
+            engine_torque_nm=torque, mean_torque_nm=self.mean_torque_nm, meta=dict(self.meta),
+            couplings=self.couplings,
+            coupling_torque_nm=evaluate(self.coupling_torque_nm, w, t))
 
     # -- selection and tables -------------------------------------------------------------
     def variant(self, index) -> SteadyStateResult:

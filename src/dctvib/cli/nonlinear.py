@@ -7,7 +7,7 @@ import click
 import numpy as np
 
 from ..analysis.harmonic_balance import periodic_response
-from ..analysis.harmonic_balance.fourier import evaluate
+from ..analysis.harmonic_balance.fourier import evaluate, samples
 from ..presets import powertrain
 from ..presets.dampers import DamperKind, damper, damper_system
 from .options import parse_sets
@@ -91,6 +91,7 @@ def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int =
         series[f"{d}_acceleration_rad_s2"] = evaluate(res.acceleration_harmonics[j], w * t)
     series["engine_torque_nm"] = eng.oscillating_torque(
         t, float(res.meta.get("mean_torque_nm", 0.0)), res.speed_rad_s)
+    couplings = _coupling_torques(pt.system, res, eng.orders, hs, w)
     sync = []
     if "synchronizer" in res.dofs:
         k = res.dofs.index("synchronizer")
@@ -103,6 +104,7 @@ def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int =
         "engine": eng.name, "speed_rad_s": float(res.speed_rad_s),
         "mean_torque_nm": float(res.meta.get("mean_torque_nm", 0.0)),
         "fundamental_period_s": float(res.period_s), "orders": orders, "dofs": dofs,
+        "couplings": couplings,
         "synchronizer_inertia_torque_amplitude_nm": sync, "time_s": t, "series": series,
         "harmonics": int(res.harmonics), "residual": float(res.residual),
         "stable": bool(res.stable), "damper": dmp.name,
@@ -111,13 +113,21 @@ def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int =
 
 
 def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque,
-                           revolutions, points, fmt, plot, damper_name, method):
+                           revolutions, points, fmt, plot, damper_name, method,
+                           vehicle: str = "grounded"):
     """``dctvib response --damper ... [--method ...]``: the periodic steady state with the
     damper's law, written as JSON (the linear response's keys plus method, harmonics,
-    residual, stable), CSV or a table, and optionally the figure of element 4."""
-    from ..errors import ExcitationError
+    residual, stable), CSV or a table, and optionally the figure of element 4.
+
+    Needs the grounded model (a free vehicle has no periodic steady state).
+    """
+    from ..errors import ExcitationError, InputError
     from ..excitation import check_speed, check_torque, engine
     from .output import emit_csv, emit_json, emit_table, save_figure
+
+    if vehicle != "grounded":
+        raise InputError("a nonlinear damper or --method time needs the grounded model "
+                         "(Eqs. 16-18)", field="--vehicle", value=vehicle)
 
     speed = check_speed(speed, "--speed")
     if speed <= 0:
@@ -154,3 +164,32 @@ def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque
     click.echo("\nPeak-to-peak over one period:")
     emit_table(df[["dof", "element", "angle_p2p_rad", "velocity_p2p_rad_s",
                    "acceleration_p2p_rad_s2"]])
+
+
+def _coupling_torques(system, res, orders, hs, w) -> dict:
+    """Torque carried by every coupling of a periodic solution, as in the linear JSON:
+    ``k twist + c twist_rate`` for linear couplings, ``law(twist, rate) + c twist_rate``
+    where a nonlinear law replaces the spring (N m). Peak-to-peak from samples of one
+    period (2048 or more points); per-order amplitudes and phases (sine convention) by FFT.
+    """
+    twist = system.D @ res.angle_harmonics  # (nc, H+1), Re sum X_h e^{i h tau}
+    H = twist.shape[-1] - 1
+    N = max(2048, 1 << int(np.ceil(np.log2(16 * (H + 1)))))
+    rate = 1j * np.arange(H + 1) * w * twist
+    s_tw, s_rt = samples(twist, N), samples(rate, N)
+    torque = system.k[:, None] * s_tw + system.c[:, None] * s_rt
+    for i, name in enumerate(res.couplings):
+        c = system.coupling_index(name)
+        torque[c] = res.laws[i].torque(s_tw[c], s_rt[c]) + system.c[c] * s_rt[c]
+    T = np.fft.rfft(torque, axis=-1) / N
+    T[:, 1:] *= 2.0
+    out = {}
+    for c, name in enumerate(system.couplings):
+        per = []
+        for n, h in zip(orders, hs, strict=True):
+            z = 1j * T[c, h] if h < T.shape[-1] else 0j  # Re(X e^{i t}) = Im(iX e^{i t})
+            per.append({"order": float(n), "torque_amplitude_nm": float(abs(z)),
+                        "torque_phase_rad": float(np.angle(z)) if abs(z) else 0.0})
+        out[name] = {"torque_p2p_nm": float(torque[c].max() - torque[c].min()),
+                     "orders": per}
+    return out

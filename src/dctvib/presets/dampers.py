@@ -195,6 +195,9 @@ def load_damper(path: str | Path, K1: float) -> Damper:
         if key in raw and not (isinstance(raw[key], int | float)
                                and not isinstance(raw[key], bool)):
             raise ParameterError("must be a number", field=key, value=raw[key])
+    for key in ("H1", "H2", "smoothing", "velocity_smoothing", "displacement_smoothing"):
+        if key in raw and raw[key] < 0:
+            raise ParameterError("must be >= 0", field=key, value=raw[key])
     stages = raw.get("stages", [K1])
     breaks = raw.get("breakpoints", [])
     smoothing = raw.get("smoothing", STIFFNESS_SMOOTHING_RAD if breaks else 0.0)

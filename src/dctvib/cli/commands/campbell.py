@@ -49,8 +49,10 @@ def campbell_payload(pt, result) -> dict:
 @click.option("--speed-range", "speed_range", required=True, metavar="LOW:HIGH[:N]",
               help="Engine speeds, rad/s: N (default 200) evenly spaced from LOW to HIGH.")
 @click.option("--dof", "dof", default="synchronizer", show_default=True,
-              type=click.Choice(["engine", "clutch", "gear", "synchronizer", "final_drive"]),
-              help="Degree of freedom whose response is swept (synchronizer = element 4).")
+              type=click.Choice(["engine", "clutch", "gear", "synchronizer", "final_drive",
+                                 "vehicle"]),
+              help="Degree of freedom whose response is swept (synchronizer = element 4; "
+                   "vehicle only with --vehicle free).")
 @torque_option
 @format_option()
 @plot_option

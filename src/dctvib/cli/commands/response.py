@@ -13,6 +13,7 @@ import click
 from ...analysis.steady_state import steady_state
 from ...excitation import ENGINES, check_speed, check_torque, engine
 from ...presets import powertrain
+from ..nonlinear import damper_option, method_option, run_nonlinear_response
 from ..options import format_option, model_options, parse_sets
 from ..output import emit_csv, emit_json, emit_table, save_figure
 
@@ -52,7 +53,8 @@ def excitation_options(f):
 
 def history_options(f):
     """--revolutions, --points (the time grid of the series)."""
-    f = click.option("--points", "points", type=click.IntRange(min=2), default=721,
+    f = click.option("--points", "points", type=click.IntRange(min=2, max=1_000_000),
+                     default=721,
                      show_default=True, help="Number of time points of the series.")(f)
     return click.option("--revolutions", "revolutions",
                         type=click.FloatRange(min=0.0, min_open=True), default=2.0,
@@ -138,6 +140,14 @@ def response_payload(pt, eng, result, history, method: str = "linear") -> dict:
         "fundamental_period_s": float(result.period_s),
         "orders": orders,
         "dofs": dofs,
+        "couplings": {
+            name: {"torque_p2p_nm": float(result.coupling_torque_p2p_nm[c]),
+                   "orders": [{"order": float(result.orders[k]),
+                               "torque_amplitude_nm":
+                                   float(abs(result.coupling_torque_nm[k, c])),
+                               "torque_phase_rad": _phase(result.coupling_torque_nm[k, c])}
+                              for k in range(result.n_orders) if mask[k]]}
+            for c, name in enumerate(result.couplings)},
         "synchronizer_inertia_torque_amplitude_nm": [
             float(abs(v)) for v, m in zip(result.synchronizer_inertia_torque_nm, mask,
                                           strict=True) if m]
@@ -210,14 +220,20 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
 @history_options
 @format_option()
 @plot_option
+@damper_option()
+@method_option
 def response(model, params, gear, sets, vehicle, engine_name, speed, torque, revolutions,
-             points, fmt, plot):
+             points, fmt, plot, damper_name, method):
     """Steady-state response to the engine harmonics (Eqs. 15, 19).
 
     By default uses the paper's simplified model: the vehicle is grounded (Eqs. 16-18)
     and only the oscillating engine torque drives it (Eq. 19). Linear superposition of
     one exact harmonic solution per engine order. SI units: rad, rad/s, rad/s^2, N m.
     """
+    if damper_name != "linear" or method == "time":  # nonlinear damper: periodic state
+        run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque,
+                               revolutions, points, fmt, plot, damper_name, method, vehicle)
+        return
     pt, eng, result = build_linear(model, params, gear, sets, engine_name, speed, torque,
                                    vehicle)
     emit_result(pt, eng, result, revolutions, points, fmt, plot)

@@ -1,0 +1,31 @@
+"""Output forms of the modal results: xarray, DataFrame, variants of a batch."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dctvib import modal_analysis, powertrain, undamped_modes
+
+
+def test_undamped_to_xarray_is_mass_normalised():
+    system = powertrain("dual").system
+    ds = undamped_modes(system).to_xarray()
+    assert list(ds.element.values) == ["1", "2", "3B", "4", "5B", "6"]
+    phi = ds.shape.values
+    np.testing.assert_allclose(phi.T @ system.J @ phi, np.eye(6), atol=1e-10)
+    assert ds.frequency_hz.values[0] == 0.0  # the rigid-body mode, exactly
+
+
+def test_damped_xarray_and_dataframe_carry_batch_coordinates():
+    ratios = np.array([3.9, 1.0, 0.69])
+    res = modal_analysis(powertrain("single", grounded=True,
+                                    overrides={"i1": ratios}).system)
+    df = res.to_dataframe()
+    assert list(df.columns[:3]) == ["variant", "i1", "mode"]
+    assert len(df) == 3 * 5
+    np.testing.assert_array_equal(df.i1.to_numpy().reshape(3, 5)[:, 0], ratios)
+    ds = res.to_xarray()
+    np.testing.assert_array_equal(ds.i1.values, ratios)
+    one = res.variant(1)
+    single = modal_analysis(powertrain("single", grounded=True).system)
+    np.testing.assert_allclose(one.frequency_hz, single.frequency_hz, rtol=1e-12)
