@@ -123,7 +123,7 @@ def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque
     """
     from ..errors import ExcitationError, InputError
     from ..excitation import check_speed, check_torque, engine
-    from .output import emit_csv, emit_json, emit_table, save_figure
+    from .output import emit_csv, emit_json, emit_table, plot_to_file
 
     if vehicle != "grounded":
         raise InputError("a nonlinear damper or --method time needs the grounded model "
@@ -138,17 +138,7 @@ def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque
     pt, dmp, system = build_damped(model, params, gear, sets, damper_name)
     res = solve_nonlinear(system, eng, speed, torque, method)
     if plot:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        axes = res.plot(dof="synchronizer")
-        fig = axes[0].figure
-        try:
-            save_figure(fig, plot)
-        finally:
-            plt.close(fig)
+        plot_to_file(lambda: res.plot(dof="synchronizer"), plot)
     if fmt == "json":
         emit_json(nonlinear_payload(pt, eng, dmp, res, revolutions, points))
         return

@@ -3,17 +3,16 @@
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import click
 import numpy as np
 
 from ..errors import InputError
+from ..files import atomic_write
 
 __all__ = ["emit_json", "emit_table", "emit_csv", "to_jsonable", "atomic_write_bytes",
-           "save_figure"]
+           "save_figure", "plot_to_file"]
 
 
 def to_jsonable(obj):
@@ -50,45 +49,33 @@ def emit_table(df, floatfmt: str = "{:.6g}") -> None:
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> None:
     """Write ``data`` to ``path`` through a temporary file and a rename."""
-    path = Path(path)
-    if path.parent and not path.parent.exists():
-        raise InputError("directory does not exist", field="output", value=str(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        _default_mode(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    atomic_write(path, lambda tmp: Path(tmp).write_bytes(data), field="output")
 
 
 def save_figure(fig, path: str | Path) -> None:
     """Save a matplotlib figure atomically (format from the file extension)."""
     path = Path(path)
-    if path.parent and not path.parent.exists():
-        raise InputError("directory does not exist", field="--plot", value=str(path))
     suffix = path.suffix.lower().lstrip(".") or "png"
     if suffix not in ("png", "pdf", "svg"):
         raise InputError("plot file must end in .png, .pdf or .svg", field="--plot",
                          value=str(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix,
-                               dir=path.parent or ".")
-    os.close(fd)
+    atomic_write(path, lambda tmp: fig.savefig(tmp, format=suffix, dpi=120,
+                                               bbox_inches="tight"), field="--plot")
+
+
+def plot_to_file(draw, path: str | Path, title: str | None = None) -> None:
+    """Run ``draw()`` (returning an Axes or a sequence of them) on the Agg backend, set
+    ``title`` on the first Axes, save the figure atomically to ``path`` and close it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    axes = draw()
+    first = axes if hasattr(axes, "figure") else np.ravel(axes)[0]
+    if title:
+        first.set_title(title)
     try:
-        fig.savefig(tmp, format=suffix, dpi=120, bbox_inches="tight")
-        _default_mode(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _default_mode(path: str) -> None:
-    """Give a temporary file the permissions a plain ``open`` would (0666 minus umask)."""
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(path, 0o666 & ~umask)
+        save_figure(first.figure, path)
+    finally:
+        plt.close(first.figure)

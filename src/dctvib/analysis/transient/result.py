@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ...errors import InputError
+from ...files import atomic_write
 
 __all__ = ["TransientResult", "SolverStats"]
 
@@ -198,12 +197,12 @@ class TransientResult:
     def to_csv(self, path: str | Path) -> Path:
         """Write :meth:`to_dataframe` as CSV, atomically (temporary file + rename)."""
         text = self.to_dataframe().to_csv(index=False, float_format="%.10g")
-        return _atomic(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+        return atomic_write(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
 
     def to_netcdf(self, path: str | Path) -> Path:
         """Write :meth:`to_xarray` as netCDF 3 (scipy engine), atomically."""
         ds = self.to_xarray()
-        return _atomic(path, lambda tmp: ds.to_netcdf(tmp, engine="scipy"))
+        return atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="scipy"))
 
     def plot(self, axes=None, dofs=("engine", "synchronizer", "vehicle"),
              oscillation="synchronizer"):
@@ -221,18 +220,3 @@ def _attr(v):
     return str(v)
 
 
-def _atomic(path, write) -> Path:
-    path = Path(path)
-    parent = path.parent if str(path.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError("directory does not exist", field="output", value=str(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=parent)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path

@@ -8,7 +8,7 @@ from ...analysis.campbell import campbell as campbell_sweep
 from ...excitation import check_torque
 from ...presets import powertrain
 from ..options import format_option, model_options, parse_range, parse_sets
-from ..output import emit_csv, emit_json, emit_table, save_figure
+from ..output import emit_csv, emit_json, emit_table, plot_to_file
 from .response import engine_option, load_engine, plot_option, torque_option, vehicle_option
 
 __all__ = ["campbell", "campbell_payload"]
@@ -70,17 +70,7 @@ def campbell(model, params, gear, sets, vehicle, engine_name, speed_range, dof, 
                     overrides=parse_sets(sets))
     result = campbell_sweep(pt.system, eng, speeds, torque, dof=dof)
     if plot:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        axes = result.plot()
-        fig = axes[0].figure
-        try:
-            save_figure(fig, plot)
-        finally:
-            plt.close(fig)
+        plot_to_file(result.plot, plot)
     if fmt == "json":
         emit_json(campbell_payload(pt, result))
         return

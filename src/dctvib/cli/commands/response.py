@@ -15,7 +15,7 @@ from ...excitation import ENGINES, check_speed, check_torque, engine
 from ...presets import powertrain
 from ..nonlinear import damper_option, method_option, run_nonlinear_response
 from ..options import format_option, model_options, parse_sets
-from ..output import emit_csv, emit_json, emit_table, save_figure
+from ..output import emit_csv, emit_json, emit_table, plot_to_file
 
 __all__ = ["response", "excitation_options", "history_options", "engine_option",
            "torque_option", "vehicle_option", "plot_option", "build_linear",
@@ -177,22 +177,12 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
     """Write the result in ``fmt`` and, with ``plot``, the figure of element 4."""
     history = result.time_history(revolutions, points)
     if plot:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
         dof = "synchronizer" if "synchronizer" in result.dofs else result.dofs[-1]
-        axes = result.plot(dof=dof, revolutions=revolutions, points=points)
-        axes[0].set_title(f"{pt.transmission.value} lay-shaft, {eng.name}, "
-                          f"{float(result.speed_rad_s):g} rad/s, "
-                          f"{float(result.mean_torque_nm):g} N m: element "
-                          f"{result.labels[result.dof_index(dof)]}")
-        fig = axes[0].figure
-        try:
-            save_figure(fig, plot)
-        finally:
-            plt.close(fig)
+        plot_to_file(lambda: result.plot(dof=dof, revolutions=revolutions, points=points),
+                     plot, title=f"{pt.transmission.value} lay-shaft, {eng.name}, "
+                                 f"{float(result.speed_rad_s):g} rad/s, "
+                                 f"{float(result.mean_torque_nm):g} N m: element "
+                                 f"{result.labels[result.dof_index(dof)]}")
     if fmt == "json":
         emit_json(response_payload(pt, eng, result, history, method))
         return

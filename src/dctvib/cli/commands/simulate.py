@@ -14,7 +14,7 @@ from ...errors import InputError
 from ...excitation import ENGINES, check_incline, engine
 from ...presets import powertrain
 from ..options import format_option, model_options, parse_sets
-from ..output import emit_json, emit_table, save_figure
+from ..output import emit_json, emit_table, plot_to_file
 
 __all__ = ["simulate_cmd", "simulate_payload"]
 
@@ -132,14 +132,7 @@ def simulate_cmd(model, params, gear, sets, engine_name, torque, speed, duration
         else:
             result.to_netcdf(out_path)
     if plot_path is not None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        axes = result.plot()
-        save_figure(axes[0].figure, plot_path)
-        plt.close(axes[0].figure)
+        plot_to_file(result.plot, plot_path)
     payload = simulate_payload(pt, result, eng, speed, incline_used)
     if fmt == "json":
         emit_json(payload)

@@ -11,7 +11,7 @@ from ...analysis.design_sweep import DesignSpace, Dimension, Sampling, design_sw
 from ...errors import InputError
 from ...parameters import DEFAULT_SET
 from ..options import format_option, parse_range, parse_sets
-from ..output import atomic_write_bytes, emit_json, emit_table, save_figure
+from ..output import atomic_write_bytes, emit_json, emit_table, plot_to_file
 from .response import engine_option, torque_option
 
 
@@ -102,11 +102,7 @@ def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name,
         else:
             atomic_write_bytes(out, result.to_xarray().to_netcdf())
     if plot:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        axes = result.plot(metric)
-        save_figure(axes[0].figure, plot)
+        plot_to_file(lambda: result.plot(metric), plot)
     if fmt == "json":
         df = result.to_dataframe()
         emit_json({"meta": result.meta, "n_designs": result.n_designs, "metric": metric,

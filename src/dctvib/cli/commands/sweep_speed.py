@@ -14,7 +14,7 @@ from ...excitation import engine
 from ...excitation.engine import check_torque
 from ..nonlinear import build_damped, damper_option
 from ..options import format_option, model_options, parse_range
-from ..output import emit_csv, emit_json, emit_table, save_figure
+from ..output import emit_csv, emit_json, emit_table, plot_to_file
 
 __all__ = ["sweep_speed", "sweep_payload"]
 
@@ -89,18 +89,9 @@ def sweep_speed(model, params, gear, sets, engine_name, torque, damper_name, spe
                          include_mean=include_mean, subharmonic=subharmonic)
     res.dof(dof)
     if plot:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        ax = res.plot(dof=dof)
-        ax.set_title(f"{pt.transmission.value} lay-shaft, {eng.name}, {torque:g} N m, "
-                     f"damper {dmp.name}")
-        try:
-            save_figure(ax.figure, plot)
-        finally:
-            plt.close(ax.figure)
+        plot_to_file(lambda: res.plot(dof=dof), plot,
+                     title=f"{pt.transmission.value} lay-shaft, {eng.name}, {torque:g} N m, "
+                           f"damper {dmp.name}")
     if fmt == "json":
         emit_json(sweep_payload(pt, eng, dmp, res, dof, torque))
         return
