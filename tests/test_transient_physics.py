@@ -49,10 +49,12 @@ def test_energy_conserved_undamped_unloaded(single):
     r = simulate(s, [], 10.0, initial=given(s, q0, v0), sample_interval=1e-3, rtol=1e-12,
                  atol=1e-12)
     e = total_energy(r)
+    # the same quadratic forms of the same start state (kinetic energy dominates, no
+    # cancellation): a few ulp per term, 1e-14 relative is ~45 ulp
     assert abs(e[0] - (0.5 * v0 @ s.J @ v0 + 0.5 * q0 @ s.K @ q0)) <= 1e-14 * e[0]
     drift = np.max(np.abs(e - e[0])) / e[0]
     assert drift <= 1e-8, drift
-    assert np.all(r.dissipated_j == 0.0)
+    assert np.all(r.dissipated_j == 0.0)  # exact: C = 0, every dissipation term is 0 * v^2
     # the vibration really happened: the strain energy swings by a large fraction
     assert np.ptp(r.strain_energy_j) > 0.1 * e[0]
 
@@ -133,7 +135,10 @@ def test_pre_wound_steady_state_stays_steady(single, balanced):
     rotation: speeds and coupling torques stay constant."""
     loads = powertrain_loads(single, QUIET, 100.0, 100.0, incline=balanced)
     r = simulate(single.system, loads, 2.0, sample_interval=1e-3)
-    assert r.speed_rad_s[0, 0] == 100.0
+    # the start speed is the operating speed passed through the rigid-mode coordinate
+    # transform (a few floating-point operations), so it equals 100 rad/s to a few ulps,
+    # not bit for bit (99.99999999999997 seen with numpy 2.4): 1e-12 relative is ~4500 ulp
+    assert r.speed_rad_s[0, 0] == pytest.approx(100.0, rel=1e-12, abs=0.0)
     assert np.max(np.abs(r.speed_rad_s - r.speed_rad_s[0])) <= 1e-8 * 100
     torque = r.coupling_torque_nm
     assert np.max(np.abs(torque - torque[0])) <= 1e-7 * 440

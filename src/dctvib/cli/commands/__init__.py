@@ -1,6 +1,7 @@
 """The subcommands of ``dctvib``; each module holds one command."""
 
 from .campbell import campbell
+from .engage import engage, engage_map
 from .modal import modal
 from .models import models
 from .reproduce import reproduce
@@ -9,6 +10,7 @@ from .simulate import simulate_cmd
 from .sweep import sweep
 from .sweep_speed import sweep_speed
 
-COMMANDS = [models, modal, response, campbell, reproduce, simulate_cmd, sweep, sweep_speed]
+COMMANDS = [models, modal, response, campbell, reproduce, simulate_cmd, sweep, sweep_speed,
+            engage, engage_map]
 
 __all__ = ["COMMANDS"]

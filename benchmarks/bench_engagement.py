@@ -1,0 +1,305 @@
+"""Synchronizer engagement: compiled event-driven DOP853 kernel vs SciPy, and a 10 000-sample
+Monte Carlo.
+
+Case (the defaults of ``prepare`` / ``dctvib engage``): the paper's single lay-shaft
+powertrain in fourth gear engaging fifth, inline-4 harmonics on, 100 rad/s, T_E0 = 100 N m,
+the default synchronizer set, crank angle 0, dog offset a quarter pitch.
+
+1. One engagement, summary only.
+
+   - fast: ``integrate.run_one(setup, None)`` (the numba kernel ``kernel.run``), best of
+     ``FAST_REPEATS``. A warm-up call compiles the kernel or loads it from numba's cache;
+     that time is reported separately and not counted.
+   - baseline: the same model at the same tolerances (``integrate.tolerances``) with
+     ``scipy.integrate.solve_ivp(method="DOP853")``: a Python loop over phases, one
+     ``solve_ivp`` call per phase with the 4 event slots of the phase as terminal events
+     (direction +1); the right-hand side, the event functions, the phase transitions and
+     the constraint operator are the kernel's own numba helpers (``_deriv``, ``_events``,
+     ``_transition``, ``_operator``), called from Python. Best of ``BASE_REPEATS`` after
+     one warm-up run. SciPy's error norm is the RMS over all 26 states including the 8
+     energy accumulators (atol 1 J), which the kernel leaves out of its norm, so the
+     baseline is if anything slightly looser than the kernel.
+   - check: sync time, completion time and sync friction work of the baseline against the
+     kernel (relative differences printed; both must be within ``AGREE``).
+
+2. ``monte_carlo(setup, 10 000, seed=0, compare=False)``: wall time against the issue's
+   60 s budget (the "baseline" of this row is that budget, not a measurement). A small
+   Monte Carlo first compiles or loads the parallel batch kernel (not counted). The wall
+   time is then split into its parts with manual timers: building the 10 000 setups with
+   ``setup.at(...)`` in Python, stacking them, the compiled ``prange`` batch
+   (``integrate._batch``) and the summary statistics.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+REQUIRED_SINGLE = 20
+MC_SAMPLES = 10_000
+MC_BUDGET_S = 60.0
+FAST_REPEATS = 50
+BASE_REPEATS = 5
+AGREE = 1e-5
+MAX_PHASE_SEGMENTS = 1000
+
+
+def _setup():
+    from dctvib.analysis.engagement import prepare
+
+    return prepare("single", 4, "inline4", 100.0, 100.0)
+
+
+def _scipy_engagement(setup):
+    """One engagement with ``solve_ivp`` (DOP853) between events; returns ``(sm, y, nfev)``."""
+    from scipy.integrate import solve_ivp
+
+    from dctvib.analysis.engagement import integrate
+    from dctvib.analysis.engagement import kernel as kn
+
+    rtol, atol = integrate.tolerances(setup)
+    n, i4 = setup.n, int(setup.i4)
+    N = n + 3
+    NY = 2 * N + kn.N_ACC
+    pr, Minv, J, K, C = setup.pr, setup.Minv, setup.J, setup.K, setup.C
+    ge, gv, orders, amps, phases = setup.ge, setup.gv, setup.orders, setup.amps, setup.phases
+    at, af = setup.actuator.time_s, setup.actuator.force_n
+    tlim = float(pr[kn.P["tlim"]])
+    # work arrays exactly as kernel.run sets them up
+    A = np.zeros((3, N))
+    Bm = np.zeros((3, N))
+    MB = np.zeros((N, 3))
+    R = np.zeros((3, N))
+    Sinv = np.zeros((3, 3))
+    lam = np.zeros(3)
+    diag = np.zeros(kn.N_DIAG)
+    fs = np.zeros(N)
+    md = np.zeros(6, dtype=np.int64)
+    md[2] = md[3] = md[4] = 1
+    g = np.zeros(4)
+    fy = np.zeros(NY)
+    sm = np.zeros(kn.N_SUM)
+    sm[5] = 1e300
+    for k in (0, 2, 7, 9, 11, 16, 27):
+        sm[k] = -1.0
+    y = setup.y0.copy()
+    nfev = 0
+
+    def fun(t, yy):
+        nonlocal nfev
+        nfev += 1
+        out = np.empty(NY)
+        kn._deriv(t, yy, out, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases,
+                  at, af, MB, R, fs, n, i4)
+        return out
+
+    def g_at(t, yy, out):
+        """Event values at (t, y): lam and diag need the derivative at that state."""
+        kn._deriv(t, yy, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases,
+                  at, af, MB, R, fs, n, i4)
+        kn._events(yy, lam, diag, md, pr, n, i4, out)
+        return out
+
+    cache = {"t": None, "y": None, "g": np.zeros(4)}
+    offset = np.zeros(4)
+
+    def g_cached(t, yy):
+        # solve_ivp calls the 4 event functions at the same (t, y) one after the other
+        if cache["t"] != t or not np.array_equal(cache["y"], yy):
+            g_at(t, yy, cache["g"])
+            cache["t"], cache["y"] = t, yy.copy()
+        return cache["g"]
+
+    def make_event(k):
+        def ev(t, yy):
+            return g_cached(t, yy)[k] - offset[k]
+
+        ev.terminal = True
+        ev.direction = 1.0
+        return ev
+
+    events = [make_event(k) for k in range(4)]
+
+    def transition(k, t):
+        kn._transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, diag, sm,
+                       fs, C, ge, gv, orders, amps, phases, at, af, fy)
+
+    kn._operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
+    sm[17] += kn._project(y, md, A, MB, Sinv, J, K, pr, n)
+    sm[18] = kn._energy(y, J, K, pr, n)
+    t = 0.0
+    for _seg in range(MAX_PHASE_SEGMENTS):
+        # immediate transitions at the current state (entry conditions), as kernel.run
+        g_at(t, y, g)
+        for _rep in range(12):
+            fired = next((k for k in range(4) if g[k] > 1e-9), -1)
+            if fired < 0:
+                break
+            transition(fired, t)
+            if md[0] == kn.COMPLETE:
+                break
+            g_at(t, y, g)
+        if md[0] == kn.COMPLETE:
+            break
+        # the kernel treats |g| <= 1e-12 at a phase start as exactly 0
+        offset[:] = np.where((g > 0.0) & (g <= 1e-12), g, 0.0)
+        cache["t"] = None
+        sol = solve_ivp(fun, (t, tlim), y, method="DOP853", rtol=rtol, atol=atol,
+                        events=events)
+        if sol.status != 1:
+            raise RuntimeError(f"baseline: no event before t = {sol.t[-1]:.4g} s in phase "
+                               f"{int(md[0])} ({sol.message})")
+        k = next(k for k in range(4) if len(sol.t_events[k]))
+        t = float(sol.t_events[k][0])
+        y[:] = sol.y_events[k][0]
+        g_at(t, y, g)  # lam, diag and fy at the event state, as the kernel does
+        transition(k, t)
+        sm[21] += 1
+        if md[0] == kn.COMPLETE:
+            break
+    else:
+        raise RuntimeError("baseline: too many phase segments")
+    sm[19] = kn._energy(y, J, K, pr, n)
+    sm[26] = t
+    return sm, y, nfev
+
+
+def _quantities(sm):
+    from dctvib.analysis.engagement.kernel import S
+
+    return {"sync time": sm[S["t_sync"]] - sm[S["t_contact"]],
+            "completion time": sm[S["t_done"]],
+            "sync friction work": sm[S["w_sync"]] - sm[S["w_contact"]]}
+
+
+def _best(f, repeats):
+    times, out = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = f()
+        times.append(time.perf_counter() - t0)
+    return min(times), out
+
+
+def _single(setup):
+    from dctvib.analysis.engagement import engagement, integrate
+    from dctvib.analysis.engagement.kernel import S
+
+    t0 = time.perf_counter()
+    integrate.run_one(setup, None)  # warm-up: compile or load the numba kernel
+    compile_s = time.perf_counter() - t0
+    fast_s, res = _best(lambda: integrate.run_one(setup, None), FAST_REPEATS)
+    status, sm = res[0], res[1]
+    if status != 0:
+        raise RuntimeError(f"kernel status {status}")
+    api_s, _ = _best(lambda: engagement(setup=setup, compare=False, sample_interval=None),
+                     FAST_REPEATS)
+
+    t0 = time.perf_counter()
+    _scipy_engagement(setup)  # warm-up: numba dispatch for SciPy's array layouts
+    base_warm_s = time.perf_counter() - t0
+    base_s, (sm_b, _yb, nfev) = _best(lambda: _scipy_engagement(setup), BASE_REPEATS)
+
+    qk, qb = _quantities(sm), _quantities(sm_b)
+    rel = {k: abs(qb[k] / qk[k] - 1.0) for k in qk}
+    ok = max(rel.values()) <= AGREE
+    print("engagement, one (defaults): kernel vs SciPy solve_ivp DOP853 + events")
+    print(f"  {'quantity':<20} {'kernel':>16} {'SciPy baseline':>16} {'rel. diff':>10}")
+    units = {"sync time": "s", "completion time": "s", "sync friction work": "J"}
+    for k in qk:
+        print(f"  {k + ' (' + units[k] + ')':<20} {qk[k]:>16.10g} {qb[k]:>16.10g} "
+              f"{rel[k]:>10.2e}")
+    print(f"  kernel {fast_s * 1e3:.3f} ms (best of {FAST_REPEATS}; {int(sm[S['steps']])} "
+          f"steps, {int(sm[S['n_events']])} events), engagement() {api_s * 1e3:.3f} ms, "
+          f"SciPy {base_s * 1e3:.1f} ms (best of {BASE_REPEATS}; {nfev} RHS calls), "
+          f"ratio {base_s / fast_s:.0f}x")
+    extra = ("relative differences baseline vs kernel: "
+             + ", ".join(f"{k} {v:.1e}" for k, v in rel.items())
+             + f" (all <= {AGREE:g}: {'yes' if ok else 'NO'}); both best of repeats "
+             f"(kernel {FAST_REPEATS}, SciPy {BASE_REPEATS}); "
+             f"rtol {integrate.tolerances(setup)[0]:g}; "
+             f"public engagement(compare=False, sample_interval=None) {api_s * 1e3:.3f} ms; "
+             f"numba warm-up (compile or cache load) {compile_s:.2f} s, excluded; "
+             f"SciPy warm-up {base_warm_s:.2f} s, excluded")
+    row = {"name": "engagement, one (single lay-shaft, gear 4, inline 4, 100 rad/s, 100 N m):"
+                   " numba event-driven DOP853 vs SciPy solve_ivp DOP853 + events",
+           "fast_s": fast_s if ok else float("inf"), "baseline_s": base_s,
+           "required_ratio": REQUIRED_SINGLE, "extra": extra}
+    return row, base_s
+
+
+def _monte_carlo(setup, base_single_s):
+    from dctvib.analysis.engagement import integrate, monte_carlo
+    from dctvib.analysis.engagement import run as er
+
+    t0 = time.perf_counter()
+    monte_carlo(setup, 8, seed=1, compare=False)  # warm-up: compile or load the batch
+    compile_s = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    mc = monte_carlo(setup, MC_SAMPLES, seed=0, compare=False)
+    wall_s = time.perf_counter() - t0
+
+    # the same work, part by part (as run._mc_stats and integrate.run_batch do it)
+    parts = {}
+    t0 = time.perf_counter()
+    theta, psi = er._samples(setup, MC_SAMPLES, 0)
+    parts["random samples"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    setups = [setup.at(a, b) for a, b in zip(theta, psi, strict=True)]
+    parts["setup.at() x 10 000 (Python)"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    base = setups[0]
+    rtol, atol = integrate.tolerances(base)
+    Y0 = np.stack([s.y0 for s in setups])
+    PR = np.stack([s.pr for s in setups])
+    PH = np.stack([s.phases for s in setups])
+    SM = np.zeros((len(setups), integrate.N_SUM))
+    parts["np.stack of the inputs"] = time.perf_counter() - t0
+    c0, t0 = time.process_time(), time.perf_counter()
+    integrate._batch(Y0, PR, PH, base.Minv, base.J, base.K, base.C, base.ge, base.gv,
+                     base.orders, base.amps, base.actuator.time_s, base.actuator.force_n,
+                     base.i4, rtol, atol, SM)
+    parts["compiled batch (prange)"] = time.perf_counter() - t0
+    batch_cpu_s = time.process_time() - c0
+    cores = batch_cpu_s / parts["compiled batch (prange)"]
+    t0 = time.perf_counter()
+    er.summarize(SM, setup)
+    parts["summary statistics"] = time.perf_counter() - t0
+    total = sum(parts.values())
+    ref = mc.samples
+    same = np.allclose(SM[:, 2] - SM[:, 0], ref["sync_time_s"].to_numpy(), rtol=0, atol=0)
+
+    import numba
+
+    print(f"engagement Monte Carlo, {MC_SAMPLES} samples, seed 0, compare=False "
+          f"({numba.get_num_threads()} numba threads)")
+    print(f"  monte_carlo() wall {wall_s:.2f} s (budget {MC_BUDGET_S:g} s), "
+          f"{MC_SAMPLES / wall_s:,.0f} engagements/s; batch warm-up {compile_s:.2f} s excluded")
+    print(f"  {'part (timed separately)':<32} {'s':>8} {'share':>7}")
+    for k, v in parts.items():
+        print(f"  {k:<32} {v:>8.3f} {v / total:>7.1%}")
+    print(f"  {'sum':<32} {total:>8.3f}")
+    dominant = max(parts, key=parts.get)
+    print(f"  compiled batch: CPU {batch_cpu_s:.2f} s over {parts['compiled batch (prange)']:.2f}"
+          f" s wall = {cores:.2f} cores busy (of {numba.get_num_threads()} threads), "
+          f"{batch_cpu_s / MC_SAMPLES * 1e3:.2f} ms CPU per engagement")
+    print(f"  dominated by: {dominant}; SciPy baseline extrapolated to {MC_SAMPLES} "
+          f"engagements (serial): {base_single_s * MC_SAMPLES:,.0f} s")
+    extra = (f"baseline = the issue's {MC_BUDGET_S:g} s budget (not a measurement); "
+             + ", ".join(f"{k} {v:.2f} s" for k, v in parts.items())
+             + f"; dominated by {dominant} ({cores:.2f} cores busy, "
+             f"{batch_cpu_s / MC_SAMPLES * 1e3:.2f} ms CPU per engagement); "
+             "part-by-part rerun reproduces the sync times: "
+             f"{'yes' if same else 'NO'}; batch warm-up {compile_s:.2f} s excluded")
+    return {"name": f"engagement Monte Carlo, {MC_SAMPLES} samples (defaults): "
+                    f"monte_carlo() wall time vs {MC_BUDGET_S:g} s budget",
+            "fast_s": wall_s, "baseline_s": MC_BUDGET_S, "required_ratio": 1,
+            "extra": extra}
+
+
+def run() -> list[dict]:
+    setup = _setup()
+    single, base_s = _single(setup)
+    return [single, _monte_carlo(setup, base_s)]

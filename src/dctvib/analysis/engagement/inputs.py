@@ -1,0 +1,395 @@
+"""The numbers one engagement needs: powertrain matrices, target side, mechanism, loads,
+and the powertrain's periodic state at the start (paper Eqs. 14, 15, 13).
+
+``prepare(...)`` builds an :class:`EngagementSetup` from a preset powertrain (single or
+dual lay-shaft, any gear, vehicle free with road load or grounded) and a synchronizer
+set. The target side is the gear being selected and everything turning with it on the
+open clutch's side, reflected to the synchronizer:
+
+    J_t = J_gear + J_open / r_t^2,      w_t(0) = r_t w_in,
+
+with r_t the speed ratio synchronizer/input shaft of the target gear and w_in the open
+input shaft's speed (the engine's by default, as right after a shift). The powertrain
+starts in its steady state: the pre-wound mean rotation plus the exact linear periodic
+response to the engine orders at the start crank angle.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from enum import StrEnum
+from typing import Any
+
+import numpy as np
+
+from ...errors import InputError
+from ...excitation import check_speed, check_torque
+from ...excitation import engine as engine_preset
+from ...parameters import DEFAULT_SET
+from ...presets import ENGINE_INPUT, powertrain
+from ...synchronizer import (
+    ActuatorForce,
+    SynchronizerParameters,
+    cone_area,
+    index_torque_per_force,
+    load_synchronizer,
+    ramp,
+)
+from ..transient.initial import rigid_mode, steady
+from ..transient.inputs import compile_loads
+from ..transient.scenario import operating_point, powertrain_loads
+from .kernel import N_ACC, N_PAR, P
+
+__all__ = ["Vehicle", "Hub", "DragReference", "EngagementSetup", "prepare"]
+
+
+class Vehicle(StrEnum):
+    """Vehicle side of the powertrain: ``free`` (with road load, Eq. 13, at the incline
+    that balances the mean torque) or ``grounded`` (Eqs. 16-19)."""
+
+    FREE = "free"
+    GROUNDED = "grounded"
+
+
+class Hub(StrEnum):
+    """``coupled``: the powertrain is simulated with the engagement; ``fixed``: the hub
+    turns at constant speed (verification switch)."""
+
+    COUPLED = "coupled"
+    FIXED = "fixed"
+
+
+class DragReference(StrEnum):
+    """Speed the drag torque depends on: the target's speed to the ``housing`` or the
+    synchronizer ``slip``."""
+
+    HOUSING = "housing"
+    SLIP = "slip"
+
+
+@dataclass(frozen=True)
+class EngagementSetup:
+    """Everything the kernel needs for one engagement (SI units).
+
+    Attributes
+    ----------
+    dofs : tuple of str
+        Powertrain DOFs (``("synchronizer",)`` with the hub fixed).
+    y0 : ndarray
+        Initial state ``[q, theta_t, theta_r, x, q', w_t, w_r, x', accumulators]``.
+    pr : ndarray
+        Float parameters of the kernel (slots :data:`.kernel.P`).
+    Minv, J, K, C : ndarray
+        Inverse generalized mass (incl. target, ring, sleeve), powertrain inertia,
+        stiffness and damping.
+    ge, gv : ndarray
+        Engine and road-load directions in DOF space.
+    orders, amps, phases : ndarray
+        Engine orders, amplitudes (fraction of T_E0; zero with harmonics off), phases at
+        the start crank angle (rad).
+    actuator : ActuatorForce
+    i4 : int
+        Index of the synchronizer DOF.
+    info : dict
+        Description: model, gear, target gear, speeds, inertias, switches.
+    """
+
+    dofs: tuple[str, ...]
+    y0: np.ndarray
+    pr: np.ndarray
+    Minv: np.ndarray
+    J: np.ndarray
+    K: np.ndarray
+    C: np.ndarray
+    ge: np.ndarray
+    gv: np.ndarray
+    orders: np.ndarray
+    amps: np.ndarray
+    phases: np.ndarray
+    actuator: ActuatorForce
+    i4: int
+    synchronizer: SynchronizerParameters
+    info: dict = field(default_factory=dict)
+    engine_orders: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    engine_phases: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    engine_amps: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    q_mean: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    v_mean: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    X: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), complex))
+
+    @property
+    def n(self) -> int:
+        """Powertrain DOFs."""
+        return len(self.dofs)
+
+    @property
+    def cycle_angle(self) -> float:
+        """Crank angle (rad) after which the engine's excitation repeats."""
+        return float(self.info.get("cycle_angle_rad", 2 * math.pi))
+
+    def at(self, crank_angle: float = 0.0, dog_offset: float | None = None
+           ) -> EngagementSetup:
+        """The same engagement started at another crank angle (rad) and/or dog-tooth
+        offset (rad from the gap centre)."""
+        phases = self.engine_phases + self.engine_orders * float(crank_angle)
+        y0 = self.y0.copy()
+        n = self.n
+        N = n + 3
+        q, v = self.q_mean.copy(), self.v_mean.copy()
+        if self.X.size and self.info.get("harmonics"):
+            e = np.exp(1j * self.engine_orders * float(crank_angle))
+            w = self.engine_orders * self.info["engine_speed_rad_s"]
+            q = q + np.imag(self.X @ e)
+            v = v + np.imag(self.X @ (1j * w * e))
+        y0[:n] = q
+        y0[N:N + n] = v
+        y0[n] = q[self.i4]          # target angle (arbitrary origin)
+        y0[n + 1] = q[self.i4]      # ring with the hub
+        y0[N + n + 1] = v[self.i4]
+        pr = self.pr.copy()
+        if dog_offset is not None:
+            pr[P["psi0"]] = _check_offset(dog_offset, self.synchronizer)
+        info = dict(self.info, crank_angle_rad=float(crank_angle),
+                    dog_offset_rad=float(pr[P["psi0"]]))
+        return replace(self, y0=y0, pr=pr, phases=phases, info=info)
+
+
+def _check_offset(value, sync: SynchronizerParameters) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InputError("must be an angle in rad", field="dog_offset", value=value) from None
+    half = sync.dog_pitch / 2
+    if not (math.isfinite(v) and -half <= v <= half):
+        raise InputError(f"must be within half a dog pitch, [-{half:.4g}, {half:.4g}] rad",
+                         field="dog_offset", value=value)
+    return v
+
+
+def _speed_ratio(model, params, gear, overrides) -> float:
+    """Synchronizer speed / engine speed with ``gear`` engaged (rigid-body mode)."""
+    pt = powertrain(model, params, gear, grounded=False, overrides=overrides)
+    s = pt.system
+    r = rigid_mode(s, s.B[:, s.inputs.index(ENGINE_INPUT)])
+    return float(r[s.dof_index("synchronizer")])
+
+
+def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
+            speed: float = 100.0, torque: float = 100.0, *, target_gear: int | None = None,
+            params=DEFAULT_SET, overrides: dict | None = None, synchronizer=None,
+            sync_overrides: dict | None = None, actuator: ActuatorForce | None = None,
+            harmonics: bool = True, drag: bool = True, hub: str | Hub = Hub.COUPLED,
+            vehicle: str | Vehicle = Vehicle.FREE,
+            drag_reference: str | DragReference = DragReference.HOUSING,
+            open_shaft_speed: float | None = None, crank_angle: float = 0.0,
+            dog_offset: float | None = None, rtol: float = 1e-9) -> EngagementSetup:
+    """Build one engagement of the synchronizer of ``model`` in ``gear`` toward
+    ``target_gear`` (default the next gear up; from sixth, fifth).
+
+    Parameters
+    ----------
+    model : {"single", "dual"}
+    gear : int
+        Engaged (driving) gear 1-6.
+    engine : str or EngineModel
+        Engine (Table 2 presets ``inline4``, ``inline6``, ``v8`` or a TOML file).
+    speed : float
+        Engine speed Omega, rad/s (> 0).
+    torque : float
+        Mean engine torque T_E0, N m.
+    target_gear : int, optional
+        Gear being selected by this synchronizer (1-6, not ``gear``).
+    params, overrides
+        Powertrain parameter set and scalar overrides (as :func:`dctvib.powertrain`).
+    synchronizer, sync_overrides
+        Synchronizer set (name, TOML path or :class:`SynchronizerParameters`) and
+        overrides by flat name (``cone_mu_dynamic``, ...).
+    actuator : ActuatorForce, optional
+        Sleeve force; default the set's ``actuator_force`` with ``actuator_ramp_time``.
+    harmonics : bool
+        False: the engine gives its mean torque only (verification switch).
+    drag : bool
+        False: no drag torque on the target (verification switch).
+    hub : {"coupled", "fixed"}
+        ``fixed``: the hub turns at its mean speed and the powertrain is not simulated.
+    vehicle : {"free", "grounded"}
+    drag_reference : {"housing", "slip"}
+    open_shaft_speed : float, optional
+        Speed of the open input shaft at the start, rad/s (default the engine speed).
+    crank_angle : float
+        Crank angle at which the engagement starts, rad.
+    dog_offset : float, optional
+        Angular offset of the sleeve teeth from the dog gaps at contact, rad (default a
+        quarter pitch).
+    rtol : float
+        Relative tolerance of the integrator.
+
+    Raises
+    ------
+    InputError
+        Bad speed, torque, gear, switch or synchronizer value (naming it).
+    """
+    from ...parameters import check_model
+
+    model = check_model(model)
+    vehicle = _enum(Vehicle, vehicle, "vehicle")
+    hub = _enum(Hub, hub, "hub")
+    drag_reference = _enum(DragReference, drag_reference, "drag_reference")
+    speed = check_speed(speed, "speed")
+    if speed <= 0:
+        raise InputError("must be > 0 rad/s", field="speed", value=speed)
+    T0 = check_torque(torque, "torque")
+    if not isinstance(gear, int | np.integer) or not 1 <= int(gear) <= 6:
+        raise InputError("must be a gear 1-6", field="gear", value=gear)
+    gear = int(gear)
+    if target_gear is None:
+        target_gear = gear + 1 if gear < 6 else gear - 1
+    if not isinstance(target_gear, int | np.integer) or not 1 <= int(target_gear) <= 6 \
+            or int(target_gear) == gear:
+        raise InputError(f"must be a gear 1-6 other than the engaged gear {gear}",
+                         field="target_gear", value=target_gear)
+    target_gear = int(target_gear)
+    if not (isinstance(rtol, float | int) and 1e-13 <= rtol <= 1e-3):
+        raise InputError("must be in [1e-13, 1e-3]", field="rtol", value=rtol)
+    overrides = dict(overrides or {})
+    for k, v in overrides.items():
+        if np.ndim(v) != 0:
+            raise InputError("an engagement takes scalar overrides (use engagement_map "
+                             "for many designs)", field=k, value=v)
+    sync = load_synchronizer(synchronizer, sync_overrides)
+    sv = sync.values
+    if actuator is None:
+        actuator = ramp(sv["actuator_force"], sv["actuator_ramp_time"])
+    eng = engine_preset(engine)
+    grounded = vehicle == Vehicle.GROUNDED
+    pt = powertrain(model, params, gear, grounded=grounded, overrides=overrides)
+    tov = {k: v for k, v in overrides.items() if k != "i1"}
+    r_now = _speed_ratio(model, params, gear, overrides)
+    r_t = _speed_ratio(model, params, target_gear, tov)
+    w_in = speed if open_shaft_speed is None else check_speed(open_shaft_speed,
+                                                               "open_shaft_speed")
+    Jt = sv["target_gear_inertia"] + sv["target_open_input_inertia"] / r_t**2
+    w_hub_mean = r_now * speed
+    w_t0 = r_t * w_in
+
+    orders = eng.orders.astype(float)
+    amps_full = eng.amplitudes.astype(float)
+    phases0 = eng.phases.astype(float)
+    amps = amps_full if harmonics else np.zeros_like(amps_full)
+
+    if hub == Hub.FIXED:
+        dofs = ("synchronizer",)
+        n, i4 = 1, 0
+        Jp = np.zeros((1, 1))
+        Kp = np.zeros((1, 1))
+        Cp = np.zeros((1, 1))
+        Minv_p = np.zeros((1, 1))
+        ge = np.zeros(1)
+        gv = np.zeros(1)
+        q_mean = np.zeros(1)
+        v_mean = np.array([w_hub_mean])
+        X = np.zeros((1, orders.size), complex)
+        frame = 0.0
+        road_static = road_drag = 0.0
+        mean_on = 1.0
+        incline = None
+    else:
+        s = pt.system
+        dofs = s.dofs
+        n = s.n
+        i4 = s.dof_index("synchronizer")
+        Jp = np.asarray(s.J, float)
+        Kp = np.asarray(s.K, float)
+        Cp = np.asarray(s.C, float)
+        Minv_p = np.linalg.inv(Jp)
+        ge = np.asarray(s.B[:, s.inputs.index(ENGINE_INPUT)], float)
+        if grounded:
+            gv = np.zeros(n)
+            road_static = road_drag = 0.0
+            q_mean = np.zeros(n)
+            v_mean = np.zeros(n)
+            frame = w_hub_mean
+            mean_on = 0.0
+            incline = None
+        else:
+            op = operating_point(pt, T0, speed, balance="incline")
+            incline = op.incline
+            loads = powertrain_loads(pt, eng, T0, speed, incline=incline)
+            plan = compile_loads(s, loads)
+            road = plan.loads[1]
+            gv = np.asarray(plan.G[:, 1], float)
+            road_static, road_drag = road.static, road.drag
+            init = steady(s, plan, speed)
+            q_mean = np.asarray(init.angles, float)
+            v_mean = np.asarray(init.speeds, float)
+            frame = 0.0
+            mean_on = 1.0
+        # exact linear periodic response to each order (Eq. 19): (K - w^2 J + i w C) X = b F
+        X = np.zeros((n, orders.size), complex)
+        if harmonics:
+            for k, (o, a, p) in enumerate(zip(orders, amps_full, phases0, strict=True)):
+                w = o * speed
+                Z = Kp - w**2 * Jp + 1j * w * Cp
+                X[:, k] = np.linalg.solve(Z, ge * T0 * a * np.exp(1j * p))
+    N = n + 3
+    Minv = np.zeros((N, N))
+    Minv[:n, :n] = Minv_p
+    Minv[n, n] = 1.0 / Jt
+    Minv[n + 1, n + 1] = 1.0 / sv["ring_inertia"]
+    Minv[n + 2, n + 2] = 1.0 / sv["sleeve_mass"]
+    kappa = sv["cone_faces"] * sv["cone_radius"] / math.sin(sv["cone_half_angle"])
+    pr = np.zeros(N_PAR)
+    vals = dict(
+        Jt=Jt, Jr=sv["ring_inertia"], ms=sv["sleeve_mass"],
+        kmud=kappa * sv["cone_mu_dynamic"], kmus=kappa * sv["cone_mu_static"],
+        ki=float(index_torque_per_force(sv["ring_index_radius"],
+                                        sv["ring_index_chamfer_angle"], sv["ring_mu_index"])),
+        Lr=sync.ring_chamfer_lead, phic=sv["ring_index_clearance"],
+        xring=sv["sleeve_ring_contact_travel"], xpass=sync.ring_pass_travel,
+        xdog=sv["sleeve_dog_contact_travel"], xend=sv["sleeve_engaged_travel"],
+        Fpeak=sv["sleeve_detent_peak_force"], Fslide=sv["sleeve_detent_slide_force"],
+        Ld=sync.dog_chamfer_lead, gap=sv["dog_free_gap"], psi0=0.0,
+        d0=sv["drag_constant"] if drag else 0.0, d1=sv["drag_viscous"] if drag else 0.0,
+        d2=sv["drag_quadratic"] if drag else 0.0,
+        dref=0.0 if drag_reference == DragReference.HOUSING else 1.0,
+        T0=T0, Om=speed, rs=road_static, rd=road_drag, tlim=sv["criteria_time_limit"],
+        stol=sv["criteria_slip_tolerance"],
+        area=cone_area(sv["cone_radius"], sv["cone_face_width"], sv["cone_faces"]),
+        hubfixed=1.0 if hub == Hub.FIXED else 0.0, pitch=sync.dog_pitch, wframe=frame,
+        meanon=mean_on)
+    for k, v in vals.items():
+        pr[P[k]] = v
+    y0 = np.zeros(2 * N + N_ACC)
+    y0[:n] = q_mean
+    y0[N:N + n] = v_mean
+    y0[N + n] = w_t0 - frame  # target speed (in the frame of the grounded model)
+    try:
+        fund = eng.fundamental_order()
+    except Exception:  # noqa: BLE001 - an engine without a common order
+        fund = 0.5
+    info = dict(model=model, gear=gear, target_gear=target_gear,
+                engine=eng.name, engine_speed_rad_s=speed, mean_torque_nm=T0,
+                harmonics=bool(harmonics), drag=bool(drag), hub=hub.value,
+                vehicle=vehicle.value, drag_reference=drag_reference.value,
+                incline_rad=incline, open_shaft_speed_rad_s=w_in,
+                hub_speed_ratio=r_now, target_speed_ratio=r_t,
+                target_inertia_kg_m2=Jt, hub_mean_speed_rad_s=w_hub_mean,
+                target_initial_speed_rad_s=w_t0, frame_speed_rad_s=frame,
+                cycle_angle_rad=2 * math.pi / fund if fund > 0 else 4 * math.pi,
+                rtol=float(rtol), parameter_set=pt.parameters.set_name)
+    setup = EngagementSetup(dofs=tuple(dofs), y0=y0, pr=pr, Minv=Minv, J=Jp, K=Kp, C=Cp,
+                            ge=ge, gv=gv, orders=orders, amps=amps, phases=phases0.copy(),
+                            actuator=actuator, i4=i4, synchronizer=sync, info=info,
+                            engine_orders=orders, engine_phases=phases0,
+                            engine_amps=amps_full, q_mean=q_mean, v_mean=v_mean, X=X)
+    offset = sync.dog_pitch / 4 if dog_offset is None else dog_offset
+    return setup.at(crank_angle, offset)
+
+
+def _enum(cls, value, field):
+    try:
+        return cls(value)
+    except ValueError:
+        raise InputError("must be one of " + ", ".join(m.value for m in cls), field=field,
+                         value=value) from None

@@ -1,0 +1,373 @@
+"""Entry points: ``engagement`` (one), ``monte_carlo`` (random crank angle and dog
+offset, batched and seeded) and ``engagement_map`` (statistics over a design grid,
+optionally on dask.distributed)."""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ...errors import InputError, SolverError
+from .inputs import EngagementSetup, prepare
+from .integrate import run_batch, run_one
+from .kernel import STATUS_TEXT, S
+from .phases import STEP_NAMES, Phase
+from .result import EngagementMap, EngagementResult, MonteCarloResult
+
+__all__ = ["engagement", "monte_carlo", "engagement_map", "summarize", "DEFAULT_SAMPLE"]
+
+DEFAULT_SAMPLE = 1e-4  # s, time-series sampling of a single engagement
+_PHASE_NAMES = {int(p): p.name.lower() for p in Phase}
+
+
+def summarize(SM: np.ndarray, setup: EngagementSetup) -> dict[str, np.ndarray]:
+    """Per-engagement scalars (SI) from kernel summaries ``SM`` (shape ``(..., N_SUM)``)."""
+    g = {k: SM[..., v] for k, v in S.items()}
+    sv = setup.synchronizer.values
+    area_mm2 = setup.pr[27] * 1e6
+    Ld = setup.synchronizer.dog_chamfer_lead
+    v = np.maximum(g["v_dog"], 1e-300)
+    clash_threshold = 2.0 * v / Ld
+    clash_index = np.abs(g["slip_dog"]) / clash_threshold
+    min_lr = np.where(g["min_lr"] > 1e299, np.nan, g["min_lr"])
+    sync_work = g["w_sync"] - g["w_contact"]
+    return dict(
+        status=g["status"].astype(int),
+        contact_time_s=g["t_contact"], slip_at_sync_start_rad_s=g["slip_contact"],
+        sync_end_s=g["t_sync"], sync_time_s=g["t_sync"] - g["t_contact"],
+        sync_friction_work_j=sync_work,
+        specific_sync_friction_work_j_mm2=sync_work / area_mm2,
+        peak_specific_friction_power_w_mm2=g["peak_power"] * 1e-6,
+        min_lock_ratio=min_lr, premature_unblock=g["premature"] > 0,
+        premature_unblock_time_s=g["t_premature"], ring_releases=g["n_release"],
+        ring_reblocks=g["n_reblock"], ring_passed_with_slip=g["pass_slip"] > 0,
+        ring_pass_time_s=g["t_pass"], slip_at_ring_pass_rad_s=g["slip_pass"],
+        dog_contact_time_s=g["t_dog"], dog_contact_slip_rad_s=g["slip_dog"],
+        dog_contact_sleeve_speed_m_s=g["v_dog"], clash_slip_threshold_rad_s=clash_threshold,
+        clash_index=clash_index, clash=clash_index > 1.0,
+        dog_aligned=g["aligned"] > 0, second_bump_force_n=g["bump"],
+        dog_impact_impulse_n_s=g["dog_impulse"], dog_contact_lost=g["dog_lost"] > 0,
+        engaged_time_s=g["t_engaged"], complete_time_s=g["t_done"],
+        impact_loss_j=g["w_impact"], events=g["n_events"], steps=g["steps"],
+        end_time_s=g["t_end"], area_mm2=np.full(g["status"].shape, area_mm2),
+        cone_mu=np.full(g["status"].shape, sv["cone_mu_dynamic"]))
+
+
+def _check_status(status, t_end, log_ph, field="criteria_time_limit", limit=None):
+    if status == 0:
+        return
+    reached = _PHASE_NAMES.get(int(log_ph[-1]) % 16, "?") if len(log_ph) else "neutral"
+    if status == 4:
+        raise SolverError(f"the engagement did not finish within the time limit: at "
+                          f"{t_end:.4g} s it was in phase '{reached}'; raise "
+                          "criteria_time_limit or the actuator force", field=field,
+                          value=limit)
+    raise SolverError(f"{STATUS_TEXT.get(status, 'failed')} at {t_end:.4g} s in phase "
+                      f"'{reached}'", field="engagement", value=status)
+
+
+def _phases(d: dict) -> list[dict]:
+    t = [0.0, d["contact_time_s"], d["sync_end_s"], d["ring_pass_time_s"],
+         d["dog_contact_time_s"], d["engaged_time_s"], d["complete_time_s"]]
+    return [{"name": STEP_NAMES[k + 1], "start_s": float(t[k]), "end_s": float(t[k + 1])}
+            for k in range(6)]
+
+
+def _scalar_summary(SM, setup) -> dict:
+    d = {k: (v.item() if isinstance(v, np.ndarray | np.generic) else v)
+         for k, v in summarize(SM, setup).items()}
+    d["phases"] = _phases(d)
+    return d
+
+
+def engagement(model: str = "single", gear: int = 4, engine: Any = "inline4",
+               speed: float = 100.0, torque: float = 100.0, *, compare: bool = True,
+               sample_interval: float | None = DEFAULT_SAMPLE, setup: EngagementSetup |
+               None = None, **options) -> EngagementResult:
+    """Simulate one synchronizer engagement (paper steps 1-6) on a preset powertrain.
+
+    Parameters
+    ----------
+    model, gear, engine, speed, torque
+        Powertrain, engaged gear, engine, engine speed (rad/s), mean torque (N m).
+    compare : bool
+        With harmonics on, also run the engagement on the mean engine torque alone and
+        report ``without_harmonics`` and ``harmonics_effect`` (differences).
+    sample_interval : float or None
+        Time-series sampling, s (None: summary only).
+    setup : EngagementSetup, optional
+        A prepared engagement (then the other arguments are ignored).
+    **options
+        Passed to :func:`.inputs.prepare` (``target_gear``, ``synchronizer``,
+        ``sync_overrides``, ``actuator``, ``harmonics``, ``drag``, ``hub``, ``vehicle``,
+        ``crank_angle``, ``dog_offset``, ``overrides``, ``params``, ...).
+
+    Returns
+    -------
+    EngagementResult
+
+    Raises
+    ------
+    InputError
+        Bad input (naming it).
+    SolverError
+        If the engagement does not finish within the set's ``criteria_time_limit``
+        (says where it got) or the integration fails.
+    """
+    if setup is None:
+        setup = prepare(model, gear, engine, speed, torque, **options)
+    if sample_interval is not None and not (isinstance(sample_interval, float | int)
+                                            and sample_interval > 0):
+        raise InputError("must be > 0 s", field="sample_interval", value=sample_interval)
+    status, sm, t, Y, D, log_ph, log_t, _y = run_one(setup, sample_interval)
+    _check_status(status, sm[S["t_end"]], log_ph, limit=float(setup.pr[25]))
+    summary = _scalar_summary(sm, setup)
+    n = setup.n
+    N = n + 3
+    acc = _y[2 * N:]
+    frame = setup.info["frame_speed_rad_s"]
+    summary.update(
+        target_inertia_kg_m2=setup.info["target_inertia_kg_m2"],
+        initial_slip_rad_s=float(setup.y0[N + n] - setup.y0[N + setup.i4]),
+        cone_torque_nm=(float(setup.pr[3] * setup.actuator.constant)
+                        if setup.actuator.constant is not None else None),
+        index_torque_nm=(float(setup.pr[5] * setup.actuator.constant)
+                         if setup.actuator.constant is not None else None),
+        lock_ratio=float(setup.pr[3] / setup.pr[5]),
+        friction_work_j=float(acc[3]), drag_work_j=float(acc[4]),
+        engine_work_j=float(acc[0]), road_work_j=float(acc[1]),
+        damper_dissipation_j=float(acc[2]), actuator_work_j=float(acc[5]),
+        detent_work_j=float(acc[6]),
+        energy_change_j=float(sm[S["e1"]] - sm[S["e0"]]),
+        harmonics=bool(setup.info["harmonics"]))
+    # energy balance: change of kinetic + elastic energy against the works (in the frame
+    # turning at the hub's mean speed for a grounded model, where the drag's work to the
+    # frame, acc[7], is taken out)
+    summary["energy_residual_j"] = summary["energy_change_j"] - (
+        acc[0] + acc[1] + acc[5] - acc[2] - acc[3] - (acc[4] - acc[7]) - acc[6]
+        - summary["impact_loss_j"])
+    summary["energy_balance_applies"] = setup.info["hub"] == "coupled"
+    series = {
+        "slip_rad_s": Y[:, N + n] - Y[:, N + setup.i4],
+        "hub_speed_rad_s": Y[:, N + setup.i4] + frame,
+        "target_speed_rad_s": Y[:, N + n] + frame,
+        "ring_angle_rad": Y[:, n + 1] - Y[:, setup.i4],
+        "sleeve_position_m": Y[:, n + 2], "sleeve_speed_m_s": Y[:, N + n + 2],
+        "cone_friction_work_j": Y[:, 2 * N + 3],
+    }
+    for k, name in enumerate(("actuator_force_n", "cone_torque_nm", "index_torque_nm",
+                              "contact_force_n", "drag_torque_nm", "engine_torque_nm",
+                              "phase")):
+        series[name] = D[:, k] if name != "phase" else D[:, k].astype(int)
+    for i, dof in enumerate(setup.dofs):
+        series[f"{dof}_speed_rad_s"] = Y[:, N + i] + frame
+    events = [{"phase": _PHASE_NAMES[int(p) % 16], "cone_stuck": bool(int(p) // 16),
+               "time_s": float(tt)} for p, tt in zip(log_ph, log_t, strict=True)]
+    baseline = None
+    if compare and setup.info["harmonics"]:
+        base_setup = _without_harmonics(setup)
+        baseline = engagement(setup=base_setup, compare=False,
+                              sample_interval=sample_interval)
+        b = baseline.summary
+        summary["without_harmonics"] = {k: b[k] for k in _COMPARED}
+        summary["harmonics_effect"] = {
+            k: (summary[k] - b[k]) if not isinstance(b[k], bool) else
+            f"{b[k]} -> {summary[k]}" for k in _COMPARED}
+    return EngagementResult(summary, t, series, events, dict(setup.info),
+                            dict(setup.synchronizer.values), baseline)
+
+
+_COMPARED = ("sync_time_s", "sync_friction_work_j", "friction_work_j", "min_lock_ratio",
+             "premature_unblock", "clash", "dog_contact_slip_rad_s", "second_bump_force_n",
+             "peak_specific_friction_power_w_mm2", "complete_time_s")
+
+
+def _without_harmonics(setup: EngagementSetup) -> EngagementSetup:
+    from dataclasses import replace
+
+    info = dict(setup.info, harmonics=False)
+    s = replace(setup, amps=np.zeros_like(setup.amps), info=info)
+    return s.at(setup.info.get("crank_angle_rad", 0.0), setup.info.get("dog_offset_rad"))
+
+
+def _samples(setup: EngagementSetup, samples: int, seed: int | None):
+    if not isinstance(samples, int | np.integer) or isinstance(samples, bool) or not (
+            1 <= samples <= 1_000_000):
+        raise InputError("must be a whole number 1 - 1 000 000", field="samples",
+                         value=samples)
+    rng = np.random.default_rng(seed)
+    theta = rng.uniform(0.0, setup.cycle_angle, int(samples))
+    half = setup.synchronizer.dog_pitch / 2
+    psi = rng.uniform(-half, half, int(samples))
+    return theta, psi
+
+
+def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
+                seed: int | None = 0, *, compare: bool = True, **options
+                ) -> MonteCarloResult:
+    """Engagements at random start crank angles ``U(0, cycle)`` and dog-tooth offsets
+    ``U(-pitch/2, pitch/2)``, run in one compiled parallel batch.
+
+    Parameters
+    ----------
+    setup : EngagementSetup, optional
+        Prepared engagement; else built from ``**options`` (see :func:`engagement`).
+    samples : int
+        Number of engagements.
+    seed : int or None
+        Seed of numpy's default generator: the same seed gives the same samples.
+    compare : bool
+        Also run the same samples on the mean engine torque alone.
+
+    Raises
+    ------
+    SolverError
+        If any engagement does not finish (how many, and the first's crank angle).
+    """
+    if setup is None:
+        setup = prepare(**options)
+    theta, psi = _samples(setup, samples, seed)
+    stats, table = _mc_stats(setup, theta, psi)
+    baseline = None
+    if compare and setup.info["harmonics"]:
+        base = _without_harmonics(setup)
+        baseline, _ = _mc_stats(base, theta, psi)
+    return MonteCarloResult(table, stats, dict(setup.info), seed, baseline)
+
+
+def _mc_stats(setup, theta, psi):
+    setups = [setup.at(a, b) for a, b in zip(theta, psi, strict=True)]
+    SM = run_batch(setups)
+    d = summarize(SM, setup)
+    bad = np.flatnonzero(d["status"] != 0)
+    if bad.size:
+        raise SolverError(f"{bad.size} of {len(setups)} engagements did not finish "
+                          f"({STATUS_TEXT.get(int(d['status'][bad[0]]), 'failed')}), the "
+                          f"first at crank angle {theta[bad[0]]:.4g} rad",
+                          field="criteria_time_limit", value=float(setup.pr[25]))
+    table = pd.DataFrame({"crank_angle_rad": theta, "dog_offset_rad": psi,
+                          **{k: d[k] for k in ("sync_time_s", "sync_friction_work_j",
+                                               "premature_unblock", "clash",
+                                               "dog_contact_slip_rad_s", "min_lock_ratio",
+                                               "second_bump_force_n", "complete_time_s",
+                                               "ring_releases",
+                                               "specific_sync_friction_work_j_mm2")}})
+    # the cone's work over the whole engagement (re-slip after synchronization included)
+    table["friction_work_j"] = SM[:, S["w_cone_total"]]
+    stats = {
+        "samples": int(len(setups)),
+        "premature_unblock_probability": float(np.mean(d["premature_unblock"])),
+        "clash_probability": float(np.mean(d["clash"])),
+        "sync_time_s": _mp(d["sync_time_s"]),
+        "friction_work_j": _mp(table["friction_work_j"].to_numpy()),
+        "dog_contact_slip_rad_s": _mp(np.abs(d["dog_contact_slip_rad_s"])),
+        "min_lock_ratio": float(np.nanmin(d["min_lock_ratio"])),
+        "second_bump_force_n": _mp(d["second_bump_force_n"]),
+    }
+    return stats, table
+
+
+def _mp(x):
+    x = np.asarray(x, dtype=float)
+    return {"mean": float(np.mean(x)), "p95": float(np.percentile(x, 95))}
+
+
+def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int = 0, *,
+                   scheduler: str | None = None, progress: bool = False,
+                   **fixed) -> EngagementMap:
+    """Monte Carlo statistics over the Cartesian product of ``grid``.
+
+    Parameters
+    ----------
+    grid : mapping
+        Coordinate -> values. Coordinates: ``model``, ``gear``, ``engine``, ``speed``
+        (rad/s), ``torque`` (N m), ``actuator_force`` (N), ``K1`` (N m/rad), ``C1``
+        (N m s/rad), ``harmonics`` (bool), and any synchronizer value name.
+    samples, seed
+        Monte Carlo per cell (the same seed in every cell: common random numbers).
+    scheduler : str, optional
+        Address of a dask.distributed scheduler: cells are evaluated there.
+    **fixed
+        Values held fixed (same names as ``grid``).
+
+    Returns
+    -------
+    EngagementMap
+        One row per cell with ``premature_unblock_probability``, ``clash_probability``,
+        ``sync_time_mean_s``, ``sync_time_p95_s``, ``friction_work_mean_j``, ...
+    """
+    if not grid:
+        raise InputError("give at least one coordinate to vary", field="grid", value=grid)
+    keys = list(grid)
+    for k in keys:
+        _check_coord(k)
+        if len(grid[k]) == 0:
+            raise InputError("needs at least one value", field=k, value=list(grid[k]))
+    for k in fixed:
+        _check_coord(k)
+    cells = [dict(zip(keys, combo, strict=True)) for combo in
+             itertools.product(*(list(grid[k]) for k in keys))]
+    if len(cells) * samples > 5_000_000:
+        raise InputError("more than 5 000 000 engagements; reduce the grid or samples",
+                         field="samples", value=samples)
+    jobs = [(dict(fixed, **c), samples, seed) for c in cells]
+    if scheduler:
+        from distributed import Client
+
+        with Client(scheduler) as client:
+            rows = client.gather(client.map(_cell, jobs, pure=False))
+    else:
+        it = jobs
+        if progress:
+            from tqdm import tqdm
+
+            it = tqdm(jobs, desc="engagement map", unit="cell")
+        rows = [_cell(j) for j in it]
+    table = pd.DataFrame([{**c, **r} for c, r in zip(cells, rows, strict=True)])
+    return EngagementMap(table, {"coords": keys, "samples": samples, "seed": seed,
+                                 "fixed": fixed})
+
+
+_PREP = {"model", "gear", "engine", "speed", "torque", "target_gear", "vehicle"}
+_SWITCH = {"harmonics", "drag"}
+
+
+def _check_coord(k):
+    from ...synchronizer import SYNCHRONIZER_KEYS
+
+    if k in _PREP or k in _SWITCH or k in ("actuator_force", "K1", "C1") or \
+            k in SYNCHRONIZER_KEYS:
+        return
+    raise InputError("unknown map coordinate (model, gear, engine, speed, torque, "
+                     "target_gear, vehicle, harmonics, drag, actuator_force, K1, C1, or a "
+                     "synchronizer value)", field="grid", value=k)
+
+
+def _cell(job) -> dict:
+    from ...synchronizer import SYNCHRONIZER_KEYS
+
+    values, samples, seed = job
+    kw = {k: v for k, v in values.items() if k in _PREP or k in _SWITCH}
+    sync = {k: v for k, v in values.items() if k in SYNCHRONIZER_KEYS}
+    if "actuator_force" in values:
+        sync["actuator_force"] = values["actuator_force"]
+    ov = {k: float(values[k]) for k in ("K1", "C1") if k in values}
+    setup = prepare(**kw, sync_overrides=sync or None, overrides=ov or None)
+    mc = monte_carlo(setup, samples, seed, compare=False)
+    st = mc.statistics
+    return {"premature_unblock_probability": st["premature_unblock_probability"],
+            "clash_probability": st["clash_probability"],
+            "sync_time_mean_s": st["sync_time_s"]["mean"],
+            "sync_time_p95_s": st["sync_time_s"]["p95"],
+            "friction_work_mean_j": st["friction_work_j"]["mean"],
+            "friction_work_p95_j": st["friction_work_j"]["p95"],
+            "dog_contact_slip_mean_rad_s": st["dog_contact_slip_rad_s"]["mean"],
+            "min_lock_ratio": st["min_lock_ratio"],
+            "initial_slip_rad_s": float(setup.y0[setup.n + 3 + setup.n]
+                                        - setup.y0[setup.n + 3 + setup.i4]),
+            "target_inertia_kg_m2": setup.info["target_inertia_kg_m2"]}
+

@@ -1,0 +1,286 @@
+"""``dctvib engage``: one synchronizer engagement, or a Monte Carlo of them, under the
+engine's harmonics (Walker & Zhang 2014, steps 1-6); ``dctvib engage-map``: the Monte
+Carlo statistics over a grid of designs and operating points."""
+
+from __future__ import annotations
+
+import math
+
+import click
+import pandas as pd
+
+from ...errors import InputError
+from ...excitation import ENGINES
+from ...files import atomic_write
+from ...synchronizer import DEFAULT_SYNCHRONIZER, SYNCHRONIZER_KEYS, from_csv, ramp
+from ..options import format_option, model_options, parse_sets
+from ..output import emit_csv, emit_json, emit_table, plot_to_file
+
+__all__ = ["engage", "engage_map"]
+
+_ON_OFF = click.Choice(["on", "off"])
+
+
+def _split_sets(sets):
+    values = parse_sets(sets)
+    sync = {k: v for k, v in values.items() if k in SYNCHRONIZER_KEYS}
+    pt = {k: v for k, v in values.items() if k not in SYNCHRONIZER_KEYS}
+    return pt, sync
+
+
+def _check_out(path, suffixes, field):
+    from pathlib import Path
+
+    if path is None:
+        return None
+    p = Path(path)
+    if p.suffix.lower() not in suffixes:
+        raise InputError(f"file must end in {' or '.join(suffixes)}", field=field, value=path)
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError("directory does not exist", field=field, value=path)
+    return p
+
+
+def _actuator(force, ramp_time, table, sync_values):
+    if table is not None:
+        if force is not None or ramp_time is not None:
+            raise InputError("give either --actuator-table or --actuator-force/--ramp",
+                             field="--actuator-table", value=table)
+        return from_csv(table)
+    if force is None and ramp_time is None:
+        return None
+    f = sync_values["actuator_force"] if force is None else force
+    if not (math.isfinite(f) and f > 0):
+        raise InputError("must be a force > 0 N", field="--actuator-force", value=force)
+    r = sync_values["actuator_ramp_time"] if ramp_time is None else ramp_time
+    return ramp(f, r)
+
+
+def common_options(f):
+    """Options of one engagement (shared by engage and engage-map)."""
+    opts = [
+        click.option("--target-gear", "target_gear", type=int, default=None,
+                     help="Gear being selected (default: the next gear up; from 6th, 5th)."),
+        click.option("--engine", "engine_name", default="inline4", show_default=True,
+                     metavar="|".join(ENGINES) + "|FILE.toml", help="Engine (Table 2)."),
+        click.option("--speed", "speed", type=float, default=100.0, show_default=True,
+                     metavar="RAD_S", help="Engine speed Omega, rad/s."),
+        click.option("--torque", "torque", type=float, default=100.0, show_default=True,
+                     metavar="NM", help="Mean engine torque T_E0, N m."),
+        click.option("--vehicle", "vehicle", type=click.Choice(["free", "grounded"]),
+                     default="free", show_default=True,
+                     help="free: road load at the incline that balances T_E0 (Eq. 13); "
+                          "grounded: Eqs. 16-19."),
+        click.option("--synchronizer", "synchronizer", default=DEFAULT_SYNCHRONIZER,
+                     show_default=True, help="Synchronizer set name or TOML file."),
+        click.option("--harmonics", "harmonics", type=_ON_OFF, default="on",
+                     show_default=True, help="off: the mean engine torque only."),
+        click.option("--drag", "drag", type=_ON_OFF, default="on", show_default=True,
+                     help="off: no drag torque on the target side."),
+        click.option("--hub", "hub", type=click.Choice(["coupled", "fixed"]),
+                     default="coupled", show_default=True,
+                     help="fixed: the hub turns at constant speed, no powertrain."),
+        click.option("--drag-reference", "drag_reference",
+                     type=click.Choice(["housing", "slip"]), default="housing",
+                     show_default=True, help="Speed the drag law depends on."),
+        click.option("--open-shaft-speed", "open_shaft_speed", type=float, default=None,
+                     metavar="RAD_S", help="Open input shaft speed at the start, rad/s "
+                                           "(default: the engine speed)."),
+        click.option("--actuator-force", "actuator_force", type=float, default=None,
+                     metavar="N", help="Constant sleeve force, N (default: the set's)."),
+        click.option("--actuator-ramp", "actuator_ramp", type=float, default=None,
+                     metavar="S", help="Rise time of the force, s (0: a step)."),
+        click.option("--actuator-table", "actuator_table", default=None,
+                     metavar="FILE.csv", help="Force against time: CSV time_s,force_n."),
+        click.option("--rtol", "rtol", type=float, default=1e-9, show_default=True,
+                     help="Relative tolerance of the integrator."),
+    ]
+    for o in reversed(opts):
+        f = o(f)
+    return f
+
+
+def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
+                    vehicle, synchronizer, harmonics, drag, hub, drag_reference,
+                    open_shaft_speed, actuator_force, actuator_ramp, actuator_table, rtol):
+    from ...synchronizer import load_synchronizer
+
+    pt_sets, sync_sets = _split_sets(sets)
+    sync = load_synchronizer(synchronizer, sync_sets)
+    act = _actuator(actuator_force, actuator_ramp, actuator_table, sync.values)
+    return dict(model=model, gear=gear, engine=engine_name, speed=speed, torque=torque,
+                target_gear=target_gear, params=params, overrides=pt_sets,
+                synchronizer=sync, actuator=act, harmonics=harmonics == "on",
+                drag=drag == "on", hub=hub, vehicle=vehicle, drag_reference=drag_reference,
+                open_shaft_speed=open_shaft_speed, rtol=rtol)
+
+
+@click.command("engage")
+@model_options(grounded_flag=False)
+@common_options
+@click.option("--crank-angle", "crank_angle", type=float, default=0.0, show_default=True,
+              metavar="RAD", help="Crank angle at which the engagement starts, rad.")
+@click.option("--dog-offset", "dog_offset", type=float, default=None, metavar="RAD",
+              help="Sleeve-tooth offset from the dog gap at contact, rad (default: a "
+                   "quarter pitch).")
+@click.option("--samples", "samples", type=int, default=None,
+              help="Run a Monte Carlo of this many engagements over random crank angle "
+                   "and dog offset.")
+@click.option("--seed", "seed", type=int, default=0, show_default=True,
+              help="Seed of the Monte Carlo.")
+@click.option("--out", "out", default=None, metavar="FILE.csv",
+              help="Write the time series (or the Monte Carlo samples), atomically.")
+@click.option("--plot", "plot", default=None, metavar="FILE.png",
+              help="Plot the engagement (or the Monte Carlo histograms).")
+@format_option(choices=("table", "json", "csv"))
+def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, vehicle,
+           synchronizer, harmonics, drag, hub, drag_reference, open_shaft_speed,
+           actuator_force, actuator_ramp, actuator_table, rtol, crank_angle, dog_offset,
+           samples, seed, out, plot, fmt):
+    """One synchronizer engagement under the engine's harmonics (or a Monte Carlo).
+
+    Synchronizer values are set like parameters: --set cone_mu_dynamic=0.08.
+    """
+    from ...analysis.engagement import engagement, monte_carlo, prepare
+
+    out_path = _check_out(out, (".csv",), "--out")
+    plot_path = _check_out(plot, (".png", ".pdf", ".svg"), "--plot")
+    if not math.isfinite(crank_angle):
+        raise InputError("must be finite, rad", field="--crank-angle", value=crank_angle)
+    kw = _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
+                         vehicle, synchronizer, harmonics, drag, hub, drag_reference,
+                         open_shaft_speed, actuator_force, actuator_ramp, actuator_table,
+                         rtol)
+    setup = prepare(**kw, crank_angle=crank_angle, dog_offset=dog_offset)
+    result = engagement(setup=setup, sample_interval=1e-4 if (out_path or plot_path or
+                                                                fmt == "csv") else None)
+    payload = result.to_dict()
+    mc = None
+    if samples is not None:
+        mc = monte_carlo(setup, samples, seed)
+        payload["monte_carlo"] = mc.to_dict()
+        payload["monte_carlo"]["seed"] = seed
+    if out_path is not None:
+        df = mc.to_dataframe() if mc is not None else result.to_dataframe()
+        atomic_write(out_path, lambda tmp: df.to_csv(tmp, index=False), field="--out")
+    if plot_path is not None:
+        plot_to_file((mc or result).plot, plot_path)
+    if fmt == "json":
+        emit_json(payload)
+        return
+    if fmt == "csv":
+        emit_csv(mc.to_dataframe() if mc is not None else result.to_dataframe())
+        return
+    _print_table(payload, result)
+
+
+def _print_table(p, result):
+    info = result.info
+    click.echo(f"{info['model']} lay-shaft, gear {info['gear']} -> {info['target_gear']}, "
+               f"{info['engine']}, {info['engine_speed_rad_s']:g} rad/s, "
+               f"{info['mean_torque_nm']:g} N m, harmonics {'on' if p['harmonics'] else 'off'}"
+               f", hub {info['hub']}, vehicle {info['vehicle']}")
+    keys = [("target_inertia_kg_m2", "kg m^2"), ("initial_slip_rad_s", "rad/s"),
+            ("slip_at_sync_start_rad_s", "rad/s"), ("cone_torque_nm", "N m"),
+            ("lock_ratio", "1"), ("sync_time_s", "s"), ("sync_friction_work_j", "J"),
+            ("friction_work_j", "J"), ("specific_sync_friction_work_j_mm2", "J/mm^2"),
+            ("peak_specific_friction_power_w_mm2", "W/mm^2"), ("drag_work_j", "J"),
+            ("min_lock_ratio", "1"), ("premature_unblock", ""), ("dog_contact_slip_rad_s",
+                                                                 "rad/s"),
+            ("clash_index", "1"), ("clash", ""), ("second_bump_force_n", "N"),
+            ("complete_time_s", "s")]
+    rows = []
+    for k, unit in keys:
+        rows.append({"quantity": k, "value": p.get(k), "unit": unit,
+                     "without_harmonics": p.get("without_harmonics", {}).get(k, "")})
+    emit_table(pd.DataFrame(rows))
+    click.echo("phases: " + ", ".join(f"{ph['name']} {ph['start_s']:.4g}-{ph['end_s']:.4g} s"
+                                      for ph in p["phases"]))
+    if "monte_carlo" in p:
+        m = p["monte_carlo"]
+        click.echo(f"Monte Carlo, {m['samples']} engagements (seed {m['seed']}): premature "
+                   f"unblock {m['premature_unblock_probability']:.3g}, clash "
+                   f"{m['clash_probability']:.3g}, sync time mean {m['sync_time_s']['mean']:.4g}"
+                   f" s p95 {m['sync_time_s']['p95']:.4g} s, friction work mean "
+                   f"{m['friction_work_j']['mean']:.4g} J p95 {m['friction_work_j']['p95']:.4g}"
+                   " J")
+
+
+_TEXT_COORDS = {"model", "engine", "vehicle"}
+_INT_COORDS = {"gear", "target_gear"}
+_BOOL_COORDS = {"harmonics", "drag"}
+
+
+def parse_vary(items) -> dict[str, list]:
+    """``--vary KEY=V1,V2,...`` (or ``KEY=LOW:HIGH:N`` for numbers) into a grid."""
+    import numpy as np
+
+    from ..options import parse_range
+
+    grid: dict[str, list] = {}
+    for item in items:
+        key, sep, val = item.partition("=")
+        key = key.strip()
+        if not sep or not key or not val:
+            raise InputError("expected KEY=V1,V2,... or KEY=LOW:HIGH:N", field="--vary",
+                             value=item)
+        if key in _TEXT_COORDS:
+            grid[key] = [v.strip() for v in val.split(",")]
+        elif key in _BOOL_COORDS:
+            vals = [v.strip() for v in val.split(",")]
+            if any(v not in ("on", "off") for v in vals):
+                raise InputError("values are on/off", field=key, value=val)
+            grid[key] = [v == "on" for v in vals]
+        elif ":" in val:
+            arr = parse_range(val, field=key, default_n=5)
+            grid[key] = [int(round(v)) for v in arr] if key in _INT_COORDS else list(arr)
+        else:
+            try:
+                nums = [float(v) for v in val.split(",")]
+            except ValueError:
+                raise InputError("values must be numbers", field=key, value=val) from None
+            if not all(np.isfinite(nums)):
+                raise InputError("values must be finite", field=key, value=val)
+            grid[key] = [int(v) for v in nums] if key in _INT_COORDS else nums
+    return grid
+
+
+@click.command("engage-map")
+@click.option("--vary", "vary", multiple=True, required=True, metavar="KEY=V1,V2|LOW:HIGH:N",
+              help="A grid coordinate: model, gear, engine, speed (rad/s), torque (N m), "
+                   "actuator_force (N), K1, C1, harmonics (on,off), or a synchronizer value.")
+@click.option("--samples", "samples", type=int, default=200, show_default=True,
+              help="Monte Carlo engagements per grid cell.")
+@click.option("--seed", "seed", type=int, default=0, show_default=True)
+@click.option("--scheduler", "scheduler", default=None, metavar="ADDRESS",
+              help="dask.distributed scheduler to spread the cells over.")
+@click.option("--max-clash", "max_clash", type=float, default=None,
+              help="Mark the cells whose clash probability is at most this (0-1).")
+@click.option("--out", "out", default=None, metavar="FILE.csv", help="Write the grid.")
+@click.option("--plot", "plot", default=None, metavar="FILE.png",
+              help="Plot clash probability against the first numeric coordinate.")
+@format_option(choices=("table", "json", "csv"))
+def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt):
+    """Engagement statistics over a grid of designs and operating points."""
+    from ...analysis.engagement import engagement_map
+
+    out_path = _check_out(out, (".csv",), "--out")
+    plot_path = _check_out(plot, (".png", ".pdf", ".svg"), "--plot")
+    if max_clash is not None and not 0.0 <= max_clash <= 1.0:
+        raise InputError("must be a probability 0-1", field="--max-clash", value=max_clash)
+    grid = parse_vary(vary)
+    res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=True)
+    df = res.to_dataframe()
+    if max_clash is not None:
+        df["meets_max_clash"] = df["clash_probability"] <= max_clash
+    if out_path is not None:
+        atomic_write(out_path, lambda tmp: df.to_csv(tmp, index=False), field="--out")
+    if plot_path is not None:
+        plot_to_file(res.plot, plot_path)
+    if fmt == "json":
+        emit_json({"samples": samples, "seed": seed, "cells": df.to_dict(orient="records")})
+    elif fmt == "csv":
+        emit_csv(df)
+    else:
+        emit_table(df)

@@ -1,0 +1,78 @@
+"""Synchronizer engagement against closed forms (research notes, sections 1 and 6).
+
+With the hub fixed, no harmonics and a constant actuator force the cone torque is
+constant while slipping, so the target decelerates linearly: t_s = J dw / (T_c + T_d)
+and W = T_c J dw^2 / (2 (T_c + T_d)). The kernel integrates polynomials of degree one
+exactly and locates the zero of the slip to round-off, so 1e-6 relative is generous.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from dctvib.analysis.engagement import engagement
+from dctvib.synchronizer import index_torque_per_force, lock_ratio
+
+# the shipped typical-dct-synchronizer values, written out independently
+MU, R_C, ALPHA = 0.10, 0.030, 0.113446
+J_GEAR, J_OPEN = 0.002, 0.010
+I4, I5 = 1.0, 0.85  # walker2014-table1-fit gear ratios 4 and 5
+
+
+def _closed(F, drag=0.0):
+    J = J_GEAR + J_OPEN * I5**2            # target side reflected to the synchronizer
+    dw = 100.0 / I5 - 100.0 / I4           # open shaft at engine speed, hub in 4th
+    Tc = F * MU * R_C / math.sin(ALPHA)
+    return J, dw, Tc, J * dw / (Tc + drag), Tc * J * dw**2 / (2 * (Tc + drag))
+
+
+@pytest.mark.parametrize("force", [150.0, 400.0, 1200.0])
+def test_sync_time_and_work_without_drag(force):
+    J, dw, Tc, ts, W = _closed(force)
+    r = engagement("single", 4, "inline4", 100.0, 100.0, harmonics=False, drag=False,
+                   hub="fixed", sync_overrides={"actuator_force": force},
+                   sample_interval=None)
+    s = r.summary
+    assert s["target_inertia_kg_m2"] == pytest.approx(J, rel=1e-12)
+    assert s["slip_at_sync_start_rad_s"] == pytest.approx(dw, rel=1e-12)
+    assert s["cone_torque_nm"] == pytest.approx(Tc, rel=1e-12)
+    assert s["sync_time_s"] == pytest.approx(ts, rel=1e-6)
+    assert s["sync_friction_work_j"] == pytest.approx(W, rel=1e-6)
+    assert W == pytest.approx(J * dw**2 / 2, rel=1e-12)
+
+
+@pytest.mark.parametrize("drag", [0.8, -0.8])
+def test_sync_with_constant_drag_of_either_sign(drag):
+    """A constant drag T_d on the target (positive: it slows the faster target, helping
+    the cone on this up-shift pre-selection; negative: it opposes)."""
+    J, dw, Tc, ts, W = _closed(400.0, drag)
+    r = engagement("single", 4, "inline4", 100.0, 100.0, harmonics=False, drag=True,
+                   hub="fixed", sample_interval=None,
+                   sync_overrides={"drag_constant": drag, "drag_viscous": 0.0,
+                                   "drag_quadratic": 0.0})
+    s = r.summary
+    # the drag also acts during the ~2 ms of free travel before cone contact: take the
+    # slip at the contact as dw (it is dw0 - T_d t_contact / J)
+    dw_c = s["slip_at_sync_start_rad_s"]
+    assert dw_c == pytest.approx(dw - drag * s["contact_time_s"] / J, rel=1e-9)
+    assert s["sync_time_s"] == pytest.approx(J * dw_c / (Tc + drag), rel=1e-6)
+    assert s["sync_friction_work_j"] == pytest.approx(Tc * J * dw_c**2 / (2 * (Tc + drag)),
+                                                      rel=1e-6)
+
+
+def test_lock_ratio_table_values():
+    """Research notes 6.3 and 6.5: S2 defaults (frictionless chamfer) give 4.5; cone
+    torque per unit F R_c at mu_c 0.1, 6.5 deg is 0.883; index torque per unit F R_i at
+    mu_i 0.1 is 0.818 / 0.682 / 0.538 / 0.451 for beta 45 / 50 / 56 / 60 deg."""
+    s2 = lock_ratio(0.3, 0.022, math.radians(4.4381), 0.028, math.radians(56.0), 0.0)
+    assert s2 == pytest.approx((0.3 * 0.022 / math.sin(math.radians(4.4381)))
+                               / (0.028 / math.tan(math.radians(56.0))), rel=1e-12)
+    assert round(s2, 1) == 4.5
+    assert 0.1 / math.sin(math.radians(6.5)) == pytest.approx(0.883, abs=1e-3)
+    for beta, expect in ((45, 0.818), (50, 0.682), (56, 0.538), (60, 0.451)):
+        got = index_torque_per_force(1.0, math.radians(beta), 0.1)
+        assert got == pytest.approx(expect, abs=1e-3)
+        tb = math.tan(math.radians(beta))
+        assert got == pytest.approx((1 - 0.1 * tb) / (0.1 + tb), rel=1e-12)

@@ -1,0 +1,121 @@
+"""Engagement physics: energy balance, convergence of switching times, coupling to the
+powertrain, dog indexing, reproducible and batched Monte Carlo."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from dctvib.analysis.engagement import engagement, monte_carlo, prepare
+from dctvib.analysis.engagement.integrate import run_batch, run_one
+
+
+@pytest.mark.parametrize("model,vehicle", [("single", "free"), ("dual", "free"),
+                                           ("single", "grounded")])
+def test_energy_balance(model, vehicle):
+    """Engine + road + actuator work = change of kinetic and elastic energy + damper,
+    cone, drag and detent dissipation + impact losses, to 1e-6 of the engine work."""
+    r = engagement(model, 3, "inline4", 100.0, 100.0, vehicle=vehicle, compare=False,
+                   sample_interval=None)
+    s = r.summary
+    scale = abs(s["engine_work_j"]) + abs(s["actuator_work_j"])
+    assert s["friction_work_j"] > 0 and s["drag_work_j"] > 0 and s["impact_loss_j"] >= 0
+    assert abs(s["energy_residual_j"]) <= 1e-6 * scale
+
+
+def test_switching_times_converge():
+    times = []
+    for rtol in (1e-6, 1e-8, 1e-10, 1e-12):
+        s = engagement("single", 4, "inline4", 100.0, 100.0, rtol=rtol, compare=False,
+                       sample_interval=None).summary
+        times.append([s["sync_time_s"], s["ring_pass_time_s"], s["complete_time_s"]])
+    t = np.array(times)
+    d = np.abs(np.diff(t, axis=0)).max(axis=1)
+    assert d[-1] <= 1e-9 and d[-1] <= d[0]
+
+
+def test_slip_carries_the_hub_oscillation_at_the_engine_orders():
+    """During speed synchronization the target decelerates smoothly, so the slip's
+    oscillation is the hub's: a fit of the slip to a line plus orders 2 and 4 (inline 4)
+    gives the hub amplitude of the linear steady state (independent path: the setup's
+    per-order solution) within 10 %."""
+    setup = prepare("single", 4, "inline4", 100.0, 100.0,
+                    sync_overrides={"actuator_force": 60.0})
+    r = engagement(setup=setup, compare=False, sample_interval=2e-4)
+    t, slip = r.time_s, r.series["slip_rad_s"]
+    t0, t1 = r.phases[1]["start_s"], r.phases[1]["end_s"]
+    m = (t > t0 + 1e-3) & (t < t1 - 1e-3)
+    assert t1 - t0 > 0.035  # > 1.1 periods of order 2 (31.4 ms)
+    W = 100.0
+    cols = [np.ones(m.sum()), t[m]]
+    for o in (2.0, 4.0):
+        cols += [np.sin(o * W * t[m]), np.cos(o * W * t[m])]
+    coef, *_ = np.linalg.lstsq(np.column_stack(cols), slip[m], rcond=None)
+    amp2 = np.hypot(coef[2], coef[3])
+    hub2 = abs(2 * W * setup.X[setup.i4, 0])
+    assert amp2 == pytest.approx(hub2, rel=0.1)
+    assert hub2 > 1.0  # a real oscillation, rad/s
+    # with the harmonics off the same fit finds none
+    r0 = engagement(setup=setup, compare=True, sample_interval=2e-4).baseline
+    m0 = (r0.time_s > t0 + 1e-3) & (r0.time_s < r0.phases[1]["end_s"] - 1e-3)
+    c0, *_ = np.linalg.lstsq(np.column_stack(
+        [np.ones(m0.sum()), r0.time_s[m0], np.sin(2 * W * r0.time_s[m0]),
+         np.cos(2 * W * r0.time_s[m0])]), r0.series["slip_rad_s"][m0], rcond=None)
+    assert np.hypot(c0[2], c0[3]) < 0.05 * hub2
+
+
+def test_small_target_inertia_leaves_the_powertrain_undisturbed():
+    """As the engaged inertias tend to zero, the hub speed tends to the powertrain's own
+    steady state without any engagement."""
+    devs = []
+    for scale in (1.0, 1e-2, 1e-4):
+        setup = prepare("single", 4, "inline4", 100.0, 100.0, drag=False, sync_overrides={
+            "target_gear_inertia": 0.002 * scale, "target_open_input_inertia": 0.010 * scale,
+            "ring_inertia": 1.2e-4 * scale, "actuator_force": 400.0 * scale,
+            "sleeve_detent_peak_force": 50.0 * scale, "sleeve_detent_slide_force": 2.0 * scale,
+            "sleeve_mass": 0.25 * scale})
+        r = engagement(setup=setup, compare=False, sample_interval=1e-4)
+        w = 2 * 100.0 * np.array([1.0, 2.0])  # orders 2 and 4 of the inline 4
+        free = setup.v_mean[setup.i4] + np.imag(
+            (setup.X[setup.i4] * 1j * w) @ np.exp(1j * np.outer(w, r.time_s)))
+        devs.append(np.max(np.abs(r.series["synchronizer_speed_rad_s"] - free)))
+    assert devs[1] < 0.05 * devs[0] and devs[2] < 0.05 * devs[1]
+
+
+def test_aligned_dog_offset_gives_no_second_bump():
+    s_al = engagement("single", 4, "inline4", 100.0, 100.0, dog_offset=0.0, compare=False,
+                      sample_interval=None).summary
+    s_off = engagement("single", 4, "inline4", 100.0, 100.0, dog_offset=0.08,
+                       compare=False, sample_interval=None).summary
+    assert s_al["dog_aligned"] and s_al["second_bump_force_n"] == 0.0
+    assert not s_off["dog_aligned"] and s_off["second_bump_force_n"] > 0.0
+    # the indexing lasts as long as the sleeve needs to turn the gear into the gap
+    assert s_off["engaged_time_s"] > s_off["dog_contact_time_s"]
+    assert s_al["engaged_time_s"] == s_al["dog_contact_time_s"]
+
+
+def test_monte_carlo_reproducible_and_batched_equals_single_runs():
+    setup = prepare("dual", 4, "inline4", 100.0, 100.0)
+    a = monte_carlo(setup, 40, seed=7, compare=False)
+    b = monte_carlo(setup, 40, seed=7, compare=False)
+    c = monte_carlo(setup, 40, seed=8, compare=False)
+    assert a.samples.equals(b.samples)
+    assert not np.array_equal(a.samples["crank_angle_rad"], c.samples["crank_angle_rad"])
+    # the compiled parallel batch against one call per engagement
+    setups = [setup.at(th, ps) for th, ps in zip(a.samples["crank_angle_rad"][:6],
+                                                  a.samples["dog_offset_rad"][:6],
+                                                  strict=True)]
+    SM = run_batch(setups)
+    for k, s in enumerate(setups):
+        sm = run_one(s, None)[1]
+        np.testing.assert_array_equal(SM[k], sm)  # same arithmetic, bit for bit
+
+
+def test_crank_angle_matters_only_with_harmonics():
+    s = [engagement("single", 4, "inline4", 100.0, 100.0, crank_angle=a, compare=False,
+                    sample_interval=None).summary["sync_time_s"] for a in (0.0, 1.0)]
+    s0 = [engagement("single", 4, "inline4", 100.0, 100.0, crank_angle=a, harmonics=False,
+                     compare=False, sample_interval=None).summary["sync_time_s"]
+          for a in (0.0, 1.0)]
+    assert abs(s[0] - s[1]) > 1e-4
+    assert s0[0] == pytest.approx(s0[1], rel=1e-12)
