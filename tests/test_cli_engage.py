@@ -104,3 +104,11 @@ def test_series_csv_and_map(_run, tmp_path):
     assert by[(600.0, True)]["sync_time_mean_s"] < by[(150.0, True)]["sync_time_mean_s"]
     assert by[(600.0, False)]["sync_time_p95_s"] == pytest.approx(
         by[(600.0, False)]["sync_time_mean_s"], rel=1e-9)  # no harmonics: no spread
+
+
+def test_plots_are_written(_run, tmp_path):
+    one, mc = tmp_path / "one.png", tmp_path / "mc.png"
+    assert _run("engage", "--plot", str(one)).code == 0
+    assert _run("engage", "--samples", "20", "--plot", str(mc)).code == 0
+    for p in (one, mc):
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000

@@ -6,6 +6,7 @@ Later capabilities append their builders here.
 from . import (
     campbell_chart,
     design_sweep,
+    engagement,
     engine_harmonics,
     forced_response,
     free_vibration,
@@ -23,6 +24,7 @@ SECTIONS = [
     transient.build,
     design_sweep.build,
     nonlinear.build,
+    engagement.build,
 ]
 
 __all__ = ["SECTIONS"]
