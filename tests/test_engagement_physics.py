@@ -119,3 +119,35 @@ def test_crank_angle_matters_only_with_harmonics():
           for a in (0.0, 1.0)]
     assert abs(s[0] - s[1]) > 1e-4
     assert s0[0] == pytest.approx(s0[1], rel=1e-12)
+
+
+@pytest.mark.parametrize("damper", ["alt1", "alt3", "alt4"])
+def test_nonlinear_dampers_energy_and_periodic_start(damper):
+    """With the paper's nonlinear dampers (Eqs. 20-21) the energy balance still closes
+    (the law's work counted), and the fitted start state is the powertrain's periodic
+    orbit: integrated one excitation period with the actuator off it comes back."""
+    from dctvib.analysis.engagement.integrate import tolerances
+    from dctvib.analysis.engagement.kernel import N_DIAG, N_SUM, P, run
+
+    setup = prepare("single", 4, "inline4", 100.0, 100.0, damper=damper)
+    s = engagement(setup=setup, compare=False, sample_interval=None).summary
+    assert s["damper_law_work_j"] != 0.0
+    assert abs(s["energy_residual_j"]) <= 1e-6 * abs(s["engine_work_j"])
+    period = 2 * np.pi / (2.0 * 100.0)  # inline 4: order 2 at 100 rad/s
+    y = setup.y0.copy()
+    pr = setup.pr.copy()
+    pr[P["tlim"]] = period
+    rtol, atol = tolerances(setup)
+    run(y, pr, setup.Minv, setup.J, setup.K, setup.C, setup.ge, setup.gv, setup.orders,
+        setup.amps, setup.phases, np.zeros(1), np.zeros(1), setup.i4, rtol, atol,
+        np.zeros(0), np.zeros((0, y.size)), np.zeros((0, N_DIAG)),
+        np.zeros(2, dtype=np.int64), np.zeros(2), np.zeros(N_SUM), 10**6, 10, setup.lw,
+        setup.dl)
+    n = setup.n
+    N = n + 3
+    speeds0, speeds1 = setup.y0[N:N + n], y[N:N + n]
+    # the hub speed swings by ~20 rad/s over the cycle; it returns to 5e-3 rad/s (what is
+    # left of the slow 2 Hz vehicle mode after the 4 s warm-up, ~1e-3 rad/s measured)
+    assert np.max(np.abs(speeds1 - speeds0)) < 5e-3
+    lin = prepare("single", 4, "inline4", 100.0, 100.0)
+    assert abs(setup.X[setup.i4, 0]) != pytest.approx(abs(lin.X[lin.i4, 0]), rel=0.05)

@@ -23,7 +23,7 @@ __all__ = [
 
 def _fmt(value: Any) -> str:
     text = repr(value)
-    return text if len(text) <= 80 else text[:77] + "..."
+    return text if len(text) <= 400 else text[:397] + "..."
 
 
 class DctvibError(Exception):

@@ -39,7 +39,7 @@ from ...synchronizer import (
 from ..transient.initial import rigid_mode, steady
 from ..transient.inputs import compile_loads
 from ..transient.scenario import operating_point, powertrain_loads
-from .kernel import N_ACC, N_PAR, P
+from .kernel import LAW_SIZE, N_ACC, N_PAR, P, run
 
 __all__ = ["Vehicle", "Hub", "DragReference", "EngagementSetup", "prepare"]
 
@@ -117,6 +117,10 @@ class EngagementSetup:
     q_mean: np.ndarray = field(default_factory=lambda: np.zeros(0))
     v_mean: np.ndarray = field(default_factory=lambda: np.zeros(0))
     X: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), complex))
+    x_orders: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    Xv: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), complex))
+    lw: np.ndarray = field(default_factory=lambda: np.zeros(LAW_SIZE))
+    dl: np.ndarray = field(default_factory=lambda: np.zeros(1))
 
     @property
     def n(self) -> int:
@@ -138,10 +142,10 @@ class EngagementSetup:
         N = n + 3
         q, v = self.q_mean.copy(), self.v_mean.copy()
         if self.X.size and self.info.get("harmonics"):
-            e = np.exp(1j * self.engine_orders * float(crank_angle))
-            w = self.engine_orders * self.info["engine_speed_rad_s"]
+            e = np.exp(1j * self.x_orders * float(crank_angle))
+            w = self.x_orders * self.info["engine_speed_rad_s"]
             q = q + np.imag(self.X @ e)
-            v = v + np.imag(self.X @ (1j * w * e))
+            v = v + (np.imag(self.Xv @ e) if self.Xv.size else np.imag(self.X @ (1j * w * e)))
         y0[:n] = q
         y0[N:N + n] = v
         y0[n] = q[self.i4]          # target angle (arbitrary origin)
@@ -183,7 +187,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             vehicle: str | Vehicle = Vehicle.FREE,
             drag_reference: str | DragReference = DragReference.HOUSING,
             open_shaft_speed: float | None = None, crank_angle: float = 0.0,
-            dog_offset: float | None = None, rtol: float = 1e-9) -> EngagementSetup:
+            dog_offset: float | None = None, rtol: float = 1e-9,
+            damper: str = "linear") -> EngagementSetup:
     """Build one engagement of the synchronizer of ``model`` in ``gear`` toward
     ``target_gear`` (default the next gear up; from sixth, fifth).
 
@@ -224,6 +229,12 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         quarter pitch).
     rtol : float
         Relative tolerance of the integrator.
+    damper : str
+        Torsional damper: ``linear`` (K1, C1 of the set) or the paper's nonlinear
+        alternatives ``alt1``-``alt4`` (Eqs. 20-21, :mod:`dctvib.presets.dampers`) or a
+        damper TOML file. With a nonlinear damper the powertrain's periodic state at the
+        start comes from a warm-up simulation of :data:`WARMUP_S` seconds without the
+        engagement, fitted with the engine's harmonics (its residual is in ``info``).
 
     Raises
     ------
@@ -294,15 +305,29 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         road_static = road_drag = 0.0
         mean_on = 1.0
         incline = None
+        lw, dl, law = np.zeros(LAW_SIZE), np.zeros(1), None
+        if damper != "linear":
+            raise InputError("a damper needs the powertrain: not with hub = fixed",
+                             field="damper", value=damper)
     else:
-        s = pt.system
+        from ...presets.dampers import DAMPER_COUPLING, damper_system
+        from ...presets.dampers import damper as make_damper
+
+        dmp = make_damper(damper, float(pt.parameters["K1"]))
+        s = damper_system(pt, dmp)
+        law = None if dmp.is_linear else s.laws[s.coupling_index(DAMPER_COUPLING)]
         dofs = s.dofs
         n = s.n
         i4 = s.dof_index("synchronizer")
         Jp = np.asarray(s.J, float)
-        Kp = np.asarray(s.K, float)
+        Kp = np.asarray(s.stiffness_matrix(exclude_laws=True), float)
         Cp = np.asarray(s.C, float)
         Minv_p = np.linalg.inv(Jp)
+        if law is not None:
+            lw = pack_law(law)
+            dl = np.asarray(s.D[s.coupling_index(DAMPER_COUPLING)], float)
+        else:
+            lw, dl = np.zeros(LAW_SIZE), np.zeros(n)
         ge = np.asarray(s.B[:, s.inputs.index(ENGINE_INPUT)], float)
         if grounded:
             gv = np.zeros(n)
@@ -327,10 +352,12 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             mean_on = 1.0
         # exact linear periodic response to each order (Eq. 19): (K - w^2 J + i w C) X = b F
         X = np.zeros((n, orders.size), complex)
+        # with a nonlinear damper: the linear (K1) solution, the start of its warm-up
+        K_lin = np.asarray(s.K, float)
         if harmonics:
             for k, (o, a, p) in enumerate(zip(orders, amps_full, phases0, strict=True)):
                 w = o * speed
-                Z = Kp - w**2 * Jp + 1j * w * Cp
+                Z = K_lin - w**2 * Jp + 1j * w * Cp
                 X[:, k] = np.linalg.solve(Z, ge * T0 * a * np.exp(1j * p))
     N = n + 3
     Minv = np.zeros((N, N))
@@ -378,11 +405,15 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
                 target_initial_speed_rad_s=w_t0, frame_speed_rad_s=frame,
                 cycle_angle_rad=2 * math.pi / fund if fund > 0 else 4 * math.pi,
                 rtol=float(rtol), parameter_set=pt.parameters.set_name)
+    info["damper"] = str(damper)
     setup = EngagementSetup(dofs=tuple(dofs), y0=y0, pr=pr, Minv=Minv, J=Jp, K=Kp, C=Cp,
                             ge=ge, gv=gv, orders=orders, amps=amps, phases=phases0.copy(),
                             actuator=actuator, i4=i4, synchronizer=sync, info=info,
                             engine_orders=orders, engine_phases=phases0,
-                            engine_amps=amps_full, q_mean=q_mean, v_mean=v_mean, X=X)
+                            engine_amps=amps_full, q_mean=q_mean, v_mean=v_mean, X=X,
+                            x_orders=orders.copy(), lw=lw, dl=dl)
+    if law is not None and harmonics:
+        setup = _warm_up(setup, fund)
     offset = sync.dog_pitch / 4 if dog_offset is None else dog_offset
     return setup.at(crank_angle, offset)
 
@@ -393,3 +424,106 @@ def _enum(cls, value, field):
     except ValueError:
         raise InputError("must be one of " + ", ".join(m.value for m in cls), field=field,
                          value=value) from None
+
+
+#: Warm-up (s) of a powertrain with a nonlinear damper before its periodic state is fitted:
+#: about six time constants of its slowest mode (the 2 Hz vehicle mode, zeta 0.13),
+#: started from the linear (K1) periodic state.
+WARMUP_S = 4.0
+_WARMUP_HARMONICS = 24
+
+
+def pack_law(law) -> np.ndarray:
+    """The kernel's numeric form of a damper law (multi-stage spring + hysteresis).
+
+    Raises
+    ------
+    InputError
+        For a law the kernel does not know (e.g. a cubic spring).
+    """
+    from ...model.laws import CombinedLaw, Hysteresis, LinearStiffness, MultiStageStiffness
+
+    lw = np.zeros(LAW_SIZE)
+    lw[0] = 1.0
+    lw[7], lw[8] = 1.0, 1.0
+    parts = law.parts if isinstance(law, CombinedLaw) else (law,)
+    for p in parts:
+        if isinstance(p, LinearStiffness):
+            p = MultiStageStiffness((p.k,))
+        if isinstance(p, MultiStageStiffness):
+            if lw[9] or len(p.breakpoints) > 7:
+                raise InputError("one multi-stage spring of up to 8 stages", field="damper",
+                                 value=p)
+            lw[9] = 1.0
+            lw[1] = len(p.breakpoints)
+            lw[2] = p.smoothing
+            lw[10:10 + len(p.stiffnesses)] = p.stiffnesses
+            lw[18:18 + len(p.breakpoints)] = p.breakpoints
+        elif isinstance(p, Hysteresis):
+            if lw[3] or lw[4]:
+                raise InputError("one hysteresis per damper", field="damper", value=p)
+            lw[3:9] = (p.H1, p.H2, p.phi1, p.phi2, p.velocity_smoothing,
+                       p.displacement_smoothing)
+        else:
+            raise InputError("the engagement supports multi-stage springs and hysteresis "
+                             "only", field="damper", value=type(p).__name__)
+    return lw
+
+
+def _warm_up(setup: EngagementSetup, fund: float) -> EngagementSetup:
+    """Periodic state of the powertrain with a nonlinear damper: simulate it without the
+    engagement (actuator off) for :data:`WARMUP_S` s from the mean state, fit the last two
+    periods with a mean, a drift and the engine's harmonics, and store the harmonics."""
+    from ...errors import SolverError
+    from .integrate import tolerances
+    from .kernel import N_DIAG, N_SUM
+
+    Om = setup.info["engine_speed_rad_s"]
+    w0 = fund * Om
+    period = 2 * math.pi / w0
+    n = setup.n
+    N = n + 3
+    t_end = max(WARMUP_S, 20 * period)
+    dt = period / 128
+    t_out = np.arange(t_end - 2 * period, t_end, dt)
+    pr = setup.pr.copy()
+    pr[P["tlim"]] = t_end
+    # the target side plays no part before the engagement: no drag on it (it would spin
+    # down to rest and chatter on the constant drag's sign)
+    pr[P["d0"]] = pr[P["d1"]] = pr[P["d2"]] = 0.0
+    y = setup.at(0.0).y0.copy()  # the linear periodic state: a small start transient
+    Y = np.zeros((t_out.size, y.size))
+    D = np.zeros((t_out.size, N_DIAG))
+    rtol, atol = tolerances(setup)
+    status, n_out, _ = run(y, pr, setup.Minv, setup.J, setup.K, setup.C, setup.ge, setup.gv,
+                           setup.orders, setup.engine_amps, setup.phases, np.zeros(1),
+                           np.zeros(1), setup.i4, rtol, atol, t_out, Y, D,
+                           np.zeros(4, dtype=np.int64), np.zeros(4), np.zeros(N_SUM),
+                           2_000_000, 100, setup.lw, setup.dl)
+    if status != 4 or n_out != t_out.size:
+        raise SolverError(f"the warm-up of the nonlinear damper failed (status {status}, "
+                          f"{n_out} of {t_out.size} samples)", field="damper",
+                          value=setup.info.get("damper"))
+    H = _WARMUP_HARMONICS
+    k = np.arange(1, H + 1)
+    cols = [np.ones_like(t_out), t_out - t_out[0]]
+    cols += [np.cos(np.outer(t_out, k * w0)).T[i] for i in range(H)]
+    cols += [np.sin(np.outer(t_out, k * w0)).T[i] for i in range(H)]
+    A = np.column_stack(cols)
+    q = Y[:, :n]
+    v = Y[:, N:N + n]
+    coef, *_ = np.linalg.lstsq(A, q, rcond=None)
+    cv, *_ = np.linalg.lstsq(A, v, rcond=None)   # speeds fitted on their own samples
+    resid = float(np.abs(A @ coef - q).max())
+    resid_v = float(np.abs(A @ cv - v).max())
+    X = (coef[2 + H:] + 1j * coef[2:2 + H]).T   # q_osc = Im(X exp(i k w0 t))
+    Xv = (cv[2 + H:] + 1j * cv[2:2 + H]).T
+    q_mean = coef[0] - coef[1] * (t_out[0])  # mean at t = 0 (rigid drift removed)
+    v_mean = cv[0]
+    info = dict(setup.info, warmup_s=float(t_end), warmup_fit_residual_rad=resid,
+                warmup_fit_residual_rad_s=resid_v)
+    from dataclasses import replace as _replace
+
+    out = _replace(setup, X=X, Xv=Xv, x_orders=k * fund, q_mean=q_mean, v_mean=v_mean,
+                   info=info)
+    return out.at(setup.info.get("crank_angle_rad", 0.0), setup.info.get("dog_offset_rad"))

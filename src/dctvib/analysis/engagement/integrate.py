@@ -48,13 +48,15 @@ def run_one(setup: EngagementSetup, sample_interval: float | None = None,
     status, n_out, n_log = run(y, setup.pr, setup.Minv, setup.J, setup.K, setup.C, setup.ge,
                                setup.gv, setup.orders, setup.amps, setup.phases,
                                setup.actuator.time_s, setup.actuator.force_n, setup.i4, rtol,
-                               atol, t_out, Y, D, log_ph, log_t, sm, MAX_STEPS, MAX_EVENTS)
+                               atol, t_out, Y, D, log_ph, log_t, sm, MAX_STEPS, MAX_EVENTS,
+                               setup.lw, setup.dl)
     return (int(status), sm, t_out[:n_out], Y[:n_out], D[:n_out], log_ph[:n_log],
             log_t[:n_log], y)
 
 
 @njit(parallel=True, cache=True)
-def _batch(Y0, PR, PH, Minv, J, K, C, ge, gv, orders, amps, at, af, i4, rtol, atol, SM):
+def _batch(Y0, PR, PH, Minv, J, K, C, ge, gv, orders, amps, at, af, i4, rtol, atol, SM, lw,
+           dl):
     S = Y0.shape[0]
     for s in prange(S):
         y = Y0[s].copy()
@@ -65,7 +67,7 @@ def _batch(Y0, PR, PH, Minv, J, K, C, ge, gv, orders, amps, at, af, i4, rtol, at
         log_t = np.zeros(1)
         sm = np.zeros(N_SUM)
         run(y, PR[s], Minv, J, K, C, ge, gv, orders, amps, PH[s], at, af, i4, rtol, atol,
-            t_out, y_out, d_out, log_ph, log_t, sm, 2_000_000, 20_000)
+            t_out, y_out, d_out, log_ph, log_t, sm, 2_000_000, 20_000, lw, dl)
         for k in range(N_SUM):
             SM[s, k] = sm[k]
 
@@ -81,5 +83,6 @@ def run_batch(setups: list[EngagementSetup], rtol: float | None = None) -> np.nd
         (len(setups), 0))
     SM = np.zeros((len(setups), N_SUM))
     _batch(Y0, PR, PH, base.Minv, base.J, base.K, base.C, base.ge, base.gv, base.orders,
-           base.amps, base.actuator.time_s, base.actuator.force_n, base.i4, rtol, atol, SM)
+           base.amps, base.actuator.time_s, base.actuator.force_n, base.i4, rtol, atol, SM,
+           base.lw, base.dl)
     return SM

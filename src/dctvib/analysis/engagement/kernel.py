@@ -36,7 +36,8 @@ from numba import njit
 
 from ..transient.kernel import TABLEAU
 
-__all__ = ["run", "P", "S", "N_ACC", "N_DIAG", "TABLEAU", "STATUS_TEXT"]
+__all__ = ["run", "P", "S", "N_ACC", "N_DIAG", "TABLEAU", "STATUS_TEXT", "law_torque",
+           "LAW_SIZE"]
 
 # float parameter slots
 P = dict(Jt=0, Jr=1, ms=2, kmud=3, kmus=4, ki=5, Lr=6, phic=7, xring=8, xpass=9, xdog=10,
@@ -51,7 +52,9 @@ S = dict(t_contact=0, slip_contact=1, t_sync=2, w_contact=3, w_sync=4, min_lr=5,
          e1=19, status=20, n_events=21, peak_power=22, n_release=23, n_reblock=24,
          aligned=25, t_end=26, t_engaged=27, dog_lost=28, steps=29, w_cone_total=30)
 N_SUM = 31
-N_ACC = 8   # W_engine, W_road, W_damp, W_cone, W_drag, W_actuator, W_detent, W_frame
+N_ACC = 9   # W_engine, W_road, W_damp, W_cone, W_drag, W_actuator, W_detent, W_frame,
+#             W_law (work into a nonlinear damper law: its spring energy + hysteresis loss)
+LAW_SIZE = 25  # see law_torque
 N_DIAG = 7  # F, cone torque on target, index torque, contact force, drag, T_E, phase
 STATUS_TEXT = {1: "step size fell below the round-off limit", 2: "non-finite state",
                3: "step limit reached", 4: "time limit reached before the end stop",
@@ -78,6 +81,40 @@ def _actuator(t, at, af):
             hi = mid
     w = (t - at[lo]) / (at[hi] - at[lo])
     return af[lo] + w * (af[hi] - af[lo])
+
+
+@njit(cache=True)
+def law_torque(s, v, lw):
+    """Torque (N m) of a damper law at twist ``s`` (rad) and twist rate ``v`` (rad/s):
+    a multi-stage spring (:class:`dctvib.model.laws.MultiStageStiffness`) plus the
+    hysteresis reading of Eq. 21 (:class:`dctvib.model.laws.Hysteresis`).
+
+    ``lw = [active, m, e, H1, H2, phi1, phi2, v_e, x_e, spring?, k_0..k_7, b_1..b_7]``.
+    """
+    T = 0.0
+    if lw[9] != 0.0:
+        m = int(lw[1])
+        e = lw[2]
+        T = lw[10] * s
+        for j in range(1, m + 1):
+            b = lw[17 + j]
+            dk = lw[10 + j] - lw[9 + j]
+            T += dk * (_ramp(s - b, e) - _ramp(-b, e))
+    if lw[3] != 0.0 or lw[4] != 0.0:
+        x = -s
+        xe = lw[8]
+        level = 0.25 * lw[3] * (1.0 + math.tanh((x - lw[5]) / xe)) + \
+            0.25 * lw[4] * (1.0 - math.tanh((x + lw[6]) / xe))
+        T += math.tanh(v / lw[7]) * level
+    return T
+
+
+@njit(cache=True)
+def _ramp(u, e):
+    if e == 0.0:
+        return u if u > 0.0 else 0.0
+    z = u / e
+    return e * (math.log1p(math.exp(-abs(z))) + (z if z > 0.0 else 0.0))
 
 
 @njit(cache=True)
@@ -167,7 +204,7 @@ def _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4):
 
 @njit(cache=True)
 def _deriv(t, y, out, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af,
-           MB, R, f, n, i4):
+           MB, R, f, n, i4, lw, dl):
     """dy/dt into ``out``; contact forces into ``lam``; diagnostics into ``diag``."""
     N = n + 3
     it, ir, ix = n, n + 1, n + 2
@@ -193,6 +230,16 @@ def _deriv(t, y, out, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phase
             cv += C[i, j] * y[N + j]
         f[i] = fi - cv
         diss += y[N + i] * cv
+    Tlaw = 0.0
+    sd = 0.0
+    if lw[0] != 0.0:
+        s_law = 0.0
+        for i in range(n):
+            s_law += dl[i] * y[i]
+            sd += dl[i] * y[N + i]
+        Tlaw = law_torque(s_law, sd, lw)
+        for i in range(n):
+            f[i] -= dl[i] * Tlaw
     w4 = y[N + i4]
     wt = y[N + it]
     wr = y[N + ir]
@@ -253,6 +300,7 @@ def _deriv(t, y, out, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phase
     out[a0 + 6] = pr[13] * v if ph == FIRST else 0.0
     # the drag's power to the rotating frame of a grounded model (0 on a free one)
     out[a0 + 7] = Td * pr[30] if pr[20] == 0.0 else 0.0
+    out[a0 + 8] = Tlaw * sd
     diag[0] = F
     diag[1] = Tcone
     diag[2] = pr[5] * Fax
@@ -346,7 +394,7 @@ def _project(y, md, A, MB, Sinv, J, K, pr, n):
 
 @njit(cache=True)
 def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, atol,
-        t_out, y_out, d_out, log_ph, log_t, sm, max_steps, max_events):
+        t_out, y_out, d_out, log_ph, log_t, sm, max_steps, max_events, lw, dl):
     """Integrate one engagement from ``t = 0`` and state ``y`` (modified in place).
 
     Samples at ``t_out`` go to ``y_out`` and ``d_out`` (diagnostics); phase entries to
@@ -401,7 +449,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
         log_t[n_log] = 0.0
         n_log += 1
     _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af,
-           MB, R, fs, n, i4)
+           MB, R, fs, n, i4, lw, dl)
     _events(y, lam, diag, md, pr, n, i4, gp)
     need_check = True
     h_abs = 1e-5
@@ -422,7 +470,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                 n_events += 1
                 done = _transition(fired, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n,
                                    i4, lam, diag, sm, fs, C, ge, gv, orders, amps, phases, at,
-                                   af, fy)
+                                   af, fy, lw, dl)
                 if n_log < log_ph.shape[0]:
                     log_ph[n_log] = md[0] + 16 * md[1]
                     log_t[n_log] = t
@@ -430,7 +478,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                 if done:
                     break
                 _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases,
-                       at, af, MB, R, fs, n, i4)
+                       at, af, MB, R, fs, n, i4, lw, dl)
                 _events(y, lam, diag, md, pr, n, i4, gp)
             for k in range(4):
                 if abs(gp[k]) <= 1e-12:
@@ -471,14 +519,14 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                         acc += A_[s, j] * Ks[j, i]
                     ytmp[i] = y[i] + h * acc
                 _deriv(t + C_[s] * h, ytmp, Ks[s], lam, diag, md, pr, Minv, K, C, ge, gv,
-                       orders, amps, phases, at, af, MB, R, fs, n, i4)
+                       orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
             for i in range(NY):
                 acc = 0.0
                 for j in range(12):
                     acc += B_[j] * Ks[j, i]
                 ynew[i] = y[i] + h * acc
             _deriv(t_new, ynew, Ks[12], lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
-                   phases, at, af, MB, R, fs, n, i4)
+                   phases, at, af, MB, R, fs, n, i4, lw, dl)
             e5 = 0.0
             e3 = 0.0
             finite = True
@@ -527,7 +575,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                         acc += A_[s, j] * Ks[j, i]
                     ytmp[i] = y[i] + h * acc
                 _deriv(t + C_[s] * h, ytmp, Ks[s], lam, diag, md, pr, Minv, K, C, ge, gv,
-                       orders, amps, phases, at, af, MB, R, fs, n, i4)
+                       orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
             for i in range(NY):
                 dy = ynew[i] - y[i]
                 Fd[0, i] = dy
@@ -551,7 +599,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                     mid = 0.5 * (lo + hi)
                     _dense(Fd, y, mid, scratch, NY)
                     _deriv(t + mid * h, scratch, ytmp, lam, diag, md, pr, Minv, K, C, ge, gv,
-                           orders, amps, phases, at, af, MB, R, fs, n, i4)
+                           orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
                     _events(scratch, lam, diag, md, pr, n, i4, gt)
                     if _fires(gp[k], gt[k]):
                         hi = mid
@@ -570,7 +618,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
             for i in range(NY):
                 y_out[i_out, i] = scratch[i]
             _deriv(t_out[i_out], scratch, ytmp, lam, diag, md, pr, Minv, K, C, ge, gv,
-                   orders, amps, phases, at, af, MB, R, fs, n, i4)
+                   orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
             for k in range(N_DIAG):
                 d_out[i_out, k] = diag[k]
             i_out += 1
@@ -580,17 +628,18 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                 y[i] = scratch[i]
             t = t_hit
             _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
-                   af, MB, R, fs, n, i4)
+                   af, MB, R, fs, n, i4, lw, dl)
             _track(t, y, md, pr, lam, diag, sm, n)
             n_events += 1
             done = _transition(k_hit, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4,
-                               lam, diag, sm, fs, C, ge, gv, orders, amps, phases, at, af, fy)
+                               lam, diag, sm, fs, C, ge, gv, orders, amps, phases, at, af, fy,
+                               lw, dl)
             if n_log < log_ph.shape[0]:
                 log_ph[n_log] = md[0] + 16 * md[1]
                 log_t[n_log] = t
                 n_log += 1
             _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
-                   af, MB, R, fs, n, i4)
+                   af, MB, R, fs, n, i4, lw, dl)
             _events(y, lam, diag, md, pr, n, i4, gp)
             need_check = True
             h_abs = max(h_next, 1e-9)
@@ -603,7 +652,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                 y[i] = ynew[i]
                 fy[i] = Ks[12, i]
             _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
-                   af, MB, R, fs, n, i4)
+                   af, MB, R, fs, n, i4, lw, dl)
             for k in range(4):
                 gp[k] = g[k]
             _track(t, y, md, pr, lam, diag, sm, n)
@@ -652,7 +701,7 @@ def _track(t, y, md, pr, lam, diag, sm, n):
 
 @njit(cache=True)
 def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, diag, sm, fs,
-                C, ge, gv, orders, amps, phases, at, af, fy):
+                C, ge, gv, orders, amps, phases, at, af, fy, lw, dl):
     """Apply the phase change of event ``k``; returns True when the engagement ends."""
     N = n + 3
     it, ir, ix = n, n + 1, n + 2
@@ -681,7 +730,7 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
             md[1] = 1
             _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
             _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
-                   af, MB, R, fs, n, i4)
+                   af, MB, R, fs, n, i4, lw, dl)
             m = md[5]
             cap = pr[4] * (diag[0] if ph == AT_STOP else lam[0])
             if abs(lam[m - 1]) <= cap:

@@ -141,14 +141,14 @@ def engagement(model: str = "single", gear: int = 4, engine: Any = "inline4",
         friction_work_j=float(acc[3]), drag_work_j=float(acc[4]),
         engine_work_j=float(acc[0]), road_work_j=float(acc[1]),
         damper_dissipation_j=float(acc[2]), actuator_work_j=float(acc[5]),
-        detent_work_j=float(acc[6]),
+        detent_work_j=float(acc[6]), damper_law_work_j=float(acc[8]),
         energy_change_j=float(sm[S["e1"]] - sm[S["e0"]]),
         harmonics=bool(setup.info["harmonics"]))
     # energy balance: change of kinetic + elastic energy against the works (in the frame
     # turning at the hub's mean speed for a grounded model, where the drag's work to the
     # frame, acc[7], is taken out)
     summary["energy_residual_j"] = summary["energy_change_j"] - (
-        acc[0] + acc[1] + acc[5] - acc[2] - acc[3] - (acc[4] - acc[7]) - acc[6]
+        acc[0] + acc[1] + acc[5] - acc[2] - acc[3] - (acc[4] - acc[7]) - acc[6] - acc[8]
         - summary["impact_loss_j"])
     summary["energy_balance_applies"] = setup.info["hub"] == "coupled"
     series = {
@@ -285,8 +285,9 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
     ----------
     grid : mapping
         Coordinate -> values. Coordinates: ``model``, ``gear``, ``engine``, ``speed``
-        (rad/s), ``torque`` (N m), ``actuator_force`` (N), ``K1`` (N m/rad), ``C1``
-        (N m s/rad), ``harmonics`` (bool), and any synchronizer value name.
+        (rad/s), ``torque`` (N m), ``actuator_force`` (N), ``damper`` (``linear``,
+        ``alt1``-``alt4``), ``K1`` (N m/rad), ``C1`` (N m s/rad), ``harmonics`` (bool),
+        and any synchronizer value name.
     samples, seed
         Monte Carlo per cell (the same seed in every cell: common random numbers).
     scheduler : str, optional
@@ -332,7 +333,7 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
                                  "fixed": fixed})
 
 
-_PREP = {"model", "gear", "engine", "speed", "torque", "target_gear", "vehicle"}
+_PREP = {"model", "gear", "engine", "speed", "torque", "target_gear", "vehicle", "damper"}
 _SWITCH = {"harmonics", "drag"}
 
 
@@ -343,8 +344,8 @@ def _check_coord(k):
             k in SYNCHRONIZER_KEYS:
         return
     raise InputError("unknown map coordinate (model, gear, engine, speed, torque, "
-                     "target_gear, vehicle, harmonics, drag, actuator_force, K1, C1, or a "
-                     "synchronizer value)", field="grid", value=k)
+                     "target_gear, vehicle, damper, harmonics, drag, actuator_force, K1, C1, "
+                     "or a synchronizer value)", field="grid", value=k)
 
 
 def _cell(job) -> dict:

@@ -95,6 +95,10 @@ def common_options(f):
                      metavar="FILE.csv", help="Force against time: CSV time_s,force_n."),
         click.option("--rtol", "rtol", type=float, default=1e-9, show_default=True,
                      help="Relative tolerance of the integrator."),
+        click.option("--damper", "damper", default="linear", show_default=True,
+                     metavar="linear|alt1|alt2|alt3|alt4|FILE.toml",
+                     help="Torsional damper: linear K1, C1 or the paper's nonlinear "
+                          "alternatives (Eqs. 20-21)."),
     ]
     for o in reversed(opts):
         f = o(f)
@@ -103,7 +107,8 @@ def common_options(f):
 
 def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
                     vehicle, synchronizer, harmonics, drag, hub, drag_reference,
-                    open_shaft_speed, actuator_force, actuator_ramp, actuator_table, rtol):
+                    open_shaft_speed, actuator_force, actuator_ramp, actuator_table, rtol,
+                    damper):
     from ...synchronizer import load_synchronizer
 
     pt_sets, sync_sets = _split_sets(sets)
@@ -113,7 +118,7 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
                 target_gear=target_gear, params=params, overrides=pt_sets,
                 synchronizer=sync, actuator=act, harmonics=harmonics == "on",
                 drag=drag == "on", hub=hub, vehicle=vehicle, drag_reference=drag_reference,
-                open_shaft_speed=open_shaft_speed, rtol=rtol)
+                open_shaft_speed=open_shaft_speed, rtol=rtol, damper=damper)
 
 
 @click.command("engage")
@@ -136,8 +141,8 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
 @format_option(choices=("table", "json", "csv"))
 def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, vehicle,
            synchronizer, harmonics, drag, hub, drag_reference, open_shaft_speed,
-           actuator_force, actuator_ramp, actuator_table, rtol, crank_angle, dog_offset,
-           samples, seed, out, plot, fmt):
+           actuator_force, actuator_ramp, actuator_table, rtol, damper, crank_angle,
+           dog_offset, samples, seed, out, plot, fmt):
     """One synchronizer engagement under the engine's harmonics (or a Monte Carlo).
 
     Synchronizer values are set like parameters: --set cone_mu_dynamic=0.08.
@@ -151,7 +156,7 @@ def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, v
     kw = _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
                          vehicle, synchronizer, harmonics, drag, hub, drag_reference,
                          open_shaft_speed, actuator_force, actuator_ramp, actuator_table,
-                         rtol)
+                         rtol, damper)
     setup = prepare(**kw, crank_angle=crank_angle, dog_offset=dog_offset)
     result = engagement(setup=setup, sample_interval=1e-4 if (out_path or plot_path or
                                                                 fmt == "csv") else None)
@@ -207,7 +212,7 @@ def _print_table(p, result):
                    " J")
 
 
-_TEXT_COORDS = {"model", "engine", "vehicle"}
+_TEXT_COORDS = {"model", "engine", "vehicle", "damper"}
 _INT_COORDS = {"gear", "target_gear"}
 _BOOL_COORDS = {"harmonics", "drag"}
 
@@ -249,7 +254,8 @@ def parse_vary(items) -> dict[str, list]:
 @click.command("engage-map")
 @click.option("--vary", "vary", multiple=True, required=True, metavar="KEY=V1,V2|LOW:HIGH:N",
               help="A grid coordinate: model, gear, engine, speed (rad/s), torque (N m), "
-                   "actuator_force (N), K1, C1, harmonics (on,off), or a synchronizer value.")
+                   "actuator_force (N), damper (linear,alt1,...,alt4), K1, C1, harmonics "
+                   "(on,off), or a synchronizer value.")
 @click.option("--samples", "samples", type=int, default=200, show_default=True,
               help="Monte Carlo engagements per grid cell.")
 @click.option("--seed", "seed", type=int, default=0, show_default=True)
