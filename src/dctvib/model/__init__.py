@@ -1,8 +1,9 @@
 """Layer 1: torsional network components and their assembly into J, C, K (Eq. 14)."""
 
 from .assembly import AssembledSystem, assemble
-from .components import Coupling, GearMesh, Inertia, TorqueInput
+from .backlash import Backlash
+from .components import Coupling, GearMesh, Inertia, TorqueInput, mesh_torsional_stiffness
 from .network import TorsionalNetwork
 
-__all__ = ["AssembledSystem", "assemble", "Coupling", "GearMesh", "Inertia", "TorqueInput",
-           "TorsionalNetwork"]
+__all__ = ["AssembledSystem", "assemble", "Backlash", "Coupling", "GearMesh", "Inertia",
+           "TorqueInput", "TorsionalNetwork", "mesh_torsional_stiffness"]

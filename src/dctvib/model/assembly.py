@@ -1,6 +1,8 @@
 """Assembly of a torsional network into the matrices of Eq. 14, J t'' + C t' + K t = T.
 
-Gear meshes are rigid constraints ``theta_node = ratio * theta_reference``.
+Rigid gear meshes are constraints ``theta_node = ratio * theta_reference``; flexible
+meshes keep both gears and join them like a coupling on ``theta_node - ratio
+theta_reference`` (listed after the couplings, under the mesh's name).
 Writing every node angle through the independent angles q (the degrees of
 freedom), ``theta = T q``, the kinetic and strain energies give
 
@@ -184,7 +186,8 @@ def assemble(network: TorsionalNetwork, *, coords: dict | None = None,
     """
     network.validate()
     nodes = network.node_names
-    follows = {g.node: g for g in network.gears}
+    follows = {g.node: g for g in network.gears if not g.flexible}
+    flex = [g for g in network.gears if g.flexible]
     dofs = tuple(n for n in nodes if n not in follows)
     labels = {i.name: i.label for i in network.inertias}
     shape = _batch_shape(
@@ -192,6 +195,7 @@ def assemble(network: TorsionalNetwork, *, coords: dict | None = None,
         + [c.stiffness for c in network.couplings]
         + [c.damping for c in network.couplings]
         + [g.ratio for g in network.gears]
+        + [g.stiffness for g in flex] + [g.damping for g in flex]
     )
     n, N = len(dofs), len(nodes)
     T = np.zeros(shape + (N, n))
@@ -209,14 +213,21 @@ def assemble(network: TorsionalNetwork, *, coords: dict | None = None,
     j = np.stack([np.broadcast_to(i.inertia, shape) for i in network.inertias], axis=-1)
     J = np.einsum("...ri,...r,...rj->...ij", T, j, T)
 
-    nc = len(network.couplings)
+    # flexible meshes act as couplings on the deflection theta_node - ratio theta_ref
+    nc = len(network.couplings) + len(flex)
     D = np.zeros(shape + (nc, n))
     for m, cpl in enumerate(network.couplings):
         ta = T[..., row[cpl.a], :]
         D[..., m, :] = ta if cpl.b is None else T[..., row[cpl.b], :] - ta
-    kvec = np.stack([np.broadcast_to(c.stiffness, shape) for c in network.couplings],
+    for j, g in enumerate(flex):
+        ratio = np.asarray(g.ratio, dtype=float)[..., None]
+        D[..., len(network.couplings) + j, :] = (T[..., row[g.node], :]
+                                                 - ratio * T[..., row[g.reference], :])
+    stiff = [c.stiffness for c in network.couplings] + [g.stiffness for g in flex]
+    damp = [c.damping for c in network.couplings] + [g.damping for g in flex]
+    kvec = np.stack([np.broadcast_to(k, shape) for k in stiff],
                     axis=-1) if nc else np.zeros(shape + (0,))
-    cvec = np.stack([np.broadcast_to(c.damping, shape) for c in network.couplings],
+    cvec = np.stack([np.broadcast_to(c, shape) for c in damp],
                     axis=-1) if nc else np.zeros(shape + (0,))
     K = np.einsum("...ci,...c,...cj->...ij", D, kvec, D)
     C = np.einsum("...ci,...c,...cj->...ij", D, cvec, D)
@@ -230,9 +241,9 @@ def assemble(network: TorsionalNetwork, *, coords: dict | None = None,
         labels=tuple(labels[d] for d in dofs),
         J=J, C=C, K=K, B=B,
         inputs=tuple(i.name for i in network.inputs),
-        couplings=tuple(c.name for c in network.couplings),
+        couplings=tuple(c.name for c in network.couplings) + tuple(g.name for g in flex),
         D=D, k=kvec, c=cvec,
-        laws=tuple(c.law for c in network.couplings),
+        laws=tuple(c.law for c in network.couplings) + tuple(g.law for g in flex),
         T=T, nodes=nodes,
         n_rigid=len(network.free_components()),
         batch_shape=shape,

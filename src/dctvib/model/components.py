@@ -17,7 +17,8 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["Inertia", "Coupling", "GearMesh", "TorqueInput", "as_value"]
+__all__ = ["Inertia", "Coupling", "GearMesh", "TorqueInput", "as_value",
+           "mesh_torsional_stiffness"]
 
 
 def as_value(name: str, value: Any, *, positive: bool = False, nonnegative: bool = False,
@@ -121,7 +122,20 @@ class Coupling:
 
 @dataclass(frozen=True)
 class GearMesh:
-    """A rigid gear pair: ``theta[node] = ratio * theta[reference]``.
+    """A gear pair: rigid, ``theta[node] = ratio * theta[reference]``, or flexible.
+
+    A flexible mesh (``stiffness`` given) keeps both gears as degrees of freedom and
+    couples them through the mesh deflection along the line of action, expressed as the
+    twist at the first-named gear ``node``:
+
+        delta = theta[node] - ratio * theta[reference]                  (rad)
+        T_node = -k delta - c delta',   T_reference = +ratio (k delta + c delta')
+
+    (virtual work of the mesh spring energy ``k delta^2 / 2``). ``k`` is the torsional
+    mesh stiffness referred to ``node``: ``k = k_line r_b^2`` for a line-of-action
+    stiffness ``k_line`` (N/m) and the base radius ``r_b`` (m) of the ``node`` gear
+    (:func:`mesh_torsional_stiffness`). A ``law`` (e.g. backlash) replaces the linear
+    torque in time-domain and harmonic-balance analyses.
 
     The paper's input gear 3A turns at ``i1`` times the lay-shaft gear 3B
     (Eq. 2, ``K2 (i1 t3B - t2)``), 5A at ``i2`` times the final drive 5B
@@ -137,12 +151,22 @@ class GearMesh:
         The node it follows.
     ratio : float or ndarray
         Non-zero speed ratio, rad/rad (negative for a reversing mesh).
+    stiffness : float or ndarray, optional
+        Torsional mesh stiffness referred to ``node``, N m/rad, > 0; None: rigid.
+    damping : float or ndarray
+        Mesh damping referred to ``node``, N m s/rad, >= 0 (flexible meshes only).
+    law : object, optional
+        A nonlinear mesh law (:class:`dctvib.model.laws.Backlash`); needs ``stiffness``
+        (the contact stiffness used by linear analyses).
     """
 
     name: str
     node: str
     reference: str
     ratio: Any
+    stiffness: Any = None
+    damping: Any = 0.0
+    law: Any = field(default=None, compare=False)
 
     def __post_init__(self):
         _check_name(self.name)
@@ -151,6 +175,28 @@ class GearMesh:
         if self.node == self.reference:
             raise ModelError("a gear mesh must join two different nodes", field=self.name,
                              value=self.node)
+        if self.stiffness is None:
+            if np.any(np.asarray(self.damping) != 0) or self.law is not None:
+                raise ModelError("a rigid mesh has no damping or law: give its (contact) "
+                                 "stiffness", field=f"{self.name}.stiffness", value=None)
+        else:
+            object.__setattr__(self, "stiffness", as_value(
+                f"{self.name}.stiffness", self.stiffness, positive=True))
+            object.__setattr__(self, "damping", as_value(
+                f"{self.name}.damping", self.damping, nonnegative=True))
+
+    @property
+    def flexible(self) -> bool:
+        """True if the mesh has a stiffness (both gears are degrees of freedom)."""
+        return self.stiffness is not None
+
+
+def mesh_torsional_stiffness(line_stiffness, base_radius):
+    """Torsional mesh stiffness referred to a gear, N m/rad: ``k_line r_b^2`` for a
+    line-of-action stiffness ``k_line`` (N/m) and that gear's base radius ``r_b`` (m)."""
+    k = as_value("line_stiffness", line_stiffness, positive=True)
+    r = as_value("base_radius", base_radius, positive=True)
+    return k * r**2
 
 
 @dataclass(frozen=True)

@@ -73,16 +73,30 @@ class TorsionalNetwork:
         """Return a copy with a coupling from ``node`` to ground."""
         return self.couple(name, node, None, stiffness, damping)
 
-    def gear(self, name: str, node: str, reference: str, ratio) -> TorsionalNetwork:
-        """Return a copy in which ``theta[node] = ratio * theta[reference]``."""
+    def gear(self, name: str, node: str, reference: str, ratio, stiffness=None,
+             damping=0.0, law=None) -> TorsionalNetwork:
+        """Return a copy with a gear mesh ``theta[node] = ratio * theta[reference]``:
+        rigid (default) or, with ``stiffness`` (N m/rad, referred to ``node``), flexible
+        with ``damping`` (N m s/rad) and an optional nonlinear ``law`` (backlash)."""
         self._unique(name)
         self._known(name, node)
         self._known(name, reference)
         if any(g.node == node for g in self.gears):
             raise ModelError("node is already driven by another gear mesh", field=name,
                              value=node)
-        return replace(self, gears=self.gears + (GearMesh(name, node, reference, ratio),),
-                       _names=self._names | {name})
+        mesh = GearMesh(name, node, reference, ratio, stiffness, damping, law)
+        return replace(self, gears=self.gears + (mesh,), _names=self._names | {name})
+
+    def with_gear(self, name: str, **changes) -> TorsionalNetwork:
+        """Return a copy with gear mesh ``name`` changed (``stiffness=``, ``damping=``,
+        ``law=``, ``ratio=``); ``stiffness=None`` makes it rigid again."""
+        for k, g in enumerate(self.gears):
+            if g.name == name:
+                new = list(self.gears)
+                new[k] = replace(g, **changes)
+                return replace(self, gears=tuple(new))
+        raise ModelError("unknown gear mesh (known: " + ", ".join(
+            g.name for g in self.gears) + ")", field="mesh", value=name)
 
     def add_input(self, name: str, node: str) -> TorsionalNetwork:
         """Return a copy with a named external torque (N m) acting on ``node``."""
@@ -195,7 +209,7 @@ class TorsionalNetwork:
 
     # -- helpers --------------------------------------------------------------------------
     def _check_gear_cycles(self) -> None:
-        follows = {g.node: g.reference for g in self.gears}
+        follows = {g.node: g.reference for g in self.gears if not g.flexible}
         for start in follows:
             seen, n = {start}, start
             while n in follows:
@@ -229,7 +243,8 @@ class TorsionalNetwork:
         for i in inertias:
             net = net.add_inertia(i.name, i.inertia, i.label)
         for g in gears:
-            net = net.gear(g.name, g.node, g.reference, g.ratio)
+            net = net.gear(g.name, g.node, g.reference, g.ratio, g.stiffness, g.damping,
+                           g.law)
         for c in couplings:
             net = net.couple(c.name, c.a, c.b, c.stiffness, c.damping, c.law)
         for i in inputs:

@@ -36,17 +36,24 @@ class Powertrain:
         Resolved values (may hold arrays: a batch of variants).
     grounded : bool
         True for the simplified model with the vehicle grounded (Eqs. 16-18).
+    meshes : tuple
+        ``(name, MeshSpec)`` pairs of the meshes made flexible (empty: all rigid).
     """
 
     transmission: Transmission
     parameters: Parameters
     grounded: bool = False
+    meshes: tuple = ()
 
     @cached_property
     def network(self) -> TorsionalNetwork:
-        """The torsional network (vehicle removed if grounded)."""
+        """The torsional network (vehicle removed if grounded; chosen meshes flexible)."""
+        from .meshes import apply_meshes
+
         build, _ = PRESETS[self.transmission]
         net = build(self.parameters.values)
+        if self.meshes:
+            net = apply_meshes(net, dict(self.meshes), self.parameters.values)
         return net.grounded(VEHICLE) if self.grounded else net
 
     @cached_property
@@ -57,6 +64,7 @@ class Powertrain:
             "gear": self.parameters.gear,
             "grounded": self.grounded,
             "parameter_set": self.parameters.set_name,
+            "flexible_meshes": [m for m, _ in self.meshes],
         }
         return assemble(self.network, coords=self.parameters.varying(), meta=meta)
 
@@ -69,7 +77,8 @@ class Powertrain:
 
 def powertrain(model: str | Transmission = "single", params: str | Path | ParameterSet =
                DEFAULT_SET, gear: int = 4, grounded: bool = False,
-               overrides: Mapping[str, Any] | None = None) -> Powertrain:
+               overrides: Mapping[str, Any] | None = None,
+               meshes: Mapping[str, Any] | None = None) -> Powertrain:
     """Build a preset powertrain.
 
     Parameters
@@ -84,6 +93,10 @@ def powertrain(model: str | Transmission = "single", params: str | Path | Parame
         Vehicle held fixed: the simplified model of Eqs. 16-18.
     overrides : mapping, optional
         Symbol -> value (scalar or array, SI units), e.g. ``{"K1": [500, 1000]}``.
+    meshes : mapping, optional
+        Gear meshes to make flexible, ``{"i1": "default" | {"stiffness": N m/rad,
+        "damping": N m s/rad, "backlash": rad, ...}}`` (:mod:`dctvib.presets.meshes`);
+        rigid (the paper's) by default.
 
     Examples
     --------
@@ -95,4 +108,8 @@ def powertrain(model: str | Transmission = "single", params: str | Path | Parame
 
     kind = Transmission(check_model(model))
     pset = params if isinstance(params, ParameterSet) else load_parameter_set(params)
-    return Powertrain(kind, pset.resolve(kind.value, gear, overrides), bool(grounded))
+    from .meshes import parse_mesh_specs
+
+    specs = tuple(sorted(parse_mesh_specs(meshes).items()))
+    return Powertrain(kind, pset.resolve(kind.value, gear, overrides), bool(grounded),
+                      specs)
