@@ -1,0 +1,178 @@
+"""Rattle of gear meshes with backlash: event-located time integration and its metrics.
+
+``rattle(system, loads, duration)`` integrates a powertrain whose backlash couplings
+(:class:`dctvib.model.Backlash` laws with ``smoothing = 0``, on flexible meshes or
+couplings; every other coupling linear) switch contact exactly at their flank angles,
+and returns a :class:`RattleResult` with the impacts and, per backlash coupling, the
+contact-loss fraction, impacts per second, impact twist rates and the rattle index
+(impact energy per second, ``sum 1/2 J_red v^2 / duration``, W, with the reduced
+inertia ``J_red = 1 / (D J^-1 D^T)`` of the coupling).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from ...errors import InputError, SolverError
+from ...model import AssembledSystem, Backlash
+from ..transient.dynamics import Dynamics
+from ..transient.initial import InitialState, from_rest, steady
+from ..transient.inputs import compile_loads
+from .kernel import integrate_rattle
+from .result import RattleResult
+
+__all__ = ["rattle", "backlash_couplings"]
+
+_STATUS = {1: "step size fell below the round-off limit", 2: "non-finite state",
+           3: "step limit reached", 5: "event limit reached (chattering contact)"}
+
+
+def backlash_couplings(system: AssembledSystem) -> list[int]:
+    """Indices of the couplings carrying a :class:`Backlash` law.
+
+    Raises
+    ------
+    InputError
+        If another nonlinear law is present or a backlash law is smoothed.
+    """
+    idx = []
+    for c, law in enumerate(system.laws):
+        if law is None:
+            continue
+        if not isinstance(law, Backlash):
+            raise InputError("the rattle integrator takes backlash laws only (use "
+                             "transient.simulate for other laws)", field=system.couplings[c],
+                             value=type(law).__name__)
+        if law.smoothing != 0:
+            raise InputError("the event-located integrator uses the exact law: set "
+                             "smoothing = 0", field=f"{system.couplings[c]}.smoothing",
+                             value=law.smoothing)
+        idx.append(c)
+    if not idx:
+        raise InputError("no coupling or mesh has backlash", field="backlash", value=None)
+    return idx
+
+
+def _linearised(system):
+    """The system with each backlash law replaced by its contact stiffness (linear)."""
+    from dataclasses import replace
+
+    return replace(system, laws=tuple(None for _ in system.laws))
+
+
+def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
+           initial: str | InitialState = "steady", speed: float | None = None,
+           rtol: float = 1e-10, atol: float = 1e-12, sample_interval: float | None = None,
+           max_steps: int = 5_000_000, max_impacts: int = 200_000) -> RattleResult:
+    """Event-located simulation of a powertrain with backlash (see module docstring).
+
+    Parameters
+    ----------
+    system : AssembledSystem
+        One variant; its backlash laws have ``smoothing = 0``.
+    loads : sequence
+        Loads as for :func:`dctvib.analysis.transient.simulate` (engine, road load,
+        constant torques).
+    duration : float
+        Simulated time, s (> 0).
+    initial : {"steady", "rest"} or InitialState
+        ``steady``: the static pre-wind of the system with every mesh closed (contact
+        stiffness), at the engine speed; a mesh with no static torque starts at its gap
+        centre.
+    rtol, atol : float
+        DOP853 tolerances (atol in rad and rad/s of the integrator's coordinates).
+    sample_interval : float, optional
+        Sampling of the time series, s (default: 2000 samples).
+    """
+    if not (isinstance(duration, int | float) and math.isfinite(duration) and duration > 0):
+        raise InputError("must be finite and > 0 s", field="duration", value=duration)
+    for name, v in (("rtol", rtol), ("atol", atol)):
+        if not (isinstance(v, int | float) and 0 < v < 1):
+            raise InputError("must be in (0, 1)", field=name, value=v)
+    if system.batch_shape:
+        raise InputError("one parameter variant at a time", field="batch",
+                         value=system.batch_shape)
+    idx = backlash_couplings(system)
+    plan = compile_loads(system, list(loads))
+    if not plan.compiled:
+        raise InputError("user torque functions are not supported here", field="loads",
+                         value="python")
+    lin = _linearised(system)
+    if isinstance(initial, InitialState):
+        init = initial
+    elif initial == "steady":
+        init = steady(lin, compile_loads(lin, list(loads)), speed)
+    elif initial == "rest":
+        init = from_rest(system)
+    else:
+        raise InputError("must be steady, rest or an InitialState", field="initial",
+                         value=initial)
+    dyn = Dynamics.build(system, plan)
+    n = system.n
+    L = len(plan.loads)
+    V = dyn.V
+    Minv_z, K_z, C_z, G_z = dyn.integrator_matrices()
+    p = plan
+    P = (np.ascontiguousarray(Minv_z), np.ascontiguousarray(K_z), np.ascontiguousarray(C_z),
+         np.ascontiguousarray(G_z), p.kind.astype(np.int64), p.value.astype(float),
+         p.scale.astype(float), p.aux.astype(float), p.orders.astype(float),
+         p.amplitudes.astype(float), p.phases.astype(float), np.zeros(L), np.zeros(n))
+    D = np.asarray(system.D, float)[idx]
+    Dz = np.ascontiguousarray(D @ V)
+    MD = np.ascontiguousarray(Dz @ Minv_z.T)           # rows: Minv_z Dz_j^T
+    laws = [system.laws[c] for c in idx]
+    kb = np.array([lw.contact_stiffness for lw in laws])
+    cb = np.array([lw.contact_damping for lw in laws])
+    hb = np.array([lw.half_gap for lw in laws])
+    y0 = np.zeros(2 * n + L + 2)
+    y0[:n] = np.asarray(init.angles, float)
+    y0[n:2 * n] = np.asarray(init.speeds, float)
+    z = dyn.to_integrator(y0)
+    d0 = D @ np.asarray(init.angles, float)
+    sig = np.where(d0 > hb, 1, np.where(d0 < -hb, -1, 0)).astype(np.int64)
+    dt = sample_interval if sample_interval else duration / 2000
+    if not dt > 0:
+        raise InputError("must be > 0 s", field="sample_interval", value=sample_interval)
+    t_out = np.arange(0.0, duration + 0.5 * dt, dt)
+    if t_out.size > 5_000_000:
+        raise InputError("more than 5 000 000 samples; raise sample_interval",
+                         field="sample_interval", value=dt)
+    Y = np.zeros((t_out.size, z.size))
+    Sg = np.zeros((t_out.size, len(idx)), dtype=np.int64)
+    ev_t = np.zeros(max_impacts)
+    ev_j = np.zeros(max_impacts, dtype=np.int64)
+    ev_s = np.zeros(max_impacts, dtype=np.int64)
+    ev_v = np.zeros(max_impacts)
+    stats = np.zeros(4, dtype=np.int64)
+    atol_v = np.full(z.size, float(atol))
+    import time
+
+    t0 = time.perf_counter()
+    status, t_end, n_out = integrate_rattle(0.0, float(duration), z, 1e-6, t_out, Y, Sg,
+                                            float(rtol), atol_v, P, Dz, MD, kb, cb, hb, sig,
+                                            n, L, ev_t, ev_j, ev_s, ev_v, max_steps, stats)
+    wall = time.perf_counter() - t0
+    if status != 0:
+        raise SolverError(f"rattle integration failed at t = {t_end:.6g} s: "
+                          f"{_STATUS.get(status, status)}", field="time_s", value=t_end)
+    ne = int(min(stats[3], max_impacts))
+    Yp = dyn.from_integrator(Y[:n_out])
+    J = np.asarray(system.J, float)
+    Jinv = np.linalg.inv(J)
+    jred = 1.0 / np.einsum("ji,ik,jk->j", D, Jinv, D)
+    return RattleResult(
+        time_s=t_out[:n_out], angle_rad=Yp[:, :n], speed_rad_s=Yp[:, n:2 * n],
+        load_work_j=Yp[:, 2 * n:2 * n + L], damping_dissipation_j=Yp[:, 2 * n + L],
+        contact_work_j=Yp[:, 2 * n + L + 1], contact_state=Sg[:n_out],
+        twist_rad=Yp[:, :n] @ D.T, twist_rate_rad_s=Yp[:, n:2 * n] @ D.T,
+        event_time_s=ev_t[:ne], event_coupling=ev_j[:ne], event_state=ev_s[:ne],
+        event_twist_rate_rad_s=ev_v[:ne], couplings=tuple(system.couplings[c] for c in idx),
+        clearance_rad=2 * hb, reduced_inertia_kg_m2=jred, dofs=system.dofs,
+        stats={"steps": int(stats[0]), "rejected": int(stats[1]), "rhs": int(stats[2]),
+               "events": int(stats[3]), "wall_s": wall, "rtol": rtol, "atol": atol},
+        system_J=J, system_K=np.asarray(system.stiffness_matrix(exclude_laws=True), float),
+        contact_laws=tuple(laws), D=D)
+
