@@ -7,6 +7,7 @@ import numpy as np
 
 from ...analysis import modal_analysis
 from ...presets import powertrain
+from ..mesh_option import mesh_option, parse_meshes
 from ..options import format_option, model_options, parse_sets
 from ..output import emit_csv, emit_json, emit_table
 
@@ -38,10 +39,11 @@ def modal_payload(pt, result) -> dict:
 
 @click.command()
 @model_options
+@mesh_option
 @format_option()
-def modal(model, params, gear, sets, grounded, fmt):
+def modal(model, params, gear, sets, grounded, meshes, fmt):
     """Free vibration: damped natural frequencies (Hz), damping ratios and mode shapes."""
-    pt = powertrain(model, params, gear, grounded, parse_sets(sets))
+    pt = powertrain(model, params, gear, grounded, parse_sets(sets), parse_meshes(meshes))
     result = modal_analysis(pt.system)
     if fmt == "json":
         emit_json(modal_payload(pt, result))
