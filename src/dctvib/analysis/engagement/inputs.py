@@ -36,10 +36,11 @@ from ...synchronizer import (
     load_synchronizer,
     ramp,
 )
+from ..law_kernel import LAW_SIZE, pack_law
 from ..transient.initial import rigid_mode, steady
 from ..transient.inputs import compile_loads
 from ..transient.scenario import operating_point, powertrain_loads
-from .kernel import LAW_SIZE, N_ACC, N_PAR, P, run
+from .kernel import N_ACC, N_PAR, P, run
 
 __all__ = ["Vehicle", "Hub", "DragReference", "EngagementSetup", "prepare"]
 
@@ -431,43 +432,6 @@ def _enum(cls, value, field):
 #: started from the linear (K1) periodic state.
 WARMUP_S = 4.0
 _WARMUP_HARMONICS = 24
-
-
-def pack_law(law) -> np.ndarray:
-    """The kernel's numeric form of a damper law (multi-stage spring + hysteresis).
-
-    Raises
-    ------
-    InputError
-        For a law the kernel does not know (e.g. a cubic spring).
-    """
-    from ...model.laws import CombinedLaw, Hysteresis, LinearStiffness, MultiStageStiffness
-
-    lw = np.zeros(LAW_SIZE)
-    lw[0] = 1.0
-    lw[7], lw[8] = 1.0, 1.0
-    parts = law.parts if isinstance(law, CombinedLaw) else (law,)
-    for p in parts:
-        if isinstance(p, LinearStiffness):
-            p = MultiStageStiffness((p.k,))
-        if isinstance(p, MultiStageStiffness):
-            if lw[9] or len(p.breakpoints) > 7:
-                raise InputError("one multi-stage spring of up to 8 stages", field="damper",
-                                 value=p)
-            lw[9] = 1.0
-            lw[1] = len(p.breakpoints)
-            lw[2] = p.smoothing
-            lw[10:10 + len(p.stiffnesses)] = p.stiffnesses
-            lw[18:18 + len(p.breakpoints)] = p.breakpoints
-        elif isinstance(p, Hysteresis):
-            if lw[3] or lw[4]:
-                raise InputError("one hysteresis per damper", field="damper", value=p)
-            lw[3:9] = (p.H1, p.H2, p.phi1, p.phi2, p.velocity_smoothing,
-                       p.displacement_smoothing)
-        else:
-            raise InputError("the engagement supports multi-stage springs and hysteresis "
-                             "only", field="damper", value=type(p).__name__)
-    return lw
 
 
 def _warm_up(setup: EngagementSetup, fund: float) -> EngagementSetup:

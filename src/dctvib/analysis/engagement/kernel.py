@@ -34,6 +34,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..law_kernel import LAW_SIZE, law_torque
 from ..transient.kernel import TABLEAU
 
 __all__ = ["run", "P", "S", "N_ACC", "N_DIAG", "TABLEAU", "STATUS_TEXT", "law_torque",
@@ -54,7 +55,6 @@ S = dict(t_contact=0, slip_contact=1, t_sync=2, w_contact=3, w_sync=4, min_lr=5,
 N_SUM = 31
 N_ACC = 9   # W_engine, W_road, W_damp, W_cone, W_drag, W_actuator, W_detent, W_frame,
 #             W_law (work into a nonlinear damper law: its spring energy + hysteresis loss)
-LAW_SIZE = 25  # see law_torque
 N_DIAG = 7  # F, cone torque on target, index torque, contact force, drag, T_E, phase
 STATUS_TEXT = {1: "step size fell below the round-off limit", 2: "non-finite state",
                3: "step limit reached", 4: "time limit reached before the end stop",
@@ -82,39 +82,6 @@ def _actuator(t, at, af):
     w = (t - at[lo]) / (at[hi] - at[lo])
     return af[lo] + w * (af[hi] - af[lo])
 
-
-@njit(cache=True)
-def law_torque(s, v, lw):
-    """Torque (N m) of a damper law at twist ``s`` (rad) and twist rate ``v`` (rad/s):
-    a multi-stage spring (:class:`dctvib.model.laws.MultiStageStiffness`) plus the
-    hysteresis reading of Eq. 21 (:class:`dctvib.model.laws.Hysteresis`).
-
-    ``lw = [active, m, e, H1, H2, phi1, phi2, v_e, x_e, spring?, k_0..k_7, b_1..b_7]``.
-    """
-    T = 0.0
-    if lw[9] != 0.0:
-        m = int(lw[1])
-        e = lw[2]
-        T = lw[10] * s
-        for j in range(1, m + 1):
-            b = lw[17 + j]
-            dk = lw[10 + j] - lw[9 + j]
-            T += dk * (_ramp(s - b, e) - _ramp(-b, e))
-    if lw[3] != 0.0 or lw[4] != 0.0:
-        x = -s
-        xe = lw[8]
-        level = 0.25 * lw[3] * (1.0 + math.tanh((x - lw[5]) / xe)) + \
-            0.25 * lw[4] * (1.0 - math.tanh((x + lw[6]) / xe))
-        T += math.tanh(v / lw[7]) * level
-    return T
-
-
-@njit(cache=True)
-def _ramp(u, e):
-    if e == 0.0:
-        return u if u > 0.0 else 0.0
-    z = u / e
-    return e * (math.log1p(math.exp(-abs(z))) + (z if z > 0.0 else 0.0))
 
 
 @njit(cache=True)

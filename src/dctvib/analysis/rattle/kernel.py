@@ -19,6 +19,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..law_kernel import law_torque
 from ..transient.kernel import TABLEAU, rhs
 
 __all__ = ["integrate_rattle", "rattle_rhs", "TABLEAU"]
@@ -27,10 +28,21 @@ _EPS = 2.220446049250313e-16
 
 
 @njit(cache=True)
-def rattle_rhs(t, y, out, P, Dz, MD, kb, cb, hb, sig, n, L):
-    """dy/dt: the linear transient right-hand side plus the backlash torques."""
+def rattle_rhs(t, y, out, P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl):
+    """dy/dt: the linear transient right-hand side plus the backlash torques and, when
+    ``lw`` is active, a damper law (Eqs. 20-21) on the twist ``dlz . z``."""
     rhs(t, y, out, P)
     wl = 0.0
+    if lw[0] != 0.0:
+        s = 0.0
+        sd = 0.0
+        for i in range(n):
+            s += dlz[i] * y[i]
+            sd += dlz[i] * y[n + i]
+        T = law_torque(s, sd, lw)
+        for i in range(n):
+            out[n + i] -= mdl[i] * T
+        wl += T * sd
     for j in range(Dz.shape[0]):
         if sig[j] == 0:
             continue
@@ -83,7 +95,8 @@ def _dense(Fd, y, x, out, NY):
 
 @njit(cache=True)
 def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz, MD, kb,
-                     cb, hb, sig, n, L, ev_t, ev_j, ev_s, ev_v, max_steps, stats):
+                     cb, hb, sig, n, L, ev_t, ev_j, ev_s, ev_v, max_steps, stats, lw, dlz,
+                     mdl):
     """Integrate from ``t`` to ``t_end`` (s); samples at ``t_out`` into ``y_out`` (states)
     and ``s_out`` (contact states); contact changes into ``ev_*`` (time s, coupling,
     new state, twist rate rad/s). ``stats = [steps, rejected, rhs calls, events]``.
@@ -102,7 +115,7 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
     g = np.empty(2 * nb)
     gp = np.empty(2 * nb)
     gt = np.empty(2 * nb)
-    rattle_rhs(t, y, fy, P, Dz, MD, kb, cb, hb, sig, n, L)
+    rattle_rhs(t, y, fy, P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl)
     _events(y, Dz, hb, sig, n, gp)
     n_out = t_out.shape[0]
     i_out = 0
@@ -132,13 +145,13 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
                     for j in range(s):
                         acc += A_[s, j] * Ks[j, i]
                     ytmp[i] = y[i] + h * acc
-                rattle_rhs(t + C_[s] * h, ytmp, Ks[s], P, Dz, MD, kb, cb, hb, sig, n, L)
+                rattle_rhs(t + C_[s] * h, ytmp, Ks[s], P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl)
             for i in range(NY):
                 acc = 0.0
                 for j in range(12):
                     acc += B_[j] * Ks[j, i]
                 ynew[i] = y[i] + h * acc
-            rattle_rhs(t_new, ynew, Ks[12], P, Dz, MD, kb, cb, hb, sig, n, L)
+            rattle_rhs(t_new, ynew, Ks[12], P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl)
             stats[2] += 12
             e5 = 0.0
             e3 = 0.0
@@ -180,7 +193,7 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
                     for j in range(s):
                         acc += A_[s, j] * Ks[j, i]
                     ytmp[i] = y[i] + h * acc
-                rattle_rhs(t + C_[s] * h, ytmp, Ks[s], P, Dz, MD, kb, cb, hb, sig, n, L)
+                rattle_rhs(t + C_[s] * h, ytmp, Ks[s], P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl)
             stats[2] += 3
             for i in range(NY):
                 dy = ynew[i] - y[i]
@@ -243,7 +256,7 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
             stats[3] += 1
             if stats[3] >= 50 * max_ev:
                 return 5, t, i_out
-            rattle_rhs(t, y, fy, P, Dz, MD, kb, cb, hb, sig, n, L)
+            rattle_rhs(t, y, fy, P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl)
             _events(y, Dz, hb, sig, n, gp)
             for k in range(2 * nb):
                 if abs(gp[k]) <= 1e-15:

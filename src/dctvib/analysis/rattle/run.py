@@ -2,7 +2,7 @@
 
 ``rattle(system, loads, duration)`` integrates a powertrain whose backlash couplings
 (:class:`dctvib.model.Backlash` laws with ``smoothing = 0``, on flexible meshes or
-couplings; every other coupling linear) switch contact exactly at their flank angles,
+couplings; every other coupling linear, or one damper law of Eqs. 20-21) switch contact exactly at their flank angles,
 and returns a :class:`RattleResult` with the impacts and, per backlash coupling, the
 contact-loss fraction, impacts per second, impact twist rates and the rattle index
 (impact energy per second, ``sum 1/2 J_red v^2 / duration``, W, with the reduced
@@ -36,16 +36,18 @@ def backlash_couplings(system: AssembledSystem) -> list[int]:
     Raises
     ------
     InputError
-        If another nonlinear law is present or a backlash law is smoothed.
+        If a backlash law is smoothed, or laws other than backlash sit on more than one
+        coupling (one damper law, Eqs. 20-21, is allowed).
     """
     idx = []
+    others = [c for c, law in enumerate(system.laws)
+              if law is not None and not isinstance(law, Backlash)]
+    if len(others) > 1:
+        raise InputError("one damper law at most besides backlash",
+                         field=system.couplings[others[1]], value="law")
     for c, law in enumerate(system.laws):
-        if law is None:
+        if law is None or not isinstance(law, Backlash):
             continue
-        if not isinstance(law, Backlash):
-            raise InputError("the rattle integrator takes backlash laws only (use "
-                             "transient.simulate for other laws)", field=system.couplings[c],
-                             value=type(law).__name__)
         if law.smoothing != 0:
             raise InputError("the event-located integrator uses the exact law: set "
                              "smoothing = 0", field=f"{system.couplings[c]}.smoothing",
@@ -60,7 +62,8 @@ def _linearised(system):
     """The system with each backlash law replaced by its contact stiffness (linear)."""
     from dataclasses import replace
 
-    return replace(system, laws=tuple(None for _ in system.laws))
+    return replace(system, laws=tuple(None if isinstance(law, Backlash) else law
+                                      for law in system.laws))
 
 
 def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
@@ -127,6 +130,16 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
     kb = np.array([lw.contact_stiffness for lw in laws])
     cb = np.array([lw.contact_damping for lw in laws])
     hb = np.array([lw.half_gap for lw in laws])
+    from ..law_kernel import LAW_SIZE, pack_law
+
+    lw = np.zeros(LAW_SIZE)
+    dlz = np.zeros(n)
+    mdl = np.zeros(n)
+    for c, law in enumerate(system.laws):
+        if law is not None and not isinstance(law, Backlash):
+            lw = pack_law(law)
+            dlz = np.asarray(system.D, float)[c] @ V
+            mdl = Minv_z @ dlz
     y0 = np.zeros(2 * n + L + 2)
     y0[:n] = np.asarray(init.angles, float)
     y0[n:2 * n] = np.asarray(init.speeds, float)
@@ -153,7 +166,8 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
     t0 = time.perf_counter()
     status, t_end, n_out = integrate_rattle(0.0, float(duration), z, 1e-6, t_out, Y, Sg,
                                             float(rtol), atol_v, P, Dz, MD, kb, cb, hb, sig,
-                                            n, L, ev_t, ev_j, ev_s, ev_v, max_steps, stats)
+                                            n, L, ev_t, ev_j, ev_s, ev_v, max_steps, stats,
+                                            lw, dlz, mdl)
     wall = time.perf_counter() - t0
     if status != 0:
         raise SolverError(f"rattle integration failed at t = {t_end:.6g} s: "
