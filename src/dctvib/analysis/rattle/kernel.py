@@ -145,7 +145,8 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
                     for j in range(s):
                         acc += A_[s, j] * Ks[j, i]
                     ytmp[i] = y[i] + h * acc
-                rattle_rhs(t + C_[s] * h, ytmp, Ks[s], P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl)
+                rattle_rhs(t + C_[s] * h, ytmp, Ks[s], P, Dz, MD, kb, cb, hb, sig, n, L, lw,
+                           dlz, mdl)
             for i in range(NY):
                 acc = 0.0
                 for j in range(12):
@@ -193,7 +194,8 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
                     for j in range(s):
                         acc += A_[s, j] * Ks[j, i]
                     ytmp[i] = y[i] + h * acc
-                rattle_rhs(t + C_[s] * h, ytmp, Ks[s], P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl)
+                rattle_rhs(t + C_[s] * h, ytmp, Ks[s], P, Dz, MD, kb, cb, hb, sig, n, L, lw,
+                           dlz, mdl)
             stats[2] += 3
             for i in range(NY):
                 dy = ynew[i] - y[i]

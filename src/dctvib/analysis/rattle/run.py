@@ -2,11 +2,12 @@
 
 ``rattle(system, loads, duration)`` integrates a powertrain whose backlash couplings
 (:class:`dctvib.model.Backlash` laws with ``smoothing = 0``, on flexible meshes or
-couplings; every other coupling linear, or one damper law of Eqs. 20-21) switch contact exactly at their flank angles,
-and returns a :class:`RattleResult` with the impacts and, per backlash coupling, the
-contact-loss fraction, impacts per second, impact twist rates and the rattle index
-(impact energy per second, ``sum 1/2 J_red v^2 / duration``, W, with the reduced
-inertia ``J_red = 1 / (D J^-1 D^T)`` of the coupling).
+couplings; every other coupling linear, or one damper law of Eqs. 20-21) switch
+contact exactly at their flank angles, and returns a :class:`RattleResult` with the
+impacts and, per backlash coupling, the contact-loss fraction, impacts per second,
+impact twist rates and the rattle index (impact energy per second,
+``sum 1/2 J_red v^2 / duration``, W, with the reduced inertia
+``J_red = 1 / (D J^-1 D^T)`` of the coupling).
 """
 
 from __future__ import annotations
@@ -81,10 +82,12 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
         constant torques).
     duration : float
         Simulated time, s (> 0).
-    initial : {"steady", "rest"} or InitialState
+    initial : {"periodic", "steady", "rest"} or InitialState
         ``steady``: the static pre-wind of the system with every mesh closed (contact
         stiffness), at the engine speed; a mesh with no static torque starts at its gap
-        centre.
+        centre. ``periodic``: that plus the exact periodic response of the closed-mesh
+        linear system to the engine orders (time form of Eq. 15) at t = 0, so that the
+        start transient is only what the clearances add.
     rtol, atol : float
         DOP853 tolerances (atol in rad and rad/s of the integrator's coordinates).
     sample_interval : float, optional
@@ -106,13 +109,16 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
     lin = _linearised(system)
     if isinstance(initial, InitialState):
         init = initial
-    elif initial == "steady":
-        init = steady(lin, compile_loads(lin, list(loads)), speed)
+    elif initial in ("steady", "periodic"):
+        plan_lin = compile_loads(lin, list(loads))
+        init = steady(lin, plan_lin, speed)
+        if initial == "periodic":
+            init = _with_linear_oscillation(lin, plan_lin, init)
     elif initial == "rest":
         init = from_rest(system)
     else:
-        raise InputError("must be steady, rest or an InitialState", field="initial",
-                         value=initial)
+        raise InputError("must be periodic, steady, rest or an InitialState",
+                         field="initial", value=initial)
     dyn = Dynamics.build(system, plan)
     n = system.n
     L = len(plan.loads)
@@ -190,3 +196,33 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
         system_J=J, system_K=np.asarray(system.stiffness_matrix(exclude_laws=True), float),
         contact_laws=tuple(laws), D=D)
 
+
+
+def _with_linear_oscillation(lin, plan, init):
+    """``init`` plus the linear steady oscillation at the engine orders (time form)."""
+    from ..transient.inputs import KIND_ENGINE_TIME
+
+    q = np.array(init.angles, float)
+    v = np.array(init.speeds, float)
+    J = np.asarray(lin.J, float)
+    K = np.asarray(lin.stiffness_matrix(exclude_laws=True), float)
+    C = np.asarray(lin.C, float)
+    # closed contacts and damper laws linearised at their reference stiffness
+    from ...model.laws import reference_stiffness
+
+    for c, law in enumerate(lin.laws):
+        if law is not None:
+            d = np.asarray(lin.D, float)[c]
+            K = K + reference_stiffness(law) * np.outer(d, d)
+    for m in range(len(plan.loads)):
+        if plan.kind[m] != KIND_ENGINE_TIME:
+            continue
+        g = plan.G[:, m]
+        for o, a, p in zip(plan.orders, plan.amplitudes, plan.phases, strict=True):
+            w = o * plan.aux[m]
+            X = np.linalg.solve(K - w**2 * J + 1j * w * C, g * plan.scale[m] * a *
+                                np.exp(1j * p))
+            q += np.imag(X)
+            v += np.imag(1j * w * X)
+    return InitialState(q, v, "periodic", init.acceleration,
+                        init.description + ", plus the linear periodic oscillation")

@@ -61,7 +61,8 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
     pt = powertrain(model, params, gear, False, parse_sets(sets), specs)
     op = operating_point(pt, torque, speed, balance="incline")
     loads = powertrain_loads(pt, engine_name, torque, speed, incline=op.incline)
-    res = rattle(pt.system, loads, duration, sample_interval=min(2e-4, duration / 2000))
+    res = rattle(pt.system, loads, duration, initial="periodic",
+                 sample_interval=min(2e-4, duration / 2000))
     metrics = res.metrics(t_from=settle)
     lin = torque_reversal(powertrain(model, params, gear, True, parse_sets(sets)),
                           engine_name, speed, torque)

@@ -10,6 +10,7 @@ from . import (
     engine_harmonics,
     forced_response,
     free_vibration,
+    gear_rattle,
     nonlinear,
     parameters,
     transient,
@@ -25,6 +26,7 @@ SECTIONS = [
     design_sweep.build,
     nonlinear.build,
     engagement.build,
+    gear_rattle.build,
 ]
 
 __all__ = ["SECTIONS"]
