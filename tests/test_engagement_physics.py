@@ -151,3 +151,22 @@ def test_nonlinear_dampers_energy_and_periodic_start(damper):
     assert np.max(np.abs(speeds1 - speeds0)) < 5e-3
     lin = prepare("single", 4, "inline4", 100.0, 100.0)
     assert abs(setup.X[setup.i4, 0]) != pytest.approx(abs(lin.X[lin.i4, 0]), rel=0.05)
+
+
+def test_engagement_map_on_dask_equals_in_process():
+    """The map's cells evaluated on a dask.distributed cluster equal the in-process ones
+    (same seeds: common random numbers in every cell)."""
+    distributed = pytest.importorskip("dask.distributed")
+    from dctvib.analysis.engagement import engagement_map
+
+    grid = {"actuator_force": [200.0, 600.0], "damper": ["linear", "alt1"]}
+    local = engagement_map(grid, samples=12, seed=3)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        remote = engagement_map(grid, samples=12, seed=3, scheduler=cluster.scheduler_address)
+    a, b = local.to_dataframe(), remote.to_dataframe()
+    assert len(a) == 4
+    assert a.equals(b)
+    by = a.set_index(["actuator_force", "damper"])
+    assert by.loc[(600.0, "linear"), "sync_time_mean_s"] < by.loc[(200.0, "linear"),
+                                                                  "sync_time_mean_s"]
