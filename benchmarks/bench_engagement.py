@@ -65,6 +65,7 @@ def _scipy_engagement(setup):
     pr, Minv, J, K, C = setup.pr, setup.Minv, setup.J, setup.K, setup.C
     ge, gv, orders, amps, phases = setup.ge, setup.gv, setup.orders, setup.amps, setup.phases
     at, af = setup.actuator.time_s, setup.actuator.force_n
+    lw, dl = setup.lw, setup.dl
     tlim = float(pr[kn.P["tlim"]])
     # work arrays exactly as kernel.run sets them up
     A = np.zeros((3, N))
@@ -91,13 +92,13 @@ def _scipy_engagement(setup):
         nfev += 1
         out = np.empty(NY)
         kn._deriv(t, yy, out, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases,
-                  at, af, MB, R, fs, n, i4)
+                  at, af, MB, R, fs, n, i4, lw, dl)
         return out
 
     def g_at(t, yy, out):
         """Event values at (t, y): lam and diag need the derivative at that state."""
         kn._deriv(t, yy, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases,
-                  at, af, MB, R, fs, n, i4)
+                  at, af, MB, R, fs, n, i4, lw, dl)
         kn._events(yy, lam, diag, md, pr, n, i4, out)
         return out
 
@@ -123,7 +124,7 @@ def _scipy_engagement(setup):
 
     def transition(k, t):
         kn._transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, diag, sm,
-                       fs, C, ge, gv, orders, amps, phases, at, af, fy)
+                       fs, C, ge, gv, orders, amps, phases, at, af, fy, lw, dl)
 
     kn._operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
     sm[17] += kn._project(y, md, A, MB, Sinv, J, K, pr, n)
@@ -260,7 +261,7 @@ def _monte_carlo(setup, base_single_s):
     c0, t0 = time.process_time(), time.perf_counter()
     integrate._batch(Y0, PR, PH, base.Minv, base.J, base.K, base.C, base.ge, base.gv,
                      base.orders, base.amps, base.actuator.time_s, base.actuator.force_n,
-                     base.i4, rtol, atol, SM)
+                     base.i4, rtol, atol, SM, base.lw, base.dl)
     parts["compiled batch (prange)"] = time.perf_counter() - t0
     batch_cpu_s = time.process_time() - c0
     cores = batch_cpu_s / parts["compiled batch (prange)"]

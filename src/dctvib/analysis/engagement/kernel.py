@@ -533,6 +533,9 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
         for k in range(4):
             if _fires(gp[k], g[k]):
                 any_fire = True
+        if not any_fire:
+            # lam and diag are those of Ks[12], the state at t_new
+            _track(t_new, ynew, md, pr, lam, diag, sm, n)
         need_dense = any_fire or (i_out < n_out and t_out[i_out] <= t_new)
         if need_dense:
             for s in range(13, 16):
@@ -618,11 +621,8 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
             for i in range(NY):
                 y[i] = ynew[i]
                 fy[i] = Ks[12, i]
-            _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
-                   af, MB, R, fs, n, i4, lw, dl)
             for k in range(4):
                 gp[k] = g[k]
-            _track(t, y, md, pr, lam, diag, sm, n)
             h_abs = h_next
     sm[19] = _energy(y, J, K, pr, n)
     sm[30] = y[2 * N + 3]
