@@ -87,6 +87,17 @@ class ModalResult:
             {k: np.broadcast_to(v, self.batch_shape)[idx] for k, v in self.coords.items()},
             dict(self.meta))
 
+    def signed_shapes(self) -> np.ndarray:
+        """Mode shapes as signed real magnitudes, largest = +1 per mode:
+        ``|x| / |x_max| * sign(Re(x / x_max))`` (the sign of each DOF's motion relative
+        to the largest), shape (..., n_dofs, n_modes)."""
+        z = np.asarray(self.shape)
+        k = np.argmax(np.abs(z), axis=-2)[..., None, :]
+        ref = np.take_along_axis(z, k, axis=-2)
+        ref = np.where(ref == 0, 1.0, ref)
+        rel = z / ref
+        return np.abs(rel) * np.where(rel.real < 0, -1.0, 1.0)
+
     def to_dataframe(self):
         """One row per (variant, mode): mode, frequency_hz, undamped_frequency_hz,
         damping_ratio, kind, and the parameter columns of a batch."""

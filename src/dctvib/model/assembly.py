@@ -85,6 +85,21 @@ class AssembledSystem:
     coords: dict = field(default_factory=dict)
     meta: dict = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        batch = f", batch {self.batch_shape}" if self.batch_shape else ""
+        dofs = ", ".join(self.dofs)
+        return (f"AssembledSystem({self.meta.get('network', 'network')!r}: {self.n} DOFs "
+                f"({dofs}), {len(self.couplings)} couplings, {self.n_rigid} rigid "
+                f"mode{'s' if self.n_rigid != 1 else ''}, inputs {list(self.inputs)}{batch})")
+
+    def to_statespace(self, outputs=None, speeds: bool = False):
+        """State-space form ``x' = A x + B u, y = C x`` with ``x = [q, q']`` (see
+        :mod:`dctvib.model.statespace`); ``outputs`` are DOF names (angles, rad; with
+        ``speeds`` also their speeds, rad/s)."""
+        from .statespace import to_statespace
+
+        return to_statespace(self, outputs, speeds)
+
     @property
     def n(self) -> int:
         """Number of degrees of freedom."""

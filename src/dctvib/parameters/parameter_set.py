@@ -243,14 +243,19 @@ def _from_validation_error(exc: ValidationError, label: str) -> ParameterError:
                           value=err.get("input"))
 
 
-def load_parameter_set(name_or_path: str | Path = DEFAULT_SET) -> ParameterSet:
+def load_parameter_set(name_or_path: str | Path = DEFAULT_SET, *,
+                       _chain: tuple[str, ...] = ()) -> ParameterSet:
     """Load a parameter set: a shipped name (see :func:`shipped_sets`) or a TOML path.
+
+    A file with ``extends = "NAME-or-path"`` (a path relative to the file) takes every
+    value it does not set from that set, recursively.
 
     Raises
     ------
     ParameterError
         If the file does not exist, is malformed TOML, has unknown keys or symbols,
-        or has values out of range.
+        values out of range or units other than the SI unit, extends a missing set, or
+        its extensions form a cycle.
     """
     label = str(name_or_path)
     if label in shipped_sets():
@@ -259,11 +264,30 @@ def load_parameter_set(name_or_path: str | Path = DEFAULT_SET) -> ParameterSet:
     else:
         path = Path(label)
         source = str(path)
+    key = label if source == "shipped" else str(path.resolve())
+    if key in _chain:
+        raise ParameterError("the extensions form a cycle: " + " -> ".join(
+            _chain + (key,)), field="extends", value=label)
     raw = _read_toml(path, label)
     try:
         pf = ParameterFile.model_validate(raw)
     except ValidationError as exc:
         raise _from_validation_error(exc, label) from None
+    base = None
+    if pf.extends is not None:
+        ref = pf.extends
+        if ref not in shipped_sets() and source != "shipped" and not Path(ref).is_absolute():
+            ref = str(path.parent / ref)
+        try:
+            base = load_parameter_set(ref, _chain=_chain + (key,))
+        except ParameterError as exc:
+            if exc.field == "params":
+                raise ParameterError(f"the set it extends cannot be loaded: {exc.message}",
+                                     field=f"{label}: extends", value=pf.extends) from None
+            raise
+    elif pf.meta is None:
+        raise ParameterError(f"Field required in {label} (or give extends = ...)",
+                             field="meta", value=None)
     union = set(MODEL_SYMBOLS["single"]) | set(MODEL_SYMBOLS["dual"])
     allowed = {"common": union, "single": set(MODEL_SYMBOLS["single"]),
                "dual": set(MODEL_SYMBOLS["dual"]), "gear_ratios": set(GEAR_KEYS),
@@ -278,10 +302,20 @@ def load_parameter_set(name_or_path: str | Path = DEFAULT_SET) -> ParameterSet:
                                      f"(allowed: {', '.join(sorted(keys - {'i1'}))})",
                                      field=f"{table}.{key}", value=entry.value)
             check_value(key, entry.value)
-    tables = {m: {**{k: v for k, v in pf.common.items() if k in MODEL_SYMBOLS[m]},
+            if entry.unit is not None and entry.unit.strip() != SYMBOLS[key].unit:
+                raise ParameterError(f"unit must be the SI unit {SYMBOLS[key].unit!r} "
+                                     "(values are not converted)",
+                                     field=f"{table}.{key}.unit", value=entry.unit)
+    tables = {m: {**(dict(base.tables[m]) if base else {}),
+                  **{k: v for k, v in pf.common.items() if k in MODEL_SYMBOLS[m]},
                   **getattr(pf, m)} for m in MODELS}
+    meta = pf.meta
+    name = meta.name if meta else f"{path.stem} (extends {base.name})"
     return ParameterSet(
-        name=pf.meta.name, title=pf.meta.title, citation=pf.meta.citation,
-        description=pf.meta.description, source=source, tables=tables,
-        gear_ratios=dict(pf.gear_ratios), vehicle=dict(pf.vehicle),
+        name=name, title=meta.title if meta and meta.title else (base.title if base else ""),
+        citation=meta.citation if meta and meta.citation else (base.citation if base else ""),
+        description=meta.description if meta else f"{base.name} with the values of {label}",
+        source=source, tables=tables,
+        gear_ratios={**(dict(base.gear_ratios) if base else {}), **dict(pf.gear_ratios)},
+        vehicle={**(dict(base.vehicle) if base else {}), **dict(pf.vehicle)},
     )

@@ -9,8 +9,11 @@ Layout::
     [gear_ratios]   gear1 ... gear6
     [vehicle]       mV rT CR CD AV rho g phi
 
-Every entry is ``SYMBOL = { value = ..., provenance = "published"|"fitted"|"assumed",
-note = "..." }`` or a bare number (provenance then "assumed").
+Every entry is ``SYMBOL = { value = ..., provenance = "published"|"fitted"|"assumed"|
+"measured", note = "...", unit = "..." }`` or a bare number (provenance then "assumed").
+``unit``, when given, must be the symbol's SI unit (no conversion is made). A file may
+start with ``extends = "NAME-or-path"``: it then takes every value it does not set from
+that set (``[meta]`` becomes optional).
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ class Provenance(StrEnum):
     PUBLISHED = "published"
     FITTED = "fitted"
     ASSUMED = "assumed"
+    MEASURED = "measured"
 
 
 class Entry(BaseModel):
@@ -38,6 +42,13 @@ class Entry(BaseModel):
     provenance: Provenance = Provenance.ASSUMED
     note: str = ""
     unit: str | None = None
+
+    @field_validator("value", mode="before")
+    @classmethod
+    def _not_bool(cls, v):
+        if isinstance(v, bool):
+            raise ValueError("must be a number, not true/false")
+        return v
 
     @field_validator("value")
     @classmethod
@@ -61,7 +72,8 @@ class ParameterFile(BaseModel):
     """The whole file."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
-    meta: Meta
+    meta: Meta | None = None
+    extends: str | None = None
     common: dict[str, Entry] = {}
     single: dict[str, Entry] = {}
     dual: dict[str, Entry] = {}

@@ -20,18 +20,18 @@ def plot_mode_shapes(result, ax=None, modes=None):
     ax = _axes(ax)
     modes = range(result.n_modes) if modes is None else [m - 1 for m in modes]
     x = np.arange(len(result.dofs))
+    shapes = result.signed_shapes()
     for m in modes:
-        z = result.shape[:, m]
-        signed = np.abs(z) * np.sign(np.where(np.abs(z.real) > 1e-12, z.real, 1.0))
+        signed = shapes[:, m]
         ax.plot(x, signed, marker="o",
                 label=f"mode {m + 1}: {result.frequency_hz[m]:.1f} Hz, "
                       f"zeta {100 * result.damping_ratio[m]:.1f} %")
     ax.set_xticks(x, [f"{d}\n({lab})" for d, lab in zip(result.dofs, result.labels,
                                                          strict=True)], fontsize=8)
     ax.axhline(0, color="0.7", lw=0.8)
-    ax.set_ylabel("normalised amplitude (-)")
+    ax.set_ylabel("signed amplitude, largest = +1 (-)")
     ax.set_title(str(result.meta.get("network", "mode shapes")))
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     return ax
 
 

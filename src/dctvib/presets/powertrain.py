@@ -8,6 +8,8 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..model import AssembledSystem, TorsionalNetwork, assemble
 from ..parameters import DEFAULT_SET, Parameters, ParameterSet, load_parameter_set
 from .dual_layshaft import dual_layshaft_network
@@ -67,6 +69,17 @@ class Powertrain:
             "flexible_meshes": [m for m, _ in self.meshes],
         }
         return assemble(self.network, coords=self.parameters.varying(), meta=meta)
+
+    def __repr__(self) -> str:
+        p = self.parameters
+        shape = p.batch_shape
+        batch = f", batch {shape}" if shape else ""
+        i1 = p.values.get("i1")
+        i1_txt = f" (i1 = {float(i1):g})" if i1 is not None and np.ndim(i1) == 0 else ""
+        mesh = f", flexible meshes {[m for m, _ in self.meshes]}" if self.meshes else ""
+        return (f"Powertrain({self.transmission.value} lay-shaft, gear {p.gear}{i1_txt}, "
+                f"vehicle {'grounded' if self.grounded else 'free'}, set "
+                f"{p.set_name!r}{mesh}{batch})")
 
     @property
     def description(self) -> str:

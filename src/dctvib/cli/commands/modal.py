@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import click
-import numpy as np
 
 from ...analysis import modal_analysis
 from ...presets import powertrain
 from ..mesh_option import mesh_option, parse_meshes
 from ..options import format_option, model_options, parse_sets
-from ..output import emit_csv, emit_json, emit_table
+from ..output import emit_csv, emit_json, emit_table, plot_to_file
 
 
 def modal_payload(pt, result) -> dict:
@@ -29,6 +28,7 @@ def modal_payload(pt, result) -> dict:
     return {
         "model": pt.transmission.value,
         "gear": pt.parameters.gear,
+        "i1": float(pt.parameters["i1"]),
         "grounded": pt.grounded,
         "parameter_set": pt.parameters.set_name,
         "parameters": pt.parameters.scalars(),
@@ -40,11 +40,20 @@ def modal_payload(pt, result) -> dict:
 @click.command()
 @model_options
 @mesh_option
+@click.option("--plot", "plot", default=None, metavar="FILE.png",
+              help="Draw the mode shapes (signed, normalised, per DOF; frequency and "
+                   "damping in the legend).")
 @format_option()
-def modal(model, params, gear, sets, grounded, meshes, fmt):
+def modal(model, params, gear, sets, grounded, meshes, plot, fmt):
     """Free vibration: damped natural frequencies (Hz), damping ratios and mode shapes."""
     pt = powertrain(model, params, gear, grounded, parse_sets(sets), parse_meshes(meshes))
     result = modal_analysis(pt.system)
+    if plot is not None:
+        from ...plotting.modal import plot_mode_shapes
+
+        plot_to_file(lambda: plot_mode_shapes(result), plot,
+                     title=f"{pt.description}, gear {pt.parameters.gear} "
+                           f"(i1 = {float(pt.parameters['i1']):g})")
     if fmt == "json":
         emit_json(modal_payload(pt, result))
         return
@@ -57,16 +66,17 @@ def modal(model, params, gear, sets, grounded, meshes, fmt):
     if fmt == "csv":
         emit_csv(df)
         return
-    click.echo(f"{pt.description}, gear {pt.parameters.gear}, "
-               f"parameters {pt.parameters.set_name}")
+    click.echo(f"{pt.description}, gear {pt.parameters.gear} "
+               f"(i1 = {float(pt.parameters['i1']):g}), parameters {pt.parameters.set_name}")
     table = df[["mode", "frequency_hz", "undamped_frequency_hz", "damping_ratio", "kind"]].copy()
     table["damping_ratio_percent"] = 100 * table.pop("damping_ratio")
     emit_table(table, floatfmt="{:.4g}")
-    click.echo("\nMode shapes |x| (largest = 1), elements " + ", ".join(
-        f"{d}={lab}" for d, lab in zip(result.dofs, result.labels, strict=True)))
-    mag = np.abs(result.shape)
+    click.echo("\nMode shapes, signed (largest = +1; sign of each DOF's motion relative "
+               "to it), elements " + ", ".join(
+                   f"{d}={lab}" for d, lab in zip(result.dofs, result.labels, strict=True)))
+    mag = result.signed_shapes()
     header = "mode " + "".join(f"{d[:12]:>13}" for d in result.dofs)
     click.echo(header)
     for m in range(result.n_modes):
-        click.echo(f"{m + 1:>4} " + "".join(f"{mag[i, m]:>13.4f}" for i in
+        click.echo(f"{m + 1:>4} " + "".join(f"{mag[i, m]:>+13.4f}" for i in
                                             range(len(result.dofs))))
