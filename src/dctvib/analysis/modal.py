@@ -227,6 +227,82 @@ def state_matrix(system: AssembledSystem) -> np.ndarray:
     return A
 
 
+def rigid_basis(system: AssembledSystem):
+    """Rigid-body modes ``R`` (..., n, r) and the twist space ``V`` (..., n, n - r) of a
+    system: the null space and row space of its stiff couplings' relative-angle operator
+    ``D`` (entries are gear ratios: the split does not depend on J, K or C scales).
+
+    Raises
+    ------
+    SolverError
+        If the number of rigid modes differs across the batch.
+    """
+    n = system.n
+    D = np.asarray(system.D, float)
+    nc = D.shape[-2]
+    if nc == 0:
+        eye = np.broadcast_to(np.eye(n), system.batch_shape + (n, n))
+        return eye, eye[..., :, :0]
+    k = np.asarray(system.k, float).reshape(-1, nc)
+    stiff = np.any(k != 0, axis=0)
+    Ds = D[..., stiff, :]
+    if Ds.shape[-2] == 0:
+        eye = np.broadcast_to(np.eye(n), system.batch_shape + (n, n))
+        return eye, eye[..., :, :0]
+    _, sv, vt = np.linalg.svd(Ds, full_matrices=True)
+    tol = 1e-10 * np.max(sv, axis=-1, keepdims=True)
+    rank = np.sum(sv > tol, axis=-1)
+    ranks = np.unique(rank)
+    if ranks.size != 1:
+        from ..errors import SolverError
+
+        raise SolverError("the number of rigid-body modes differs across the batch",
+                          field="rigid_modes", value=sorted(int(n - r) for r in ranks))
+    m = int(ranks[0])
+    V = np.swapaxes(vt[..., :m, :], -1, -2)
+    R = np.swapaxes(vt[..., m:, :], -1, -2)
+    return R, V
+
+
+def _eig_deflated(system: AssembledSystem):
+    """Eigenvalues (..., 2n) and displacement eigenvectors (..., n, 2n) of Eq. 14 with
+    the rigid-body modes taken out exactly: on ``q = V b + R a`` the rigid coordinates
+    carry no force, so ``a'' = -(R^T J R)^-1 R^T J V b''`` and the elastic problem is
+
+        M_e b'' + V^T C V b' + V^T K V b = 0,
+        M_e = V^T J V - V^T J R (R^T J R)^-1 R^T J V  (mass-consistent Schur complement);
+
+    the 2r rigid eigenvalues (zero, shapes R) come first. Returns (lam, vec, r)."""
+    n = system.n
+    R, V = rigid_basis(system)
+    r = R.shape[-1]
+    J = np.asarray(system.J, float)
+    K = np.asarray(system.K, float)
+    C = np.asarray(system.C, float)
+    bshape = system.batch_shape
+    m = n - r
+    if r == 0:
+        lam, vec = np.linalg.eig(state_matrix(system))
+        return lam, vec[..., :n, :], 0
+    T = np.swapaxes
+    JRR = T(R, -1, -2) @ J @ R
+    JRV = T(R, -1, -2) @ J @ V
+    G = np.linalg.solve(JRR, JRV)                       # a = -G b
+    Me = T(V, -1, -2) @ J @ V - T(JRV, -1, -2) @ G
+    Ke = T(V, -1, -2) @ K @ V
+    Ce = T(V, -1, -2) @ C @ V
+    A = np.zeros(bshape + (2 * m, 2 * m))
+    A[..., :m, m:] = np.eye(m)
+    A[..., m:, :m] = -np.linalg.solve(Me, Ke)
+    A[..., m:, m:] = -np.linalg.solve(Me, Ce)
+    lam_e, vec_e = np.linalg.eig(A)
+    b = vec_e[..., :m, :]
+    q = V @ b - R @ (G @ b)
+    lam = np.concatenate([np.zeros(bshape + (2 * r,), complex), lam_e], axis=-1)
+    vec = np.concatenate([R.astype(complex), R.astype(complex), q], axis=-1)
+    return lam, vec, r
+
+
 def modal_analysis(system: AssembledSystem, rigid_tol: float = 1e-7) -> ModalResult:
     """Damped natural frequencies, damping ratios and mode shapes (Tables 1, 3).
 
@@ -235,7 +311,8 @@ def modal_analysis(system: AssembledSystem, rigid_tol: float = 1e-7) -> ModalRes
     system : AssembledSystem
         One system or a batch (leading axes); solved in one vectorised call.
     rigid_tol : float
-        Eigenvalues with ``|lambda| <= rigid_tol * max|lambda|`` are rigid-body (0 Hz).
+        Kept for compatibility: rigid-body modes are now taken out exactly
+        (:func:`rigid_basis`), without a tolerance.
 
     Returns
     -------
@@ -243,25 +320,21 @@ def modal_analysis(system: AssembledSystem, rigid_tol: float = 1e-7) -> ModalRes
         Modes sorted by undamped natural frequency.
     """
     n = system.n
-    A = state_matrix(system)
-    lam, vec = np.linalg.eig(A)
     bshape = system.batch_shape
+    lam, vec, n_rig = _eig_deflated(system)
     lam = lam.reshape((-1, 2 * n))
-    vec = vec.reshape((-1, 2 * n, 2 * n))[:, :n, :]  # displacement part
+    vec = vec.reshape((-1, n, 2 * n))  # displacement part
     nb = lam.shape[0]
     absl = np.abs(lam)
-    scale = absl.max(axis=1, keepdims=True)
-    rigid = absl <= rigid_tol * scale
-    # the two smallest-magnitude eigenvalues of each free sub-system are rigid, even when
-    # round-off lifts one past the tolerance
-    order_abs = np.argsort(absl, axis=1)
-    n_rigid_eig = 2 * system.n_rigid
-    if n_rigid_eig:
-        forced = np.zeros_like(rigid)
-        np.put_along_axis(forced, order_abs[:, :n_rigid_eig], True, axis=1)
-        rigid |= forced & (absl <= 1e-4 * scale)
+    # rigid-body modes are the null space of the stiff couplings, taken out exactly before
+    # the eigenvalue problem (no threshold relative to the largest eigenvalue: a wide
+    # spread of scales, J1 = 1e-10 or C1 = 1e9, must not turn elastic modes rigid)
+    rigid = np.zeros(absl.shape, dtype=bool)
+    rigid[:, :2 * n_rig] = True
     lam = np.where(rigid, 0.0, lam)
-    is_real = rigid | (np.abs(lam.imag) <= 1e-9 * scale)
+    # real eigenvalues: exactly real from eig, or imaginary part negligible against the
+    # eigenvalue itself (scale-free)
+    is_real = rigid | (np.abs(lam.imag) <= 1e-12 * np.abs(lam))
 
     # oscillatory candidates: upper half-plane eigenvalues
     upper = ~is_real & (lam.imag > 0)
@@ -284,7 +357,7 @@ def modal_analysis(system: AssembledSystem, rigid_tol: float = 1e-7) -> ModalRes
     wn_r = np.sqrt(prod)
     with np.errstate(invalid="ignore", divide="ignore"):
         zeta_r = np.where(wn_r > 0, -(r1 + r2) / (2 * np.where(wn_r > 0, wn_r, 1.0)), 0.0)
-    pair_rigid = wn_r <= rigid_tol * scale
+    pair_rigid = np.take_along_axis(rigid, ro, axis=1)[:, 0::2][:, :n] & pair_valid
     zeta_r = np.where(pair_rigid, 0.0, zeta_r)
     wn_r = np.where(pair_rigid, 0.0, wn_r)
     r_idx = ro[:, 0::2][:, :n]
@@ -372,17 +445,37 @@ def undamped_modes(system: AssembledSystem) -> UndampedModalResult:
     Returns frequencies (Hz, ascending, negative round-off clipped to 0) and
     mass-normalised shapes.
     """
-    L = np.linalg.cholesky(system.J)
+    # rigid-body modes (the null space of the stiff couplings, :func:`rigid_basis`) are
+    # exactly 0 Hz and taken out first; the elastic ones solve the symmetric problem on
+    # the twist space with the mass-consistent Schur complement (as in modal_analysis)
+    R, V = rigid_basis(system)
+    r = R.shape[-1]
+    J = np.asarray(system.J, float)
+    K = np.asarray(system.K, float)
+    T = np.swapaxes
+    if r:
+        JRR = T(R, -1, -2) @ J @ R
+        G = np.linalg.solve(JRR, T(R, -1, -2) @ J @ V)
+        Me = T(V, -1, -2) @ J @ V - T(T(R, -1, -2) @ J @ V, -1, -2) @ G
+        Ke = T(V, -1, -2) @ K @ V
+        basis = V - R @ G                       # q = (V - R G) b
+    else:
+        Me, Ke, basis = J, K, None
+    L = np.linalg.cholesky(Me)
     Linv = np.linalg.inv(L)
-    S = Linv @ system.K @ np.swapaxes(Linv, -1, -2)
-    S = 0.5 * (S + np.swapaxes(S, -1, -2))
-    w2, y = np.linalg.eigh(S)
-    phi = np.swapaxes(Linv, -1, -2) @ y
-    # rigid-body modes: exactly 0 Hz, not sqrt(round-off)
-    scale = np.max(w2, axis=-1, keepdims=True)
-    zero = w2 <= 1e-14 * scale
-    if system.n_rigid:
-        zero[..., :system.n_rigid] |= w2[..., :system.n_rigid] <= 1e-8 * scale
-    f = np.sqrt(np.where(zero, 0.0, np.clip(w2, 0.0, None))) / _TWO_PI
+    S = Linv @ Ke @ T(Linv, -1, -2)
+    S = 0.5 * (S + T(S, -1, -2))
+    w2e, y = np.linalg.eigh(S)
+    be = T(Linv, -1, -2) @ y                    # Me-normalised elastic shapes
+    if r:
+        phi_e = basis @ be
+        # rigid shapes, J-normalised: R (R^T J R)^-1/2
+        lr, ur = np.linalg.eigh(JRR)
+        phi_r = R @ ur @ (ur.swapaxes(-1, -2) / np.sqrt(lr)[..., :, None])
+        phi = np.concatenate([phi_r, phi_e], axis=-1)
+        w2 = np.concatenate([np.zeros(system.batch_shape + (r,)), w2e], axis=-1)
+    else:
+        phi, w2 = be, w2e
+    f = np.sqrt(np.clip(w2, 0.0, None)) / _TWO_PI
     return UndampedModalResult(system.dofs, f, phi, dict(system.coords), dict(system.meta),
                                system.labels)

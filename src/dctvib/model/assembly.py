@@ -260,8 +260,22 @@ def assemble(network: TorsionalNetwork, *, coords: dict | None = None,
         D=D, k=kvec, c=cvec,
         laws=tuple(c.law for c in network.couplings) + tuple(g.law for g in flex),
         T=T, nodes=nodes,
-        n_rigid=len(network.free_components()),
+        n_rigid=_rigid_count(D, kvec, n),
         batch_shape=shape,
         coords=dict(coords or {}),
         meta=dict(meta or {}, network=network.name),
     )
+
+
+def _rigid_count(D: np.ndarray, k: np.ndarray, n: int) -> int:
+    """Rigid-body modes: ``n - rank`` of the stiff couplings' relative-angle operator
+    (entries are gear ratios, so the rank does not depend on inertia or stiffness
+    scales; a gear tie-up loop locks a free sub-system's rotation)."""
+    nc = D.shape[-2]
+    if nc == 0:
+        return n
+    stiff = np.any(np.asarray(k).reshape(-1, nc) != 0, axis=0)
+    Ds = np.asarray(D).reshape((-1, nc, n))[0][stiff]
+    if Ds.shape[0] == 0:
+        return n
+    return n - int(np.linalg.matrix_rank(Ds, tol=1e-10 * np.abs(Ds).max()))
