@@ -59,3 +59,34 @@ def test_cli_plot_to_device_is_one_line(run_cli):
     r = run_cli("modal", "--plot", "/dev/full")
     assert r.code == 2 and r.err.startswith("dctvib: error: --plot = '/dev/full': is not")
     assert Path("/dev/full").is_char_device()
+
+
+@pytest.mark.parametrize("args", [
+    ("modal", "--params", "{fifo}"),
+    ("modal", "--params", "/dev/zero"),
+    ("engage", "--synchronizer", "{fifo}"),
+    ("engage", "--actuator-table", "{fifo}"),
+    ("response", "--speed", "100", "--damper", "{fifo}"),
+])
+def test_inputs_never_read_from_fifos_or_devices(run_cli, tmp_path, args):
+    """A FIFO would block forever and /dev/zero never ends: both are refused up front."""
+    fifo = tmp_path / "in.toml"
+    os.mkfifo(fifo)
+    r = run_cli(*[a.format(fifo=fifo) for a in args])
+    assert r.code == 2 and "not a regular file" in r.err
+    assert len(r.err.strip().splitlines()) == 1
+
+
+def test_oversized_input_is_refused(tmp_path):
+    from dctvib.files import read_text_limited
+
+    big = tmp_path / "big.toml"
+    big.write_bytes(b"#" * 2000)
+    with pytest.raises(InputError) as e:
+        read_text_limited(big, "params", limit=1000)
+    assert "larger than 1000 bytes" in e.value.message
+
+
+def test_no_arguments_prints_usage(run_cli):
+    r = run_cli()
+    assert r.code == 0 and r.out.startswith("Usage: dctvib") and r.err == ""

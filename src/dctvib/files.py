@@ -13,7 +13,10 @@ from pathlib import Path
 
 from .errors import InputError
 
-__all__ = ["atomic_write"]
+__all__ = ["atomic_write", "read_text_limited", "MAX_INPUT_BYTES"]
+
+#: Largest input file read (parameter, engine, damper, synchronizer, actuator files).
+MAX_INPUT_BYTES = 8 * 1024 * 1024
 
 
 def atomic_write(path: str | Path, write: Callable[[str], object],
@@ -57,3 +60,44 @@ def atomic_write(path: str | Path, write: Callable[[str], object],
             os.unlink(tmp)
         raise
     return path
+
+
+def read_text_limited(path: str | Path, field: str, limit: int | None = None) -> str:
+    """Read a small UTF-8 text input file: only a regular file (never a FIFO, device or
+    directory, which could block or never end), at most ``limit`` bytes
+    (:data:`MAX_INPUT_BYTES`).
+
+    Raises
+    ------
+    FileNotFoundError
+        If there is no such file (the caller words the message).
+    InputError
+        Naming ``field`` and the path: not a regular file, too large, unreadable, or not
+        UTF-8.
+    """
+    import stat
+
+    limit = MAX_INPUT_BYTES if limit is None else int(limit)
+    p = Path(path)
+    try:
+        st = os.stat(p)
+    except FileNotFoundError:
+        raise
+    except OSError as exc:
+        raise InputError(f"cannot read: {exc.strerror}", field=field, value=str(path)) from None
+    if not stat.S_ISREG(st.st_mode):
+        raise InputError("not a regular file (a directory, FIFO or device is not read)",
+                         field=field, value=str(path))
+    if st.st_size > limit:
+        raise InputError(f"larger than {limit} bytes", field=field, value=str(path))
+    try:
+        with open(p, "rb") as fh:
+            data = fh.read(limit + 1)
+    except OSError as exc:
+        raise InputError(f"cannot read: {exc.strerror}", field=field, value=str(path)) from None
+    if len(data) > limit:
+        raise InputError(f"larger than {limit} bytes", field=field, value=str(path))
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise InputError("not UTF-8 text", field=field, value=str(path)) from None

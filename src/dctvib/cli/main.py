@@ -28,7 +28,28 @@ for _cmd in COMMANDS:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point: run the CLI, turning every expected error into one line and exit 2."""
+    """Entry point: run the CLI, turning every expected error into one line and exit 2.
+
+    ``dctvib`` with no arguments prints its usage (exit 0). Warnings raised while a
+    command runs are held back: shown after a success, dropped before an error line (the
+    error says what went wrong in one line).
+    """
+    import warnings
+
+    args = sys.argv[1:] if argv is None else list(argv)
+    if not args:
+        click.echo(cli.get_help(click.Context(cli, info_name="dctvib")))
+        return 0
+    with warnings.catch_warnings(record=True) as held:
+        warnings.simplefilter("default")
+        code = _run(args)
+    if code == 0:
+        for w in held:
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    return code
+
+
+def _run(argv: list[str]) -> int:
     try:
         cli.main(args=argv, prog_name="dctvib", standalone_mode=False)
     except DctvibError as exc:

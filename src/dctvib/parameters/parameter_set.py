@@ -222,8 +222,10 @@ class ParameterSet:
 
 
 def _read_toml(path: Path, label: str) -> dict:
+    from ..files import read_text_limited
+
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_text_limited(path, "params")
     except FileNotFoundError:
         raise ParameterError("no such parameter set or file (shipped sets: "
                              f"{', '.join(shipped_sets())})", field="params",

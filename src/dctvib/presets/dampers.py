@@ -174,9 +174,11 @@ def load_damper(path: str | Path, K1: float) -> Damper:
         A bad value (breakpoints out of order, negative stiffness or hysteresis, ...),
         naming the field and the value.
     """
+    from ..files import read_text_limited
+
     label = str(path)
     try:
-        raw = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+        raw = tomllib.loads(read_text_limited(path, "--damper"))
     except FileNotFoundError:
         raise InputError("no such damper alternative or file (alternatives: "
                          f"{', '.join(k.value for k in DamperKind)})", field="--damper",

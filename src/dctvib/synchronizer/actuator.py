@@ -95,9 +95,13 @@ def table(times, forces) -> ActuatorForce:
 
 def from_csv(path: str | Path) -> ActuatorForce:
     """Read a two-column CSV ``time_s,force_n`` (a header line is allowed)."""
+    import io
+
+    from ..files import read_text_limited
+
     rows = []
     try:
-        with open(path, newline="") as fh:
+        with io.StringIO(read_text_limited(path, "actuator_table"), newline="") as fh:
             for i, row in enumerate(csv.reader(fh)):
                 if not row or row[0].strip().startswith("#"):
                     continue

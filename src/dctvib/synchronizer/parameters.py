@@ -201,9 +201,10 @@ def _check(key: str, value: Any) -> None:
 
 
 def _read(path: Path, label: str) -> dict:
+    from ..files import read_text_limited
+
     try:
-        with open(path, "rb") as fh:
-            return tomllib.load(fh)
+        return tomllib.loads(read_text_limited(path, "synchronizer"))
     except FileNotFoundError:
         raise ParameterError("no such synchronizer set or file (shipped: "
                              + ", ".join(shipped_synchronizers()) + ")", field="synchronizer",
