@@ -90,3 +90,12 @@ def test_oversized_input_is_refused(tmp_path):
 def test_no_arguments_prints_usage(run_cli):
     r = run_cli()
     assert r.code == 0 and r.out.startswith("Usage: dctvib") and r.err == ""
+
+
+@pytest.mark.parametrize("address", ["garbage", "127.0.0.1", "tcp://", "tcp://h:99999",
+                                     "tls://127.0.0.1:1", ""])
+def test_scheduler_addresses_give_one_line(run_cli, address):
+    r = run_cli("engage-map", "--vary", "speed=100", "--samples", "2", "--scheduler", address)
+    assert r.code == 2 and r.out == ""
+    lines = r.err.strip().splitlines()
+    assert len(lines) == 1 and "scheduler = " in lines[0]

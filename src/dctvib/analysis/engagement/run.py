@@ -291,7 +291,8 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
     samples, seed
         Monte Carlo per cell (the same seed in every cell: common random numbers).
     scheduler : str, optional
-        Address of a dask.distributed scheduler: cells are evaluated there.
+        ``local`` (a LocalCluster here) or the address of a dask.distributed scheduler
+        (``tcp://HOST:PORT``): cells are evaluated there.
     **fixed
         Values held fixed (same names as ``grid``).
 
@@ -317,9 +318,9 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
                          field="samples", value=samples)
     jobs = [(dict(fixed, **c), samples, seed) for c in cells]
     if scheduler:
-        from distributed import Client
+        from ...cluster import client_for
 
-        with Client(scheduler) as client:
+        with client_for(scheduler, field="scheduler") as client:
             rows = client.gather(client.map(_cell, jobs, pure=False))
     else:
         it = jobs

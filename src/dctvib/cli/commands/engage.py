@@ -259,8 +259,9 @@ def parse_vary(items) -> dict[str, list]:
 @click.option("--samples", "samples", type=int, default=200, show_default=True,
               help="Monte Carlo engagements per grid cell.")
 @click.option("--seed", "seed", type=int, default=0, show_default=True)
-@click.option("--scheduler", "scheduler", default=None, metavar="ADDRESS",
-              help="dask.distributed scheduler to spread the cells over.")
+@click.option("--scheduler", "scheduler", default=None, metavar="local|ADDRESS",
+              help="Spread the cells over dask.distributed: 'local' starts a cluster on this "
+                   "machine, else a running scheduler's address tcp://HOST:PORT.")
 @click.option("--max-clash", "max_clash", type=float, default=None,
               help="Mark the cells whose clash probability is at most this (0-1).")
 @click.option("--out", "out", default=None, metavar="FILE.csv", help="Write the grid.")
@@ -275,6 +276,10 @@ def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt):
     plot_path = _check_out(plot, (".png", ".pdf", ".svg"), "--plot")
     if max_clash is not None and not 0.0 <= max_clash <= 1.0:
         raise InputError("must be a probability 0-1", field="--max-clash", value=max_clash)
+    if scheduler is not None:
+        from ...cluster import check_address
+
+        check_address(scheduler)
     grid = parse_vary(vary)
     res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=True)
     df = res.to_dataframe()
