@@ -112,3 +112,17 @@ def test_plots_are_written(_run, tmp_path):
     assert _run("engage", "--samples", "20", "--plot", str(mc)).code == 0
     for p in (one, mc):
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000
+
+
+def test_speeds_in_rpm(_run):
+    a = json.loads(_run("engage", "--speed", "1500rpm", "--format", "json").out)
+    b = json.loads(_run("engage", "--speed", str(1500 * 2 * math.pi / 60), "--format",
+                        "json").out)
+    assert a["engine_speed_rad_s"] == pytest.approx(1500 * 2 * math.pi / 60, rel=1e-15)
+    assert a["sync_time_s"] == b["sync_time_s"]
+    r = _run("engage", "--speed", "1500rmp")
+    assert r.code == 2 and "--speed = '1500rmp': unknown unit" in r.err
+    m = json.loads(_run("engage-map", "--vary", "speed=1000rpm:3000rpm:3", "--samples", "2",
+                        "--format", "json").out)
+    assert [c["speed"] for c in m["cells"]] == pytest.approx(
+        [1000 * math.pi / 30, 2000 * math.pi / 30, 3000 * math.pi / 30], rel=1e-12)

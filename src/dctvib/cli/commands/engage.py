@@ -15,6 +15,7 @@ from ...files import atomic_write
 from ...synchronizer import DEFAULT_SYNCHRONIZER, SYNCHRONIZER_KEYS, from_csv, ramp
 from ..options import format_option, model_options, parse_sets
 from ..output import emit_csv, emit_json, emit_table, plot_to_file
+from ..units import SPEED
 
 __all__ = ["engage", "engage_map"]
 
@@ -64,8 +65,8 @@ def common_options(f):
                      help="Gear being selected (default: the next gear up; from 6th, 5th)."),
         click.option("--engine", "engine_name", default="inline4", show_default=True,
                      metavar="|".join(ENGINES) + "|FILE.toml", help="Engine (Table 2)."),
-        click.option("--speed", "speed", type=float, default=100.0, show_default=True,
-                     metavar="RAD_S", help="Engine speed Omega, rad/s."),
+        click.option("--speed", "speed", type=SPEED, default=100.0, show_default=True,
+                     metavar="RAD_S|Nrpm", help="Engine speed Omega, rad/s (or 1500rpm)."),
         click.option("--torque", "torque", type=float, default=100.0, show_default=True,
                      metavar="NM", help="Mean engine torque T_E0, N m."),
         click.option("--vehicle", "vehicle", type=click.Choice(["free", "grounded"]),
@@ -84,7 +85,7 @@ def common_options(f):
         click.option("--drag-reference", "drag_reference",
                      type=click.Choice(["housing", "slip"]), default="housing",
                      show_default=True, help="Speed the drag law depends on."),
-        click.option("--open-shaft-speed", "open_shaft_speed", type=float, default=None,
+        click.option("--open-shaft-speed", "open_shaft_speed", type=SPEED, default=None,
                      metavar="RAD_S", help="Open input shaft speed at the start, rad/s "
                                            "(default: the engine speed)."),
         click.option("--actuator-force", "actuator_force", type=float, default=None,
@@ -230,7 +231,23 @@ def parse_vary(items) -> dict[str, list]:
         if not sep or not key or not val:
             raise InputError("expected KEY=V1,V2,... or KEY=LOW:HIGH:N", field="--vary",
                              value=item)
-        if key in _TEXT_COORDS:
+        if key == "speed":
+            from ..units import parse_speed
+
+            if ":" in val:
+                parts = val.split(":")
+                if len(parts) not in (2, 3):
+                    raise InputError("expected LOW:HIGH[:N]", field=key, value=val)
+                lo, hi = parse_speed(parts[0], key), parse_speed(parts[1], key)
+                n = int(parts[2]) if len(parts) == 3 and parts[2].isdigit() else 5
+                if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi) or \
+                        not 2 <= n <= 1000:
+                    raise InputError("needs 0 < LOW < HIGH and 2 <= N <= 1000", field=key,
+                                     value=val)
+                grid[key] = list(np.linspace(lo, hi, n))
+            else:
+                grid[key] = [parse_speed(v, key) for v in val.split(",")]
+        elif key in _TEXT_COORDS:
             grid[key] = [v.strip() for v in val.split(",")]
         elif key in _BOOL_COORDS:
             vals = [v.strip() for v in val.split(",")]

@@ -13,6 +13,7 @@ from ...files import atomic_write
 from ..mesh_option import mesh_option, parse_meshes
 from ..options import format_option, model_options, parse_sets
 from ..output import emit_csv, emit_json, emit_table, plot_to_file
+from ..units import SPEED
 
 __all__ = ["rattle_cmd"]
 
@@ -22,8 +23,8 @@ __all__ = ["rattle_cmd"]
 @mesh_option
 @click.option("--engine", "engine_name", default="inline4", show_default=True,
               metavar="|".join(ENGINES) + "|FILE.toml", help="Engine (Table 2).")
-@click.option("--speed", "speed", type=float, default=100.0, show_default=True,
-              metavar="RAD_S", help="Engine speed Omega, rad/s.")
+@click.option("--speed", "speed", type=SPEED, default=100.0, show_default=True,
+              metavar="RAD_S|Nrpm", help="Engine speed Omega, rad/s (or 1500rpm).")
 @click.option("--torque", "torque", type=float, default=100.0, show_default=True,
               metavar="NM", help="Mean engine torque T_E0, N m.")
 @click.option("--duration", "duration", type=float, default=1.0, show_default=True,
