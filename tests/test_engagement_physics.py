@@ -170,3 +170,19 @@ def test_engagement_map_on_dask_equals_in_process():
     by = a.set_index(["actuator_force", "damper"])
     assert by.loc[(600.0, "linear"), "sync_time_mean_s"] < by.loc[(200.0, "linear"),
                                                                   "sync_time_mean_s"]
+
+
+def test_premature_unblocking_when_the_ring_cannot_block():
+    """Lock ratio below 1 (cone friction 0.07: T_c / T_i = 0.92): the index torque turns
+    the ring while the cone still slips, the sleeve passes with slip; with the shipped
+    friction (lock ratio 1.32) and no harmonics, never."""
+    weak = engagement("single", 4, "inline4", 100.0, 100.0, harmonics=False, compare=False,
+                      sample_interval=None,
+                      sync_overrides={"cone_mu_dynamic": 0.07, "cone_mu_static": 0.08})
+    s = weak.summary
+    assert s["lock_ratio"] < 1 and s["premature_unblock"] and s["ring_passed_with_slip"]
+    assert s["premature_unblock_time_s"] == pytest.approx(s["contact_time_s"], abs=1e-3)
+    assert abs(s["slip_at_ring_pass_rad_s"]) > 1.0
+    ok = engagement("single", 4, "inline4", 100.0, 100.0, harmonics=False, compare=False,
+                    sample_interval=None).summary
+    assert ok["lock_ratio"] > 1 and not ok["premature_unblock"]

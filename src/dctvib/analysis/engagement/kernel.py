@@ -725,7 +725,7 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
             md[0] = AT_STOP
             sm[24] += 1
         elif ph == ON_CHAMFER and k == 3:
-            _passed(t, y, md, sm, slip, stol, wcone)
+            _passed(t, y, md, sm, slip, stol, wcone, y[N + it] - y[N + ir])
     elif ph == SWING:
         if k == 0 or k == 1:
             md[2] = 1 if k == 0 else -1
@@ -734,7 +734,7 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
             md[1] = 0
             md[3] = 1 if sc >= 0 else -1
         else:
-            _passed(t, y, md, sm, slip, stol, wcone)
+            _passed(t, y, md, sm, slip, stol, wcone, y[N + it] - y[N + ir])
     elif ph == FREE_FLY:
         sm[11] = t
         sm[12] = slip
@@ -771,12 +771,19 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
 
 
 @njit(cache=True)
-def _passed(t, y, md, sm, slip, stol, wcone):
+def _passed(t, y, md, sm, slip, stol, wcone, cone_slip):
+    """The sleeve has passed the ring. Premature if the cone was still slipping then
+    (slipping on the chamfer, or the ring swinging free while target and hub still
+    slip): the ring let the sleeve through before the speeds matched."""
+    ph, stuck = md[0], md[1]
+    premature = (ph == ON_CHAMFER and stuck == 0 and abs(cone_slip) > stol) or \
+        (ph == SWING and abs(slip) > stol) or (sm[2] < 0.0 and abs(slip) > stol and
+                                             stuck == 0)
     md[0] = FREE_FLY
     md[1] = 0
     sm[9] = t
     sm[10] = slip
-    if abs(slip) > stol and sm[2] < 0.0:
+    if premature:
         sm[8] = 1.0
         if sm[6] == 0.0:
             sm[6] = 1.0
