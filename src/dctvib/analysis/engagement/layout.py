@@ -1,0 +1,31 @@
+"""Layout of the engagement kernel's arrays: parameter slots, summary slots, sizes,
+status codes and phase codes (see :mod:`.kernel`)."""
+
+from __future__ import annotations
+
+__all__ = ["P", "S", "N_PAR", "N_SUM", "N_ACC", "N_DIAG", "STATUS_TEXT", "NEUTRAL", "FIRST",
+           "AT_STOP", "ON_CHAMFER", "SWING", "FREE_FLY", "INDEXING", "ENGAGING", "COMPLETE",
+           "EPS"]
+
+# float parameter slots
+P = dict(Jt=0, Jr=1, ms=2, kmud=3, kmus=4, ki=5, Lr=6, phic=7, xring=8, xpass=9, xdog=10,
+         xend=11, Fpeak=12, Fslide=13, Ld=14, gap=15, psi0=16, d0=17, d1=18, d2=19,
+         dref=20, T0=21, Om=22, rs=23, rd=24, tlim=25, stol=26, area=27, hubfixed=28,
+         pitch=29, wframe=30, meanon=31)
+N_PAR = 32
+# summary slots
+S = dict(t_contact=0, slip_contact=1, t_sync=2, w_contact=3, w_sync=4, min_lr=5,
+         premature=6, t_premature=7, pass_slip=8, t_pass=9, slip_pass=10, t_dog=11,
+         slip_dog=12, v_dog=13, dog_impulse=14, bump=15, t_done=16, w_impact=17, e0=18,
+         e1=19, status=20, n_events=21, peak_power=22, n_release=23, n_reblock=24,
+         aligned=25, t_end=26, t_engaged=27, dog_lost=28, steps=29, w_cone_total=30)
+N_SUM = 31
+N_ACC = 9   # W_engine, W_road, W_damp, W_cone, W_drag, W_actuator, W_detent, W_frame,
+#             W_law (work into a nonlinear damper law: its spring energy + hysteresis loss)
+N_DIAG = 7  # F, cone torque on target, index torque, contact force, drag, T_E, phase
+STATUS_TEXT = {1: "step size fell below the round-off limit", 2: "non-finite state",
+               3: "step limit reached", 4: "time limit reached before the end stop",
+               5: "event limit reached (chattering contact)"}
+
+NEUTRAL, FIRST, AT_STOP, ON_CHAMFER, SWING, FREE_FLY, INDEXING, ENGAGING, COMPLETE = range(9)
+EPS = 2.220446049250313e-16
