@@ -52,8 +52,18 @@ def test_tiny_inertia_adds_a_fast_mode_and_leaves_the_rest():
 @settings(max_examples=25, deadline=None)
 @given(st.floats(-9, 4), st.floats(-3, 9))
 def test_any_scale_of_J1_and_C1(logJ1, logC1):
+    """Right or refused: where the damper's time constants K1/C1 and C1/J1 lie so many
+    decades apart that double precision cannot resolve the slow one, the analysis says
+    so (SolverError) instead of printing a wrong mode."""
+    from dctvib.errors import SolverError
+
     s = powertrain("single", overrides={"J1": 10.0**logJ1, "C1": 10.0**logC1}).system
-    res = modal_analysis(s)
+    try:
+        res = modal_analysis(s)
+    except SolverError as exc:
+        spread = (10.0**logC1 / 10.0**logJ1) / (4500.0 / 10.0**logC1)
+        assert spread > 1e12, exc
+        return
     assert int(np.sum(res.kind == RIGID)) == 1 and res.frequency_hz[0] == 0.0
     assert np.all(np.isfinite(res.frequency_hz)) and np.all(res.undamped_frequency_hz[1:] > 0)
 

@@ -281,23 +281,42 @@ def _eig_deflated(system: AssembledSystem):
     C = np.asarray(system.C, float)
     bshape = system.batch_shape
     m = n - r
-    if r == 0:
-        lam, vec = np.linalg.eig(state_matrix(system))
-        return lam, vec[..., :n, :], 0
     T = np.swapaxes
-    JRR = T(R, -1, -2) @ J @ R
-    JRV = T(R, -1, -2) @ J @ V
-    G = np.linalg.solve(JRR, JRV)                       # a = -G b
-    Me = T(V, -1, -2) @ J @ V - T(JRV, -1, -2) @ G
-    Ke = T(V, -1, -2) @ K @ V
-    Ce = T(V, -1, -2) @ C @ V
+    if r:
+        JRR = T(R, -1, -2) @ J @ R
+        JRV = T(R, -1, -2) @ J @ V
+        G = np.linalg.solve(JRR, JRV)                   # a = -G b
+        Me = T(V, -1, -2) @ J @ V - T(JRV, -1, -2) @ G
+        Ke = T(V, -1, -2) @ K @ V
+        Ce = T(V, -1, -2) @ C @ V
+    else:                                               # no rigid mode: q = b
+        Me, Ke, Ce = J, K, C
+    if m == 0:                                          # every mode rigid
+        lam = np.zeros(bshape + (2 * r,), complex)
+        vec = np.concatenate([R.astype(complex), R.astype(complex)], axis=-1)
+        return lam, vec, r
     A = np.zeros(bshape + (2 * m, 2 * m))
     A[..., :m, m:] = np.eye(m)
     A[..., m:, :m] = -np.linalg.solve(Me, Ke)
     A[..., m:, m:] = -np.linalg.solve(Me, Ce)
     lam_e, vec_e = np.linalg.eig(A)
+    # a passive system's elastic real eigenvalues are < 0; one found >= 0 is round-off
+    # (C1 = 1e7 with J1 = 1e-7 puts K1/C1 and C1/J1 eighteen decades apart, beyond double
+    # precision): refuse, don't guess
+    normA = np.max(np.abs(A), axis=(-2, -1))
+    lost = (lam_e.imag == 0) & (lam_e.real >= 0)
+    if np.any(lost):
+        from ..errors import SolverError
+
+        bad = np.unravel_index(int(np.argmax(lost.reshape(-1, 2 * m).any(axis=1))),
+                               bshape) if bshape else ()
+        raise SolverError(
+            "an eigenvalue is too small to resolve against the largest "
+            f"({float(np.max(normA)):.3g} 1/s): the parameters span too many decades for "
+            "a meaningful modal analysis in double precision", field="variant",
+            value=[int(i) for i in bad])
     b = vec_e[..., :m, :]
-    q = V @ b - R @ (G @ b)
+    q = V @ b - R @ (G @ b) if r else b
     lam = np.concatenate([np.zeros(bshape + (2 * r,), complex), lam_e], axis=-1)
     vec = np.concatenate([R.astype(complex), R.astype(complex), q], axis=-1)
     return lam, vec, r
