@@ -313,8 +313,9 @@ def _eig_deflated(system: AssembledSystem):
         raise SolverError(
             "an eigenvalue is too small to resolve against the largest "
             f"({float(np.max(normA)):.3g} 1/s): the parameters span too many decades for "
-            "a meaningful modal analysis in double precision", field="variant",
-            value=[int(i) for i in bad])
+            "a meaningful modal analysis in double precision",
+            field="variant" if bshape else "modal",
+            value=[int(i) for i in bad] if bshape else system.meta.get("network"))
     b = vec_e[..., :m, :]
     q = V @ b - R @ (G @ b) if r else b
     lam = np.concatenate([np.zeros(bshape + (2 * r,), complex), lam_e], axis=-1)
