@@ -1,4 +1,5 @@
-"""Batched steady state (Eq. 19) for 100 000 variants vs a Python loop of single solves.
+"""Batched steady state (Eq. 19) for 100 000 variants vs a Python loop of single solves,
+and the steady state with the synchronizer's peak-to-peak vs the solve alone.
 
 Issue 3: the amplitude at element 4 of 100 000 variants (random K1, C1, i1, each
 with one of the three Table 2 engines) in one batched call must be at least 20
@@ -6,6 +7,11 @@ times faster than a loop of per-variant ``numpy.linalg.solve`` calls (one per
 engine order). The loop is timed on a subset and scaled linearly. The batched
 call uses the default vectorised solver; the time of ``solver="lapack"``
 (``numpy.linalg.solve`` on the stacked matrices) is printed for comparison.
+
+Issue 11: the same 100 000 variants with the synchronizer's exact peak-to-peak angle
+(``periodic.trig_peak_to_peak``) must cost at most twice the solve alone (ratio >= 0.5,
+goal >= 200 000 variants/s); the previous fine-grid search is timed on the same DOF for
+comparison.
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ import numpy as np
 
 from dctvib import powertrain
 from dctvib.analysis.engine_batch import EngineBatch
+from dctvib.analysis.periodic import peak_to_peak_grid
 from dctvib.analysis.steady_state import steady_state
 from dctvib.excitation import ENGINES
 
@@ -65,7 +72,30 @@ def run() -> list[dict]:
                 loop[v, k] = abs(x[j])
         base = min(base, (time.perf_counter() - t0) * N / N_LOOP)
     err = np.max(np.abs(loop - amp[:N_LOOP]) / np.max(amp[:N_LOOP], axis=1, keepdims=True))
-    return [{"name": f"steady state at element 4, {N} variants x 3 engines' orders, batched "
+    # steady state with the synchronizer's peak-to-peak vs the solve alone (issue 11)
+    solve, with_p2p = np.inf, np.inf
+    for _ in range(REPEATS):  # interleaved, best of REPEATS: the machine is shared
+        t0 = time.perf_counter()
+        steady_state(system, engines, SPEED, TORQUE)
+        solve = min(solve, time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        r = steady_state(system, engines, SPEED, TORQUE)
+        p2p = r.peak_to_peak("angle", "synchronizer")
+        with_p2p = min(with_p2p, time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    old = peak_to_peak_grid(r.angle_rad[..., j:j + 1], r.omega_rad_s, r.period_s)[..., 0]
+    grid = time.perf_counter() - t0
+    diff = np.abs(p2p - old) / old
+    return [{"name": f"steady state with synchronizer peak-to-peak, {N} variants, vs the "
+                     "solve alone (ratio >= 0.5: at most 2x the solve)",
+             "fast_s": with_p2p, "baseline_s": solve, "required_ratio": 0.5,
+             "extra": f"{N / with_p2p:,.0f} variants/s with p2p (goal >= 200,000), "
+                      f"{N / solve:,.0f} variants/s solve alone; p2p alone "
+                      f"{with_p2p - solve:.3g} s; previous grid search on the same DOF "
+                      f"{grid:.3g} s; equal to it within 1e-12 for "
+                      f"{np.mean(diff <= 1e-12):.4%} of the variants, larger elsewhere "
+                      f"(max +{diff.max():.1e}: it had polished a lower local extreme)"},
+            {"name": f"steady state at element 4, {N} variants x 3 engines' orders, batched "
                      "vs loop of per-variant numpy.linalg.solve",
              "fast_s": fast, "baseline_s": base, "required_ratio": 20,
              "extra": f"loop timed on {N_LOOP} variants and scaled linearly to {N}; "

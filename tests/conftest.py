@@ -32,3 +32,10 @@ def run_cli(capsys):
         return CliRun(code, cap.out, cap.err)
 
     return run
+
+
+# Mutation runs (tools/mutation.sh, `--hypothesis-profile=mutation`): a property test that
+# fails under a mutant should fail fast, without shrinking its counterexample.
+from hypothesis import Phase, settings  # noqa: E402
+
+settings.register_profile("mutation", phases=[Phase.explicit, Phase.reuse, Phase.generate])

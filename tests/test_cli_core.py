@@ -238,16 +238,19 @@ def test_failing_reproduce_leaves_no_half_written_folder(run_cli, tmp_path, core
 
 
 def test_failing_reproduce_keeps_the_previous_report(run_cli, tmp_path, core_sections):
+    from dctvib.reporting.builder import MARKER
+
     out = tmp_path / "report"
     out.mkdir()
     (out / "index.html").write_text("previous", encoding="utf-8")
+    (out / MARKER).write_text("dctvib report\n", encoding="utf-8")  # a previous report
     bad = user_file(tmp_path, 'gear4 = { value = 1.0, provenance = "fitted", note = '
                     '"Table 1 is for fourth gear, i1 = 1" }', "")
     r = run_cli("reproduce", "--out", str(out), "--params", str(bad))
     assert r.code == 2 and "Traceback" not in r.err
     assert r.err.splitlines()[-1].startswith("dctvib: error: gear4")
     assert (out / "index.html").read_text(encoding="utf-8") == "previous"
-    assert sorted(p.name for p in out.iterdir()) == ["index.html"]
+    assert sorted(p.name for p in out.iterdir()) == [MARKER, "index.html"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report", "user.toml"]
 
 

@@ -45,6 +45,7 @@ def test_two_inertia_free_free(J1, J2, k, c):
     assert system.n_rigid == 1
     assert list(res.kind) == [RIGID, OSCILLATORY]
     # rigid-body mode: 0 Hz, no damping, both inertias turn together
+    # exact: modal_analysis sets rigid-body eigenvalues to 0 (np.where(rigid, 0.0, lam))
     assert res.frequency_hz[0] == 0.0
     assert res.undamped_frequency_hz[0] == 0.0
     assert res.damping_ratio[0] == 0.0
@@ -57,7 +58,7 @@ def test_two_inertia_free_free(J1, J2, k, c):
     # node of the mode: J1 theta1 + J2 theta2 = 0 (momentum conserved)
     s = res.shape[:, 1]
     np.testing.assert_allclose(J1 * s[0] + J2 * s[1], 0.0, atol=1e-9)
-    assert np.max(np.abs(s)) == 1.0
+    assert np.max(np.abs(s)) == 1.0  # exact: _normalise_shapes puts 1+0j at the max entry
     # undamped eigenproblem: same frequency, 0 for the rigid mode
     np.testing.assert_allclose(und.frequency_hz, [0.0, wn / TWO_PI], rtol=RTOL, atol=0.0)
     # mass-normalised shapes
@@ -209,10 +210,12 @@ def test_geared_pair_spring_on_reference(i):
            .gear("g", "B", "A", i).ground("k", "A", k))
     system, res, und = modes(net)
     assert system.dofs == ("A",)
+    # T^T J T of two scalars: a couple of roundings each side, 1e-14 is ~45 ulp
     np.testing.assert_allclose(system.J, [[JA + i**2 * JB]], rtol=1e-14)
     w = math.sqrt(k / (JA + i**2 * JB))
     np.testing.assert_allclose(res.frequency_hz[0], w / TWO_PI, rtol=RTOL)
     np.testing.assert_allclose(und.frequency_hz[0], w / TWO_PI, rtol=RTOL)
+    # the gear constraint's entries are the ratio itself (no arithmetic): 1e-15 ~ 4 ulp
     np.testing.assert_allclose(system.T[:, 0], [1.0, i], rtol=1e-15)
 
 
@@ -225,6 +228,7 @@ def test_geared_pair_spring_on_follower(i):
            .gear("g", "A", "B", i).ground("k", "A", k))
     system, res, und = modes(net)
     assert system.dofs == ("B",)
+    # T^T K T of a scalar: two roundings each side, 1e-14 is ~45 ulp
     np.testing.assert_allclose(system.K, [[i**2 * k]], rtol=1e-14)
     w = math.sqrt(i**2 * k / (JB + i**2 * JA))
     np.testing.assert_allclose(w, math.sqrt(k / (JA + JB / i**2)), rtol=1e-14)

@@ -72,6 +72,7 @@ def test_chunking_does_not_change_results():
     b = design_sweep("single", SPACE, 40, chunk_size=1000)
     assert a.meta["chunks"] == 6 and b.meta["chunks"] == 1
     for k in a.metrics:
+        # bit-identical batching: each design's solve sees the same inputs in any chunk
         np.testing.assert_array_equal(a.metrics[k], b.metrics[k])
 
 

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.integrate import trapezoid  # np.trapezoid needs numpy >= 2.0
 
 from dctvib.errors import ExcitationError
 from dctvib.excitation import ENGINES, EngineModel, Harmonic, engine
@@ -52,7 +53,7 @@ def test_cycle_torque_mean_is_100_percent():
         theta, pct = e.cycle_torque_percent(4001)
         assert theta[-1] == pytest.approx(4 * np.pi)
         # trapezoid mean over whole cycles: the harmonics average out
-        assert np.trapezoid(pct, theta) / theta[-1] == pytest.approx(100.0, rel=1e-9)
+        assert trapezoid(pct, theta) / theta[-1] == pytest.approx(100.0, rel=1e-9)
 
 
 @pytest.mark.parametrize("kwargs, field", [

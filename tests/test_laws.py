@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.integrate import trapezoid  # np.trapezoid needs numpy >= 2.0
 
 from dctvib.errors import InputError, ParameterError
 from dctvib.model.laws import (
@@ -115,7 +116,7 @@ def test_hysteresis_work_per_cycle_equals_loop_area():
     s = A * np.sin(w * t)
     v = A * w * np.cos(w * t)
     T = h.torque(s, v)
-    work = np.trapezoid(T * v, t)
+    work = trapezoid(T * v, t)
     area = 0.5 * abs(np.sum(s[:-1] * T[1:] - s[1:] * T[:-1]))  # shoelace
     assert work == pytest.approx(area, rel=1e-6)
     assert work == pytest.approx((H1 + H2) * A, rel=2e-3)

@@ -98,11 +98,12 @@ def specs(draw, max_components: int = 3, max_nodes: int = 5) -> Spec:
         else:
             n_free += 1
         # extra couplings make branches and loops; in a free sub-system only between
-        # nodes that turn together in its rigid-body motion (else the loop locks it)
+        # nodes that turn together in its rigid-body motion (else the loop locks it):
+        # exactly together, since a coupling across gains 1 and 0.99999 does lock it
         for _ in range(draw(st.integers(0, 2))):
             a, b = draw(st.lists(st.sampled_from(nodes), min_size=2, max_size=2, unique=True)
                         ) if size > 1 else (None, None)
-            if a is None or (not grounded and not np.isclose(gain[a], gain[b])):
+            if a is None or (not grounded and gain[a] != gain[b]):
                 continue
             couplings.append((new_name("kx"), a, b, draw(st.floats(100.0, 1e4)),
                               draw(damping)))

@@ -163,6 +163,7 @@ def test_gear_ratio_override_updates_i1():
     # and the matrices follow: (J3B + i1^2 J3A) on the gear DOF (Eq. 9)
     pt = powertrain("dual", overrides={"gear4": 1.3})
     J = pt.system.J
+    # one product and one sum on each side: 1e-14 relative is ~45 ulp
     assert J[2, 2] == pytest.approx(base["J3B"] + 1.3**2 * base["J3A"], rel=1e-14)
 
 
@@ -415,6 +416,7 @@ def test_road_load_numbers():
     rl = RoadLoad(**ROAD)
     # flat road at standstill: CR mV g rT = 0.015 * 1500 * 9.81 * 0.3
     assert rl.torque(0.0) == pytest.approx(66.2175, rel=1e-12)
+    # a product of six numbers, each side rounded ~6 times: 1e-14 is ~45 ulp
     assert rl.drag_coefficient == pytest.approx(0.5 * 0.3 * 1.2 * 2.2 * 0.3**3, rel=1e-14)
     # drag always opposes motion
     assert rl.torque(-40.0) == pytest.approx(rl.torque(0.0) - rl.drag_coefficient * 1600.0)

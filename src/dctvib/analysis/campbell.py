@@ -130,8 +130,14 @@ class CampbellResult:
         return plot_campbell(self, axes=axes)
 
 
+#: Speeds per batched call of :func:`campbell` (bounds memory; progress is reported per
+#: block). Every speed is solved independently, so the blocks do not change the numbers.
+SPEED_BLOCK = 20_000
+
+
 def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
-             dof: str = "synchronizer", input: str = "engine") -> CampbellResult:
+             dof: str = "synchronizer", input: str = "engine",
+             progress=None) -> CampbellResult:
     """Sweep the engine speed: amplitudes per order at ``dof`` and resonances crossed.
 
     Parameters
@@ -148,6 +154,8 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
         Degree of freedom whose response is swept (default the synchronizer, element 4).
     input : str
         Input on which the engine torque acts.
+    progress : callable, optional
+        ``progress(done_speeds, total_speeds)`` after each block of ``SPEED_BLOCK`` speeds.
 
     Returns
     -------
@@ -173,23 +181,27 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
                               field="speed_range", value=spd[:4].tolist())
     eng = get_engine(engine)
     j = system.dof_index(dof)
-    res = steady_state(system, eng, spd, mean_torque, input=input)
     modes = modal_analysis(system)
     osc = modes.kind == OSCILLATORY
-    # peak-to-peak over one period; a zero-speed point is static (no oscillation): 0
-    pos = spd > 0
-    p2p = np.zeros(spd.shape)
-    if pos.all():
-        p2p = res.angle_p2p_rad[:, j]
-    elif pos.any():
-        p2p[pos] = steady_state(system, eng, spd[pos], mean_torque,
-                                input=input).angle_p2p_rad[:, j]
+    X = np.empty((spd.size, len(eng.orders)), complex)
+    p2p = np.empty(spd.size)
+    for s in range(0, spd.size, SPEED_BLOCK):  # all speeds of a block in one batched call
+        sl = slice(s, s + SPEED_BLOCK)
+        res = steady_state(system, eng, spd[sl], mean_torque, input=input)
+        X[sl] = res.angle_rad[..., j]
+        # peak-to-peak over one period of the one DOF swept (speeds are > 0, checked above)
+        p2p[sl] = res.peak_to_peak("angle", dof)
+        if progress is not None:
+            progress(min(s + SPEED_BLOCK, spd.size), spd.size)
+    w = spd[:, None] * np.asarray(eng.orders, float)[None, :]
+    amp = np.abs(X)
     return CampbellResult(
         dof=dof, element=system.labels[j], engine=eng.name, speed_rad_s=spd,
-        orders=eng.orders, torque_amplitude_nm=res.torque_amplitude_nm[0],
-        angle_amplitude_rad=np.abs(res.angle_rad[..., j]),
-        velocity_amplitude_rad_s=np.abs(res.velocity_rad_s[..., j]),
-        acceleration_amplitude_rad_s2=np.abs(res.acceleration_rad_s2[..., j]),
+        orders=eng.orders, torque_amplitude_nm=res.torque_amplitude_nm.reshape(
+            -1, res.n_orders)[0],
+        angle_amplitude_rad=amp,
+        velocity_amplitude_rad_s=np.abs(1j * w * X),
+        acceleration_amplitude_rad_s2=np.abs(-(w**2) * X),
         angle_p2p_rad=p2p,
         natural_frequency_hz=modes.frequency_hz[osc],
         undamped_frequency_hz=modes.undamped_frequency_hz[osc],

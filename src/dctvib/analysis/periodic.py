@@ -5,20 +5,34 @@ A steady-state response to the engine orders (Eq. 19) is a sum of sinusoids,
     y(t) = Im( sum_k Y_k exp(i w_k t) ),
 
 with complex amplitudes ``Y_k`` and frequencies ``w_k`` (rad/s). Its time
-derivatives multiply ``Y_k`` by ``i w_k``. The peak-to-peak value over one
-fundamental period is found on a fine grid and then polished by Newton steps
-on ``y'(t) = 0`` with the analytic derivatives, so it is exact to round-off
-rather than to the grid spacing.
+derivatives multiply ``Y_k`` by ``i w_k``. When every ``w_k`` is a whole multiple
+``m_k`` of the fundamental ``2 pi / T`` (always so for the engine orders, Eq. 15), ``y``
+is a trigonometric polynomial of degree ``M = max m_k`` in ``theta = 2 pi t / T`` and its
+extremes are found by :func:`trig_peak_to_peak`: a coarse grid of ``8 M`` points (one
+small matrix product for the whole batch), then safeguarded Newton steps on
+``y'(theta) = 0`` from the best grid point, and from every other grid maximum that the
+grid's error bound cannot rule out. The result is exact to round-off at a cost of the
+order of the steady-state solve itself. Other frequency sets fall back to a fine grid
+polished by Newton steps (:func:`peak_to_peak_grid`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["evaluate", "peak_to_peak"]
+__all__ = ["evaluate", "peak_to_peak", "peak_to_peak_grid", "trig_peak_to_peak",
+           "harmonic_numbers"]
 
-#: Upper bound on the number of complex numbers held at once by the grid search.
+#: Upper bound on the number of real numbers held at once by a grid search.
 _CHUNK_ELEMENTS = 2_000_000
+
+#: Grid points per unit of the highest harmonic number in :func:`trig_peak_to_peak`.
+GRID_PER_HARMONIC = 8
+
+#: Newton iterations at most (flat-topped extremes converge only linearly).
+_MAX_NEWTON = 60
+
+_TWO_PI = 2.0 * np.pi
 
 
 def evaluate(Y: np.ndarray, w: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -42,14 +56,150 @@ def evaluate(Y: np.ndarray, w: np.ndarray, t: np.ndarray) -> np.ndarray:
     return (phase @ Y).imag
 
 
-def _value_at(Y, w, t, deriv=0):
-    """Signal (or its ``deriv``-th derivative) of every channel at its own time.
+def _powers_eval(a: np.ndarray, theta: np.ndarray):
+    """Value, first and second derivative of ``Re sum_m a_m e^{i m theta}``.
 
-    Y (N, K, n), w (N, K), t (N, n) -> (N, n).
+    a (c, M+1) complex, theta (c,) -> three arrays (c,).
     """
-    fac = (1j * w) ** deriv
-    e = np.exp(1j * w[:, :, None] * t[:, None, :])
-    return (Y * (fac[:, :, None] * e)).sum(axis=1).imag
+    M = a.shape[1] - 1
+    z = np.exp(1j * theta)
+    zm = z
+    t = a[:, 1] * z
+    s0 = a[:, 0] + t
+    s1 = t
+    s2 = t.copy()
+    for m in range(2, M + 1):
+        zm = zm * z
+        t = a[:, m] * zm
+        s0 += t
+        s1 = s1 + m * t
+        s2 += (m * m) * t
+    return s0.real, -s1.imag, -s2.real
+
+
+def _newton(a, theta, th0, sign, h, scale):
+    """Safeguarded Newton on ``d/dtheta (sign x) = 0`` for the angles ``theta`` (c,).
+
+    a (c, M+1) coefficients, th0 (c,) the start (steps stay within ``h`` of it), sign (c,)
+    +1 for a maximum and -1 for a minimum, scale (c,) a bound of ``|x|``. Where the
+    curvature has the wrong sign the step goes uphill by ``h / 2``. Returns the best value
+    of ``sign * x`` met (c,): never above the true extreme, equal to it to round-off once
+    converged (the value is stationary at an extreme, so its error is quadratic or better
+    in the angle). A row stops once the next step would change its value by less than
+    round-off; flat-topped extremes (converging linearly) iterate longest, on their rows
+    alone.
+    """
+    v, d1, d2 = _powers_eval(a, theta)
+    best = sign * v
+    idx = None  # rows still iterating (None: all)
+    tol = 1e-16 * scale
+    for _ in range(_MAX_NEWTON):
+        sd1, sd2 = sign * d1, sign * d2
+        newton = sd2 < 0
+        step = np.where(newton, -sd1 / np.where(newton, sd2, -1.0),
+                        np.copysign(0.5 * h, sd1))
+        # converged where the step's predicted change of the value is below round-off
+        live = ~(newton & (np.abs(sd1 * step) <= tol))
+        if not live.all():
+            if not live.any():
+                break
+            idx = np.nonzero(live)[0] if idx is None else idx[live]
+            a, theta, th0, tol, step = a[live], theta[live], th0[live], tol[live], step[live]
+            sign = sign[live]
+        theta = np.clip(theta + step, th0 - h, th0 + h)
+        v, d1, d2 = _powers_eval(a, theta)
+        if idx is None:
+            np.maximum(best, sign * v, out=best)
+        else:
+            best[idx] = np.maximum(best[idx], sign * v)
+    return best
+
+
+def _extremes(a, x, h, scale, bound):
+    """Largest and smallest value (c,), (c,) of ``x(theta)`` for coefficients a (c, M+1)
+    with grid samples x (c, P) at ``theta = p h``."""
+    c, P = x.shape
+    rows = np.arange(c)
+    i0 = np.concatenate([np.argmax(x, axis=1), np.argmin(x, axis=1)])  # (2c,)
+    sign = np.repeat([1.0, -1.0], c)
+    r2 = np.concatenate([rows, rows])
+    y0 = sign * x[r2, i0]
+    ym, yp = sign * x[r2, i0 - 1], sign * x[r2, (i0 + 1) % P]
+    # vertex of the parabola through the three grid points: a start within O(h^3)
+    den = ym - 2.0 * y0 + yp
+    off = np.where(den < 0, 0.5 * (ym - yp) / np.where(den < 0, den, -1.0), 0.0)
+    th0 = i0 * h
+    a2 = np.concatenate([a, a])
+    sc2 = np.concatenate([scale, scale])
+    best = np.maximum(_newton(a2, th0 + np.clip(off, -0.5, 0.5) * h, th0, sign, h, sc2),
+                      y0)
+    # other discrete extremes that the grid cannot rule out: the grid point nearest the
+    # true extreme lies within ``bound`` (half the largest curvature times (h/2)^2) of it
+    r_hi, q_hi = np.nonzero(x >= (best[:c] - bound)[:, None])
+    r_lo, q_lo = np.nonzero(x <= (bound - best[c:])[:, None])
+    r = np.concatenate([r_hi, r_lo])
+    q = np.concatenate([q_hi, q_lo])
+    sg = np.concatenate([np.ones(r_hi.size), -np.ones(r_lo.size)])
+    slot = r + np.where(sg > 0, 0, c)
+    v = sg * x[r, q]
+    keep = ((q != i0[slot]) & (v >= sg * x[r, q - 1]) & (v >= sg * x[r, (q + 1) % P]))
+    if keep.any():
+        r, q, sg, slot = r[keep], q[keep], sg[keep], slot[keep]
+        vals = _newton(a[r], q * h, q * h, sg, h, scale[r])
+        np.maximum.at(best, slot, vals)
+    return best[:c], -best[c:]
+
+
+def trig_peak_to_peak(a: np.ndarray) -> np.ndarray:
+    """Peak-to-peak of ``x(theta) = Re sum_{m=0}^{M} a_m e^{i m theta}`` over one period.
+
+    Parameters
+    ----------
+    a : ndarray, shape (..., M+1), complex
+        Coefficients of the harmonics 0..M (the constant ``a_0`` does not matter).
+
+    Returns
+    -------
+    ndarray, shape (...)
+        ``max x - min x``, in the unit of ``a``; exact to round-off: a grid of
+        ``8 M`` points (at least 16) and safeguarded Newton steps on ``x' = 0`` from the
+        best grid point and from each other grid maximum within the grid's error bound
+        of it, for the maximum and for the minimum.
+    """
+    a = np.asarray(a, dtype=complex)
+    batch = a.shape[:-1]
+    M = a.shape[-1] - 1
+    af = a.reshape(-1, M + 1)
+    N = af.shape[0]
+    if N == 0 or M == 0:
+        return np.zeros(batch)
+    P = max(16, GRID_PER_HARMONIC * M)
+    theta = _TWO_PI * np.arange(P) / P
+    h = _TWO_PI / P
+    m = np.arange(M + 1)
+    basis = np.concatenate([np.cos(np.outer(m, theta)), -np.sin(np.outer(m, theta))])
+    out = np.empty(N)
+    step = max(1, _CHUNK_ELEMENTS // P)
+    for s in range(0, N, step):  # chunks bound the memory; each chunk is vectorised
+        c = af[s:s + step]
+        x = np.concatenate([c.real, c.imag], axis=1) @ basis  # (c, P)
+        mag = np.abs(c)
+        scale = mag.sum(axis=1)
+        bound = 0.5 * (mag * m**2).sum(axis=1) * (0.5 * h) ** 2 * (1 + 1e-9) + (
+            1e-15 * scale)
+        hi, lo = _extremes(c, x, h, scale, bound)
+        out[s:s + step] = np.maximum(hi - lo, 0.0)
+    return out.reshape(batch)
+
+
+def harmonic_numbers(w: np.ndarray, period: np.ndarray) -> np.ndarray | None:
+    """Whole numbers ``m_k = w_k T / 2 pi`` (int array like ``w``) if every frequency is a
+    whole multiple of the fundamental (to 1e-9), else None."""
+    r = np.abs(np.asarray(w, float)) * (np.asarray(period, float)[..., None] / _TWO_PI)
+    m = np.rint(r)
+    if not (np.all(np.isfinite(r)) and np.all(np.abs(r - m) <= 1e-9 * np.maximum(1.0, m))):
+        return None
+    return m.astype(np.int64)
 
 
 def peak_to_peak(Y: np.ndarray, w: np.ndarray, period: np.ndarray,
@@ -64,17 +214,55 @@ def peak_to_peak(Y: np.ndarray, w: np.ndarray, period: np.ndarray,
         Frequencies, rad/s; every ``w_k * period`` is a multiple of ``2 pi``.
     period : ndarray, shape (...)
         The fundamental period, s (> 0).
-    points_per_cycle : int
-        Grid points per cycle of the highest frequency (at least 256 per period).
-    newton_steps : int
-        Newton iterations on ``y' = 0`` from the best grid point, each step kept
-        within one grid spacing.
+    points_per_cycle, newton_steps : int
+        Only for frequencies that are not whole multiples of ``2 pi / period``: grid
+        points per cycle of the highest frequency and Newton iterations
+        (:func:`peak_to_peak_grid`).
 
     Returns
     -------
     ndarray, shape (..., n)
-        Peak-to-peak value in the unit of ``Y``.
+        Peak-to-peak value in the unit of ``Y``; exact to round-off.
     """
+    Y = np.asarray(Y)
+    batch = Y.shape[:-2]
+    K, n = Y.shape[-2:]
+    wf = np.broadcast_to(w, batch + (K,)).reshape(-1, K)
+    Tf = np.broadcast_to(period, batch).reshape(-1)
+    if wf.shape[0] == 0:
+        return np.zeros(batch + (n,))
+    m = harmonic_numbers(wf, Tf)
+    if m is None:
+        return peak_to_peak_grid(Y, w, period, points_per_cycle, newton_steps)
+    Yf = np.broadcast_to(Y, batch + (K, n)).reshape(-1, K, n)
+    N = Yf.shape[0]
+    M = int(m.max()) if m.size else 0
+    # Im(Y e^{i m theta}) = Re(-i Y e^{i m theta}); sum the orders sharing a harmonic number
+    a = np.zeros((N, n, M + 1), dtype=complex)
+    rows = np.arange(N)
+    neg = np.asarray(wf) < 0
+    for k in range(K):  # over the few orders, not the variants
+        yk = Yf[:, k, :]
+        if neg[:, k].any():  # a negative frequency: Im(Y e^{-i m t}) = Im(-conj(Y) e^{i m t})
+            yk = np.where(neg[:, k:k + 1], -np.conj(yk), yk)
+        a[rows, :, m[:, k]] += -1j * yk
+    return trig_peak_to_peak(a).reshape(batch + (n,))
+
+
+def _value_at(Y, w, t, deriv=0):
+    """Signal (or its ``deriv``-th derivative) of every channel at its own time.
+
+    Y (N, K, n), w (N, K), t (N, n) -> (N, n).
+    """
+    fac = (1j * w) ** deriv
+    e = np.exp(1j * w[:, :, None] * t[:, None, :])
+    return (Y * (fac[:, :, None] * e)).sum(axis=1).imag
+
+
+def peak_to_peak_grid(Y: np.ndarray, w: np.ndarray, period: np.ndarray,
+                      points_per_cycle: int = 32, newton_steps: int = 4) -> np.ndarray:
+    """Peak-to-peak over ``period`` on a fine grid polished by Newton steps on ``y' = 0``
+    (any frequencies); shapes as :func:`peak_to_peak`."""
     Y = np.asarray(Y)
     batch = Y.shape[:-2]
     K, n = Y.shape[-2:]

@@ -172,14 +172,60 @@ class SteadyStateResult:
                                   field="speed", value=float(np.min(self.speed_rad_s)))
 
     # -- peak-to-peak ---------------------------------------------------------------------
-    def peak_to_peak(self, quantity: str = "angle") -> np.ndarray:
-        """Peak-to-peak of ``quantity`` (angle, velocity, acceleration) per DOF over one
-        fundamental period, in rad, rad/s or rad/s^2; shape (..., n).
+    def _select(self, names, known: tuple[str, ...], field: str):
+        """Indices of ``names`` (None: all; a str: one) among ``known``."""
+        if names is None:
+            return None
+        one = isinstance(names, str)
+        items = [names] if one else list(names)
+        idx = []
+        for nm in items:
+            if nm not in known:
+                raise ExcitationError(f"unknown {field} (known: {', '.join(known)})",
+                                      field=field, value=nm)
+            idx.append(known.index(nm))
+        return idx[0] if one else idx
 
-        Exact to round-off: grid search polished by Newton steps (``periodic.py``).
+    def peak_to_peak(self, quantity: str = "angle", dofs=None) -> np.ndarray:
+        """Peak-to-peak of ``quantity`` (angle, velocity, acceleration) over one
+        fundamental period, in rad, rad/s or rad/s^2.
+
+        Parameters
+        ----------
+        quantity : {"angle", "velocity", "acceleration"}
+        dofs : str, sequence of str or None
+            Only these DOFs (a name gives shape (...), a sequence (..., len)); None (the
+            default) all of them, shape (..., n). The cost is proportional to the number
+            of DOFs asked for.
+
+        Notes
+        -----
+        Exact to round-off: the extremes of the trigonometric polynomial in the
+        fundamental's phase (grid plus safeguarded Newton steps, ``periodic.py``).
         """
         self._require_speed()
-        return peak_to_peak(self._phasors(quantity), self.omega_rad_s, self.period_s)
+        Y = self._phasors(quantity)
+        j = self._select(dofs, self.dofs, "dof")
+        if j is None:
+            return peak_to_peak(Y, self.omega_rad_s, self.period_s)
+        if isinstance(j, int):
+            return peak_to_peak(Y[..., j:j + 1], self.omega_rad_s, self.period_s)[..., 0]
+        return peak_to_peak(Y[..., j], self.omega_rad_s, self.period_s)
+
+    def coupling_peak_to_peak(self, couplings=None) -> np.ndarray:
+        """Peak-to-peak oscillating torque of the couplings ``couplings`` (a name, a
+        sequence, or None for all), N m; shapes as :meth:`peak_to_peak`."""
+        self._require_speed()
+        j = self._select(couplings, self.couplings, "coupling")
+        if j is None:
+            return self.coupling_torque_p2p_nm
+        D = np.asarray(self.coupling_D)
+        sel = [j] if isinstance(j, int) else j
+        kc = (np.asarray(self.coupling_k)[..., None, sel]
+              + 1j * self.omega_rad_s[..., :, None] * np.asarray(self.coupling_c)[..., None, sel])
+        Q = kc * (self.angle_rad @ np.swapaxes(D[..., sel, :], -1, -2))
+        out = peak_to_peak(Q, self.omega_rad_s, self.period_s)
+        return out[..., 0] if isinstance(j, int) else out
 
     @cached_property
     def angle_p2p_rad(self) -> np.ndarray:

@@ -36,9 +36,11 @@ def method_option(f):
                              "by time integration (time).")(f)
 
 
-def build_damped(model, params, gear, sets, damper_name):
-    """(grounded powertrain, Damper, assembled system with the damper's law)."""
-    pt = powertrain(model, params, gear, grounded=True, overrides=parse_sets(sets))
+def build_damped(model, params, gear, sets, damper_name, meshes=None):
+    """(grounded powertrain, Damper, assembled system with the damper's law); ``meshes``
+    as :func:`dctvib.powertrain` takes them."""
+    pt = powertrain(model, params, gear, grounded=True, overrides=parse_sets(sets),
+                    meshes=meshes)
     K1 = float(pt.parameters.values["K1"])
     d = damper(damper_name, K1)
     return pt, d, damper_system(pt, d)
@@ -114,7 +116,7 @@ def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int =
 
 def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque,
                            revolutions, points, fmt, plot, damper_name, method,
-                           vehicle: str = "grounded"):
+                           vehicle: str = "grounded", meshes=None):
     """``dctvib response --damper ... [--method ...]``: the periodic steady state with the
     damper's law, written as JSON (the linear response's keys plus method, harmonics,
     residual, stable), CSV or a table, and optionally the figure of element 4.
@@ -134,8 +136,8 @@ def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque
         raise ExcitationError("must be > 0 rad/s for a steady-state response",
                               field="--speed", value=speed)
     torque = check_torque(torque, "--torque")
-    eng = engine(engine_name)
-    pt, dmp, system = build_damped(model, params, gear, sets, damper_name)
+    eng = engine(engine_name, speed=speed, mean_torque=torque)
+    pt, dmp, system = build_damped(model, params, gear, sets, damper_name, meshes)
     res = solve_nonlinear(system, eng, speed, torque, method)
     if plot:
         plot_to_file(lambda: res.plot(dof="synchronizer"), plot)

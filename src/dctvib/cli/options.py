@@ -11,7 +11,8 @@ import numpy as np
 from ..errors import InputError, ParameterError
 from ..parameters import DEFAULT_SET
 
-__all__ = ["model_options", "format_option", "parse_sets", "parse_range", "FORMATS"]
+__all__ = ["model_options", "format_option", "quiet_option", "parse_sets", "parse_range",
+           "FORMATS"]
 
 FORMATS = ("table", "json", "csv")
 
@@ -44,12 +45,19 @@ def parse_sets(items: Iterable[str]) -> dict[str, float]:
 
 
 def parse_range(text: str, field: str = "--speed-range", default_n: int = 200) -> np.ndarray:
-    """Parse ``LOW:HIGH[:N]`` into N evenly spaced values; LOW < HIGH, N >= 2."""
+    """Parse ``LOW:HIGH[:N]`` into N evenly spaced values; LOW < HIGH, N >= 2. For a
+    speed range (``field`` names a speed) LOW and HIGH may carry ``rpm`` (converted to
+    rad/s): ``1000rpm:6000rpm:100``."""
     parts = text.split(":")
     if len(parts) not in (2, 3):
         raise InputError("expected LOW:HIGH or LOW:HIGH:N", field=field, value=text)
     try:
-        low, high = float(parts[0]), float(parts[1])
+        if "speed" in field:
+            from .units import parse_speed
+
+            low, high = parse_speed(parts[0], field), parse_speed(parts[1], field)
+        else:
+            low, high = float(parts[0]), float(parts[1])
         n = int(parts[2]) if len(parts) == 3 else default_n
     except ValueError:
         raise InputError("LOW and HIGH must be numbers and N an integer", field=field,
@@ -93,3 +101,10 @@ def format_option(choices=FORMATS, default="table"):
     """--format with the given choices."""
     return click.option("--format", "fmt", type=click.Choice(list(choices)), default=default,
                         show_default=True, help="Output format.")
+
+
+def quiet_option(f):
+    """--quiet: no progress report on standard error (see :mod:`dctvib.progress`)."""
+    return click.option("--quiet", "-q", "quiet", is_flag=True,
+                        help="No progress report on standard error (by default a bar on a "
+                             "terminal, else a line every few seconds).")(f)

@@ -57,9 +57,76 @@ def _render(sections: list[Section], params: str) -> str:
                       generated=datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"))
 
 
+#: Marker file of a folder written by dctvib (only such a folder is replaced).
+MARKER = ".dctvib-report"
+
+
+def check_output_folder(out: Path, force: bool = False) -> None:
+    """Refuse an output folder whose replacement could lose a user's files: ``.``,
+    ``..``, ``/``, the home directory or any folder holding the working directory, and a
+    non-empty folder that is not a previous dctvib report (no :data:`MARKER`) unless
+    ``force``.
+
+    Raises
+    ------
+    InputError
+        Naming ``--out`` and the folder.
+    """
+    text = str(out)
+    if not text.strip():
+        raise InputError("an empty folder name", field="--out", value=text)
+    res = out.resolve()
+    cwd = Path.cwd().resolve()
+    home = Path.home().resolve()
+    if res == Path(res.anchor) or res == home or res == cwd or res in cwd.parents:
+        raise InputError("refusing to replace this folder (/, home, the working folder or "
+                         "one that holds it): give a new folder", field="--out", value=text)
+    parent = out.parent if str(out.parent) else Path(".")
+    if not parent.exists():
+        raise InputError("parent directory does not exist", field="--out", value=text)
+    if out.is_symlink() or (out.exists() and not out.is_dir()):
+        raise InputError("exists and is not a directory", field="--out", value=text)
+    if out.exists() and any(out.iterdir()) and not (out / MARKER).exists() and not force:
+        raise InputError("holds files that are not a dctvib report: give an empty or new "
+                         "folder, or --force to replace it", field="--out", value=text)
+
+
+def _clean_leftovers(out: Path, parent: Path) -> None:
+    """Remove ``.<name>.tmp-*`` / ``.<name>.old-*`` folders of killed runs (their
+    process no longer exists); a live concurrent run's are left alone."""
+    for d in parent.glob(f".{out.name}.*-*"):
+        if not d.is_dir() or not (d.name.startswith(f".{out.name}.tmp-")
+                                  or d.name.startswith(f".{out.name}.old-")):
+            continue
+        marker = d / MARKER if (d / MARKER).exists() else d / "report" / MARKER
+        pid = None
+        try:
+            for line in marker.read_text(encoding="utf-8").splitlines():
+                if line.startswith("pid "):
+                    pid = int(line.split()[1])
+        except (OSError, ValueError):
+            pid = None
+        if pid is not None and _alive(pid) and pid != os.getpid():
+            continue
+        if pid is None and d.name.startswith(f".{out.name}.tmp-"):
+            continue  # no marker yet: possibly a run that has just started
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-table1-fit",
                  sections: Sequence[SectionBuilder] | None = None,
-                 progress: Callable[[str], None] | None = None) -> ReportResult:
+                 progress: Callable[[str], None] | None = None,
+                 force: bool = False) -> ReportResult:
     """Build the report into ``out`` (a folder): ``index.html`` plus CSV and PNG files.
 
     Parameters
@@ -72,6 +139,13 @@ def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-ta
         Section builders; default :data:`dctvib.reporting.sections.SECTIONS`.
     progress : callable, optional
         Called with each section title as it starts.
+    force : bool
+        Replace ``out`` even if it holds files that are not a dctvib report.
+
+    Raises
+    ------
+    InputError
+        A folder that could lose a user's files (:func:`check_output_folder`).
     """
     import matplotlib
 
@@ -81,14 +155,13 @@ def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-ta
     from .sections import SECTIONS
 
     out = Path(out)
+    check_output_folder(out, force)
     parent = out.parent if str(out.parent) else Path(".")
-    if not parent.exists():
-        raise InputError("parent directory does not exist", field="--out", value=str(out))
-    if out.exists() and not out.is_dir():
-        raise InputError("exists and is not a directory", field="--out", value=str(out))
+    _clean_leftovers(out, parent)
     builders = list(SECTIONS if sections is None else sections)
     ctx = ReportContext(params=params)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
+    (tmp / MARKER).write_text(f"dctvib report\npid {os.getpid()}\n", encoding="utf-8")
     try:
         done: list[Section] = []
         files: list[str] = ["index.html"]

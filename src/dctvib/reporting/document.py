@@ -35,11 +35,14 @@ class Finding:
     """A statement of the paper (or of dctvib) checked against computed numbers.
 
     ``holds`` is True, False, or None when the numbers are shown but no verdict is drawn.
+    ``verdict``, if given, replaces the default verdict text (e.g. ``parameter-dependent``
+    for a finding that holds on some of the parameter sets consistent with Table 1).
     """
 
     statement: str
     evidence: str
     holds: bool | None
+    verdict: str | None = None
 
 
 @dataclass

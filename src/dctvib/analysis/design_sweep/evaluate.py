@@ -5,7 +5,8 @@ Metrics (per design):
 
 - ``mode<k>_frequency_hz``: damped natural frequencies of the grounded model, Hz.
 - ``<dof>_angle_p2p_rad``, ``<dof>_velocity_p2p_rad_s``, ``<dof>_acceleration_p2p_rad_s2``:
-  exact peak-to-peak steady-state motion at the operating speed (Eq. 19 forcing).
+  exact peak-to-peak steady-state motion at the operating speed (Eq. 19 forcing), for the
+  one DOF asked for (``dof="all"``: every DOF).
 - with a speed range, ``<dof>_acceleration_bound_max_rad_s2`` and ``worst_speed_rad_s``:
   the largest over the range of ``2 sum_k |A_k|`` (acceleration amplitudes of the orders;
   an upper bound of the peak-to-peak, equal to it when one order dominates), and where.
@@ -21,7 +22,11 @@ from ...presets import powertrain
 from ..modal import modal_analysis
 from ..steady_state import steady_state
 
-__all__ = ["ChunkSpec", "evaluate_chunk"]
+__all__ = ["ChunkSpec", "evaluate_chunk", "ALL_DOFS"]
+
+#: ``dof`` value asking for the peak-to-peak metrics of every DOF (the speed-range
+#: envelope then stays on the synchronizer).
+ALL_DOFS = "all"
 
 
 @dataclass(frozen=True)
@@ -44,15 +49,19 @@ def evaluate_chunk(spec: ChunkSpec, values: dict[str, np.ndarray]) -> dict[str, 
     overrides = {**dict(spec.fixed), **{k: np.asarray(v, float) for k, v in values.items()}}
     pt = powertrain(spec.model, spec.params, spec.gear, True, overrides)
     system = pt.system
-    j = system.dof_index(spec.dof)
+    j = system.dof_index("synchronizer" if spec.dof == ALL_DOFS else spec.dof)
     out: dict[str, np.ndarray] = {}
     modes = modal_analysis(system)
     for m in range(modes.n_modes):
         out[f"mode{m + 1}_frequency_hz"] = modes.frequency_hz[..., m]
     ss = steady_state(system, spec.engine, spec.speed_rad_s, spec.mean_torque_nm)
-    out[f"{spec.dof}_angle_p2p_rad"] = ss.angle_p2p_rad[..., j]
-    out[f"{spec.dof}_velocity_p2p_rad_s"] = ss.velocity_p2p_rad_s[..., j]
-    out[f"{spec.dof}_acceleration_p2p_rad_s2"] = ss.acceleration_p2p_rad_s2[..., j]
+    # peak-to-peak only of the DOFs asked for (the synchronizer by default; "all": every one)
+    names = system.dofs if spec.dof == ALL_DOFS else (spec.dof,)
+    for quantity, unit in (("angle", "rad"), ("velocity", "rad_s"),
+                           ("acceleration", "rad_s2")):
+        p2p = ss.peak_to_peak(quantity, list(names))
+        for i, d in enumerate(names):
+            out[f"{d}_{quantity}_p2p_{unit}"] = p2p[..., i]
     if spec.speed_range_rad_s:
         speeds = np.asarray(spec.speed_range_rad_s, float)
         batched = powertrain(spec.model, spec.params, spec.gear, True,
@@ -62,7 +71,7 @@ def evaluate_chunk(spec: ChunkSpec, values: dict[str, np.ndarray]) -> dict[str, 
         acc = np.abs(sweep.acceleration_rad_s2[..., j])  # (designs, speeds, K)
         bound = 2.0 * np.where(sweep.order_mask, acc, 0.0).sum(axis=-1)
         k = np.argmax(bound, axis=-1)
-        out[f"{spec.dof}_acceleration_bound_max_rad_s2"] = np.take_along_axis(
+        out[f"{system.dofs[j]}_acceleration_bound_max_rad_s2"] = np.take_along_axis(
             bound, k[:, None], axis=-1)[:, 0]
         out["worst_speed_rad_s"] = speeds[k]
     n = len(next(iter(values.values())))

@@ -22,7 +22,8 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
                  speed_range=None, sampling: Sampling = Sampling.LHS, seed: int = 0,
                  chunk_size: int = 2048, client=None,
                  progress: Callable[[int, int], None] | None = None,
-                 fixed: dict | None = None) -> SweepResult:
+                 fixed: dict | None = None, store=None, resume: bool = False
+                 ) -> SweepResult:
     """Sample ``space`` and evaluate every design on the grounded model (Eqs. 16-19).
 
     Parameters
@@ -42,7 +43,8 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
     mean_torque : float
         Mean engine torque T_E0, N m.
     dof : str
-        Degree of freedom whose motion is the metric (default the synchronizer).
+        Degree of freedom whose motion is the metric (default the synchronizer); its
+        peak-to-peak alone is computed. ``"all"``: the peak-to-peak of every DOF.
     speed_range : array_like, optional
         Engine speeds (rad/s) for the worst-case envelope over speed.
     sampling, seed : Sampling, int
@@ -55,6 +57,13 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
         ``progress(done_chunks, total_chunks)``.
     fixed : dict, optional
         Symbol -> value (SI units) held for every design (like ``--set``).
+    store : path, optional
+        Folder of a chunk store (:mod:`.store`): every completed chunk is written there
+        as it finishes, so a killed run loses no completed chunk.
+    resume : bool
+        Continue the sweep of an existing ``store`` (refused if it holds another sweep):
+        its verified chunks are read, not recomputed, and only the missing (or corrupt)
+        ones are evaluated. The result equals an uninterrupted run's exactly.
 
     Returns
     -------
@@ -82,20 +91,41 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
     # fail fast, in this process, on a bad DOF or parameter before any distribution
     evaluate_chunk(spec, {k: v[:1] for k, v in values.items()})
     parts: list[dict] = [None] * len(chunks)
+    chunk_store = None
+    if store is not None:
+        from .store import ChunkStore
+
+        chunk_store = ChunkStore.open(store, _fingerprint(spec, space, n_samples, sampling,
+                                                          seed, chunk_size, n),
+                                      len(chunks), resume)
+        for i, data in chunk_store.completed([len(next(iter(c.values()))) for c in chunks]
+                                             ).items():
+            parts[i] = data
+    todo = [i for i in range(len(chunks)) if parts[i] is None]
+    done = len(chunks) - len(todo)
+    if progress and done:
+        progress(done, len(chunks))
+
+    def finish(i, data):
+        nonlocal done
+        if chunk_store is not None:
+            chunk_store.write(i, data)
+        parts[i] = data
+        done += 1
+        if progress:
+            progress(done, len(chunks))
+
     if client is None:
-        for i, ch in enumerate(chunks):
-            parts[i] = evaluate_chunk(spec, ch)
-            if progress:
-                progress(i + 1, len(chunks))
-    else:
+        for i in todo:
+            finish(i, evaluate_chunk(spec, chunks[i]))
+    elif todo:
         from dask.distributed import as_completed
 
-        futures = client.map(evaluate_chunk, [spec] * len(chunks), chunks, pure=False)
-        index = {f.key: i for i, f in enumerate(futures)}
-        for done, fut in enumerate(as_completed(futures), start=1):
-            parts[index[fut.key]] = fut.result()
-            if progress:
-                progress(done, len(chunks))
+        futures = client.map(evaluate_chunk, [spec] * len(todo), [chunks[i] for i in todo],
+                             pure=False)
+        index = {f.key: i for i, f in zip(todo, futures, strict=True)}
+        for fut in as_completed(futures):
+            finish(index[fut.key], fut.result())
     metrics = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     meta = {"model": model, "gear": gear, "params": str(params), "engine": eng.name,
             "speed_rad_s": spec.speed_rad_s, "mean_torque_nm": spec.mean_torque_nm,
@@ -105,3 +135,28 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
     if speeds:
         meta["speed_range_rad_s"] = f"{speeds[0]:g}..{speeds[-1]:g} ({len(speeds)} speeds)"
     return SweepResult(values, metrics, meta)
+
+
+def _fingerprint(spec: ChunkSpec, space: DesignSpace, n_samples, sampling, seed,
+                 chunk_size, n_designs) -> dict:
+    """What makes two sweeps the same (the identity of a chunk store)."""
+    from ... import __version__
+    from ...presets import powertrain
+
+    eng = spec.engine
+    values = powertrain(spec.model, spec.params, spec.gear, True).parameters.values
+    return {
+        "dctvib_version": __version__,
+        "model": spec.model, "params": spec.params, "gear": spec.gear,
+        "parameter_values": {k: float(v) for k, v in sorted(values.items())},
+        "engine": {"name": eng.name, "orders": [float(x) for x in eng.orders],
+                   "amplitudes": [float(x) for x in eng.amplitudes],
+                   "phases": [float(x) for x in eng.phases]},
+        "speed_rad_s": spec.speed_rad_s, "mean_torque_nm": spec.mean_torque_nm,
+        "dof": spec.dof, "speed_range_rad_s": list(spec.speed_range_rad_s),
+        "fixed": dict(spec.fixed),
+        "space": [{"symbol": d.symbol, "low": d.low, "high": d.high,
+                   "scale": d.scale.value} for d in space.dimensions],
+        "samples": int(n_samples), "sampling": Sampling(sampling).value, "seed": seed,
+        "chunk_size": int(chunk_size), "designs": int(n_designs),
+    }

@@ -273,7 +273,7 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     sv = sync.values
     if actuator is None:
         actuator = ramp(sv["actuator_force"], sv["actuator_ramp_time"])
-    eng = engine_preset(engine)
+    eng = engine_preset(engine, speed=speed, mean_torque=T0)
     grounded = vehicle == Vehicle.GROUNDED
     pt = powertrain(model, params, gear, grounded=grounded, overrides=overrides)
     tov = {k: v for k, v in overrides.items() if k != "i1"}

@@ -36,35 +36,41 @@ __all__ = ["evaluate_balance", "multiplication_matrix"]
 def multiplication_matrix(g: np.ndarray, H: int) -> np.ndarray:
     """``P diag(g) E`` for samples ``g`` (..., N) of one period: shape (..., 2H+1, 2H+1).
 
-    In the exponential basis the product with ``g`` is the Toeplitz matrix
-    ``M[p, q] = g_(p-q)`` of g's DFT coefficients (p, q = -H..H); the real basis
-    ``[a_0, a_h, b_h]`` maps to it by ``c_0 = a_0``, ``c_(+-h) = (a_h -+ i b_h) / 2``
-    and back by ``a_0 = c_0``, ``a_h = c_h + c_-h``, ``b_h = i (c_h - c_-h)``.
+    With g's DFT coefficients ``g_n = R(n) + i I(n)`` (``R`` even, ``I`` odd in n), the
+    product in the real basis ``[a_0, a_1, b_1, ...]`` is Toeplitz-plus-Hankel (p, q >= 1):
+
+        [a_p, a_q] = R(p-q) + R(p+q)     [a_p, b_q] = I(p-q) - I(p+q)
+        [b_p, a_q] = -(I(p-q) + I(p+q))  [b_p, b_q] = R(p-q) - R(p+q)
+
+    and ``[a_0, a_q] = R(q)``, ``[a_0, b_q] = -I(q)``, ``[x, a_0]`` the ``q = 0`` case of
+    the first column pair. Exact for N > 4H; built by four real gathers.
     """
     N = g.shape[-1]
     gh = np.fft.fft(g, axis=-1) / N  # g_n, n mod N
-    Mc = gh[..., _toeplitz_index(H, N)]  # (..., 2H+1, 2H+1), rows p, cols q
-    c0 = H  # index of q = 0
-    h = np.arange(1, H + 1)
-    pos, neg = c0 + h, c0 - h
-    # columns: real basis -> exponential coefficients
-    cols = np.empty(Mc.shape, complex)
-    cols[..., :, 0] = Mc[..., :, c0]
-    cols[..., :, 1::2] = 0.5 * (Mc[..., :, pos] + Mc[..., :, neg])
-    cols[..., :, 2::2] = 0.5 * (-1j * Mc[..., :, pos] + 1j * Mc[..., :, neg])
-    out = np.empty(Mc.shape, float)
-    out[..., 0, :] = cols[..., c0, :].real
-    out[..., 1::2, :] = (cols[..., pos, :] + cols[..., neg, :]).real
-    out[..., 2::2, :] = (1j * (cols[..., pos, :] - cols[..., neg, :])).real
+    gr, gi = np.ascontiguousarray(gh.real), np.ascontiguousarray(gh.imag)
+    d, s = _toeplitz_hankel_index(H, N)  # (H+1, H+1): (p - q) mod N, (p + q) mod N
+    Rd, Rs, Id, Is = gr[..., d], gr[..., s], gi[..., d], gi[..., s]
+    out = np.empty(g.shape[:-1] + (2 * H + 1, 2 * H + 1))
+    out[..., 0, 0] = Rd[..., 0, 0]
+    out[..., 0, 1::2] = Rd[..., 0, 1:]  # R(q) (R(-q) = R(q))
+    out[..., 0, 2::2] = -Is[..., 0, 1:]  # -I(q)
+    out[..., 1::2, 0] = 2.0 * Rd[..., 1:, 0]
+    out[..., 2::2, 0] = -2.0 * Id[..., 1:, 0]
+    out[..., 1::2, 1::2] = Rd[..., 1:, 1:] + Rs[..., 1:, 1:]
+    out[..., 1::2, 2::2] = Id[..., 1:, 1:] - Is[..., 1:, 1:]
+    out[..., 2::2, 1::2] = -(Id[..., 1:, 1:] + Is[..., 1:, 1:])
+    out[..., 2::2, 2::2] = Rd[..., 1:, 1:] - Rs[..., 1:, 1:]
     return out
 
 
 @cache
-def _toeplitz_index(H: int, N: int) -> np.ndarray:
-    p = np.arange(-H, H + 1)
-    idx = (p[:, None] - p[None, :]) % N
-    idx.setflags(write=False)
-    return idx
+def _toeplitz_hankel_index(H: int, N: int) -> tuple[np.ndarray, np.ndarray]:
+    p = np.arange(H + 1)
+    d = (p[:, None] - p[None, :]) % N
+    s = (p[:, None] + p[None, :]) % N
+    d.setflags(write=False)
+    s.setflags(write=False)
+    return d, s
 
 
 def evaluate_balance(ns, fb, lp, U: np.ndarray, jacobian: bool = True,

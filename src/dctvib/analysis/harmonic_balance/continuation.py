@@ -27,6 +27,7 @@ from .condensation import forcing_harmonics, linear_part, nonlinear_system
 from .fourier import basis, peak_to_peak, to_complex
 from .solver import Solution, converge_harmonics, newton_solve, physical_harmonics, solve_fixed
 from .stability import floquet_multipliers
+from .threads import with_single_blas_thread
 
 __all__ = ["SpeedSweepResult", "continue_speed", "linear_speed_curve"]
 
@@ -145,12 +146,13 @@ def linear_speed_curve(system, engine, mean_torque: float, speeds: np.ndarray,
     return peak_to_peak(X), peak_to_peak(A)
 
 
+@with_single_blas_thread
 def continue_speed(system, engine, mean_torque: float, speed_low: float,
                    speed_high: float, *, n_points: int = 200, subharmonic: int = 1,
                    include_mean: bool = False, harmonics: int | None = None,
                    htol: float = 1e-4, rtol: float = 1e-10, max_points: int | None = None,
-                   stability: bool = True, linear_system=None, input_name: str = "engine"
-                   ) -> SpeedSweepResult:
+                   stability: bool = True, linear_system=None, input_name: str = "engine",
+                   progress=None) -> SpeedSweepResult:
     """Follow the periodic response from ``speed_low`` to ``speed_high`` (rad/s).
 
     Parameters
@@ -170,6 +172,9 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
         the curve recomputed if the peak-to-peak values change by more than ``htol``).
     linear_system : AssembledSystem, optional
         The linear counterpart for the comparison curve (default: ``system``'s K, C).
+    progress : callable, optional
+        ``progress(done, total, note)``: speed reached above ``speed_low`` and the range
+        (rad/s), with a note on the harmonics (when they are converged or raised).
 
     Raises
     ------
@@ -197,9 +202,15 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
                               include_mean, subharmonic)
     peak = grid[int(np.argmax(lin_q.max(axis=1)))]
     u_s = 1e-12
+
+    def report(sp, note):
+        if progress is not None:
+            progress(min(max(sp - lo, 0.0), hi - lo), hi - lo, note)
+
     if harmonics is None:
         H = 0
         for sp in sorted({lo, hi, float(peak)}):
+            report(lo, f"converging the harmonics at {sp:g} rad/s")
             sol_h, _ = converge_harmonics(ns, forcing, g * sp, htol=htol, rtol=rtol,
                                           speed=sp)
             H = max(H, sol_h.H)
@@ -208,6 +219,7 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
         H = max(int(harmonics), max(forcing))
         u_s = np.abs(solve_fixed(ns, forcing, g * peak, H, rtol=rtol, speed=peak).U).max()
     fb = basis(H)
+    report(lo, f"H = {H}")
     sol = solve_fixed(ns, forcing, g * lo, H, rtol=rtol, speed=lo)
     M = sol.U.size
     u_s = max(u_s, np.abs(sol.U).max())
@@ -275,6 +287,7 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
                 t_new = tangent(dPhi, dOm, t)
                 y, t = z, t_new
                 points.append((sp, Solution(U, R, lp, H, float(res), it)))
+                report(sp, f"H = {H}")
                 amp = np.abs(U).max()
                 if amp > 2.0 * u_s:  # rescale the solution variables as the response grows
                     y[:-1] *= u_s / amp
@@ -311,32 +324,29 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
                   / max(np.max(peak_to_peak(w_ * Xf)), 1e-300))
             for w_ in (1.0, (hh * g * sp_c) ** 2))
         if check > htol and 2 * H <= 512:
+            report(lo, f"raising the harmonics to H = {2 * H}")
             return continue_speed(system, engine, mean_torque, speed_low, speed_high,
                                   n_points=n_points, subharmonic=subharmonic,
                                   include_mean=include_mean, harmonics=2 * H, htol=htol,
                                   rtol=rtol, max_points=max_points, stability=stability,
-                                  linear_system=linear_system, input_name=input_name)
+                                  linear_system=linear_system, input_name=input_name,
+                                  progress=progress)
     speeds = np.array([p[0] for p in points])
     n = ns.n
     P = len(points)
-    q = np.empty((P, n))
-    v = np.empty((P, n))
-    a = np.empty((P, n))
     mods = np.zeros(P)
     XS = np.empty((P, n, H + 1), complex)
     SS = np.empty((P, ns.m, H + 1), complex)
     for j, (sp, s) in enumerate(points):
-        X = physical_harmonics(ns, s)
-        XS[j] = X
+        XS[j] = physical_harmonics(ns, s)
         SS[j] = to_complex(s.U)
-        w = g * sp
-        h = np.arange(H + 1)
-        q[j] = peak_to_peak(X)
-        v[j] = peak_to_peak(1j * h * w * X)
-        a[j] = peak_to_peak(-(h * w) ** 2 * X)
         if stability:
-            mu = floquet_multipliers(ns, w, to_complex(s.U))
+            mu = floquet_multipliers(ns, g * sp, SS[j])
             mods[j] = np.abs(mu).max()
+    wh = np.arange(H + 1) * (g * speeds)[:, None, None]  # (P, 1, H+1) rad/s
+    q = peak_to_peak(XS)  # every point at once
+    v = peak_to_peak(1j * wh * XS)
+    a = peak_to_peak(-(wh ** 2) * XS)
     dsp = np.diff(speeds)
     turning = tuple(int(j + 1) for j in range(len(dsp) - 1) if dsp[j] * dsp[j + 1] < 0)
     return SpeedSweepResult(

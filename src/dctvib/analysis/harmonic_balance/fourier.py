@@ -18,6 +18,8 @@ from functools import cache
 
 import numpy as np
 
+from ..periodic import trig_peak_to_peak
+
 __all__ = ["FourierBasis", "basis", "to_complex", "from_complex", "peak_to_peak",
            "evaluate", "samples",
            "analyse", "synthesise"]
@@ -135,15 +137,18 @@ def peak_to_peak(X: np.ndarray, n_grid: int | None = None, newton_steps: int = 6
                  ) -> np.ndarray:
     """Peak-to-peak value (max - min over a period) of ``Re sum_h X_h e^{i h tau}``.
 
-    The extrema are located on a fine grid and refined by Newton's method on the
-    trigonometric polynomial's derivative (steps limited to the grid spacing), so the
-    result is exact to rounding for the given harmonics. X has shape (..., H+1);
-    returns shape (...).
+    The extremes of the trigonometric polynomial are found by
+    :func:`dctvib.analysis.periodic.trig_peak_to_peak` (a grid of ``8 H`` points, then
+    safeguarded Newton steps on the derivative from the best grid point and from every
+    other grid extreme the grid's error bound cannot rule out), exact to rounding for
+    the given harmonics and batched over all leading axes. With ``n_grid`` given, the
+    previous search (a grid of ``n_grid`` points and ``newton_steps`` Newton steps from
+    the best grid point) is used instead. X has shape (..., H+1); returns shape (...).
     """
     X = np.asarray(X, complex)
-    H = X.shape[-1] - 1
     if n_grid is None:
-        n_grid = max(1024, 1 << int(np.ceil(np.log2(16 * H + 2))))
+        return trig_peak_to_peak(X)
+    H = X.shape[-1] - 1
     flat = X.reshape(-1, H + 1)
     s = samples(flat, n_grid)
     h = np.arange(H + 1)

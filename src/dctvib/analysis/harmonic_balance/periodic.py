@@ -18,6 +18,7 @@ from ...errors import ConvergenceError, InputError
 from ...excitation import engine as get_engine
 from .condensation import nonlinear_system
 from .solver import assemble_result, converge_harmonics, forcing_for
+from .threads import with_single_blas_thread
 from .time_reference import periodic_by_time_integration
 
 __all__ = ["Method", "periodic_response"]
@@ -41,6 +42,7 @@ def _check_int(name, value, low):
     return v
 
 
+@with_single_blas_thread
 def periodic_response(system, engine, mean_torque: float, speed: float, *,
                       method: str | Method = Method.AUTO, subharmonic: int = 1,
                       include_mean: bool = False, harmonics: int | None = None,

@@ -7,7 +7,9 @@ import click
 from ...analysis.campbell import campbell as campbell_sweep
 from ...excitation import check_torque
 from ...presets import powertrain
-from ..options import format_option, model_options, parse_range, parse_sets
+from ...progress import Progress
+from ..mesh_option import mesh_option, parse_meshes
+from ..options import format_option, model_options, parse_range, parse_sets, quiet_option
 from ..output import emit_csv, emit_json, emit_table, plot_to_file
 from .response import engine_option, load_engine, plot_option, torque_option, vehicle_option
 
@@ -44,10 +46,12 @@ def campbell_payload(pt, result) -> dict:
 
 @click.command()
 @model_options(grounded_flag=False)
+@mesh_option
 @vehicle_option
 @engine_option
 @click.option("--speed-range", "speed_range", required=True, metavar="LOW:HIGH[:N]",
-              help="Engine speeds, rad/s: N (default 200) evenly spaced from LOW to HIGH.")
+              help="Engine speeds, rad/s (or rpm: 1000rpm:6000rpm): N (default 200) evenly "
+                   "spaced from LOW to HIGH.")
 @click.option("--dof", "dof", default="synchronizer", show_default=True,
               type=click.Choice(["engine", "clutch", "gear", "synchronizer", "final_drive",
                                  "vehicle"]),
@@ -56,8 +60,9 @@ def campbell_payload(pt, result) -> dict:
 @torque_option
 @format_option()
 @plot_option
-def campbell(model, params, gear, sets, vehicle, engine_name, speed_range, dof, torque, fmt,
-             plot):
+@quiet_option
+def campbell(model, params, gear, sets, meshes, vehicle, engine_name, speed_range, dof, torque,
+             fmt, plot, quiet):
     """Engine speed sweep: order-resolved amplitude at a DOF and the Campbell chart.
 
     Vehicle grounded by default (the paper's simplified model, Eqs. 16-19). Lists every
@@ -65,10 +70,11 @@ def campbell(model, params, gear, sets, vehicle, engine_name, speed_range, dof, 
     """
     speeds = parse_range(speed_range, "--speed-range")
     torque = check_torque(torque, "--torque")
-    eng = load_engine(engine_name)
+    eng = load_engine(engine_name, 0.5 * float(speeds[0] + speeds[-1]), torque)
     pt = powertrain(model, params, gear, grounded=(vehicle == "grounded"),
-                    overrides=parse_sets(sets))
-    result = campbell_sweep(pt.system, eng, speeds, torque, dof=dof)
+                    overrides=parse_sets(sets), meshes=parse_meshes(meshes))
+    with Progress("campbell", float(len(speeds)), "speed", quiet=quiet) as bar:
+        result = campbell_sweep(pt.system, eng, speeds, torque, dof=dof, progress=bar)
     if plot:
         plot_to_file(result.plot, plot)
     if fmt == "json":

@@ -5,21 +5,40 @@ from __future__ import annotations
 import click
 
 from ...parameters import DEFAULT_SET
+from ...progress import Progress
 from ...reporting import build_report
+from ..options import quiet_option
 
 
 @click.command()
 @click.option("--out", "out", default="dctvib-report", show_default=True,
-              help="Output folder (replaced when the new report is complete).")
+              help="Output folder (replaced when the new report is complete; a non-empty "
+                   "folder that is not a dctvib report only with --force).")
+@click.option("--force", "force", is_flag=True,
+              help="Replace --out even if it holds files that are not a dctvib report.")
 @click.option("--params", "params", default=DEFAULT_SET, show_default=True,
               help="Parameter set name or TOML file.")
-def reproduce(out, params):
+@quiet_option
+def reproduce(out, params, force, quiet):
     """Write the reproduction report: HTML page plus the CSV behind every table."""
-    from ...parameters import load_parameter_set
+    from pathlib import Path
 
-    load_parameter_set(params)  # fail fast on a bad set, before any work
-    result = build_report(out, params=params,
-                          progress=lambda t: click.echo(f"  {t} ...", err=True))
+    from ...parameters import load_parameter_set
+    from ...reporting.builder import check_output_folder
+    from ...reporting.sections import SECTIONS
+
+    load_parameter_set(params)  # fail fast on a bad set or folder, before any work
+    check_output_folder(Path(out), force)
+    started: list[str] = []
+
+    with Progress("reproduce", float(len(SECTIONS)), "section", quiet=quiet,
+                  interval=0.0) as bar:
+        def progress(title):  # called as each section starts
+            bar.update(len(started), note=f"{title} ...")
+            started.append(title)
+
+        result = build_report(out, params=params, progress=progress, force=force)
+        bar.update(len(started), note="done")
     n_true = sum(1 for _, h in result.findings if h is True)
     n_false = sum(1 for _, h in result.findings if h is False)
     click.echo(f"report written to {result.path}/index.html "

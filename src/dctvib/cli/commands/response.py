@@ -13,18 +13,21 @@ import click
 from ...analysis.steady_state import steady_state
 from ...excitation import ENGINES, check_speed, check_torque, engine
 from ...presets import powertrain
+from ..mesh_option import mesh_option, parse_meshes
 from ..nonlinear import damper_option, method_option, run_nonlinear_response
 from ..options import format_option, model_options, parse_sets
 from ..output import emit_csv, emit_json, emit_table, plot_to_file
+from ..units import SPEED
 
 __all__ = ["response", "excitation_options", "history_options", "engine_option",
            "torque_option", "vehicle_option", "plot_option", "build_linear",
            "response_payload", "response_frame", "emit_result", "load_engine"]
 
 
-def load_engine(text: str):
-    """An engine preset (inline4, inline6, v8) or a TOML file; ExcitationError otherwise."""
-    return engine(text)
+def load_engine(text: str, speed: float | None = None, torque: float | None = None):
+    """An engine preset (Table 2 or slider-crank, the latter at ``speed`` rad/s and
+    ``torque`` N m) or a TOML file; ExcitationError otherwise."""
+    return engine(text, speed=speed, mean_torque=torque)
 
 
 def engine_option(f):
@@ -46,8 +49,8 @@ def torque_option(f):
 def excitation_options(f):
     """--engine, --speed RAD_S (required), --torque NM."""
     f = torque_option(f)
-    f = click.option("--speed", "speed", type=float, required=True, metavar="RAD_S",
-                     help="Engine speed Omega, rad/s (> 0).")(f)
+    f = click.option("--speed", "speed", type=SPEED, required=True, metavar="RAD_S|Nrpm",
+                     help="Engine speed Omega, rad/s (> 0), or in rpm: 1500rpm.")(f)
     return engine_option(f)
 
 
@@ -89,13 +92,14 @@ def check_excitation(speed, torque) -> tuple[float, float]:
     return speed, check_torque(torque, "--torque")
 
 
-def build_linear(model, params, gear, sets, engine_name, speed, torque, vehicle="grounded"):
-    """The preset (grounded by default, Eqs. 16-18), the engine and the linear steady
-    state (Eq. 19)."""
+def build_linear(model, params, gear, sets, engine_name, speed, torque, vehicle="grounded",
+                 meshes=()):
+    """The preset (grounded by default, Eqs. 16-18; ``--mesh`` meshes flexible), the
+    engine and the linear steady state (Eq. 19)."""
     speed, torque = check_excitation(speed, torque)
-    eng = load_engine(engine_name)
+    eng = load_engine(engine_name, speed, torque)
     pt = powertrain(model, params, gear, grounded=(vehicle == "grounded"),
-                    overrides=parse_sets(sets))
+                    overrides=parse_sets(sets), meshes=parse_meshes(meshes))
     return pt, eng, steady_state(pt.system, eng, speed, torque)
 
 
@@ -128,6 +132,23 @@ def response_payload(pt, eng, result, history, method: str = "linear") -> dict:
                    "acceleration_p2p_rad_s2": float(result.acceleration_p2p_rad_s2[j]),
                    "orders": per}
     series = {k: v for k, v in history.series().items()}
+    reversal = _reversal(pt, eng, result) if method == "linear" else None
+    couplings = {
+        name: {"torque_p2p_nm": float(result.coupling_torque_p2p_nm[c]),
+               "orders": [{"order": float(result.orders[k]),
+                           "torque_amplitude_nm": float(abs(result.coupling_torque_nm[k, c])),
+                           "torque_phase_rad": _phase(result.coupling_torque_nm[k, c])}
+                          for k in range(result.n_orders) if mask[k]]}
+        for c, name in enumerate(result.couplings)}
+    meshes = {}
+    if reversal is not None:
+        for name, d in reversal.as_dict().items():
+            extra = {k: d[k] for k in ("mean_torque_nm", "min_torque_nm", "max_torque_nm",
+                                       "torque_reversal")}
+            if name in couplings:
+                couplings[name].update(extra)
+            if d["kind"] != "coupling":
+                meshes[name] = dict(extra, kind=d["kind"])
     return {
         "model": pt.transmission.value,
         "gear": pt.parameters.gear,
@@ -140,14 +161,9 @@ def response_payload(pt, eng, result, history, method: str = "linear") -> dict:
         "fundamental_period_s": float(result.period_s),
         "orders": orders,
         "dofs": dofs,
-        "couplings": {
-            name: {"torque_p2p_nm": float(result.coupling_torque_p2p_nm[c]),
-                   "orders": [{"order": float(result.orders[k]),
-                               "torque_amplitude_nm":
-                                   float(abs(result.coupling_torque_nm[k, c])),
-                               "torque_phase_rad": _phase(result.coupling_torque_nm[k, c])}
-                              for k in range(result.n_orders) if mask[k]]}
-            for c, name in enumerate(result.couplings)},
+        "couplings": couplings,
+        "meshes": meshes,
+        "torque_reversal_warning": reversal.warning() if reversal is not None else None,
         "synchronizer_inertia_torque_amplitude_nm": [
             float(abs(v)) for v, m in zip(result.synchronizer_inertia_torque_nm, mask,
                                           strict=True) if m]
@@ -155,6 +171,16 @@ def response_payload(pt, eng, result, history, method: str = "linear") -> dict:
         "time_s": history.time_s,
         "series": series,
     }
+
+
+def _reversal(pt, eng, result):
+    """Mean, minimum and maximum torque of every coupling and mesh over the cycle
+    (:mod:`dctvib.analysis.torque_reversal`), or None for a batch."""
+    from ...analysis.torque_reversal import torque_reversal
+
+    if pt.system.batch_shape:
+        return None
+    return torque_reversal(pt, eng, float(result.speed_rad_s), float(result.mean_torque_nm))
 
 
 def _phase(z) -> float:
@@ -197,6 +223,13 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
     click.echo("\nPeak-to-peak over one fundamental period:")
     emit_table(result.peak_to_peak_dataframe().drop(
         columns=["variant", "engine", "speed_rad_s", "mean_torque_nm"]))
+    rev = _reversal(pt, eng, result) if method == "linear" else None
+    if rev is not None:
+        click.echo("\nTorque over the cycle (mean of the free powertrain + oscillation), "
+                   "N m:")
+        emit_table(rev.to_dataframe())
+        if rev.warning():
+            click.echo("warning: " + rev.warning())
     click.echo("\nPer engine order (amplitude = half the peak-to-peak of the sinusoid):")
     emit_table(df[["dof", "element", "order", "frequency_hz", "torque_amplitude_nm",
                    "angle_amplitude_rad", "angle_phase_rad", "velocity_amplitude_rad_s",
@@ -205,6 +238,7 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
 
 @click.command()
 @model_options(grounded_flag=False)
+@mesh_option
 @vehicle_option
 @excitation_options
 @history_options
@@ -212,8 +246,8 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
 @plot_option
 @damper_option()
 @method_option
-def response(model, params, gear, sets, vehicle, engine_name, speed, torque, revolutions,
-             points, fmt, plot, damper_name, method):
+def response(model, params, gear, sets, meshes, vehicle, engine_name, speed, torque,
+             revolutions, points, fmt, plot, damper_name, method):
     """Steady-state response to the engine harmonics (Eqs. 15, 19).
 
     By default uses the paper's simplified model: the vehicle is grounded (Eqs. 16-18)
@@ -222,8 +256,9 @@ def response(model, params, gear, sets, vehicle, engine_name, speed, torque, rev
     """
     if damper_name != "linear" or method == "time":  # nonlinear damper: periodic state
         run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque,
-                               revolutions, points, fmt, plot, damper_name, method, vehicle)
+                               revolutions, points, fmt, plot, damper_name, method, vehicle,
+                               meshes=parse_meshes(meshes))
         return
     pt, eng, result = build_linear(model, params, gear, sets, engine_name, speed, torque,
-                                   vehicle)
+                                   vehicle, meshes)
     emit_result(pt, eng, result, revolutions, points, fmt, plot)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 
 import click
@@ -13,8 +12,11 @@ from ...analysis.transient import ExcitationForm, operating_point, powertrain_lo
 from ...errors import InputError
 from ...excitation import ENGINES, check_incline, engine
 from ...presets import powertrain
-from ..options import format_option, model_options, parse_sets
+from ...progress import Progress
+from ..mesh_option import mesh_option, parse_meshes
+from ..options import format_option, model_options, parse_sets, quiet_option
 from ..output import emit_json, emit_table, plot_to_file
+from ..units import SPEED
 
 __all__ = ["simulate_cmd", "simulate_payload"]
 
@@ -65,13 +67,14 @@ def simulate_payload(pt, result, eng, speed, incline) -> dict:
 
 @click.command("simulate")
 @model_options(grounded_flag=False)
+@mesh_option
 @click.option("--engine", "engine_name", default="inline4", show_default=True,
               metavar="|".join(ENGINES) + "|FILE.toml",
               help="Engine of the paper's Table 2 or a TOML file (orders, amplitudes, "
                    "phases).")
 @click.option("--torque", "torque", type=float, default=100.0, show_default=True,
               metavar="NM", help="Mean engine torque T_E0, N m.")
-@click.option("--speed", "speed", type=float, required=True, metavar="RAD_S",
+@click.option("--speed", "speed", type=SPEED, required=True, metavar="RAD_S|Nrpm",
               help="Engine speed Omega, rad/s: the initial steady speed and the speed of "
                    "the time-form harmonics (Eq. 15).")
 @click.option("--duration", "duration", type=float, default=1.0, show_default=True,
@@ -95,8 +98,9 @@ def simulate_payload(pt, result, eng, speed, incline) -> dict:
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
               help="Plot speeds and the synchronizer's oscillation.")
 @format_option(choices=("table", "json"))
-def simulate_cmd(model, params, gear, sets, engine_name, torque, speed, duration, from_rest,
-                 incline, balance, form, rtol, atol, out, plot, fmt):
+@quiet_option
+def simulate_cmd(model, params, gear, sets, meshes, engine_name, torque, speed, duration,
+                 from_rest, incline, balance, form, rtol, atol, out, plot, fmt, quiet):
     """Transient simulation with engine harmonics and road load (Eqs. 1-13, 15)."""
     out_path = _check_path(out, "--out", _OUT_SUFFIXES)
     plot_path = _check_path(plot, "--plot", (".png", ".pdf", ".svg"))
@@ -107,25 +111,17 @@ def simulate_cmd(model, params, gear, sets, engine_name, torque, speed, duration
             raise InputError("give either --incline or --balance", field="--balance",
                              value=True)
         check_incline(incline)
-    eng = engine(engine_name)
-    pt = powertrain(model, params, gear, False, parse_sets(sets))
+    eng = engine(engine_name, speed=speed, mean_torque=torque)
+    pt = powertrain(model, params, gear, False, parse_sets(sets), parse_meshes(meshes))
     if balance:
         incline = operating_point(pt, torque, speed, balance="incline").incline
     loads = powertrain_loads(pt, eng, torque, speed, form=form, incline=incline)
     incline_used = float(loads[1].incline)
 
-    from tqdm import tqdm
-
-    with tqdm(total=float(duration), unit="s", file=sys.stderr, delay=1.0, leave=False,
-              disable=not sys.stderr.isatty(), desc="simulate",
-              bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3g}/{total:.3g} s "
-                         "[{elapsed}<{remaining}]") as bar:
-        def progress(done, total):
-            bar.update(done - bar.n)
-
+    with Progress("simulate", float(duration), "s", quiet=quiet) as bar:
         result = simulate(pt.system, loads, duration,
                           initial="rest" if from_rest else "steady", speed=speed,
-                          rtol=rtol, atol=atol, progress=progress)
+                          rtol=rtol, atol=atol, progress=bar)
     if out_path is not None:
         if out_path.suffix.lower() == ".csv":
             result.to_csv(out_path)

@@ -3,15 +3,15 @@ rank-correlation sensitivities; optionally on a dask.distributed cluster."""
 
 from __future__ import annotations
 
-import sys
-
 import click
 
 from ...analysis.design_sweep import DesignSpace, Dimension, Sampling, design_sweep
 from ...errors import InputError
 from ...parameters import DEFAULT_SET
-from ..options import format_option, parse_range, parse_sets
+from ...progress import Progress
+from ..options import format_option, parse_range, parse_sets, quiet_option
 from ..output import atomic_write_bytes, emit_json, emit_table, plot_to_file
+from ..units import SPEED
 from .response import engine_option, torque_option
 
 
@@ -32,13 +32,14 @@ from .response import engine_option, torque_option
               show_default=True, help="Sampling plan.")
 @click.option("--seed", type=int, default=0, show_default=True, help="Random seed.")
 @engine_option
-@click.option("--speed", type=float, default=100.0, show_default=True, metavar="RAD_S",
+@click.option("--speed", type=SPEED, default=100.0, show_default=True, metavar="RAD_S|Nrpm",
               help="Operating engine speed, rad/s.")
 @torque_option
 @click.option("--speed-range", "speed_range", default=None, metavar="LOW:HIGH[:N]",
               help="Also the worst case over this engine speed range (rad/s).")
 @click.option("--dof", default="synchronizer", show_default=True,
-              help="Degree of freedom whose motion is the metric.")
+              help="Degree of freedom whose motion is the metric ('all': the "
+                   "peak-to-peak of every DOF; default metric then on the synchronizer).")
 @click.option("--metric", default=None,
               help="Metric to rank and plot (default: <dof>_acceleration_p2p_rad_s2).")
 @click.option("--chunk", "chunk", type=click.IntRange(min=1), default=2048, show_default=True,
@@ -50,12 +51,18 @@ from .response import engine_option, torque_option
               help="Write every design and metric (CSV or netCDF).")
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
               help="Scatter of the metric against each varied parameter.")
+@click.option("--store", "store", default=None, metavar="DIR",
+              help="Write every completed chunk to this folder as it finishes (Parquet "
+                   "files), so a killed run can be continued with --resume.")
+@click.option("--resume", "resume", is_flag=True,
+              help="Continue the sweep stored in --store DIR: verified chunks are read, "
+                   "missing or corrupt ones computed (refused for another sweep's store).")
 @format_option(choices=("table", "json"))
+@quiet_option
 def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name, speed,
-          torque, speed_range, dof, metric, chunk, scheduler, out, plot, fmt):
+          torque, speed_range, dof, metric, chunk, scheduler, out, plot, store, resume, fmt,
+          quiet):
     """Sweep a design space: natural frequencies and the steady-state motion of a DOF."""
-    from tqdm import tqdm
-
     space = DesignSpace(tuple(Dimension.parse(v) for v in vary))
     fixed = parse_sets(sets)
     overlap = set(fixed) & set(space.symbols)
@@ -65,15 +72,16 @@ def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name,
     speeds = parse_range(speed_range, "--speed-range", 40) if speed_range else None
     if out and not out.endswith((".csv", ".nc")):
         raise InputError("output file must end in .csv or .nc", field="--out", value=out)
-    bar = tqdm(total=None, unit="chunk", disable=not sys.stderr.isatty(), file=sys.stderr)
+    if resume and not store:
+        raise InputError("--resume needs --store DIR", field="--resume", value=True)
+    bar = Progress("sweep", unit="chunk", quiet=quiet)
 
     def progress(done, total):
-        bar.total = total
-        bar.n = done
-        bar.refresh()
+        bar.update(done, total)
 
     client = None
     cluster = None
+    ok = False
     try:
         if scheduler:
             from dask.distributed import Client, LocalCluster
@@ -87,14 +95,15 @@ def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name,
                               engine_name=engine_name, speed=speed, mean_torque=torque,
                               dof=dof, speed_range=speeds, sampling=sampling, seed=seed,
                               chunk_size=chunk, client=client, progress=progress,
-                              fixed=fixed)
+                              fixed=fixed, store=store, resume=resume)
+        ok = True
     finally:
-        bar.close()
+        bar.close(failed=not ok)
         if client is not None:
             client.close()
         if cluster is not None:
             cluster.close()
-    metric = metric or f"{dof}_acceleration_p2p_rad_s2"
+    metric = metric or f"{'synchronizer' if dof == 'all' else dof}_acceleration_p2p_rad_s2"
     sens = result.sensitivity(metric)
     if out:
         if out.endswith(".csv"):

@@ -12,8 +12,10 @@ import click
 from ...analysis.harmonic_balance import continue_speed
 from ...excitation import engine
 from ...excitation.engine import check_torque
+from ...progress import Progress
+from ..mesh_option import mesh_option, parse_meshes
 from ..nonlinear import build_damped, damper_option
-from ..options import format_option, model_options, parse_range
+from ..options import format_option, model_options, parse_range, quiet_option
 from ..output import emit_csv, emit_json, emit_table, plot_to_file
 
 __all__ = ["sweep_speed", "sweep_payload"]
@@ -48,13 +50,15 @@ def sweep_payload(pt, eng, dmp, res, dof: str, torque: float) -> dict:
 
 @click.command("sweep-speed")
 @model_options(grounded_flag=False)
+@mesh_option
 @click.option("--engine", "engine_name", default="inline4", show_default=True,
               metavar="inline4|inline6|v8|FILE.toml", help="Engine (paper Table 2) or file.")
 @click.option("--torque", "torque", type=float, default=100.0, show_default=True,
               metavar="NM", help="Mean engine torque T_E0, N m (sets A_k T_E0).")
 @damper_option()
 @click.option("--speed-range", "speed_range", default="50:300:200", show_default=True,
-              metavar="LOW:HIGH[:N]", help="Engine speed range, rad/s; N sets the largest "
+              metavar="LOW:HIGH[:N]", help="Engine speed range, rad/s (or rpm: "
+                                           "1000rpm:6000rpm); N sets the largest "
                                            "speed step (HIGH-LOW)/(N-1).")
 @click.option("--dof", "dof", default="synchronizer", show_default=True,
               help="Degree of freedom reported (name or element number).")
@@ -67,8 +71,9 @@ def sweep_payload(pt, eng, dmp, res, dof: str, torque: float) -> dict:
 @format_option()
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
               help="Also save the response curve (.png, .pdf, .svg), written atomically.")
-def sweep_speed(model, params, gear, sets, engine_name, torque, damper_name, speed_range,
-                dof, include_mean, subharmonic, fmt, plot):
+@quiet_option
+def sweep_speed(model, params, gear, sets, meshes, engine_name, torque, damper_name,
+                speed_range, dof, include_mean, subharmonic, fmt, plot, quiet):
     """Response curve of element 4 over engine speed with a (nonlinear) damper.
 
     Harmonic balance continued in speed (pseudo-arc-length, passing folds), stability
@@ -82,11 +87,20 @@ def sweep_speed(model, params, gear, sets, engine_name, torque, damper_name, spe
         from ...errors import InputError
 
         raise InputError("speeds must be > 0 rad/s", field="--speed-range", value=speed_range)
-    eng = engine(engine_name)
-    pt, dmp, system = build_damped(model, params, gear, sets, damper_name)
-    res = continue_speed(system, eng, torque, float(speeds[0]), float(speeds[-1]),
-                         n_points=len(speeds), linear_system=pt.system,
-                         include_mean=include_mean, subharmonic=subharmonic)
+    eng = engine(engine_name, speed=0.5 * float(speeds[0] + speeds[-1]), mean_torque=torque)
+    pt, dmp, system = build_damped(model, params, gear, sets, damper_name,
+                                   parse_meshes(meshes))
+    if dof not in system.dofs and dof not in system.labels:  # fail fast, before the work
+        from ...errors import InputError
+
+        raise InputError(f"unknown degree of freedom (known: {', '.join(system.dofs)})",
+                         field="dof", value=dof)
+    with Progress("sweep-speed", float(speeds[-1] - speeds[0]), "rad/s",
+                  quiet=quiet) as bar:
+        res = continue_speed(system, eng, torque, float(speeds[0]), float(speeds[-1]),
+                             n_points=len(speeds), linear_system=pt.system,
+                             include_mean=include_mean, subharmonic=subharmonic,
+                             progress=bar)
     res.dof(dof)
     if plot:
         plot_to_file(lambda: res.plot(dof=dof), plot,

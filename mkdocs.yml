@@ -1,0 +1,114 @@
+# Documentation site of dctvib. Build it with `bash tools/build_docs.sh` (strict: every
+# warning is an error). The example gallery is generated at build time by
+# docs/hooks/gallery.py, which runs every docs/examples/*.py and renders its source,
+# printed output and figures.
+site_name: dctvib
+site_description: >-
+  Torsional vibration of dual-clutch-transmission powertrains after Walker & Zhang (2014)
+site_url: ""
+repo_url: null
+docs_dir: docs
+site_dir: build/docs-site
+strict: true
+use_directory_urls: false
+
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - navigation.top
+    - content.code.copy
+  palette:
+    primary: indigo
+
+hooks:
+  - docs/hooks/gallery.py
+
+exclude_docs: |
+  hooks/
+
+validation:
+  nav:
+    omitted_files: warn
+    not_found: warn
+    absolute_links: warn
+  links:
+    not_found: warn
+    anchors: warn
+    absolute_links: warn
+    unrecognized_links: warn
+
+markdown_extensions:
+  - admonition
+  - attr_list
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.highlight
+  - pymdownx.superfences
+  - pymdownx.details
+  - pymdownx.arithmatex:
+      generic: true
+
+plugins:
+  - search
+  - autorefs
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [src]
+          inventories: []
+          options:
+            docstring_style: numpy
+            docstring_options:
+              # some docstrings in src document parameters by group ("A, B : ndarray")
+              # or name keyword-only options not in the signature; do not warn on those
+              warn_unknown_params: false
+              warn_missing_types: false
+            show_source: false
+            show_root_heading: true
+            show_root_full_path: true
+            show_symbol_type_heading: true
+            show_symbol_type_toc: true
+            members_order: source
+            filters: ["!^_"]
+            show_if_no_docstring: false
+            inherited_members: false
+            merge_init_into_class: true
+            separate_signature: true
+            show_signature_annotations: false
+            heading_level: 2
+
+nav:
+  - Home: index.md
+  - Getting started: getting-started.md
+  - Units: units.md
+  - How-to guides:
+      - Your own parameter file: how-to/own-parameters.md
+      - Your own torsional network: how-to/own-network.md
+      - Campbell chart: how-to/campbell.md
+      - Nonlinear dampers: how-to/nonlinear-dampers.md
+      - Design sweeps (and a cluster): how-to/design-sweeps.md
+      - Synchronizer engagement: how-to/engagement.md
+      - Gear rattle: how-to/rattle.md
+      - State space and python-control: how-to/state-space.md
+      - Calibration: how-to/calibration.md
+  - Example gallery: gallery/index.md
+  - API reference:
+      - dctvib: api/dctvib.md
+      - dctvib.model: api/model.md
+      - dctvib.presets: api/presets.md
+      - dctvib.parameters: api/parameters.md
+      - dctvib.excitation: api/excitation.md
+      - dctvib.synchronizer: api/synchronizer.md
+      - dctvib.analysis (modal): api/modal.md
+      - dctvib.analysis.steady_state: api/steady_state.md
+      - dctvib.analysis.campbell: api/campbell.md
+      - dctvib.analysis.transient: api/transient.md
+      - dctvib.analysis.harmonic_balance: api/harmonic_balance.md
+      - dctvib.analysis.design_sweep: api/design_sweep.md
+      - dctvib.analysis.engagement: api/engagement.md
+      - dctvib.analysis.rattle: api/rattle.md
+      - dctvib.analysis.torque_reversal: api/torque_reversal.md
+      - dctvib.analysis.calibration: api/calibration.md

@@ -1,0 +1,199 @@
+"""Batched modal predictions and target residuals of a calibration.
+
+One call of :meth:`ModalProblem.predict` assembles a whole batch of parameter sets
+(``powertrain(..., overrides={name: array})`` or a user's network builder) and solves the
+damped eigenproblem of Eq. 14 for all of them at once (:func:`dctvib.modal_analysis`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ...errors import DctvibError, InputError, ParameterError
+from ...model import AssembledSystem, TorsionalNetwork, assemble
+from ..modal import modal_analysis
+from .space import ParameterSpace
+from .targets import TargetSet
+
+__all__ = ["ModalProblem", "make_problem", "PENALTY"]
+
+#: Prediction used for a variant whose eigenproblem fails (never returned to users).
+PENALTY = 1e6
+
+
+@dataclass(frozen=True)
+class ModalProblem:
+    """Targets, variables and the model that maps parameter values to modes.
+
+    Attributes
+    ----------
+    model : str or callable
+        ``"single"``/``"dual"`` (a preset) or ``build(values) -> TorsionalNetwork`` for a
+        network of your own (values: dict of scalars or arrays, SI units).
+    space : ParameterSpace
+        The varied parameters.
+    targets : TargetSet
+        Target modes (elastic modes, ascending).
+    base : dict
+        Values of every parameter not varied (base set plus fixed values), SI units.
+    gear, grounded, params : preset options (ignored for a user network).
+    """
+
+    model: Any
+    space: ParameterSpace
+    targets: TargetSet
+    base: Mapping[str, float]
+    gear: int = 4
+    grounded: bool = False
+    params: Any = None
+    _vec: tuple = field(default=(), repr=False, compare=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "_vec", self.targets.vector())
+        n_el = self.n_elastic()
+        if self.targets.n_modes > n_el:
+            raise InputError(f"the model has only {n_el} elastic modes, the target file lists "
+                             f"{self.targets.n_modes}", field="targets",
+                             value=self.targets.name)
+
+    # -- model evaluation -------------------------------------------------------------
+    def system(self, x: np.ndarray) -> AssembledSystem:
+        """Assembled batch for parameter values ``x`` (B, n_var)."""
+        x = np.atleast_2d(np.asarray(x, float))
+        values = {n: x[:, j] for j, n in enumerate(self.space.names)}
+        if callable(self.model):
+            vals = dict(self.base)
+            vals.update(values)
+            net = self.model(vals)
+            if not isinstance(net, TorsionalNetwork):
+                raise InputError("the model builder must return a TorsionalNetwork",
+                                 field="model", value=type(net).__name__)
+            return assemble(net)
+        from ...presets import powertrain
+
+        over = dict(self.base)
+        over.update(values)
+        return powertrain(self.model, self.params, self.gear, self.grounded, over).system
+
+    def n_elastic(self) -> int:
+        """Number of elastic (non rigid-body) modes of the model."""
+        x = self.space.to_physical(np.full((1, self.space.n), 0.5))
+        sys = self.system(x)
+        return sys.n - sys.n_rigid
+
+    def modes(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Damped frequencies (Hz) and damping ratios of the elastic modes, (B, n_el)."""
+        x = np.atleast_2d(np.asarray(x, float))
+        try:
+            sys = self.system(x)
+            res = modal_analysis(sys)
+            nr = sys.n_rigid
+            f, z = res.frequency_hz[..., nr:], res.damping_ratio[..., nr:]
+            return f.reshape(len(x), -1), z.reshape(len(x), -1)
+        except ParameterError:
+            raise
+        except DctvibError:
+            if len(x) == 1:
+                n = self.n_elastic()
+                return np.full((1, n), PENALTY), np.full((1, n), PENALTY)
+            parts = [self.modes(row[None, :]) for row in x]
+            return (np.concatenate([p[0] for p in parts]),
+                    np.concatenate([p[1] for p in parts]))
+
+    def predict(self, x: np.ndarray) -> np.ndarray:
+        """The predicted target values (B, n_targets) for parameter values (B, n_var)."""
+        f, z = self.modes(x)
+        _, _, idx, damp = self._vec
+        return np.where(damp, z[:, idx], f[:, idx])
+
+    @property
+    def values(self) -> np.ndarray:
+        """Target values (n_targets,)."""
+        return self._vec[0]
+
+    @property
+    def tolerances(self) -> np.ndarray:
+        """Target tolerances (n_targets,)."""
+        return self._vec[1]
+
+    @property
+    def is_damping(self) -> np.ndarray:
+        """Which targets are damping ratios (n_targets,)."""
+        return self._vec[3]
+
+    @property
+    def mode_index(self) -> np.ndarray:
+        """Target mode (0-based among the elastic modes) of each target value."""
+        return self._vec[2]
+
+    def residual(self, z: np.ndarray, centers: np.ndarray | None = None) -> np.ndarray:
+        """Tolerance-scaled residuals ``(prediction - center) / tolerance``, (B, n_targets).
+
+        ``|residual| <= 1`` everywhere means the set reproduces the targets.
+        """
+        c = self.values if centers is None else centers
+        return (self.predict(self.space.to_physical(z)) - c) / self.tolerances
+
+    def jacobian(self, z: np.ndarray, r: np.ndarray, centers=None, step: float = 1e-7,
+                 ) -> np.ndarray:
+        """Forward-difference Jacobian d residual / dz, (B, n_targets, n_var), with all
+        ``B * n_var`` perturbed sets evaluated in one batched call."""
+        z = np.atleast_2d(z)
+        B, n = z.shape
+        h = np.where(z + step <= 1.0, step, -step)  # stay inside the box
+        zp = np.repeat(z[:, None, :], n, axis=1)
+        zp[:, np.arange(n), np.arange(n)] += h
+        c = None if centers is None else np.repeat(np.atleast_2d(centers), n, axis=0)
+        rp = self.residual(zp.reshape(B * n, n), c).reshape(B, n, -1)
+        return np.swapaxes((rp - r[:, None, :]) / h[:, :, None], 1, 2)
+
+
+def make_problem(model, space: ParameterSpace, targets: TargetSet, *, params=None,
+                 gear: int = 4, grounded: bool = False,
+                 fixed: Mapping[str, float] | None = None,
+                 base: Mapping[str, float] | None = None) -> ModalProblem:
+    """Check names and build a :class:`ModalProblem` (preset or user network).
+
+    Raises
+    ------
+    ParameterError
+        A varied or fixed parameter unknown to the model, or both fixed and varied.
+    """
+    fixed = dict(fixed or {})
+    both = set(fixed) & set(space.names)
+    if both:
+        raise ParameterError("parameter both fixed and varied", field="--set",
+                             value=sorted(both)[0])
+    if callable(model):
+        vals = dict(base or {})
+        vals.update(fixed)
+        return ModalProblem(model, space, targets, vals)
+    from ...parameters import (
+        DEFAULT_SET,
+        MODEL_SYMBOLS,
+        check_model,
+        check_value,
+        load_parameter_set,
+    )
+
+    model = check_model(model)
+    pset = load_parameter_set(params if params is not None else DEFAULT_SET)
+    known = MODEL_SYMBOLS[model]
+    for name in list(space.names) + list(fixed):
+        if name not in known:
+            raise ParameterError(f"not a parameter of the {model} model (known: "
+                                 f"{', '.join(known)})", field="parameter", value=name)
+    for name, v in fixed.items():
+        check_value(name, v)
+    for var in space.variables:
+        check_value(var.name, var.low if var.low != 0 else 0.0)
+        check_value(var.name, var.high)
+    resolved = pset.resolve(model, gear).scalars()
+    vals = {k: resolved[k] for k in known}
+    vals.update(fixed)
+    return ModalProblem(model, space, targets, vals, gear, grounded, pset)
+

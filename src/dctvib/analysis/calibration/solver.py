@@ -1,0 +1,122 @@
+"""Multi-start least squares: a batched Levenberg-Marquardt stage, then SciPy's TRF.
+
+Stage 1 runs every start in lock step: per iteration one batched modal analysis of all
+starts' forward-difference stencils (``starts x (n_var + 1)`` parameter sets) gives the
+residuals and Jacobians, and each start takes its own damped Gauss-Newton step (own
+damping factor, own stopping test). Stage 2 polishes each start with
+``scipy.optimize.least_squares`` (trust-region reflective, bounds, optional robust loss),
+its Jacobian again one batched call per evaluation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from .problem import ModalProblem
+
+__all__ = ["batched_lm", "polish", "solve_one_by_one"]
+
+
+def batched_lm(problem: ModalProblem, z0: np.ndarray, centers: np.ndarray | None = None,
+               max_iter: int = 100, tol: float = 1e-24) -> tuple[np.ndarray, np.ndarray]:
+    """Lock-step Levenberg-Marquardt over all starts, inside the unit box.
+
+    The box is removed by ``z = (1 + sin(w)) / 2``: the iteration runs unconstrained in
+    ``w`` (no stalling at the bounds), each start with its own damping factor and stopping
+    test; per iteration one batched call evaluates every active start's forward-difference
+    stencil, and one more per trial step.
+
+    Parameters
+    ----------
+    z0 : ndarray (S, n_var)
+        Starts in unit coordinates.
+    centers : ndarray (S, n_targets), optional
+        Per-start target values (default: the problem's targets).
+
+    Returns
+    -------
+    z, cost : ndarray (S, n_var), ndarray (S,)
+        End points and ``0.5 * sum(residual**2)``.
+    """
+    w = np.arcsin(np.clip(2.0 * np.asarray(z0, float) - 1.0, -1.0, 1.0))
+    S, n = w.shape
+    c = np.broadcast_to(problem.values if centers is None else centers,
+                        (S, len(problem.values))).copy()
+
+    def unit(w):
+        return 0.5 + 0.5 * np.sin(w)
+
+    r = problem.residual(unit(w), c)
+    cost = 0.5 * np.sum(r**2, axis=1)
+    lam = np.full(S, 1e-3)
+    active = cost > tol
+    stall = np.zeros(S, int)
+    eye = np.eye(n)
+    for _ in range(max_iter):
+        idx = np.flatnonzero(active)
+        if idx.size == 0:
+            break
+        J = problem.jacobian(unit(w[idx]), r[idx], c[idx]) * (0.5 * np.cos(w[idx]))[:, None, :]
+        g = np.einsum("bmn,bm->bn", J, r[idx])
+        A = np.einsum("bmn,bmk->bnk", J, J)
+        d = np.einsum("bnn->bn", A)
+        D = np.maximum(d, 1e-10 * d.sum(axis=1, keepdims=True) + 1e-300)
+        todo = np.ones(idx.size, bool)
+        for _try in range(8):
+            k = np.flatnonzero(todo)
+            if k.size == 0:
+                break
+            M = A[k] + lam[idx[k], None, None] * (D[k][:, :, None] * eye)
+            wt = w[idx[k]] - np.linalg.solve(M, g[k][:, :, None])[:, :, 0]
+            rt = problem.residual(unit(wt), c[idx[k]])
+            ct = 0.5 * np.sum(rt**2, axis=1)
+            ok = ct < cost[idx[k]]
+            good = idx[k][ok]
+            rel = (cost[good] - ct[ok]) / np.maximum(cost[good], 1e-300)
+            stall[good] = np.where(rel < 1e-10, stall[good] + 1, 0)
+            w[good], r[good], cost[good] = wt[ok], rt[ok], ct[ok]
+            lam[good] = np.maximum(lam[good] / 5.0, 1e-12)
+            lam[idx[k][~ok]] *= 3.0
+            todo[k[ok]] = False
+        active = (cost > tol) & (lam < 1e10) & (stall < 3)
+    return unit(w), cost
+
+
+def polish(problem: ModalProblem, z0: np.ndarray, center: np.ndarray | None = None,
+           loss: str = "linear", max_nfev: int = 40, tol: float = 1e-12,
+           ) -> tuple[np.ndarray, float, bool]:
+    """``scipy.optimize.least_squares`` (TRF, bounds [0, 1], ``loss``) from ``z0``, with a
+    batched forward-difference Jacobian. Returns ``(z, cost, success)``."""
+    c = problem.values if center is None else np.asarray(center)
+    cache: dict = {}
+
+    def fun(z):
+        r = problem.residual(z[None, :], c[None, :])[0]
+        cache["z"], cache["r"] = z.copy(), r
+        return r
+
+    def jac(z):
+        r = cache["r"] if "z" in cache and np.array_equal(cache["z"], z) else fun(z)
+        return problem.jacobian(z[None, :], r[None, :], c[None, :])[0]
+
+    sol = least_squares(fun, np.clip(z0, 0.0, 1.0), jac=jac, bounds=(0.0, 1.0),
+                        method="trf", loss=loss, x_scale="jac", xtol=tol, ftol=tol,
+                        gtol=tol, max_nfev=max_nfev)
+    cost = 0.5 * float(np.sum(sol.fun**2))
+    return sol.x, cost, bool(sol.status > 0 or cost < 1e-24)
+
+
+def solve_one_by_one(problem: ModalProblem, z0: np.ndarray, loss: str = "linear",
+                     max_nfev: int = 200) -> tuple[np.ndarray, np.ndarray]:
+    """Reference: each start alone through ``least_squares`` with SciPy's own 2-point
+    finite differences (one modal analysis per function evaluation). For benchmarks."""
+    out, costs = [], []
+    for z in np.atleast_2d(z0):
+        sol = least_squares(lambda q: problem.residual(q[None, :])[0], z, jac="2-point",
+                            bounds=(0.0, 1.0), method="trf", loss=loss, x_scale="jac",
+                            max_nfev=max_nfev)
+        out.append(sol.x)
+        costs.append(0.5 * float(np.sum(sol.fun**2)))
+    return np.array(out), np.array(costs)
+

@@ -1,0 +1,197 @@
+"""Target modes for a calibration: natural frequencies and damping ratios with tolerances.
+
+A target file (TOML) lists the elastic modes in ascending frequency::
+
+    [meta]
+    name = "my-transmission"           # optional
+    [[mode]]
+    frequency_hz = 33.0                # damped natural frequency, Hz
+    frequency_tolerance_hz = 0.5       # Hz, > 0
+    damping_ratio = 0.113              # optional, fraction of critical (not %)
+    damping_tolerance = 0.0005         # required with damping_ratio, > 0
+
+The shipped ``table1`` targets are the elastic modes 2-6 of the paper's Table 1, with the
+tolerance of its printed precision: +-0.5 Hz and +-0.05 percentage points (0.0005).
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ...errors import InputError
+
+__all__ = ["ModeTarget", "TargetSet", "load_targets", "SHIPPED_TARGETS"]
+
+#: Shipped target names -> file stem per model (``{model}`` is replaced).
+SHIPPED_TARGETS = {"table1": "walker2014-table1-{model}"}
+_MODE_KEYS = {"frequency_hz", "frequency_tolerance_hz", "damping_ratio", "damping_tolerance"}
+_TOP_KEYS = {"meta", "mode"}
+
+
+@dataclass(frozen=True)
+class ModeTarget:
+    """One elastic mode: frequency (Hz) +- tolerance (Hz), optional damping ratio
+    (fraction) +- tolerance (fraction)."""
+
+    frequency_hz: float
+    frequency_tolerance_hz: float
+    damping_ratio: float | None = None
+    damping_tolerance: float | None = None
+
+    def to_dict(self) -> dict:
+        """Plain dict (keys as in the TOML file; absent damping omitted)."""
+        d = {"frequency_hz": self.frequency_hz,
+             "frequency_tolerance_hz": self.frequency_tolerance_hz}
+        if self.damping_ratio is not None:
+            d["damping_ratio"] = self.damping_ratio
+            d["damping_tolerance"] = self.damping_tolerance
+        return d
+
+
+@dataclass(frozen=True)
+class TargetSet:
+    """The target modes of a calibration, in ascending frequency.
+
+    Attributes
+    ----------
+    name : str
+        Label (file stem or shipped name).
+    modes : tuple of ModeTarget
+        Elastic modes, ascending in frequency (rigid-body modes are not targets).
+    """
+
+    name: str
+    modes: tuple[ModeTarget, ...]
+
+    @property
+    def n_modes(self) -> int:
+        """Number of target modes."""
+        return len(self.modes)
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """One label per target value, e.g. ``mode1_frequency_hz``, ``mode1_damping_ratio``."""
+        out = []
+        for k, m in enumerate(self.modes, start=1):
+            out.append(f"mode{k}_frequency_hz")
+            if m.damping_ratio is not None:
+                out.append(f"mode{k}_damping_ratio")
+        return tuple(out)
+
+    def vector(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(values, tolerances, mode_index, is_damping)`` of every target value."""
+        vals, tols, idx, damp = [], [], [], []
+        for k, m in enumerate(self.modes):
+            vals.append(m.frequency_hz)
+            tols.append(m.frequency_tolerance_hz)
+            idx.append(k)
+            damp.append(False)
+            if m.damping_ratio is not None:
+                vals.append(m.damping_ratio)
+                tols.append(m.damping_tolerance)
+                idx.append(k)
+                damp.append(True)
+        return (np.array(vals, float), np.array(tols, float), np.array(idx, int),
+                np.array(damp, bool))
+
+    def to_list(self) -> list[dict]:
+        """The modes as plain dicts (the ``targets`` of the JSON output)."""
+        return [m.to_dict() for m in self.modes]
+
+
+def _number(value, field: str, positive: bool = False, nonnegative: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise InputError("must be a number", field=field, value=value)
+    x = float(value)
+    if not math.isfinite(x):
+        raise InputError("must be finite", field=field, value=value)
+    if positive and x <= 0:
+        raise InputError("must be > 0", field=field, value=value)
+    if nonnegative and x < 0:
+        raise InputError("must be >= 0", field=field, value=value)
+    return x
+
+
+def targets_from_dict(data: dict, name: str = "targets") -> TargetSet:
+    """Validate a parsed target file (see the module docstring) into a TargetSet.
+
+    Raises
+    ------
+    InputError
+        Unknown keys, no modes, non-positive tolerances, damping without a tolerance,
+        frequencies not ascending.
+    """
+    unknown = set(data) - _TOP_KEYS
+    if unknown:
+        key = sorted(unknown)[0]
+        raise InputError("unknown key in target file (known: meta, mode)", field=key,
+                         value=data[key] if not isinstance(data[key], dict) else key)
+    raw = data.get("mode")
+    if not isinstance(raw, list) or not raw or not all(isinstance(m, dict) for m in raw):
+        raise InputError("a target file needs at least one [[mode]] table", field="mode",
+                         value=raw)
+    meta = data.get("meta", {})
+    if not isinstance(meta, dict):
+        raise InputError("must be a table", field="meta", value=meta)
+    modes = []
+    for k, m in enumerate(raw, start=1):
+        bad = set(m) - _MODE_KEYS
+        if bad:
+            key = sorted(bad)[0]
+            raise InputError(f"unknown key (known: {', '.join(sorted(_MODE_KEYS))})",
+                             field=f"mode[{k}].{key}", value=m[key])
+        for req in ("frequency_hz", "frequency_tolerance_hz"):
+            if req not in m:
+                raise InputError("missing", field=f"mode[{k}].{req}", value=None)
+        f = _number(m["frequency_hz"], f"mode[{k}].frequency_hz", nonnegative=True)
+        ft = _number(m["frequency_tolerance_hz"], f"mode[{k}].frequency_tolerance_hz",
+                     positive=True)
+        z = zt = None
+        if "damping_ratio" in m or "damping_tolerance" in m:
+            if "damping_ratio" not in m or "damping_tolerance" not in m:
+                key = "damping_tolerance" if "damping_ratio" in m else "damping_ratio"
+                raise InputError("damping_ratio and damping_tolerance go together",
+                                 field=f"mode[{k}].{key}", value=None)
+            z = _number(m["damping_ratio"], f"mode[{k}].damping_ratio", nonnegative=True)
+            if z >= 1:
+                raise InputError("must be < 1 (a fraction of critical, not %)",
+                                 field=f"mode[{k}].damping_ratio", value=m["damping_ratio"])
+            zt = _number(m["damping_tolerance"], f"mode[{k}].damping_tolerance",
+                         positive=True)
+        if modes and f < modes[-1].frequency_hz:
+            raise InputError("modes must be listed in ascending frequency",
+                             field=f"mode[{k}].frequency_hz", value=m["frequency_hz"])
+        modes.append(ModeTarget(f, ft, z, zt))
+    return TargetSet(str(meta.get("name", name)), tuple(modes))
+
+
+def load_targets(source: str | Path | TargetSet, model: str = "single") -> TargetSet:
+    """Load targets: a shipped name (``"table1"``, per ``model``) or a TOML file.
+
+    Raises
+    ------
+    InputError
+        ``field="--targets"`` for a missing or malformed file; see :func:`targets_from_dict`.
+    """
+    if isinstance(source, TargetSet):
+        return source
+    text_name = str(source)
+    if text_name in SHIPPED_TARGETS:
+        stem = SHIPPED_TARGETS[text_name].format(model=model)
+        path = resources.files("dctvib").joinpath("data", "targets", f"{stem}.toml")
+        return targets_from_dict(tomllib.loads(path.read_text(encoding="utf-8")), stem)
+    path = Path(text_name)
+    if not path.is_file():
+        raise InputError(f"no such file and not a shipped target ({', '.join(SHIPPED_TARGETS)})",
+                         field="--targets", value=text_name)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"malformed TOML: {exc}", field="--targets", value=text_name) from None
+    return targets_from_dict(data, path.stem)

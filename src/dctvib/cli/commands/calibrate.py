@@ -1,0 +1,113 @@
+"""``dctvib calibrate``: fit parameters of a preset to target modes (e.g. Table 1)."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+
+import click
+
+from ...analysis.calibration import LOSSES, ParameterSpace, calibrate, parse_vary
+from ...errors import InputError
+from ..options import format_option, model_options, parse_sets
+from ..output import atomic_write_bytes, emit_csv, emit_json, emit_table, to_jsonable
+
+
+def _variables(vary, start):
+    starts = parse_sets(start)
+    variables = []
+    for item in vary:
+        v = parse_vary(item)
+        if v.name in starts:
+            v = replace(v, start=starts.pop(v.name))
+            type(v).__post_init__(v)
+        variables.append(v)
+    if starts:
+        name = sorted(starts)[0]
+        raise InputError("--start names a parameter that is not varied", field="--start",
+                         value=name)
+    return ParameterSpace.of(variables).variables
+
+
+def _ensemble(model, members, seed, out, vary):
+    from ...analysis.calibration.ensemble import generate_ensemble
+
+    if vary:
+        raise InputError("--ensemble uses the documented bounds; do not combine with --vary",
+                         field="--vary", value=vary[0])
+    if out is None or not out.endswith(".toml"):
+        raise InputError("--ensemble needs --out FILE.toml", field="--out", value=out)
+
+    def progress(found, tried):
+        click.echo(f"{found} of {members} sets after {tried} attempts", err=True)
+
+    ens = generate_ensemble(model, members, seed, progress=progress, out_name=out)
+    ens.save(out)
+    click.echo(f"wrote {out}: {ens.size} {model} sets")
+
+
+@click.command(name="calibrate")
+@model_options
+@click.option("--targets", default="table1", show_default=True,
+              help="Target modes: 'table1' (the paper's Table 1 for --model) or a TOML file "
+                   "of [[mode]] tables (frequency_hz, frequency_tolerance_hz, optional "
+                   "damping_ratio, damping_tolerance).")
+@click.option("--vary", "vary", multiple=True, metavar="NAME=LOW:HIGH[:log|:lin]",
+              help="A fitted parameter with bounds (SI units); log-scaled by default.")
+@click.option("--ensemble", "ensemble", type=click.IntRange(1, 100_000), default=None,
+              help="Instead of one fit: sample this many sets reproducing Table 1 within "
+                   "the documented plausible bounds (dctvib.analysis.calibration.ensemble) "
+                   "and write them to --out FILE.toml with provenance (seeded by --seed).")
+@click.option("--start", "start", multiple=True, metavar="NAME=VALUE",
+              help="Value of a varied parameter at the first start (default: the base "
+                   "set's value if inside the bounds).")
+@click.option("--starts", type=click.IntRange(1, 100_000), default=20, show_default=True,
+              help="Number of starts (first at the base values, the rest seeded random).")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the starts.")
+@click.option("--loss", type=click.Choice(list(LOSSES)), default="linear", show_default=True,
+              help="scipy.optimize.least_squares loss (robust: soft_l1, huber, ...).")
+@click.option("--out", "out", default=None, type=click.Path(dir_okay=False),
+              help="Also write the result: .json (the JSON object) or .csv (one row per set).")
+@format_option()
+def calibrate_cmd(model, params, gear, sets, grounded, targets, vary, ensemble, start, starts,
+                  seed, loss, out, fmt):
+    """Fit parameters to target natural frequencies (Hz) and damping ratios.
+
+    Prints every distinct set found within the targets' tolerances and the
+    identifiability (singular values and parameter combinations) at the best set.
+    Parameters not named by --vary keep the --params set's values (or --set values).
+    """
+    if ensemble is not None:
+        _ensemble(model, ensemble, seed, out, vary)
+        return
+    if not vary:
+        raise InputError("name at least one parameter to fit with --vary NAME=LOW:HIGH",
+                         field="--vary", value=None)
+    variables = _variables(vary, start)
+    res = calibrate(model, targets, variables, params=params, gear=gear, grounded=grounded,
+                    fixed=parse_sets(sets), starts=starts, seed=seed, loss=loss)
+    payload = res.to_dict()
+    if out is not None:
+        if out.endswith(".json"):
+            atomic_write_bytes(out, json.dumps(to_jsonable(payload), allow_nan=False,
+                                               indent=1).encode())
+        elif out.endswith(".csv"):
+            atomic_write_bytes(out, res.to_dataframe().to_csv(index=False).encode())
+        else:
+            raise InputError("must end in .json or .csv", field="--out", value=out)
+    if fmt == "json":
+        emit_json(payload)
+        return
+    if fmt == "csv":
+        emit_csv(res.to_dataframe())
+        return
+    click.echo(f"{model} lay-shaft, gear {gear}: {len(res.sets)} distinct set(s) within the "
+               f"tolerances of {res.targets.name} from {starts} starts")
+    emit_table(res.to_dataframe(), floatfmt="{:.5g}")
+    click.echo("\nIdentifiability at set 1 (d(target/tolerance)/d log(parameter)):")
+    df = res.identifiability.to_dataframe()
+    emit_table(df[["direction", "singular_value", "relative_singular_value", "free",
+                   "combination"]], floatfmt="{:.3g}")
+    free = [p for p, i in zip(res.identifiability.parameters, res.identifiability.identifiable,
+                              strict=True) if not i]
+    click.echo("Not identifiable from these targets: " + (", ".join(free) or "none"))
