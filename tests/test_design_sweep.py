@@ -93,8 +93,13 @@ def test_dask_matches_local():
         d = design_sweep("dual", SPACE, 50, chunk_size=16, client=client)
     loc = design_sweep("dual", SPACE, 50, chunk_size=16)
     assert d.meta["scheduler"] == "dask"
+    for k in loc.samples:
+        np.testing.assert_array_equal(d.samples[k], loc.samples[k])
+    # the same chunks in another thread: equal up to the last bit, which older numpy SIMD
+    # loops can change with the arrays' memory alignment (1.2e-16 relative seen with
+    # numpy 1.26)
     for k in loc.metrics:
-        np.testing.assert_array_equal(d.metrics[k], loc.metrics[k])
+        np.testing.assert_allclose(d.metrics[k], loc.metrics[k], rtol=1e-14, atol=0)
 
 
 def test_sensitivity_ranks_monotone_driver_first():

@@ -47,7 +47,9 @@ def test_statespace_outputs_and_python_control():
     w = np.array([50.0, 200.0, 700.0])
     resp = sys.frequency_response(w)
     H = ss.frequency_response(w)
-    np.testing.assert_allclose(np.asarray(resp.frdata)[:, 0, :].T, H[:, :, 0], rtol=1e-10)
+    # python-control >= 0.10.2 names the data frdata, 0.10.1 fresp
+    data = resp.frdata if hasattr(resp, "frdata") else resp.fresp
+    np.testing.assert_allclose(np.asarray(data)[:, 0, :].T, H[:, :, 0], rtol=1e-10)
     with pytest.raises(DctvibError):
         s.to_statespace(["nope"])
 

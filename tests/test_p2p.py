@@ -120,10 +120,15 @@ def test_only_the_dofs_and_couplings_asked_for():
     r = steady_state(system, "v8", 150.0, 80.0)
     j = system.dof_index("synchronizer")
     full = r.angle_p2p_rad
-    np.testing.assert_array_equal(r.peak_to_peak("angle", "synchronizer"), full[:, j])
-    np.testing.assert_array_equal(r.peak_to_peak("angle", ["engine", "synchronizer"]),
-                                  full[:, [0, j]])
-    np.testing.assert_array_equal(r.peak_to_peak("velocity"), r.velocity_p2p_rad_s)
+    # the same phasors in a differently shaped batch: equal up to the last bit, which
+    # older numpy SIMD loops can change with the arrays' layout (1.3e-16 relative seen
+    # with numpy 1.26)
+    np.testing.assert_allclose(r.peak_to_peak("angle", "synchronizer"), full[:, j],
+                               rtol=1e-14, atol=0)
+    np.testing.assert_allclose(r.peak_to_peak("angle", ["engine", "synchronizer"]),
+                               full[:, [0, j]], rtol=1e-14, atol=0)
+    np.testing.assert_allclose(r.peak_to_peak("velocity"), r.velocity_p2p_rad_s,
+                               rtol=1e-14, atol=0)
     cfull = r.coupling_torque_p2p_nm
     np.testing.assert_allclose(r.coupling_peak_to_peak(r.couplings[0]), cfull[:, 0],
                                rtol=1e-13)
@@ -186,5 +191,5 @@ def test_design_sweep_computes_the_dof_asked_for_or_all():
     assert not any(k.startswith("clutch_") for k in one.metrics)
     for d in dofs:
         assert f"{d}_acceleration_p2p_rad_s2" in every.metrics
-    for k, v in one.metrics.items():
-        np.testing.assert_array_equal(every.metrics[k], v)
+    for k, v in one.metrics.items():  # to the last bit (see above)
+        np.testing.assert_allclose(every.metrics[k], v, rtol=1e-14, atol=0)
