@@ -12,7 +12,7 @@ from ..errors import InputError
 from ..files import atomic_write
 
 __all__ = ["emit_json", "emit_table", "emit_csv", "to_jsonable", "atomic_write_bytes",
-           "save_figure", "plot_to_file"]
+           "save_figure", "plot_to_file", "check_output_path"]
 
 
 def to_jsonable(obj):
@@ -79,3 +79,23 @@ def plot_to_file(draw, path: str | Path, title: str | None = None) -> None:
         save_figure(first.figure, path)
     finally:
         plt.close(first.figure)
+
+
+def check_output_path(path: str | None, field: str, suffixes) -> Path | None:
+    """An output file named by the user, checked before any work: its suffix is one of
+    ``suffixes`` and its directory exists (None passes through).
+
+    Raises
+    ------
+    InputError
+        Naming ``field`` and the path.
+    """
+    if path is None:
+        return None
+    p = Path(path)
+    if p.suffix.lower() not in suffixes:
+        raise InputError(f"file must end in {' or '.join(suffixes)}", field=field, value=path)
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError("directory does not exist", field=field, value=path)
+    return p

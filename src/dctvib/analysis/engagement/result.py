@@ -12,9 +12,6 @@ from .phases import STEP_NAMES
 
 __all__ = ["EngagementResult", "MonteCarloResult", "EngagementMap"]
 
-_SERIES = ("actuator_force_n", "cone_torque_nm", "index_torque_nm", "contact_force_n",
-           "drag_torque_nm", "engine_torque_nm", "phase")
-
 
 @dataclass(frozen=True)
 class EngagementResult:

@@ -14,7 +14,7 @@ from ...excitation import ENGINES
 from ...files import atomic_write
 from ...synchronizer import DEFAULT_SYNCHRONIZER, SYNCHRONIZER_KEYS, from_csv, ramp
 from ..options import format_option, model_options, parse_sets
-from ..output import emit_csv, emit_json, emit_table, plot_to_file
+from ..output import check_output_path, emit_csv, emit_json, emit_table, plot_to_file
 from ..units import SPEED
 
 __all__ = ["engage", "engage_map"]
@@ -27,20 +27,6 @@ def _split_sets(sets):
     sync = {k: v for k, v in values.items() if k in SYNCHRONIZER_KEYS}
     pt = {k: v for k, v in values.items() if k not in SYNCHRONIZER_KEYS}
     return pt, sync
-
-
-def _check_out(path, suffixes, field):
-    from pathlib import Path
-
-    if path is None:
-        return None
-    p = Path(path)
-    if p.suffix.lower() not in suffixes:
-        raise InputError(f"file must end in {' or '.join(suffixes)}", field=field, value=path)
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError("directory does not exist", field=field, value=path)
-    return p
 
 
 def _actuator(force, ramp_time, table, sync_values):
@@ -150,8 +136,8 @@ def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, v
     """
     from ...analysis.engagement import engagement, monte_carlo, prepare
 
-    out_path = _check_out(out, (".csv",), "--out")
-    plot_path = _check_out(plot, (".png", ".pdf", ".svg"), "--plot")
+    out_path = check_output_path(out, "--out", (".csv",))
+    plot_path = check_output_path(plot, "--plot", (".png", ".pdf", ".svg"))
     if not math.isfinite(crank_angle):
         raise InputError("must be finite, rad", field="--crank-angle", value=crank_angle)
     kw = _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
@@ -289,8 +275,8 @@ def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt):
     """Engagement statistics over a grid of designs and operating points."""
     from ...analysis.engagement import engagement_map
 
-    out_path = _check_out(out, (".csv",), "--out")
-    plot_path = _check_out(plot, (".png", ".pdf", ".svg"), "--plot")
+    out_path = check_output_path(out, "--out", (".csv",))
+    plot_path = check_output_path(plot, "--plot", (".png", ".pdf", ".svg"))
     if max_clash is not None and not 0.0 <= max_clash <= 1.0:
         raise InputError("must be a probability 0-1", field="--max-clash", value=max_clash)
     if scheduler is not None:

@@ -12,7 +12,7 @@ from ...excitation import ENGINES
 from ...files import atomic_write
 from ..mesh_option import mesh_option, parse_meshes
 from ..options import format_option, model_options, parse_sets
-from ..output import emit_csv, emit_json, emit_table, plot_to_file
+from ..output import check_output_path, emit_csv, emit_json, emit_table, plot_to_file
 from ..units import SPEED
 
 __all__ = ["rattle_cmd"]
@@ -40,17 +40,14 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
                settle, out, plot, fmt):
     """Rattle of the meshes given --mesh NAME:backlash=RAD (vehicle free, road load at
     the incline that balances the mean torque)."""
-    from pathlib import Path
 
     from ...analysis.rattle import rattle
     from ...analysis.torque_reversal import torque_reversal
     from ...analysis.transient import operating_point, powertrain_loads
     from ...presets import powertrain
 
-    for p_, suf in ((out, (".csv",)), (plot, (".png", ".pdf", ".svg"))):
-        if p_ is not None and Path(p_).suffix.lower() not in suf:
-            raise InputError(f"file must end in {' or '.join(suf)}", field="--out" if
-                             p_ is out else "--plot", value=p_)
+    check_output_path(out, "--out", (".csv",))
+    check_output_path(plot, "--plot", (".png", ".pdf", ".svg"))
     if not (math.isfinite(duration) and duration > 0):
         raise InputError("must be finite and > 0 s", field="--duration", value=duration)
     if not (math.isfinite(settle) and 0 <= settle < duration):

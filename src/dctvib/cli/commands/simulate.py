@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import click
 import numpy as np
@@ -15,24 +14,12 @@ from ...presets import powertrain
 from ...progress import Progress
 from ..mesh_option import mesh_option, parse_meshes
 from ..options import format_option, model_options, parse_sets, quiet_option
-from ..output import emit_json, emit_table, plot_to_file
+from ..output import check_output_path, emit_json, emit_table, plot_to_file
 from ..units import SPEED
 
 __all__ = ["simulate_cmd", "simulate_payload"]
 
 _OUT_SUFFIXES = (".csv", ".nc")
-
-
-def _check_path(path: str | None, field: str, suffixes) -> Path | None:
-    if path is None:
-        return None
-    p = Path(path)
-    if p.suffix.lower() not in suffixes:
-        raise InputError(f"file must end in {' or '.join(suffixes)}", field=field, value=path)
-    parent = p.parent if str(p.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError("directory does not exist", field=field, value=path)
-    return p
 
 
 def last_cycle_p2p(result, dof: str, cycle_s: float, omegas=None) -> tuple[float, float]:
@@ -102,8 +89,8 @@ def simulate_payload(pt, result, eng, speed, incline) -> dict:
 def simulate_cmd(model, params, gear, sets, meshes, engine_name, torque, speed, duration,
                  from_rest, incline, balance, form, rtol, atol, out, plot, fmt, quiet):
     """Transient simulation with engine harmonics and road load (Eqs. 1-13, 15)."""
-    out_path = _check_path(out, "--out", _OUT_SUFFIXES)
-    plot_path = _check_path(plot, "--plot", (".png", ".pdf", ".svg"))
+    out_path = check_output_path(out, "--out", _OUT_SUFFIXES)
+    plot_path = check_output_path(plot, "--plot", (".png", ".pdf", ".svg"))
     if not (math.isfinite(duration) and duration > 0):
         raise InputError("must be finite and > 0 s", field="--duration", value=duration)
     if incline is not None:
