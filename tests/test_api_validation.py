@@ -171,3 +171,152 @@ def test_monte_carlo_and_engagement_map_refuse_negative_seeds():
 
     _refused(lambda: monte_carlo(samples=2, seed=-1), "seed")
     _refused(lambda: engagement_map({"speed": [100.0]}, samples=2, seed=-1), "seed")
+
+
+# --- rattle(), engagement(), engagement_map(), torque_reversal(): every argument --------
+
+def _gap_system():
+    from dctvib.model import Backlash, TorsionalNetwork, assemble
+
+    net = (TorsionalNetwork(name="gap").add_inertia("x", 0.02)
+           .couple("gap", "x", None, stiffness=5e3, law=Backlash(0.02, 5e3, 0.0, 0.0))
+           .add_input("u", "x"))
+    return assemble(net)
+
+
+def _rattle(**kw):
+    from dctvib.analysis.rattle import rattle
+
+    args = {"system": _gap_system(), "loads": [], "duration": 0.01, "initial": "rest", **kw}
+    return lambda: rattle(args.pop("system"), args.pop("loads"), args.pop("duration"),
+                          **args)
+
+
+def _engagement(**kw):
+    from dctvib.analysis.engagement import engagement
+
+    return lambda: engagement(**{"compare": False, "sample_interval": None, **kw})
+
+
+def _map(**kw):
+    from dctvib.analysis.engagement import engagement_map
+
+    return lambda: engagement_map(**{"grid": {"speed": [100.0]}, "samples": 1, **kw})
+
+
+def _reversal(**kw):
+    from dctvib.analysis.torque_reversal import torque_reversal
+
+    return lambda: torque_reversal(**{"pt": powertrain("single", grounded=True), **kw})
+
+
+#: (callable with one bad argument, the field the error must name). Each argument of each
+#: signature has at least one bad value; every one of these was accepted or raised a raw
+#: Python error (AttributeError, TypeError, ValueError) or named another field before.
+BAD_CALLS = [
+    # rattle(system, loads, duration, *, initial, speed, rtol, atol, sample_interval,
+    #        max_steps, max_impacts)
+    (_rattle(system="single"), "system"),
+    (_rattle(loads="engine"), "loads"),
+    (_rattle(loads=5), "loads"),
+    (_rattle(duration=True), "duration"),
+    (_rattle(duration=math.nan), "duration"),
+    (_rattle(duration=-1.0), "duration"),
+    (_rattle(initial="bogus"), "initial"),
+    (_rattle(speed=-1.0), "speed"),
+    (_rattle(speed=True), "speed"),
+    (_rattle(speed=math.inf), "speed"),
+    (_rattle(rtol=True), "rtol"),
+    (_rattle(rtol=math.nan), "rtol"),
+    (_rattle(rtol=0.0), "rtol"),
+    (_rattle(atol=True), "atol"),
+    (_rattle(atol=-1e-9), "atol"),
+    (_rattle(sample_interval=True), "sample_interval"),
+    (_rattle(sample_interval=math.nan), "sample_interval"),
+    (_rattle(sample_interval=0.0), "sample_interval"),
+    (_rattle(max_steps=0), "max_steps"),
+    (_rattle(max_steps=2.5), "max_steps"),
+    (_rattle(max_steps=True), "max_steps"),
+    (_rattle(max_steps=10**12), "max_steps"),
+    (_rattle(max_impacts=0), "max_impacts"),
+    (_rattle(max_impacts=True), "max_impacts"),
+    (_rattle(max_impacts=10**12), "max_impacts"),
+    # engagement(model, gear, engine, speed, torque, *, compare, sample_interval, setup,
+    #            **options of prepare())
+    (_engagement(model="nope"), "model"),
+    (_engagement(gear=True), "gear"),
+    (_engagement(gear=2.5), "gear"),
+    (_engagement(gear=9), "gear"),
+    (_engagement(engine=5), "engine"),
+    (_engagement(speed=math.nan), "speed"),
+    (_engagement(speed=True), "speed"),
+    (_engagement(speed=-1.0), "speed"),
+    (_engagement(torque=math.inf), "torque"),
+    (_engagement(torque=True), "torque"),
+    (_engagement(compare="yes"), "compare"),
+    (_engagement(sample_interval=True), "sample_interval"),
+    (_engagement(sample_interval=math.nan), "sample_interval"),
+    (_engagement(sample_interval=-1.0), "sample_interval"),
+    (_engagement(setup="x"), "setup"),
+    (_engagement(target_gear=0), "target_gear"),
+    (_engagement(target_gear=True), "target_gear"),
+    (_engagement(harmonics=1), "harmonics"),
+    (_engagement(drag="no"), "drag"),
+    (_engagement(hub="bogus"), "hub"),
+    (_engagement(vehicle="bogus"), "vehicle"),
+    (_engagement(drag_reference="bogus"), "drag_reference"),
+    (_engagement(open_shaft_speed=math.nan), "open_shaft_speed"),
+    (_engagement(crank_angle=math.nan), "crank_angle"),
+    (_engagement(crank_angle=True), "crank_angle"),
+    (_engagement(dog_offset=math.inf), "dog_offset"),
+    (_engagement(rtol=-1.0), "rtol"),
+    (_engagement(rtol=True), "rtol"),
+    (_engagement(rtol=math.nan), "rtol"),
+    (_engagement(damper="bogus"), "damper"),
+    (_engagement(overrides=[1]), "overrides"),
+    (_engagement(sync_overrides=[1]), "sync_overrides"),
+    (_engagement(synchronizer=5), "synchronizer"),
+    (_engagement(actuator="x"), "actuator"),
+    (_engagement(params="nope"), "params"),
+    (_engagement(bogus_option=1), "bogus_option"),
+    # engagement_map(grid, samples, seed, *, scheduler, progress, **fixed)
+    (_map(grid=[1, 2]), "grid"),
+    (_map(grid={}), "grid"),
+    (_map(grid={"bogus": [1]}), "grid"),        # names the unknown coordinate as value
+    (_map(grid={"speed": 5.0}), "speed"),
+    (_map(grid={"speed": "100"}), "speed"),
+    (_map(samples=0), "samples"),
+    (_map(samples=True), "samples"),
+    (_map(seed=-1), "seed"),
+    (_map(seed=1.5), "seed"),
+    (_map(scheduler=5), "scheduler"),
+    (_map(progress="yes"), "progress"),
+    (_map(bogus=1), "grid"),
+    # torque_reversal(pt, engine, speed, mean_torque, *, system)
+    (_reversal(pt="single"), "pt"),
+    (_reversal(pt=powertrain("single", grounded=True).system), "pt"),
+    (_reversal(engine=5), "engine"),
+    (_reversal(engine="bogus"), "engine"),
+    (_reversal(speed="abc"), "speed"),
+    (_reversal(speed=True), "speed"),
+    (_reversal(speed=math.nan), "speed"),
+    (_reversal(speed=[100.0, -1.0]), "speed"),
+    (_reversal(mean_torque=math.nan), "mean_torque"),
+    (_reversal(mean_torque=True), "mean_torque"),
+    (_reversal(mean_torque="x"), "mean_torque"),
+    (_reversal(system="x"), "system"),
+]
+
+
+@pytest.mark.parametrize("call, field", BAD_CALLS,
+                         ids=[f"{i}-{f}" for i, (_, f) in enumerate(BAD_CALLS)])
+def test_rattle_engagement_and_torque_reversal_refuse_every_bad_argument(call, field):
+    _refused(call, field)
+
+
+def test_the_checked_calls_still_run(pt):
+    """The same calls with good values run (the checks refuse only bad values)."""
+    _rattle(duration=0.01, speed=None, max_steps=10_000, max_impacts=100)()
+    r = _reversal(speed=np.array([100.0, 200.0]))()
+    lo, hi = np.asarray(r.min_torque_nm), np.asarray(r.max_torque_nm)
+    assert 2 in lo.shape and np.all(hi >= lo)

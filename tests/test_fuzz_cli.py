@@ -10,8 +10,8 @@ numbers, negative counts, malformed ranges, NUL bytes, missing files, FIFOs), ev
 * creates or changes no file in its working folder other than the named outputs (no
   temporary files left behind).
 
-``reproduce`` is not fuzzed here (a whole report per example; its --out safety has its own
-tests in test_report_output_safety.py).
+``reproduce`` is fuzzed in test_fuzz_reproduce.py (with a one-section report builder, so
+that no example runs a whole report).
 """
 
 from __future__ import annotations

@@ -157,8 +157,13 @@ def test_interrupt_is_one_line_exit_2(run_cli, monkeypatch):
     monkeypatch.setattr(main_mod, "_group", interrupted)
     refused(run_cli("modal"), "interrupt")
     monkeypatch.undo()
+    import dctvib.cli.commands as commands_mod
+
     monkeypatch.setattr(type(main_mod.cli), "_load", interrupted)
     monkeypatch.setattr(type(main_mod.cli), "_loaded", False)
+    if hasattr(commands_mod, "load"):  # one command's module imported at a time
+        monkeypatch.setattr(commands_mod, "load", interrupted)
+    monkeypatch.setattr(main_mod.cli, "commands", {})  # not loaded yet
     refused(run_cli("modal"), "interrupt")
     monkeypatch.undo()
     monkeypatch.setattr(type(main_mod.cli), "invoke", interrupted)  # while running
@@ -170,11 +175,16 @@ def test_interrupt_of_the_real_command_at_start_up(tmp_path):
     import signal
     import time
 
-    script = "import sys; from dctvib.cli.main import run; sys.argv = ['dctvib', 'modal']; run()"
-    for delay in (0.2, 0.6):
-        p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.DEVNULL,
+    # the script says when the interpreter runs Python code (its own SIGINT handling is
+    # set up by then; a signal before that would kill the bare interpreter, a race with
+    # the machine's load and not dctvib's start-up), then imports dctvib
+    script = ("import sys; sys.stdout.write('r'); sys.stdout.flush(); "
+              "from dctvib.cli.main import run; sys.argv = ['dctvib', 'modal']; run()")
+    for delay in (0.05, 0.3):
+        p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True, cwd=tmp_path,
                              preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+        assert p.stdout.read(1) == "r"
         time.sleep(delay)
         p.send_signal(signal.SIGINT)
         _, err = p.communicate(timeout=60)
@@ -227,9 +237,15 @@ def test_memory_limit_refuses_with_the_input_and_the_estimate(run_cli, monkeypat
     f.write_text(f"orders = {[0.5 * (k + 1) for k in range(n)]}\n"
                  f"amplitudes = {[0.01] * n}\n")
     monkeypatch.setenv("DCTVIB_MEMORY_LIMIT_GIB", "2")
-    line = refused(run_cli("response", "--speed", "100", "--engine", str(f)), "engine")
-    # the grid of 8 points a harmonic over 5000 harmonics: 4 (M+1) 8M 8 bytes = 6 GiB
-    assert "needs about 6 GiB, above the 2 GiB memory limit" in line
+    line = refused(run_cli("campbell", "--speed-range", "50:400:4000", "--engine", str(f),
+                           "-q"), "speed")
+    # 4000 speeds x 5000 orders: the solve's amplitudes 4 N K (16 n + 24) bytes = 7.7 GiB
+    # (n = 5 DOFs) and the trigonometric coefficients 16 N n (M + 1) = 1.5 GiB
+    assert "needs about 9.3 GiB, above the 2 GiB memory limit" in line
+    # one speed of the same engine is small (the exact peak-to-peak works in chunks of
+    # its grid): it runs
+    r = run_cli("response", "--speed", "100", "--engine", str(f))
+    assert r.code == 0, r.err
     monkeypatch.setenv("DCTVIB_MEMORY_LIMIT_GIB", "nonsense")
     refused(run_cli("response", "--speed", "100"), "DCTVIB_MEMORY_LIMIT_GIB")
 
@@ -266,11 +282,13 @@ def test_design_sweep_chunks_to_stay_within_the_limit():
     from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
 
     space = DesignSpace((Dimension.parse("K1=500:50000"),))
-    speeds = np.linspace(50.0, 400.0, 4000)
+    speeds = np.linspace(50.0, 400.0, 20000)
     ref = design_sweep("single", space, 6, speed_range=speeds, seed=3)
-    # one design's range solve: 4 (16 n + 24) K S bytes = 4 * 104 * 2 * 4000 = 3.3 MB;
-    # with a 10 MiB limit the budget (half) holds 1 design a chunk
-    limits.set_memory_limit(10 / 1024)
+    # one design's range: solve 4 (16 n + 24) K S bytes = 4 * 104 * 2 * 20000 = 16.6 MB
+    # and coefficients 16 S n (M + 1) = 16 * 20000 * 5 * 3 = 4.8 MB; once per chunk the
+    # peak-to-peak grid, 32 bytes x 2e6 points = 64 MB. A 200 MiB limit: the budget (half,
+    # less the grid) holds 1 design a chunk
+    limits.set_memory_limit(200 / 1024)
     try:
         small = design_sweep("single", space, 6, speed_range=speeds, seed=3)
     finally:
@@ -284,9 +302,8 @@ LARGE_CASES = [
     ["response", "--speed", "1e-3", "--damper", "alt3"],
     ["sweep", "--vary", "K1=500:50000", "--vary", "K2=1000:9000", "--samples", "100000",
      "--sampling", "grid", "-q"],
-    ["response", "--speed", "100", "--engine", "{engine}"],
-    ["campbell", "--engine", "{engine}", "--speed-range", "50:400:10", "-q"],
-    ["sweep-speed", "--engine", "{engine}", "--speed-range", "50:400:50", "-q"],
+    ["campbell", "--engine", "{engine}", "--speed-range", "50:400:4000", "-q"],
+    ["sweep-speed", "--engine", "{engine}", "--speed-range", "50:400:4000", "-q"],
     ["rattle", "--mesh", "i1:backlash=1e-4", "--speed", "100", "--duration", "1e6"],
 ]
 
@@ -314,3 +331,173 @@ def test_large_cases_refused_under_an_address_space_limit(argv, tmp_path):
     assert proc.returncode == 2, proc.stderr[-2000:]
     assert len(lines) == 1 and MESSAGE.match(lines[0]), proc.stderr[-2000:]
     assert "Traceback" not in proc.stderr
+
+
+# --- bounded work ----------------------------------------------------------------------
+
+def test_work_limit_refuses_with_the_input_and_the_estimate(run_cli, monkeypatch, tmp_path):
+    """5000 commensurate orders (0.5 .. 2500, M = 5000 harmonics) at 1000 speeds: the
+    solves need 1000 x 5000 x (5^3 + 10 5^2) = 1.9e9 operations, the exact peak-to-peak
+    5 x (5e4 + 5000 signals x 300 x 5001) = 3.75e10: refused up front (the memory limit
+    raised so that the work limit is the one tested), naming the speeds and the
+    estimate."""
+    import time
+
+    f = tmp_path / "e.toml"
+    n = 5000
+    f.write_text(f"orders = {[0.5 * (k + 1) for k in range(n)]}\n"
+                 f"amplitudes = {[0.01] * n}\n")
+    monkeypatch.setenv("DCTVIB_MEMORY_LIMIT_GIB", "1000")
+    t0 = time.perf_counter()
+    line = refused(run_cli("campbell", "--engine", str(f), "--speed-range", "50:400:1000",
+                           "-q"), "speed", "1000 operating points (5000 orders, 5 DOFs)")
+    assert time.perf_counter() - t0 < 10.0  # refused up front, not after minutes of work
+    m = re.search(r"needs about ([0-9.e+]+) operations \(about 7 minutes\), above the "
+                  r"work limit of 1e\+10 operations \(DCTVIB_MAX_WORK\)", line)
+    assert m, line
+    assert float(m.group(1)) == pytest.approx(1.9e9 + 3.75e10, rel=0.02)
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["sweep-speed", "--engine", "{e500}", "--speed-range", "50:400:200", "--damper",
+      "alt1", "-q"], "engine"),                                 # HBM with >= 500 harmonics
+    (["sweep", "--vary", "K1=500:50000", "--samples", "10000000", "-q"], "samples"),
+    (["sweep-speed", "--speed-range", "50:400:100000", "--damper", "alt1", "-q"],
+     "n_points"),
+    (["sweep-speed", "--speed-range", "50:400:100000", "-q"], "n_points"),  # linear
+    (["calibrate", "--vary", "K1=1000:10000", "--starts", "10000"], "starts"),
+    (["response", "--speed", "100", "--damper", "alt1", "--engine", "{e5000}"],
+     "engine"),                                 # one HBM solve with >= 5000 harmonics
+])
+def test_abusive_work_refused(run_cli, tmp_path, argv, needle):
+    files = {}
+    for n in (500, 5000):
+        files[f"e{n}"] = f = tmp_path / f"e{n}.toml"
+        f.write_text(f"orders = {[0.5 * (k + 1) for k in range(n)]}\n"
+                     f"amplitudes = {[0.01] * n}\n")
+    line = refused(run_cli(*[a.format(**files) for a in argv]), needle)
+    assert "DCTVIB_MAX_WORK" in line
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["engage", "--samples", "1000000"], "samples"),             # 2e6 engagements: 1e12
+    (["engage-map", "--vary", "speed=100:200:100", "--samples", "1000"], "cells"),
+])
+def test_monte_carlo_work_refused_before_any_engagement(run_cli, argv, needle):
+    """About 5e5 operations an engagement (4 ms measured): a million samples, run on the
+    engine orders and on the mean torque alone, need 1e12 operations; 100 cells of 1000
+    samples 5e10. Refused up front (no engagement computed: the refusal is immediate)."""
+    import time
+
+    t0 = time.perf_counter()
+    line = refused(run_cli(*argv), needle, "DCTVIB_MAX_WORK")
+    assert time.perf_counter() - t0 < 20.0  # far less than the hours of the work itself
+    ops = float(re.search(r"needs about ([0-9.e+]+) operations", line).group(1))
+    assert ops == pytest.approx(1e12 if argv[0] == "engage" else 5e10, rel=0.05)
+
+
+def test_work_limit_from_environment_and_setter(run_cli, monkeypatch):
+    from dctvib import limits
+
+    assert limits.work_limit() == limits.MAX_WORK == 1e10
+    # a default response (one speed: the engine dominates): 2 orders x (5^3 + 10 5^2)
+    # + 5 x (5e4 + 5 x 300 x 3) = 2.7e5 > 1e3
+    monkeypatch.setenv(limits.WORK_ENV_VAR, "1e3")
+    line = refused(run_cli("response", "--speed", "100"), "engine", "DCTVIB_MAX_WORK")
+    assert "above the work limit of 1e+03" in line
+    monkeypatch.setenv(limits.WORK_ENV_VAR, "-3")
+    refused(run_cli("response", "--speed", "100"), "DCTVIB_MAX_WORK")
+    monkeypatch.delenv(limits.WORK_ENV_VAR)
+    limits.set_work_limit(1e5)
+    try:
+        with pytest.raises(limits.InputError):
+            limits.check_work("n", 1, 1e5 * (1 + 1e-12))
+        limits.check_work("n", 1, 1e5)  # at the limit: accepted
+        with pytest.raises(limits.InputError):
+            limits.check_work("n", 1, float("nan"))
+        with pytest.raises(limits.InputError):
+            limits.set_work_limit(True)
+    finally:
+        limits.set_work_limit(None)
+    assert limits.work_limit() == 1e10
+
+
+def test_default_runs_are_far_below_the_work_limit(monkeypatch):
+    """Every estimate made by default commands stays 100 times below the limit: run them
+    with the limit lowered to 1e8 operations (1 % of the default)."""
+    from dctvib.cli.main import main
+
+    monkeypatch.setenv("DCTVIB_MAX_WORK", "1e8")
+    for argv in (["response", "--speed", "100"], ["modal"],
+                 ["campbell", "--speed-range", "50:400:50", "-q"],
+                 ["sweep-speed", "--speed-range", "50:400:20", "-q"],
+                 ["sweep", "--vary", "K1=500:50000", "--samples", "8", "-q"]):
+        assert main(argv + ["--format", "json"] if argv[0] != "modal" else argv) == 0, argv
+
+
+# --- overflow is not a resonance -------------------------------------------------------
+
+def test_exact_undamped_resonance_is_reported_as_a_resonance():
+    """C = 0 and order 2 of inline4 exactly at the first elastic natural frequency: the
+    dynamic stiffness is singular to round-off; the message says resonance."""
+    import dataclasses
+
+    from dctvib import powertrain
+    from dctvib.analysis.modal import undamped_modes
+    from dctvib.analysis.steady_state import steady_state
+    from dctvib.errors import ResonanceError
+
+    s = powertrain("single", grounded=True).system
+    s0 = dataclasses.replace(s, C=np.zeros_like(s.C))
+    f = undamped_modes(s0).frequency_hz
+    for fn in f[f > 0][:3]:
+        with pytest.raises(ResonanceError) as e:
+            steady_state(s0, "inline4", 2 * np.pi * fn / 2.0)
+        assert "undamped resonance" in str(e.value) and "overflow" not in str(e.value)
+
+
+def test_overflow_is_reported_as_overflow_not_resonance():
+    """Matrices scaled by 1e-306 (finite, same modes) and a torque of 1e9 N m: the
+    response (about 1e9 / 1e-302 rad) does not fit in a double. The message says overflow
+    and names the system, not a resonance."""
+    import dataclasses
+
+    from dctvib import powertrain
+    from dctvib.analysis.steady_state import steady_state
+    from dctvib.errors import InputError, ResonanceError
+
+    s = powertrain("single", grounded=True).system
+    tiny = dataclasses.replace(s, K=s.K * 1e-306, J=s.J * 1e-306, C=s.C * 1e-306)
+    with pytest.raises(InputError) as e:
+        steady_state(tiny, "inline4", 100.0, mean_torque=1e9)
+    assert not isinstance(e.value, ResonanceError)
+    assert e.value.field == "system" and "overflow: values too large to represent" in str(
+        e.value) and "resonance)" in str(e.value)  # "... not a resonance)"
+    # the same system at a normal torque is fine: the scaling itself is not the problem
+    r = steady_state(tiny, "inline4", 100.0, mean_torque=1e-9)
+    assert np.isfinite(r.angle_rad).all()
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # inf x 0 on the way, on purpose
+@pytest.mark.parametrize("where, field", [("K", "system"), ("torque", "mean_torque")])
+def test_non_finite_inputs_reported_as_overflow(monkeypatch, where, field):
+    """Inputs that are themselves non-finite when they reach the solve (monkeypatched
+    past the input checks) give the overflow message naming them."""
+    import dataclasses
+
+    from dctvib import powertrain
+    from dctvib.analysis import steady_state as mod
+    from dctvib.errors import InputError, ResonanceError
+
+    s = powertrain("single", grounded=True).system
+    if where == "K":
+        K = s.K.copy()
+        K[0, 0] = np.inf
+        s = dataclasses.replace(s, K=K)
+    else:
+        monkeypatch.setattr(mod, "_check_torques", lambda t, field="mean_torque":
+                            np.asarray(np.inf))
+    with pytest.raises(InputError) as e:
+        mod.steady_state(s, "inline4", 100.0)
+    assert not isinstance(e.value, ResonanceError)
+    assert e.value.field == field and "overflow" in str(e.value)

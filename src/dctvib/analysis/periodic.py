@@ -29,6 +29,9 @@ _CHUNK_ELEMENTS = 2_000_000
 #: Grid points per unit of the highest harmonic number in :func:`trig_peak_to_peak`.
 GRID_PER_HARMONIC = 8
 
+#: Up to this many harmonics :func:`_powers_eval` loops over them, beyond it vectorises.
+_LOOP_HARMONICS = 16
+
 #: Newton iterations at most (flat-topped extremes converge only linearly).
 _MAX_NEWTON = 60
 
@@ -59,22 +62,43 @@ def evaluate(Y: np.ndarray, w: np.ndarray, t: np.ndarray) -> np.ndarray:
 def _powers_eval(a: np.ndarray, theta: np.ndarray):
     """Value, first and second derivative of ``Re sum_m a_m e^{i m theta}``.
 
-    a (c, M+1) complex, theta (c,) -> three arrays (c,).
+    a (c, M+1) complex, theta (c,) -> three arrays (c,). ``z^m`` by repeated
+    multiplication. Up to :data:`_LOOP_HARMONICS` harmonics a loop over them (cheapest for
+    many rows); beyond, a cumulative product along the harmonics and one product per
+    derivative, rows in blocks of at most :data:`_CHUNK_ELEMENTS` / 4 coefficients (no
+    Python loop over hundreds of harmonics). The choice depends on M alone, so each row's
+    arithmetic does not depend on the other rows (batched results equal single ones).
     """
-    M = a.shape[1] - 1
+    c, M1 = a.shape
     z = np.exp(1j * theta)
-    zm = z
-    t = a[:, 1] * z
-    s0 = a[:, 0] + t
-    s1 = t
-    s2 = t.copy()
-    for m in range(2, M + 1):
-        zm = zm * z
-        t = a[:, m] * zm
-        s0 += t
-        s1 = s1 + m * t
-        s2 += (m * m) * t
-    return s0.real, -s1.imag, -s2.real
+    if M1 - 1 <= _LOOP_HARMONICS:
+        zm = z
+        t = a[:, 1] * z
+        s0 = a[:, 0] + t
+        s1 = t
+        s2 = t.copy()
+        for m in range(2, M1):
+            zm = zm * z
+            t = a[:, m] * zm
+            s0 += t
+            s1 = s1 + m * t
+            s2 += (m * m) * t
+        return s0.real, -s1.imag, -s2.real
+    m = np.arange(M1, dtype=float)
+    m2 = m * m
+    v, d1, d2 = np.empty(c), np.empty(c), np.empty(c)
+    step = max(1, _CHUNK_ELEMENTS // (4 * M1))
+    for s in range(0, c, step):
+        rows = slice(s, s + step)
+        zm = np.empty((z[rows].size, M1), dtype=complex)
+        zm[:, 0] = 1.0
+        zm[:, 1:] = z[rows, None]
+        np.cumprod(zm[:, 1:], axis=1, out=zm[:, 1:])
+        t = a[rows] * zm
+        v[rows] = t.sum(axis=1).real
+        d1[rows] = -(t.imag * m).sum(axis=1)  # per-row sums: independent of the batch
+        d2[rows] = -(t.real * m2).sum(axis=1)
+    return v, d1, d2
 
 
 def _newton(a, theta, th0, sign, h, scale):
@@ -150,6 +174,16 @@ def _extremes(a, x, h, scale, bound):
     return best[:c], -best[c:]
 
 
+def _grid(a: np.ndarray, P: int) -> np.ndarray:
+    """``Re sum_{m=0}^{M} a_m e^{i m theta_p}`` at ``theta_p = 2 pi p / P`` (P > 2 M) for
+    the rows of a (c, M+1), by one batched inverse real FFT: shape (c, P)."""
+    c, M1 = a.shape
+    b = np.zeros((c, P // 2 + 1), dtype=complex)
+    b[:, :M1] = a * (0.5 * P)
+    b[:, 0] = a[:, 0].real * P
+    return np.fft.irfft(b, n=P, axis=1)
+
+
 def trig_extremes(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Minimum and maximum of ``x(theta) = Re sum_{m=0}^{M} a_m e^{i m theta}`` over one
     period.
@@ -178,25 +212,42 @@ def trig_extremes(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     from ..limits import check_memory
 
     P = max(16, GRID_PER_HARMONIC * M)
-    # the cosine and sine table (2 (M+1) x P floats) and its temporaries, held at once
-    check_memory("harmonics", M, 4.0 * 8.0 * (M + 1) * P, "the signal (an engine's orders "
+    # one chunk of grid rows (at least one row of P points) and its FFT's temporaries
+    from ..limits import estimate_extremes_grid
+
+    check_memory("harmonics", M, estimate_extremes_grid(N, M), "the signal (an engine's orders "
                  "over their fundamental order) spans too many harmonics for the exact "
                  "peak-to-peak: give fewer or commensurate orders")
-    theta = _TWO_PI * np.arange(P) / P
+    from ..limits import check_work, estimate_extremes_work
+
+    check_work("harmonics", M, estimate_extremes_work(N, M), "the signal spans too many "
+               "harmonics (or too many signals) for the exact peak-to-peak: give fewer")
     h = _TWO_PI / P
     m = np.arange(M + 1)
-    basis = np.concatenate([np.cos(np.outer(m, theta)), -np.sin(np.outer(m, theta))])
     lo_out, hi_out = np.empty(N), np.empty(N)
     step = max(1, _CHUNK_ELEMENTS // P)
     for s in range(0, N, step):  # chunks bound the memory; each chunk is vectorised
         c = af[s:s + step]
-        x = np.concatenate([c.real, c.imag], axis=1) @ basis  # (c, P)
+        x = _grid(c, P)  # (c, P)
         mag = np.abs(c)
         scale = mag.sum(axis=1)
+        flat = mag[:, 1:].max(axis=1) == 0  # a constant: every grid point is an extreme
+        if flat.any():
+            lo_out[s:s + step][flat] = hi_out[s:s + step][flat] = c[flat, 0].real
+            if flat.all():
+                continue
+            keep = ~flat
+            idx = np.arange(s, min(s + step, N))[keep]
+            c, x, mag, scale = c[keep], x[keep], mag[keep], scale[keep]
+        else:
+            idx = None
         bound = 0.5 * (mag * m**2).sum(axis=1) * (0.5 * h) ** 2 * (1 + 1e-9) + (
             1e-15 * scale)
         hi, lo = _extremes(c, x, h, scale, bound)
-        lo_out[s:s + step], hi_out[s:s + step] = lo, np.maximum(hi, lo)
+        if idx is None:
+            lo_out[s:s + step], hi_out[s:s + step] = lo, np.maximum(hi, lo)
+        else:
+            lo_out[idx], hi_out[idx] = lo, np.maximum(hi, lo)
     return lo_out.reshape(batch), hi_out.reshape(batch)
 
 

@@ -23,10 +23,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ExcitationError, ResonanceError
+from ..errors import ExcitationError, InputError, ResonanceError
 from ..excitation import check_torque
 from ..model import AssembledSystem
-from .dynamic_stiffness import AMPLIFICATION_LIMIT, CHUNK_ELEMENTS, solve_chunk
+from .dynamic_stiffness import AMPLIFICATION_LIMIT, CHUNK_ELEMENTS, overflow_cause, solve_chunk
 from .engine_batch import EngineBatch
 from .steady_history import SteadyStateHistory
 from .steady_result import SteadyStateResult
@@ -85,7 +85,9 @@ def _check_torques(torque, field: str = "mean_torque") -> np.ndarray:
 
 def _check_size(eb: EngineBatch, shape, n: int, speed) -> None:
     """Refuse (InputError naming the engine or the speeds) a steady state whose memory
-    (:func:`dctvib.limits.estimate_steady_state`) is above :mod:`dctvib.limits`' limit."""
+    (:func:`dctvib.limits.estimate_steady_state`) or work
+    (:func:`dctvib.limits.estimate_steady_state_work`) is above :mod:`dctvib.limits`'
+    limits."""
     from ..limits import check_memory, estimate_steady_state
 
     Nf = int(np.prod(shape)) if shape else 1
@@ -98,6 +100,24 @@ def _check_size(eb: EngineBatch, shape, n: int, speed) -> None:
                      "commensurate orders")
     check_memory("speed", f"{Nf} operating points ({eb.n_orders} orders, {n} DOFs)", need,
                  "give fewer speeds or designs")
+    from ..limits import check_work, estimate_steady_state_work
+
+    work = estimate_steady_state_work(Nf, eb.n_orders, n, M)  # and the time it takes
+    if estimate_steady_state_work(1, eb.n_orders, n, M) >= 0.5 * work:
+        check_work("engine", ", ".join(e.name for e in eb.engines), work,
+                   f"an engine with {eb.n_orders} orders spanning {M} harmonics of its "
+                   "fundamental order: give fewer or commensurate orders")
+    check_work("speed", f"{Nf} operating points ({eb.n_orders} orders, {n} DOFs)", work,
+               "give fewer speeds or designs")
+
+
+def _overflow_value(cause: str, system: AssembledSystem, speed: float, T0):
+    """The value of the input named by :func:`overflow_cause`, for the message."""
+    if cause == "speed":
+        return speed
+    if cause == "mean_torque":
+        return float(np.max(np.abs(T0)))
+    return f"stiffness matrix norm {float(np.abs(system.K).sum(axis=-2).max()):.3g} N m/rad"
 
 
 def steady_state(system: AssembledSystem, engine, speed, mean_torque=100.0, *,
@@ -146,6 +166,11 @@ def steady_state(system: AssembledSystem, engine, speed, mean_torque=100.0, *,
     from .. import validate
 
     system = validate.system_of(system)  # a Powertrain gives its .system
+    for name in ("K", "J", "C"):  # a system built by hand: inf or NaN would solve to 0
+        if not np.isfinite(getattr(system, name)).all():
+            raise InputError("overflow: values too large to represent (the system's "
+                             f"{name} matrix holds inf or NaN)", field="system",
+                             value=f"{name} not finite")
     eb = EngineBatch.of(engine, engine_index)
     speeds = check_speeds(speed)
     T0 = _check_torques(mean_torque)
@@ -190,6 +215,15 @@ def steady_state(system: AssembledSystem, engine, speed, mean_torque=100.0, *,
             i, k = np.argwhere(flag)[0]
             pos = np.unravel_index(s + i, shape) if shape else ()
             sp, order = float(spd[pos]), float(orders[pos + (k,)])
+            cause = overflow_cause(Kt[..., s + i], Jt[..., s + i], Ct[..., s + i],
+                                   float(wf[s + i, k]), bt[:, s + i] * Ff[s + i, k])
+            if cause is not None:  # the values, not a resonance (overflow_cause)
+                raise InputError(
+                    f"overflow: values too large to represent (the response to engine "
+                    f"order {order:g} at {sp:g} rad/s does not fit in a double; not a "
+                    "resonance): give smaller torques or speeds, or stiffness and inertia "
+                    "values nearer 1",
+                    field=cause, value=_overflow_value(cause, system, sp, T0))
             err = ResonanceError(
                 f"engine order {order:g} at {sp:g} rad/s ({order * sp / _TWO_PI:.6g} Hz) "
                 "sits on an undamped resonance (a natural frequency): the steady-state "

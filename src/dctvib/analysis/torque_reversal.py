@@ -170,11 +170,25 @@ def torque_reversal(pt, engine="inline4", speed=100.0, mean_torque: float = 100.
     system : AssembledSystem, optional
         The system whose oscillation is used (default ``pt.system``).
     """
+    from .. import validate as va
     from ..errors import InputError
+    from ..excitation import check_torque
+    from ..model import AssembledSystem
     from .engine_speeds import engine_for_speeds
     from .steady_state import steady_state
 
-    spd = np.asarray(speed, dtype=float)
+    if not isinstance(getattr(pt, "system", None), AssembledSystem):
+        raise InputError("must be a Powertrain (dctvib.presets.powertrain(...))", field="pt",
+                         value=type(pt).__name__)
+    system = None if system is None else va.system_of(system, "system")
+    mean_torque = check_torque(mean_torque, "mean_torque")
+    try:
+        if np.asarray(speed).dtype.kind not in "iuf":
+            raise TypeError  # a boolean or a text is not a speed
+        spd = np.asarray(speed, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError("must be a number or an array of numbers (rad/s)", field="speed",
+                         value=speed) from None
     if not np.all(spd > 0):
         raise InputError("must be > 0 rad/s", field="speed",
                          value=float(np.min(spd)) if spd.size else speed)

@@ -42,7 +42,14 @@ def _group():
             return super().list_commands(ctx)
 
         def get_command(self, ctx, cmd_name):  # noqa: D102 - click protocol
-            self._load()
+            if not self._loaded and cmd_name not in self.commands:
+                from .commands import load  # only this command's module
+
+                cmd = load(cmd_name)
+                if cmd is not None:
+                    self.add_command(cmd)
+                    return cmd
+                self._load()  # unknown name: the full list for click's suggestion
             return super().get_command(ctx, cmd_name)
 
     @click.group(cls=_LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})

@@ -51,8 +51,11 @@ def plot_ensemble_ranges(ens, ax=None):
     hi = np.array([b[n][1] for n in ens.names])
     u = _unit(ens.values, lo, hi)
     x = np.arange(len(ens.names))
-    for row in u:
-        ax.plot(x, row, color="0.5", alpha=0.08, lw=0.8)
+    from matplotlib.collections import LineCollection
+
+    # one collection for all members: drawn as fast as one line, looks like many
+    ax.add_collection(LineCollection([np.column_stack([x, row]) for row in u],
+                                     colors="0.5", alpha=0.08, linewidths=0.8))
     ax.plot(x, np.median(u, axis=0), "o-", color="tab:blue", label="median")
     ax.set_xticks(x, ens.names, rotation=90)
     ax.set_ylim(-0.02, 1.02)
@@ -101,7 +104,7 @@ def plot_verdict_metrics(verdicts, shipped=None, axes=None):
             u = np.unique(m)
             ax.bar([f"{v:g}" for v in u], [np.sum(m == v) for v in u], color="0.6")
         else:
-            ax.hist(m, bins=30, color="0.6")
+            ax.hist(m, bins=30, color="0.6", histtype="stepfilled")  # one patch, not 30
             if shipped is not None:
                 ax.axvline(shipped[f.key].metric[0], color="tab:red", label="shipped set")
                 ax.legend(fontsize=7)

@@ -17,7 +17,9 @@ def plot_sweep(result, metric: str, axes=None):
     y = result.metrics[metric]
     for ax, sym in zip(axes, syms, strict=True):
         x = result.samples[sym]
-        ax.scatter(x, y, s=2, alpha=0.35)
+        # markers (one cached marker image), not a scatter collection: same dots, faster
+        ax.plot(x, y, linestyle="none", marker="o", markersize=1.6, markeredgewidth=0,
+                alpha=0.35)
         if result.meta.get("scales", {}).get(sym) == "log":
             ax.set_xscale("log")
         if np.min(y) > 0 and np.max(y) / np.min(y) > 10:

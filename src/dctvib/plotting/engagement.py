@@ -114,6 +114,7 @@ def _hist(ax, x, base_value, name, unit, color):
 
     x = np.asarray(x, dtype=float)
     counts, _, _ = ax.hist(x, bins=min(40, max(5, x.size // 10)), color=color, alpha=0.75,
+                           histtype="stepfilled",
                            label="with harmonics")
     top = float(counts.max()) if counts.size else 1.0
     mean, p95 = float(np.mean(x)), float(np.percentile(x, 95))

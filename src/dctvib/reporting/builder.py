@@ -167,7 +167,7 @@ def _alive(pid: int) -> bool:
 def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-table1-fit",
                  sections: Sequence[SectionBuilder] | None = None,
                  progress: Callable[[str], None] | None = None,
-                 force: bool = False) -> ReportResult:
+                 force: bool = False, workers: int = 1) -> ReportResult:
     """Build the report into ``out`` (a folder): ``index.html`` plus CSV and PNG files.
 
     Parameters
@@ -179,9 +179,17 @@ def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-ta
     sections : sequence of callables, optional
         Section builders; default :data:`dctvib.reporting.sections.SECTIONS`.
     progress : callable, optional
-        Called with each section title as it starts.
+        Called with each section title: as it starts (one process) or as it finishes
+        (several).
     force : bool
         Replace ``out`` even if it holds files that are not a dctvib report.
+    workers : int
+        Processes building the sections (:mod:`.parallel`; ``dctvib reproduce`` uses
+        :func:`~dctvib.reporting.parallel.default_workers`, the usable cores, at most 2).
+        The report is the same for any number. With more than 1, a script calling this
+        must guard its own code with ``if __name__ == "__main__":`` (the workers are
+        started by ``spawn`` and import the script), and ``sections`` must be module-level
+        functions.
 
     Raises
     ------
@@ -191,12 +199,14 @@ def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-ta
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
+    from ..validate import integer
+    from .parallel import run_parallel, write_section
     from .sections import SECTIONS
 
     out = Path(out)
     check_output_folder(out, force)
+    workers = integer(workers, "workers", low=1, high=64)
     parent = out.parent if str(out.parent) else Path(".")
     _clean_leftovers(out, parent)
     builders = list(SECTIONS if sections is None else sections)
@@ -206,18 +216,16 @@ def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-ta
     try:
         done: list[Section] = []
         files: list[str] = ["index.html"]
-        for build in builders:
-            if progress:
-                progress(getattr(build, "title", build.__name__))
-            sec = build(ctx)
-            for t in sec.tables:
-                t.frame.to_csv(tmp / f"{t.name}.csv", index=False)
-                files.append(f"{t.name}.csv")
-            for f in sec.figures:
-                f.figure.savefig(tmp / f"{f.name}.png", dpi=110, bbox_inches="tight")
-                plt.close(f.figure)
-                files.append(f"{f.name}.png")
-            done.append(sec)
+        if workers > 1 and len(builders) > 1:
+            done, written = run_parallel(builders, params, tmp, workers, progress)
+            files.extend(written)
+        else:
+            for build in builders:
+                if progress:
+                    progress(getattr(build, "title", build.__name__))
+                sec, written = write_section(build(ctx), tmp)
+                done.append(sec)
+                files.extend(written)
         (tmp / "index.html").write_text(_render(done, params), encoding="utf-8")
         umask = os.umask(0)
         os.umask(umask)

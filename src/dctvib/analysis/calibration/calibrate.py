@@ -203,6 +203,10 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
     starts = integer(starts, "starts", low=1, high=10_000)
     tset = load_targets(targets, model if isinstance(model, str) else "single")
     space = ParameterSpace.of(vary)
+    from ...limits import check_work, estimate_calibration_work
+
+    check_work("starts", starts, estimate_calibration_work(starts, len(space.names)),
+               "give fewer starts")
     problem = make_problem(model, space, tset, params=params, gear=gear, grounded=grounded,
                            fixed=fixed, base=base)
     z0 = space.starts(int(starts), problem.base, seed)

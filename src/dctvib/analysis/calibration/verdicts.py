@@ -151,8 +151,14 @@ def study_p2p(members: Mapping[str, Mapping[str, np.ndarray]], params: str =
     ``members[model]`` maps parameter names to arrays (N,) (the sets); parameters not
     given keep the values of ``params``.
     """
+    from ...errors import ParameterError
+
     op = operating_point()
     ps = load_parameter_set(params)
+    missing = [f"gear{g}" for g in GEARS if f"gear{g}" not in ps.gear_ratios]
+    if missing:
+        raise ParameterError(f"missing gear ratio in set {ps.name!r} (Fig. 9 needs gears "
+                             f"{GEARS[0]}-{GEARS[-1]})", field=missing[0], value=None)
     ratios = np.array([ps.gear_ratios[f"gear{g}"].value for g in GEARS])
     K1 = np.array(op["K1_values_n_m_per_rad"], float)
     C1 = np.array(op["C1_values_n_m_s_per_rad"], float)

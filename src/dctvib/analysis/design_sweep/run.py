@@ -184,13 +184,26 @@ def _bounded_chunk(space: DesignSpace, n_samples, sampling, chunk_size: int,
             if Sampling(sampling) is Sampling.GRID and d > 1 else n_samples)
     check_memory("samples", what, estimate_designs(n_designs, d + 40),
                  "give fewer samples")
-    if not spec.speed_range_rad_s:
-        return chunk_size
+    from ...limits import check_work, estimate_design_sweep_work
+    from ..engine_batch import EngineBatch
+
     n = powertrain(spec.model, spec.params, spec.gear, True).system.n
     S = len(spec.speed_range_rad_s)
-    per_design = estimate_steady_state(S, len(spec.engine.harmonics), n, 0)
-    budget = 0.5 * memory_limit_bytes()
-    check_memory("speed_range", f"{S} speeds", 2.0 * per_design,
+    eb = EngineBatch.of(spec.engine, None)
+    M = max(int(round(max(e.orders) / e.fundamental_order())) for e in eb.engines)
+    check_work("samples", what, estimate_design_sweep_work(n_designs, 1 + S, eb.n_orders,
+                                                           n, M),
+               "give fewer samples" + (" or speeds" if S else ""))
+    if not spec.speed_range_rad_s:
+        return chunk_size
+    from ...limits import estimate_extremes_grid
+
+    # per design: its solves and trigonometric coefficients; once per chunk: the largest
+    # chunk of the peak-to-peak grid
+    per_design = estimate_steady_state(S, eb.n_orders, n, M) - estimate_extremes_grid(S * n, M)
+    fixed = estimate_extremes_grid(float("inf"), M)
+    budget = 0.5 * memory_limit_bytes() - fixed
+    check_memory("speed_range", f"{S} speeds", 2.0 * (per_design + fixed),
                  "give fewer speeds")
     return int(max(1, min(chunk_size, budget // per_design)))
 

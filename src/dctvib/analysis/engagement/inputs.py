@@ -314,7 +314,10 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         from ...presets.dampers import DAMPER_COUPLING, damper_system
         from ...presets.dampers import damper as make_damper
 
-        dmp = make_damper(damper, float(pt.parameters["K1"]))
+        try:
+            dmp = make_damper(damper, float(pt.parameters["K1"]))
+        except InputError as exc:  # name this function's argument, not the CLI option
+            raise InputError(exc.message, field="damper", value=damper) from None
         s = damper_system(pt, dmp)
         law = None if dmp.is_linear else s.laws[s.coupling_index(DAMPER_COUPLING)]
         dofs = s.dofs

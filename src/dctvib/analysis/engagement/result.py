@@ -108,6 +108,8 @@ class MonteCarloResult:
     info: dict
     seed: int | None = None
     baseline: dict | None = field(default=None)
+    #: The same samples on the mean engine torque alone (columns as ``samples``), if run.
+    baseline_samples: pd.DataFrame | None = field(default=None)
 
     def to_dataframe(self) -> pd.DataFrame:
         """The samples."""

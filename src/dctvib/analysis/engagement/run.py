@@ -118,11 +118,9 @@ def engagement(model: str = "single", gear: int = 4, engine: Any = "inline4",
         If the engagement does not finish within the set's ``criteria_time_limit``
         (says where it got) or the integration fails.
     """
+    _check_engagement_args(gear, compare, sample_interval, setup, options)
     if setup is None:
         setup = prepare(model, gear, engine, speed, torque, **options)
-    if sample_interval is not None and not (isinstance(sample_interval, float | int)
-                                            and sample_interval > 0):
-        raise InputError("must be > 0 s", field="sample_interval", value=sample_interval)
     status, sm, t, Y, D, log_ph, log_t, _y = run_one(setup, sample_interval)
     _check_status(status, sm[S["t_end"]], log_ph, limit=float(setup.pr[25]))
     summary = _scalar_summary(sm, setup)
@@ -181,6 +179,42 @@ def engagement(model: str = "single", gear: int = 4, engine: Any = "inline4",
                             dict(setup.synchronizer.values), baseline)
 
 
+def _check_engagement_args(gear, compare, sample_interval, setup, options) -> None:
+    """The argument checks of :func:`engagement` (InputError naming the argument)."""
+    import inspect
+
+    from ... import validate as va
+    from .inputs import ActuatorForce
+
+    va.flag(compare, "compare")
+    va.positive(sample_interval, "sample_interval", optional=True, unit="s")
+    if setup is not None:
+        if not isinstance(setup, EngagementSetup):
+            raise InputError("must be an EngagementSetup (from prepare(...))",
+                             field="setup", value=type(setup).__name__)
+        return
+    known = set(inspect.signature(prepare).parameters)
+    for name in options:
+        if name not in known:
+            raise InputError(f"unknown option (known: {', '.join(sorted(known))})",
+                             field=name, value=options[name])
+    va.integer(gear, "gear", low=1, high=6)
+    va.integer(options.get("target_gear"), "target_gear", low=1, high=6, optional=True)
+    for name in ("harmonics", "drag"):
+        if name in options:
+            va.flag(options[name], name)
+    for name in ("crank_angle", "dog_offset", "open_shaft_speed"):
+        va.number(options.get(name), name, optional=True)
+    for name in ("overrides", "sync_overrides"):
+        if options.get(name) is not None and not isinstance(options[name], Mapping):
+            raise InputError("must be a mapping of names to values", field=name,
+                             value=options[name])
+    act = options.get("actuator")
+    if act is not None and not isinstance(act, ActuatorForce):
+        raise InputError("must be an ActuatorForce", field="actuator",
+                         value=type(act).__name__)
+
+
 _COMPARED = ("sync_time_s", "sync_friction_work_j", "friction_work_j", "min_lock_ratio",
              "premature_unblock", "clash", "dog_contact_slip_rad_s", "second_bump_force_n",
              "peak_specific_friction_power_w_mm2", "complete_time_s")
@@ -233,13 +267,19 @@ def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
     seed = check_seed(seed)
     if setup is None:
         setup = prepare(**options)
+    from ...limits import check_work, estimate_engagements_work
+    from ...validate import integer
+
+    integer(samples, "samples", low=1, high=1_000_000)
+    check_work("samples", samples, estimate_engagements_work(samples * (1 + bool(compare))),
+               "give fewer samples")
     theta, psi = _samples(setup, samples, seed)
     stats, table = _mc_stats(setup, theta, psi)
-    baseline = None
+    baseline = base_table = None
     if compare and setup.info["harmonics"]:
         base = _without_harmonics(setup)
-        baseline, _ = _mc_stats(base, theta, psi)
-    return MonteCarloResult(table, stats, dict(setup.info), seed, baseline)
+        baseline, base_table = _mc_stats(base, theta, psi)
+    return MonteCarloResult(table, stats, dict(setup.info), seed, baseline, base_table)
 
 
 def _mc_stats(setup, theta, psi):
@@ -261,17 +301,25 @@ def _mc_stats(setup, theta, psi):
                                                "specific_sync_friction_work_j_mm2")}})
     # the cone's work over the whole engagement (re-slip after synchronization included)
     table["friction_work_j"] = SM[:, S["w_cone_total"]]
-    stats = {
-        "samples": int(len(setups)),
-        "premature_unblock_probability": float(np.mean(d["premature_unblock"])),
-        "clash_probability": float(np.mean(d["clash"])),
-        "sync_time_s": _mp(d["sync_time_s"]),
-        "friction_work_j": _mp(table["friction_work_j"].to_numpy()),
-        "dog_contact_slip_rad_s": _mp(np.abs(d["dog_contact_slip_rad_s"])),
-        "min_lock_ratio": float(np.nanmin(d["min_lock_ratio"])),
-        "second_bump_force_n": _mp(d["second_bump_force_n"]),
+    return statistics(table), table
+
+
+def statistics(samples: pd.DataFrame) -> dict:
+    """Monte Carlo statistics of a table of engagements (the ``samples`` of a
+    :class:`MonteCarloResult`): probabilities of premature unblocking and clash, mean and
+    95th percentile of synchronization time (s), cone friction work (J), dog-contact slip
+    magnitude (rad/s) and second-bump force (N), and the smallest lock ratio."""
+    col = {k: samples[k].to_numpy() for k in samples.columns}
+    return {
+        "samples": int(len(samples)),
+        "premature_unblock_probability": float(np.mean(col["premature_unblock"])),
+        "clash_probability": float(np.mean(col["clash"])),
+        "sync_time_s": _mp(col["sync_time_s"]),
+        "friction_work_j": _mp(col["friction_work_j"]),
+        "dog_contact_slip_rad_s": _mp(np.abs(col["dog_contact_slip_rad_s"])),
+        "min_lock_ratio": float(np.nanmin(col["min_lock_ratio"])),
+        "second_bump_force_n": _mp(col["second_bump_force_n"]),
     }
-    return stats, table
 
 
 def _mp(x):
@@ -305,16 +353,25 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
         One row per cell with ``premature_unblock_probability``, ``clash_probability``,
         ``sync_time_mean_s``, ``sync_time_p95_s``, ``friction_work_mean_j``, ...
     """
-    from ...validate import integer
+    from ...validate import flag, integer
     from ...validate import seed as check_seed
 
     seed = check_seed(seed)
     samples = integer(samples, "samples", low=1, high=1_000_000)
-    if not grid:
-        raise InputError("give at least one coordinate to vary", field="grid", value=grid)
+    flag(progress, "progress")
+    if scheduler is not None and not isinstance(scheduler, str):
+        raise InputError("must be 'local' or a scheduler address (tcp://HOST:PORT)",
+                         field="scheduler", value=scheduler)
+    if not isinstance(grid, Mapping) or not grid:
+        raise InputError("give a mapping of at least one coordinate to its values",
+                         field="grid", value=grid)
     keys = list(grid)
     for k in keys:
         _check_coord(k)
+        v = grid[k]  # a list, tuple, range, array or Series of values
+        if isinstance(v, str | bytes | Mapping) or not (hasattr(v, "__len__")
+                                                         and hasattr(v, "__iter__")):
+            raise InputError("must be a sequence of values", field=k, value=v)
         if len(grid[k]) == 0:
             raise InputError("needs at least one value", field=k, value=list(grid[k]))
     for k in fixed:
@@ -324,6 +381,11 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
     if len(cells) * samples > 5_000_000:
         raise InputError("more than 5 000 000 engagements; reduce the grid or samples",
                          field="samples", value=samples)
+    from ...limits import check_work, estimate_engagements_work
+
+    check_work("samples", f"{samples} x {len(cells)} cells",
+               estimate_engagements_work(len(cells) * samples),
+               "give fewer samples or cells")
     jobs = [(dict(fixed, **c), samples, seed) for c in cells]
     if scheduler:
         from ...cluster import client_for

@@ -16,6 +16,7 @@ change of stability at a fold marks where a speed sweep jumps to another branch.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -223,6 +224,18 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
     # a slider-crank engine's orders change with speed: its forcing is followed too
     sf = speed_forcing(engine, eng, mean_torque, g, include_mean)
     forcing = sf.at(lo)
+    from ...limits import check_work, estimate_extremes_work, estimate_hbm_work
+
+    H0 = max(int(harmonics or 0), max(forcing))
+    if not ns.m:  # the work, before it starts: the linear curve, speed by speed (~3e5 each)
+        check_work("n_points", n_points, n_points * (3e5 + estimate_extremes_work(
+            system.n, H0)), f"the linear response at {n_points} speeds: give fewer speeds")
+    else:  # the harmonic balance (dctvib.limits; H at least the forcing's)
+        big = estimate_hbm_work(2, H0, ns.m) > 10 * estimate_hbm_work(2, 1, ns.m)
+        check_work("engine" if big else "n_points", eng.name if big else n_points,
+                   estimate_hbm_work(n_points, H0, ns.m),
+                   f"the harmonic balance with {H0} or more harmonics over {n_points} "
+                   "speeds: give fewer speeds or commensurate engine orders")
     lin_sys = linear_system if linear_system is not None else system
     grid = np.linspace(lo, hi, max(int(n_points), 2))
     lin_q, lin_a = linear_speed_curve(lin_sys, eng, mean_torque, grid, input_name,
@@ -269,10 +282,14 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
                                             omega_derivative=need_jac)
         return lp, Phi, dPhi, None if dw is None else dw * g, R
 
-    def tangent(dPhi, dOm, prev):
+    def tangent(dPhi, dOm, prev, lu=None):
+        """Unit tangent; ``lu``: the factors of the bordered matrix ``[A; prev]`` when
+        the corrector already has them (its Jacobian and ``prev``)."""
         A = np.concatenate([dPhi * u_s, (dOm * p_s)[:, None]], axis=1)  # scaled columns
         if prev is None:  # null vector with dp = 1
             t = np.append(np.linalg.solve(A[:, :M], -A[:, M]), 1.0)
+        elif lu is not None:
+            t = _lu_solve(lu, np.append(np.zeros(M), 1.0))
         else:  # bordered system, regular at folds
             t = np.linalg.solve(np.vstack([A, prev]), np.append(np.zeros(M), 1.0))
         t /= np.linalg.norm(t)
@@ -296,28 +313,36 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
             yp = y + ds * t
             z = yp.copy()
             ok = False
-            for it in range(12):
+            lu = None
+            res_prev = np.inf
+            for it in range(_CORRECTOR_ITERATIONS):
                 U = z[:-1].reshape(sol.U.shape) * u_s
                 sp = z[-1] * p_s
                 if sp <= 0:
                     break
-                lp, Phi, dPhi, dOm, R = full(U, sp)
+                # chord corrector: the Jacobian at the predicted point, factored once
+                lp, Phi, dPhi_k, dOm_k, R = full(U, sp, need_jac=lu is None)
                 res = np.abs(Phi).max() / max(np.abs(U).max(), 1e-300)
                 if res <= rtol and it > 0:
                     ok = True
                     break
-                A = np.zeros((M + 1, M + 1))
-                A[:M, :M] = dPhi * u_s
-                A[:M, M] = dOm * p_s
-                A[M] = t
+                if not np.isfinite(res) or (it >= 2 and res > 2.0 * res_prev):
+                    break  # diverging (a chord iteration contracts): a shorter step
+                res_prev = res
+                if lu is None:
+                    dPhi, dOm = dPhi_k, dOm_k
+                    A = np.zeros((M + 1, M + 1))
+                    A[:M, :M] = dPhi * u_s
+                    A[:M, M] = dOm * p_s
+                    A[M] = t
+                    lu = _factor(A)
+                    if lu is None:
+                        break
                 rhs = -np.append(Phi, t @ (z - yp))
-                try:
-                    z = z + np.linalg.solve(A, rhs)
-                except np.linalg.LinAlgError:
-                    break
+                z = z + _lu_solve(lu, rhs)
             if ok:
                 accepted = True
-                t_new = tangent(dPhi, dOm, t)
+                t_new = tangent(dPhi, dOm, t, lu)
                 y, t = z, t_new
                 points.append((sp, Solution(U, R, lp, H, float(res), it)))
                 report(sp, f"H = {H}")
@@ -327,7 +352,7 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
                     t = np.append(t[:-1] * u_s / amp, t[-1])
                     t /= np.linalg.norm(t)
                     u_s = amp
-                ds = min(ds * (1.6 if it <= 3 else 1.0 if it <= 6 else 0.6), ds_max,
+                ds = min(ds * (1.6 if it <= 5 else 1.0 if it <= 9 else 0.6), ds_max,
                          dp_max / max(abs(t[-1]), 1e-12))
             else:
                 ds *= 0.5
@@ -370,12 +395,11 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
     mods = np.zeros(P)
     XS = np.empty((P, n, H + 1), complex)
     SS = np.empty((P, ns.m, H + 1), complex)
-    for j, (sp, s) in enumerate(points):
+    for j, (_, s) in enumerate(points):
         XS[j] = physical_harmonics(ns, s)
         SS[j] = to_complex(s.U)
-        if stability:
-            mu = floquet_multipliers(ns, g * sp, SS[j])
-            mods[j] = np.abs(mu).max()
+    if stability:  # independent per point: spread over threads (numpy releases the GIL)
+        mods[:] = _max_multipliers(ns, g * speeds, SS)
     wh = np.arange(H + 1) * (g * speeds)[:, None, None]  # (P, 1, H+1) rad/s
     q = peak_to_peak(XS)  # every point at once
     v = peak_to_peak(1j * wh * XS)
@@ -393,6 +417,56 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
         meta=dict(system.meta, engine=eng.name, mean_torque_nm=float(mean_torque),
                   include_mean=include_mean, subharmonic=int(subharmonic),
                   harmonic_check_change=check))
+
+
+def _max_multipliers(ns, omegas: np.ndarray, SS: np.ndarray) -> np.ndarray:
+    """Largest Floquet multiplier modulus at every point (base frequencies ``omegas``
+    rad/s, twist harmonics ``SS``), the points shared among up to two threads (one when
+    ``OMP_NUM_THREADS=1``, as in the report's worker processes)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def one(j):
+        return float(np.abs(floquet_multipliers(ns, float(omegas[j]), SS[j])).max())
+
+    try:  # the cores this process may use; one if the user (or the report) set one thread
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        cores = os.cpu_count() or 1
+    if os.environ.get("OMP_NUM_THREADS") == "1":
+        cores = 1
+    workers = min(2, cores, len(omegas))
+    if workers <= 1:
+        return np.array([one(j) for j in range(len(omegas))])
+    with ThreadPoolExecutor(workers) as pool:
+        return np.array(list(pool.map(one, range(len(omegas)))))
+
+
+#: Corrector iterations at most per continuation step (chord: linear convergence).
+_CORRECTOR_ITERATIONS = 16
+
+
+def _factor(A: np.ndarray):
+    """LU factors of the bordered corrector matrix, or None if it is singular."""
+    import warnings
+
+    import scipy.linalg
+
+    try:
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # LinAlgWarning for a zero pivot: checked below
+            lu = scipy.linalg.lu_factor(A, check_finite=False)
+    except (ValueError, np.linalg.LinAlgError):
+        return None
+    # singular as numpy.linalg.solve would say (an exact zero pivot), or not finite
+    if not np.all(np.isfinite(lu[0])) or np.any(np.diag(lu[0]) == 0):
+        return None
+    return lu
+
+
+def _lu_solve(lu, rhs: np.ndarray) -> np.ndarray:
+    import scipy.linalg
+
+    return scipy.linalg.lu_solve(lu, rhs, check_finite=False)
 
 
 def _linear_result(ns, eng, mean_torque, grid, g, sf, lin_q, lin_a, system,

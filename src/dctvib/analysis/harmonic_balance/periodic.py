@@ -120,6 +120,14 @@ def periodic_response(system, engine, mean_torque: float, speed: float, *,
     include_mean = resolve_include_mean(system, include_mean)
     ns = nonlinear_system(system, input_name)
     omega, forcing = forcing_for(eng, mean_torque, speed, subharmonic, include_mean)
+    if ns.m and method is not Method.TIME:  # the work, before it starts (dctvib.limits)
+        from ...limits import check_work, estimate_hbm_work
+
+        check_work("engine", eng.name, estimate_hbm_work(1, max(int(harmonics or 0),
+                                                                max(forcing, default=1)),
+                                                         ns.m),
+                   "the harmonic balance needs at least the engine's highest harmonic: "
+                   "give fewer or commensurate orders (or method='time')")
     meta = dict(system.meta, engine=eng.name, mean_torque_nm=mean_torque,
                 include_mean=include_mean)
     if method is Method.TIME:

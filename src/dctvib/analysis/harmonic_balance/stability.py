@@ -65,27 +65,64 @@ def monodromy(ns, omega: float, twist_h: np.ndarray, n_steps: int | None = None
     A[:, :n, n:] = ws * np.eye(n)
     A[:, n:, :n] = -(Jinv @ Kt) / ws
     A[:, n:, n:] = -Jinv @ Ct
-    steps = batched_expm(A * (T / n_steps))
-    # ordered product steps[M-1] @ ... @ steps[0], by pairwise reduction
-    while steps.shape[0] > 1:  # n_steps is a power of two
+    A *= T / n_steps
+    norm = float(np.max(np.abs(A).sum(axis=-2)))
+    # ordered product steps[M-1] @ ... @ steps[0] by pairwise reduction, in chunks of
+    # _CHUNK consecutive steps that stay in the processor's cache (the same pairs as one
+    # reduction of all steps: n_steps and _CHUNK are powers of two)
+    parts = []
+    for c in range(0, n_steps, _CHUNK):
+        steps = batched_expm(A[c:c + _CHUNK], norm=norm)
+        while steps.shape[0] > 1:
+            steps = steps[1::2] @ steps[0::2]
+        parts.append(steps[0])
+    steps = np.array(parts)
+    while steps.shape[0] > 1:
         steps = steps[1::2] @ steps[0::2]
     return steps[0]
 
 
-def batched_expm(B: np.ndarray, order: int = 12) -> np.ndarray:
-    """Matrix exponentials of a stack (..., k, k): Taylor series (up to degree ``order``,
-    stopped once the terms fall below 1e-17) with scaling and squaring so that the
-    scaled 1-norm is <= 1/4."""
-    norm = float(np.max(np.abs(B).sum(axis=-2))) if B.size else 0.0
+#: Sub-steps per chunk of :func:`monodromy` (a power of two; 256 x 16 x 16 floats is
+#: 512 KiB for the 8-DOF presets).
+_CHUNK = 256
+
+
+def batched_expm(B: np.ndarray, order: int = 12, norm: float | None = None) -> np.ndarray:
+    """Matrix exponentials of a stack (..., k, k): the Taylor polynomial of the smallest
+    degree ``d <= order`` whose next term falls below 1e-17 (from the largest 1-norm, or
+    ``norm`` if given: a bound for a larger stack this is part of), with scaling and
+    squaring so that the scaled 1-norm is <= 1/4; the polynomial is evaluated by
+    Paterson-Stockmeyer (about ``2 sqrt(d)`` matrix products instead of ``d``)."""
+    if norm is None:
+        norm = float(np.max(np.abs(B).sum(axis=-2))) if B.size else 0.0
     sq = max(0, int(np.ceil(np.log2(norm / 0.25)))) if norm > 0.25 else 0
     Bs = B / (2.0 ** sq)
-    term = np.broadcast_to(np.eye(B.shape[-1]), B.shape).copy()
-    out = term.copy()
+    ns = norm / 2.0 ** sq
+    d = order
     for j in range(1, order + 1):
-        term = term @ Bs / j
-        out += term
-        if (norm / 2.0 ** sq) ** (j + 1) < 1e-17 * _fact(j + 1):
+        if ns ** (j + 1) < 1e-17 * _fact(j + 1):
+            d = j
             break
+    coef = [1.0 / _fact(j) for j in range(d + 1)]
+    s = max(1, int(np.ceil(np.sqrt(d))))
+    powers = [None, Bs]  # B^1 .. B^s (B^0 = I is added on the diagonal)
+    for _ in range(2, s + 1):
+        powers.append(powers[-1] @ Bs)
+    diag = np.arange(B.shape[-1])
+
+    def block(i):  # sum_j c_{i s + j} B^j for j < s (the last block: up to degree d)
+        top = d - i * s + 1 if i * s + s > d else s
+        out = np.zeros(B.shape) if top == 1 else coef[i * s + 1] * powers[1]
+        for j in range(2, top):
+            out += coef[i * s + j] * powers[j]
+        out[..., diag, diag] += coef[i * s]
+        return out
+
+    r = d // s  # blocks 0..r; the last holds the degrees r s .. d (at most s of them)
+    out = block(r)
+    for i in range(r - 1, -1, -1):
+        out = out @ powers[s]
+        out += block(i)
     for _ in range(sq):
         out = out @ out
     return out

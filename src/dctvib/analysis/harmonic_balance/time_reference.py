@@ -24,7 +24,6 @@ harmonic balance.
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ...errors import ConvergenceError, SolverError
 from .condensation import NonlinearSystem, linear_part
@@ -72,6 +71,8 @@ def equation_of_motion(ns: NonlinearSystem, forcing: dict[int, complex], omega: 
 
 
 def _integrate(fun, y0, t0, T, rtol, atol, t_eval=None):
+    from scipy.integrate import solve_ivp  # on first use: a second of imports
+
     sol = solve_ivp(fun, (t0, t0 + T), y0, method="DOP853", rtol=rtol, atol=atol,
                     t_eval=t_eval)
     if not sol.success:

@@ -12,7 +12,6 @@ impact twist rates and the rattle index (impact energy per second,
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -94,11 +93,22 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
     sample_interval : float, optional
         Sampling of the time series, s (default: 2000 samples).
     """
-    if not (isinstance(duration, int | float) and math.isfinite(duration) and duration > 0):
-        raise InputError("must be finite and > 0 s", field="duration", value=duration)
-    for name, v in (("rtol", rtol), ("atol", atol)):
-        if not (isinstance(v, int | float) and 0 < v < 1):
-            raise InputError("must be in (0, 1)", field=name, value=v)
+    from ... import validate as va
+    from ...limits import check_steps
+
+    system = va.system_of(system)
+    duration = va.positive(duration, "duration", unit="s")
+    rtol = va.number(rtol, "rtol", low=0.0, low_open=True, high=0.5)
+    atol = va.number(atol, "atol", low=0.0, low_open=True, high=0.5)
+    speed = va.non_negative(speed, "speed", optional=True, unit="rad/s")
+    sample_interval = va.positive(sample_interval, "sample_interval", optional=True,
+                                  unit="s")
+    max_steps = va.integer(max_steps, "max_steps", low=1)
+    check_steps("max_steps", max_steps, max_steps, "give fewer steps")
+    max_impacts = va.integer(max_impacts, "max_impacts", low=1, high=100_000_000)
+    if isinstance(loads, str | bytes) or not isinstance(loads, Sequence):
+        raise InputError("must be a sequence of loads (engine, road load, torques)",
+                         field="loads", value=type(loads).__name__)
     if system.batch_shape:
         raise InputError("one parameter variant at a time", field="batch",
                          value=system.batch_shape)

@@ -1,24 +1,49 @@
-"""The subcommands of ``dctvib``; each module holds one command."""
+"""The subcommands of ``dctvib``; each module holds one command.
 
-from .calibrate import calibrate_cmd
-from .campbell import campbell
-from .engage import engage, engage_map
-from .engine import engine_cmd
-from .modal import modal
-from .models import models
-from .params import params_cmd
-from .rattle import rattle_cmd
-from .rattle_study import rattle_study_cmd
-from .reproduce import reproduce
-from .response import response
-from .simulate import simulate_cmd
-from .sweep import sweep
-from .sweep_speed import sweep_speed
+A command's module is imported only when that command runs (:func:`load`), so that
+``dctvib sweep-speed`` does not pay for the imports of ``calibrate`` (scipy.optimize) or
+``reproduce`` (the whole report). ``COMMANDS`` (every command, in the order of the help)
+imports them all.
+"""
 
-COMMANDS = [models, modal, response, campbell, reproduce, simulate_cmd, sweep, sweep_speed,
-            engage, engage_map, calibrate_cmd, rattle_cmd]
-COMMANDS.append(engine_cmd)  # issue 13: dctvib engine
-COMMANDS.append(params_cmd)  # issue 12: dctvib params export
-COMMANDS.append(rattle_study_cmd)  # issue 10: rattle over engine speed
+from __future__ import annotations
 
-__all__ = ["COMMANDS"]
+import importlib
+
+#: Command name -> (module in this package, attribute), in the order of the help.
+REGISTRY = {
+    "models": ("models", "models"),
+    "modal": ("modal", "modal"),
+    "response": ("response", "response"),
+    "campbell": ("campbell", "campbell"),
+    "reproduce": ("reproduce", "reproduce"),
+    "simulate": ("simulate", "simulate_cmd"),
+    "sweep": ("sweep", "sweep"),
+    "sweep-speed": ("sweep_speed", "sweep_speed"),
+    "engage": ("engage", "engage"),
+    "engage-map": ("engage", "engage_map"),
+    "calibrate": ("calibrate", "calibrate_cmd"),
+    "rattle": ("rattle", "rattle_cmd"),
+    "engine": ("engine", "engine_cmd"),  # issue 13
+    "params": ("params", "params_cmd"),  # issue 12
+    "rattle-study": ("rattle_study", "rattle_study_cmd"),  # issue 10
+}
+
+
+def load(name: str):
+    """The click command called ``name``, importing only its module; None if there is no
+    such command."""
+    entry = REGISTRY.get(name)
+    if entry is None:
+        return None
+    module, attr = entry
+    return getattr(importlib.import_module(f"{__name__}.{module}"), attr)
+
+
+def __getattr__(name: str):
+    if name == "COMMANDS":
+        return [load(n) for n in REGISTRY]
+    raise AttributeError(name)
+
+
+__all__ = ["COMMANDS", "REGISTRY", "load"]

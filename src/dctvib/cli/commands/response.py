@@ -116,17 +116,17 @@ def response_payload(pt, eng, result, history, method: str = "linear") -> dict:
                "torque_amplitude_nm": float(result.torque_amplitude_nm[k])}
               for k in range(result.n_orders) if mask[k]]
     dofs = {}
+    X, V, A = result.angle_rad, result.velocity_rad_s, result.acceleration_rad_s2  # once
     for j, d in enumerate(result.dofs):
         per = []
         for k in range(result.n_orders):
             if not mask[k]:
                 continue
             per.append({"order": float(result.orders[k]),
-                        "angle_amplitude_rad": float(abs(result.angle_rad[k, j])),
-                        "velocity_amplitude_rad_s": float(abs(result.velocity_rad_s[k, j])),
-                        "acceleration_amplitude_rad_s2":
-                            float(abs(result.acceleration_rad_s2[k, j])),
-                        "angle_phase_rad": float(_phase(result.angle_rad[k, j]))})
+                        "angle_amplitude_rad": float(abs(X[k, j])),
+                        "velocity_amplitude_rad_s": float(abs(V[k, j])),
+                        "acceleration_amplitude_rad_s2": float(abs(A[k, j])),
+                        "angle_phase_rad": float(_phase(X[k, j]))})
         dofs[d] = {"element": result.labels[j],
                    "angle_p2p_rad": float(result.angle_p2p_rad[j]),
                    "velocity_p2p_rad_s": float(result.velocity_p2p_rad_s[j]),

@@ -16,11 +16,17 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...analysis.engagement import (
-    EngagementMap,
-    engagement,
-    monte_carlo,
-    prepare,
+from ...analysis.engagement import EngagementMap, engagement
+from ...analysis.engagement.study import (
+    ENGINES,
+    MODELS,
+    SAMPLES,
+    SEED,
+    SWEEP_ENGINE,
+    SWEEP_GEARS,
+    SWEEP_SAMPLES,
+    EngagementStudy,
+    engagement_study,
 )
 from ...analysis.steady_state import steady_state
 from ...parameters import operating_point
@@ -28,16 +34,6 @@ from ...presets import powertrain
 from ...synchronizer import load_synchronizer
 from ..document import Figure, Finding, ReportContext, Section, Table
 
-MODELS = ("single", "dual")
-ENGINES = ("inline4", "inline6", "v8")
-#: Monte Carlo engagements per model and engine at the operating point, and per cell of
-#: the gear sweep; one seed everywhere (common random numbers, with and without
-#: harmonics on the same samples).
-SAMPLES = 400
-SWEEP_SAMPLES = 100
-SEED = 0
-SWEEP_ENGINE = "inline4"
-SWEEP_GEARS = (1, 2, 3, 4, 5)
 #: A harmonic effect "changes the engagement" when a 95th percentile differs from the
 #: engagement on the mean torque alone by more than this fraction.
 CHANGE_FRACTION = 0.10
@@ -67,17 +63,30 @@ def _stats_row(st: dict) -> dict:
             "dog_contact_slip_p95_rad_s": st["dog_contact_slip_rad_s"]["p95"]}
 
 
-def operating_point_study(params: str):
+def _study(params: str) -> tuple[EngagementStudy, dict]:
+    """The study's Monte Carlo results (:mod:`dctvib.analysis.engagement.study`: shipped
+    samples when their fingerprints match, else computed): (study, {case: (setup, mc)})."""
+    op = operating_point()
+    study, setups = engagement_study(params, op["engine_speed_rad_s"], op["mean_torque_nm"],
+                                     int(op["gear"]))
+    from ...analysis.engagement.study import cases
+
+    cs = cases(int(op["gear"]))
+    return study, {c: (s, study.monte_carlo(c, s)) for c, s in zip(cs, setups, strict=True)}
+
+
+def operating_point_study(params: str, runs: dict | None = None):
     """Monte Carlo with and without harmonics per model and engine at the operating
     point: (table, {(model, engine): MonteCarloResult})."""
     op = operating_point()
     gear, speed, torque = int(op["gear"]), op["engine_speed_rad_s"], op["mean_torque_nm"]
+    runs = runs if runs is not None else _study(params)[1]
     rows, results = [], {}
     for model in MODELS:
         vel, acc = _vibration(params, gear, ENGINES, speed, torque, model)
         for i, eng in enumerate(ENGINES):
-            setup = prepare(model, gear, eng, speed, torque, params=params)
-            mc = monte_carlo(setup, SAMPLES, SEED)
+            setup, mc = next(v for c, v in runs.items() if c.study == "operating_point"
+                             and c.model == model and c.engine == eng)
             ref = engagement(setup=setup, compare=False, sample_interval=None).summary
             results[model, eng] = mc
             lr = mc.samples["min_lock_ratio"].to_numpy()
@@ -96,18 +105,19 @@ def operating_point_study(params: str):
     return pd.DataFrame(rows), results
 
 
-def gear_sweep(params: str) -> EngagementMap:
+def gear_sweep(params: str, runs: dict | None = None) -> EngagementMap:
     """Monte Carlo with and without harmonics over gears 1-5 (target the next gear),
     inline four, both models, as an :class:`EngagementMap` over gear, model, harmonics."""
     op = operating_point()
     speed, torque = op["engine_speed_rad_s"], op["mean_torque_nm"]
+    runs = runs if runs is not None else _study(params)[1]
     rows = []
     for model in MODELS:
         vel, _ = zip(*(_vibration(params, g, [SWEEP_ENGINE], speed, torque, model)
                        for g in SWEEP_GEARS), strict=True)
         for g, v in zip(SWEEP_GEARS, vel, strict=True):
-            setup = prepare(model, g, SWEEP_ENGINE, speed, torque, params=params)
-            mc = monte_carlo(setup, SWEEP_SAMPLES, SEED)
+            setup, mc = next(val for c, val in runs.items() if c.study == "gear_sweep"
+                             and c.model == model and c.gear == g)
             for h, st in ((True, mc.statistics), (False, mc.baseline)):
                 rows.append({"gear": g, "model": model, "harmonics": h,
                              "target_gear": setup.info["target_gear"],
@@ -270,8 +280,9 @@ def build(ctx: ReportContext) -> Section:
     the verdicts on the paper's question."""
     sec = Section("synchronizer-engagement", TITLE)
     op = operating_point()
-    tab, results = operating_point_study(ctx.params)
-    sweep = gear_sweep(ctx.params)
+    study, runs = _study(ctx.params)
+    tab, results = operating_point_study(ctx.params, runs)
+    sweep = gear_sweep(ctx.params, runs)
     sync_name = load_synchronizer(None).name
     sec.paragraphs.append(
         "The paper's question: does the increased vibration that engine harmonics bring "
@@ -293,7 +304,13 @@ def build(ctx: ReportContext) -> Section:
         "Friction work is the cone's total friction work over the engagement (J); "
         "'effect' below is the relative excess of the 95th percentile with harmonics over "
         "the value without (which is one value: without harmonics the start crank angle "
-        "does not matter).")
+        "does not matter). "
+        + ("The engagement samples are read from the study shipped with dctvib "
+           "(dctvib.analysis.engagement.study; its input and code fingerprints match this "
+           "installation, so they are the samples this run would compute)."
+           if study.info.get("source") == "shipped" else
+           "The engagement samples were computed in this run (the shipped study's "
+           "fingerprints do not match this installation's inputs or code)."))
     sec.paragraphs.append(
         f"ASSUMPTION: the verdicts rest on an assumed synchronizer parameter set "
         f"('{sync_name}': typical published values for a single-cone DCT synchronizer "

@@ -129,6 +129,9 @@ def build(ctx: ReportContext) -> Section:
     return sec
 
 
+build.title = TITLE
+
+
 def speed_study(params: str):
     """The rattle study over engine speed (:mod:`dctvib.analysis.rattle.study`): the
     shipped one when it answers ``params`` (same input fingerprint), else computed."""

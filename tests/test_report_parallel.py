@@ -1,0 +1,108 @@
+"""The report built by several processes (dctvib.reporting.parallel) equals the one built
+in one process, and a failing section stops it cleanly."""
+
+from __future__ import annotations
+
+import pytest
+
+from dctvib.errors import InputError
+from dctvib.reporting import build_report
+from dctvib.reporting import parallel as P
+from dctvib.reporting.document import Section
+from dctvib.reporting.sections import (
+    SECTIONS,
+    engine_harmonics,
+    hysteresis_readings,
+    nonlinear,
+    parameters,
+    robustness,
+    summary,
+    table3_search,
+)
+
+
+def failing_section(ctx):
+    """A section that refuses its input (module level: a spawned worker imports it)."""
+    raise InputError("refused on purpose", field="section", value="failing")
+
+
+failing_section.title = "Failing"
+
+
+def quick_section(ctx):
+    return Section("quick", "Quick")
+
+
+def test_plan_keeps_chained_sections_together_and_starts_with_the_longest():
+    tasks = P.plan(SECTIONS)
+    flat = sorted(i for t in tasks for i in t)
+    assert flat == list(range(len(SECTIONS)))  # every section exactly once
+    where = {i: k for k, t in enumerate(tasks) for i in t}
+    a, b = SECTIONS.index(nonlinear.build), SECTIONS.index(hysteresis_readings.build)
+    assert where[a] == where[b] and tasks[where[a]].index(a) < tasks[where[a]].index(b)
+    cost = [sum(P.COST_S.get(P._module(SECTIONS[i]), 1.0) for i in t) for t in tasks]
+    assert cost == sorted(cost, reverse=True)
+    # the summary needs nothing of another section's: the shared verdicts cover it
+    assert len(tasks[where[SECTIONS.index(summary.build)]]) == 1
+
+
+def test_shared_results_are_what_the_sections_read():
+    module, name = P.SHARED[0].split(":")
+    assert module == robustness.__name__ and getattr(robustness, name) is \
+        robustness.ensemble_verdicts
+
+
+def test_two_processes_write_the_same_report_as_one(tmp_path):
+    secs = [summary.build, parameters.build, engine_harmonics.build, table3_search.build]
+    one = build_report(tmp_path / "one", sections=secs, workers=1)
+    two = build_report(tmp_path / "two", sections=secs, workers=2)
+    assert one.files == two.files and one.sections == two.sections
+    assert one.findings == two.findings and one.categories == two.categories
+    for f in one.files:
+        if f.endswith(".csv"):
+            assert (tmp_path / "one" / f).read_bytes() == (tmp_path / "two" / f).read_bytes()
+    # the pages differ only in the time they were generated
+    strip = [line for line in (tmp_path / "one" / "index.html").read_text().splitlines()
+             if "UTC" not in line]
+    assert strip == [line for line in (tmp_path / "two" / "index.html").read_text()
+                     .splitlines() if "UTC" not in line]
+
+
+def test_a_failing_section_in_a_worker_is_raised_and_leaves_nothing(tmp_path):
+    out = tmp_path / "rep"
+    with pytest.raises(InputError) as e:
+        # equal costs: tasks in order, the first to the worker, the rest to this process
+        build_report(out, sections=[failing_section, quick_section, quick_section],
+                     workers=2)
+    assert e.value.field == "section" and e.value.value == "failing"
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []  # no temporary folder left behind
+
+
+@pytest.mark.parametrize("bad", [0, -1, 2.5, True, "2"])
+def test_workers_must_be_a_positive_whole_number(tmp_path, bad):
+    with pytest.raises(InputError) as e:
+        build_report(tmp_path / "rep", sections=[quick_section], workers=bad)
+    assert e.value.field == "workers"
+
+
+def test_shared_by_names_every_section_that_reads_the_shared_verdicts():
+    """A section reading the ensemble verdicts but missing from SHARED_BY would compute
+    them again in each process (slow, not wrong); one listed but not reading them costs
+    a needless computation. The list must match the sources."""
+    import inspect
+
+    from dctvib.reporting import sections
+
+    readers = {P._module(b) for b in sections.SECTIONS
+               if "attach(" in inspect.getsource(inspect.getmodule(b))
+               or "ensemble_verdicts(" in inspect.getsource(inspect.getmodule(b))}
+    assert readers == set(P.SHARED_BY)
+
+
+def test_every_section_has_a_title_for_the_progress_line():
+    """``dctvib reproduce`` names each section as it finishes (``build.title``); a missing
+    one printed the bare function name ``build``."""
+    titles = [getattr(b, "title", None) for b in SECTIONS]
+    assert all(isinstance(t, str) and t and t != "build" for t in titles), titles
+    assert len(set(titles)) == len(titles)
