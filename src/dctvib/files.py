@@ -157,6 +157,24 @@ def load_toml(path: str | Path, field: str, error: type[InputError] = InputError
 MAX_NESTING = 16
 
 
+def source_fingerprint(paths, skip: tuple[str, ...] = ()) -> str:
+    """SHA-256 of installed dctvib sources: ``paths`` relative to the package (a folder
+    stands for its ``*.py`` files, sorted), file names in ``skip`` left out; each file
+    hashed as its name and bytes. Used to tell whether shipped results were computed by
+    the code installed."""
+    import hashlib
+    from importlib import resources
+
+    root = resources.files("dctvib")
+    h = hashlib.sha256()
+    for rel in paths:
+        p = Path(str(root.joinpath(rel)))
+        for f in sorted(p.glob("*.py")) if p.is_dir() else [p]:
+            if f.name not in skip:
+                h.update(f.name.encode() + f.read_bytes())
+    return h.hexdigest()
+
+
 def nesting_depth(obj) -> int:
     """Depth of nested dicts and lists in ``obj`` (0 for a scalar), without recursion."""
     deepest = 0

@@ -163,6 +163,15 @@ def check_memory(field: str, value, nbytes: float, hint: str = "give a smaller v
                      f"({ENV_VAR}): {hint} or raise the limit", field=field, value=value)
 
 
+def usable_cores() -> int:
+    """The cores this process may run on (its CPU affinity; ``os.cpu_count()`` where that
+    is not available), at least 1."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
 def estimate_steady_state(n_variants: int, n_orders: int, n_dofs: int,
                           n_harmonics: int) -> float:
     """Bytes held by a linear steady state (:func:`dctvib.analysis.steady_state`) of

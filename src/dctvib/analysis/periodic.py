@@ -9,7 +9,7 @@ derivatives multiply ``Y_k`` by ``i w_k``. When every ``w_k`` is a whole multipl
 ``m_k`` of the fundamental ``2 pi / T`` (always so for the engine orders, Eq. 15), ``y``
 is a trigonometric polynomial of degree ``M = max m_k`` in ``theta = 2 pi t / T`` and its
 extremes are found by :func:`trig_peak_to_peak`: a coarse grid of ``8 M`` points (one
-small matrix product for the whole batch), then safeguarded Newton steps on
+batched inverse real FFT per chunk of signals), then safeguarded Newton steps on
 ``y'(theta) = 0`` from the best grid point, and from every other grid maximum that the
 grid's error bound cannot rule out. The result is exact to round-off at a cost of the
 order of the steady-state solve itself. Other frequency sets fall back to a fine grid

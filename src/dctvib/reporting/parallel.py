@@ -48,11 +48,9 @@ def default_workers() -> int:
     """Worker processes for :func:`dctvib.reporting.build_report` by default: the cores
     this process may use, at most 2 (one report has about two sections' worth of
     parallel work that dominates)."""
-    try:
-        n = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
-        n = os.cpu_count() or 1
-    return max(1, min(2, n))
+    from ..limits import usable_cores
+
+    return min(2, usable_cores())
 
 
 def _module(build: SectionBuilder) -> str:

@@ -79,14 +79,9 @@ def inputs_fingerprint(members: dict, n: int, variants=VARIANTS) -> str:
 
 def code_fingerprint() -> str:
     """SHA-256 of the sources the results depend on (harmonic balance, laws, dampers)."""
-    root = resources.files("dctvib")
-    h = hashlib.sha256()
-    for rel in _CODE:
-        p = Path(str(root.joinpath(rel)))
-        files = sorted(p.glob("*.py")) if p.is_dir() else [p]
-        for f in files:
-            h.update(f.name.encode() + f.read_bytes())
-    return h.hexdigest()
+    from ...files import source_fingerprint
+
+    return source_fingerprint(_CODE)
 
 
 def solve_member(model: str, overrides: dict[str, float],

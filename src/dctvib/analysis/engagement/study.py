@@ -7,8 +7,9 @@ the synchronizer pre-selects gear 5, a Monte Carlo of :data:`SAMPLES` engagement
 start crank angle and the dog-tooth offset (seed :data:`SEED`) runs once with the engine
 orders (Eq. 15) and once, on the same samples, on the mean torque alone, for both
 transmissions and the three engines; and over gears 1-5 (target the next gear, inline
-four, :data:`SWEEP_SAMPLES` each). That is 6 800 event-driven engagements, about 15 s of
-compiled work, so the samples are computed once by
+four, :data:`SWEEP_SAMPLES` each). That is 6 800 event-driven engagements (7.4 s on the
+idle 2-core development machine, 2026-12-17, against 0.35 s to read them and check the
+fingerprints), so the samples are computed once by
 
     python -m dctvib.analysis.engagement.study
 
@@ -31,7 +32,6 @@ import io
 import json
 from dataclasses import dataclass, field
 from importlib import resources
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -109,17 +109,15 @@ class EngagementStudy:
     def monte_carlo(self, case: StudyCase, setup: EngagementSetup) -> MonteCarloResult:
         """The Monte Carlo of ``case`` (``setup``: its prepared engagement, for ``info``),
         with its statistics and the baseline without harmonics."""
-        rows = self._rows(case)
+        return self._result(case, dict(setup.info))
+
+    def _result(self, case: StudyCase, info: dict) -> MonteCarloResult:
+        s = self.samples
+        rows = s[(s.study == case.study) & (s.model == case.model)
+                 & (s.engine == case.engine) & (s.gear == case.gear)]
         on = rows[rows.harmonics].drop(columns=list(CASE_COLUMNS)).reset_index(drop=True)
         off = rows[~rows.harmonics].drop(columns=list(CASE_COLUMNS)).reset_index(drop=True)
-        return MonteCarloResult(on, statistics(on), dict(setup.info), SEED,
-                                statistics(off), off)
-
-    def _rows(self, case: StudyCase) -> pd.DataFrame:
-        s = self.samples
-        sel = ((s.study == case.study) & (s.model == case.model) & (s.engine == case.engine)
-               & (s.gear == case.gear))
-        return s[sel]
+        return MonteCarloResult(on, statistics(on), info, SEED, statistics(off), off)
 
     def to_dataframe(self) -> pd.DataFrame:
         """The samples of every case."""
@@ -129,14 +127,8 @@ class EngagementStudy:
         """Histograms of one case (default the first: single lay-shaft, inline four at the
         operating point) with the value without harmonics marked."""
         case = case or cases()[0]
-        rows = self._rows(case)
-        on = rows[rows.harmonics].drop(columns=list(CASE_COLUMNS)).reset_index(drop=True)
-        off = rows[~rows.harmonics].drop(columns=list(CASE_COLUMNS)).reset_index(drop=True)
-        mc = MonteCarloResult(on, statistics(on), {"model": case.model,
-                                                   "engine": case.engine,
-                                                   "gear": case.gear}, SEED,
-                              statistics(off), off)
-        return mc.plot(ax)
+        info = {"model": case.model, "engine": case.engine, "gear": case.gear}
+        return self._result(case, info).plot(ax)
 
 
 def _setup(case: StudyCase, params: str, speed: float, torque: float) -> EngagementSetup:
@@ -173,16 +165,9 @@ def inputs_fingerprint(setups: list[EngagementSetup], study_cases: list[StudyCas
 def code_fingerprint() -> str:
     """SHA-256 of the sources the engagements depend on beyond their inputs (the
     engagement package, the coupling-law kernel, the integrator's tableau)."""
-    root = resources.files("dctvib")
-    h = hashlib.sha256()
-    for rel in _CODE:
-        p = Path(str(root.joinpath(rel)))
-        files = sorted(p.glob("*.py")) if p.is_dir() else [p]
-        for f in files:
-            if f.name == "study.py":  # this file only stores and reads the samples
-                continue
-            h.update(f.name.encode() + f.read_bytes())
-    return h.hexdigest()
+    from ...files import source_fingerprint
+
+    return source_fingerprint(_CODE, skip=("study.py",))  # this file only stores them
 
 
 def shipped_path():

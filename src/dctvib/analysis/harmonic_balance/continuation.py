@@ -428,12 +428,10 @@ def _max_multipliers(ns, omegas: np.ndarray, SS: np.ndarray) -> np.ndarray:
     def one(j):
         return float(np.abs(floquet_multipliers(ns, float(omegas[j]), SS[j])).max())
 
-    try:  # the cores this process may use; one if the user (or the report) set one thread
-        cores = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
-        cores = os.cpu_count() or 1
-    if os.environ.get("OMP_NUM_THREADS") == "1":
-        cores = 1
+    from ...limits import usable_cores
+
+    # one if the user (or the report's worker) asked for one thread
+    cores = 1 if os.environ.get("OMP_NUM_THREADS") == "1" else usable_cores()
     workers = min(2, cores, len(omegas))
     if workers <= 1:
         return np.array([one(j) for j in range(len(omegas))])
