@@ -1,10 +1,10 @@
 """Issue 11: ``dctvib reproduce`` as a user runs it (a subprocess, start-up included).
 
-Fast: the default (``--workers`` = the usable cores, at most 2; the engagement study read
-from its shipped data when the fingerprints match). Baseline: the same command with
-``--workers 1`` (every section in one process), in the same run. The issue's goal is a
-wall time of at most 15 s on the 2-core development machine; the extra line says whether
-it is met.
+Fast: the default (``--workers`` = the usable cores, at most 2; the engagement study and
+the ensemble verdicts read from their shipped data when the fingerprints match).
+Baseline: the same command with ``--workers 1`` (every section in one process), in the
+same run. The issue's goal is a wall time of at most 15 s on the 2-core development
+machine; the extra line says whether it is met.
 """
 
 from __future__ import annotations
@@ -36,11 +36,20 @@ def _time(args: list[str]) -> float:
 def run() -> list[dict]:
     fast = _time([])
     base = _time(["--workers", "1"])
+    import numpy as np
+
+    from dctvib.analysis.calibration import verdict_store
+    from dctvib.analysis.calibration.ensemble import BASE_SET, load_ensemble
     from dctvib.analysis.engagement.study import engagement_study
 
     source = engagement_study()[0].info["source"]
+    ens = {m: load_ensemble(m) for m in ("single", "dual")}
+    n = min(e.size for e in ens.values())
+    stored = verdict_store.read({m: e.overrides(np.arange(n)) for m, e in ens.items()},
+                                BASE_SET, BASE_SET)
+    verdicts = "shipped" if stored.why == "" else f"computed ({stored.why})"
     return [{"name": "dctvib reproduce, default workers vs --workers 1",
              "fast_s": fast, "baseline_s": base, "required_ratio": 1.2,
              "extra": f"wall {fast:.1f} s (goal <= {GOAL_S:g} s: "
                       f"{'met' if fast <= GOAL_S else 'NOT met'}); engagement study "
-                      f"{source}; {os.cpu_count()} cores"}]
+                      f"{source}; ensemble verdicts {verdicts}; {os.cpu_count()} cores"}]

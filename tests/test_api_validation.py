@@ -188,8 +188,12 @@ def _rattle(**kw):
     from dctvib.analysis.rattle import rattle
 
     args = {"system": _gap_system(), "loads": [], "duration": 0.01, "initial": "rest", **kw}
-    return lambda: rattle(args.pop("system"), args.pop("loads"), args.pop("duration"),
-                          **args)
+
+    def call():  # a copy each time: the case can run twice (mutmut runs every test again)
+        a = dict(args)
+        return rattle(a.pop("system"), a.pop("loads"), a.pop("duration"), **a)
+
+    return call
 
 
 def _engagement(**kw):

@@ -29,3 +29,27 @@ def test_damped_xarray_and_dataframe_carry_batch_coordinates():
     one = res.variant(1)
     single = modal_analysis(powertrain("single", grounded=True).system)
     np.testing.assert_allclose(one.frequency_hz, single.frequency_hz, rtol=1e-12)
+
+
+def test_two_rigid_modes_have_two_independent_shapes():
+    """Two separate pairs (a-b, c-d) float freely: two rigid modes whose shapes must span
+    the null space of K, the pair-wise rigid motions (1, 1, 0, 0) and (0, 0, 1, 1) (a bug
+    gave both rigid modes the same shape)."""
+    import numpy as np
+
+    from dctvib.analysis.modal import RIGID, modal_analysis
+    from dctvib.model import TorsionalNetwork, assemble
+
+    net = TorsionalNetwork(name="two pairs", allow_disconnected=True)
+    for name, j in (("a", 1.0), ("b", 2.0), ("c", 3.0), ("d", 0.5)):
+        net = net.add_inertia(name, j)
+    net = net.couple("ab", "a", "b", 1000.0, 1.0).couple("cd", "c", "d", 600.0, 2.0)
+    s = assemble(net)
+    m = modal_analysis(s)
+    shapes = m.shape[:, m.kind == RIGID]
+    assert shapes.shape == (4, 2)
+    assert np.linalg.matrix_rank(shapes, tol=1e-9) == 2
+    assert np.allclose(np.asarray(s.K) @ shapes, 0.0, atol=1e-9)
+    null = np.array([[1.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0]]).T
+    proj = null @ np.linalg.lstsq(null, shapes, rcond=None)[0]  # in span(null)
+    assert np.allclose(proj, shapes, atol=1e-12)

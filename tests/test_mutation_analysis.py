@@ -217,3 +217,93 @@ def test_resonance_flag_per_variant_and_pivot_of_one():
     X, flag = solve_chunk(Kc, Jc, Cc, w, bF, mask)
     assert flag.tolist() == [[True], [False]]
     np.testing.assert_array_equal(X[1, 0], [1.0, 1.0])
+
+
+# --- overflow_cause: resonance or values too large (added after the full run) ----------
+
+def _cause(K, J, C, w, bF):
+    from dctvib.analysis.dynamic_stiffness import overflow_cause
+
+    return overflow_cause(np.array(K, float), np.array(J, float), np.array(C, float), w,
+                          np.array(bF, complex))
+
+
+def test_overflow_cause_names_each_non_finite_input_on_its_own():
+    ok = [[1.0]]
+    assert _cause([[np.inf]], ok, ok, 1.0, [1.0]) == "system"
+    assert _cause(ok, [[np.nan]], ok, 1.0, [1.0]) == "system"
+    assert _cause(ok, ok, [[-np.inf]], 1.0, [1.0]) == "system"
+    assert _cause(ok, ok, ok, np.inf, [1.0]) == "speed"
+    assert _cause(ok, ok, ok, 1.0, [np.nan]) == "mean_torque"
+
+
+def test_overflow_cause_speed_when_only_the_bound_overflows():
+    """K = 1e308, J = 1, w = 1e154: Z = K - w^2 J = 0 is finite but the bound
+    ||K|| + w^2 ||J|| = 2e308 is not: the speed is to blame."""
+    assert _cause([[1e308]], [[1.0]], [[0.0]], 1e154, [1.0]) == "speed"
+
+
+@pytest.mark.parametrize("k, f, cause", [
+    (1.0, 1.0, "mean_torque"),   # bound 1, |F| 1: the tie |F| = 1 / bound is the torque's
+    (4.0, 1.0, "mean_torque"),   # |F| = 1 >= 1/4
+    (4.0, 0.25, "mean_torque"),  # |F| = 1/4 >= 1/4 (tie, exact in binary)
+    (4.0, 0.125, "system"),      # |F| = 1/8 < 1/4
+    (1.0, 1e6, "mean_torque"),   # amplification 1 whatever |F|: never called a resonance
+])
+def test_overflow_cause_of_a_well_conditioned_one_dof_system(k, f, cause):
+    """One DOF, J = C = 0: Z = bound = k, so the normalised solution is exactly 1 (no
+    resonance) and the cause is the forcing when |F| >= 1 / bound, else the system."""
+    assert _cause([[k]], [[0.0]], [[0.0]], 1.0, [f]) == cause
+
+
+def _two_dof_amplification(K, J, C, w, bF):
+    """||x||_1 of the normalised system, written out: bound = max column sums (1-norms)
+    ||K|| + w^2 ||J|| + w ||C||, Z = K - w^2 J + i w C (2 x 2, solved by Cramer's rule),
+    x = (Z / bound)^-1 F / ||F||_1."""
+    col = lambda A: max(abs(A[0][0]) + abs(A[1][0]), abs(A[0][1]) + abs(A[1][1]))  # noqa: E731
+    bound = col(K) + w * w * col(J) + w * col(C)
+    Z = [[K[i][j] - w * w * J[i][j] + 1j * w * C[i][j] for j in range(2)] for i in range(2)]
+    nb = abs(bF[0]) + abs(bF[1])
+    det = Z[0][0] * Z[1][1] - Z[0][1] * Z[1][0]
+    x0 = (bF[0] * Z[1][1] - Z[0][1] * bF[1]) / det
+    x1 = (Z[0][0] * bF[1] - Z[1][0] * bF[0]) / det
+    return bound * (abs(x0) + abs(x1)) / nb
+
+
+@pytest.mark.parametrize("layout, d, resonance", [
+    ("upper", 1.8e-8, False), ("upper", 1.5e-8, True),
+    ("lower", 7e-7, False), ("lower", 5e-7, True)])
+def test_overflow_cause_amplification_limit_on_both_sides(layout, d, resonance):
+    """w = 50 rad/s, Z_11 = (1e4 + d) - 2500 * 4 = d (exact to 1e-4 of d): a near
+    resonance whose amplification is 5-18 % below or above the limit 1e11 (the margin is
+    far beyond round-off and each term of the bound, each column sum, the sign and size
+    of i w C matters: nonsymmetric matrices, complex forcing). Below the limit the cause
+    is the values (|F| >= 1 / bound: the torque); above it, a resonance (None)."""
+    if layout == "upper":  # Z upper triangular: K_12, J_12 shift row and column sums
+        K, J, C, F = [[1e4 + d, 1e4], [0, 0]], [[4, 3], [0, 1]], [[0, 0], [0, 200]], \
+            [0.2, 1j]
+    else:  # Z lower triangular: C_21 makes C's column and row sums differ
+        K, J, C, F = [[1e4 + d, 0], [0, 0]], [[4, 0], [0, 1]], [[0, 0], [200, 200]], \
+            [1.0, 0.0]
+    amp = _two_dof_amplification(K, J, C, 50.0, F)
+    assert (amp > 1.04 * AMPLIFICATION_LIMIT) if resonance else \
+        (amp < 0.96 * AMPLIFICATION_LIMIT)
+    assert _cause(K, J, C, 50.0, F) == (None if resonance else "mean_torque")
+
+
+def test_overflow_cause_exact_resonance_and_zero_inputs_are_resonances():
+    """Z = 4 - 2^2 * 1 = 0 exactly: singular, a resonance; a zero system or zero forcing
+    gives nothing to blame on the values."""
+    assert _cause([[4.0]], [[1.0]], [[0.0]], 2.0, [1.0]) is None
+    assert _cause([[0.0]], [[0.0]], [[0.0]], 2.0, [1.0]) is None
+    assert _cause([[4.0]], [[1.0]], [[1.0]], 2.0, [0.0]) is None
+
+
+def test_overflow_cause_amplification_exactly_at_the_limit_is_not_a_resonance():
+    """K = 1e11 + 1, J = 1e11 - 1, w = 1 (integers, exact): Z = 2 and bound = 2e11, so the
+    normalised solution is 1 / 1e-11 = 1e11 exactly (checked here): at the limit, not
+    above it, so the values are to blame."""
+    k, j = 1e11 + 1, 1e11 - 1
+    assert (k - j, k + j) == (2.0, 2e11)
+    assert abs(1.0 / complex(2.0 / 2e11)) == AMPLIFICATION_LIMIT
+    assert _cause([[k]], [[j]], [[0.0]], 1.0, [1.0]) == "mean_torque"

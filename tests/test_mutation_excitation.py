@@ -219,3 +219,57 @@ def test_engine_file_defaults_and_description(tmp_path):
     f.write_text('orders = [2.0]\namplitudes = [0.5]\ndescription = "my engine"\n')
     e = EngineModel.from_toml(f)
     assert (e.cycle_revolutions, e.description) == (2.0, "my engine")
+
+
+# --- added after the full run: messages, fields and values; order tolerance -----------
+
+def test_check_torque_errors_name_message_field_and_value():
+    from dctvib.excitation.engine import MAX_TORQUE_NM, check_torque
+
+    cases = [("abc", "must be a number (N m)"), (None, "must be a number (N m)"),
+             (math.inf, "must be a finite torque in N m"),
+             (math.nan, "must be a finite torque in N m"),
+             (-2e9, f"must not exceed {MAX_TORQUE_NM:g} N m in magnitude")]
+    for bad, message in cases:
+        with pytest.raises(ExcitationError) as e:
+            check_torque(bad, field="mean_torque")
+        assert e.value.field == "mean_torque" and e.value.message == message
+        assert e.value.value is bad or (bad != bad and e.value.value != e.value.value)
+    assert MAX_TORQUE_NM == 1e9
+    assert check_torque(1e9) == 1e9 and check_torque(-1e9) == -1e9  # the limit itself
+    with pytest.raises(ExcitationError):
+        check_torque(np.nextafter(1e9, np.inf))
+
+
+def test_fundamental_order_tolerance_is_relative_to_the_order():
+    """An order within 1e-9 * n of a fraction is read as that fraction: 2 + 1e-9 (1e-9 <=
+    2e-9) is order 2; 0.5 + 1e-9 (1e-9 > 5e-10) is not a fraction of denominator <= 1000,
+    and the error names the order."""
+    from dctvib.excitation.engine import EngineModel, Harmonic
+
+    assert EngineModel("a", (Harmonic(2.0 + 1e-9, 1.0, 0.0),)).fundamental_order() == 2.0
+    bad = 0.5 + 1e-9
+    with pytest.raises(ExcitationError) as e:
+        EngineModel("b", (Harmonic(bad, 1.0, 0.0),)).fundamental_order()
+    assert e.value.field == "orders" and e.value.value == bad
+    assert e.value.message == ("order is not a fraction with denominator <= 1000: the "
+                               "engine torque is not periodic")
+
+
+def test_engine_of_a_physical_engine_object_uses_that_object():
+    """engine(PhysicalEngine) takes the object as given (here a preset with cylinder 3
+    misfiring, which no plain preset name is): its spectrum is the object's own at the
+    reference speed and torque, and differs from the healthy preset's."""
+    import dataclasses
+
+    from dctvib.excitation import engine
+    from dctvib.excitation.engine import REFERENCE_SPEED_RAD_S, REFERENCE_TORQUE_NM
+    from dctvib.excitation.slider_crank.presets import physical_engine
+
+    healthy = physical_engine("si-inline4")
+    misfire = dataclasses.replace(healthy, name="custom", cylinder_scale=(1.0, 1.0, 0.0, 1.0))
+    got = engine(misfire)
+    want = misfire.engine_model(REFERENCE_SPEED_RAD_S, REFERENCE_TORQUE_NM)
+    assert [h.order for h in got.harmonics] == [h.order for h in want.harmonics]
+    assert [h.amplitude for h in got.harmonics] == [h.amplitude for h in want.harmonics]
+    assert len(got.harmonics) > len(engine("si-inline4").harmonics)  # misfire: half orders

@@ -100,3 +100,17 @@ def test_repr_and_variant_of_a_system_without_meta_or_mesh_operator():
     assert bare.variant(1).mesh_torque is None
     # the clutch node carries K1 (to the engine) and K2 (to the input gear, i1 = 1)
     assert bare.variant(1).K[1, 1] == pytest.approx(4500.0 + 2e4, rel=1e-14)
+
+
+def test_unknown_input_error_names_the_input_and_the_known_ones():
+    from dctvib.model import TorsionalNetwork, assemble
+
+    net = (TorsionalNetwork(name="n").add_inertia("a", 1.0).add_inertia("b", 2.0)
+           .couple("k", "a", "b", stiffness=10.0).add_input("engine", "a")
+           .add_input("road", "b"))
+    sys_ = assemble(net)
+    assert sys_.input_index("road") == 1
+    with pytest.raises(ModelError) as e:
+        sys_.input_index("brake")
+    assert (e.value.field, e.value.value) == ("input", "brake")
+    assert e.value.message == "unknown input (known: engine, road)"

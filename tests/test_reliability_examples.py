@@ -135,6 +135,20 @@ def test_bad_scheduler_addresses(run_cli, address):
                     "--scheduler", address), "--scheduler")
 
 
+def test_a_refused_scheduler_leaves_dask_as_it_was():
+    """A failed connection must not make dask.distributed the process's default
+    scheduler (xarray's netCDF writer then tried to reach the refused address)."""
+    import dask
+
+    from dctvib.cluster import connect
+    from dctvib.errors import InputError
+
+    before = dask.config.get("scheduler", None)
+    with pytest.raises(InputError):
+        connect("tls://127.0.0.1:1", timeout_s=2.0)
+    assert dask.config.get("scheduler", None) == before
+
+
 @pytest.mark.parametrize("argv", [
     ["sweep", "--vary", "K1=500:50000", "--samples", "4"],
     ["engage-map", "--vary", "speed=100,200", "--samples", "2"],

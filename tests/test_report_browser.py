@@ -137,3 +137,54 @@ def test_browser_check_catches_an_overflowing_page(tmp_path):
             browser.close()
     assert layout["scrollWidth"] > layout["clientWidth"] and layout["nbad"] > 0
     assert images and images[0]["width"] == 0
+
+
+def _cut_pixels(path: Path) -> int:
+    """Pixels on a PNG's outermost rows and columns that are not the white background:
+    drawn content that reaches the edge is content the canvas cut off (a figure that fits
+    keeps the layout's padding all round)."""
+    import numpy as np
+    from PIL import Image
+
+    with Image.open(path) as im:
+        a = np.asarray(im.convert("RGB"))
+    edge = np.concatenate([a[0], a[-1], a[:, 0], a[:, -1]])
+    return int(np.sum(np.any(edge != 255, axis=1)))
+
+
+def test_no_figure_is_cut_off_at_its_edge(report_dir):
+    """The report saves figures at their own size (not cropped to the drawn contents), so
+    a label or legend outside the canvas would be cut: none reaches a PNG's edge."""
+    pngs = sorted(report_dir.glob("*.png"))
+    assert pngs
+    cut = {p.name: n for p in pngs if (n := _cut_pixels(p))}
+    assert not cut, f"figures whose drawing reaches the edge (pixels): {cut}"
+
+
+def test_edge_check_catches_a_figure_cut_off(tmp_path):
+    """The check above fails for a figure whose y label lies left of the canvas, and
+    passes once the figure is laid out to fit, both saved as the report saves them."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from dctvib.reporting.document import Figure, Section
+    from dctvib.reporting.parallel import write_section
+
+    def section(fit: bool) -> Section:
+        fig, ax = plt.subplots(figsize=(3, 2))
+        ax.plot([0, 1], [0, 1])
+        ax.set_ylabel("a long y label, N m")
+        if fit:
+            fig.tight_layout()
+        else:  # tick labels and y label left of x = 0
+            ax.set_position([0.0, 0.2, 0.95, 0.7])
+        sec = Section("s", "S")
+        sec.figures.append(Figure("fit" if fit else "cut", "", fig))
+        return sec
+
+    write_section(section(False), tmp_path)
+    write_section(section(True), tmp_path)
+    assert _cut_pixels(tmp_path / "cut.png") > 20
+    assert _cut_pixels(tmp_path / "fit.png") == 0

@@ -33,6 +33,20 @@ def quick_section(ctx):
     return Section("quick", "Quick")
 
 
+def marking_section(ctx):
+    """Needs no shared result; writes its process id to the file the shared result
+    waits for (report_task_helpers.MARK)."""
+    import os
+    from pathlib import Path
+
+    from report_task_helpers import MARK
+
+    Path(os.environ[MARK]).write_text(str(os.getpid()), encoding="utf-8")
+    sec = Section("marks", "Marks")
+    sec.paragraphs.append(str(os.getpid()))
+    return sec
+
+
 def test_plan_keeps_chained_sections_together_and_starts_with_the_longest():
     tasks = P.plan(SECTIONS)
     flat = sorted(i for t in tasks for i in t)
@@ -106,3 +120,23 @@ def test_every_section_has_a_title_for_the_progress_line():
     titles = [getattr(b, "title", None) for b in SECTIONS]
     assert all(isinstance(t, str) and t and t != "build" for t in titles), titles
     assert len(set(titles)) == len(titles)
+
+
+def test_workers_build_sections_while_the_shared_results_are_computed(tmp_path,
+                                                                       monkeypatch):
+    """The shared result here returns only after a worker has built a section that does
+    not read it (else it fails after 120 s), and the sections that read it get it in
+    whichever process they run."""
+    import os
+
+    import report_task_helpers as H
+
+    monkeypatch.setenv(H.MARK, str(tmp_path / "mark"))
+    monkeypatch.setattr(P, "SHARED", ("report_task_helpers:shared_waits_for_a_worker",))
+    monkeypatch.setattr(P, "SHARED_BY", frozenset({"report_task_helpers"}))
+    secs = [H.reads_shared_a, H.reads_shared_b, marking_section, H.reads_shared_a,
+            H.reads_shared_b]
+    build_report(tmp_path / "rep", sections=secs, workers=2)
+    page = (tmp_path / "rep" / "index.html").read_text(encoding="utf-8")
+    assert page.count(f"shared from {os.getpid()}") == 4 and "missing" not in page
+    assert (tmp_path / "mark").read_text() != str(os.getpid())  # built by the worker

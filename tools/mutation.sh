@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Mutation testing of the physics core with mutmut 3 and ONE worker; run before a release.
+# Mutation testing of the physics core with mutmut 3; run before a release.
 # The scope (pyproject.toml [tool.mutmut]): model/{assembly,components}.py, presets/,
 # excitation/{engine,road_load}.py and analysis/{modal,steady_state,dynamic_stiffness}.py,
-# about 3 600 mutants, checked against the core's own tests (the list in
+# 3 802 mutants, checked against the core's own tests (the list in
 # pytest_add_cli_args_test_selection). See CONTRIBUTING.md "Mutation testing" for the last
 # score and how long a run takes.
 #
@@ -11,8 +11,10 @@
 # Installs the project's dependencies and the `mutation` extra into a venv of its own
 # (or reuses the venv named by MUTATION_VENV if it exists), copies the tree to a temporary
 # folder (mutmut writes mutants/ beside the sources, the work tree stays clean), runs
-# `mutmut run --max-children 1`, and writes the summary (per module too) and every
-# surviving mutant's diff to OUT_DIR. Extra mutmut arguments (e.g. a subset of mutant
+# `mutmut run --max-children $MUTATION_WORKERS` (default 2, this machine's cores; each
+# worker single-threaded), and writes the summary (per module too) and every
+# surviving mutant's diff to OUT_DIR, and judged.diff: each survivor with the verdict recorded
+# for it in tools/mutation-survivors-*.diff (same function, same changed lines), if any. Extra mutmut arguments (e.g. a subset of mutant
 # names, "dctvib.excitation*") can be given in MUTMUT_ARGS.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,7 +25,7 @@ mkdir -p "$out"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 export MPLBACKEND=Agg
-# one worker, one core: no BLAS / OpenMP / numba thread pools beside it
+# one core per worker: no BLAS / OpenMP / numba thread pools beside it
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 NUMBA_NUM_THREADS=1
 venv="${MUTATION_VENV:-$work/venv}"
 if [ ! -x "$venv/bin/mutmut" ]; then
@@ -39,10 +41,11 @@ mkdir "$work/tree"
 tar -C "$repo" --exclude=./.venv --exclude=./.git --exclude=./build --exclude=./mutants \
     --exclude='__pycache__' --exclude='*.egg-info' -cf - . | tar -xf - -C "$work/tree"
 cd "$work/tree"
-echo "== mutmut run (one worker)"
+workers="${MUTATION_WORKERS:-2}"
+echo "== mutmut run ($workers workers)"
 start=$(date +%s)
 # shellcheck disable=SC2086
-"$venv/bin/mutmut" run --max-children 1 ${MUTMUT_ARGS:-} </dev/null
+"$venv/bin/mutmut" run --max-children "$workers" ${MUTMUT_ARGS:-} </dev/null
 echo "== results ($(( ($(date +%s) - start) / 60 )) min)"
 "$venv/bin/mutmut" results --all true > "$out/all.txt" 2>&1 || true
 grep -E ': survived$' "$out/all.txt" | sed -E 's/^ *//; s/: survived$//' > "$out/survivors.txt" || true
@@ -73,4 +76,8 @@ if covered:
           f"{100.0 * killed / covered:.1f} %; of all {checked} checked: "
           f"{100.0 * killed / checked:.1f} %")
 PY
-echo "== written to $out (score.txt, survivors.txt, survivors.diff, all.txt)"
+# carry the recorded verdicts over (same function, same changed lines); the rest are
+# marked NOT JUDGED in judged.diff
+python3 "$repo/tools/mutation_judge.py" "$out/survivors.diff" "$repo"/tools/mutation-survivors-*.diff \
+    > "$out/judged.diff" || true
+echo "== written to $out (score.txt, survivors.txt, survivors.diff, judged.diff, all.txt)"

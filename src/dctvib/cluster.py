@@ -80,9 +80,12 @@ def connect(address: str, field: str = "--scheduler", timeout_s: float = 10.0,
             kw = {} if local_workers is None else {"n_workers": local_workers,
                                                    "threads_per_worker": 1}
             cluster = LocalCluster(processes=True, dashboard_address=None, **kw)
-            client = Client(cluster)
+            # not the default client: dctvib submits to it explicitly, and a default
+            # left behind (also by a failed connection) would capture dask and
+            # xarray calls made later in the process
+            client = Client(cluster, set_as_default=False)
         else:
-            client = Client(a, timeout=f"{timeout_s}s")
+            client = Client(a, timeout=f"{timeout_s}s", set_as_default=False)
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
         if cluster is not None:
             cluster.close()

@@ -84,7 +84,8 @@ def _eig_deflated(system: AssembledSystem):
         M_e b'' + V^T C V b' + V^T K V b = 0,
         M_e = V^T J V - V^T J R (R^T J R)^-1 R^T J V  (mass-consistent Schur complement);
 
-    the 2r rigid eigenvalues (zero, shapes R) come first. Returns (lam, vec, r)."""
+    the 2r rigid eigenvalues (zero) come first, two per column of R (shapes R_0, R_0,
+    R_1, R_1, ...). Returns (lam, vec, r)."""
     n = system.n
     R, V = rigid_basis(system)
     r = R.shape[-1]
@@ -105,7 +106,7 @@ def _eig_deflated(system: AssembledSystem):
         Me, Ke, Ce = J, K, C
     if m == 0:                                          # every mode rigid
         lam = np.zeros(bshape + (2 * r,), complex)
-        vec = np.concatenate([R.astype(complex), R.astype(complex)], axis=-1)
+        vec = np.repeat(R.astype(complex), 2, axis=-1)  # the two roots of mode k: R_k
         return lam, vec, r
     A = np.zeros(bshape + (2 * m, 2 * m))
     A[..., :m, m:] = np.eye(m)
@@ -131,7 +132,8 @@ def _eig_deflated(system: AssembledSystem):
     b = vec_e[..., :m, :]
     q = V @ b - R @ (G @ b) if r else b
     lam = np.concatenate([np.zeros(bshape + (2 * r,), complex), lam_e], axis=-1)
-    vec = np.concatenate([R.astype(complex), R.astype(complex), q], axis=-1)
+    # rigid roots in pairs (R_0, R_0, R_1, R_1, ...): a mode takes the first of its two
+    vec = np.concatenate([np.repeat(R.astype(complex), 2, axis=-1), q], axis=-1)
     return lam, vec, r
 
 

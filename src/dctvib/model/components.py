@@ -37,7 +37,7 @@ def as_value(name: str, value: Any, *, positive: bool = False, nonnegative: bool
         raise ModelError("must be a real number", field=name, value=value) from None
     if not np.all(np.isfinite(arr)):
         bad = arr[~np.isfinite(arr)].flat[0] if arr.ndim else float(arr)
-        raise ModelError("must be finite", field=name, value=bad)
+        raise ModelError("must be finite", field=name, value=float(bad))
     checks = [
         (positive, arr <= 0, "must be > 0"),
         (nonnegative, arr < 0, "must be >= 0"),

@@ -7,6 +7,8 @@ sets) and every value carries its provenance: ``published``, ``fitted`` or
 
 from __future__ import annotations
 
+import copy
+import functools
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -250,7 +252,7 @@ def _read_toml(path: Path, label: str) -> dict:
     from ..files import MAX_NESTING, nesting_depth
 
     try:
-        data = tomllib.loads(text)
+        data = _parse(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"malformed TOML: {exc}", field="params", value=label) from None
     except RecursionError:
@@ -258,7 +260,14 @@ def _read_toml(path: Path, label: str) -> dict:
     if data is None or nesting_depth(data) > MAX_NESTING:
         raise ParameterError(f"nested too deeply to read (more than {MAX_NESTING} arrays or "
                              "tables within each other)", field="params", value=label)
-    return data
+    return copy.deepcopy(data)
+
+
+@functools.lru_cache(maxsize=16)
+def _parse(text: str) -> dict:
+    """The TOML text parsed, once per distinct text (a report loads the same set about
+    200 times; parsing is most of the cost). Callers get a deep copy."""
+    return tomllib.loads(text)
 
 
 def _line_of(path: Path, table: str, key: str) -> int | None:

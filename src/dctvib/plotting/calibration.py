@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 
 
@@ -109,7 +111,8 @@ def plot_verdict_metrics(verdicts, shipped=None, axes=None):
                 ax.axvline(shipped[f.key].metric[0], color="tab:red", label="shipped set")
                 ax.legend(fontsize=7)
         ax.set_title(f"{f.key}\n{f.count}/{f.holds.size} hold: {f.label}", fontsize=8)
-        ax.set_xlabel(f.metric_name, fontsize=7)
+        # wrapped to a panel of 3.25 in (the report's 4 columns in 13 in) at 7 pt
+        ax.set_xlabel(textwrap.fill(f.metric_name, 55), fontsize=7)
         ax.tick_params(labelsize=7)
     for ax in axes[n:]:
         ax.set_visible(False)

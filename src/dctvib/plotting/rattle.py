@@ -27,11 +27,13 @@ def plot_rattle(res, ax=None, coupling: int = 0):
 
 
 def plot_rattle_study(study, model: str = "single", engine: str = "inline4",
-                      damper: str = "linear", mesh: str = "i1", axes=None):
+                      damper: str = "linear", mesh: str = "i1", axes=None,
+                      legend: bool = True):
     """Rattle study over engine speed: contact-loss fraction of ``mesh`` (top) and the
     change of element 4's speed peak-to-peak from closing the meshes (bottom), one line
     per gear; points where the linear model's torque through the mesh reverses are
-    filled. Returns the two Axes."""
+    filled; ``legend`` puts the gears' legend right of the top axes. Returns the two
+    Axes."""
     import matplotlib.pyplot as plt
     import numpy as np
 
@@ -55,9 +57,10 @@ def plot_rattle_study(study, model: str = "single", engine: str = "inline4",
     a1.set_ylabel(f"{mesh} contact-loss fraction, -")
     a2.set_ylabel("element 4 speed p2p change, %")
     a2.set_xlabel("engine speed, rad/s")
-    a1.set_title(f"{model} lay-shaft, {engine}, damper {damper}: filled = linear torque "
-                 "reverses")
-    a1.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    a1.set_title(f"{model} lay-shaft, {engine}, damper {damper}\nfilled: the linear "
+                 "torque reverses", fontsize=10)
+    if legend:
+        a1.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     a2.axhline(0.0, color="k", lw=0.6)
     if len(sel):
         a2.set_xlim(float(np.min(sel.speed_rad_s)), float(np.max(sel.speed_rad_s)))

@@ -76,7 +76,7 @@ def _render(sections: list[Section], params: str) -> str:
     for s in sections:
         tables = []
         for t in s.tables:
-            d = _table_html(t)
+            d = dict(t.html or _table_html(t))
             d["html"] = markupsafe.Markup(d["html"])
             tables.append(d)
         findings = []
@@ -164,6 +164,50 @@ def _alive(pid: int) -> bool:
     return True
 
 
+def _build(out: Path, params: str, sections, progress, workers: int, pool
+           ) -> tuple[list[Section], list[str]]:
+    """Build every section into a temporary folder beside ``out`` and move it into place
+    (see :func:`build_report`); ``pool``: started workers, or None for one process (a
+    single section is built in this process either way)."""
+    from .parallel import run_parallel, write_section
+    from .sections import SECTIONS
+
+    parent = out.parent if str(out.parent) else Path(".")
+    _clean_leftovers(out, parent)
+    builders = list(SECTIONS if sections is None else sections)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
+    try:
+        (tmp / MARKER).write_text(f"dctvib report\npid {os.getpid()}\n", encoding="utf-8")
+        done: list[Section] = []
+        files: list[str] = ["index.html"]
+        if pool is not None and len(builders) > 1:
+            done, written = run_parallel(builders, params, tmp, workers, progress, pool=pool)
+            files.extend(written)
+        else:
+            ctx = ReportContext(params=params)
+            for build in builders:
+                if progress:
+                    progress(getattr(build, "title", build.__name__))
+                sec, written = write_section(build(ctx), tmp)
+                done.append(sec)
+                files.extend(written)
+        (tmp / "index.html").write_text(_render(done, params), encoding="utf-8")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it 0700; a report is for sharing
+        old = None
+        if out.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
+            os.replace(out, old / "report")
+        os.replace(tmp, out)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return done, files
+
+
 def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-table1-fit",
                  sections: Sequence[SectionBuilder] | None = None,
                  progress: Callable[[str], None] | None = None,
@@ -201,45 +245,20 @@ def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-ta
     matplotlib.use("Agg")
 
     from ..validate import integer
-    from .parallel import run_parallel, write_section
-    from .sections import SECTIONS
+    from .parallel import start_pool, stop_pool
 
     out = Path(out)
     check_output_folder(out, force)
     workers = integer(workers, "workers", low=1, high=64)
-    parent = out.parent if str(out.parent) else Path(".")
-    _clean_leftovers(out, parent)
-    builders = list(SECTIONS if sections is None else sections)
-    ctx = ReportContext(params=params)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
-    (tmp / MARKER).write_text(f"dctvib report\npid {os.getpid()}\n", encoding="utf-8")
+    sections = None if sections is None else list(sections)
+    parallel = workers > 1 and (sections is None or len(sections) > 1)
+    # the workers start (and import the sections) while this process imports them too
+    pool = start_pool(workers) if parallel else None
     try:
-        done: list[Section] = []
-        files: list[str] = ["index.html"]
-        if workers > 1 and len(builders) > 1:
-            done, written = run_parallel(builders, params, tmp, workers, progress)
-            files.extend(written)
-        else:
-            for build in builders:
-                if progress:
-                    progress(getattr(build, "title", build.__name__))
-                sec, written = write_section(build(ctx), tmp)
-                done.append(sec)
-                files.extend(written)
-        (tmp / "index.html").write_text(_render(done, params), encoding="utf-8")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it 0700; a report is for sharing
-        old = None
-        if out.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
-            os.replace(out, old / "report")
-        os.replace(tmp, out)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+        done, files = _build(out, params, sections, progress, workers, pool)
+    finally:
+        if pool is not None:
+            stop_pool(pool)
     findings = tuple((f.statement, f.holds) for s in done for f in s.findings)
     categories = tuple(f.category for s in done for f in s.findings)
     return ReportResult(out, tuple(files), tuple(s.key for s in done), findings, categories)

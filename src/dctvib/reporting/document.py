@@ -19,6 +19,9 @@ class Table:
     name: str
     caption: str
     frame: Any  # pandas.DataFrame
+    #: The page's view of it (``builder._table_html``), filled where the section is
+    #: written (in the process that built it), so that the page is not formatted serially
+    html: dict | None = None
 
 
 @dataclass

@@ -3,7 +3,8 @@
 The sections are independent of each other except where a later section reads what an
 earlier one left in ``ctx.cache`` (:data:`CHAINS`): such sections form one task, run in
 order in one process. What nearly every section reads (:data:`SHARED`, the ensemble
-verdicts) is computed once, in the calling process, and handed to every task. The calling
+verdicts) is computed once, in the calling process, and handed to every task; until it is
+ready the workers take the tasks that do not read it (:data:`SHARED_BY`). The calling
 process and ``workers - 1`` started ones (``spawn``: no numba or BLAS threads are forked;
 one thread per library pool) each take the next task, longest first (:data:`COST_S`), as
 they become free; each writes its tables (CSV) and figures (PNG) into the report's
@@ -21,7 +22,8 @@ from pathlib import Path
 
 from .document import Figure, ReportContext, Section, SectionBuilder
 
-__all__ = ["CHAINS", "COST_S", "default_workers", "plan", "run_parallel", "write_section"]
+__all__ = ["CHAINS", "COST_S", "default_workers", "plan", "run_parallel", "start_pool",
+           "stop_pool", "write_section"]
 
 #: (earlier, later) section modules: the later one reads the earlier one's ``ctx.cache``.
 CHAINS = (("nonlinear", "hysteresis_readings"),)
@@ -36,12 +38,14 @@ SHARED_BY = frozenset({"summary", "robustness", "forced_response", "engine_phase
                        "nonlinear", "hysteresis_readings"})
 
 #: Seconds each section took (numerics plus figures) in one process on the idle 2-core
-#: development machine (2026-12-17); used only to start the longest tasks first.
+#: development machine (``dctvib reproduce --workers 1``, 2026-12-17, the ensemble
+#: verdicts read from their store); used only to start the longest tasks first.
 #: Sections not listed count as 1 s.
-COST_S = {"summary": 3.0, "robustness": 7.2, "free_vibration": 1.5, "forced_response": 3.4,
-          "engine_phases": 0.6, "physical_engine": 2.4, "campbell_chart": 1.8,
-          "transient": 2.4, "design_sweep": 3.0, "nonlinear": 5.4,
-          "hysteresis_readings": 0.8, "engagement": 2.8, "gear_rattle": 2.0}
+COST_S = {"summary": 0.5, "parameters": 0.05, "free_vibration": 1.2,
+          "engine_harmonics": 0.2, "forced_response": 2.6, "robustness": 3.2,
+          "table3_search": 0.1, "engine_phases": 0.6, "physical_engine": 2.6,
+          "campbell_chart": 1.1, "transient": 2.2, "design_sweep": 2.8, "nonlinear": 4.6,
+          "hysteresis_readings": 0.4, "engagement": 1.5, "gear_rattle": 2.0}
 
 
 def default_workers() -> int:
@@ -75,17 +79,28 @@ def plan(builders: Sequence[SectionBuilder]) -> list[list[int]]:
 
 def write_section(sec: Section, folder: Path) -> tuple[Section, list[str]]:
     """Write a section's tables (``<name>.csv``) and figures (``<name>.png``, 110 dpi)
-    into ``folder`` and close its figures; returns the section with the figure objects
-    dropped (captions and names kept) and the names of the files written."""
+    into ``folder``, format its tables for the page (``Table.html``) and close its
+    figures; returns the section with the figure objects dropped (captions and names
+    kept) and the names of the files written.
+
+    A figure is saved at its own size, not cropped to its contents (``bbox_inches="tight"``
+    draws it twice: about 3 s of the report's 13 s of figures, measured 2026-12-17), so
+    each section lays its figures out to fit (``tight_layout``);
+    ``tests/test_report_browser.py`` checks that nothing drawn reaches a PNG's edge."""
     import matplotlib.pyplot as plt
+
+    from .builder import _table_html
 
     files = []
     for t in sec.tables:
         t.frame.to_csv(folder / f"{t.name}.csv", index=False)
         files.append(f"{t.name}.csv")
+        t.html = _table_html(t)  # formatted here, in parallel with the other sections
     figures = []
     for f in sec.figures:
-        f.figure.savefig(folder / f"{f.name}.png", dpi=110, bbox_inches="tight")
+        # zlib level 1: 8 % less time than the default 6 for 6 % larger files (measured
+        # 2026-12-17 on the robustness, forced-response and transient figures)
+        f.figure.savefig(folder / f"{f.name}.png", dpi=110, pil_kwargs={"compress_level": 1})
         plt.close(f.figure)
         files.append(f"{f.name}.png")
         figures.append(Figure(f.name, f.caption, None))
@@ -98,7 +113,8 @@ _CTX: ReportContext | None = None
 
 def _init_worker() -> None:
     """A worker ignores Ctrl-C (the parent stops it), draws with Agg and imports the
-    sections while the calling process computes the shared results."""
+    sections; then it builds the sections that need no shared result while the calling
+    process computes them."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     import matplotlib
 
@@ -137,16 +153,15 @@ def _run_task(builders: list[SectionBuilder], params: str, folder: str,
 
 
 def run_parallel(builders: Sequence[SectionBuilder], params: str, folder: Path,
-                 workers: int, progress: Callable[[str], None] | None = None
-                 ) -> tuple[list[Section], list[str]]:
+                 workers: int, progress: Callable[[str], None] | None = None,
+                 pool=None) -> tuple[list[Section], list[str]]:
     """Run every section in ``workers`` processes: this one and ``workers - 1`` started
     ones, each taking the next task (longest first) as it becomes free. Returns the
     sections in the order of ``builders`` and the files written (in that order).
-    ``progress`` is called with each section's title as its task finishes. A failure in
-    any section stops the others and is raised here."""
-    import multiprocessing
+    ``progress`` is called with each section's title as its task finishes; ``pool``: the
+    workers started earlier by :func:`start_pool` (else started here; stopped here in
+    either case). A failure in any section stops the others and is raised here."""
     import threading
-    from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
     from ..analysis.harmonic_balance.threads import single_blas_thread
@@ -157,10 +172,24 @@ def run_parallel(builders: Sequence[SectionBuilder], params: str, folder: Path,
     done: dict[int, tuple[Section, list[str]]] = {}
     futures = []
     failed = threading.Event()  # a worker's task raised: start nothing more
+    ready = threading.Event()  # the shared results are computed
+    idle = [0]  # workers waiting for a task that needs them
+    needs = [any(_module(builders[i]) in SHARED_BY for i in t) for t in queue]
+
+    def take_locked(shared_ok: bool) -> list[int] | None:
+        """The next task (longest first), among those that need no shared result until
+        they are computed."""
+        if failed.is_set():
+            return None
+        for k in range(len(queue)):
+            if shared_ok or not needs[k]:
+                needs.pop(k)
+                return queue.pop(k)
+        return None
 
     def take() -> list[int] | None:
         with lock:
-            return queue.pop(0) if queue and not failed.is_set() else None
+            return take_locked(True)
 
     def finished(idx, results) -> None:
         for i, out in zip(idx, results, strict=True):
@@ -168,33 +197,43 @@ def run_parallel(builders: Sequence[SectionBuilder], params: str, folder: Path,
             if progress:
                 progress(getattr(builders[i], "title", builders[i].__name__))
 
-    pool = ProcessPoolExecutor(max_workers=workers - 1,
-                               mp_context=multiprocessing.get_context("spawn"),
-                               initializer=_init_worker)
-
     shared: dict = {}
+    submit_errors: list[BaseException] = []  # a submission from a callback that failed
 
     def feed(prev=None) -> None:  # the pool takes the next task whenever it is free
         if prev is not None and not prev.cancelled() and prev.exception() is not None:
             failed.set()
-        idx = take()
-        if idx is not None:
-            fut = pool.submit(_run_task, [builders[i] for i in idx], params, str(folder),
-                              None, shared)
+        with lock:
+            idx = take_locked(ready.is_set())
+            if idx is None:
+                idle[0] += not ready.is_set()  # fed again once the shared are ready
+                return
+            # under the lock: a task taken before the shared results are ready gets an
+            # empty dict of its own, one taken after gets them complete
+            try:
+                fut = pool.submit(_run_task, [builders[i] for i in idx], params,
+                                  str(folder), None, shared if ready.is_set() else {})
+            except BaseException as exc:  # shut down, or a worker died: raised in main
+                submit_errors.append(exc)
+                failed.set()
+                return
             fut.idx = idx
-            with lock:
-                futures.append(fut)
-            fut.add_done_callback(feed)
+            futures.append(fut)
+        fut.add_done_callback(feed)
 
     try:
-        with _single_threaded_children():
-            starting = [pool.submit(int) for _ in range(workers - 1)]  # start them now
+        if pool is None:
+            pool = start_pool(workers)
+        for _ in range(workers - 1):  # each worker a task that needs no shared result
+            feed()                    # if there is one
         ctx = ReportContext(params=params)
         if any(_module(b) in SHARED_BY for b in builders):
-            shared.update(_shared(ctx))
-        for f in starting:
-            f.result()
-        for _ in range(workers - 1):
+            with single_blas_thread():  # a worker may already be building a section
+                shared.update(_shared(ctx))
+        with lock:
+            ready.set()
+            waiting, idle[0] = idle[0], 0
+        for _ in range(waiting):
             feed()
         with single_blas_thread():  # the cores are taken: no BLAS threads beside them
             while (idx := take()) is not None:  # this process works through the rest
@@ -209,12 +248,16 @@ def run_parallel(builders: Sequence[SectionBuilder], params: str, folder: Path,
                 results = f.result()
                 f.collected = True
                 finished(f.idx, results)
+        if submit_errors:
+            raise submit_errors[0]
     except BrokenProcessPool as exc:  # killed (out of memory?) or could not start
         raise SolverError(f"a worker process building the report ended abruptly ({exc}); "
                           "run with --workers 1 to build it in one process",
                           field="workers", value=workers) from None
     finally:
-        _stop(pool)
+        failed.set()  # callbacks of futures still running submit nothing more
+        if pool is not None:
+            stop_pool(pool)
     sections = [done[i][0] for i in range(len(builders))]
     files = [f for i in range(len(builders)) for f in done[i][1]]
     return sections, files
@@ -245,10 +288,30 @@ class _single_threaded_children:
         return False
 
 
-def _stop(pool) -> None:
+def start_pool(workers: int):
+    """Start ``workers - 1`` worker processes now (``spawn``, one thread per library pool,
+    :func:`_init_worker` importing the sections), so that they start while this process
+    still imports; hand the pool to :func:`run_parallel`, or :func:`stop_pool` it."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    pool = ProcessPoolExecutor(max_workers=workers - 1,
+                               mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_init_worker)
+    try:
+        with _single_threaded_children():  # the variables are read as the workers start,
+            for _ in range(workers - 1):   # and the pool starts a worker per submission
+                pool.submit(int)
+    except BaseException:
+        stop_pool(pool)
+        raise
+    return pool
+
+
+def stop_pool(pool) -> None:
     """Shut the pool down at once: cancel what has not started and end the workers
     (after an error or an interrupt the others' work is not wanted)."""
-    procs = list(getattr(pool, "_processes", {}).values())
+    procs = list((getattr(pool, "_processes", None) or {}).values())  # None once shut
     pool.shutdown(wait=False, cancel_futures=True)
     for p in procs:
         if p.is_alive():

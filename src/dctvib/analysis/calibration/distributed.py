@@ -41,7 +41,7 @@ def client_context(scheduler):
     if hasattr(scheduler, "scheduler_address"):
         from distributed import Client
 
-        client = Client(scheduler)
+        client = Client(scheduler, set_as_default=False)
         try:
             yield client
         finally:

@@ -11,7 +11,6 @@ its Jacobian again one batched call per evaluation.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from .problem import ModalProblem
 
@@ -88,6 +87,8 @@ def polish(problem: ModalProblem, z0: np.ndarray, center: np.ndarray | None = No
            ) -> tuple[np.ndarray, float, bool]:
     """``scipy.optimize.least_squares`` (TRF, bounds [0, 1], ``loss``) from ``z0``, with a
     batched forward-difference Jacobian. Returns ``(z, cost, success)``."""
+    from scipy.optimize import least_squares  # here: importing it costs 0.4 s (the report)
+
     c = problem.values if center is None else np.asarray(center)
     cache: dict = {}
 
@@ -111,6 +112,8 @@ def solve_one_by_one(problem: ModalProblem, z0: np.ndarray, loss: str = "linear"
                      max_nfev: int = 200) -> tuple[np.ndarray, np.ndarray]:
     """Reference: each start alone through ``least_squares`` with SciPy's own 2-point
     finite differences (one modal analysis per function evaluation). For benchmarks."""
+    from scipy.optimize import least_squares
+
     out, costs = [], []
     for z in np.atleast_2d(z0):
         sol = least_squares(lambda q: problem.residual(q[None, :])[0], z, jac="2-point",

@@ -141,7 +141,7 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
         futures = client.map(evaluate_chunk, [spec] * len(todo), [chunks[i] for i in todo],
                              pure=False)
         index = {f.key: i for i, f in zip(todo, futures, strict=True)}
-        for fut in as_completed(futures):
+        for fut in as_completed(futures, loop=client.loop):  # client need not be the default
             finish(index[fut.key], fut.result())
     metrics = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     meta = {"model": model, "gear": gear, "params": str(params), "engine": eng.name,

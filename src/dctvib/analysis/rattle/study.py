@@ -147,12 +147,12 @@ class RattleStudyResult:
         return pd.DataFrame(rows)
 
     def plot(self, model: str = "single", engine: str = "inline4", damper: str = "linear",
-             axes=None):
+             axes=None, legend: bool = True):
         """Contact-loss fraction and element 4's change over speed, one line per gear
-        (:mod:`dctvib.plotting.rattle`)."""
+        (:mod:`dctvib.plotting.rattle`); ``legend`` False leaves out the gears' legend."""
         from ...plotting.rattle import plot_rattle_study
 
-        return plot_rattle_study(self, model, engine, damper, axes=axes)
+        return plot_rattle_study(self, model, engine, damper, axes=axes, legend=legend)
 
 
 #: Contact lost for more than this fraction of the time counts as losing contact.

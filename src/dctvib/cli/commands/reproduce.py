@@ -29,7 +29,6 @@ def reproduce(out, params, force, quiet, workers=None):
 
     from ...parameters import load_parameter_set
     from ...reporting.builder import check_output_folder
-    from ...reporting.sections import SECTIONS
 
     load_parameter_set(params)  # fail fast on a bad set or folder, before any work
     check_out_path(out)
@@ -39,14 +38,18 @@ def reproduce(out, params, force, quiet, workers=None):
     from ...reporting.parallel import default_workers
 
     workers = workers or default_workers()
-    with Progress("reproduce", float(len(SECTIONS)), "section", quiet=quiet,
-                  interval=0.0) as bar:
+    # the total is read once the report has imported its sections (importing them here
+    # would delay the worker processes, which build_report starts first)
+    with Progress("reproduce", None, "section", quiet=quiet, interval=0.0) as bar:
         def progress(title):  # as each section starts (one process) or ends (several)
+            from ...reporting.sections import SECTIONS
+
+            total = float(len(SECTIONS))
             if workers > 1:
                 started.append(title)
-                bar.update(len(started), note=f"{title}: done")
+                bar.update(len(started), total, note=f"{title}: done")
             else:
-                bar.update(len(started), note=f"{title} ...")
+                bar.update(len(started), total, note=f"{title} ...")
                 started.append(title)
 
         result = build_report(out, params=params, progress=progress, force=force,

@@ -186,7 +186,7 @@ def _speed_study(res, sec: Section) -> None:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)
-    res.plot("single", "inline4", "linear", axes=axes[:, 0])
+    res.plot("single", "inline4", "linear", axes=axes[:, 0], legend=False)
     res.plot("dual", "inline4", "linear", axes=axes[:, 1])
     fig.tight_layout()
     sec.figures.append(Figure("rattle_speed_study", "Engaged mesh over engine speed, inline "

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ...analysis.calibration import verdict_store
 from ...analysis.calibration.all_verdicts import (
     NOT_EVALUATED,
     NOT_PARAMETER_DEPENDENT,
@@ -37,10 +38,22 @@ def ensemble_verdicts(ctx: ReportContext) -> dict:
     ens = {m: load_ensemble(m) for m in MODELS}
     n = min(e.size for e in ens.values())
     members = {m: e.overrides(np.arange(n)) for m, e in ens.items()}
-    verdicts, note = evaluate_all(members, BASE_SET, nonlinear="cache")
-    shipped, _ = evaluate_all({m: {} for m in MODELS}, ctx.params, nonlinear="solve")
+    stored = verdict_store.read(members, BASE_SET, ctx.params)
+    verdicts, note, shipped = stored.members, stored.note, stored.shipped
+    if verdicts is None:
+        verdicts, note = evaluate_all(members, BASE_SET, nonlinear="cache")
+    if shipped is None:
+        shipped, _ = evaluate_all({m: {} for m in MODELS}, ctx.params, nonlinear="solve")
+    if stored.shipped is not None:
+        source = ("read from the shipped store (inputs and code fingerprints match; "
+                  f"regenerate with '{verdict_store.COMMAND}')")
+    elif stored.members is not None:
+        source = (f"the members' read from the shipped store, the shipped set's computed "
+                  f"({stored.why})")
+    else:
+        source = f"computed for this report ({stored.why})"
     out = {"ensembles": ens, "n": n, "verdicts": verdicts, "shipped": shipped,
-           "nonlinear_note": note}
+           "nonlinear_note": note, "source": source}
     ctx.cache[KEY] = out
     return out
 
@@ -152,7 +165,8 @@ def build(ctx: ReportContext) -> Section:
         "grid instead of 36). The nonlinear-damper findings come from harmonic balance per "
         "set, cached as shipped data with input and code fingerprints"
         + (ev["nonlinear_note"] or "") + ". Robust: holds in all sets or in none; otherwise "
-        "parameter-dependent, with the distribution of the finding's number. "
+        "parameter-dependent, with the distribution of the finding's number. Verdicts "
+        f"{ev['source']}. "
         f"The shipped set ({ctx.params}) is shown beside, evaluated by the same code; it is "
         "itself one fit, and not within the printed precision of Table 1 for every mode.")
     rows = verdict_rows(ev)
@@ -200,7 +214,12 @@ def build(ctx: ReportContext) -> Section:
     fig = plt.figure(figsize=(13, 3.2 * rows_fig))
     axes = fig.subplots(rows_fig, 4).ravel()
     plot_verdict_metrics(ev["verdicts"], ev["shipped"], axes=axes)
-    fig.tight_layout()
+    # fixed margins in inches (tight_layout of 24 panels costs about 1.5 s): 0.45 in above
+    # each panel for its two-line title, 0.75 in below for ticks and a two-line label
+    height = 3.2 * rows_fig
+    fig.subplots_adjust(left=0.35 / 13, right=1 - 0.12 / 13, top=1 - 0.45 / height,
+                        bottom=0.75 / height, wspace=0.17,
+                        hspace=1.2 / (3.2 - 1.2 - 0.45 / rows_fig))
     sec.figures.append(Figure("ensemble_verdict_metrics", "Each finding's number over the "
                               "ensemble (red: the shipped set).", fig))
     fig, axes = plt.subplots(1, 2, figsize=(13, 4))

@@ -1,0 +1,40 @@
+"""Section builders and a shared result for tests/test_report_parallel.py, in a module of
+their own so that the test can name them as the sections that read the shared result
+(:data:`dctvib.reporting.parallel.SHARED_BY` holds module names). Module level: the
+report's spawned worker imports them."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+from dctvib.reporting.document import Section
+
+#: Environment variable naming the file a section that needs no shared result writes.
+MARK = "DCTVIB_TEST_REPORT_MARK"
+
+
+def shared_waits_for_a_worker(ctx) -> None:
+    """The shared result; computed only once a worker has built a section (the file
+    :data:`MARK` exists), so it fails unless the workers work while it is computed."""
+    path = Path(os.environ[MARK])
+    deadline = time.monotonic() + 120.0
+    while not path.exists():
+        if time.monotonic() > deadline:
+            raise AssertionError("no worker built a section while the shared results "
+                                 "were computed")
+        time.sleep(0.02)
+    ctx.cache["token"] = f"shared from {os.getpid()}"
+
+
+def reads_shared_a(ctx) -> Section:
+    sec = Section("reads-a", "Reads A")
+    sec.paragraphs.append(ctx.cache.get("token", "missing"))
+    return sec
+
+
+def reads_shared_b(ctx) -> Section:
+    sec = Section("reads-b", "Reads B")
+    sec.paragraphs.append(ctx.cache.get("token", "missing"))
+    return sec

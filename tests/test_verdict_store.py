@@ -1,0 +1,144 @@
+"""The report's ensemble verdicts shipped as data (dctvib.analysis.calibration.verdict_store).
+
+``dctvib reproduce`` reads them instead of computing them; these tests make sure they are
+what this installation computes, and that anything that does not match is computed.
+"""
+
+from __future__ import annotations
+
+import gzip
+import json
+
+import numpy as np
+import pytest
+
+from dctvib.analysis.calibration import verdict_store as V
+from dctvib.analysis.calibration.ensemble import BASE_SET, load_ensemble
+from dctvib.reporting.document import ReportContext
+from dctvib.reporting.sections import robustness
+
+
+@pytest.fixture(scope="module")
+def members():
+    ens = {m: load_ensemble(m) for m in V.MODELS}
+    n = min(e.size for e in ens.values())
+    return {m: e.overrides(np.arange(n)) for m, e in ens.items()}
+
+
+@pytest.fixture(scope="module")
+def stored(members):
+    return V.read(members, BASE_SET, BASE_SET)
+
+
+def _same(a, b, rtol):
+    assert [f.key for f in a.findings] == [f.key for f in b.findings]
+    assert a.n_sets == b.n_sets
+    for fa, fb in zip(a.findings, b.findings, strict=True):
+        assert (fa.statement, fa.metric_name) == (fb.statement, fb.metric_name)
+        np.testing.assert_array_equal(fa.holds, fb.holds, err_msg=fa.key)
+        np.testing.assert_allclose(fa.metric, fb.metric, rtol=rtol, atol=0.0,
+                                   equal_nan=True, err_msg=fa.key)
+
+
+def test_shipped_store_matches_this_installation(stored):
+    assert stored.why == "", (f"the shipped ensemble verdicts are stale ({stored.why}): "
+                              f"regenerate them with `{V.COMMAND}` and commit the file")
+    assert stored.members is not None and stored.shipped is not None
+
+
+def test_stored_verdicts_are_what_this_code_computes(members, stored):
+    """Recomputed from scratch: the same findings, verdicts exactly and metrics to 1e-9
+    (batched linear algebra: last digits may differ between library versions; the
+    nonlinear metrics of the shipped set come from Newton iterations converged to 1e-10
+    of the residual's scale, so 1e-7 there)."""
+    verdicts, note, shipped = V.compute(members, BASE_SET, BASE_SET)
+    assert note == stored.note
+    _same(verdicts, stored.members, 1e-9)
+    linear = [f.key for f in shipped.findings if not f.key.startswith(("nonlinear",
+                                                                     "readings"))]
+    _same(type(shipped)(tuple(f for f in shipped.findings if f.key in linear), 1),
+          type(shipped)(tuple(f for f in stored.shipped.findings if f.key in linear), 1),
+          1e-9)
+    _same(shipped, stored.shipped, 1e-7)
+
+
+def test_set_fingerprint_is_the_values_not_the_file(tmp_path):
+    same = tmp_path / "same.toml"
+    same.write_text(f'extends = "{BASE_SET}"\n', encoding="utf-8")
+    other = tmp_path / "other.toml"
+    other.write_text(f'extends = "{BASE_SET}"\n[single]\nJ1 = {{ value = 0.3, unit = '
+                     '"kg m^2" }\n', encoding="utf-8")
+    assert V.set_fingerprint(str(same)) == V.set_fingerprint(BASE_SET)
+    assert V.set_fingerprint(str(other)) != V.set_fingerprint(BASE_SET)
+    # a vehicle value alone (the road load enters the transient-simplification verdict)
+    car = tmp_path / "car.toml"
+    car.write_text(f'extends = "{BASE_SET}"\n[vehicle]\nCD = {{ value = 0.9, unit = "1" }}\n',
+                   encoding="utf-8")
+    assert V.set_fingerprint(str(car)) != V.set_fingerprint(BASE_SET)
+
+
+def test_members_fingerprint_sees_one_value_changed(members):
+    changed = {m: {k: np.array(v, float) for k, v in d.items()} for m, d in members.items()}
+    k = sorted(changed["dual"])[0]
+    changed["dual"][k][17] = np.nextafter(changed["dual"][k][17], np.inf)
+    assert V.members_fingerprint(changed, BASE_SET) != V.members_fingerprint(members,
+                                                                             BASE_SET)
+
+
+def test_other_parameter_values_recompute_the_shipped_part(members, tmp_path):
+    other = tmp_path / "other.toml"
+    other.write_text(f'extends = "{BASE_SET}"\n[single]\nJ1 = {{ value = 0.3, unit = '
+                     '"kg m^2" }\n', encoding="utf-8")
+    got = V.read(members, BASE_SET, str(other))
+    assert got.members is not None and got.shipped is None
+    assert "values differ" in got.why
+    # the report section then computes the shipped set's part and says so
+    ev = robustness.ensemble_verdicts(ReportContext(params=str(other)))
+    assert ev["source"].startswith("the members' read from the shipped store")
+    assert ev["shipped"]["fig7_inline4_largest"].holds.shape == (1,)
+
+
+def test_stale_or_broken_store_is_not_read(members, tmp_path):
+    with gzip.open(V.store_path().open("rb")) as f:
+        doc = json.loads(f.read().decode("utf-8"))
+    stale = tmp_path / "stale.json.gz"
+    stale.write_bytes(gzip.compress(json.dumps({**doc, "code": "0" * 64}).encode()))
+    got = V.read(members, BASE_SET, BASE_SET, path=stale)
+    assert got.members is None and got.shipped is None and "code changed" in got.why
+    other = tmp_path / "other.json.gz"
+    other.write_bytes(gzip.compress(json.dumps({**doc, "members": "0" * 64}).encode()))
+    assert "other members" in V.read(members, BASE_SET, BASE_SET, path=other).why
+    cut = tmp_path / "cut.json.gz"
+    cut.write_bytes(V.store_path().read_bytes()[:1000])
+    got = V.read(members, BASE_SET, BASE_SET, path=cut)
+    assert got.members is None and "no readable store" in got.why
+
+
+def test_code_fingerprint_covers_the_numerics_not_the_report(tmp_path, monkeypatch):
+    """On a package tree of its own: an edit of a numeric source or of the data the
+    verdicts read changes the fingerprint; an edit of the report, the plots, the
+    engagement study's data or the store itself does not."""
+    files = {"analysis/steady_state.py": "a", "model/assembly.py": "b",
+             "reporting/sections/x.py": "c", "plotting/y.py": "d", "cli/z.py": "e",
+             "data/ensembles/walker2014-nonlinear-findings.toml": "f",
+             "data/parameters/set.toml": "g", "data/engagement/study.csv.gz": "h",
+             "data/rattle/study.csv": "i",
+             "data/ensembles/walker2014-ensemble-verdicts.json.gz": "j"}
+    for rel, text in files.items():
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / rel).write_text(text)
+    monkeypatch.setattr(V.resources, "files", lambda pkg: tmp_path)
+    base = V.code_fingerprint()
+    counts = {}
+    for rel, text in files.items():
+        (tmp_path / rel).write_text(text + " edited")
+        counts[rel] = V.code_fingerprint() != base
+        (tmp_path / rel).write_text(text)
+    assert V.code_fingerprint() == base
+    assert counts == {"analysis/steady_state.py": True, "model/assembly.py": True,
+                      "reporting/sections/x.py": False, "plotting/y.py": False,
+                      "cli/z.py": False,
+                      "data/ensembles/walker2014-nonlinear-findings.toml": True,
+                      "data/parameters/set.toml": True,
+                      "data/engagement/study.csv.gz": False, "data/rattle/study.csv": False,
+                      "data/ensembles/walker2014-ensemble-verdicts.json.gz": False}
