@@ -36,17 +36,12 @@ def _time(args: list[str]) -> float:
 def run() -> list[dict]:
     fast = _time([])
     base = _time(["--workers", "1"])
-    import numpy as np
-
     from dctvib.analysis.calibration import verdict_store
-    from dctvib.analysis.calibration.ensemble import BASE_SET, load_ensemble
+    from dctvib.analysis.calibration.ensemble import BASE_SET
     from dctvib.analysis.engagement.study import engagement_study
 
     source = engagement_study()[0].info["source"]
-    ens = {m: load_ensemble(m) for m in ("single", "dual")}
-    n = min(e.size for e in ens.values())
-    stored = verdict_store.read({m: e.overrides(np.arange(n)) for m, e in ens.items()},
-                                BASE_SET, BASE_SET)
+    stored = verdict_store.read(verdict_store.shipped_members()[2], BASE_SET, BASE_SET)
     verdicts = "shipped" if stored.why == "" else f"computed ({stored.why})"
     return [{"name": "dctvib reproduce, default workers vs --workers 1",
              "fast_s": fast, "baseline_s": base, "required_ratio": 1.2,

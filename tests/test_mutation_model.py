@@ -36,14 +36,17 @@ def test_assembled_system_repr():
         "batch (2,))")
 
 
-def test_unknown_coupling_names_it_and_lists_the_known():
+@pytest.mark.parametrize("method, field, what, known", [
+    ("coupling_index", "coupling", "unknown coupling", "couplings"),
+    ("dof_index", "dof", "unknown degree of freedom", "dofs")])
+def test_unknown_name_is_named_with_the_known_ones(method, field, what, known):
     from dctvib.presets import powertrain
 
     s = powertrain("single", grounded=True).system
     with pytest.raises(ModelError) as exc:
-        s.coupling_index("nope")
-    assert (exc.value.field, exc.value.value) == ("coupling", "nope")
-    assert exc.value.message == f"unknown coupling (known: {', '.join(s.couplings)})"
+        getattr(s, method)("nope")
+    assert (exc.value.field, exc.value.value) == (field, "nope")
+    assert exc.value.message == f"{what} (known: {', '.join(getattr(s, known))})"
 
 
 def test_variant_keeps_its_own_mesh_torque_rows():
@@ -59,16 +62,6 @@ def test_variant_keeps_its_own_mesh_torque_rows():
         assert v.mesh_torque is not None and v.mesh_torque.Pk.shape == (2, 6)
         np.testing.assert_allclose(v.mesh_torque.Pk[0], [0.0, -k2, k2, 0.0, 0.0, 0.0],
                                    rtol=1e-14, atol=0)
-
-
-def test_unknown_dof_names_it_and_lists_the_known():
-    from dctvib.presets import powertrain
-
-    s = powertrain("single", grounded=True).system
-    with pytest.raises(ModelError) as exc:
-        s.dof_index("nope")
-    assert (exc.value.field, exc.value.value) == ("dof", "nope")
-    assert exc.value.message == f"unknown degree of freedom (known: {', '.join(s.dofs)})"
 
 
 def test_stiffness_matrix_keeps_law_springs_by_default():

@@ -13,16 +13,17 @@ import numpy as np
 import pytest
 
 from dctvib.analysis.calibration import verdict_store as V
-from dctvib.analysis.calibration.ensemble import BASE_SET, load_ensemble
+from dctvib.analysis.calibration.ensemble import BASE_SET
 from dctvib.reporting.document import ReportContext
 from dctvib.reporting.sections import robustness
 
 
 @pytest.fixture(scope="module")
 def members():
-    ens = {m: load_ensemble(m) for m in V.MODELS}
-    n = min(e.size for e in ens.values())
-    return {m: e.overrides(np.arange(n)) for m, e in ens.items()}
+    ens, n, members = V.shipped_members()
+    assert n == min(e.size for e in ens.values()) == 200
+    assert {m: e.overrides(np.arange(n)) for m, e in ens.items()}.keys() == members.keys()
+    return members
 
 
 @pytest.fixture(scope="module")

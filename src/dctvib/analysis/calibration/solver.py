@@ -87,7 +87,7 @@ def polish(problem: ModalProblem, z0: np.ndarray, center: np.ndarray | None = No
            ) -> tuple[np.ndarray, float, bool]:
     """``scipy.optimize.least_squares`` (TRF, bounds [0, 1], ``loss``) from ``z0``, with a
     batched forward-difference Jacobian. Returns ``(z, cost, success)``."""
-    from scipy.optimize import least_squares  # here: importing it costs 0.4 s (the report)
+    from scipy.optimize import least_squares  # here: its import cost the report 0.4 s
 
     c = problem.values if center is None else np.asarray(center)
     cache: dict = {}

@@ -42,7 +42,8 @@ import numpy as np
 from .verdicts import EnsembleVerdicts, FindingVerdict
 
 __all__ = ["COMMAND", "StoredVerdicts", "code_fingerprint", "set_fingerprint",
-           "members_fingerprint", "read", "write", "compute", "store_path"]
+           "members_fingerprint", "read", "write", "compute", "store_path",
+           "shipped_members"]
 
 COMMAND = "python -m dctvib.analysis.calibration.verdict_store"
 MODELS = ("single", "dual")
@@ -101,6 +102,17 @@ def members_fingerprint(members: dict, base: str) -> str:
             v = np.ascontiguousarray(members[m][k], dtype="<f8")
             h.update(f"{m}.{k}:{v.size};".encode() + v.tobytes())
     return h.hexdigest()
+
+
+def shipped_members() -> tuple[dict, int, dict]:
+    """The shipped ensembles (model -> Ensemble), the number N of pairs of sets (the
+    smaller ensemble's size) and their members (model -> name -> (N,) values): the sets
+    the report's verdicts are evaluated on."""
+    from .ensemble import load_ensemble
+
+    ens = {m: load_ensemble(m) for m in MODELS}
+    n = min(e.size for e in ens.values())
+    return ens, n, {m: e.overrides(np.arange(n)) for m, e in ens.items()}
 
 
 @dataclass(frozen=True)
@@ -184,14 +196,12 @@ def main(argv=None) -> int:
     import argparse
     from pathlib import Path
 
-    from .ensemble import BASE_SET, load_ensemble
+    from .ensemble import BASE_SET
 
     ap = argparse.ArgumentParser(prog=COMMAND, description=__doc__.split("\n")[0])
     ap.add_argument("--out", default=None, help="file to write (default: the shipped one)")
     args = ap.parse_args(argv)
-    ens = {m: load_ensemble(m) for m in MODELS}
-    n = min(e.size for e in ens.values())
-    members = {m: e.overrides(np.arange(n)) for m, e in ens.items()}
+    _, n, members = shipped_members()
     out = Path(args.out) if args.out else Path(str(store_path()))
     write(out, members, BASE_SET, BASE_SET)
     print(f"wrote {out} ({n} sets)")

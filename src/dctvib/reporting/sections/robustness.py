@@ -22,7 +22,7 @@ from ...analysis.calibration.all_verdicts import (
     SECTION_OF,
     evaluate_all,
 )
-from ...analysis.calibration.ensemble import BASE_SET, ensemble_problem, load_ensemble
+from ...analysis.calibration.ensemble import BASE_SET, ensemble_problem
 from ...analysis.calibration.identifiability import identifiability
 from ..document import Figure, Finding, ReportContext, Section, Table
 
@@ -35,9 +35,7 @@ def ensemble_verdicts(ctx: ReportContext) -> dict:
     kept in ``ctx.cache``)."""
     if KEY in ctx.cache:
         return ctx.cache[KEY]
-    ens = {m: load_ensemble(m) for m in MODELS}
-    n = min(e.size for e in ens.values())
-    members = {m: e.overrides(np.arange(n)) for m, e in ens.items()}
+    ens, n, members = verdict_store.shipped_members()
     stored = verdict_store.read(members, BASE_SET, ctx.params)
     verdicts, note, shipped = stored.members, stored.note, stored.shipped
     if verdicts is None:
@@ -214,7 +212,7 @@ def build(ctx: ReportContext) -> Section:
     fig = plt.figure(figsize=(13, 3.2 * rows_fig))
     axes = fig.subplots(rows_fig, 4).ravel()
     plot_verdict_metrics(ev["verdicts"], ev["shipped"], axes=axes)
-    # fixed margins in inches (tight_layout of 24 panels costs about 1.5 s): 0.45 in above
+    # fixed margins in inches (tight_layout of 24 panels cost 2.1 s, busy machine): 0.45 in above
     # each panel for its two-line title, 0.75 in below for ticks and a two-line label
     height = 3.2 * rows_fig
     fig.subplots_adjust(left=0.35 / 13, right=1 - 0.12 / 13, top=1 - 0.45 / height,
