@@ -162,17 +162,17 @@ def test_no_figure_is_cut_off_at_its_edge(report_dir):
 
 
 def test_edge_check_catches_a_figure_cut_off(tmp_path):
-    """The check above fails for a figure whose y label lies left of the canvas, and
-    passes once the figure is laid out to fit, both saved as the report saves them."""
+    """The check above fails for a figure whose y label lies left of the canvas, saved as
+    it is laid out, and passes once the figure is laid out to fit (the report's writer
+    does that, ``tests/test_report_layout.py``)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from dctvib.reporting.document import Figure, Section
-    from dctvib.reporting.parallel import write_section
+    from dctvib.reporting.figures import DPI
 
-    def section(fit: bool) -> Section:
+    for fit in (False, True):
         fig, ax = plt.subplots(figsize=(3, 2))
         ax.plot([0, 1], [0, 1])
         ax.set_ylabel("a long y label, N m")
@@ -180,11 +180,7 @@ def test_edge_check_catches_a_figure_cut_off(tmp_path):
             fig.tight_layout()
         else:  # tick labels and y label left of x = 0
             ax.set_position([0.0, 0.2, 0.95, 0.7])
-        sec = Section("s", "S")
-        sec.figures.append(Figure("fit" if fit else "cut", "", fig))
-        return sec
-
-    write_section(section(False), tmp_path)
-    write_section(section(True), tmp_path)
-    assert _cut_pixels(tmp_path / "cut.png") > 20
-    assert _cut_pixels(tmp_path / "fit.png") == 0
+        fig.savefig(tmp_path / f"{fit}.png", dpi=DPI)
+        plt.close(fig)
+    assert _cut_pixels(tmp_path / "False.png") > 20
+    assert _cut_pixels(tmp_path / "True.png") == 0

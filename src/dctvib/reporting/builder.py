@@ -169,7 +169,7 @@ def _build(out: Path, params: str, sections, progress, workers: int, pool
     """Build every section into a temporary folder beside ``out`` and move it into place
     (see :func:`build_report`); ``pool``: started workers, or None for one process (a
     single section is built in this process either way)."""
-    from .parallel import run_parallel, write_section
+    from .parallel import build_section, run_parallel, write_section
     from .sections import SECTIONS
 
     parent = out.parent if str(out.parent) else Path(".")
@@ -188,7 +188,7 @@ def _build(out: Path, params: str, sections, progress, workers: int, pool
             for build in builders:
                 if progress:
                     progress(getattr(build, "title", build.__name__))
-                sec, written = write_section(build(ctx), tmp)
+                sec, written = write_section(build_section(build, ctx), tmp)
                 done.append(sec)
                 files.extend(written)
         (tmp / "index.html").write_text(_render(done, params), encoding="utf-8")

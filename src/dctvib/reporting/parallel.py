@@ -22,8 +22,8 @@ from pathlib import Path
 
 from .document import Figure, ReportContext, Section, SectionBuilder
 
-__all__ = ["CHAINS", "COST_S", "default_workers", "plan", "run_parallel", "start_pool",
-           "stop_pool", "write_section"]
+__all__ = ["CHAINS", "COST_S", "build_section", "default_workers", "plan", "run_parallel",
+           "start_pool", "stop_pool", "write_section"]
 
 #: (earlier, later) section modules: the later one reads the earlier one's ``ctx.cache``.
 CHAINS = (("nonlinear", "hysteresis_readings"),)
@@ -37,15 +37,16 @@ SHARED_BY = frozenset({"summary", "robustness", "forced_response", "engine_phase
                        "physical_engine", "campbell_chart", "transient", "design_sweep",
                        "nonlinear", "hysteresis_readings"})
 
-#: Seconds each section took (numerics plus figures) in one process on the idle 2-core
-#: development machine (``dctvib reproduce --workers 1``, 2026-12-17, the ensemble
-#: verdicts read from their store); used only to start the longest tasks first.
-#: Sections not listed count as 1 s.
-COST_S = {"summary": 0.5, "parameters": 0.05, "free_vibration": 1.2,
-          "engine_harmonics": 0.2, "forced_response": 2.6, "robustness": 3.2,
-          "table3_search": 0.1, "engine_phases": 0.6, "physical_engine": 2.6,
-          "campbell_chart": 1.1, "transient": 2.2, "design_sweep": 2.8, "nonlinear": 4.6,
-          "hysteresis_readings": 0.4, "engagement": 1.5, "gear_rattle": 2.0}
+#: Seconds each section took (numerics plus figures) in one process on the 2-core
+#: development machine (each section built, then written, in order; 2026-12-17, the
+#: ensemble verdicts read from their store, the machine about 30 % slower than in its
+#: best hour, which scales every entry alike); used only to start the longest tasks
+#: first. Sections not listed count as 1 s.
+COST_S = {"summary": 0.04, "parameters": 0.02, "free_vibration": 1.3,
+          "engine_harmonics": 0.14, "forced_response": 2.6, "robustness": 3.7,
+          "table3_search": 0.2, "engine_phases": 1.3, "physical_engine": 2.05,
+          "campbell_chart": 1.1, "transient": 2.45, "design_sweep": 4.0, "nonlinear": 6.1,
+          "hysteresis_readings": 0.77, "engagement": 1.7, "gear_rattle": 1.95}
 
 
 def default_workers() -> int:
@@ -85,11 +86,15 @@ def write_section(sec: Section, folder: Path) -> tuple[Section, list[str]]:
 
     A figure is saved at its own size, not cropped to its contents (``bbox_inches="tight"``
     draws it twice: about 3 s of the report's 13 s of figures, measured 2026-12-17), so
-    each section lays its figures out to fit (``tight_layout``);
-    ``tests/test_report_browser.py`` checks that nothing drawn reaches a PNG's edge."""
+    each section lays its figures out to fit, with fixed margins
+    (:func:`dctvib.plotting.layout.fixed_margins`); :func:`.figures.write_figure` lays out
+    again a figure whose drawing still reaches its edge (a longer tick label or legend,
+    from other parameters). ``tests/test_report_layout.py`` checks that the fixed margins
+    are no tighter than ``tight_layout``'s."""
     import matplotlib.pyplot as plt
 
     from .builder import _table_html
+    from .figures import write_figure
 
     files = []
     for t in sec.tables:
@@ -98,14 +103,21 @@ def write_section(sec: Section, folder: Path) -> tuple[Section, list[str]]:
         t.html = _table_html(t)  # formatted here, in parallel with the other sections
     figures = []
     for f in sec.figures:
-        # zlib level 1: 8 % less time than the default 6 for 6 % larger files (measured
-        # 2026-12-17 on the robustness, forced-response and transient figures)
-        f.figure.savefig(folder / f"{f.name}.png", dpi=110, pil_kwargs={"compress_level": 1})
+        write_figure(f.figure, folder / f"{f.name}.png")
         plt.close(f.figure)
         files.append(f"{f.name}.png")
         figures.append(Figure(f.name, f.caption, None))
     sec.figures = figures
     return sec, files
+
+
+def build_section(build: SectionBuilder, ctx: ReportContext) -> Section:
+    """``build(ctx)``, its figures made in the report's matplotlib style
+    (:func:`.figures.report_style`)."""
+    from .figures import report_style
+
+    with report_style():
+        return build(ctx)
 
 
 _CTX: ReportContext | None = None
@@ -149,7 +161,7 @@ def _run_task(builders: list[SectionBuilder], params: str, folder: str,
         ctx = _CTX
         for k, v in (shared or {}).items():
             ctx.cache.setdefault(k, v)
-    return [write_section(b(ctx), Path(folder)) for b in builders]
+    return [write_section(build_section(b, ctx), Path(folder)) for b in builders]
 
 
 def run_parallel(builders: Sequence[SectionBuilder], params: str, folder: Path,

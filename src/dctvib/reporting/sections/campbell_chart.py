@@ -7,6 +7,7 @@ import pandas as pd
 
 from ...analysis.campbell import campbell
 from ...parameters import operating_point
+from ...plotting.layout import fixed_margins
 from ...presets import powertrain
 from ..document import Figure, Finding, ReportContext, Section, Table
 from .robustness import attach
@@ -43,7 +44,7 @@ def build(ctx: ReportContext) -> Section:
         if len(df):
             i = int(np.argmin(rel.to_numpy()))
             near.append((model, df.iloc[i], float(rel.iloc[i])))
-    fig.tight_layout()
+    fixed_margins(fig, left=0.85, right=1.15, bottom=0.65, top=0.45, wspace=1.75, hspace=0.30)
     sec.tables.append(Table("campbell_resonances", "Resonances crossed between "
                             f"{SPEED_RANGE_RAD_S[0]:g} and {SPEED_RANGE_RAD_S[1]:g} rad/s "
                             "(engine order, mode, speed in rad/s and rpm)",

@@ -12,6 +12,7 @@ import numpy as np
 
 from ...analysis.design_sweep import DesignSpace, Dimension, Scale, design_sweep
 from ...parameters import operating_point
+from ...plotting.layout import fixed_margins
 from ..document import Figure, Finding, ReportContext, Section, Table
 from .robustness import attach
 
@@ -70,7 +71,7 @@ def build(ctx: ReportContext) -> Section:
         for ax in axes[r]:
             ax.set_title(f"{model} lay-shaft", fontsize=9)
         figs.append(res)
-    fig.tight_layout()
+    fixed_margins(fig, left=0.75, right=0.25, bottom=0.70, top=0.40, wspace=0.75, hspace=0.85)
     import pandas as pd
 
     sec.tables.append(Table("design_sweep_sensitivity",

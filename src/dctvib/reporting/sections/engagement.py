@@ -30,6 +30,7 @@ from ...analysis.engagement.study import (
 )
 from ...analysis.steady_state import steady_state
 from ...parameters import operating_point
+from ...plotting.layout import fixed_margins
 from ...presets import powertrain
 from ...synchronizer import load_synchronizer
 from ..document import Figure, Finding, ReportContext, Section, Table
@@ -362,7 +363,7 @@ def _example_figure(result):
 
     fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     result.plot(axes)
-    fig.tight_layout()
+    fixed_margins(fig, left=1.00, right=2.25, bottom=0.65, top=0.65, hspace=0.25)
     return fig
 
 
@@ -374,5 +375,5 @@ def _summary_figure(mc, sweep):
     sweep.plot(axes[1, 0], "sync_time_p95_s")
     axes[1, 0].get_legend().remove()
     sweep.plot(axes[1, 1], "friction_work_p95_j")
-    fig.tight_layout()
+    fixed_margins(fig, left=0.85, right=2.30, bottom=0.65, top=0.40, wspace=0.70, hspace=0.70)
     return fig

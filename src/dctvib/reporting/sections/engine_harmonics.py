@@ -6,6 +6,7 @@ import pandas as pd
 
 from ...analysis.calibration.all_verdicts import INDEPENDENT
 from ...excitation import ENGINES
+from ...plotting.layout import fixed_margins
 from ..document import Figure, Finding, ReportContext, Section, Table
 
 
@@ -42,7 +43,7 @@ def build(ctx: ReportContext) -> Section:
     fig, ax = plt.subplots(figsize=(7, 3.8))
     plot_engine_torque(list(ENGINES.values()), axes=ax)
     ax.set_title("Instantaneous engine torque as a percent of mean torque")
-    fig.tight_layout()
+    fixed_margins(fig, left=0.90, right=1.10, bottom=0.65, top=0.45)
     sec.figures.append(Figure("fig6_engine_torque", "Paper Fig. 6: engine torque over one "
                               "engine cycle, % of mean torque (Eq. 15).", fig))
     fl = dict(zip(df.engine, df.fluctuation_p2p_percent, strict=True))

@@ -15,6 +15,7 @@ import pandas as pd
 from ...analysis.steady_state import SteadyStateResult, steady_state
 from ...analysis.waveform import SAWTOOTH_ASYMMETRY, waveform_shape
 from ...parameters import GEARS, load_parameter_set, operating_point
+from ...plotting.layout import fixed_margins
 from ...presets import powertrain
 from ..document import Figure, Finding, ReportContext, Section, Table
 from .robustness import attach
@@ -98,7 +99,7 @@ def _figure(study: Study, title: str):
         res.plot(dof=SYNC, revolutions=2.0, points=361, axes=axes[:, col],
                  labels=list(study.labels), title=f"{model} lay-shaft: element 4")
     fig.suptitle(title)
-    fig.tight_layout()
+    fixed_margins(fig, left=1.05, right=0.40, bottom=1.10, top=0.75, wspace=1.20, hspace=0.30)
     return fig
 
 

@@ -9,6 +9,7 @@ from ...analysis import modal_analysis, undamped_modes
 from ...analysis.calibration.all_verdicts import BY_CONSTRUCTION
 from ...errors import ParameterError
 from ...parameters import GEARS, PAPER_FREQUENCY_PRECISION_HZ, load_parameter_set, paper_table
+from ...plotting.layout import fixed_margins
 from ...presets import powertrain
 from ..document import Figure, Finding, ReportContext, Section, Table
 
@@ -188,7 +189,7 @@ def _figure8(params: str):
             row.update({f"mode{m + 1}_frequency_hz": res.frequency_hz[g - 1, m]
                         for m in range(res.n_modes)})
             rows.append(row)
-    fig.tight_layout()
+    fixed_margins(fig, left=0.75, right=1.05, bottom=0.65, top=0.45, wspace=1.55)
     return fig, pd.DataFrame(rows)
 
 
@@ -230,5 +231,5 @@ def _mode_shape_figure(params: str):
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
     for ax, model in zip(axes, ("single", "dual"), strict=True):
         modal_analysis(powertrain(model, params).system).plot(ax=ax)
-    fig.tight_layout()
+    fixed_margins(fig, left=0.95, right=2.10, bottom=0.60, top=0.45, wspace=2.85)
     return fig

@@ -21,6 +21,7 @@ from ...analysis.torque_reversal import torque_reversal
 from ...analysis.transient import operating_point as balance_point
 from ...analysis.transient import powertrain_loads
 from ...parameters import operating_point
+from ...plotting.layout import fixed_margins
 from ...presets import powertrain
 from ..document import Figure, Finding, ReportContext, Section, Table
 
@@ -121,7 +122,7 @@ def build(ctx: ReportContext) -> Section:
                              100.0, 100.0)
         tr.plot(a2)
         a2.set_title("linear model: torque range of every element over the cycle")
-        fig.tight_layout()
+        fixed_margins(fig, left=1.35, right=2.45, bottom=0.65, top=0.45, hspace=0.85)
         sec.figures.append(Figure("gear_rattle", "Rattle of the engaged mesh and the "
                                   "linear model's torque ranges at the operating point", fig))
     sec.findings.extend(_findings(rmap, study))
@@ -188,7 +189,7 @@ def _speed_study(res, sec: Section) -> None:
     fig, axes = plt.subplots(2, 2, figsize=(11, 6.5), sharex=True)
     res.plot("single", "inline4", "linear", axes=axes[:, 0], legend=False)
     res.plot("dual", "inline4", "linear", axes=axes[:, 1])
-    fig.tight_layout()
+    fixed_margins(fig, left=0.95, right=1.30, bottom=0.65, top=0.60, wspace=0.95, hspace=0.30)
     sec.figures.append(Figure("rattle_speed_study", "Engaged mesh over engine speed, inline "
                               "4, linear damper: contact-loss fraction and the change of "
                               "element 4's speed peak-to-peak, per gear (filled: the linear "

@@ -15,6 +15,7 @@ import pandas as pd
 from ...analysis.harmonic_balance import continue_speed, periodic_response
 from ...excitation import engine
 from ...parameters import operating_point
+from ...plotting.layout import fixed_margins
 from ...presets import powertrain
 from ...presets.dampers import DamperKind, damper, damper_system
 from ..document import Figure, Finding, ReportContext, Section, Table
@@ -269,7 +270,7 @@ def _figure12(results, params: str):
             ax.axvline(0, color="0.8", lw=0.6)
     axes[0, 0].set_ylabel("damper torque (N m)")
     axes[1, 0].set_ylabel("torque - K1 (theta_1 - theta_2) (N m)")
-    fig.tight_layout()
+    fixed_margins(fig, left=0.90, right=0.30, bottom=0.65, top=0.40, wspace=0.80, hspace=0.45)
     return fig
 
 
@@ -288,7 +289,7 @@ def _figure13(results):
         ax.set_xlabel("time (ms)")
         ax.legend(fontsize=7)
     axes[0].set_ylabel("angle of element 4 (rad)")
-    fig.tight_layout()
+    fixed_margins(fig, left=0.85, right=0.20, bottom=0.65, top=0.45, wspace=0.25)
     return fig
 
 
@@ -324,5 +325,5 @@ def _curves(params: str):
         ax.set_xlabel("engine speed (rad/s)")
         ax.legend(fontsize=7)
     axes[0].set_ylabel("element 4 p2p angle (rad)")
-    fig.tight_layout()
+    fixed_margins(fig, left=0.85, right=0.20, bottom=0.65, top=0.45, wspace=0.25)
     return fig, pd.concat(rows, ignore_index=True)

@@ -16,6 +16,7 @@ from ...analysis.steady_state import steady_state
 from ...excitation import ENGINES
 from ...excitation.slider_crank.presets import PHYSICAL_ENGINES, physical_engine
 from ...parameters import load_parameter_set, operating_point
+from ...plotting.layout import fixed_margins
 from ...presets import powertrain
 from ..document import Figure, Finding, ReportContext, Section, Table
 from .robustness import attach
@@ -164,7 +165,7 @@ def build(ctx: ReportContext) -> Section:
         ax.legend(fontsize=7)
     for ax in axes[-1]:
         ax.set_xlabel("engine speed (rad/s)")
-    fig.tight_layout()
+    fixed_margins(fig, left=0.85, right=0.20, bottom=0.65, top=0.45, wspace=0.70, hspace=0.50)
     sec.figures.append(Figure("physical_engine_speed_load", "Main engine order as a fraction "
                               "of the mean torque against speed at three loads; Table 2 "
                               "dashed.", fig))
@@ -203,7 +204,7 @@ def build(ctx: ReportContext) -> Section:
     ax.set_ylabel("element 4 angle p2p (rad)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
+    fixed_margins(fig, left=0.85, right=0.20, bottom=0.65, top=0.25)
     sec.figures.append(Figure("physical_engine_speed_sweep", "Element 4 against engine "
                               "speed with the speed-dependent si-inline4 spectrum, the "
                               "spectrum frozen at one speed, and Table 2.", fig))
@@ -227,7 +228,7 @@ def build(ctx: ReportContext) -> Section:
         results[model].plot(dof="synchronizer", revolutions=2.0, points=361,
                             axes=axes[:, col], labels=names,
                             title=f"{model} lay-shaft: element 4")
-    fig.tight_layout()
+    fixed_margins(fig, left=1.10, right=0.20, bottom=1.25, top=0.45, wspace=1.10, hspace=0.30)
     sec.figures.append(Figure("fig7_physical_engines", "Paper Fig. 7 with Table 2 and the "
                               "slider-crank engines (phases from the engine).", fig))
     p = f7.set_index(["model", "engine"]).angle_p2p_rad

@@ -24,6 +24,7 @@ from ...analysis.calibration.all_verdicts import (
 )
 from ...analysis.calibration.ensemble import BASE_SET, ensemble_problem
 from ...analysis.calibration.identifiability import identifiability
+from ...plotting.layout import fixed_margins
 from ..document import Figure, Finding, ReportContext, Section, Table
 
 MODELS = ("single", "dual")
@@ -212,23 +213,20 @@ def build(ctx: ReportContext) -> Section:
     fig = plt.figure(figsize=(13, 3.2 * rows_fig))
     axes = fig.subplots(rows_fig, 4).ravel()
     plot_verdict_metrics(ev["verdicts"], ev["shipped"], axes=axes)
-    # fixed margins in inches (tight_layout of 24 panels cost 2.1 s, busy machine): 0.45 in above
-    # each panel for its two-line title, 0.75 in below for ticks and a two-line label
-    height = 3.2 * rows_fig
-    fig.subplots_adjust(left=0.35 / 13, right=1 - 0.12 / 13, top=1 - 0.45 / height,
-                        bottom=0.75 / height, wspace=0.17,
-                        hspace=1.2 / (3.2 - 1.2 - 0.45 / rows_fig))
+    # room for each panel's two-line title above it and its ticks and two-line label below
+    fixed_margins(fig, left=0.50, right=0.25, bottom=0.75, top=0.50, wspace=0.50,
+                  hspace=1.25)
     sec.figures.append(Figure("ensemble_verdict_metrics", "Each finding's number over the "
                               "ensemble (red: the shipped set).", fig))
     fig, axes = plt.subplots(1, 2, figsize=(13, 4))
     for ax, m in zip(axes, MODELS, strict=True):
         plot_ensemble_ranges(ens[m], ax=ax)
-    fig.tight_layout()
+    fixed_margins(fig, left=0.75, right=0.20, bottom=0.55, top=0.45, wspace=0.75)
     sec.figures.append(Figure("ensemble_parameter_ranges", "Members within their bounds "
                               "(log scale).", fig))
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
     plot_identifiability(idents["single"], axes=axes)
-    fig.tight_layout()
+    fixed_margins(fig, left=0.90, right=0.75, bottom=0.65, top=0.45, wspace=0.65)
     sec.figures.append(Figure("table1_identifiability_single", "Identifiability of the "
                               "single lay-shaft parameters from Table 1.", fig))
     return sec

@@ -17,6 +17,7 @@ from ...analysis.transient.simplification import (
     SIMPLIFICATION_TOL,
     simplification_check,
 )
+from ...plotting.layout import fixed_margins
 from ..document import Figure, Finding, ReportContext, Section, Table
 from .robustness import attach
 
@@ -60,7 +61,7 @@ def build(ctx: ReportContext) -> Section:
     for c in checks:
         fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
         c.result.plot(axes=axes)
-        fig.tight_layout()
+        fixed_margins(fig, left=0.85, right=0.20, bottom=0.65, top=0.45, hspace=0.30)
         sec.figures.append(Figure(
             f"transient_{c.model}",
             f"{c.model} lay-shaft, full model: speeds of the engine, synchronizer and vehicle "
@@ -69,7 +70,7 @@ def build(ctx: ReportContext) -> Section:
         fig2, axes2 = plt.subplots(1, 2, figsize=(10, 3.6),
                                    gridspec_kw={"width_ratios": [2, 1]})
         c.plot(axes=axes2)
-        fig2.tight_layout()
+        fixed_margins(fig2, left=0.95, right=0.20, bottom=0.65, top=0.40, wspace=1.10)
         sec.figures.append(Figure(
             f"simplification_{c.model}",
             f"{c.model} lay-shaft: element 4 over the last fundamental periods, simulated "
