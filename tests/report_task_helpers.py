@@ -38,3 +38,27 @@ def reads_shared_b(ctx) -> Section:
     sec = Section("reads-b", "Reads B")
     sec.paragraphs.append(ctx.cache.get("token", "missing"))
     return sec
+
+
+#: Environment variable naming the file the test's progress callback writes once the
+#: worker's section (:func:`built_by_the_worker`) is reported.
+REPORTED = "DCTVIB_TEST_REPORT_REPORTED"
+
+
+def built_by_the_worker(ctx) -> Section:
+    """A quick section, the first task: the started worker takes it."""
+    return Section("quick", "Quick")
+
+
+def waits_until_reported(ctx) -> Section:
+    """The calling process's section: returns only once the worker's section has been
+    reported as done (the file :data:`REPORTED` exists), so it fails if finished
+    sections of a worker are reported only when this process is free."""
+    path = Path(os.environ[REPORTED])
+    deadline = time.monotonic() + 60.0
+    while not path.exists():
+        if time.monotonic() > deadline:
+            raise AssertionError("the worker's finished section was not reported while "
+                                 "this process was busy")
+        time.sleep(0.02)
+    return Section("waited", "Waited")

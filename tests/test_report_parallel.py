@@ -140,3 +140,22 @@ def test_workers_build_sections_while_the_shared_results_are_computed(tmp_path,
     page = (tmp_path / "rep" / "index.html").read_text(encoding="utf-8")
     assert page.count(f"shared from {os.getpid()}") == 4 and "missing" not in page
     assert (tmp_path / "mark").read_text() != str(os.getpid())  # built by the worker
+
+
+def test_a_workers_sections_are_reported_as_they_finish(tmp_path, monkeypatch):
+    """The progress of a section a worker built is reported when the worker finishes it,
+    while this process is still building its own (which waits for that report)."""
+    import report_task_helpers as H
+
+    flag = tmp_path / "reported"
+    monkeypatch.setenv(H.REPORTED, str(flag))
+    titles = []
+
+    def progress(title):
+        titles.append(title)
+        if title == "built_by_the_worker":
+            flag.write_text("yes")
+
+    build_report(tmp_path / "rep", sections=[H.built_by_the_worker, H.waits_until_reported],
+                 workers=2, progress=progress)
+    assert titles == ["built_by_the_worker", "waits_until_reported"]

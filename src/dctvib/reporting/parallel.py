@@ -203,18 +203,38 @@ def run_parallel(builders: Sequence[SectionBuilder], params: str, folder: Path,
         with lock:
             return take_locked(True)
 
+    reported = threading.RLock()  # one section's progress at a time, from either thread
+
     def finished(idx, results) -> None:
-        for i, out in zip(idx, results, strict=True):
-            done[i] = out
-            if progress:
-                progress(getattr(builders[i], "title", builders[i].__name__))
+        with reported:
+            for i, out in zip(idx, results, strict=True):
+                done[i] = out
+                if progress:
+                    progress(getattr(builders[i], "title", builders[i].__name__))
+
+    def collect(fut) -> None:
+        """Take a worker's finished task (its results and progress) once: as it finishes
+        (its callback) or when this process waits for it, whichever comes first."""
+        with reported:
+            if getattr(fut, "collected", False):
+                return
+            fut.collected = True
+            results = fut.result()
+            finished(fut.idx, results)
 
     shared: dict = {}
     submit_errors: list[BaseException] = []  # a submission from a callback that failed
 
     def feed(prev=None) -> None:  # the pool takes the next task whenever it is free
-        if prev is not None and not prev.cancelled() and prev.exception() is not None:
-            failed.set()
+        if prev is not None and not prev.cancelled():
+            if prev.exception() is not None:
+                failed.set()
+            else:  # its sections count as done now, not when this process is free
+                try:
+                    collect(prev)
+                except BaseException as exc:  # a progress callback failed: raised in main
+                    submit_errors.append(exc)
+                    failed.set()
         with lock:
             idx = take_locked(ready.is_set())
             if idx is None:
@@ -257,9 +277,8 @@ def run_parallel(builders: Sequence[SectionBuilder], params: str, folder: Path,
             if not pending:
                 break
             for f in pending:
-                results = f.result()
-                f.collected = True
-                finished(f.idx, results)
+                f.result()  # waits; raises the task's error
+                collect(f)
         if submit_errors:
             raise submit_errors[0]
     except BrokenProcessPool as exc:  # killed (out of memory?) or could not start
