@@ -73,10 +73,13 @@ def test_chunking_does_not_change_results():
     assert a.meta["chunks"] == 6 and b.meta["chunks"] == 1
     for k in a.metrics:
         # each design's solve sees the same inputs in any chunk; a chunk of another size
-        # can change the last bit with older numpy SIMD loops (1.5e-16 relative seen with
-        # numpy 1.26 on a torque extreme), hence a few ulp
-        np.testing.assert_allclose(a.metrics[k], b.metrics[k], rtol=1e-14, atol=0,
-                                   err_msg=k)
+        # can change the last bits with older numpy SIMD loops. A torque extreme is a sum
+        # of harmonics that cancel, so its round-off scales with the largest of the
+        # metric's values, not with each (numpy 1.26: 5.7e-14 N m on a 5.3 N m minimum
+        # of K3's torque, 1.1e-14 relative, in a CI run of 2026-12-17): a few ulp of that
+        scale = float(np.max(np.abs(b.metrics[k])))
+        np.testing.assert_allclose(a.metrics[k], b.metrics[k], rtol=1e-14,
+                                   atol=1e-14 * scale, err_msg=k)
 
 
 def test_speed_envelope_bounds_operating_point():
