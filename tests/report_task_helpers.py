@@ -15,16 +15,21 @@ from dctvib.reporting.document import Section
 MARK = "DCTVIB_TEST_REPORT_MARK"
 
 
+def _wait_for(path: str, timeout_s: float, failure: str) -> None:
+    """Return once the file ``path`` exists; AssertionError(``failure``) after
+    ``timeout_s`` seconds."""
+    deadline = time.monotonic() + timeout_s
+    while not Path(path).exists():
+        if time.monotonic() > deadline:
+            raise AssertionError(failure)
+        time.sleep(0.02)
+
+
 def shared_waits_for_a_worker(ctx) -> None:
     """The shared result; computed only once a worker has built a section (the file
     :data:`MARK` exists), so it fails unless the workers work while it is computed."""
-    path = Path(os.environ[MARK])
-    deadline = time.monotonic() + 120.0
-    while not path.exists():
-        if time.monotonic() > deadline:
-            raise AssertionError("no worker built a section while the shared results "
-                                 "were computed")
-        time.sleep(0.02)
+    _wait_for(os.environ[MARK], 120.0,
+              "no worker built a section while the shared results were computed")
     ctx.cache["token"] = f"shared from {os.getpid()}"
 
 
@@ -54,11 +59,6 @@ def waits_until_reported(ctx) -> Section:
     """The calling process's section: returns only once the worker's section has been
     reported as done (the file :data:`REPORTED` exists), so it fails if finished
     sections of a worker are reported only when this process is free."""
-    path = Path(os.environ[REPORTED])
-    deadline = time.monotonic() + 60.0
-    while not path.exists():
-        if time.monotonic() > deadline:
-            raise AssertionError("the worker's finished section was not reported while "
-                                 "this process was busy")
-        time.sleep(0.02)
+    _wait_for(os.environ[REPORTED], 60.0,
+              "the worker's finished section was not reported while this process was busy")
     return Section("waited", "Waited")

@@ -87,10 +87,11 @@ def write_section(sec: Section, folder: Path) -> tuple[Section, list[str]]:
     A figure is saved at its own size, not cropped to its contents (``bbox_inches="tight"``
     draws it twice: about 3 s of the report's 13 s of figures, measured 2026-12-17), so
     each section lays its figures out to fit, with fixed margins
-    (:func:`dctvib.plotting.layout.fixed_margins`); :func:`.figures.write_figure` lays out
-    again a figure whose drawing still reaches its edge (a longer tick label or legend,
-    from other parameters). ``tests/test_report_layout.py`` checks that the fixed margins
-    are no tighter than ``tight_layout``'s."""
+    (:func:`dctvib.plotting.layout.fixed_margins`); :func:`.figures.write_figure` repairs
+    a drawing that other parameters broke (a title over its axis's offset text; a label
+    outside the canvas or over another panel, or drawing on the image's edge).
+    ``tests/test_report_layout.py`` checks that the fixed margins are no tighter than
+    ``tight_layout``'s."""
     import matplotlib.pyplot as plt
 
     from .builder import _table_html
