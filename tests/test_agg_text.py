@@ -110,3 +110,61 @@ def test_without_a_per_glyph_path_the_canvas_is_matplotlibs(monkeypatch):
 
     monkeypatch.setattr(A, "one_string_text", lambda: False)
     assert type(A.text_canvas(_figure())) is FigureCanvasAgg
+
+
+@PER_GLYPH
+def test_sizes_and_bitmaps_are_shared_across_figures_and_change_with_the_font(monkeypatch):
+    """A second figure with the same strings is drawn from the shared caches, to the same
+    image as without them; a changed font size, hinting or antialiasing is a new
+    entry, not a stale bitmap."""
+    import matplotlib as mpl
+
+    import dctvib.plotting.agg_text as A
+
+    monkeypatch.setattr(A, "_SIZES", {})
+    monkeypatch.setattr(A, "_BITMAPS", {})
+    first = _image(_figure(), lambda f: text_canvas(f))
+    entries = len(A._SIZES), len(A._BITMAPS)
+    assert min(entries) > 5
+    again = _image(_figure(), lambda f: text_canvas(f))
+    assert (len(A._SIZES), len(A._BITMAPS)) == entries  # all from the caches
+    assert np.array_equal(first, again)
+    A._SIZES.clear()
+    A._BITMAPS.clear()
+    assert np.array_equal(_image(_figure(), lambda f: text_canvas(f)), first)  # uncached
+    changed = ({"font.size": 13}, {"text.hinting": "no_hinting"}, {"text.antialiased": False},
+               {"font.sans-serif": ["DejaVu Serif"]})
+    for rc in changed:  # each after a default drawing filled the caches
+        A._SIZES.clear()
+        A._BITMAPS.clear()
+        default = _image(_figure(), lambda f: text_canvas(f))
+        with mpl.rc_context(rc):
+            cached = _image(_figure(), lambda f: text_canvas(f))
+            A._SIZES.clear()
+            A._BITMAPS.clear()
+            fresh = _image(_figure(), lambda f: text_canvas(f))
+        assert np.array_equal(cached, fresh), rc  # not the default drawing's bitmaps
+        assert not np.array_equal(fresh, default), rc  # the setting shows
+
+
+@PER_GLYPH
+def test_mathematical_text_layouts_are_shared_by_the_renderers():
+    """One parser for the figures made under the same mathtext settings; another (and the
+    same picture as matplotlib's own renderer draws) under other settings."""
+    import matplotlib as mpl
+
+    def math_figure():
+        fig = Figure(figsize=(2, 1))
+        fig.text(0.1, 0.4, "$x_1 + y$", fontsize=14)
+        return fig
+
+    ra = text_canvas(_figure(math=True)).get_renderer()
+    rb = text_canvas(_figure(math=True)).get_renderer()
+    assert ra is not rb and ra.mathtext_parser is rb.mathtext_parser
+    _image(math_figure(), lambda f: text_canvas(f))  # its layout cached by the parser
+    with mpl.rc_context({"mathtext.default": "regular"}):
+        assert text_canvas(_figure()).get_renderer().mathtext_parser is not ra.mathtext_parser
+        mine = _image(math_figure(), lambda f: text_canvas(f))
+        theirs = _image(math_figure(), FigureCanvasAgg)
+    assert np.array_equal(mine, theirs)
+    assert not np.array_equal(mine, _image(math_figure(), FigureCanvasAgg))

@@ -135,7 +135,11 @@ def fake_builder(monkeypatch):
     matplotlib.use("Agg")
     import matplotlib.pyplot  # noqa: F401 - its font cache under the real HOME, not ours
 
-    cmd = importlib.import_module("dctvib.cli.commands.reproduce")  # the module
+    # the command's worker process (started before the checks) imports matplotlib anew:
+    # its configuration and font cache where this process has them, not in our HOME
+    monkeypatch.setenv("MPLCONFIGDIR", matplotlib.get_configdir())
+
+    cmd = importlib.import_module("dctvib.reporting")  # where the command takes it from
     calls = []
 
     def fake(out, params="walker2014-table1-fit", progress=None, force=False, **kw):

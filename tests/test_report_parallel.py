@@ -159,3 +159,49 @@ def test_a_workers_sections_are_reported_as_they_finish(tmp_path, monkeypatch):
     build_report(tmp_path / "rep", sections=[H.built_by_the_worker, H.waits_until_reported],
                  workers=2, progress=progress)
     assert titles == ["built_by_the_worker", "waits_until_reported"]
+
+
+def test_one_core_makes_this_process_use_one_thread():
+    """Within limits.one_core (the report's calling process while its workers run) the
+    cores counted are 1, so a speed sweep's Floquet multipliers and an engagement batch
+    start no threads beside the workers; outside, the machine's again."""
+    import threading
+
+    from dctvib.limits import one_core, usable_cores
+
+    outside = usable_cores()
+    seen = []
+    with one_core():
+        assert usable_cores() == 1
+        t = threading.Thread(target=lambda: seen.append(usable_cores()))
+        t.start()
+        t.join()
+    assert usable_cores() == outside
+    assert seen == [outside]  # a context variable: other threads are not limited
+
+
+def test_within_one_core_the_floquet_multipliers_use_no_threads(monkeypatch):
+    import concurrent.futures
+
+    import numpy as np
+
+    import dctvib.analysis.harmonic_balance.continuation as CT
+    from dctvib.limits import one_core, usable_cores
+
+    pools = []
+    real = concurrent.futures.ThreadPoolExecutor
+
+    class Counted(real):
+        def __init__(self, *args, **kwargs):
+            pools.append(args)
+            super().__init__(*args, **kwargs)
+
+    monkeypatch.setattr(concurrent.futures, "ThreadPoolExecutor", Counted)
+    monkeypatch.setattr(CT, "floquet_multipliers", lambda ns, w, s: np.array([0.5j, 0.1]))
+    monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
+    with one_core():
+        out = CT._max_multipliers(None, np.array([1.0, 2.0, 3.0]), np.zeros((3, 1, 2)))
+    assert out.tolist() == [0.5, 0.5, 0.5] and pools == []
+    if usable_cores() >= 2:  # outside: two threads on a machine that has them
+        CT._max_multipliers(None, np.array([1.0, 2.0, 3.0]), np.zeros((3, 1, 2)))
+        assert len(pools) == 1

@@ -43,6 +43,8 @@ bounded by their number of integrator steps (``DCTVIB_MAX_STEPS``, :func:`check_
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
 import os
 
@@ -165,11 +167,29 @@ def check_memory(field: str, value, nbytes: float, hint: str = "give a smaller v
 
 def usable_cores() -> int:
     """The cores this process may run on (its CPU affinity; ``os.cpu_count()`` where that
-    is not available), at least 1."""
+    is not available), at least 1; 1 within :func:`one_core`."""
+    if _ONE_CORE.get():
+        return 1
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except (AttributeError, OSError):
         return max(1, os.cpu_count() or 1)
+
+
+#: Set within :func:`one_core` (a context variable: per thread and task).
+_ONE_CORE = contextvars.ContextVar("dctvib_one_core", default=False)
+
+
+@contextlib.contextmanager
+def one_core():
+    """Within the block, :func:`usable_cores` is 1: this process's work shares the machine
+    with processes started for it (the report's workers), so it starts no threads or
+    processes of its own beside them (the Floquet multipliers of a speed sweep, for one)."""
+    token = _ONE_CORE.set(True)
+    try:
+        yield
+    finally:
+        _ONE_CORE.reset(token)
 
 
 def estimate_steady_state(n_variants: int, n_orders: int, n_dofs: int,

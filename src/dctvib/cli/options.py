@@ -10,6 +10,7 @@ import numpy as np
 
 from ..errors import InputError, ParameterError
 from ..parameters import DEFAULT_SET
+from .quiet import quiet_option  # noqa: F401 - re-exported for the commands
 
 __all__ = ["model_options", "format_option", "quiet_option", "parse_sets", "parse_range",
            "FORMATS"]
@@ -103,10 +104,3 @@ def format_option(choices=FORMATS, default="table"):
     """--format with the given choices."""
     return click.option("--format", "fmt", type=click.Choice(list(choices)), default=default,
                         show_default=True, help="Output format.")
-
-
-def quiet_option(f):
-    """--quiet: no progress report on standard error (see :mod:`dctvib.progress`)."""
-    return click.option("--quiet", "-q", "quiet", is_flag=True,
-                        help="No progress report on standard error (by default a bar on a "
-                             "terminal, else a line every few seconds).")(f)

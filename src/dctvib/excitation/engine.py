@@ -19,6 +19,7 @@ order) into an EngineModel at a given speed and mean torque.
 
 from __future__ import annotations
 
+import functools
 import math
 import tomllib
 from dataclasses import dataclass
@@ -87,6 +88,13 @@ MAX_AMPLITUDE = 1e3
 #: Highest engine order, per crankshaft revolution.
 MAX_ORDER = 1e4
 
+#: What a Harmonic's fields must be (the error message for a bad one).
+_HARMONIC_RULES = {
+    "order": f"must be a number > 0 and <= {MAX_ORDER:g} (per crankshaft revolution)",
+    "amplitude": f"must be a number from 0 to {MAX_AMPLITUDE:g} (a fraction of the mean "
+                 "torque)",
+    "phase": "must be a finite number (rad)"}
+
 
 @dataclass(frozen=True)
 class Harmonic:
@@ -107,11 +115,6 @@ class Harmonic:
     phase: float = 0.0
 
     def __post_init__(self):
-        text = {"order": f"must be a number > 0 and <= {MAX_ORDER:g} (per crankshaft "
-                         "revolution)",
-                "amplitude": f"must be a number from 0 to {MAX_AMPLITUDE:g} (a fraction of "
-                             "the mean torque)",
-                "phase": "must be a finite number (rad)"}
         for name in ("order", "amplitude", "phase"):
             raw = getattr(self, name)
             try:
@@ -119,12 +122,15 @@ class Harmonic:
                     raise TypeError
                 val = float(raw)
             except (TypeError, ValueError):
-                raise ExcitationError(text[name], field=name, value=raw) from None
-            bad = {"order": not (math.isfinite(val) and 0 < val <= MAX_ORDER),
-                   "amplitude": not (math.isfinite(val) and 0 <= val <= MAX_AMPLITUDE),
-                   "phase": not math.isfinite(val)}[name]
-            if bad:
-                raise ExcitationError(text[name], field=name, value=raw)
+                raise ExcitationError(_HARMONIC_RULES[name], field=name, value=raw) from None
+            if name == "order":
+                ok = math.isfinite(val) and 0 < val <= MAX_ORDER
+            elif name == "amplitude":
+                ok = math.isfinite(val) and 0 <= val <= MAX_AMPLITUDE
+            else:
+                ok = math.isfinite(val)
+            if not ok:
+                raise ExcitationError(_HARMONIC_RULES[name], field=name, value=raw)
             object.__setattr__(self, name, val)
 
 
@@ -235,19 +241,8 @@ class EngineModel:
             If an order is not such a fraction to 1e-9 (the orders are not commensurate
             and the torque is not periodic).
         """
-        fr = [Fraction(h.order).limit_denominator(max_denominator) for h in self.harmonics]
-        for h, f in zip(self.harmonics, fr, strict=True):
-            if abs(float(f) - h.order) > 1e-9 * h.order:
-                raise ExcitationError(f"order is not a fraction with denominator <= "
-                                      f"{max_denominator}: the engine torque is not periodic",
-                                      field="orders", value=h.order)
-        num = 0
-        den = 1
-        for f in fr:
-            den = den * f.denominator // math.gcd(den, f.denominator)
-        for f in fr:
-            num = math.gcd(num, int(f * den))
-        return num / den
+        return _lowest_common_order(tuple(h.order for h in self.harmonics),
+                                    int(max_denominator))
 
     @classmethod
     def from_toml(cls, path: str | Path) -> EngineModel:
@@ -378,3 +373,22 @@ def engine(name_or_path, speed: float | None = None,
     if key in ENGINES:
         return ENGINES[key]
     return EngineModel.from_toml(key)
+
+
+@functools.lru_cache(maxsize=1024)
+def _lowest_common_order(orders: tuple[float, ...], max_denominator: int) -> float:
+    """:meth:`EngineModel.fundamental_order` of engines with these orders (cached: a phase
+    or speed study asks for it for thousands of engines with the same orders)."""
+    fr = [Fraction(o).limit_denominator(max_denominator) for o in orders]
+    for o, f in zip(orders, fr, strict=True):
+        if abs(float(f) - o) > 1e-9 * o:
+            raise ExcitationError(f"order is not a fraction with denominator <= "
+                                  f"{max_denominator}: the engine torque is not periodic",
+                                  field="orders", value=o)
+    num = 0
+    den = 1
+    for f in fr:
+        den = den * f.denominator // math.gcd(den, f.denominator)
+    for f in fr:
+        num = math.gcd(num, int(f * den))
+    return num / den

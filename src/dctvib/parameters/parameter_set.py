@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 from pydantic import ValidationError
 
+from ..defaults import DEFAULT_SET
 from ..errors import ParameterError
 from .schema import Entry, ParameterFile
 from .symbols import GEAR_KEYS, GEARS, MODEL_SYMBOLS, SYMBOLS, VEHICLE_SYMBOLS
@@ -27,7 +28,6 @@ __all__ = ["ParameterSet", "Parameters", "shipped_sets", "load_parameter_set", "
            "DEFAULT_SET"]
 
 MODELS = ("single", "dual")
-DEFAULT_SET = "walker2014-table1-fit"
 
 
 def _data_dir():
@@ -36,7 +36,13 @@ def _data_dir():
 
 def shipped_sets() -> list[str]:
     """Names of the parameter sets shipped with dctvib."""
-    return sorted(p.name[:-5] for p in _data_dir().iterdir() if p.name.endswith(".toml"))
+    return list(_shipped_names())
+
+
+@functools.cache
+def _shipped_names() -> tuple[str, ...]:
+    return tuple(sorted(p.name[:-5] for p in _data_dir().iterdir()
+                        if p.name.endswith(".toml")))
 
 
 def check_model(model: str) -> str:
@@ -310,12 +316,47 @@ def _from_validation_error(exc: ValidationError, label: str,
                           value=err.get("input"))
 
 
+class _ReadOnly(dict):
+    """A dict that refuses to change (the tables of a shared shipped set); it pickles and
+    copies as a plain dict."""
+
+    def _refuse(self, *args, **kwargs):
+        raise TypeError("the tables of a shipped parameter set are shared and read-only: "
+                        "give overrides (ParameterSet.resolve, Parameters.with_values) "
+                        "or a TOML file that extends the set")
+
+    __setitem__ = __delitem__ = __ior__ = _refuse
+    clear = pop = popitem = setdefault = update = _refuse
+
+    def __reduce__(self):
+        return dict, (dict(self),)
+
+    def __copy__(self):
+        return dict(self)
+
+    def __deepcopy__(self, memo):
+        return copy.deepcopy(dict(self), memo)
+
+
+@functools.cache
+def _shipped_set(label: str) -> ParameterSet:
+    """The shipped set ``label``, read once per process, its tables :class:`_ReadOnly`."""
+    ps = _read_set(label, ())
+    return ParameterSet(
+        name=ps.name, title=ps.title, citation=ps.citation, description=ps.description,
+        source=ps.source, tables=_ReadOnly({m: _ReadOnly(t) for m, t in ps.tables.items()}),
+        gear_ratios=_ReadOnly(ps.gear_ratios), vehicle=_ReadOnly(ps.vehicle))
+
+
 def load_parameter_set(name_or_path: str | Path = DEFAULT_SET, *,
                        _chain: tuple[str, ...] = ()) -> ParameterSet:
     """Load a parameter set: a shipped name (see :func:`shipped_sets`) or a TOML path.
 
     A file with ``extends = "NAME-or-path"`` (a path relative to the file) takes every
-    value it does not set from that set, recursively.
+    value it does not set from that set, recursively. A shipped set is read once per
+    process and shared, its tables read-only (:class:`_ReadOnly`: the report loads the
+    shipped set some 150 times, 2.5 ms each; measured 2026-12-17); a file is read anew at
+    every call.
 
     Raises
     ------
@@ -325,7 +366,14 @@ def load_parameter_set(name_or_path: str | Path = DEFAULT_SET, *,
         its extensions form a cycle.
     """
     label = str(name_or_path)
-    if label in shipped_sets():
+    if not _chain and label in _shipped_names():
+        return _shipped_set(label)
+    return _read_set(label, _chain)
+
+
+def _read_set(label: str, _chain: tuple[str, ...]) -> ParameterSet:
+    """:func:`load_parameter_set` from the file, without the shared shipped sets."""
+    if label in _shipped_names():
         path = Path(str(_data_dir().joinpath(label + ".toml")))
         source = "shipped"
     else:

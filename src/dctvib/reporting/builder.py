@@ -211,7 +211,7 @@ def _build(out: Path, params: str, sections, progress, workers: int, pool
 def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-table1-fit",
                  sections: Sequence[SectionBuilder] | None = None,
                  progress: Callable[[str], None] | None = None,
-                 force: bool = False, workers: int = 1) -> ReportResult:
+                 force: bool = False, workers: int = 1, pool=None) -> ReportResult:
     """Build the report into ``out`` (a folder): ``index.html`` plus CSV and PNG files.
 
     Parameters
@@ -234,26 +234,41 @@ def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-ta
         must guard its own code with ``if __name__ == "__main__":`` (the workers are
         started by ``spawn`` and import the script), and ``sections`` must be module-level
         functions.
+    pool : optional
+        The ``workers - 1`` worker processes, started earlier by
+        :func:`~dctvib.reporting.parallel.start_pool` (so that they import while the
+        caller still does, as ``dctvib reproduce`` does); stopped here in any case. Default:
+        started here.
 
     Raises
     ------
     InputError
         A folder that could lose a user's files (:func:`check_output_folder`).
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-
-    from ..validate import integer
     from .parallel import start_pool, stop_pool
 
-    out = Path(out)
-    check_output_folder(out, force)
-    workers = integer(workers, "workers", low=1, high=64)
-    sections = None if sections is None else list(sections)
-    parallel = workers > 1 and (sections is None or len(sections) > 1)
-    # the workers start (and import the sections) while this process imports them too
-    pool = start_pool(workers) if parallel else None
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+
+        from ..validate import integer
+
+        out = Path(out)
+        check_output_folder(out, force)
+        workers = integer(workers, "workers", low=1, high=64)
+        sections = None if sections is None else list(sections)
+        parallel = workers > 1 and (sections is None or len(sections) > 1)
+    except BaseException:
+        if pool is not None:
+            stop_pool(pool)
+        raise
+    if not parallel and pool is not None:  # one section: built here
+        stop_pool(pool)
+        pool = None
+    elif parallel and pool is None:
+        # the workers start (and import the sections) while this process imports them too
+        pool = start_pool(workers)
     try:
         done, files = _build(out, params, sections, progress, workers, pool)
     finally:

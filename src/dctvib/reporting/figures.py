@@ -39,7 +39,8 @@ def report_style():
 
 def write_figure(fig, path: Path) -> None:
     """Save ``fig`` as a PNG at :data:`DPI`, plain text drawn a string at a time
-    (:func:`dctvib.plotting.agg_text.text_canvas`), then repair what the drawing shows,
+    (:func:`dctvib.plotting.agg_text.text_canvas`) and ticks made as copies of each axis's
+    first (:func:`dctvib.plotting.tick_clones.cloned_ticks`), then repair what the drawing shows,
     saving again after each repair (at most three saves more):
 
     - a title that overlaps its y axis's offset text (:func:`title_clashes`) is raised
@@ -53,6 +54,7 @@ def write_figure(fig, path: Path) -> None:
     ``tests/test_report_layout.py`` checks the report's own figures for that.
     """
     from ..plotting.agg_text import text_canvas
+    from ..plotting.tick_clones import cloned_ticks
 
     canvas = text_canvas(fig)
     drawn: dict = {}
@@ -63,19 +65,20 @@ def write_figure(fig, path: Path) -> None:
 
     cid = canvas.mpl_connect("draw_event", check)
     try:
-        _write(fig, path)
-        laid_out = False
-        for _ in range(3):
-            if drawn.get("clashes"):
-                for ax, y in drawn["clashes"]:
-                    ax.title.set_y(y)
-            elif not laid_out and (drawn.get("crowded") or reaches_edge(fig)):
-                fig.tight_layout()
-                fig.set_layout_engine(None)  # else each later save draws twice
-                laid_out = True
-            else:
-                break
+        with cloned_ticks(fig):
             _write(fig, path)
+            laid_out = False
+            for _ in range(3):
+                if drawn.get("clashes"):
+                    for ax, y in drawn["clashes"]:
+                        ax.title.set_y(y)
+                elif not laid_out and (drawn.get("crowded") or reaches_edge(fig)):
+                    fig.tight_layout()
+                    fig.set_layout_engine(None)  # else each later save draws twice
+                    laid_out = True
+                else:
+                    break
+                _write(fig, path)
     finally:
         canvas.mpl_disconnect(cid)
 

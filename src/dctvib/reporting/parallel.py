@@ -38,15 +38,15 @@ SHARED_BY = frozenset({"summary", "robustness", "forced_response", "engine_phase
                        "nonlinear", "hysteresis_readings"})
 
 #: Seconds each section took (numerics plus figures) in one process on the 2-core
-#: development machine (each section built, then written, in order; 2026-12-17, the
-#: ensemble verdicts read from their store, the machine about 30 % slower than in its
-#: best hour, which scales every entry alike); used only to start the longest tasks
-#: first. Sections not listed count as 1 s.
-COST_S = {"summary": 0.04, "parameters": 0.02, "free_vibration": 1.3,
-          "engine_harmonics": 0.14, "forced_response": 2.6, "robustness": 3.7,
-          "table3_search": 0.2, "engine_phases": 1.3, "physical_engine": 2.05,
-          "campbell_chart": 1.1, "transient": 2.45, "design_sweep": 4.0, "nonlinear": 6.1,
-          "hysteresis_readings": 0.77, "engagement": 1.7, "gear_rattle": 1.95}
+#: development machine (each section built, then written, in order; 2026-12-17 after the
+#: cloned ticks and shared text of the figures, the ensemble verdicts read from their
+#: store, the machine in one of its slower hours, which scales every entry alike); used
+#: only to start the longest tasks first. Sections not listed count as 1 s.
+COST_S = {"summary": 0.58, "parameters": 0.01, "free_vibration": 0.9,
+          "engine_harmonics": 0.15, "forced_response": 2.17, "robustness": 3.4,
+          "table3_search": 0.18, "engine_phases": 0.54, "physical_engine": 2.05,
+          "campbell_chart": 0.61, "transient": 1.91, "design_sweep": 2.46, "nonlinear": 5.07,
+          "hysteresis_readings": 0.7, "engagement": 1.55, "gear_rattle": 1.49}
 
 
 def default_workers() -> int:
@@ -179,6 +179,7 @@ def run_parallel(builders: Sequence[SectionBuilder], params: str, folder: Path,
 
     from ..analysis.harmonic_balance.threads import single_blas_thread
     from ..errors import SolverError
+    from ..limits import one_core
 
     queue = list(plan(builders))
     lock = threading.Lock()
@@ -261,14 +262,15 @@ def run_parallel(builders: Sequence[SectionBuilder], params: str, folder: Path,
             feed()                    # if there is one
         ctx = ReportContext(params=params)
         if any(_module(b) in SHARED_BY for b in builders):
-            with single_blas_thread():  # a worker may already be building a section
+            # a worker may already be building a section: no BLAS or other threads here
+            with single_blas_thread(), one_core():
                 shared.update(_shared(ctx))
         with lock:
             ready.set()
             waiting, idle[0] = idle[0], 0
         for _ in range(waiting):
             feed()
-        with single_blas_thread():  # the cores are taken: no BLAS threads beside them
+        with single_blas_thread(), one_core():  # the cores are taken: no threads beside them
             while (idx := take()) is not None:  # this process works through the rest
                 finished(idx, _run_task([builders[i] for i in idx], params, str(folder),
                                         local=ctx))

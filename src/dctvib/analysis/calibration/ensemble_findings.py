@@ -194,10 +194,10 @@ def simplification_verdict(members, params="walker2014-table1-fit"):
 
 def _spearman_rows(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Spearman rho of x (D,) with each row of y (N, D) (no ties: continuous metrics)."""
-    from scipy.stats import rankdata
+    from ..ranks import average_ranks
 
-    rx = rankdata(x)
-    ry = rankdata(y, axis=1)
+    rx = average_ranks(x)
+    ry = average_ranks(y, axis=1)
     rx = (rx - rx.mean()) / rx.std()
     ry = (ry - ry.mean(axis=1, keepdims=True)) / ry.std(axis=1, keepdims=True)
     return (ry * rx[None, :]).mean(axis=1)

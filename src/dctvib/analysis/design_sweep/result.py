@@ -67,12 +67,13 @@ class SweepResult:
         the metric. Returns a DataFrame sorted by ``|spearman_rho|``.
         """
         import pandas as pd
-        from scipy.stats import spearmanr
+
+        from ..ranks import spearman_rho
 
         y = self._metric(metric)
         rows = []
         for sym, x in self.samples.items():
-            rho = spearmanr(x, y).statistic if np.ptp(x) > 0 and np.ptp(y) > 0 else 0.0
+            rho = spearman_rho(x, y) if np.ptp(x) > 0 and np.ptp(y) > 0 else 0.0
             rows.append({"parameter": sym, "spearman_rho": float(rho),
                          "abs_spearman_rho": abs(float(rho))})
         df = pd.DataFrame(rows).sort_values("abs_spearman_rho", ascending=False)

@@ -10,6 +10,7 @@ import numpy as np
 
 from ...errors import InputError
 from ...parameters import MODEL_SYMBOLS, SYMBOLS, VEHICLE_SYMBOLS, check_value
+from .sampling import latin_hypercube
 
 __all__ = ["Scale", "Sampling", "Dimension", "DesignSpace"]
 
@@ -24,7 +25,7 @@ class Scale(StrEnum):
 class Sampling(StrEnum):
     """Sampling plan of the unit hypercube."""
 
-    LHS = "lhs"  # Latin hypercube (scipy.stats.qmc)
+    LHS = "lhs"  # Latin hypercube (SciPy's samples: .sampling.latin_hypercube)
     SOBOL = "sobol"  # scrambled Sobol' sequence
     RANDOM = "random"  # plain uniform random
     GRID = "grid"  # full factorial grid (n points per dimension)
@@ -112,8 +113,6 @@ class DesignSpace:
 
         Returns symbol -> array of values, one per design.
         """
-        from scipy.stats import qmc
-
         method = Sampling(method)
         d = len(self.dimensions)
         if not (isinstance(n, int | np.integer) and n >= 1):
@@ -121,9 +120,11 @@ class DesignSpace:
         if method is Sampling.GRID:
             axes = np.meshgrid(*[np.linspace(0.0, 1.0, n)] * d, indexing="ij")
             u = np.stack([a.reshape(-1) for a in axes], axis=1)
-        elif method is Sampling.LHS:
-            u = qmc.LatinHypercube(d=d, seed=seed).random(n)
+        elif method is Sampling.LHS:  # SciPy's LatinHypercube(d, seed=seed).random(n)
+            u = latin_hypercube(n, d, seed)
         elif method is Sampling.SOBOL:
+            from scipy.stats import qmc
+
             m = int(np.ceil(np.log2(max(n, 2))))
             u = qmc.Sobol(d=d, scramble=True, seed=seed).random_base2(m)[:n]
         else:

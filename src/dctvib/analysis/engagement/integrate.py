@@ -82,7 +82,18 @@ def run_batch(setups: list[EngagementSetup], rtol: float | None = None) -> np.nd
     PH = np.stack([s.phases for s in setups]) if base.phases.size else np.zeros(
         (len(setups), 0))
     SM = np.zeros((len(setups), N_SUM))
-    _batch(Y0, PR, PH, base.Minv, base.J, base.K, base.C, base.ge, base.gv, base.orders,
-           base.amps, base.actuator.time_s, base.actuator.force_n, base.i4, rtol, atol, SM,
-           base.lw, base.dl)
+    import numba
+
+    from ...limits import usable_cores
+
+    # numba's threads, at most the cores this work may use (one beside the report's
+    # workers, dctvib.limits.one_core); every sample is independent of the others
+    before = numba.get_num_threads()
+    numba.set_num_threads(max(1, min(before, usable_cores())))
+    try:
+        _batch(Y0, PR, PH, base.Minv, base.J, base.K, base.C, base.ge, base.gv, base.orders,
+               base.amps, base.actuator.time_s, base.actuator.force_n, base.i4, rtol, atol,
+               SM, base.lw, base.dl)
+    finally:
+        numba.set_num_threads(before)
     return SM

@@ -276,8 +276,9 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
     max_points = max_points or 20 * int(n_points)
 
     def full(U, speed, need_jac=True):
-        lp = linear_part(ns, g * speed, H, sf.at(speed), derivative=True,
-                         dforcing=sf.rate(speed, g))
+        # the speed derivatives only where the Jacobian is wanted (a chord step reuses it)
+        lp = linear_part(ns, g * speed, H, sf.at(speed), derivative=need_jac,
+                         dforcing=sf.rate(speed, g) if need_jac else None)
         Phi, dPhi, dw, R = evaluate_balance(ns, fb, lp, U, jacobian=need_jac,
                                             omega_derivative=need_jac)
         return lp, Phi, dPhi, None if dw is None else dw * g, R

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import click
 
-from ...parameters import DEFAULT_SET
-from ...progress import Progress
-from ...reporting import build_report
-from ...reporting.document import CATEGORIES
-from ..options import quiet_option
+from ...defaults import DEFAULT_SET
+from ..quiet import quiet_option
+
+# Nothing that imports numpy at module level: the worker processes start first thing
+# (below) and import the report's sections while this process imports them too.
 
 
 @click.command()
@@ -27,19 +27,41 @@ def reproduce(out, params, force, quiet, workers=None):
     """Write the reproduction report: HTML page plus the CSV behind every table."""
     from pathlib import Path
 
-    from ...parameters import load_parameter_set
     from ...reporting.builder import check_output_folder
+    from ...reporting.parallel import default_workers, start_pool, stop_pool
 
-    load_parameter_set(params)  # fail fast on a bad set or folder, before any work
-    check_out_path(out)
+    check_out_path(out)  # the folder first: cheap, and nothing is started for a bad one
     check_output_folder(Path(out), force)
-    started: list[str] = []
-
-    from ...reporting.parallel import default_workers
-
     workers = workers or default_workers()
+    # the workers start now, about 0.6 s before the imports of _build would let them
+    # (measured 2026-12-17); build_report stops them, and this in any case
+    pool = start_pool(workers) if workers > 1 else None
+    try:
+        result, categories = _build(out, params, force, quiet, workers, pool)
+    finally:  # build_report stops the workers too; here for a failure before it does
+        if pool is not None:
+            stop_pool(pool)
+    n = {c: result.categories.count(c) for c in categories}
+    click.echo(f"report written to {result.path}/index.html "
+               f"({len(result.files)} files; {len(result.findings)} findings checked: "
+               f"{n['borne out']} borne out, {n['not borne out']} not borne out, "
+               f"{n['parameter-dependent']} parameter-dependent, "
+               f"{n['no verdict']} no verdict)")
+
+
+def _build(out, params, force, quiet, workers, pool):
+    """Check the parameter set, then build the report with the started ``pool`` (or
+    None); returns the :class:`~dctvib.reporting.builder.ReportResult` and the
+    categories."""
+    from ...parameters import load_parameter_set
+    from ...progress import Progress
+    from ...reporting import build_report
+    from ...reporting.document import CATEGORIES
+
+    load_parameter_set(params)  # fail fast on a bad set, before any work
+    started: list[str] = []
     # the total is read once the report has imported its sections (importing them here
-    # would delay the worker processes, which build_report starts first)
+    # would delay this process's share of the work)
     with Progress("reproduce", None, "section", quiet=quiet, interval=0.0) as bar:
         def progress(title):  # as each section starts (one process) or ends (several)
             from ...reporting.sections import SECTIONS
@@ -53,14 +75,9 @@ def reproduce(out, params, force, quiet, workers=None):
                 started.append(title)
 
         result = build_report(out, params=params, progress=progress, force=force,
-                              workers=workers)
+                              workers=workers, pool=pool)
         bar.update(len(started), note="done")
-    n = {c: result.categories.count(c) for c in CATEGORIES}
-    click.echo(f"report written to {result.path}/index.html "
-               f"({len(result.files)} files; {len(result.findings)} findings checked: "
-               f"{n['borne out']} borne out, {n['not borne out']} not borne out, "
-               f"{n['parameter-dependent']} parameter-dependent, "
-               f"{n['no verdict']} no verdict)")
+    return result, CATEGORIES
 
 
 def check_out_path(out: str) -> None:
