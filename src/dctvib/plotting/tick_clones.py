@@ -35,8 +35,10 @@ _PARTS = ("tick1line", "tick2line", "gridline", "label1", "label2")
 
 
 def supported() -> bool:
-    """Whether this matplotlib has the internals :func:`cloned_ticks` relies on
-    (``Axis._get_tick``, ``majorTicks``, ``minorTicks``, a ``Tick`` of :data:`_PARTS`)."""
+    """Whether this matplotlib has the internals :func:`cloned_ticks` calls
+    (``Axis._get_tick``, ``Axis._copy_tick_props``, the tick locations, ``Tick``'s
+    ``update_position``); a tick built of other parts than :data:`_PARTS` is caught when it
+    is copied (:func:`_copy_artist` raises and the axis makes it as matplotlib does)."""
     import matplotlib.axis as maxis
 
     return (all(hasattr(maxis.Axis, n) for n in
@@ -46,7 +48,8 @@ def supported() -> bool:
 
 def _copy_artist(artist):
     """A shallow copy of ``artist`` (a tick or one of its ``Line2D`` or ``Text`` parts)
-    with its own mutable state: callbacks, path effects, sticky edges, font properties.
+    with its own mutable state (callbacks, path effects, sticky edges, font properties, a
+    label box) and the stale callback that ``copy.copy`` drops.
 
     Raises
     ------
