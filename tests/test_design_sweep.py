@@ -20,6 +20,7 @@ from dctvib.analysis.steady_state import steady_state
 from dctvib.cli.main import main
 from dctvib.errors import InputError
 from dctvib.presets import powertrain
+from sweep_compare import assert_same_metrics
 
 SPACE = DesignSpace((Dimension("K1", 500.0, 50_000.0, Scale.LOG), Dimension("C1", 0.0, 10.0)))
 
@@ -71,15 +72,9 @@ def test_chunking_does_not_change_results():
     a = design_sweep("single", SPACE, 40, chunk_size=7)
     b = design_sweep("single", SPACE, 40, chunk_size=1000)
     assert a.meta["chunks"] == 6 and b.meta["chunks"] == 1
-    for k in a.metrics:
-        # each design's solve sees the same inputs in any chunk; a chunk of another size
-        # can change the last bits with older numpy SIMD loops. A torque extreme is a sum
-        # of harmonics that cancel, so its round-off scales with the largest of the
-        # metric's values, not with each (numpy 1.26: 5.7e-14 N m on a 5.3 N m minimum
-        # of K3's torque, 1.1e-14 relative, in a CI run of 2026-12-17): a few ulp of that
-        scale = float(np.max(np.abs(b.metrics[k])))
-        np.testing.assert_allclose(a.metrics[k], b.metrics[k], rtol=1e-14,
-                                   atol=1e-14 * scale, err_msg=k)
+    # each design's solve sees the same inputs in any chunk: the same numbers to the
+    # round-off of another batch shape (sweep_compare)
+    assert_same_metrics(a.metrics, b.metrics)
 
 
 def test_speed_envelope_bounds_operating_point():
@@ -101,11 +96,9 @@ def test_dask_matches_local():
     assert d.meta["scheduler"] == "dask"
     for k in loc.samples:
         np.testing.assert_array_equal(d.samples[k], loc.samples[k])
-    # the same chunks in another thread: equal up to the last bit, which older numpy SIMD
-    # loops can change with the arrays' memory alignment (1.2e-16 relative seen with
-    # numpy 1.26)
-    for k in loc.metrics:
-        np.testing.assert_allclose(d.metrics[k], loc.metrics[k], rtol=1e-14, atol=0)
+    # the same chunks in another thread: equal up to the last bits, which older numpy
+    # SIMD loops can change with the arrays' memory alignment (sweep_compare)
+    assert_same_metrics(loc.metrics, d.metrics)
 
 
 def test_sensitivity_ranks_monotone_driver_first():

@@ -15,6 +15,7 @@ from dctvib.analysis.periodic import peak_to_peak, peak_to_peak_grid, trig_peak_
 from dctvib.analysis.steady_state import steady_state
 from dctvib.errors import ExcitationError
 from dctvib.excitation import ENGINES
+from sweep_compare import assert_same_metrics
 
 DENSE = 1_000_000
 THETA = 2 * np.pi * np.arange(DENSE) / DENSE
@@ -191,5 +192,5 @@ def test_design_sweep_computes_the_dof_asked_for_or_all():
     assert not any(k.startswith("clutch_") for k in one.metrics)
     for d in dofs:
         assert f"{d}_acceleration_p2p_rad_s2" in every.metrics
-    for k, v in one.metrics.items():  # to the last bit (see above)
-        np.testing.assert_allclose(every.metrics[k], v, rtol=1e-14, atol=0)
+    # the same numbers to the round-off of another batch shape (sweep_compare)
+    assert_same_metrics(one.metrics, every.metrics)

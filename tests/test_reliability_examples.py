@@ -13,6 +13,8 @@ import textwrap
 import numpy as np
 import pytest
 
+from sweep_compare import assert_same_metrics
+
 #: The one-line message contract: ``dctvib: error: FIELD = VALUE: reason``.
 MESSAGE = re.compile(r"^dctvib: error: \S[^=]* = .+: .+$")
 
@@ -189,11 +191,14 @@ def test_interrupt_of_the_real_command_at_start_up(tmp_path):
     import signal
     import time
 
-    # the script says when the interpreter runs Python code (its own SIGINT handling is
-    # set up by then; a signal before that would kill the bare interpreter, a race with
-    # the machine's load and not dctvib's start-up), then imports dctvib
-    script = ("import sys; sys.stdout.write('r'); sys.stdout.flush(); "
-              "from dctvib.cli.main import run; sys.argv = ['dctvib', 'modal']; run()")
+    # the script imports the console script's module, says so, and runs the command.
+    # Before that no dctvib code can act on a signal: before the interpreter runs Python
+    # code a SIGINT kills it, and during the import of dctvib.cli.main itself (the
+    # package's __init__, errors, main: about 1-7 ms, more on a loaded machine, 0.05 s
+    # seen in a CI run of 2026-12-17) Python prints its traceback. Everything the command
+    # imports after that (click, numpy, pydantic's models, the command) is covered.
+    script = ("import sys; from dctvib.cli.main import run; sys.stdout.write('r'); "
+              "sys.stdout.flush(); sys.argv = ['dctvib', 'modal']; run()")
     for delay in (0.05, 0.3):
         p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True, cwd=tmp_path,
@@ -308,8 +313,8 @@ def test_design_sweep_chunks_to_stay_within_the_limit():
     finally:
         limits.set_memory_limit(None)
     assert ref.meta["chunks"] == 1 and small.meta["chunks"] == 6
-    for k in ref.metrics:
-        np.testing.assert_array_equal(small.metrics[k], ref.metrics[k])
+    assert list(small.metrics) == list(ref.metrics)
+    assert_same_metrics(ref.metrics, small.metrics)  # six chunks against one
 
 
 LARGE_CASES = [

@@ -20,6 +20,7 @@ import pytest
 import dctvib
 from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
 from dctvib.errors import InputError
+from sweep_compare import assert_same_metrics, assert_same_values
 
 CONSOLE = Path(sys.executable).with_name("dctvib")
 SPACE = DesignSpace((Dimension.parse("K1=500:50000:log"), Dimension.parse("C1=0:10"),
@@ -29,15 +30,10 @@ KW = dict(speed_range=np.linspace(50.0, 400.0, 12), chunk_size=50, seed=4)
 
 def _same(a, b):
     """Equal results. The samples are bit-identical (drawn once, stored exactly); the
-    metrics agree to a few ulp: a chunk computed in another process or at another
-    memory alignment can differ in the last bit with older numpy SIMD loops (1.5e-16
-    relative seen with numpy 1.26). Completeness is checked separately and exactly."""
+    metrics agree to the round-off of a chunk computed in another process or at another
+    memory alignment (sweep_compare). Completeness is checked separately and exactly."""
     assert list(a.metrics) == list(b.metrics)
-    for k in a.metrics:
-        # a torque extreme is a mean plus an oscillation: its last bits are those of the
-        # larger of the two (1.6e-14 relative seen on K4's minimum with numpy 1.26)
-        np.testing.assert_allclose(a.metrics[k], b.metrics[k], rtol=1e-14,
-                                   atol=1e-12 if k.endswith("_torque_nm") else 0, err_msg=k)
+    assert_same_metrics(a.metrics, b.metrics)
     for k in a.samples:
         np.testing.assert_array_equal(a.samples[k], b.samples[k])
 
@@ -50,9 +46,7 @@ def _same_csv(a, b):
     assert list(da.columns) == list(db.columns) and len(da) == len(db)
     for c in da.columns:
         if np.issubdtype(da[c].dtype, np.number):
-            np.testing.assert_allclose(da[c].to_numpy(float), db[c].to_numpy(float),
-                                       rtol=1e-14, atol=1e-12 if c.endswith("_torque_nm")
-                                       else 0, err_msg=c)
+            assert_same_values(da[c].to_numpy(float), db[c].to_numpy(float), c)
         else:
             assert da[c].equals(db[c]), c
 

@@ -7,8 +7,6 @@ status 2.
 
 from __future__ import annotations
 
-from typing import Any
-
 __all__ = [
     "DctvibError",
     "InputError",
@@ -21,7 +19,7 @@ __all__ = [
 ]
 
 
-def _fmt(value: Any) -> str:
+def _fmt(value: object) -> str:
     text = repr(value)
     return text if len(text) <= 400 else text[:397] + "..."
 
@@ -35,11 +33,11 @@ class DctvibError(Exception):
         One-line explanation.
     field : str, optional
         Name of the offending field (parameter symbol, option, file key).
-    value : Any, optional
+    value : object, optional
         The offending value.
     """
 
-    def __init__(self, message: str, *, field: str | None = None, value: Any = None):
+    def __init__(self, message: str, *, field: str | None = None, value: object = None):
         self.field = field
         self.value = value
         self.message = message
@@ -74,7 +72,7 @@ class SolverError(DctvibError, RuntimeError):
 class ConvergenceError(SolverError):
     """An iterative method did not converge; carries where and the residual reached."""
 
-    def __init__(self, message: str, *, field: str | None = None, value: Any = None,
+    def __init__(self, message: str, *, field: str | None = None, value: object = None,
                  residual: float | None = None):
         self.residual = residual
         super().__init__(message, field=field, value=value)

@@ -247,9 +247,13 @@ def _fail(message: str) -> None:
 
 
 def run() -> None:
-    """Console-script wrapper: exit with :func:`main`'s status (:func:`_exit`)."""
+    """Console-script wrapper: exit with :func:`main`'s status (:func:`_exit`). A Ctrl-C
+    during an import waits for it to finish (:mod:`.interrupts`)."""
     try:
-        code = main()
+        from .interrupts import hold_interrupts_in_imports
+
+        with hold_interrupts_in_imports():
+            code = main()
     except KeyboardInterrupt:  # Ctrl-C between the import and main's own handler
         _fail("interrupt = 'Ctrl-C': stopped by the user")
         code = 2

@@ -125,7 +125,8 @@ _CTX: ReportContext | None = None
 
 
 def _init_worker() -> None:
-    """A worker ignores Ctrl-C (the parent stops it), draws with Agg and imports the
+    """A worker ignores Ctrl-C (the parent stops it; until here the signal was blocked,
+    :func:`start_pool`), draws with Agg and imports the
     sections; then it builds the sections that need no shared result while the calling
     process computes them."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -322,10 +323,28 @@ class _single_threaded_children:
         return False
 
 
+class _interrupts_blocked:
+    """Within the block, SIGINT is blocked in this thread: a Ctrl-C waits until the block
+    ends (then Python raises it as usual), and processes started within inherit the
+    blocked signal through fork and exec. A terminal's Ctrl-C goes to every process of
+    its group; a worker starting (unpickling its task, importing the sections) would
+    otherwise print its own ``KeyboardInterrupt`` traceback, or an ``EOFError`` if the
+    interrupt stopped this process while it wrote to the worker."""
+
+    def __enter__(self):
+        self.saved = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+
+    def __exit__(self, *exc):
+        signal.pthread_sigmask(signal.SIG_SETMASK, self.saved)
+        return False
+
+
 def start_pool(workers: int):
     """Start ``workers - 1`` worker processes now (``spawn``, one thread per library pool,
     :func:`_init_worker` importing the sections), so that they start while this process
-    still imports; hand the pool to :func:`run_parallel`, or :func:`stop_pool` it."""
+    still imports; hand the pool to :func:`run_parallel`, or :func:`stop_pool` it. The
+    workers start with SIGINT blocked (:class:`_interrupts_blocked`); a Ctrl-C meanwhile
+    reaches this process when they have started, and stops them."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
@@ -333,8 +352,10 @@ def start_pool(workers: int):
                                mp_context=multiprocessing.get_context("spawn"),
                                initializer=_init_worker)
     try:
-        with _single_threaded_children():  # the variables are read as the workers start,
-            for _ in range(workers - 1):   # and the pool starts a worker per submission
+        # the variables are read as the workers start, and the pool starts a worker per
+        # submission
+        with _single_threaded_children(), _interrupts_blocked():
+            for _ in range(workers - 1):
                 pool.submit(int)
     except BaseException:
         stop_pool(pool)

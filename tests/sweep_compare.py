@@ -1,0 +1,32 @@
+"""How two design sweeps' metrics are compared when they should be the same numbers.
+
+The same design solved in another batch shape, chunk, thread, process or memory
+alignment can differ in its last bits with older numpy SIMD loops (numpy 1.26, the lower
+bound). A peak-to-peak is a sum of positive terms: a few ulp relative. A torque extreme is
+a mean plus an oscillation, or harmonics that cancel, so its round-off scales with the
+largest values of that metric, not with each value: seen in CI runs of 2026-12-17 with
+numpy 1.26, 1.1e-14 relative on a 5.3 N m minimum of K3's torque (chunk sizes) and 1.7e-14
+on a 0.83 N m minimum (one DOF against all DOFs asked for). Hence ``rtol = 1e-14`` with
+``atol = 1e-14 x max |metric|``: some 45 ulp of the metric's scale. A design misplaced in
+a chunk, or a metric computed otherwise, still differs by the values themselves.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+RTOL = 1e-14
+
+
+def assert_same_values(a, b, name: str = "") -> None:
+    """``a`` and ``b`` (arrays of one metric) equal to the round-off above."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    finite = np.concatenate([np.abs(a[np.isfinite(a)]), np.abs(b[np.isfinite(b)])])
+    scale = float(finite.max()) if finite.size else 0.0
+    np.testing.assert_allclose(a, b, rtol=RTOL, atol=RTOL * scale, err_msg=name)
+
+
+def assert_same_metrics(a: dict, b: dict, keys=None) -> None:
+    """Every metric of ``keys`` (default: ``a``'s) equal in ``a`` and ``b``."""
+    for k in (a if keys is None else keys):
+        assert_same_values(a[k], b[k], k)
