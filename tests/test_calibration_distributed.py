@@ -36,13 +36,46 @@ def cluster():
         yield c
 
 
+# The same chunks in a dask worker thread: the same numbers up to the last bits, which
+# older numpy SIMD loops change with the arrays' memory alignment. An optimiser amplifies
+# them: one ulp on the starts moved the end points by up to 9.4e-13 relative, the singular
+# values (central differences, step 1e-5) by 7.3e-10 and the frequencies by 3.7e-14
+# (measured 2026-12-17). The tolerances are ~1000x those, far inside the 1e-6 recovery.
+PARAMETERS_RTOL, FREQUENCY_RTOL, SINGULAR_RTOL = 1e-9, 1e-10, 1e-7
+#: a fit's worst error in units of the target's tolerance: round-off about zero
+ERROR_RATIO_ATOL = 1e-6
+
+
 def _same(a, b):
     assert len(a.sets) == len(b.sets) > 0
     for s, t in zip(a.sets, b.sets, strict=True):
-        assert s.parameters == t.parameters  # same chunks, same process: bit-identical
-        np.testing.assert_array_equal(s.frequency_hz, t.frequency_hz)
-    np.testing.assert_array_equal(a.identifiability.singular_values,
-                                  b.identifiability.singular_values)
+        assert list(s.parameters) == list(t.parameters)
+        np.testing.assert_allclose([s.parameters[k] for k in s.parameters],
+                                   [t.parameters[k] for k in s.parameters],
+                                   rtol=PARAMETERS_RTOL, atol=0)
+        np.testing.assert_allclose(s.frequency_hz, t.frequency_hz, rtol=FREQUENCY_RTOL,
+                                   atol=0)
+    np.testing.assert_allclose(a.identifiability.singular_values,
+                               b.identifiability.singular_values, rtol=SINGULAR_RTOL,
+                               atol=0)
+
+
+def _same_json(a, b, key=""):
+    """Two JSON values equal: the same structure and strings, numbers as in _same."""
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and list(a) == list(b), key
+        for k in a:
+            _same_json(a[k], b[k], k)
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), key
+        for x, y in zip(a, b, strict=True):
+            _same_json(x, y, key)
+    elif isinstance(a, float) and not isinstance(a, bool):
+        tol = {"frequency_hz": dict(rel=FREQUENCY_RTOL),
+               "max_error_ratio": dict(rel=0, abs=ERROR_RATIO_ATOL)}
+        assert b == pytest.approx(a, **tol.get(key, dict(rel=PARAMETERS_RTOL))), key
+    else:
+        assert a == b, key
 
 
 def test_cluster_result_equals_in_process(cluster):
@@ -72,7 +105,7 @@ def test_cli_scheduler(cluster, capsys, tmp_path):
     here = json.loads(capsys.readouterr().out)
     assert main(args + ["--scheduler", cluster.scheduler_address]) == 0
     there = json.loads(capsys.readouterr().out)
-    assert here["sets"] == there["sets"]
+    _same_json(here["sets"], there["sets"])
 
 
 def test_bad_scheduler_is_one_line_error(capsys):

@@ -1,13 +1,15 @@
-"""Ctrl-C during start-up waits for the import under way (dctvib.cli.interrupts).
+"""Ctrl-C while pydantic works waits for it to return (dctvib.cli.interrupts), and the
+report's workers start with Ctrl-C blocked (dctvib.reporting.parallel).
 
 Each case runs in its own interpreter: the signal handlers of the test process are left
-alone. A case sends SIGINT to its own process and then keeps Python busy; it reports
-where the ``KeyboardInterrupt`` arrived.
+alone. A case sends SIGINT to its own process and keeps Python busy; it reports where the
+``KeyboardInterrupt`` arrived.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import textwrap
@@ -17,24 +19,33 @@ import pytest
 pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
 
 _PRELUDE = textwrap.dedent("""
-    import json, os, signal, sys, time
-    from dctvib.cli.interrupts import RETRY_S, hold_interrupts_in_imports
+    import json, os, signal, sys, time, traceback
+    from dctvib.cli.interrupts import RETRY_S, hold_interrupts_in_pydantic
 
     def busy(seconds):
         t = time.monotonic()
         while time.monotonic() - t < seconds:
             pass
 
-    def interrupt_then_busy(seconds):
+    def interrupt():
         os.kill(os.getpid(), signal.SIGINT)
+
+    def interrupt_then_busy(seconds):
+        interrupt()
         busy(seconds)
+
+    # a function of a module of the pydantic package, as the hold sees it
+    PYD = {"__name__": "pydantic._internal._test_held", "interrupt_then_busy":
+           interrupt_then_busy, "interrupt": interrupt}
+    exec("def build(s):\\n    interrupt_then_busy(s)\\n    return 'built'\\n"
+         "def poke():\\n    interrupt()\\n", PYD)
 
     out = {}
 """)
 
 # a module whose body interrupts itself, then works for 0.3 s and says it finished
 _MODULE = textwrap.dedent("""
-    import os, signal, sys, time
+    import os, signal, time
     os.kill(os.getpid(), signal.SIGINT)
     t = time.monotonic()
     while time.monotonic() - t < 0.3:
@@ -43,144 +54,197 @@ _MODULE = textwrap.dedent("""
 """)
 
 
-def _run(tmp_path, body: str) -> dict:
+def _run(tmp_path, body: str) -> tuple[dict, str]:
     (tmp_path / "selfinterrupting.py").write_text(_MODULE)
     script = _PRELUDE + textwrap.dedent(body) + "\nprint(json.dumps(out))\n"
-    p = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True,
-                       text=True, timeout=120, env=_env(tmp_path))
-    assert p.returncode == 0, p.stderr
-    return json.loads(p.stdout.strip().splitlines()[-1])
-
-
-def _env(tmp_path):
-    import os
-
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(tmp_path), *sys.path])
-    return env
+    p = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=120, env=env)
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout.strip().splitlines()[-1]), p.stderr
 
 
-def test_an_interrupt_during_an_import_is_raised_when_the_import_has_finished(tmp_path):
-    out = _run(tmp_path, """
-        with hold_interrupts_in_imports():
+def test_an_interrupt_in_pydantics_code_is_raised_when_pydantic_has_returned(tmp_path):
+    out, _ = _run(tmp_path, """
+        with hold_interrupts_in_pydantic():
             try:
-                import selfinterrupting
-                t_done = time.monotonic()
+                out["result"] = PYD["build"](0.3)
+                t = time.monotonic()
                 busy(5.0)
                 out["where"] = "never"
             except KeyboardInterrupt:
                 out["where"] = "after"
-                out["late_s"] = time.monotonic() - t_done
-        out["finished"] = getattr(sys.modules.get("selfinterrupting"), "finished", False)
+                out["late_s"] = time.monotonic() - t
     """)
-    assert out["where"] == "after" and out["finished"] is True
+    assert out["result"] == "built" and out["where"] == "after"
     assert out["late_s"] < 2.0  # looked at again every RETRY_S (0.02 s), not at the end
 
 
-def test_without_the_hold_the_same_import_is_interrupted_inside(tmp_path):
+def test_without_the_hold_pydantics_code_is_interrupted_inside(tmp_path):
     # the control: the case above tests something only because Python's own handler
-    # raises inside the module body
-    out = _run(tmp_path, """
+    # raises inside the function
+    out, _ = _run(tmp_path, """
         try:
-            import selfinterrupting
-            out["where"] = "never"
+            out["result"] = PYD["build"](0.3)
         except KeyboardInterrupt:
             out["where"] = "inside"
-        out["finished"] = "selfinterrupting" in sys.modules
     """)
-    assert out == {"where": "inside", "finished": False}
+    assert out == {"where": "inside"}
 
 
-def test_outside_imports_an_interrupt_is_raised_at_once(tmp_path):
-    out = _run(tmp_path, """
-        with hold_interrupts_in_imports():
+def test_a_real_pydantic_model_is_built_whole(tmp_path):
+    # SIGINT while pydantic generates a model's schema (a field type's hook, called from
+    # pydantic's code): the class is made, then the interrupt arrives
+    out, _ = _run(tmp_path, """
+        import pydantic
+
+        class Slow:
+            @classmethod
+            def __get_pydantic_core_schema__(cls, source, handler):
+                from pydantic_core import core_schema
+                interrupt_then_busy(0.2)
+                return core_schema.any_schema()
+
+        with hold_interrupts_in_pydantic():
+            try:
+                class M(pydantic.BaseModel):
+                    x: Slow
+                out["built"] = M.__pydantic_complete__
+                busy(5.0)
+                out["where"] = "never"
+            except KeyboardInterrupt as e:
+                out["where"] = "after" if "M" in dir() else "inside"
+    """)
+    assert out == {"built": True, "where": "after"}
+
+
+def test_elsewhere_an_interrupt_is_raised_at_once_also_in_an_import(tmp_path):
+    out, _ = _run(tmp_path, """
+        with hold_interrupts_in_pydantic():
             t = time.monotonic()
             try:
                 interrupt_then_busy(5.0)
                 out["where"] = "never"
             except KeyboardInterrupt:
-                out["where"] = "at once"
-                out["after_s"] = time.monotonic() - t
-    """)
-    assert out["where"] == "at once" and out["after_s"] < 1.0
-
-
-def test_pydantics_code_is_not_interrupted_either(tmp_path):
-    # pydantic-core builds a model's validator in compiled code that calls Python; a
-    # KeyboardInterrupt there panics (a Rust backtrace, not dctvib's one line)
-    out = _run(tmp_path, """
-        g = {"__name__": "pydantic._internal._test_held", "interrupt_then_busy":
-             interrupt_then_busy}
-        exec("def build():\\n    interrupt_then_busy(0.3)\\n    return 'built'\\n", g)
-        with hold_interrupts_in_imports():
+                out["plain"] = time.monotonic() - t < 1.0
             try:
-                out["result"] = g["build"]()
-                busy(5.0)
+                import selfinterrupting
                 out["where"] = "never"
             except KeyboardInterrupt:
-                out["where"] = "after"
+                out["import_finished"] = "selfinterrupting" in sys.modules
     """)
-    assert out == {"result": "built", "where": "after"}
+    assert out == {"plain": True, "import_finished": False}
+
+
+def test_a_held_interrupt_is_raised_when_the_block_ends_and_only_once(tmp_path):
+    out, _ = _run(tmp_path, """
+        try:
+            with hold_interrupts_in_pydantic():
+                PYD["poke"]()  # held, and the block ends before the timer looks again
+            out["at_exit"] = False
+        except KeyboardInterrupt:
+            out["at_exit"] = True
+        # two Ctrl-C: the second, outside pydantic, raises; nothing is raised after it
+        with hold_interrupts_in_pydantic():
+            try:
+                PYD["poke"]()
+                interrupt_then_busy(1.0)
+                out["twice"] = "never"
+            except KeyboardInterrupt:
+                out["twice"] = "once"
+            try:
+                busy(0.3)  # the timer would have fired by now
+                out["again"] = False
+            except KeyboardInterrupt:
+                out["again"] = True
+        out["timer_off"] = signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+    """)
+    assert out == {"at_exit": True, "twice": "once", "again": False, "timer_off": True}
 
 
 def test_handlers_are_restored_and_an_ignored_sigint_is_left_ignored(tmp_path):
-    out = _run(tmp_path, """
-        with hold_interrupts_in_imports():
+    out, _ = _run(tmp_path, """
+        with hold_interrupts_in_pydantic():
             out["inside"] = signal.getsignal(signal.SIGINT) is not signal.default_int_handler
         out["int_restored"] = signal.getsignal(signal.SIGINT) is signal.default_int_handler
         out["alrm_restored"] = signal.getsignal(signal.SIGALRM) == signal.SIG_DFL
-        out["timer_off"] = signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+        try:
+            with hold_interrupts_in_pydantic():
+                raise ValueError("x")
+        except ValueError:
+            out["after_error"] = signal.getsignal(signal.SIGINT) is signal.default_int_handler
         signal.signal(signal.SIGINT, signal.SIG_IGN)
-        with hold_interrupts_in_imports():
+        with hold_interrupts_in_pydantic():
             out["ignored_kept"] = signal.getsignal(signal.SIGINT) == signal.SIG_IGN
             interrupt_then_busy(0.2)  # ignored: nothing is raised
     """)
     assert out == {"inside": True, "int_restored": True, "alrm_restored": True,
-                   "timer_off": True, "ignored_kept": True}
+                   "after_error": True, "ignored_kept": True}
 
 
-def test_imports_already_under_way_when_the_hold_starts_do_not_count(tmp_path):
-    # dctvib's command run from a module's body: that import does not hold interrupts
-    (tmp_path / "runs_dctvib.py").write_text(textwrap.dedent("""
-        import time
-        from dctvib.cli.interrupts import hold_interrupts_in_imports
-        import os, signal
-        where = "never"
-        with hold_interrupts_in_imports():
-            try:
-                os.kill(os.getpid(), signal.SIGINT)
-                t = time.monotonic()
-                while time.monotonic() - t < 5.0:
-                    pass
-            except KeyboardInterrupt:
-                where = "at once"
-    """))
-    out = _run(tmp_path, """
-        import runs_dctvib
-        out["where"] = runs_dctvib.where
+def test_pydantic_frames_under_way_when_the_hold_starts_do_not_count(tmp_path):
+    out, _ = _run(tmp_path, """
+        def inside():
+            with hold_interrupts_in_pydantic():
+                try:
+                    interrupt_then_busy(5.0)
+                    return "never"
+                except KeyboardInterrupt:
+                    return "at once"
+        g = {"__name__": "pydantic._test_caller", "inside": inside}
+        exec("def call():\\n    return inside()\\n", g)
+        out["where"] = g["call"]()
     """)
     assert out == {"where": "at once"}
+
+
+def test_a_held_interrupt_waits_for_the_workers_to_start(tmp_path):
+    # a Ctrl-C held in pydantic, whose timer fires while reproduce starts its worker: it
+    # is raised after the worker has started (the signals are blocked there), so the
+    # worker does not print an EOFError from a half-written start
+    out, err = _run(tmp_path, """
+        import dctvib.reporting.parallel as par
+        for i in range(3):
+            try:
+                with hold_interrupts_in_pydantic():
+                    PYD["poke"]()
+                    pool = par.start_pool(2)
+                    par.stop_pool(pool)
+                    busy(1.0)
+                out[str(i)] = "never"
+            except KeyboardInterrupt:
+                tb = traceback.extract_tb(sys.exc_info()[2])
+                names = {f.name for f in tb}
+                out[str(i)] = ("inside the start" if names & {"_launch", "spawnv_passfds",
+                               "submit", "_spawn_process", "start"} else "after")
+            out[f"mask{i}"] = signal.SIGINT in signal.pthread_sigmask(signal.SIG_BLOCK, set())
+        time.sleep(1.0)  # a worker's own error would be printed by now
+    """)
+    assert out == {"0": "after", "1": "after", "2": "after",
+                   "mask0": False, "mask1": False, "mask2": False}
+    assert "Error" not in err and "Traceback" not in err, err
 
 
 def test_the_workers_of_reproduce_start_with_sigint_blocked():
     # a terminal's Ctrl-C reaches every process of its group: a worker still importing
     # would print its own traceback (dctvib.reporting.parallel._interrupts_blocked)
+    import signal
+
     from dctvib.reporting.parallel import start_pool, stop_pool
 
     pool = start_pool(2)
     try:
         pids = list(pool._processes)
         assert len(pids) == 1
-        status = open(f"/proc/{pids[0]}/status").read() if sys.platform == "linux" else ""
-        if not status:
+        if not os.path.exists(f"/proc/{pids[0]}/status"):
             pytest.skip("no /proc to read a process's signal mask")
+        status = open(f"/proc/{pids[0]}/status").read()
         blocked = int(next(x for x in status.splitlines() if x.startswith("SigBlk:"))
                       .split()[1], 16)
-        bit = 1 << (2 - 1)  # SIGINT is 2
-        assert blocked & bit, status  # blocked from the start (ignored only later)
-        import signal
-
+        assert blocked & (1 << (signal.SIGINT - 1)), status  # from the start
         # and the calling process's mask is as it was
         assert signal.SIGINT not in signal.pthread_sigmask(signal.SIG_BLOCK, set())
+        assert signal.SIGALRM not in signal.pthread_sigmask(signal.SIG_BLOCK, set())
     finally:
         stop_pool(pool)

@@ -20,7 +20,7 @@ from dctvib.analysis.steady_state import steady_state
 from dctvib.cli.main import main
 from dctvib.errors import InputError
 from dctvib.presets import powertrain
-from sweep_compare import assert_same_metrics
+from same_numbers import assert_same_metrics
 
 SPACE = DesignSpace((Dimension("K1", 500.0, 50_000.0, Scale.LOG), Dimension("C1", 0.0, 10.0)))
 
@@ -63,7 +63,7 @@ def test_metrics_equal_direct_solves():
                         overrides={"K1": res.samples["K1"][i], "C1": res.samples["C1"][i]})
         ss = steady_state(pt.system, "inline6", 120.0, 80.0)
         assert np.isclose(res.metrics["synchronizer_angle_p2p_rad"][i], ss.angle_p2p_rad[j],
-                          rtol=1e-12)
+                          rtol=1e-12, atol=0)
         assert np.isclose(res.metrics["synchronizer_acceleration_p2p_rad_s2"][i],
                           ss.acceleration_p2p_rad_s2[j], rtol=1e-12)
 
@@ -73,7 +73,7 @@ def test_chunking_does_not_change_results():
     b = design_sweep("single", SPACE, 40, chunk_size=1000)
     assert a.meta["chunks"] == 6 and b.meta["chunks"] == 1
     # each design's solve sees the same inputs in any chunk: the same numbers to the
-    # round-off of another batch shape (sweep_compare)
+    # round-off of another batch shape (same_numbers)
     assert_same_metrics(a.metrics, b.metrics)
 
 
@@ -97,7 +97,7 @@ def test_dask_matches_local():
     for k in loc.samples:
         np.testing.assert_array_equal(d.samples[k], loc.samples[k])
     # the same chunks in another thread: equal up to the last bits, which older numpy
-    # SIMD loops can change with the arrays' memory alignment (sweep_compare)
+    # SIMD loops can change with the arrays' memory alignment (same_numbers)
     assert_same_metrics(loc.metrics, d.metrics)
 
 

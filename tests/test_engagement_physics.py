@@ -166,7 +166,15 @@ def test_engagement_map_on_dask_equals_in_process():
         remote = engagement_map(grid, samples=12, seed=3, scheduler=cluster.scheduler_address)
     a, b = local.to_dataframe(), remote.to_dataframe()
     assert len(a) == 4
-    assert a.equals(b)
+    # the same cells in a dask worker thread: equal up to the last bits that older numpy
+    # SIMD loops change with memory alignment, which an event-located integration turns
+    # into at most 5.2e-11 relative in a cell's statistics (one ulp on an input, measured
+    # 2026-12-17); counts and probabilities are the same
+    import pandas as pd
+
+    pd.testing.assert_frame_equal(a, b, check_exact=False, rtol=1e-8, atol=1e-12)
+    for c in ["actuator_force", "damper", *(c for c in a.columns if c.endswith("_probability"))]:
+        assert a[c].equals(b[c]), c
     by = a.set_index(["actuator_force", "damper"])
     assert by.loc[(600.0, "linear"), "sync_time_mean_s"] < by.loc[(200.0, "linear"),
                                                                   "sync_time_mean_s"]

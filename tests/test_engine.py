@@ -30,8 +30,10 @@ def test_complex_amplitude_convention(name):
     F = e.complex_amplitudes(80.0)
     w = e.order_frequencies(120.0)
     via_phasor = np.imag(np.exp(1j * t[:, None] * w) @ F)
-    np.testing.assert_allclose(via_phasor, e.oscillating_torque(t, 80.0, 120.0), atol=1e-12)
-    np.testing.assert_allclose(e.torque(t, 80.0, 120.0) - 80.0, via_phasor, atol=1e-12)
+    np.testing.assert_allclose(via_phasor, e.oscillating_torque(t, 80.0, 120.0), rtol=0,
+                               atol=1e-12)
+    np.testing.assert_allclose(e.torque(t, 80.0, 120.0) - 80.0, via_phasor, rtol=0,
+                               atol=1e-12)
 
 
 @pytest.mark.parametrize("name, g", [("inline4", 2), ("inline6", 3), ("v8", 4)])

@@ -35,7 +35,7 @@ def test_preset_resolves_to_engine_model_at_the_operating_point(name):
     keep = s.amplitude_nm > 1e-9 * s.amplitude_nm.max()
     np.testing.assert_allclose(e.orders, s.orders[keep])
     np.testing.assert_allclose(e.amplitudes * 120.0, s.amplitude_nm[keep], rtol=1e-12)
-    np.testing.assert_allclose(e.phases, s.phase_rad[keep], atol=1e-12)
+    np.testing.assert_allclose(e.phases, s.phase_rad[keep], rtol=0, atol=1e-12)
     # default: the paper's operating point
     d = engine(name)
     r = engine(name, speed=REFERENCE_SPEED_RAD_S, mean_torque=REFERENCE_TORQUE_NM)

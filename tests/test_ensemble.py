@@ -136,7 +136,8 @@ def test_member_parameter_file_reproduces_member_modes(ensembles, tmp_path):
     prob = ensemble_problem("dual")
     f, z = prob.modes(ens.values[3][None])
     res = modal_analysis(powertrain("dual", str(path)).system)
-    np.testing.assert_allclose(res.frequency_hz[1:], f[0], rtol=1e-12)
+    # batched against one system: the lowest modes' round-off scales with the highest's
+    np.testing.assert_allclose(res.frequency_hz[1:], f[0], rtol=1e-10)
     np.testing.assert_allclose(res.damping_ratio[1:], z[0], rtol=1e-10)
 
 

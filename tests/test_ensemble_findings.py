@@ -84,7 +84,9 @@ def test_simplification_verdict_equals_scalar_linear_theory(members_and_files):
             G = _grounded_reference(powertrain(m, f, 4, grounded=True).system, eng,
                                     op.engine_speed, 100.0)
             worst = max(worst, float(np.max(np.abs(X - G) / np.abs(G))))
-        assert metric[k] == pytest.approx(worst, rel=1e-9)
+        # a relative difference of two responses (3e-5 to 1e-4): its round-off is
+        # absolute, 4e-11 to 1.2e-10 relative per ulp on the members (measured 2026-12-17)
+        assert metric[k] == pytest.approx(worst, rel=1e-9, abs=1e-12)
         assert holds[k] == (worst <= 1e-3)
 
 
@@ -134,9 +136,13 @@ def test_shipped_set_is_one_member_of_the_same_code():
     own = {m: {"K1": np.array([ps.tables[m]["K1"].value])} for m in MODELS}
     for f in (ef.campbell_verdict, ef.phase_verdict, ef.simplification_verdict):
         a, b = f({}), f(own)
+        # batch shape () against (1,): bit-identical today; the simplification metric (a
+        # relative difference of two responses) moves 3.7e-12 to 8.5e-11 per ulp on K1
+        tol = (dict(rtol=1e-9, atol=1e-12) if f is ef.simplification_verdict
+               else dict(rtol=1e-12))
         for key in a:
             assert a[key][0].tolist() == b[key][0].tolist()
-            np.testing.assert_allclose(a[key][1], b[key][1], rtol=1e-12)
+            np.testing.assert_allclose(a[key][1], b[key][1], **tol)
 
 
 def test_physical_engine_verdict_equals_the_sections_fig7_per_member(members_and_files):

@@ -28,7 +28,10 @@ def test_damped_xarray_and_dataframe_carry_batch_coordinates():
     np.testing.assert_array_equal(ds.i1.values, ratios)
     one = res.variant(1)
     single = modal_analysis(powertrain("single", grounded=True).system)
-    np.testing.assert_allclose(one.frequency_hz, single.frequency_hz, rtol=1e-12)
+    # one variant of a batch against the system alone: a last-bit difference of an
+    # assembled entry moves the 2 Hz mode by up to 2.5e-12 relative (eigenvalue round-off
+    # scales with the 557 Hz one)
+    np.testing.assert_allclose(one.frequency_hz, single.frequency_hz, rtol=1e-10)
 
 
 def test_two_rigid_modes_have_two_independent_shapes():

@@ -15,7 +15,7 @@ from dctvib.analysis.periodic import peak_to_peak, peak_to_peak_grid, trig_peak_
 from dctvib.analysis.steady_state import steady_state
 from dctvib.errors import ExcitationError
 from dctvib.excitation import ENGINES
-from sweep_compare import assert_same_metrics
+from same_numbers import assert_same_metrics, assert_same_values
 
 DENSE = 1_000_000
 THETA = 2 * np.pi * np.arange(DENSE) / DENSE
@@ -121,15 +121,12 @@ def test_only_the_dofs_and_couplings_asked_for():
     r = steady_state(system, "v8", 150.0, 80.0)
     j = system.dof_index("synchronizer")
     full = r.angle_p2p_rad
-    # the same phasors in a differently shaped batch: equal up to the last bit, which
+    # the same phasors in a differently shaped batch: equal up to the last bits, which
     # older numpy SIMD loops can change with the arrays' layout (1.3e-16 relative seen
-    # with numpy 1.26)
-    np.testing.assert_allclose(r.peak_to_peak("angle", "synchronizer"), full[:, j],
-                               rtol=1e-14, atol=0)
-    np.testing.assert_allclose(r.peak_to_peak("angle", ["engine", "synchronizer"]),
-                               full[:, [0, j]], rtol=1e-14, atol=0)
-    np.testing.assert_allclose(r.peak_to_peak("velocity"), r.velocity_p2p_rad_s,
-                               rtol=1e-14, atol=0)
+    # with numpy 1.26; same_numbers)
+    assert_same_values(r.peak_to_peak("angle", "synchronizer"), full[:, j])
+    assert_same_values(r.peak_to_peak("angle", ["engine", "synchronizer"]), full[:, [0, j]])
+    assert_same_values(r.peak_to_peak("velocity"), r.velocity_p2p_rad_s)
     cfull = r.coupling_torque_p2p_nm
     np.testing.assert_allclose(r.coupling_peak_to_peak(r.couplings[0]), cfull[:, 0],
                                rtol=1e-13)
@@ -192,5 +189,5 @@ def test_design_sweep_computes_the_dof_asked_for_or_all():
     assert not any(k.startswith("clutch_") for k in one.metrics)
     for d in dofs:
         assert f"{d}_acceleration_p2p_rad_s2" in every.metrics
-    # the same numbers to the round-off of another batch shape (sweep_compare)
+    # the same numbers to the round-off of another batch shape (same_numbers)
     assert_same_metrics(one.metrics, every.metrics)

@@ -13,7 +13,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from sweep_compare import assert_same_metrics
+from same_numbers import assert_same_metrics
 
 #: The one-line message contract: ``dctvib: error: FIELD = VALUE: reason``.
 MESSAGE = re.compile(r"^dctvib: error: \S[^=]* = .+: .+$")
@@ -149,6 +149,26 @@ def test_a_refused_scheduler_leaves_dask_as_it_was():
     with pytest.raises(InputError):
         connect("tls://127.0.0.1:1", timeout_s=2.0)
     assert dask.config.get("scheduler", None) == before
+
+
+@pytest.mark.parametrize("address", ["tls://127.0.0.1:1", "tcp://127.0.0.1:1"])
+def test_a_failed_connection_leaves_no_client_for_the_garbage_collector(address):
+    """A Client that failed to connect, left in a reference cycle, was closed by the
+    garbage collector at a moment of its choosing: inside the next Client's start, which
+    deadlocked distributed 2024.1 (a hung test). dctvib closes it before it says no."""
+    import gc
+
+    distributed = pytest.importorskip("distributed")
+    from dctvib.cluster import connect
+    from dctvib.errors import InputError
+
+    gc.collect()
+    with pytest.raises(InputError):
+        connect(address, timeout_s=1.0)
+    # gc.get_objects() holds unreachable objects until they are collected
+    left = [o for o in gc.get_objects()
+            if isinstance(o, distributed.Client) and o.status != "closed"]
+    assert left == []
 
 
 @pytest.mark.parametrize("argv", [
@@ -295,7 +315,7 @@ def test_limit_from_environment_setter_and_address_space(monkeypatch):
 
 def test_design_sweep_chunks_to_stay_within_the_limit():
     """A speed range too large for one chunk of designs is split into smaller chunks:
-    the metrics are bit-identical (each design is solved on its own) and more chunks
+    the metrics are the same (each design is solved on its own) and more chunks
     are used."""
     from dctvib import limits
     from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep

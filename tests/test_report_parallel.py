@@ -19,6 +19,7 @@ from dctvib.reporting.sections import (
     summary,
     table3_search,
 )
+from same_numbers import assert_same_csv
 
 
 def failing_section(ctx):
@@ -72,9 +73,13 @@ def test_two_processes_write_the_same_report_as_one(tmp_path):
     two = build_report(tmp_path / "two", sections=secs, workers=2)
     assert one.files == two.files and one.sections == two.sections
     assert one.findings == two.findings and one.categories == two.categories
+    # a section run in another process: the same numbers up to the last bits, which older
+    # numpy SIMD loops change with memory alignment (1.5e-16 relative seen with numpy
+    # 1.26); the joint search's error columns are (f - target) / 0.5 Hz, so an ulp of a
+    # 561 Hz frequency is 2.3e-13 of them: 1e-12 of each column's scale
     for f in one.files:
         if f.endswith(".csv"):
-            assert (tmp_path / "one" / f).read_bytes() == (tmp_path / "two" / f).read_bytes()
+            assert_same_csv(tmp_path / "one" / f, tmp_path / "two" / f, rtol=1e-12)
     # the pages differ only in the time they were generated
     strip = [line for line in (tmp_path / "one" / "index.html").read_text().splitlines()
              if "UTC" not in line]

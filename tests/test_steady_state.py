@@ -45,7 +45,7 @@ def test_single_inertia_closed_form():
     h = r.time_history(revolutions=3, points=301)
     t = h.time_s
     np.testing.assert_allclose(h.angle_rad[:, 0], abs(X) * np.sin(w * t + np.angle(X)),
-                               atol=1e-14)
+                               rtol=0, atol=1e-14)
     np.testing.assert_allclose(h.engine_torque_nm, T0 * np.sin(w * t), atol=1e-12)
     assert t[-1] == pytest.approx(3 * 2 * np.pi / speed)
     # coupling torque: (k + i w c) * (0 - X) for a grounded coupling (twist = T[a] = X)

@@ -20,7 +20,7 @@ import pytest
 import dctvib
 from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
 from dctvib.errors import InputError
-from sweep_compare import assert_same_metrics, assert_same_values
+from same_numbers import assert_same_csv, assert_same_metrics
 
 CONSOLE = Path(sys.executable).with_name("dctvib")
 SPACE = DesignSpace((Dimension.parse("K1=500:50000:log"), Dimension.parse("C1=0:10"),
@@ -31,24 +31,11 @@ KW = dict(speed_range=np.linspace(50.0, 400.0, 12), chunk_size=50, seed=4)
 def _same(a, b):
     """Equal results. The samples are bit-identical (drawn once, stored exactly); the
     metrics agree to the round-off of a chunk computed in another process or at another
-    memory alignment (sweep_compare). Completeness is checked separately and exactly."""
+    memory alignment (same_numbers). Completeness is checked separately and exactly."""
     assert list(a.metrics) == list(b.metrics)
     assert_same_metrics(a.metrics, b.metrics)
     for k in a.samples:
         np.testing.assert_array_equal(a.samples[k], b.samples[k])
-
-
-def _same_csv(a, b):
-    """Two sweep CSVs: same columns and rows, numbers equal to a few ulp (see _same)."""
-    import pandas as pd
-
-    da, db = pd.read_csv(a), pd.read_csv(b)
-    assert list(da.columns) == list(db.columns) and len(da) == len(db)
-    for c in da.columns:
-        if np.issubdtype(da[c].dtype, np.number):
-            assert_same_values(da[c].to_numpy(float), db[c].to_numpy(float), c)
-        else:
-            assert da[c].equals(db[c]), c
 
 
 def test_store_gives_the_same_result_and_resume_reads_it(tmp_path):
@@ -176,7 +163,7 @@ def test_sigkill_at_chunk_boundaries_and_mid_chunk_then_resume(tmp_path):
         assert (s.st_ino, s.st_mtime_ns) == key
     same_bytes = out.read_bytes() == ref.read_bytes()  # usual, not required (see _same)
     if not same_bytes:
-        _same_csv(out, ref)
+        assert_same_csv(out, ref)
 
 
 @pytest.mark.slow

@@ -36,7 +36,7 @@ def test_grounded_reference_matches_direct_solve():
     e = engine("inline4")
     X = direct_response(s, s.B[:, 0], e.complex_amplitudes(100.0), e.orders * 100.0)
     r = steady_state(s, e, 100.0, 100.0)
-    assert np.allclose(np.asarray(r.angle_rad), X, rtol=1e-10)
+    np.testing.assert_allclose(np.asarray(r.angle_rad), X, rtol=1e-10, atol=0)
 
 
 @pytest.mark.slow

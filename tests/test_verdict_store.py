@@ -37,7 +37,12 @@ def _same(a, b, rtol):
     for fa, fb in zip(a.findings, b.findings, strict=True):
         assert (fa.statement, fa.metric_name) == (fb.statement, fb.metric_name)
         np.testing.assert_array_equal(fa.holds, fb.holds, err_msg=fa.key)
-        np.testing.assert_allclose(fa.metric, fb.metric, rtol=rtol, atol=0.0,
+        # atol: two metrics are small differences of O(1) ratios (transient_simplification,
+        # 3e-5 to 1e-4; physical_fig7c_same, 3e-6 to 3e-5), whose round-off on another
+        # machine or numpy is absolute: 1-2 ulp on the members moved them by up to 2.8e-10
+        # relative (measured 2026-12-17), too close to rtol = 1e-9; 1e-12 is ~100x the
+        # round-off of an O(1) ratio and far below their thresholds (0.05 and 1e-3)
+        np.testing.assert_allclose(fa.metric, fb.metric, rtol=rtol, atol=1e-12,
                                    equal_nan=True, err_msg=fa.key)
 
 

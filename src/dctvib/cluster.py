@@ -91,5 +91,14 @@ def connect(address: str, field: str = "--scheduler", timeout_s: float = 10.0,
             cluster.close()
         why = ("TLS needs a security configuration (dask's distributed.comm.tls settings)"
                if isinstance(exc, TypeError) else f"no scheduler answered: {exc}")
-        raise InputError(why, field=field, value=address) from None
-    return client, cluster
+    else:
+        return client, cluster
+    # The Client that failed to connect is garbage in a reference cycle (its frames, in
+    # the exception's traceback). Collected later, at a moment of the garbage collector's
+    # choosing, its __del__ closes it; inside the next Client's start that deadlocked
+    # distributed 2024.1, the lower bound (a stack dump of a hung test, 2026-12-17).
+    # Collected here, now that the traceback is gone, it closes at once.
+    import gc
+
+    gc.collect()
+    raise InputError(why, field=field, value=address)

@@ -1,82 +1,113 @@
-"""Ctrl-C while the command line starts: held until the import under way has finished.
+"""Ctrl-C while pydantic builds or runs a validator: held until pydantic has returned.
 
-Python turns SIGINT into a ``KeyboardInterrupt`` raised at whatever Python code runs at
-that moment. During start-up that is mostly an import, and some imports run Python code
-called from compiled code that does not expect the exception: pydantic-core, building a
-model's validator while its module is imported, panics ("Error building schema
-validator: KeyboardInterrupt") and prints a Rust backtrace instead of dctvib's one line
-(seen with pydantic 2.5, the lower bound, in a CI run of 2026-12-17).
-:func:`hold_interrupts_in_imports` installs a SIGINT handler in place of Python's own
-(only if Python's own is installed) that raises the ``KeyboardInterrupt`` at once, as
-Python's does, unless the interrupted code is inside an import or inside pydantic. Then
-the interrupt is held, and a timer looks again every 20 ms; it is raised as soon as that
-code has returned. Only the console script installs it (:func:`dctvib.cli.main.run`), in
-the main thread, and the previous handlers are restored when it returns.
+Python turns SIGINT into a ``KeyboardInterrupt`` raised in whatever Python code runs at
+that moment. pydantic-core builds a model's validator (when the model's module is
+imported) in compiled code that calls back into Python, and does not expect the
+exception there: it panics ("Error building schema validator: KeyboardInterrupt") and
+prints a Rust backtrace instead of dctvib's one line (seen with pydantic 2.5, the lower
+bound, in a CI run of 2026-12-17, a Ctrl-C during ``dctvib modal``'s start-up).
+
+:class:`hold_interrupts_in_pydantic` installs, in place of Python's own handler, one
+that raises the ``KeyboardInterrupt`` at once, as Python's does, unless a frame of the
+``pydantic`` or ``pydantic_core`` packages is on the interrupted stack. Then the
+interrupt is held, a SIGALRM timer looks again every :data:`RETRY_S` seconds, and it is
+raised as soon as pydantic has returned: a model's validator is built in milliseconds.
+An interrupt still held when the block ends is raised then, never lost. Only the console
+script installs it (:func:`dctvib.cli.main.run`), in the main thread.
 """
 
 from __future__ import annotations
 
-import contextlib
 import sys
 
-__all__ = ["hold_interrupts_in_imports"]
+__all__ = ["RETRY_S", "hold_interrupts_in_pydantic"]
 
-#: Seconds between two looks at whether the held interrupt can be raised.
+#: Seconds between two looks at whether a held interrupt can be raised.
 RETRY_S = 0.02
-_IMPORT_FILES = ("<frozen importlib._bootstrap", "<frozen importlib._bootstrap_external")
 _HELD_PACKAGES = ("pydantic", "pydantic_core")
 
 
 def _held_frames(frame) -> int:
-    """Frames of ``frame``'s stack in which an interrupt must wait: the import machinery's
-    and pydantic's (a model's validator is built by compiled code calling Python)."""
+    """Frames of ``frame``'s stack in which an interrupt must wait: pydantic's."""
     n = 0
     while frame is not None:
-        name = frame.f_globals.get("__name__", "")
-        if (frame.f_code.co_filename.startswith(_IMPORT_FILES)
-                or name.split(".", 1)[0] in _HELD_PACKAGES):
+        name = frame.f_globals.get("__name__")
+        if isinstance(name, str) and name.split(".", 1)[0] in _HELD_PACKAGES:
             n += 1
         frame = frame.f_back
     return n
 
 
-@contextlib.contextmanager
-def hold_interrupts_in_imports():
+class hold_interrupts_in_pydantic:
     """Within the block, a SIGINT raises ``KeyboardInterrupt`` where Python would, except
-    within an import or pydantic's code: there it is held and raised when that code has
-    returned (looked at every :data:`RETRY_S` s by a SIGALRM timer, armed only while an
-    interrupt is held). Frames of that kind already on the stack when the block starts
-    (dctvib run from an import) do not count. Outside the main thread it does nothing."""
-    import signal
-    import threading
+    within pydantic's code: there it is held, and raised when pydantic has returned
+    (looked at every :data:`RETRY_S` s by a SIGALRM timer, armed only while an interrupt
+    is held), or when the block ends without an exception. Frames of pydantic already on
+    the stack when the block starts do not count. It does nothing outside the main thread
+    or when SIGINT is not Python's own handler (ignored, or the caller's)."""
 
-    if (threading.current_thread() is not threading.main_thread()
-            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
-        yield  # another thread, or SIGINT ignored or handled by someone else: left so
-        return
-    baseline = _held_frames(sys._getframe())
+    def __enter__(self):
+        import signal
+        import threading
 
-    def _must_wait(frame) -> bool:
-        return _held_frames(frame) > baseline
+        self._active = (threading.current_thread() is threading.main_thread()
+                        and signal.getsignal(signal.SIGINT) is signal.default_int_handler)
+        if not self._active:
+            return self
+        self._signal = signal
+        self._baseline = _held_frames(sys._getframe(1))
+        self._held = self._armed = self._closing = False
+        self._old_alrm = signal.getsignal(signal.SIGALRM)
+        signal.signal(signal.SIGALRM, self._on_alarm)
+        signal.signal(signal.SIGINT, self._on_sigint)
+        return self
 
-    def _retry(signum, frame):
-        if _must_wait(frame):
-            signal.setitimer(signal.ITIMER_REAL, RETRY_S)
-            return
+    def _must_wait(self, frame) -> bool:
+        return self._closing or _held_frames(frame) > self._baseline
+
+    def _arm(self) -> None:
+        self._armed = True
+        self._signal.setitimer(self._signal.ITIMER_REAL, RETRY_S)
+
+    def _raise(self):
+        if self._armed:
+            self._armed = False
+            self._signal.setitimer(self._signal.ITIMER_REAL, 0)
+        self._held = False
         raise KeyboardInterrupt
 
-    def _on_sigint(signum, frame):
-        if _must_wait(frame):
-            signal.signal(signal.SIGALRM, _retry)
-            signal.setitimer(signal.ITIMER_REAL, RETRY_S)
+    def _on_sigint(self, signum, frame):
+        if self._must_wait(frame):
+            self._held = True
+            if not self._closing and not self._armed:
+                self._arm()
             return
-        raise KeyboardInterrupt
+        self._raise()  # also a second Ctrl-C: one KeyboardInterrupt, the timer stopped
 
-    old_int = signal.signal(signal.SIGINT, _on_sigint)
-    old_alrm = signal.getsignal(signal.SIGALRM)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old_alrm if old_alrm is not None else signal.SIG_DFL)
-        signal.signal(signal.SIGINT, old_int if old_int is not None else signal.SIG_DFL)
+    def _on_alarm(self, signum, frame):
+        self._armed = False
+        if not self._held or self._closing:
+            return
+        if self._must_wait(frame):
+            self._arm()
+            return
+        self._raise()
+
+    def __exit__(self, exc_type, exc, tb):
+        if not self._active:
+            return False
+        signal = self._signal
+        self._closing = True  # from here a signal is only noted, never raised
+        try:
+            if self._armed:
+                self._armed = False
+                signal.setitimer(signal.ITIMER_REAL, 0)
+        finally:
+            try:
+                signal.signal(signal.SIGALRM, self._old_alrm if self._old_alrm is not None
+                              else signal.SIG_DFL)
+            finally:
+                signal.signal(signal.SIGINT, signal.default_int_handler)
+        if self._held and exc_type is None:
+            raise KeyboardInterrupt
+        return False

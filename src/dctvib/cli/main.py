@@ -248,11 +248,11 @@ def _fail(message: str) -> None:
 
 def run() -> None:
     """Console-script wrapper: exit with :func:`main`'s status (:func:`_exit`). A Ctrl-C
-    during an import waits for it to finish (:mod:`.interrupts`)."""
+    while pydantic builds a validator waits for it to finish (:mod:`.interrupts`)."""
     try:
-        from .interrupts import hold_interrupts_in_imports
+        from .interrupts import hold_interrupts_in_pydantic
 
-        with hold_interrupts_in_imports():
+        with hold_interrupts_in_pydantic():
             code = main()
     except KeyboardInterrupt:  # Ctrl-C between the import and main's own handler
         _fail("interrupt = 'Ctrl-C': stopped by the user")

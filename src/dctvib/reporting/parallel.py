@@ -324,15 +324,33 @@ class _single_threaded_children:
 
 
 class _interrupts_blocked:
-    """Within the block, SIGINT is blocked in this thread: a Ctrl-C waits until the block
-    ends (then Python raises it as usual), and processes started within inherit the
-    blocked signal through fork and exec. A terminal's Ctrl-C goes to every process of
+    """Within the block, SIGINT and SIGALRM are blocked in this thread: a Ctrl-C (or the
+    command line's timer for one held back, :mod:`dctvib.cli.interrupts`) waits until the
+    block ends, then Python raises it as usual; processes started within inherit the
+    blocked signals through fork and exec. A terminal's Ctrl-C goes to every process of
     its group; a worker starting (unpickling its task, importing the sections) would
     otherwise print its own ``KeyboardInterrupt`` traceback, or an ``EOFError`` if the
-    interrupt stopped this process while it wrote to the worker."""
+    interrupt stopped this process while it wrote to the worker. A signal the kernel
+    hands to another thread of this process (one that does not block it) still reaches
+    Python at once: the command line has no other thread here."""
+
+    _SIGNALS = frozenset({signal.SIGINT, signal.SIGALRM})
 
     def __enter__(self):
-        self.saved = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        # the mask as it is first: pthread_sigmask runs pending handlers after changing
+        # it, and a handler raising then must not leave the signals blocked
+        self.saved = signal.pthread_sigmask(signal.SIG_BLOCK, set())
+        try:
+            self.block()
+        except BaseException:
+            signal.pthread_sigmask(signal.SIG_SETMASK, self.saved)
+            raise
+        return self
+
+    def block(self) -> None:
+        """Block the signals (again: multiprocessing's resource tracker unblocks SIGINT
+        after it has started its process)."""
+        signal.pthread_sigmask(signal.SIG_BLOCK, self._SIGNALS)
 
     def __exit__(self, *exc):
         signal.pthread_sigmask(signal.SIG_SETMASK, self.saved)
@@ -343,22 +361,28 @@ def start_pool(workers: int):
     """Start ``workers - 1`` worker processes now (``spawn``, one thread per library pool,
     :func:`_init_worker` importing the sections), so that they start while this process
     still imports; hand the pool to :func:`run_parallel`, or :func:`stop_pool` it. The
-    workers start with SIGINT blocked (:class:`_interrupts_blocked`); a Ctrl-C meanwhile
-    reaches this process when they have started, and stops them."""
+    workers start with SIGINT (and SIGALRM) blocked (:class:`_interrupts_blocked`); a
+    Ctrl-C meanwhile reaches this process when they have started, and stops them."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import resource_tracker
 
-    pool = ProcessPoolExecutor(max_workers=workers - 1,
-                               mp_context=multiprocessing.get_context("spawn"),
-                               initializer=_init_worker)
+    pool = None
     try:
         # the variables are read as the workers start, and the pool starts a worker per
-        # submission
-        with _single_threaded_children(), _interrupts_blocked():
+        # submission; the pool's queues need multiprocessing's resource tracker, which
+        # unblocks SIGINT once it has started its own process
+        with _single_threaded_children(), _interrupts_blocked() as blocked:
+            resource_tracker.ensure_running()
+            blocked.block()
+            pool = ProcessPoolExecutor(max_workers=workers - 1,
+                                       mp_context=multiprocessing.get_context("spawn"),
+                                       initializer=_init_worker)
             for _ in range(workers - 1):
                 pool.submit(int)
     except BaseException:
-        stop_pool(pool)
+        if pool is not None:
+            stop_pool(pool)
         raise
     return pool
 
