@@ -145,6 +145,8 @@ def test_a_held_interrupt_is_raised_when_the_block_ends_and_only_once(tmp_path):
             out["at_exit"] = False
         except KeyboardInterrupt:
             out["at_exit"] = True
+        busy(0.1)  # a timer left armed would now kill the process (SIGALRM, SIG_DFL)
+        out["disarmed"] = signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
         # two Ctrl-C: the second, outside pydantic, raises; nothing is raised after it
         with hold_interrupts_in_pydantic():
             try:
@@ -160,7 +162,46 @@ def test_a_held_interrupt_is_raised_when_the_block_ends_and_only_once(tmp_path):
                 out["again"] = True
         out["timer_off"] = signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
     """)
-    assert out == {"at_exit": True, "twice": "once", "again": False, "timer_off": True}
+    assert out == {"at_exit": True, "disarmed": True, "twice": "once", "again": False,
+                   "timer_off": True}
+
+
+def test_an_interrupt_as_the_block_ends_is_raised_once_and_handlers_restored(tmp_path):
+    # SIGINT raised from C, then __exit__ called from C: the first Python code to see the
+    # signal is __exit__'s own first line, before it marks itself closing
+    out, _ = _run(tmp_path, """
+        import ctypes, itertools, operator
+        raise_ = getattr(ctypes.CDLL(None), "raise")
+        h = hold_interrupts_in_pydantic()
+        h.__enter__()
+        try:
+            list(itertools.starmap(operator.call, [(raise_, signal.SIGINT),
+                                                   (h.__exit__, None, None, None)]))
+            out["raised"] = False
+        except KeyboardInterrupt:
+            tb, t = [], sys.exc_info()[2]
+            while t:
+                tb.append(t.tb_frame.f_code.co_name)
+                t = t.tb_next
+            out["raised"] = tb[-1]
+        out["int"] = signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        out["alrm"] = signal.getsignal(signal.SIGALRM) == signal.SIG_DFL
+    """)
+    assert out == {"raised": "__exit__", "int": True, "alrm": True}
+
+
+def test_a_callers_alarm_is_left_alone(tmp_path):
+    out, _ = _run(tmp_path, """
+        def mine(signum, frame):
+            out["mine"] = True
+        signal.signal(signal.SIGALRM, mine)
+        with hold_interrupts_in_pydantic():
+            out["kept"] = signal.getsignal(signal.SIGINT) is signal.default_int_handler
+            signal.setitimer(signal.ITIMER_REAL, 0.05)
+            busy(0.3)
+        out["still_mine"] = signal.getsignal(signal.SIGALRM) is mine
+    """)
+    assert out == {"kept": True, "mine": True, "still_mine": True}
 
 
 def test_handlers_are_restored_and_an_ignored_sigint_is_left_ignored(tmp_path):
@@ -226,25 +267,27 @@ def test_a_held_interrupt_waits_for_the_workers_to_start(tmp_path):
     assert "Error" not in err and "Traceback" not in err, err
 
 
-def test_the_workers_of_reproduce_start_with_sigint_blocked():
+def test_the_workers_of_reproduce_start_with_sigint_blocked(tmp_path):
     # a terminal's Ctrl-C reaches every process of its group: a worker still importing
-    # would print its own traceback (dctvib.reporting.parallel._interrupts_blocked)
-    import signal
-
-    from dctvib.reporting.parallel import start_pool, stop_pool
-
-    pool = start_pool(2)
-    try:
-        pids = list(pool._processes)
-        assert len(pids) == 1
-        if not os.path.exists(f"/proc/{pids[0]}/status"):
-            pytest.skip("no /proc to read a process's signal mask")
-        status = open(f"/proc/{pids[0]}/status").read()
-        blocked = int(next(x for x in status.splitlines() if x.startswith("SigBlk:"))
-                      .split()[1], 16)
-        assert blocked & (1 << (signal.SIGINT - 1)), status  # from the start
-        # and the calling process's mask is as it was
-        assert signal.SIGINT not in signal.pthread_sigmask(signal.SIG_BLOCK, set())
-        assert signal.SIGALRM not in signal.pthread_sigmask(signal.SIG_BLOCK, set())
-    finally:
-        stop_pool(pool)
+    # would print its own traceback (dctvib.reporting.parallel._interrupts_blocked). In a
+    # fresh interpreter, where multiprocessing's resource tracker is started by start_pool
+    # (and unblocks SIGINT when it has started its process)
+    if not os.path.exists("/proc/self/status"):
+        pytest.skip("no /proc to read a process's signal mask")
+    out, _ = _run(tmp_path, """
+        from dctvib.reporting.parallel import start_pool, stop_pool
+        pool = start_pool(2)
+        try:
+            pids = list(pool._processes)
+            status = open(f"/proc/{pids[0]}/status").read()
+            mask = int(next(x for x in status.splitlines() if x.startswith("SigBlk:"))
+                       .split()[1], 16)
+            out["workers"] = len(pids)
+            out["sigint"] = bool(mask & (1 << (signal.SIGINT - 1)))  # from the start
+            out["sigalrm"] = bool(mask & (1 << (signal.SIGALRM - 1)))
+            here = signal.pthread_sigmask(signal.SIG_BLOCK, set())
+            out["here"] = sorted(int(x) for x in here)  # as it was
+        finally:
+            stop_pool(pool)
+    """)
+    assert out == {"workers": 1, "sigint": True, "sigalrm": True, "here": []}

@@ -43,27 +43,38 @@ class hold_interrupts_in_pydantic:
     within pydantic's code: there it is held, and raised when pydantic has returned
     (looked at every :data:`RETRY_S` s by a SIGALRM timer, armed only while an interrupt
     is held), or when the block ends without an exception. Frames of pydantic already on
-    the stack when the block starts do not count. It does nothing outside the main thread
-    or when SIGINT is not Python's own handler (ignored, or the caller's)."""
+    the stack when the block starts do not count. It does nothing outside the main thread,
+    when SIGINT is not Python's own handler (ignored, or the caller's), or when SIGALRM or
+    the real-time timer is the caller's."""
 
     def __enter__(self):
         import signal
         import threading
 
         self._active = (threading.current_thread() is threading.main_thread()
-                        and signal.getsignal(signal.SIGINT) is signal.default_int_handler)
+                        and signal.getsignal(signal.SIGINT) is signal.default_int_handler
+                        and signal.getsignal(signal.SIGALRM) == signal.SIG_DFL
+                        and signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0))
         if not self._active:
             return self
         self._signal = signal
         self._baseline = _held_frames(sys._getframe(1))
         self._held = self._armed = self._closing = False
-        self._old_alrm = signal.getsignal(signal.SIGALRM)
-        signal.signal(signal.SIGALRM, self._on_alarm)
-        signal.signal(signal.SIGINT, self._on_sigint)
+        try:
+            signal.signal(signal.SIGALRM, self._on_alarm)
+            signal.signal(signal.SIGINT, self._on_sigint)
+        except BaseException:  # a Ctrl-C between the two: both as they were
+            self._active = False
+            signal.signal(signal.SIGALRM, signal.SIG_DFL)
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+            raise
         return self
 
     def _must_wait(self, frame) -> bool:
-        return self._closing or _held_frames(frame) > self._baseline
+        # in __exit__ (a signal handled as it starts, before _closing is set): noted, and
+        # raised at its end
+        return (self._closing or (frame is not None and frame.f_code is _EXIT_CODE)
+                or _held_frames(frame) > self._baseline)
 
     def _arm(self) -> None:
         self._armed = True
@@ -104,10 +115,12 @@ class hold_interrupts_in_pydantic:
                 signal.setitimer(signal.ITIMER_REAL, 0)
         finally:
             try:
-                signal.signal(signal.SIGALRM, self._old_alrm if self._old_alrm is not None
-                              else signal.SIG_DFL)
+                signal.signal(signal.SIGALRM, signal.SIG_DFL)
             finally:
                 signal.signal(signal.SIGINT, signal.default_int_handler)
         if self._held and exc_type is None:
             raise KeyboardInterrupt
         return False
+
+
+_EXIT_CODE = hold_interrupts_in_pydantic.__exit__.__code__

@@ -330,9 +330,13 @@ class _interrupts_blocked:
     blocked signals through fork and exec. A terminal's Ctrl-C goes to every process of
     its group; a worker starting (unpickling its task, importing the sections) would
     otherwise print its own ``KeyboardInterrupt`` traceback, or an ``EOFError`` if the
-    interrupt stopped this process while it wrote to the worker. A signal the kernel
-    hands to another thread of this process (one that does not block it) still reaches
-    Python at once: the command line has no other thread here."""
+    interrupt stopped this process while it wrote to the worker. The signals stay blocked
+    in the workers (they ignore SIGINT and use no timer). A signal the kernel hands to
+    another thread of this process that does not block it (once numpy is imported, its
+    BLAS threads) still reaches Python at once: ``dctvib reproduce`` starts its workers
+    before numpy is imported, while its only thread is this one; a program calling
+    :func:`dctvib.reporting.build_report` with several workers may see a worker's
+    traceback after a Ctrl-C in the moment the worker starts."""
 
     _SIGNALS = frozenset({signal.SIGINT, signal.SIGALRM})
 
@@ -362,7 +366,9 @@ def start_pool(workers: int):
     :func:`_init_worker` importing the sections), so that they start while this process
     still imports; hand the pool to :func:`run_parallel`, or :func:`stop_pool` it. The
     workers start with SIGINT (and SIGALRM) blocked (:class:`_interrupts_blocked`); a
-    Ctrl-C meanwhile reaches this process when they have started, and stops them."""
+    Ctrl-C meanwhile reaches this process when they have started (or, if it came first,
+    when multiprocessing's resource tracker has, which unblocks SIGINT itself), and stops
+    them."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
     from multiprocessing import resource_tracker
