@@ -29,9 +29,9 @@ def assert_same_values(a, b, name: str = "", rtol: float = RTOL) -> None:
     np.testing.assert_allclose(a, b, rtol=rtol, atol=rtol * scale, err_msg=name)
 
 
-def assert_same_metrics(a: dict, b: dict, keys=None) -> None:
-    """Every metric of ``keys`` (default: ``a``'s) equal in ``a`` and ``b``."""
-    for k in (a if keys is None else keys):
+def assert_same_metrics(a: dict, b: dict) -> None:
+    """Every metric of ``a`` equal in ``a`` and ``b`` (``b`` may hold more)."""
+    for k in a:
         assert_same_values(a[k], b[k], k)
 
 

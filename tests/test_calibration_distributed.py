@@ -70,7 +70,7 @@ def _same_json(a, b, key=""):
         assert isinstance(b, list) and len(a) == len(b), key
         for x, y in zip(a, b, strict=True):
             _same_json(x, y, key)
-    elif isinstance(a, float) and not isinstance(a, bool):
+    elif isinstance(a, float):
         tol = {"frequency_hz": dict(rel=FREQUENCY_RTOL),
                "max_error_ratio": dict(rel=0, abs=ERROR_RATIO_ATOL)}
         assert b == pytest.approx(a, **tol.get(key, dict(rel=PARAMETERS_RTOL))), key

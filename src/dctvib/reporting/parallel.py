@@ -125,10 +125,10 @@ _CTX: ReportContext | None = None
 
 
 def _init_worker() -> None:
-    """A worker ignores Ctrl-C (the parent stops it; until here the signal was blocked,
-    :func:`start_pool`), draws with Agg and imports the
-    sections; then it builds the sections that need no shared result while the calling
-    process computes them."""
+    """A worker ignores Ctrl-C (the parent stops it; SIGINT is blocked from the worker's
+    start, :func:`start_pool`, and stays so), draws with Agg and imports the sections;
+    then it builds the sections that need no shared result while the calling process
+    computes them."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     import matplotlib
 
