@@ -2,7 +2,10 @@
 
 A set is read from a TOML file whose tables are the mechanism's parts (``[cone]``,
 ``[ring]``, ``[sleeve]``, ``[dog]``, ``[target]``, ``[drag]``, ``[actuator]``,
-``[criteria]``); every entry is ``KEY = { value = ..., provenance = ..., note = ... }``.
+``[criteria]``); every entry is
+``KEY = { value = ..., provenance = ..., note = ..., range = [low, high] }``
+(``range``, optional, is the plausible interval of an ``assumed`` value, in the value's
+own unit; ensembles sample it).
 In Python and on the command line a value is named ``TABLE_KEY`` (``cone_mu_dynamic``,
 ``ring_index_chamfer_angle``, ``actuator_force``). A file of one's own may give only
 the values it changes: the rest come from the shipped default set.
@@ -91,6 +94,9 @@ class SynchronizerParameters:
         ``name -> float`` for every key of :data:`SYNCHRONIZER_KEYS`.
     provenance : dict
         ``name -> (provenance, note)``.
+    ranges : dict
+        ``name -> (low, high)``, the plausible interval of a value (same unit as the
+        value), for the values whose file gives one.
     name : str
         Set name (the file's ``meta.name``, plus ``+overrides`` when changed).
     citation : str
@@ -101,6 +107,7 @@ class SynchronizerParameters:
     provenance: dict[str, tuple[str, str]] = field(default_factory=dict)
     name: str = DEFAULT_SYNCHRONIZER
     citation: str = ""
+    ranges: dict[str, tuple[float, float]] = field(default_factory=dict)
 
     def __post_init__(self):
         missing = [k for k in SYNCHRONIZER_KEYS if k not in self.values]
@@ -180,13 +187,18 @@ class SynchronizerParameters:
             except (TypeError, ValueError):
                 raise ParameterError("must be a number", field=key, value=value) from None
             prov[key] = ("user", "set by the user")
-        return SynchronizerParameters(values, prov, self.name + "+overrides", self.citation)
+        return SynchronizerParameters(values, prov, self.name + "+overrides", self.citation,
+                                      dict(self.ranges))
 
     def table(self) -> list[dict[str, Any]]:
-        """One row per value: name, value, unit, provenance, note."""
+        """One row per value: name, value, unit, provenance, note, range_low, range_high
+        (None where the file gives no range)."""
         return [{"name": k, "value": self.values[k], "unit": SYNCHRONIZER_KEYS[k][0],
                  "provenance": self.provenance.get(k, ("assumed", ""))[0],
-                 "note": self.provenance.get(k, ("", ""))[1]} for k in SYNCHRONIZER_KEYS]
+                 "note": self.provenance.get(k, ("", ""))[1],
+                 "range_low": self.ranges[k][0] if k in self.ranges else None,
+                 "range_high": self.ranges[k][1] if k in self.ranges else None}
+                for k in SYNCHRONIZER_KEYS]
 
 
 def _check(key: str, value: Any) -> None:
@@ -214,11 +226,31 @@ def _read(path: Path, label: str) -> dict:
                              value=label) from None
 
 
-def _parse(raw: dict, label: str) -> tuple[dict, dict, dict]:
+def _range(name: str, where: str, value: Any, rng: Any) -> tuple[float, float]:
+    """Check a ``range = [low, high]`` entry: two finite numbers, each a valid value of
+    ``name``, ``low <= value <= high``."""
+    if (not isinstance(rng, list) or len(rng) != 2
+            or any(isinstance(b, bool) or not isinstance(b, int | float) for b in rng)):
+        raise ParameterError("a range is [low, high], two numbers", field=f"{where}.range",
+                             value=rng)
+    for b in rng:
+        try:
+            _check(name, b)
+        except ParameterError as exc:
+            raise ParameterError(f"range bound {exc.message}", field=f"{where}.range",
+                                 value=rng) from None
+    low, high = float(rng[0]), float(rng[1])
+    if not low <= float(value) <= high:
+        raise ParameterError(f"the range must hold the value {value!r} (low <= value <= "
+                             "high)", field=f"{where}.range", value=rng)
+    return low, high
+
+
+def _parse(raw: dict, label: str) -> tuple[dict, dict, dict, dict]:
     meta = raw.get("meta", {})
     if not isinstance(meta, dict):
         raise ParameterError("must be a table", field="meta", value=meta)
-    values, prov = {}, {}
+    values, prov, ranges = {}, {}, {}
     for table, body in raw.items():
         if table == "meta":
             continue
@@ -231,9 +263,9 @@ def _parse(raw: dict, label: str) -> tuple[dict, dict, dict]:
                 raise ParameterError("unknown synchronizer value", field=f"{table}.{key}",
                                      value=entry)
             if isinstance(entry, dict):
-                extra = set(entry) - {"value", "provenance", "note", "unit"}
+                extra = set(entry) - {"value", "provenance", "note", "unit", "range"}
                 if extra or "value" not in entry:
-                    raise ParameterError("an entry is {value, provenance, note}",
+                    raise ParameterError("an entry is {value, provenance, note, range}",
                                          field=f"{table}.{key}", value=entry)
                 p = entry.get("provenance", "assumed")
                 if p not in _PROVENANCE:
@@ -245,7 +277,9 @@ def _parse(raw: dict, label: str) -> tuple[dict, dict, dict]:
                 values[name] = entry
                 prov[name] = ("assumed", "")
             _check(name, values[name])
-    return meta, values, prov
+            if isinstance(entry, dict) and "range" in entry:
+                ranges[name] = _range(name, f"{table}.{key}", values[name], entry["range"])
+    return meta, values, prov, ranges
 
 
 def load_synchronizer(name_or_path: str | Path | SynchronizerParameters | None = None,
@@ -267,11 +301,14 @@ def load_synchronizer(name_or_path: str | Path | SynchronizerParameters | None =
                                                            label + ".toml")))
     else:
         path = Path(label)
-    meta, values, prov = _parse(_read(path, label), label)
+    meta, values, prov, ranges = _parse(_read(path, label), label)
     if label != DEFAULT_SYNCHRONIZER and set(values) != set(SYNCHRONIZER_KEYS):
         base = load_synchronizer(DEFAULT_SYNCHRONIZER)
         values = {**base.values, **values}
         prov = {**base.provenance, **prov}
+        # a base range is kept only where the file keeps the base value
+        ranges = {**{k: r for k, r in base.ranges.items() if values[k] == base.values[k]},
+                  **ranges}
     pset = SynchronizerParameters(values, prov, str(meta.get("name", label)),
-                                  str(meta.get("citation", "")))
+                                  str(meta.get("citation", "")), ranges)
     return pset.with_overrides(overrides)
