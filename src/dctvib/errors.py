@@ -10,6 +10,7 @@ from __future__ import annotations
 __all__ = [
     "DctvibError",
     "InputError",
+    "OutputError",
     "ParameterError",
     "ModelError",
     "ExcitationError",
@@ -51,6 +52,11 @@ class DctvibError(Exception):
 
 class InputError(DctvibError, ValueError):
     """A value given by the user is not acceptable (wrong range, type, format)."""
+
+
+class OutputError(DctvibError, OSError):
+    """An output file could not be written (no space, no permission); an ``OSError``
+    too, naming the option and the user's path rather than a temporary file."""
 
 
 class ParameterError(InputError):

@@ -2,21 +2,123 @@
 
 A failed or interrupted write never leaves a half-written file, and an earlier file of
 the same name stays intact. Used by the result objects and the command line.
+
+A process killed while writing (``kill -9``, a power cut) leaves its temporary file
+behind. Temporaries are named ``.NAME.dctvib-tmp-XXXXXXXX.SUFFIX`` and locked (``flock``)
+by their writer until the rename; the first write into a folder removes the ones there
+that are stale: that exact pattern, a regular file of this user, last modified before
+this process started, and not locked by a live writer (the lock goes with the writer's
+process, however it ends). Nothing else is ever removed: a file that merely looks
+similar (another pattern, a link, another user's, a newer one) stays.
 """
 
 from __future__ import annotations
 
 import os
+import re
+import stat
 import tempfile
+import time
 from collections.abc import Callable
 from pathlib import Path
 
-from .errors import InputError
+from .errors import InputError, OutputError
 
-__all__ = ["atomic_write", "read_text_limited", "load_toml", "MAX_INPUT_BYTES"]
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - not POSIX: temporaries are not cleaned up
+    fcntl = None
+
+__all__ = ["atomic_write", "read_text_limited", "load_toml", "MAX_INPUT_BYTES",
+           "check_file_name", "remove_stale_temporaries", "TEMP_MARK"]
 
 #: Largest input file read (parameter, engine, damper, synchronizer, actuator files).
 MAX_INPUT_BYTES = 8 * 1024 * 1024
+
+#: What names a temporary file of :func:`atomic_write` (``.NAME`` + this + 8 random
+#: characters of :func:`tempfile.mkstemp` + the target's suffix).
+TEMP_MARK = ".dctvib-tmp-"
+_TEMP_NAME = re.compile(r"^\..*" + re.escape(TEMP_MARK) + r"[a-z0-9_]{8}(\.[^.]*)?$",
+                        re.DOTALL)
+_RANDOM = 8
+#: Temporaries modified before this moment are from an earlier process (at most this
+#: module's import, a little after the process started).
+_STARTED = time.time()
+_cleaned: set[str] = set()
+
+
+def _name_max(folder: Path) -> int:
+    try:
+        return int(os.pathconf(folder, "PC_NAME_MAX"))
+    except (OSError, ValueError):
+        return 255
+
+
+def check_file_name(path: str | Path, field: str) -> None:
+    """Refuse an output name longer than its folder's file system allows (``NAME_MAX``
+    bytes, usually 255), before any work.
+
+    Raises
+    ------
+    InputError
+        Naming ``field`` and the path.
+    """
+    p = Path(path)
+    limit = _name_max(p.parent if str(p.parent) else Path("."))
+    if len(os.fsencode(p.name)) > limit:
+        raise InputError(f"file name too long ({len(os.fsencode(p.name))} bytes; at most "
+                         f"{limit} here)", field=field, value=str(path))
+
+
+def _temp_prefix(path: Path) -> str:
+    """``.NAME`` + :data:`TEMP_MARK`, NAME cut short so that the temporary's name fits
+    the folder's ``NAME_MAX`` even when the target's only just does."""
+    room = _name_max(path.parent) - len(os.fsencode(TEMP_MARK + path.suffix)) - _RANDOM - 1
+    return "." + os.fsdecode(os.fsencode(path.name)[:max(room, 1)]) + TEMP_MARK
+
+
+def remove_stale_temporaries(folder: str | Path) -> list[str]:
+    """Remove the stale temporaries of killed writers in ``folder`` (module docstring),
+    once per folder and process; the names removed. Errors are ignored (a file that
+    cannot be examined is left alone)."""
+    key = os.path.realpath(folder)
+    if fcntl is None or key in _cleaned:
+        return []
+    _cleaned.add(key)
+    removed = []
+    try:
+        with os.scandir(folder) as entries:
+            names = [e.name for e in entries if _TEMP_NAME.match(e.name)]
+    except OSError:
+        return []
+    for name in names:
+        try:
+            if _remove_if_stale(os.path.join(folder, name)):
+                removed.append(name)
+        except OSError:
+            pass
+    return removed
+
+
+def _remove_if_stale(path: str) -> bool:
+    st = os.lstat(path)
+    if not stat.S_ISREG(st.st_mode) or st.st_uid != os.getuid() or st.st_mtime >= _STARTED:
+        return False
+    fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+    try:
+        if (os.fstat(fd).st_ino, os.fstat(fd).st_dev) != (st.st_ino, st.st_dev):
+            return False
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:  # its writer is alive
+            return False
+        now = os.lstat(path)
+        if (now.st_ino, now.st_dev) != (st.st_ino, st.st_dev):
+            return False
+        os.unlink(path)
+        return True
+    finally:
+        os.close(fd)
 
 
 def atomic_write(path: str | Path, write: Callable[[str], object],
@@ -25,12 +127,17 @@ def atomic_write(path: str | Path, write: Callable[[str], object],
 
     A symbolic link is written through (its target is replaced, the link kept); an
     existing target that is not a regular file (a directory, device, FIFO) is refused.
+    The folder's stale temporaries of killed writers are removed first (module
+    docstring).
 
     Raises
     ------
     InputError
-        Naming ``field`` and the user's path if the name is empty, the target's directory
-        does not exist, or the target is not a regular file.
+        Naming ``field`` and the user's path if the name is empty or too long, the
+        target's directory does not exist, or the target is not a regular file.
+    OutputError
+        (an ``OSError`` too) naming ``field`` and the user's path if the file system
+        refuses the write (no space, no permission); the earlier file stays intact.
     """
     path = Path(path)
     given = str(path)
@@ -39,24 +146,28 @@ def atomic_write(path: str | Path, write: Callable[[str], object],
     if "\x00" in given:
         raise InputError("not a file name (it contains a NUL character)", field=field,
                          value=given)
-    if path.is_symlink():
-        # write through a link to its target, never replace the link itself
-        path = Path(os.path.realpath(path))
-    if path.exists() and not path.is_file():
-        kind = "a directory" if path.is_dir() else "not a regular file (a device, FIFO or " \
-            "socket)"
-        raise InputError(f"is {kind}: dctvib replaces only regular files", field=field,
-                         value=given)
-    parent = path.parent if str(path.parent) else Path(".")
-    if not parent.is_dir():
-        raise InputError("directory does not exist", field=field, value=given)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=parent)
+        if path.is_symlink():
+            # write through a link to its target, never replace the link itself
+            path = Path(os.path.realpath(path))
+        check_file_name(path, field)
+        if path.exists() and not path.is_file():
+            kind = "a directory" if path.is_dir() else "not a regular file (a device, " \
+                "FIFO or socket)"
+            raise InputError(f"is {kind}: dctvib replaces only regular files", field=field,
+                             value=given)
+        parent = path.parent if str(path.parent) else Path(".")
+        if not parent.is_dir():
+            raise InputError("directory does not exist", field=field, value=given)
+        remove_stale_temporaries(parent)
+        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(path), suffix=path.suffix,
+                                   dir=parent)
     except OSError as exc:  # name the user's path, not the temporary file's
         raise InputError(f"cannot write: {exc.strerror or exc}", field=field,
                          value=given) from None
-    os.close(fd)
     try:
+        if fcntl is not None:  # held until the rename: a live writer's file is not stale
+            fcntl.flock(fd, fcntl.LOCK_EX)
         write(tmp)
         umask = os.umask(0)
         os.umask(umask)
@@ -65,13 +176,14 @@ def atomic_write(path: str | Path, write: Callable[[str], object],
     except OSError as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
-        if exc.filename in (tmp, None):  # name the user's path, not the temporary file
-            exc.filename = given
-        raise
+        raise OutputError(f"cannot write: {exc.strerror or exc}", field=field,
+                          value=given) from exc
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+    finally:
+        os.close(fd)
     return path
 
 

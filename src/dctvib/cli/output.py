@@ -9,7 +9,7 @@ import click
 import numpy as np
 
 from ..errors import InputError
-from ..files import atomic_write
+from ..files import atomic_write, check_file_name
 
 __all__ = ["emit_json", "emit_table", "emit_csv", "to_jsonable", "atomic_write_bytes",
            "save_figure", "plot_to_file", "check_output_path"]
@@ -47,9 +47,10 @@ def emit_table(df, floatfmt: str = "{:.6g}") -> None:
     click.echo(df.to_string(index=False, float_format=lambda x: floatfmt.format(x)))
 
 
-def atomic_write_bytes(path: str | Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file and a rename."""
-    atomic_write(path, lambda tmp: Path(tmp).write_bytes(data), field="output")
+def atomic_write_bytes(path: str | Path, data: bytes, field: str = "output") -> None:
+    """Write ``data`` to ``path`` through a temporary file and a rename; errors name
+    ``field`` (the option, e.g. ``--out``)."""
+    atomic_write(path, lambda tmp: Path(tmp).write_bytes(data), field=field)
 
 
 def save_figure(fig, path: str | Path) -> None:
@@ -83,7 +84,8 @@ def plot_to_file(draw, path: str | Path, title: str | None = None) -> None:
 
 def check_output_path(path: str | None, field: str, suffixes) -> Path | None:
     """An output file named by the user, checked before any work: its suffix is one of
-    ``suffixes`` and its directory exists (None passes through).
+    ``suffixes``, its name is not too long for the file system and its directory exists
+    (None passes through).
 
     Raises
     ------
@@ -98,4 +100,5 @@ def check_output_path(path: str | None, field: str, suffixes) -> Path | None:
     parent = p.parent if str(p.parent) else Path(".")
     if not parent.is_dir():
         raise InputError("directory does not exist", field=field, value=path)
+    check_file_name(p, field)
     return p

@@ -208,16 +208,25 @@ def _bounded_chunk(space: DesignSpace, n_samples, sampling, chunk_size: int,
     return int(max(1, min(chunk_size, budget // per_design)))
 
 
+#: The sources a sweep's metrics depend on beyond its inputs (folders: their ``*.py``).
+_CODE = ("model", "parameters", "presets", "excitation", "analysis", "analysis/design_sweep",
+         "limits.py")
+
+
 def _fingerprint(spec: ChunkSpec, space: DesignSpace, n_samples, sampling, seed,
                  chunk_size, n_designs) -> dict:
-    """What makes two sweeps the same (the identity of a chunk store)."""
+    """What makes two sweeps the same (the identity of a chunk store and of its chunks):
+    the inputs, the dctvib version and a SHA-256 of the code that computes the metrics
+    (``_CODE``; the store's own file left out, it does not change a number)."""
     from ... import __version__
+    from ...files import source_fingerprint
     from ...presets import powertrain
 
     eng = spec.engine
     values = powertrain(spec.model, spec.params, spec.gear, True).parameters.values
     return {
         "dctvib_version": __version__,
+        "code": source_fingerprint(_CODE, skip=("store.py",)),
         "model": spec.model, "params": spec.params, "gear": spec.gear,
         "parameter_values": {k: float(v) for k, v in sorted(values.items())},
         "engine": {"name": eng.name, "orders": [float(x) for x in eng.orders],

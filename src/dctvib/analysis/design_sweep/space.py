@@ -10,6 +10,7 @@ import numpy as np
 
 from ...errors import InputError
 from ...parameters import MODEL_SYMBOLS, SYMBOLS, VEHICLE_SYMBOLS, check_value
+from ...parameters.symbols import Bound
 from .sampling import latin_hypercube
 
 __all__ = ["Scale", "Sampling", "Dimension", "DesignSpace"]
@@ -46,6 +47,10 @@ class Dimension:
                              field="--vary", value=self.symbol)
         for v in (self.low, self.high):
             check_value(self.symbol, v)
+        if SYMBOLS[self.symbol].bound is Bound.NONZERO and self.low <= 0:
+            raise InputError("a gear ratio's range must be > 0 (the paper's ratios are "
+                             "magnitudes; a range through 0 reaches a singular model)",
+                             field=self.symbol, value=self.low)
         if not self.low < self.high:
             raise InputError("LOW must be smaller than HIGH", field=self.symbol,
                              value=f"{self.low}:{self.high}")

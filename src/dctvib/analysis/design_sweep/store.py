@@ -9,13 +9,18 @@ chunk's metrics are independent of the others. The store is a folder holding
   once;
 - ``chunk-000012.parquet``: the metrics of chunk 12, one column per metric, written to a
   temporary name, flushed to disk and renamed, so a file of that name is complete.
-  Its Parquet key-value metadata holds the chunk index, its number of designs and a
-  SHA-256 of the metric bytes.
+  Its Parquet key-value metadata holds the chunk index, the sweep's fingerprint (the
+  JSON of ``sweep.json``) and a SHA-256 of the index, the fingerprint's SHA-256 and the
+  metric bytes: a chunk is bound to its sweep, not only to its place.
 
 On resume every chunk file is read back and its checksum verified; one that does not
-parse, has the wrong shape or checksum (a corrupt or partially written file) is deleted
-and its chunk recomputed, never used. Leftover temporary files of a killed writer are
-removed. A store of another sweep is refused, naming what differs.
+parse, has the wrong shape, index or checksum (a corrupt or partially written file) is
+deleted and its chunk recomputed, never used. A complete chunk of another sweep (copied
+in from a store of the same shape, say with another seed) is refused, naming the file and
+what differs: it is not this store's to delete, and its presence means stores were mixed
+up, which a silent recomputation would hide. Leftover temporary files of a killed writer
+are removed. A store of another sweep is refused, naming what differs; ``resume`` of a
+folder that holds no store is refused too (nothing to continue).
 
 Why Parquet: the unit of work is a chunk (a table of one row per design and one column
 per metric, written once, read whole), which is what a Parquet file is; pyarrow's
@@ -31,17 +36,26 @@ from pathlib import Path
 
 import numpy as np
 
-from ...errors import InputError
+from ...errors import DctvibError, InputError
 from ...files import atomic_write
 
-__all__ = ["ChunkStore", "MANIFEST"]
+__all__ = ["ChunkStore", "ForeignChunk", "MANIFEST"]
 
 MANIFEST = "sweep.json"
 _PREFIX = "chunk-"
 
 
-def _checksum(index: int, metrics: dict[str, np.ndarray]) -> str:
-    h = hashlib.sha256(f"chunk {index}\n".encode())
+def _canonical(fingerprint: dict) -> str:
+    """The fingerprint as compact JSON, keys sorted: what is hashed and stored."""
+    return json.dumps(fingerprint, sort_keys=True, separators=(",", ":"))
+
+
+def _sweep_id(fingerprint_json: str) -> str:
+    return hashlib.sha256(fingerprint_json.encode()).hexdigest()
+
+
+def _checksum(index: int, sweep_id: str, metrics: dict[str, np.ndarray]) -> str:
+    h = hashlib.sha256(f"chunk {index}\nsweep {sweep_id}\n".encode())
     for k in sorted(metrics):
         a = np.ascontiguousarray(metrics[k], dtype=float)
         h.update(f"{k} {a.shape}\n".encode())
@@ -52,6 +66,26 @@ def _checksum(index: int, metrics: dict[str, np.ndarray]) -> str:
 def _describe(value) -> str:
     text = json.dumps(value, sort_keys=True, default=str)
     return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _first_difference(stored: dict, fingerprint: dict, ours: str = "this run's"
+                      ) -> tuple[str, str] | None:
+    """The first key (sorted) whose values differ, and ``its KEY is A, <ours> is B``."""
+    for key in sorted(set(stored) | set(fingerprint)):
+        if stored.get(key) != fingerprint.get(key):
+            return key, (f"its {key} is {_describe(stored.get(key))}, {ours} is "
+                         f"{_describe(fingerprint.get(key))}")
+    return None
+
+
+class ForeignChunk(InputError):
+    """A complete chunk file of another sweep sits in the store (refused, never used nor
+    deleted)."""
+
+
+def _os_error(exc: OSError, what: str, path) -> InputError:
+    """An OS error on the store as one line naming ``--store`` and the path."""
+    return InputError(f"{what}: {exc.strerror or exc}", field="--store", value=str(path))
 
 
 class ChunkStore:
@@ -74,31 +108,45 @@ class ChunkStore:
         ------
         InputError
             ``--store`` if the folder exists but is not a store, or is a store and
-            ``resume`` is False; ``--resume`` if the store holds another sweep (naming
-            the first field that differs and both values).
+            ``resume`` is False, or (``resume``) holds no store, or the file system
+            refuses it (a dangling link, a folder that cannot be made, ...); ``--resume``
+            if the store holds another sweep (naming the first field that differs and
+            both values).
         """
         path = Path(path)
         fingerprint = json.loads(json.dumps(fingerprint, sort_keys=True, default=str))
+        try:
+            return cls._open(path, fingerprint, n_chunks, resume)
+        except DctvibError:
+            raise
+        except OSError as exc:
+            raise _os_error(exc, "cannot use the folder", path) from None
+
+    @classmethod
+    def _open(cls, path: Path, fingerprint: dict, n_chunks: int, resume: bool
+              ) -> ChunkStore:
         manifest = path / MANIFEST
+        if path.is_symlink() and not path.exists():
+            raise InputError(f"a symbolic link to {os.readlink(path)!r}, which does not "
+                             "exist", field="--store", value=str(path))
         if path.exists() and not path.is_dir():
             raise InputError("exists and is not a directory", field="--store",
                              value=str(path))
-        if manifest.exists():
+        if manifest.exists() or manifest.is_symlink():
             if not resume:
                 raise InputError("a sweep store already exists here: pass --resume to "
                                  "continue it, or choose another folder", field="--store",
                                  value=str(path))
-            try:
-                stored = json.loads(manifest.read_text(encoding="utf-8"))
-            except (OSError, ValueError):
-                raise InputError("the store's sweep.json is unreadable", field="--store",
-                                 value=str(path)) from None
-            for key in sorted(set(stored) | set(fingerprint)):
-                if stored.get(key) != fingerprint.get(key):
-                    raise InputError(
-                        f"the store holds another sweep: its {key} is "
-                        f"{_describe(stored.get(key))}, this run's is "
-                        f"{_describe(fingerprint.get(key))}", field="--resume", value=key)
+            stored = cls._read_manifest(path)
+            differs = _first_difference(stored, fingerprint)
+            if differs is not None:
+                raise InputError(f"the store holds another sweep: {differs[1]}",
+                                 field="--resume", value=differs[0])
+        elif resume:
+            what = "the folder holds no sweep.json" if path.is_dir() else \
+                "no such folder"
+            raise InputError(f"no sweep store to resume ({what}): leave out --resume to "
+                             "start the sweep", field="--store", value=str(path))
         else:
             if path.exists() and any(path.iterdir()):
                 raise InputError("exists, is not empty and holds no sweep store",
@@ -106,17 +154,34 @@ class ChunkStore:
             if not (path.parent if str(path.parent) else Path(".")).is_dir():
                 raise InputError("parent directory does not exist", field="--store",
                                  value=str(path))
-            path.mkdir(exist_ok=True)
+            try:
+                path.mkdir(exist_ok=True)
+            except OSError as exc:
+                raise _os_error(exc, "cannot create the folder", path) from None
             text = json.dumps(fingerprint, indent=1, sort_keys=True)
             atomic_write(manifest, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"),
                          field="--store")
-        store = cls(path, fingerprint, n_chunks)
-        store._remove_temporaries()
-        return store
+        return cls(path, fingerprint, n_chunks)
+
+    @staticmethod
+    def _read_manifest(path: Path) -> dict:
+        """The fingerprint in ``sweep.json``: a JSON object, else refused."""
+        from ...files import read_text_limited
+
+        try:
+            stored = json.loads(read_text_limited(path / MANIFEST, "--store"))
+        except (OSError, ValueError, RecursionError):
+            stored = None
+        if not isinstance(stored, dict):
+            raise InputError("the store's sweep.json is unreadable or not a sweep's "
+                             "fingerprint (a JSON object)", field="--store",
+                             value=str(path))
+        return stored
 
     def _remove_temporaries(self) -> None:
         for p in self.path.iterdir():  # a killed writer's temporary files (never renamed)
-            if p.name.startswith("." + _PREFIX) or p.name.startswith("." + MANIFEST):
+            if (p.name.startswith("." + _PREFIX) or p.name.startswith("." + MANIFEST)) \
+                    and p.is_file() and not p.is_symlink():
                 p.unlink(missing_ok=True)
 
     # -- chunks ------------------------------------------------------------------------
@@ -125,38 +190,77 @@ class ChunkStore:
         return self.path / f"{_PREFIX}{index:06d}.parquet"
 
     def completed(self, sizes: list[int]) -> dict[int, dict[str, np.ndarray]]:
-        """The verified chunks: index -> metrics. Corrupt files are deleted (recomputed).
+        """The verified chunks: index -> metrics. Corrupt files are deleted (recomputed),
+        and a killed writer's temporaries, once every chunk file has been checked.
 
         ``sizes`` are the expected numbers of designs per chunk.
+
+        Raises
+        ------
+        InputError
+            ``--store`` naming the chunk file: a complete chunk of another sweep, or not
+            a regular file (a folder of a chunk's name), or one the file system refuses;
+            nothing in the store is changed then.
         """
-        out = {}
+        out, corrupt = {}, []
         for i in range(self.n_chunks):
             p = self.chunk_path(i)
-            if not p.exists():
-                continue
-            data = self.read(i, sizes[i])
+            try:
+                if not (p.exists() or p.is_symlink()):
+                    continue
+                if p.is_symlink() or not p.is_file():
+                    raise InputError("not a regular file (a chunk's name in the store is "
+                                     "taken): move it away, then resume", field="--store",
+                                     value=str(p))
+                data = self.read(i, sizes[i])
+            except OSError as exc:
+                raise _os_error(exc, "cannot read the chunk file", p) from None
             if data is None:
-                p.unlink(missing_ok=True)
+                corrupt.append(p)
             else:
                 out[i] = data
+        try:
+            for p in corrupt:
+                p.unlink(missing_ok=True)
+            self._remove_temporaries()
+        except OSError as exc:
+            raise _os_error(exc, "cannot remove a corrupt chunk file", self.path) from None
         return out
 
     def read(self, index: int, size: int) -> dict[str, np.ndarray] | None:
-        """Metrics of chunk ``index`` if its file is complete and its checksum right."""
+        """Metrics of chunk ``index`` if its file is complete, of this sweep, and its
+        checksum right; None if it is not (corrupt).
+
+        Raises
+        ------
+        ForeignChunk
+            A complete chunk (its checksum right) of another sweep.
+        """
         import pyarrow.parquet as pq
 
         try:
             table = pq.read_table(self.chunk_path(index))
             meta = table.schema.metadata or {}
-            if int(meta.get(b"dctvib_chunk", b"-1")) != index or table.num_rows != size:
-                return None
             data = {name: table.column(name).to_numpy().astype(float, copy=True)
                     for name in table.column_names}
-            if meta.get(b"dctvib_sha256", b"").decode() != _checksum(index, data):
-                return None
-            return data
+            sweep = meta.get(b"dctvib_sweep", b"").decode()
+            ok = meta.get(b"dctvib_sha256", b"").decode() == _checksum(
+                int(meta.get(b"dctvib_chunk", b"-1")), _sweep_id(sweep), data)
+            theirs = json.loads(sweep) if ok else None
         except Exception:  # noqa: BLE001 - any unreadable file is a corrupt chunk
             return None
+        if not ok:
+            return None
+        if sweep != _canonical(self.fingerprint):
+            differs = _first_difference(theirs, self.fingerprint, "this store's") \
+                if isinstance(theirs, dict) else None
+            raise ForeignChunk(
+                "a chunk of another sweep" + (f" ({differs[1]})" if differs else "")
+                + ": move it out of the store, then resume", field="--store",
+                value=str(self.chunk_path(index)))
+        if int(meta[b"dctvib_chunk"]) != index or table.num_rows != size:
+            return None
+        return data
 
     def write(self, index: int, metrics: dict[str, np.ndarray]) -> None:
         """Write chunk ``index`` atomically (temporary file, fsync, rename)."""
@@ -164,8 +268,10 @@ class ChunkStore:
         import pyarrow.parquet as pq
 
         cols = {k: np.ascontiguousarray(v, dtype=float) for k, v in metrics.items()}
+        sweep = _canonical(self.fingerprint)
         table = pa.table(cols).replace_schema_metadata({
-            "dctvib_chunk": str(index), "dctvib_sha256": _checksum(index, cols)})
+            "dctvib_chunk": str(index), "dctvib_sweep": sweep,
+            "dctvib_sha256": _checksum(index, _sweep_id(sweep), cols)})
 
         def put(tmp):
             with open(tmp, "wb") as f:

@@ -110,9 +110,10 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, v
     if out is not None:
         if out.endswith(".json"):
             atomic_write_bytes(out, json.dumps(to_jsonable(payload), allow_nan=False,
-                                               indent=1).encode())
+                                               indent=1).encode(), field="--out")
         elif out.endswith(".csv"):
-            atomic_write_bytes(out, res.to_dataframe().to_csv(index=False).encode())
+            atomic_write_bytes(out, res.to_dataframe().to_csv(index=False).encode(),
+                               field="--out")
         else:
             raise InputError("must end in .json or .csv", field="--out", value=out)
     if fmt == "json":

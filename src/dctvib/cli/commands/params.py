@@ -98,5 +98,5 @@ def export_cmd(name, out):
     from ..output import atomic_write_bytes, check_output_path
 
     path = check_output_path(out, "--out", (".toml",))
-    atomic_write_bytes(path, text.encode("utf-8"))
+    atomic_write_bytes(path, text.encode("utf-8"), field="--out")
     click.echo(f"parameter set {name} written to {path}")

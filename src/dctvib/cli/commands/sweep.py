@@ -12,7 +12,7 @@ from ...errors import InputError
 from ...parameters import DEFAULT_SET
 from ...progress import Progress
 from ..options import format_option, parse_range, parse_sets, quiet_option
-from ..output import atomic_write_bytes, emit_json, emit_table, plot_to_file
+from ..output import atomic_write_bytes, check_output_path, emit_json, emit_table, plot_to_file
 from ..units import SPEED
 from ..vehicle_option import grounded_only_vehicle_option
 from .response import engine_option, torque_option
@@ -91,8 +91,8 @@ def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name,
         raise InputError("a parameter is both fixed (--set) and varied (--vary)",
                          field="--set", value=sorted(overlap)[0])
     speeds = parse_range(speed_range, "--speed-range", 40) if speed_range else None
-    if out and not out.endswith((".csv", ".nc")):
-        raise InputError("output file must end in .csv or .nc", field="--out", value=out)
+    check_output_path(out, "--out", (".csv", ".nc"))
+    check_output_path(plot, "--plot", (".png", ".pdf", ".svg"))
     if resume and not store:
         raise InputError("--resume needs --store DIR", field="--resume", value=True)
     bar = Progress("sweep", unit="chunk", quiet=quiet)
@@ -124,9 +124,10 @@ def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name,
     sens = result.sensitivity(metric)
     if out:
         if out.endswith(".csv"):
-            atomic_write_bytes(out, result.to_dataframe().to_csv(index=False).encode())
+            atomic_write_bytes(out, result.to_dataframe().to_csv(index=False).encode(),
+                               field="--out")
         else:
-            atomic_write_bytes(out, result.to_xarray().to_netcdf())
+            atomic_write_bytes(out, result.to_xarray().to_netcdf(), field="--out")
     if plot:
         plot_to_file(lambda: result.plot(metric), plot)
     label = sweep_label(gear, fixed, space)
