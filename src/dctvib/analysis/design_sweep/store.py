@@ -244,21 +244,21 @@ class ChunkStore:
             data = {name: table.column(name).to_numpy().astype(float, copy=True)
                     for name in table.column_names}
             sweep = meta.get(b"dctvib_sweep", b"").decode()
-            ok = meta.get(b"dctvib_sha256", b"").decode() == _checksum(
-                int(meta.get(b"dctvib_chunk", b"-1")), _sweep_id(sweep), data)
-            theirs = json.loads(sweep) if ok else None
+            claimed = int(meta.get(b"dctvib_chunk", b"-1"))
+            if meta.get(b"dctvib_sha256", b"").decode() != _checksum(
+                    claimed, _sweep_id(sweep), data):
+                return None
+            theirs = json.loads(sweep)
         except Exception:  # noqa: BLE001 - any unreadable file is a corrupt chunk
             return None
-        if not ok:
-            return None
-        if sweep != _canonical(self.fingerprint):
+        if theirs != self.fingerprint:
             differs = _first_difference(theirs, self.fingerprint, "this store's") \
                 if isinstance(theirs, dict) else None
             raise ForeignChunk(
                 "a chunk of another sweep" + (f" ({differs[1]})" if differs else "")
                 + ": move it out of the store, then resume", field="--store",
                 value=str(self.chunk_path(index)))
-        if int(meta[b"dctvib_chunk"]) != index or table.num_rows != size:
+        if claimed != index or table.num_rows != size:
             return None
         return data
 
