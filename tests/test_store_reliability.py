@@ -307,6 +307,13 @@ def test_out_with_a_name_too_long_is_refused_before_work(run_cli, tmp_path, monk
     assert list(tmp_path.iterdir()) == []
 
 
+def test_atomic_write_of_a_name_too_long_names_the_field(tmp_path):
+    with pytest.raises(InputError) as e:
+        atomic_write(tmp_path / LONG, lambda t: Path(t).write_text("x"), field="--out")
+    assert (e.value.field, e.value.value) == ("--out", str(tmp_path / LONG))
+    assert "file name too long" in e.value.message and list(tmp_path.iterdir()) == []
+
+
 def test_a_failed_write_names_the_option_and_keeps_the_old_file(run_cli, tmp_path,
                                                                  monkeypatch):
     out = tmp_path / "x.csv"

@@ -147,10 +147,11 @@ def atomic_write(path: str | Path, write: Callable[[str], object],
         raise InputError("not a file name (it contains a NUL character)", field=field,
                          value=given)
     try:
+        check_file_name(path, field)
         if path.is_symlink():
             # write through a link to its target, never replace the link itself
             path = Path(os.path.realpath(path))
-        check_file_name(path, field)
+            check_file_name(path, field)
         if path.exists() and not path.is_file():
             kind = "a directory" if path.is_dir() else "not a regular file (a device, " \
                 "FIFO or socket)"
