@@ -7,9 +7,12 @@ A process killed while writing (``kill -9``, a power cut) leaves its temporary f
 behind. Temporaries are named ``.NAME.dctvib-tmp-XXXXXXXX.SUFFIX`` and locked (``flock``)
 by their writer until the rename; the first write into a folder removes the ones there
 that are stale: that exact pattern, a regular file of this user, last modified before
-this process started, and not locked by a live writer (the lock goes with the writer's
-process, however it ends). Nothing else is ever removed: a file that merely looks
-similar (another pattern, a link, another user's, a newer one) stays.
+this process loaded this module, and not locked by a live writer (the lock goes with the
+writer's process, however it ends; the age closes the moment between a writer's creating
+its file and locking it). Nothing else is ever removed: a file that merely looks similar
+(another pattern, a link, a folder, another user's, a newer one) stays. Temporaries of
+earlier dctvib (``.NAME.XXXXXXXX.SUFFIX``) cannot be told from a user's files and are
+left alone.
 """
 
 from __future__ import annotations
@@ -41,8 +44,8 @@ TEMP_MARK = ".dctvib-tmp-"
 _TEMP_NAME = re.compile(r"^\..*" + re.escape(TEMP_MARK) + r"[a-z0-9_]{8}(\.[^.]*)?$",
                         re.DOTALL)
 _RANDOM = 8
-#: Temporaries modified before this moment are from an earlier process (at most this
-#: module's import, a little after the process started).
+#: Temporaries modified before this moment (this module's import) are from an earlier
+#: process.
 _STARTED = time.time()
 _cleaned: set[str] = set()
 
