@@ -7,7 +7,8 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["plot_engagement", "plot_monte_carlo", "plot_map"]
+__all__ = ["plot_engagement", "plot_monte_carlo", "plot_ecdf", "plot_map",
+           "plot_sobol"]
 
 _STEP_SHORT = {"initial_displacement": "initial displacement",
                "speed_synchronization": "speed synchronization",
@@ -155,6 +156,67 @@ def plot_monte_carlo(result, ax=None):
                       f"{len(df)} engagements", fontsize=8)
     axes[1].set_title(f"P(premature unblock) = {st['premature_unblock_probability']:.3g}, "
                       f"P(clash) = {st['clash_probability']:.3g}", fontsize=8)
+    return axes
+
+
+def plot_ecdf(result, ax=None, metrics=("sync_time_s", "friction_work_j")):
+    """Empirical distribution functions of ``metrics`` with harmonics (solid) and, on
+    the same random inputs, without (dashed), one axis per metric; each side's p95
+    marked. Returns the axes."""
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(1, len(metrics), figsize=(5 * len(metrics), 3.6))
+    axes = list(np.ravel(ax))
+    if len(axes) != len(metrics):
+        raise InputError(f"plot_ecdf needs {len(metrics)} axes", field="ax",
+                         value=len(axes))
+    sides = [("with harmonics", result.samples, "-")]
+    if result.baseline_samples is not None:
+        sides.append(("without harmonics", result.baseline_samples, "--"))
+    for a, m in zip(axes, metrics, strict=True):
+        if m not in result.samples.columns:
+            raise InputError("not a sample column", field="metrics", value=m)
+        for k, (label, tab, ls) in enumerate(sides):
+            x = np.sort(np.abs(tab[m].to_numpy(float)) if m == "dog_contact_slip_rad_s"
+                        else tab[m].to_numpy(float))
+            y = np.arange(1, x.size + 1) / x.size
+            a.step(x, y, where="post", ls=ls, color=f"C{k}", label=label)
+            a.axvline(np.percentile(x, 95), color=f"C{k}", ls=":", lw=0.8)
+        a.axhline(0.95, color="0.6", lw=0.6)
+        a.set_xlabel(_label(m))
+        a.set_ylabel("fraction of engagements")
+        a.set_ylim(0, 1.02)
+    axes[0].legend(fontsize=8, loc="lower right")
+    return axes
+
+
+def plot_sobol(table, ax=None, outputs=None):
+    """Sobol' first-order (S1) and total (ST) indices as grouped bars with their
+    confidence intervals, one axis per output. ``table``: rows ``output``,
+    ``parameter``, ``S1``, ``S1_conf``, ``ST``, ``ST_conf`` (see
+    :class:`dctvib.analysis.engagement.sync_ensemble.SyncEnsemble`). Returns the axes."""
+    outputs = list(outputs or dict.fromkeys(table["output"]))
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(len(outputs), 1, figsize=(9, 2.2 * len(outputs)),
+                             sharex=True)
+    axes = list(np.ravel(ax))
+    if len(axes) != len(outputs):
+        raise InputError(f"plot_sobol needs {len(outputs)} axes", field="ax",
+                         value=len(axes))
+    for a, out in zip(axes, outputs, strict=True):
+        t = table[table["output"] == out]
+        x = np.arange(len(t))
+        a.bar(x - 0.2, t["S1"], 0.4, yerr=t["S1_conf"], label="first order S1",
+              color="C0", capsize=2)
+        a.bar(x + 0.2, t["ST"], 0.4, yerr=t["ST_conf"], label="total ST", color="C1",
+              capsize=2)
+        a.set_ylabel(_label(out), fontsize=8)
+        a.set_xticks(x, list(t["parameter"]), rotation=60, ha="right", fontsize=7)
+        a.axhline(0, color="0.5", lw=0.6)
+    axes[0].legend(fontsize=8, ncol=2)
     return axes
 
 

@@ -84,6 +84,14 @@ class EngagementResult:
 _STEP_CODE = {0: 1, 1: 1, 2: 2, 3: 3, 4: 3, 5: 4, 6: 5, 7: 6, 8: 6}
 
 
+#: Sample columns :meth:`MonteCarloResult.comparison` compares (dog-contact slip as its
+#: magnitude).
+COMPARED_METRICS = ("sync_time_s", "friction_work_j", "peak_specific_friction_power_w_mm2",
+                    "dog_contact_slip_rad_s")
+#: Event columns whose probabilities :meth:`MonteCarloResult.probabilities` gives.
+EVENTS = ("premature_unblock", "clash")
+
+
 @dataclass(frozen=True)
 class MonteCarloResult:
     """Engagements over random start crank angles and dog-tooth offsets.
@@ -92,15 +100,20 @@ class MonteCarloResult:
     ----------
     samples : pandas.DataFrame
         One row per engagement: ``crank_angle_rad``, ``dog_offset_rad``, ``sync_time_s``,
-        ``sync_friction_work_j``, ``friction_work_j``, ``premature_unblock``, ``clash``,
-        ``dog_contact_slip_rad_s``, ``min_lock_ratio``, ``second_bump_force_n``.
+        ``sync_friction_work_j``, ``friction_work_j``,
+        ``peak_specific_friction_power_w_mm2``, ``premature_unblock``, ``clash``,
+        ``dog_contact_slip_rad_s``, ``min_lock_ratio``, ``second_bump_force_n``, ...
     statistics : dict
-        Probabilities, means and 95th percentiles.
+        Probabilities (with 95 % Wilson intervals), means, medians and 95th percentiles.
     info : dict
     seed : int
+    baseline : dict, optional
+        ``statistics`` of ``baseline_samples``.
+    baseline_samples : pandas.DataFrame, optional
+        The SAME random inputs (row for row: crank angle, dog offset) on the mean engine
+        torque alone; :meth:`comparison` pairs them with ``samples``.
     """
 
-    __repr__ = result_repr
     _repr_html_ = result_repr_html
 
     samples: pd.DataFrame
@@ -108,8 +121,29 @@ class MonteCarloResult:
     info: dict
     seed: int | None = None
     baseline: dict | None = field(default=None)
-    #: The same samples on the mean engine torque alone (columns as ``samples``), if run.
     baseline_samples: pd.DataFrame | None = field(default=None)
+
+    def __repr__(self) -> str:
+        st = self.statistics
+        n = st["samples"]
+        head = (f"<MonteCarloResult: {n} engagements, seed {self.seed}"
+                + (", paired without harmonics" if self.baseline_samples is not None
+                   else "") + ">")
+        lines = [head]
+        for key, unit in (("sync_time_s", "s"), ("friction_work_j", "J")):
+            v = st[key]
+            lines.append(f"  {key}: mean {v['mean']:.4g}, p50 {v['p50']:.4g}, "
+                         f"p95 {v['p95']:.4g} {unit}")
+        for ev in EVENTS:
+            p = st[f"{ev}_probability"]
+            lo, hi = st[f"{ev}_probability_ci95"]
+            lines.append(f"  P({ev.replace('_', ' ')}): {p:.4g} (95 % Wilson "
+                         f"[{lo:.3g}, {hi:.3g}])")
+        if self.baseline is not None:
+            b = self.baseline
+            lines.append(f"  without harmonics: sync_time_s mean {b['sync_time_s']['mean']:.4g}"
+                         f", p95 {b['sync_time_s']['p95']:.4g} s")
+        return "\n".join(lines)
 
     def to_dataframe(self) -> pd.DataFrame:
         """The samples."""
@@ -122,11 +156,95 @@ class MonteCarloResult:
             out["without_harmonics"] = self.baseline
         return _plain(out)
 
+    def probabilities(self, level: float = 0.95) -> pd.DataFrame:
+        """Event probabilities with Wilson intervals, with and (if run) without
+        harmonics: one row per event and side (``harmonics`` True/False), columns
+        ``events``, ``samples``, ``probability``, ``probability_low``,
+        ``probability_high``."""
+        from ..intervals import wilson_interval
+
+        rows = []
+        sides = [(True, self.samples)] + ([(False, self.baseline_samples)]
+                                          if self.baseline_samples is not None else [])
+        for ev in EVENTS:
+            for h, tab in sides:
+                k, n = int(np.sum(tab[ev])), len(tab)
+                lo, hi = wilson_interval(k, n, level)
+                rows.append({"event": ev, "harmonics": h, "events": k, "samples": n,
+                             "probability": k / n, "probability_low": lo,
+                             "probability_high": hi})
+        return pd.DataFrame(rows)
+
+    def comparison(self, metrics: tuple[str, ...] = COMPARED_METRICS, *,
+                   resamples: int = 2000, seed: int | None = 0, level: float = 0.95
+                   ) -> pd.DataFrame:
+        """With against without harmonics on the same random inputs: for each metric
+        and statistic (mean, p50, p95) both values, their difference and relative
+        difference with paired-bootstrap intervals, and for each event the difference
+        of probabilities (paired bootstrap).
+
+        Columns: ``metric``, ``statistic``, ``with_harmonics``, ``without_harmonics``,
+        ``difference``, ``difference_low``, ``difference_high``, ``relative``,
+        ``relative_low``, ``relative_high`` (fractions), ``detectable`` (False when the
+        difference's interval includes zero: no detectable effect). Values in the
+        metric's unit (its column name); ``relative`` is NaN for the probabilities
+        (a difference of probabilities is given as it is).
+
+        Raises
+        ------
+        InputError
+            If the Monte Carlo was run without the comparison (``compare=False`` or
+            harmonics off).
+        """
+        from ...errors import InputError
+        from ..intervals import paired_difference, statistic
+
+        if self.baseline_samples is None:
+            raise InputError("the Monte Carlo has no run without harmonics (give "
+                             "compare=True with harmonics on)", field="baseline_samples",
+                             value=None)
+        a_tab, b_tab = self.samples, self.baseline_samples
+        rows = []
+        kw = dict(resamples=resamples, seed=seed, level=level)
+        for m in metrics:
+            a = np.abs(a_tab[m].to_numpy(float)) if m == "dog_contact_slip_rad_s" else \
+                a_tab[m].to_numpy(float)
+            b = np.abs(b_tab[m].to_numpy(float)) if m == "dog_contact_slip_rad_s" else \
+                b_tab[m].to_numpy(float)
+            for name in ("mean", "p50", "p95"):
+                d = paired_difference(a, b, name, **kw)
+                sb = float(statistic(b, name))
+                r = paired_difference(a, b, name, relative=True, **kw) if sb != 0 else None
+                rows.append(_comparison_row(m, name, float(statistic(a, name)), sb, d, r))
+        for ev in EVENTS:
+            a, b = a_tab[ev].to_numpy(float), b_tab[ev].to_numpy(float)
+            d = paired_difference(a, b, "mean", **kw)
+            rows.append(_comparison_row(f"{ev}_probability", "mean", float(a.mean()),
+                                        float(b.mean()), d, None))
+        return pd.DataFrame(rows)
+
     def plot(self, ax=None):
         """Histograms of synchronization time and friction work."""
         from ...plotting.engagement import plot_monte_carlo
 
         return plot_monte_carlo(self, ax)
+
+    def plot_ecdf(self, ax=None, metrics: tuple[str, ...] = ("sync_time_s",
+                                                              "friction_work_j")):
+        """Empirical distribution functions with and without harmonics, one panel per
+        metric (matplotlib)."""
+        from ...plotting.engagement import plot_ecdf
+
+        return plot_ecdf(self, ax, metrics)
+
+
+def _comparison_row(metric, name, a, b, d, r) -> dict:
+    nan = float("nan")
+    return {"metric": metric, "statistic": name, "with_harmonics": a,
+            "without_harmonics": b, "difference": d.value, "difference_low": d.low,
+            "difference_high": d.high,
+            "relative": r.value if r else nan, "relative_low": r.low if r else nan,
+            "relative_high": r.high if r else nan, "detectable": not d.includes_zero}
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,17 @@ _PHASE_NAMES = {int(p): p.name.lower() for p in Phase}
 
 
 def summarize(SM: np.ndarray, setup: EngagementSetup) -> dict[str, np.ndarray]:
-    """Per-engagement scalars (SI) from kernel summaries ``SM`` (shape ``(..., N_SUM)``)."""
+    """Per-engagement scalars (SI) from kernel summaries ``SM`` (shape ``(..., N_SUM)``).
+
+    ``min_lock_ratio`` (1) is the smallest, over speed synchronization while the ring
+    blocks, of the cone's friction torque on the ring counted positive in the blocking
+    sense (the sense of the slip at first contact) over the index (chamfer) torque: >= 1
+    the ring blocks; between 0 and 1 the index torque could turn it out; negative, the
+    cone torque itself has reversed (the slip passed through zero, e.g. driven by the
+    hub's vibration at the end of synchronization) and turns the ring toward unblocking
+    with the index torque. NaN when the ring never blocked. ``premature_unblock_time_s``
+    is NaN (JSON null) when the ring did not unblock before synchronization.
+    """
     g = {k: SM[..., v] for k, v in S.items()}
     sv = setup.synchronizer.values
     area_mm2 = setup.pr[27] * 1e6
@@ -43,7 +53,9 @@ def summarize(SM: np.ndarray, setup: EngagementSetup) -> dict[str, np.ndarray]:
         specific_sync_friction_work_j_mm2=sync_work / area_mm2,
         peak_specific_friction_power_w_mm2=g["peak_power"] * 1e-6,
         min_lock_ratio=min_lr, premature_unblock=g["premature"] > 0,
-        premature_unblock_time_s=g["t_premature"], ring_releases=g["n_release"],
+        # NaN (JSON null) when the ring did not unblock early (the kernel's -1 is a flag)
+        premature_unblock_time_s=np.where(g["premature"] > 0, g["t_premature"], np.nan),
+        ring_releases=g["n_release"],
         ring_reblocks=g["n_reblock"], ring_passed_with_slip=g["pass_slip"] > 0,
         ring_pass_time_s=g["t_pass"], slip_at_ring_pass_rad_s=g["slip_pass"],
         dog_contact_time_s=g["t_dog"], dog_contact_slip_rad_s=g["slip_dog"],
@@ -298,7 +310,8 @@ def _mc_stats(setup, theta, psi):
                                                "dog_contact_slip_rad_s", "min_lock_ratio",
                                                "second_bump_force_n", "complete_time_s",
                                                "ring_releases",
-                                               "specific_sync_friction_work_j_mm2")}})
+                                               "specific_sync_friction_work_j_mm2",
+                                               "peak_specific_friction_power_w_mm2")}})
     # the cone's work over the whole engagement (re-slip after synchronization included)
     table["friction_work_j"] = SM[:, S["w_cone_total"]]
     return statistics(table), table
@@ -306,25 +319,35 @@ def _mc_stats(setup, theta, psi):
 
 def statistics(samples: pd.DataFrame) -> dict:
     """Monte Carlo statistics of a table of engagements (the ``samples`` of a
-    :class:`MonteCarloResult`): probabilities of premature unblocking and clash, mean and
-    95th percentile of synchronization time (s), cone friction work (J), dog-contact slip
-    magnitude (rad/s) and second-bump force (N), and the smallest lock ratio."""
+    :class:`MonteCarloResult`): probabilities of premature unblocking and clash with their
+    95 % Wilson intervals (``..._probability_ci95``), mean, median (p50) and 95th
+    percentile of synchronization time (s), cone friction work (J), dog-contact slip
+    magnitude (rad/s) and second-bump force (N), and the smallest lock ratio (1; signed:
+    negative when the cone torque turned the ring toward unblocking, see
+    :func:`summarize`)."""
+    from ..intervals import wilson_interval
+
     col = {k: samples[k].to_numpy() for k in samples.columns}
-    return {
-        "samples": int(len(samples)),
-        "premature_unblock_probability": float(np.mean(col["premature_unblock"])),
-        "clash_probability": float(np.mean(col["clash"])),
+    n = int(len(samples))
+    out = {"samples": n}
+    for ev in ("premature_unblock", "clash"):
+        k = int(np.sum(col[ev]))
+        out[f"{ev}_probability"] = k / n
+        out[f"{ev}_probability_ci95"] = list(wilson_interval(k, n))
+    out.update({
         "sync_time_s": _mp(col["sync_time_s"]),
         "friction_work_j": _mp(col["friction_work_j"]),
         "dog_contact_slip_rad_s": _mp(np.abs(col["dog_contact_slip_rad_s"])),
         "min_lock_ratio": float(np.nanmin(col["min_lock_ratio"])),
         "second_bump_force_n": _mp(col["second_bump_force_n"]),
-    }
+    })
+    return out
 
 
 def _mp(x):
     x = np.asarray(x, dtype=float)
-    return {"mean": float(np.mean(x)), "p95": float(np.percentile(x, 95))}
+    return {"mean": float(np.mean(x)), "p50": float(np.percentile(x, 50)),
+            "p95": float(np.percentile(x, 95))}
 
 
 def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int = 0, *,
@@ -350,8 +373,12 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
     Returns
     -------
     EngagementMap
-        One row per cell with ``premature_unblock_probability``, ``clash_probability``,
-        ``sync_time_mean_s``, ``sync_time_p95_s``, ``friction_work_mean_j``, ...
+        One row per cell with ``premature_unblock_probability``, ``clash_probability``
+        (and their 95 % Wilson interval ends ``..._low``, ``..._high``),
+        ``sync_time_mean_s``, ``sync_time_p95_s``, ``friction_work_mean_j``, ...,
+        ``min_cone_to_index_torque_ratio`` (the smallest lock ratio of the cell's
+        engagements, signed: negative when the cone torque reversed and turned the ring
+        toward unblocking, see :func:`summarize`).
     """
     from ...validate import flag, integer
     from ...validate import seed as check_seed
@@ -432,13 +459,18 @@ def _cell(job) -> dict:
     mc = monte_carlo(setup, samples, seed, compare=False)
     st = mc.statistics
     return {"premature_unblock_probability": st["premature_unblock_probability"],
+            "premature_unblock_probability_low": st["premature_unblock_probability_ci95"][0],
+            "premature_unblock_probability_high":
+                st["premature_unblock_probability_ci95"][1],
             "clash_probability": st["clash_probability"],
+            "clash_probability_low": st["clash_probability_ci95"][0],
+            "clash_probability_high": st["clash_probability_ci95"][1],
             "sync_time_mean_s": st["sync_time_s"]["mean"],
             "sync_time_p95_s": st["sync_time_s"]["p95"],
             "friction_work_mean_j": st["friction_work_j"]["mean"],
             "friction_work_p95_j": st["friction_work_j"]["p95"],
             "dog_contact_slip_mean_rad_s": st["dog_contact_slip_rad_s"]["mean"],
-            "min_lock_ratio": st["min_lock_ratio"],
+            "min_cone_to_index_torque_ratio": st["min_lock_ratio"],
             "initial_slip_rad_s": float(setup.y0[setup.n + 3 + setup.n]
                                         - setup.y0[setup.n + 3 + setup.i4]),
             "target_inertia_kg_m2": setup.info["target_inertia_kg_m2"]}
