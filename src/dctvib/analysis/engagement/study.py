@@ -167,7 +167,8 @@ def code_fingerprint() -> str:
     engagement package, the coupling-law kernel, the integrator's tableau)."""
     from ...files import source_fingerprint
 
-    return source_fingerprint(_CODE, skip=("study.py",))  # this file only stores them
+    # this file only stores them; the synchronizer ensemble has its own fingerprint
+    return source_fingerprint(_CODE, skip=("study.py", "sync_ensemble.py"))
 
 
 def shipped_path():
