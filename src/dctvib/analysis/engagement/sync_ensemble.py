@@ -454,6 +454,8 @@ def read_ensemble(path) -> SyncEnsemble:
         df = pd.read_csv(io.StringIO(body), **exact)
         df["harmonics"] = df["harmonics"].astype(bool)
         df["verdict_member"] = df["verdict_member"].astype(bool)
+        for col in OUTPUTS:
+            df[col] = df[col].astype(float)  # a probability column may read as integers
         case_cols = ["member", "model", "engine", "harmonics", *OUTPUTS, *_EXTRA]
         names = [c for c in df.columns if c not in case_cols and c != "verdict_member"]
         members = (df[["member", "verdict_member", *names]].drop_duplicates("member")

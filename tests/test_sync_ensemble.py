@@ -1,0 +1,133 @@
+"""The synchronizer ensemble: Sobol' indices through the wrapper on the Ishigami
+function, the design's determinism per seed, the findings' per-member tests on hand-made
+cases, a tiny ensemble end to end and its file."""
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from dctvib.analysis.engagement import sync_ensemble as se
+from dctvib.errors import InputError
+from dctvib.synchronizer import load_synchronizer
+
+RANGED = Path(__file__).parent / "data" / "synchronizer-with-ranges.toml"
+
+
+def test_sobol_indices_of_ishigami_match_the_closed_form():
+    from SALib.sample import sobol
+
+    # Ishigami a = 7, b = 0.1 on [-pi, pi]^3 (Ishigami & Homma 1990): S1 = 0.3139,
+    # 0.4424, 0; ST = 0.5576, 0.4424, 0.2437 (Sobol' & Levitan 1999)
+    names = ["x1", "x2", "x3"]
+    bounds = [[-np.pi, np.pi]] * 3
+    X = sobol.sample({"num_vars": 3, "names": names, "bounds": bounds}, 4096,
+                     calc_second_order=False, scramble=True, seed=1)
+    y = np.sin(X[:, 0]) + 7 * np.sin(X[:, 1]) ** 2 + 0.1 * X[:, 2] ** 4 * np.sin(X[:, 0])
+    t = se.sobol_indices({"y": y}, names, bounds, seed=1).set_index("parameter")
+    # tolerance: 4096 base samples, the estimators' standard error is about 0.01-0.02
+    assert t.S1.to_numpy() == pytest.approx([0.3139, 0.4424, 0.0], abs=0.04)
+    assert t.ST.to_numpy() == pytest.approx([0.5576, 0.4424, 0.2437], abs=0.04)
+    assert (t.S1_conf > 0).all() and (t.S1_conf < 0.1).all()
+
+
+def test_a_constant_output_has_no_indices_and_says_so():
+    t = se.sobol_indices({"p": np.zeros(40)}, ["a", "b"], [[0, 1], [0, 1]])
+    assert t.S1.isna().all() and (t.note == "constant over the members").all()
+
+
+def test_design_is_seeded_sampled_over_the_ranges_and_marks_the_verdict_members():
+    sync = load_synchronizer(RANGED)
+    a, b = se.design(sync, 8, seed=3), se.design(sync, 8, seed=3)
+    pd.testing.assert_frame_equal(a, b)
+    assert not se.design(sync, 8, seed=4).equals(a)
+    d = len(sync.ranges)
+    assert d == 10 and len(a) == 8 * (d + 2)
+    assert int(a.verdict_member.sum()) == 8
+    for k, (lo, hi) in sync.ranges.items():
+        assert lo <= a[k].min() and a[k].max() <= hi
+    with pytest.raises(InputError) as e:
+        se.design(sync, 6)
+    assert e.value.field == "base"
+    with pytest.raises(InputError) as e:
+        se.design(dataclasses.replace(sync, ranges={}), 8)
+    assert e.value.field == "synchronizer"
+
+
+def _tabs(rel_single, rel_dual, p_on=0.0, p_off=0.0):
+    """Case tables of one member: relative p95 effect per engine (inline4, inline6,
+    v8), without harmonics p95 = 1."""
+    tabs = {}
+    for m, rel in (("single", rel_single), ("dual", rel_dual)):
+        for e, r in zip(se.ENGINES, rel, strict=True):
+            for h in (True, False):
+                v = 1.0 + r if h else 1.0
+                tabs[m, e, h] = pd.DataFrame({
+                    "sync_time_p95_s": [v], "friction_work_p95_j": [v],
+                    "premature_unblock_probability": [p_on if h else p_off],
+                    "clash_probability": [0.0]})
+    return tabs
+
+
+VIB = {"single/inline4": 3.0, "single/inline6": 1.0, "single/v8": 2.0,
+       "dual/inline4": 2.0, "dual/inline6": 1.0, "dual/v8": 1.5}
+
+
+def test_findings_per_member_on_hand_made_cases():
+    holds, metric = se.evaluate_findings(_tabs((0.3, 0.01, 0.1), (0.2, 0.005, 0.05)), VIB)
+    assert holds["harmonics_change_engagement"][0] and \
+        metric["harmonics_change_engagement"][0] == pytest.approx(0.3)
+    assert holds["no_unblock_no_clash"][0]
+    assert holds["dual_smaller_effect"][0]
+    assert metric["dual_smaller_effect"][0] == pytest.approx(-0.005)
+    assert holds["largest_vibration_engine_most"][0]
+    assert metric["largest_vibration_engine_most"][0] == pytest.approx(0.15)
+    holds, _ = se.evaluate_findings(_tabs((0.05, 0.01, 0.08), (0.06, 0.0, 0.01),
+                                          p_on=0.1), VIB)
+    assert holds["harmonics_change_engagement"][0]  # by the probability's change
+    assert not holds["no_unblock_no_clash"][0]
+    assert not holds["dual_smaller_effect"][0]
+    assert not holds["largest_vibration_engine_most"][0]  # v8 beats inline4 in single
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    return se.sync_ensemble(RANGED, base=2, engagements=3, use_shipped=False)
+
+
+def test_a_tiny_ensemble_is_deterministic_and_complete(tiny):
+    again = se.sync_ensemble(RANGED, base=2, engagements=3, use_shipped=False)
+    pd.testing.assert_frame_equal(tiny.cases, again.cases)
+    d = len(tiny.names)
+    assert len(tiny.members) == 2 * (d + 2)
+    # every member has the Sobol' case; the verdict members every case both ways
+    sob = tiny.cases[(tiny.cases.model == "single") & (tiny.cases.engine == "inline4")
+                     & tiny.cases.harmonics]
+    assert sorted(sob.member) == list(range(2 * (d + 2)))
+    assert len(tiny.cases) == 2 * (d + 2) - 2 + 2 * 12
+    assert tiny.info["inputs"] == again.info["inputs"] and tiny.info["code"]
+    assert "members (2 for the verdicts), 3 engagements each" in repr(tiny)
+
+
+def test_the_verdicts_use_the_one_vocabulary_and_the_sobol_table_every_value(tiny):
+    v = tiny.verdict_table()
+    assert list(v.finding) == list(se.FINDINGS)
+    assert set(v.label) <= {"robust: holds in all", "robust: fails in all",
+                            "parameter-dependent"}
+    assert (v.members == 2).all()
+    s = tiny.sobol()
+    assert set(s.parameter) == set(tiny.names) and set(s.output) == set(se.OUTPUTS)
+
+
+def test_the_ensemble_file_reads_back_bit_for_bit(tiny, tmp_path):
+    p = tmp_path / "e.csv.gz"
+    se.write_ensemble(tiny, p)
+    back = se.read_ensemble(p)
+    pd.testing.assert_frame_equal(back.cases, tiny.cases)
+    pd.testing.assert_frame_equal(back.members, tiny.members)
+    assert back.info["inputs"] == tiny.info["inputs"]
+    with pytest.raises(InputError) as e:
+        se.read_ensemble(tmp_path / "missing.csv.gz")
+    assert e.value.field == "path"
