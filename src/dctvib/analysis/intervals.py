@@ -19,7 +19,7 @@ from ..errors import InputError
 
 __all__ = ["Interval", "z_value", "wilson_interval", "wilson_half_width",
            "samples_for_wilson_half_width", "statistic", "bootstrap_interval",
-           "paired_difference", "STATISTICS", "LEVEL", "BOOTSTRAP_RESAMPLES"]
+           "paired_difference", "paired_differences", "STATISTICS", "LEVEL", "BOOTSTRAP_RESAMPLES"]
 
 #: Confidence level of every interval unless told otherwise.
 LEVEL = 0.95
@@ -199,6 +199,19 @@ def paired_difference(a, b, name: str = "mean", *, relative: bool = False,
     the same random inputs (row ``i`` of ``a`` and of ``b`` share them), with a paired
     percentile-bootstrap interval: each resample draws the same rows of both. Identical
     samples give exactly 0 [0, 0]."""
+    d, r = paired_differences(a, b, name, relative=relative, level=level,
+                              resamples=resamples, seed=seed)
+    if relative and r is None:
+        raise InputError("a relative difference needs a statistic of b other than 0",
+                         field="b", value=d.value)
+    return r if relative else d
+
+
+def paired_differences(a, b, name: str = "mean", *, relative: bool = True,
+                       level: float = LEVEL, resamples: int = BOOTSTRAP_RESAMPLES,
+                       seed: int | None = 0) -> tuple[Interval, Interval | None]:
+    """The difference and (``relative``, when ``stat(b) != 0``; else None) the relative
+    difference of :func:`paired_difference`, from one set of resamples."""
     a = _check_sample(a, "a")
     b = _check_sample(b, "b")
     if a.size != b.size:
@@ -207,13 +220,13 @@ def paired_difference(a, b, name: str = "mean", *, relative: bool = False,
     statistic(a[:2], name)
     q = _tail(level)
     ra, rb = _resampled([a, b], name, _check_resamples(resamples), seed)
-    sa, sb = statistic(a, name), statistic(b, name)
-    if relative:
-        if sb == 0 or np.any(rb == 0):
-            raise InputError("a relative difference needs a statistic of b other than 0",
-                             field="b", value=float(sb))
-        d, rd = (sa - sb) / sb, (ra - rb) / rb
-    else:
-        d, rd = sa - sb, ra - rb
+    sa, sb = float(statistic(a, name)), float(statistic(b, name))
+    lo, hi = np.quantile(ra - rb, [q, 1.0 - q])
+    d = Interval(sa - sb, float(lo), float(hi), float(level), "bootstrap")
+    if not relative:
+        return d, None
+    if sb == 0 or np.any(rb == 0):
+        return d, None
+    rd = (ra - rb) / rb
     lo, hi = np.quantile(rd, [q, 1.0 - q])
-    return Interval(float(d), float(lo), float(hi), float(level), "bootstrap")
+    return d, Interval((sa - sb) / sb, float(lo), float(hi), float(level), "bootstrap")

@@ -163,6 +163,8 @@ def plot_ecdf(result, ax=None, metrics=("sync_time_s", "friction_work_j")):
     """Empirical distribution functions of ``metrics`` with harmonics (solid) and, on
     the same random inputs, without (dashed), one axis per metric; each side's p95
     marked. Returns the axes."""
+    from matplotlib.ticker import MaxNLocator
+
     if ax is None:
         import matplotlib.pyplot as plt
 
@@ -184,6 +186,7 @@ def plot_ecdf(result, ax=None, metrics=("sync_time_s", "friction_work_j")):
             a.step(x, y, where="post", ls=ls, color=f"C{k}", label=label)
             a.axvline(np.percentile(x, 95), color=f"C{k}", ls=":", lw=0.8)
         a.axhline(0.95, color="0.6", lw=0.6)
+        a.xaxis.set_major_locator(MaxNLocator(5))
         a.set_xlabel(_label(m))
         a.set_ylabel("fraction of engagements")
         a.set_ylim(0, 1.02)

@@ -43,10 +43,11 @@ TRANSPOSE_MAX_ROWS = 3
 
 def _table_html(t) -> dict:
     """One table as the page shows it: human headers and numbers (:mod:`.format`),
-    transposed when wide and short, collapsed when long."""
+    transposed when wide and short, collapsed when long; only ``t.shown`` columns if
+    given (the CSV keeps all)."""
     from .format import format_frame
 
-    frame = format_frame(t.frame)
+    frame = format_frame(t.frame if t.shown is None else t.frame[list(t.shown)])
     transposed = frame.shape[1] > WIDE_TABLE_COLUMNS and len(frame) <= TRANSPOSE_MAX_ROWS
     if transposed:
         shown = frame.T.reset_index()

@@ -19,6 +19,8 @@ class Table:
     name: str
     caption: str
     frame: Any  # pandas.DataFrame
+    #: Columns the page shows (None: all); the CSV always has every column of ``frame``
+    shown: tuple[str, ...] | None = None
     #: The page's view of it (``builder._table_html``), filled where the section is
     #: written (in the process that built it), so that the page is not formatted serially
     html: dict | None = None

@@ -197,7 +197,7 @@ class MonteCarloResult:
             harmonics off).
         """
         from ...errors import InputError
-        from ..intervals import paired_difference, statistic
+        from ..intervals import paired_difference, paired_differences, statistic
 
         if self.baseline_samples is None:
             raise InputError("the Monte Carlo has no run without harmonics (give "
@@ -212,10 +212,9 @@ class MonteCarloResult:
             b = np.abs(b_tab[m].to_numpy(float)) if m == "dog_contact_slip_rad_s" else \
                 b_tab[m].to_numpy(float)
             for name in ("mean", "p50", "p95"):
-                d = paired_difference(a, b, name, **kw)
-                sb = float(statistic(b, name))
-                r = paired_difference(a, b, name, relative=True, **kw) if sb != 0 else None
-                rows.append(_comparison_row(m, name, float(statistic(a, name)), sb, d, r))
+                d, r = paired_differences(a, b, name, **kw)
+                rows.append(_comparison_row(m, name, float(statistic(a, name)),
+                                            float(statistic(b, name)), d, r))
         for ev in EVENTS:
             a, b = a_tab[ev].to_numpy(float), b_tab[ev].to_numpy(float)
             d = paired_difference(a, b, "mean", **kw)

@@ -359,7 +359,8 @@ def _fingerprints(sync, params, speed, torque, gear, base, engagements, seed):
 def sync_ensemble(synchronizer=None, params: str = "walker2014-table1-fit",
                   speed: float = 100.0, torque: float = 100.0, gear: int = 4, *,
                   base: int = BASE, engagements: int = ENGAGEMENTS, seed: int = SEED,
-                  use_shipped: bool = True, progress=None) -> SyncEnsemble:
+                  use_shipped: bool = True, compute: bool = True, progress=None
+                  ) -> SyncEnsemble:
     """Run (or read, when the shipped file's fingerprints match) the ensemble.
 
     Parameters
@@ -371,13 +372,17 @@ def sync_ensemble(synchronizer=None, params: str = "walker2014-table1-fit",
     base, engagements, seed
         Saltelli base N (power of 2), engagements per member M, seed of the design and of
         the random inputs.
+    use_shipped, compute
+        Read the shipped file when its fingerprints match; ``compute=False``: never run
+        the engagements (InputError when no current shipped file).
     progress : callable, optional
         ``progress(k, n)`` after each member.
 
     Raises
     ------
     InputError
-        No value of the set has a range, or bad ``base`` / ``engagements``.
+        No value of the set has a range, bad ``base`` / ``engagements``, or (``compute``
+        False) no shipped file with matching fingerprints.
     """
     from ...synchronizer import load_synchronizer
     from ...validate import integer
@@ -394,6 +399,10 @@ def sync_ensemble(synchronizer=None, params: str = "walker2014-table1-fit",
             got = read_ensemble(f)
             if got.info.get("inputs") == inputs and got.info.get("code") == code:
                 return SyncEnsemble(got.members, got.cases, {**got.info, "source": "shipped"})
+    if not compute:
+        raise InputError(f"no shipped ensemble of '{sync.name}' matches this installation's "
+                         f"inputs and code; regenerate with '{ENSEMBLE_COMMAND}'",
+                         field="synchronizer", value=sync.name)
     names = [c for c in members.columns if c not in ("member", "verdict_member")]
     prob = _problem(sync)
     rows = []

@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from ...analysis.engagement import EngagementMap, engagement
+from ...analysis.engagement import sync_ensemble as se
 from ...analysis.engagement.study import (
     ENGINES,
     MODELS,
@@ -28,16 +29,25 @@ from ...analysis.engagement.study import (
     EngagementStudy,
     engagement_study,
 )
+from ...analysis.intervals import (
+    BOOTSTRAP_RESAMPLES,
+    samples_for_wilson_half_width,
+    wilson_half_width,
+    wilson_interval,
+)
 from ...analysis.steady_state import steady_state
+from ...errors import InputError
 from ...parameters import operating_point
 from ...plotting.layout import fixed_margins
 from ...presets import powertrain
 from ...synchronizer import load_synchronizer
 from ..document import Figure, Finding, ReportContext, Section, Table
 
-#: A harmonic effect "changes the engagement" when a 95th percentile differs from the
-#: engagement on the mean torque alone by more than this fraction.
-CHANGE_FRACTION = 0.10
+#: A harmonic effect "changes the engagement" when a mean or 95th percentile differs from
+#: the same statistic on the mean torque alone by more than this fraction (the ensemble's).
+CHANGE_FRACTION = se.CHANGE_FRACTION
+#: The Wilson half-width (at p = 0.5, the widest) the study's sample size was chosen for.
+STATED_HALF_WIDTH = 0.05
 SYNC = "synchronizer"
 TITLE = "Synchronizer engagement under engine harmonics"
 
@@ -58,7 +68,12 @@ def _stats_row(st: dict) -> dict:
             "friction_work_mean_j": st["friction_work_j"]["mean"],
             "friction_work_p95_j": st["friction_work_j"]["p95"],
             "premature_unblock_probability": st["premature_unblock_probability"],
+            "premature_unblock_probability_low": st["premature_unblock_probability_ci95"][0],
+            "premature_unblock_probability_high":
+                st["premature_unblock_probability_ci95"][1],
             "clash_probability": st["clash_probability"],
+            "clash_probability_low": st["clash_probability_ci95"][0],
+            "clash_probability_high": st["clash_probability_ci95"][1],
             "min_lock_ratio": st["min_lock_ratio"],
             "dog_contact_slip_mean_rad_s": st["dog_contact_slip_rad_s"]["mean"],
             "dog_contact_slip_p95_rad_s": st["dog_contact_slip_rad_s"]["p95"]}
@@ -134,55 +149,94 @@ def gear_sweep(params: str, runs: dict | None = None) -> EngagementMap:
                                                         "speed": speed, "torque": torque}})
 
 
-def _excess(table: pd.DataFrame, metric: str, keys=("model", "engine")) -> pd.Series:
-    """Relative harmonic effect: (p95 with harmonics - value without) / value without."""
-    w = table[table.harmonics].set_index(list(keys))
-    wo = table[~table.harmonics].set_index(list(keys))
-    return (w[f"{metric}_p95_{_U[metric]}"] - wo[f"{metric}_mean_{_U[metric]}"]) / \
-        wo[f"{metric}_mean_{_U[metric]}"]
+#: The paired comparisons the findings use: metric -> short name.
+EFFECT_METRICS = {"sync_time_s": "sync time", "friction_work_j": "friction work"}
 
 
-_U = {"sync_time": "s", "friction_work": "j", "dog_contact_slip": "rad_s"}
+def harmonic_effects(runs: dict) -> pd.DataFrame:
+    """Paired effects of the harmonics in every Monte Carlo of the study: the same
+    statistic (mean, p50, p95) of the same random inputs with and without harmonics,
+    relative difference with its 95 % paired-bootstrap interval
+    (:meth:`MonteCarloResult.comparison`, seed :data:`SEED`), and the probabilities'
+    differences. One row per case, metric and statistic."""
+    frames = []
+    for c, (_, mc) in runs.items():
+        cmp = mc.comparison(tuple(EFFECT_METRICS), resamples=BOOTSTRAP_RESAMPLES, seed=SEED)
+        cmp.insert(0, "gear", c.gear)
+        cmp.insert(0, "engine", c.engine)
+        cmp.insert(0, "model", c.model)
+        cmp.insert(0, "study", c.study)
+        frames.append(cmp)
+    return pd.DataFrame(pd.concat(frames, ignore_index=True))
+
+
+def _effect(eff: pd.DataFrame, study: str, metric: str, stat: str = "p95",
+            keys=("model", "engine")) -> pd.DataFrame:
+    """Rows of ``eff`` for one study, metric and statistic, indexed by ``keys``."""
+    e = eff[(eff.study == study) & (eff.metric == metric) & (eff.statistic == stat)]
+    return e.set_index(list(keys))
 
 
 def _pct(x: float) -> str:
     return f"{100 * x:+.1f} %"
 
 
-def _findings(tab: pd.DataFrame, sweep: pd.DataFrame) -> list[Finding]:
+def _rel_text(row) -> str:
+    """``+51.0 % [+40.2, +63.1] %``, with a note when the interval includes zero."""
+    txt = (f"{_pct(row.relative)} [{100 * row.relative_low:+.1f}, "
+           f"{100 * row.relative_high:+.1f}] %")
+    return txt + (" (interval includes zero: no detectable effect)"
+                  if not row.detectable else "")
+
+
+def _wilson_text(k: int, n: int) -> str:
+    lo, hi = wilson_interval(k, n)
+    return f"{k / n:.3g} [{lo:.3g}, {hi:.3g}]"
+
+
+def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list[Finding]:
+    """The section's findings from the operating-point table, the gear sweep's table
+    and the paired effects (:func:`harmonic_effects`)."""
     out = []
-    ex = {m: _excess(tab, m) for m in ("sync_time", "friction_work", "dog_contact_slip")}
     w = tab[tab.harmonics].set_index(["model", "engine"])
     wo = tab[~tab.harmonics].set_index(["model", "engine"])
-    # -- (a) harmonics change the engagement -------------------------------------------
-    changed = bool((ex["sync_time"].abs() > CHANGE_FRACTION).any()
-                   or (ex["friction_work"].abs() > CHANGE_FRACTION).any()
-                   or (w.clash_probability != wo.clash_probability).any()
-                   or (w.premature_unblock_probability
-                       != wo.premature_unblock_probability).any())
+    op = "operating_point"
+    p95 = {m: _effect(eff, op, m) for m in EFFECT_METRICS}
+    mean = {m: _effect(eff, op, m, "mean") for m in EFFECT_METRICS}
+    prob = {ev: _effect(eff, op, f"{ev}_probability", "mean")
+            for ev in ("premature_unblock", "clash")}
+    # -- (a) harmonics change the engagement: a detectable p95 or mean change beyond the
+    # threshold, or a detectable change of a probability -----------------------------------
+    big = [bool(r.detectable and abs(r.relative) > CHANGE_FRACTION)
+           for d in (*p95.values(), *mean.values()) for _, r in d.iterrows()]
+    moved = [bool(r.detectable) for d in prob.values() for _, r in d.iterrows()]
+    changed = any(big) or any(moved)
     parts = []
     for key in w.index:
         a, b = w.loc[key], wo.loc[key]
         parts.append(
-            f"{key[0]}/{key[1]}: sync time mean {a.sync_time_mean_s:.4g} s (without "
-            f"{b.sync_time_mean_s:.4g} s), p95 {a.sync_time_p95_s:.4g} s "
-            f"({_pct(ex['sync_time'][key])}); friction work mean {a.friction_work_mean_j:.3g}"
-            f" J (without {b.friction_work_mean_j:.3g} J), p95 {a.friction_work_p95_j:.3g} J "
-            f"({_pct(ex['friction_work'][key])}); dog-contact slip p95 "
-            f"{a.dog_contact_slip_p95_rad_s:.3g} rad/s (without "
-            f"{b.dog_contact_slip_p95_rad_s:.3g}); P(clash) {a.clash_probability:.3g} "
-            f"(without {b.clash_probability:.3g})")
+            f"{key[0]}/{key[1]}: sync time mean {a.sync_time_mean_s:.4g} s against "
+            f"{b.sync_time_mean_s:.4g} s ({_rel_text(mean['sync_time_s'].loc[key])}), "
+            f"p95 {a.sync_time_p95_s:.4g} s against {b.sync_time_p95_s:.4g} s "
+            f"({_rel_text(p95['sync_time_s'].loc[key])}); friction work p95 "
+            f"{a.friction_work_p95_j:.3g} J against {b.friction_work_p95_j:.3g} J "
+            f"({_rel_text(p95['friction_work_j'].loc[key])})")
     out.append(Finding(
         "Engine harmonics change the synchronizer engagement at the paper's operating "
-        "point (gear 4 -> 5, 100 rad/s, 100 N m): a 95th percentile of synchronization "
-        f"time or friction work differs by more than {100 * CHANGE_FRACTION:.0f} % from "
-        "the engagement on the mean torque alone, or a clash / premature-unblock "
-        "probability changes.",
-        "; ".join(parts) + f" ({SAMPLES} engagements each, seed {SEED}, the same samples "
-        "without harmonics).", changed))
+        "point (gear 4 -> 5, 100 rad/s, 100 N m): the mean or the 95th percentile of "
+        "synchronization time or friction work differs by more than "
+        f"{100 * CHANGE_FRACTION:.0f} % from the same statistic of the same engagements "
+        "on the mean torque alone (with a 95 % interval that excludes zero), or a clash / "
+        "premature-unblock probability changes detectably.",
+        "With against without harmonics, relative difference [95 % paired-bootstrap "
+        "interval]: " + "; ".join(parts) + f" ({SAMPLES} engagements each, seed {SEED}).",
+        changed))
     # -- (a') ... but neither premature unblocking nor clash ---------------------------
+    n = SAMPLES
     none = bool((w.premature_unblock_probability == 0).all()
                 and (w.clash_probability == 0).all())
+    kp = (w.premature_unblock_probability * n).round().astype(int)
+    kc = (w.clash_probability * n).round().astype(int)
     margin = (w.clash_slip_threshold_rad_s / w.dog_contact_slip_max_rad_s)
     rev = w.negative_lock_ratio_samples
     out.append(Finding(
@@ -190,83 +244,100 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame) -> list[Finding]:
         "ring unblocking nor clash, for any engine or transmission; what they change is "
         "the synchronization time, the friction work and the residual slip at the dog "
         "teeth.",
-        f"P(premature unblock) with harmonics: max {w.premature_unblock_probability.max():.3g}"
-        f"; P(clash): max {w.clash_probability.max():.3g}. The blocking condition compares "
-        "cone and index torque, both proportional to the actuator force, so the lock "
-        f"ratio stays {wo.min_lock_ratio.min():.3g} without harmonics and its minimum with "
-        f"harmonics is {w.min_lock_ratio.min():.3g}"
+        "P(premature unblock) with harmonics [95 % Wilson interval]: " + ", ".join(
+            f"{k[0]}/{k[1]} {_wilson_text(int(kp[k]), n)}" for k in w.index)
+        + "; P(clash): " + ", ".join(f"{k[0]}/{k[1]} {_wilson_text(int(kc[k]), n)}"
+                                     for k in w.index)
+        + f" (with none seen in {n} engagements a probability is below "
+        f"{wilson_interval(0, n)[1]:.3g} at 95 % confidence, not zero). The blocking "
+        "condition compares cone and index torque, both proportional to the actuator "
+        f"force, so the lock ratio stays {wo.min_lock_ratio.min():.3g} without harmonics "
+        f"and its minimum with harmonics is {w.min_lock_ratio.min():.3g}"
         + (" (negative in " + ", ".join(
                f"{k[0]}/{k[1]} {int(v)} of {SAMPLES}" for k, v in rev.items() if v > 0)
-           + " engagements: the minimum falls at the instant the slip, driven by the hub's "
-           "vibration, passes through zero at the end of synchronization; the sampled cone "
-           "torque keeps its sign and neither a ring release nor a premature unblock "
-           "follows, so it is not a loss of blocking)" if (rev > 0).any() else "")
+           + " engagements: a negative lock ratio means the cone's torque on the ring has "
+           "reversed and turns it toward unblocking with the index torque; it falls at the "
+           "instant the slip, driven by the hub's vibration, passes through zero at the "
+           "end of synchronization, and neither a ring release nor a premature unblock "
+           "follows)" if (rev > 0).any() else "")
         + ". Largest dog-contact slip with harmonics "
         f"{w.dog_contact_slip_max_rad_s.max():.3g} rad/s against a clash threshold of "
         f"about {w.clash_slip_threshold_rad_s.min():.3g} rad/s (margin x"
         f"{margin.min():.2g} at least).", none))
     # -- (b) dual against single ----------------------------------------------------------
-    sw = sweep.copy()
-    swx = {m: _excess(sw, m, ("model", "gear")) for m in ("sync_time", "friction_work")}
-    cmp_op = {m: {e: (ex[m]["dual", e], ex[m]["single", e]) for e in ENGINES}
-              for m in ("sync_time", "friction_work")}
-    cmp_sw = {m: {g: (swx[m]["dual", g], swx[m]["single", g]) for g in SWEEP_GEARS}
-              for m in ("sync_time", "friction_work")}
-    smaller_op = {m: [e for e, (d, s) in v.items() if d < s] for m, v in cmp_op.items()}
-    smaller_sw = {m: [g for g, (d, s) in v.items() if d < s] for m, v in cmp_sw.items()}
-    holds_b = all(len(smaller_op[m]) == len(ENGINES) and
-                  len(smaller_sw[m]) == len(SWEEP_GEARS) for m in cmp_op)
+    sw = {m: _effect(eff, "gear_sweep", m, keys=("model", "gear")) for m in EFFECT_METRICS}
     vr = w.element4_velocity_p2p_rad_s
+
+    def pairs(d, keys):
+        return {k: (d.loc[("dual", k)], d.loc[("single", k)]) for k in keys}
+
+    cmp_op = {m: pairs(p95[m], ENGINES) for m in EFFECT_METRICS}
+    cmp_sw = {m: pairs(sw[m], SWEEP_GEARS) for m in EFFECT_METRICS}
+    smaller = {m: sum(d.relative < s.relative for d, s in v.values())
+               for m, v in {**{("op", k): v for k, v in cmp_op.items()},
+                            **{("sw", k): v for k, v in cmp_sw.items()}}.items()}
+    overlap = sum(not (d.relative_high < s.relative_low or s.relative_high < d.relative_low)
+                  for v in (*cmp_op.values(), *cmp_sw.values()) for d, s in v.values())
+    total = len(EFFECT_METRICS) * (len(ENGINES) + len(SWEEP_GEARS))
+    holds_b = all(smaller["op", m] == len(ENGINES) and smaller["sw", m] == len(SWEEP_GEARS)
+                  for m in EFFECT_METRICS)
+
+    def listing(v, label):
+        return ", ".join(f"{label(k)} {_pct(d.relative)} vs {_pct(s.relative)}"
+                         for k, (d, s) in v.items())
+
     out.append(Finding(
         "The dual lay-shaft's lower transmission of the harmonics shows up in the "
         "engagement: the harmonics' effect on synchronization time and friction work "
-        "(relative excess of the 95th percentile over the mean-torque engagement) is "
+        "(relative difference of the 95th percentiles with and without harmonics) is "
         "smaller in the dual than in the single lay-shaft, for every engine at gear 4 and "
         "every gear 1-5 with the inline four.",
         "element-4 velocity p2p dual/single: " + ", ".join(
             f"{e} {vr['dual', e] / vr['single', e]:.2f}" for e in ENGINES)
         + ". Effect on the p95, dual vs single (gear 4): " + "; ".join(
-            f"{m.replace('_', ' ')}: " + ", ".join(
-                f"{e} {_pct(d)} vs {_pct(s)}" for e, (d, s) in v.items())
-            for m, v in cmp_op.items())
-        + ". Gears 1-5 (inline4): " + "; ".join(
-            f"{m.replace('_', ' ')}: " + ", ".join(
-                f"gear {g} {_pct(d)} vs {_pct(s)}" for g, (d, s) in v.items())
+            f"{EFFECT_METRICS[m]}: " + listing(v, str) for m, v in cmp_op.items())
+        + f". Gears 1-5 ({SWEEP_ENGINE}, {SWEEP_SAMPLES} engagements each): " + "; ".join(
+            f"{EFFECT_METRICS[m]}: " + listing(v, lambda g: f"gear {g}")
             for m, v in cmp_sw.items())
         + ". Dual smaller in " + "; ".join(
-            f"{m.replace('_', ' ')} {len(smaller_op[m])}/{len(ENGINES)} engines, "
-            f"{len(smaller_sw[m])}/{len(SWEEP_GEARS)} gears" for m in cmp_op) + ".",
+            f"{EFFECT_METRICS[m]} {smaller['op', m]}/{len(ENGINES)} engines, "
+            f"{smaller['sw', m]}/{len(SWEEP_GEARS)} gears" for m in EFFECT_METRICS)
+        + f". The two effects' 95 % intervals overlap in {overlap} of {total} comparisons"
+        + (": there the order is not resolved by these samples." if overlap else "."),
         holds_b))
     # -- (c) the paper's claim -----------------------------------------------------------
+    rel = {q: p95[q].relative for q in EFFECT_METRICS}
     top = {m: ENGINES[int(np.argmax([vr[m, e] for e in ENGINES]))] for m in MODELS}
-    largest = all(ex[q][m, top[m]] > max(ex[q][m, e] for e in ENGINES if e != top[m])
-                  for m in MODELS for q in ("sync_time", "friction_work"))
-    order = {(m, q): [e for e in sorted(ENGINES, key=lambda e: -ex[q][m, e])]
-             for m in MODELS for q in ("sync_time", "friction_work")}
-    vib_order = {m: sorted(ENGINES, key=lambda e: -vr[m, e]) for m in MODELS}
+    largest = all(rel[q][m, top[m]] > max(rel[q][m, e] for e in ENGINES if e != top[m])
+                  for m in MODELS for q in EFFECT_METRICS)
+    order = {(m, q): sorted(ENGINES, key=lambda e, m=m, q=q: -rel[q][m, e])
+             for m in MODELS for q in EFFECT_METRICS}
+    vib_order = {m: sorted(ENGINES, key=lambda e, m=m: -vr[m, e]) for m in MODELS}
     full = all(order[m, q] == vib_order[m] for m, q in order)
-    rho = {m: _spearman(sw[sw.harmonics & (sw.model == m)].sort_values("gear")
+    rho = {m: _spearman(sweep[sweep.harmonics & (sweep.model == m)].sort_values("gear")
                         .element4_velocity_p2p_rad_s.to_numpy(),
-                        np.array([swx["friction_work"][m, g] for g in SWEEP_GEARS]))
+                        np.array([sw["friction_work_j"].relative[m, g] for g in SWEEP_GEARS]))
            for m in MODELS}
     out.append(Finding(
         "Paper: increased vibration from the engine harmonics has a greater influence on "
         "synchronizer engagement; read as: the engine giving element 4 the largest "
-        "vibration changes the engagement most (largest relative p95 excess of both "
+        "vibration changes the engagement most (largest relative p95 difference of both "
         "synchronization time and friction work), in both transmissions.",
         "element-4 velocity p2p (rad/s): " + "; ".join(
             f"{m}: " + ", ".join(f"{e} {vr[m, e]:.3g}" for e in ENGINES) for m in MODELS)
         + ". Largest vibration: " + ", ".join(f"{m} {top[m]}" for m in MODELS)
-        + ". Relative p95 excess (sync time / friction work): " + "; ".join(
-            f"{m}: " + ", ".join(f"{e} {_pct(ex['sync_time'][m, e])} / "
-                                 f"{_pct(ex['friction_work'][m, e])}" for e in ENGINES)
+        + ". Relative p95 difference [95 % interval] (sync time / friction work): "
+        + "; ".join(f"{m}: " + ", ".join(
+            f"{e} {_rel_text(p95['sync_time_s'].loc[(m, e)])} / "
+            f"{_rel_text(p95['friction_work_j'].loc[(m, e)])}" for e in ENGINES)
             for m in MODELS)
         + ". Engines ordered by effect " + ("match" if full else "do not all match")
         + " their order by vibration (" + "; ".join(
-            f"{m}/{q.replace('_', ' ')}: {' > '.join(o)}" for (m, q), o in order.items())
+            f"{m}/{EFFECT_METRICS[q]}: {' > '.join(o)}" for (m, q), o in order.items())
         + "). Over gears 1-5 (inline4) the rank correlation of element-4 velocity p2p "
-        "with the friction-work effect is " + ", ".join(
-            f"{m} {rho[m]:+.2f}" for m in MODELS) + ".", bool(largest)))
+        "with the friction-work effect is " + ", ".join(f"{m} {rho[m]:+.2f}" for m in MODELS)
+        + ".",
+        bool(largest)))
     return out
 
 
@@ -303,35 +374,69 @@ def build(ctx: ReportContext) -> Section:
         "and once, on the same samples, on the mean torque alone; the gear sweep (gears "
         f"1-5, target the next gear, {SWEEP_ENGINE}) uses {SWEEP_SAMPLES} per cell. "
         "Friction work is the cone's total friction work over the engagement (J); "
-        "'effect' below is the relative excess of the 95th percentile with harmonics over "
-        "the value without (which is one value: without harmonics the start crank angle "
-        "does not matter). "
+        "'effect' below is the paired relative difference of a statistic with harmonics "
+        "against the same statistic of the same engagements without. "
         + ("The engagement samples are read from the study shipped with dctvib "
            "(dctvib.analysis.engagement.study; its input and code fingerprints match this "
            "installation, so they are the samples this run would compute)."
            if study.info.get("source") == "shipped" else
            "The engagement samples were computed in this run (the shipped study's "
            "fingerprints do not match this installation's inputs or code)."))
+    n_for = samples_for_wilson_half_width(STATED_HALF_WIDTH)
     sec.paragraphs.append(
-        f"ASSUMPTION: the verdicts rest on an assumed synchronizer parameter set "
-        f"('{sync_name}': typical published values for a single-cone DCT synchronizer "
-        "where a source gives one, assumed where none does; the paper gives none) and on "
-        f"the powertrain parameters fitted to the paper's Table 1 ('{ctx.params}'). A "
-        "different cone, actuator force or target inertia can change them; the numbers "
-        "show the mechanism, not a measured synchronizer.")
+        "Statistics compare like with like: the same statistic of the same random inputs "
+        "(crank angle, dog offset) with and without harmonics, mean against mean and p95 "
+        "against p95 (without harmonics the crank angle does not matter, the dog offset "
+        "does), as a relative difference with a 95 % paired-bootstrap interval "
+        f"({BOOTSTRAP_RESAMPLES} resamples drawing the same rows on both sides, seed "
+        f"{SEED}); every probability with its 95 % Wilson interval. Sample size: "
+        f"{SAMPLES} engagements per case give a Wilson half-width of at most "
+        f"{100 * wilson_half_width(0.5, SAMPLES):.1f} percentage points (at p = 0.5; "
+        f"{n_for} would give {100 * STATED_HALF_WIDTH:.0f}), and with no event seen the "
+        f"interval is [0, {100 * wilson_interval(0, SAMPLES)[1]:.2f} %]; the gear sweep's "
+        f"{SWEEP_SAMPLES} give at most {100 * wilson_half_width(0.5, SWEEP_SAMPLES):.1f} "
+        "points. A difference whose interval includes zero is reported as no detectable "
+        "effect. The full distributions with and without harmonics are in the ECDF "
+        "figure.")
+    sec.paragraphs.append(
+        f"ASSUMPTION: the verdicts on the shipped set rest on an assumed synchronizer "
+        f"parameter set ('{sync_name}': typical published values for a single-cone DCT "
+        "synchronizer where a source gives one, assumed where none does; the paper gives "
+        f"none) and on the powertrain parameters fitted to the paper's Table 1 "
+        f"('{ctx.params}'). The synchronizer ensemble below samples every assumed value "
+        "over its plausible range and gives each finding a verdict over it.")
     ctx.cache["engagement_monte_carlo"] = results
     ctx.cache["engagement_gear_sweep"] = sweep
+    eff = harmonic_effects(runs)
     sec.tables.append(Table(
         "engagement_harmonics",
         f"Synchronizer engagement at gear {op['gear']} -> {int(op['gear']) + 1}, "
         f"{op['engine_speed_rad_s']:g} rad/s, {op['mean_torque_nm']:g} N m: Monte Carlo "
-        "statistics with and without engine harmonics, per transmission and engine, "
-        "with element 4's steady-state vibration", tab))
+        "statistics with and without engine harmonics, per transmission and engine "
+        "(probabilities' 95 % Wilson upper ends shown; the CSV has every column: lower "
+        "ends, medians, dog-contact slip, lock ratio, element 4's vibration)", tab,
+        shown=SHOWN_COLUMNS))
+    sec.tables.append(Table(
+        "engagement_harmonics_effect",
+        "Effect of the harmonics, paired (the same random inputs with and without): "
+        "relative difference of the mean and the 95th percentile with its 95 % "
+        "paired-bootstrap interval; 'detectable' is false where the interval includes "
+        "zero (the CSV adds the absolute differences, the medians and the gear sweep)",
+        eff, shown=EFFECT_COLUMNS))
     sec.tables.append(Table(
         "engagement_gear_sweep",
         f"Synchronizer engagement over gears 1-5 (target the next gear), {SWEEP_ENGINE}, "
-        "with and without engine harmonics", sweep.table))
-    sec.findings.extend(_findings(tab, sweep.table))
+        "with and without engine harmonics", sweep.table, shown=SWEEP_COLUMNS))
+    findings = _findings(tab, sweep.table, eff)
+    ens, sob = _ensemble(sec)
+    if ens is not None:
+        verdicts = {v.key: v for v in ens.verdicts()}
+        for f, key in zip(findings, se.FINDINGS, strict=True):
+            attach(f, verdicts[key], len(ens.members), ens.info["engagements"])
+    else:
+        for f in findings:
+            f.evidence += " Shipped synchronizer set only (no ensemble verdict)."
+    sec.findings.extend(findings)
     # -- figures --------------------------------------------------------------------------
     mc = results["single", "inline4"]
     worst = mc.samples.loc[mc.samples.friction_work_j.idxmax()]
@@ -348,11 +453,116 @@ def build(ctx: ReportContext) -> Section:
         "index torque; the paper's steps 1-6 shaded and numbered.", fig1))
     sec.figures.append(Figure(
         "engagement_monte_carlo",
-        f"Top: distributions of synchronization time and cone friction work over {SAMPLES}"
-        " engagements (single lay-shaft, inline four) with the value without harmonics "
-        "marked. Bottom: 95th percentiles over gears 1-5 (inline four), with (solid) and "
-        "without (dashed) harmonics.", _summary_figure(mc, sweep)))
+        f"Top: empirical distribution functions of synchronization time and cone friction "
+        f"work over {SAMPLES} engagements (single lay-shaft, inline four) with harmonics "
+        "(solid) and on the same random inputs without (dashed), each side's 95th "
+        "percentile dotted. Bottom: 95th percentiles over gears 1-5 (inline four), with "
+        "(solid) and without (dashed) harmonics.", _summary_figure(mc, sweep)))
+    if sob is not None and not sob.ST.isna().all():
+        sec.figures.append(Figure(
+            "engagement_sobol",
+            "Sobol' first-order (S1) and total (ST) indices of the engagement outputs "
+            "(single lay-shaft, inline four, with harmonics) to each assumed synchronizer "
+            "value, with SALib's 95 % bootstrap intervals.",
+            _sobol_figure(sob)))
     return sec
+
+
+#: Columns of the report's tables shown on the page (the CSVs keep every column).
+SHOWN_COLUMNS = ("model", "engine", "harmonics", "sync_time_mean_s", "sync_time_p95_s",
+                 "friction_work_p95_j", "premature_unblock_probability",
+                 "premature_unblock_probability_high", "clash_probability",
+                 "clash_probability_high")
+EFFECT_COLUMNS = ("model", "engine", "metric", "statistic", "relative", "relative_low",
+                  "relative_high", "detectable")
+SWEEP_COLUMNS = ("gear", "model", "harmonics", "sync_time_mean_s", "sync_time_p95_s",
+                 "friction_work_p95_j", "premature_unblock_probability",
+                 "clash_probability")
+
+
+def attach(finding: Finding, verdict, members: int, engagements: int) -> Finding:
+    """Give ``finding`` (on the shipped set) its verdict over the synchronizer ensemble:
+    the robustness label with the fraction, ``holds`` consistent with it."""
+    from .robustness import holds_of_label
+
+    shipped = "holds" if finding.holds else "fails"
+    k, n = verdict.count, verdict.holds.size
+    if n == 0:
+        finding.evidence += " Over the synchronizer ensemble: no member finished."
+        return finding
+    label = verdict.label
+    finding.evidence += (
+        f" Over the synchronizer ensemble ({n} members, {engagements} engagements each, "
+        f"of {members} sampled): holds in {k} of {n} ({100 * k / n:.0f} %) [{label}] "
+        f"(shipped set: {shipped}); {verdict.metric_name}: {verdict.distribution()}.")
+    finding.verdict = label if label != "parameter-dependent" else (
+        f"parameter-dependent (holds in {k} of {n} synchronizers)")
+    finding.holds = holds_of_label(label)
+    return finding
+
+
+def _ensemble(sec: Section):
+    """The shipped synchronizer ensemble, if it is current, and its Sobol' indices (its
+    tables appended to ``sec``); else (None, None) with a paragraph saying why."""
+    try:
+        ens = se.sync_ensemble(None, use_shipped=True, compute=False)
+    except InputError as exc:
+        sec.paragraphs.append(
+            f"Synchronizer ensemble: not available ({exc}); the findings below are on the "
+            "shipped synchronizer set only.")
+        return None, None
+    sob = ens.sobol()
+    sec.paragraphs.append(
+        f"Synchronizer ensemble ({se.ENSEMBLE_COMMAND}, {ens.info['source']}): every "
+        f"value of '{ens.info['synchronizer']}' with a plausible range ({len(ens.names)}: "
+        + ", ".join(f"{n} {lo:.3g}-{hi:.3g}" for n, (lo, hi) in
+                    zip(ens.names, ens.bounds, strict=True))
+        + f") sampled together by a Saltelli-Sobol' design (SALib, base N = "
+        f"{ens.info['base']}, seed {ens.info['seed']}: {len(ens.members)} members), each "
+        f"member a Monte Carlo of M = {ens.info['engagements']} engagements on the same "
+        "random inputs; the findings are evaluated on the design's first "
+        f"{int(ens.members.verdict_member.sum())} members (a scrambled Sobol' sequence), "
+        "every transmission and engine with and without harmonics, with the tests of the "
+        "shipped set on the point estimates (no interval per member: with M engagements "
+        "a member's probability is known to about +-"
+        f"{100 * wilson_half_width(0.5, ens.info['engagements']):.0f} points). "
+        f"Engagements that did not finish: {int(ens.cases.failed.sum())}.")
+    sec.tables.append(Table(
+        "engagement_ensemble_verdicts",
+        "The engagement findings over the synchronizer ensemble: members in which each "
+        "holds, the fraction and the robustness label", ens.verdict_table()))
+    sec.tables.append(Table(
+        "engagement_sobol",
+        "Sobol' first-order (S1) and total (ST) indices with SALib's 95 % confidence "
+        "half-widths, single lay-shaft, inline four, with harmonics", sob))
+    sec.paragraphs.append(_sobol_text(sob))
+    return ens, sob
+
+
+def _sobol_text(sob: pd.DataFrame) -> str:
+    parts = []
+    for out, t in sob.groupby("output", sort=False):
+        if t.ST.isna().all():
+            parts.append(f"{se.OUTPUTS[out]}: no indices ({t.note.iloc[0]})")
+            continue
+        top = t.sort_values("ST", ascending=False).head(3)
+        parts.append(f"{se.OUTPUTS[out]}: " + ", ".join(
+            f"{r.parameter} ST {r.ST:.2f} +- {r.ST_conf:.2f} (S1 {r.S1:.2f})"
+            for r in top.itertuples()))
+    return "Largest total Sobol' indices: " + "; ".join(parts) + "."
+
+
+def _sobol_figure(sob):
+    import matplotlib.pyplot as plt
+
+    outs = [o for o in dict.fromkeys(sob.output) if not sob[sob.output == o].ST.isna().all()]
+    fig, axes = plt.subplots(max(1, len(outs)), 1, figsize=(9, 1.9 * max(1, len(outs)) + 1.2),
+                             sharex=True, squeeze=False)
+    from ...plotting.engagement import plot_sobol
+
+    plot_sobol(sob, axes[:, 0], outs)
+    fixed_margins(fig, left=1.3, right=0.3, bottom=1.6, top=0.3, hspace=0.25)
+    return fig
 
 
 build.title = TITLE
@@ -371,7 +581,7 @@ def _summary_figure(mc, sweep):
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
-    mc.plot(axes[0])
+    mc.plot_ecdf(axes[0])
     sweep.plot(axes[1, 0], "sync_time_p95_s")
     axes[1, 0].get_legend().remove()
     sweep.plot(axes[1, 1], "friction_work_p95_j")
