@@ -126,3 +126,27 @@ def test_speeds_in_rpm(_run):
                         "--format", "json").out)
     assert [c["speed"] for c in m["cells"]] == pytest.approx(
         [1000 * math.pi / 30, 2000 * math.pi / 30, 3000 * math.pi / 30], rel=1e-12)
+
+
+def test_monte_carlo_output_carries_wilson_intervals_and_null_for_no_unblock(_run):
+    from dctvib.analysis.intervals import wilson_interval
+
+    d = json.loads(_run("engage", "--format", "json", "--samples", "8", "--seed", "1").out)
+    assert d["premature_unblock"] is False and d["premature_unblock_time_s"] is None
+    mc = d["monte_carlo"]
+    k = round(mc["clash_probability"] * 8)
+    assert mc["clash_probability_ci95"] == pytest.approx(list(wilson_interval(k, 8)),
+                                                         abs=1e-15)
+    text = _run("engage", "--samples", "8", "--seed", "1").out
+    lo, hi = mc["premature_unblock_probability_ci95"]
+    assert f"premature unblock 0 [{lo:.3g}, {hi:.3g}]" in text and "95 % Wilson" in text
+    assert "1 (< 0: cone torque reversed)" in text
+
+
+def test_engage_map_names_the_signed_lock_ratio_and_the_intervals(_run):
+    d = json.loads(_run("engage-map", "--vary", "actuator_force=400", "--samples", "4",
+                        "--format", "json").out)
+    cell = d["cells"][0]
+    assert "min_cone_to_index_torque_ratio" in cell and "min_lock_ratio" not in cell
+    assert cell["clash_probability_low"] <= cell["clash_probability"] <= \
+        cell["clash_probability_high"]

@@ -181,8 +181,8 @@ def _print_table(p, result):
             ("lock_ratio", "1"), ("sync_time_s", "s"), ("sync_friction_work_j", "J"),
             ("friction_work_j", "J"), ("specific_sync_friction_work_j_mm2", "J/mm^2"),
             ("peak_specific_friction_power_w_mm2", "W/mm^2"), ("drag_work_j", "J"),
-            ("min_lock_ratio", "1"), ("premature_unblock", ""), ("dog_contact_slip_rad_s",
-                                                                 "rad/s"),
+            ("min_lock_ratio", "1 (< 0: cone torque reversed)"), ("premature_unblock", ""),
+            ("dog_contact_slip_rad_s", "rad/s"),
             ("clash_index", "1"), ("clash", ""), ("second_bump_force_n", "N"),
             ("complete_time_s", "s")]
     rows = []
@@ -194,12 +194,14 @@ def _print_table(p, result):
                                       for ph in p["phases"]))
     if "monte_carlo" in p:
         m = p["monte_carlo"]
+        pu, cl = m["premature_unblock_probability_ci95"], m["clash_probability_ci95"]
         click.echo(f"Monte Carlo, {m['samples']} engagements (seed {m['seed']}): premature "
-                   f"unblock {m['premature_unblock_probability']:.3g}, clash "
-                   f"{m['clash_probability']:.3g}, sync time mean {m['sync_time_s']['mean']:.4g}"
-                   f" s p95 {m['sync_time_s']['p95']:.4g} s, friction work mean "
-                   f"{m['friction_work_j']['mean']:.4g} J p95 {m['friction_work_j']['p95']:.4g}"
-                   " J")
+                   f"unblock {m['premature_unblock_probability']:.3g} [{pu[0]:.3g}, "
+                   f"{pu[1]:.3g}], clash {m['clash_probability']:.3g} [{cl[0]:.3g}, "
+                   f"{cl[1]:.3g}] (95 % Wilson), sync time mean "
+                   f"{m['sync_time_s']['mean']:.4g} s p95 {m['sync_time_s']['p95']:.4g} s, "
+                   f"friction work mean {m['friction_work_j']['mean']:.4g} J p95 "
+                   f"{m['friction_work_j']['p95']:.4g} J")
 
 
 _TEXT_COORDS = {"model", "engine", "vehicle", "damper"}
