@@ -131,3 +131,13 @@ def test_the_ensemble_file_reads_back_bit_for_bit(tiny, tmp_path):
     with pytest.raises(InputError) as e:
         se.read_ensemble(tmp_path / "missing.csv.gz")
     assert e.value.field == "path"
+
+
+def test_the_shipped_ensemble_of_the_default_set_is_current():
+    """Fails after an edit of the engagement code or of the default set's ranges until
+    the lead regenerates it (se.ENSEMBLE_COMMAND); the report then says 'not available'."""
+    if not load_synchronizer().ranges:
+        pytest.skip("the default synchronizer set gives no value a range yet")
+    ens = se.sync_ensemble(None, use_shipped=True, compute=False)
+    assert ens.info["source"] == "shipped"
+    assert int(ens.cases.failed.sum()) == 0

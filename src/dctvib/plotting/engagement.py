@@ -194,11 +194,12 @@ def plot_ecdf(result, ax=None, metrics=("sync_time_s", "friction_work_j")):
     return axes
 
 
-def plot_sobol(table, ax=None, outputs=None):
+def plot_sobol(table, ax=None, outputs=None, labels=None):
     """Sobol' first-order (S1) and total (ST) indices as grouped bars with their
     confidence intervals, one axis per output. ``table``: rows ``output``,
     ``parameter``, ``S1``, ``S1_conf``, ``ST``, ``ST_conf`` (see
-    :class:`dctvib.analysis.engagement.sync_ensemble.SyncEnsemble`). Returns the axes."""
+    :class:`dctvib.analysis.engagement.sync_ensemble.SyncEnsemble`); ``labels``: output ->
+    panel title (default the output's name). Returns the axes."""
     outputs = list(outputs or dict.fromkeys(table["output"]))
     if ax is None:
         import matplotlib.pyplot as plt
@@ -216,7 +217,8 @@ def plot_sobol(table, ax=None, outputs=None):
               color="C0", capsize=2)
         a.bar(x + 0.2, t["ST"], 0.4, yerr=t["ST_conf"], label="total ST", color="C1",
               capsize=2)
-        a.set_ylabel(_label(out), fontsize=8)
+        a.set_ylabel("Sobol' index", fontsize=8)
+        a.set_title((labels or {}).get(out, _label(out)), fontsize=8, loc="left")
         a.set_xticks(x, list(t["parameter"]), rotation=60, ha="right", fontsize=7)
         a.axhline(0, color="0.5", lw=0.6)
     axes[0].legend(fontsize=8, ncol=2)

@@ -556,12 +556,12 @@ def _sobol_figure(sob):
     import matplotlib.pyplot as plt
 
     outs = [o for o in dict.fromkeys(sob.output) if not sob[sob.output == o].ST.isna().all()]
-    fig, axes = plt.subplots(max(1, len(outs)), 1, figsize=(9, 1.9 * max(1, len(outs)) + 1.2),
+    fig, axes = plt.subplots(max(1, len(outs)), 1, figsize=(9, 2.0 * max(1, len(outs)) + 1.2),
                              sharex=True, squeeze=False)
     from ...plotting.engagement import plot_sobol
 
-    plot_sobol(sob, axes[:, 0], outs)
-    fixed_margins(fig, left=1.3, right=0.3, bottom=1.6, top=0.3, hspace=0.25)
+    plot_sobol(sob, axes[:, 0], outs, se.OUTPUTS)
+    fixed_margins(fig, left=0.9, right=0.3, bottom=1.6, top=0.35, hspace=0.35)
     return fig
 
 
