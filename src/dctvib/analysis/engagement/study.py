@@ -44,7 +44,7 @@ from .run import monte_carlo, statistics
 __all__ = ["MODELS", "ENGINES", "SAMPLES", "SWEEP_SAMPLES", "SEED", "SWEEP_ENGINE",
            "SWEEP_GEARS", "StudyCase", "EngagementStudy", "cases", "engagement_study",
            "inputs_fingerprint", "code_fingerprint", "write_study", "read_study",
-           "shipped_path", "STUDY_COMMAND"]
+           "shipped_path", "STUDY_COMMAND", "write_table", "read_table", "BAD_FILE"]
 
 MODELS = ("single", "dual")
 ENGINES = ("inline4", "inline6", "v8")
@@ -211,15 +211,13 @@ def engagement_study(params: str = "walker2014-table1-fit", speed: float = 100.0
                                                   "source": "computed"}), setups
 
 
-def write_study(study: EngagementStudy, path) -> None:
-    """Write the samples as gzipped CSV with a JSON header line (``# {...}``),
-    atomically; floats to 17 significant digits (they read back bit for bit)."""
+def write_table(path, head: dict, frame: pd.DataFrame) -> None:
+    """Write ``frame`` as gzipped CSV with a JSON header line (``# {...}``), atomically;
+    floats to 17 significant digits (they read back bit for bit)."""
     from ...files import atomic_write
 
-    head = json.dumps({"params": study.params, "inputs": study.info["inputs"],
-                       "code": study.info["code"], "command": STUDY_COMMAND},
-                      sort_keys=True)
-    text = "# " + head + "\n" + study.samples.to_csv(index=False, float_format="%.17g")
+    text = "# " + json.dumps(head, sort_keys=True) + "\n" + frame.to_csv(
+        index=False, float_format="%.17g")
 
     def write(tmp):
         with gzip.open(tmp, "wt", encoding="utf-8", compresslevel=9) as f:
@@ -228,19 +226,36 @@ def write_study(study: EngagementStudy, path) -> None:
     atomic_write(path, write, field="--out")
 
 
+def read_table(path) -> tuple[dict, pd.DataFrame]:
+    """The header and the frame of a file written by :func:`write_table` (raises
+    OSError, ValueError, KeyError, EOFError or gzip.BadGzipFile on a bad file)."""
+    with (path.open("rb") if hasattr(path, "open") else open(path, "rb")) as raw:
+        text = gzip.decompress(raw.read()).decode("utf-8")
+    first, _, body = text.partition("\n")
+    if not first.startswith("# "):
+        raise ValueError("no header line")
+    head = json.loads(first[2:])
+    # pandas 3 parses floats round-trip by default and deprecates the option
+    exact = {"float_precision": "round_trip"} if int(
+        pd.__version__.split(".")[0]) < 3 else {}
+    return head, pd.read_csv(io.StringIO(body), **exact)
+
+
+#: What a bad table file raises in :func:`read_table`.
+BAD_FILE = (OSError, ValueError, KeyError, EOFError, gzip.BadGzipFile)
+
+
+def write_study(study: EngagementStudy, path) -> None:
+    """Write the samples (:func:`write_table`) with the fingerprints in the header."""
+    write_table(path, {"params": study.params, "inputs": study.info["inputs"],
+                       "code": study.info["code"], "command": STUDY_COMMAND},
+                study.samples)
+
+
 def read_study(path) -> EngagementStudy:
     """Read a file written by :func:`write_study`."""
     try:
-        with (path.open("rb") if hasattr(path, "open") else open(path, "rb")) as raw:
-            text = gzip.decompress(raw.read()).decode("utf-8")
-        first, _, body = text.partition("\n")
-        if not first.startswith("# "):
-            raise ValueError("no header line")
-        head = json.loads(first[2:])
-        # pandas 3 parses floats round-trip by default and deprecates the option
-        exact = {"float_precision": "round_trip"} if int(
-            pd.__version__.split(".")[0]) < 3 else {}
-        samples = pd.read_csv(io.StringIO(body), **exact)
+        head, samples = read_table(path)
         for col in samples.columns:
             if col in ("harmonics", "premature_unblock", "clash"):
                 samples[col] = samples[col].astype(bool)
@@ -249,7 +264,7 @@ def read_study(path) -> EngagementStudy:
         return EngagementStudy(samples, head["params"], {"inputs": head["inputs"],
                                                          "code": head["code"],
                                                          "source": str(path)})
-    except (OSError, ValueError, KeyError, EOFError, gzip.BadGzipFile) as exc:
+    except BAD_FILE as exc:
         raise InputError(f"not a readable engagement study ({exc})", field="path",
                          value=str(path)) from None
 
