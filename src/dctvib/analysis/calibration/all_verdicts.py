@@ -100,7 +100,9 @@ NOT_EVALUATED = (
     ("physical-engine", "Misfire and frozen-spectrum observations",
      "observations without a verdict (shipped set)"),
     ("engagement", "Synchronizer engagement findings",
-     "time simulations of the engagement per set; shipped set only"),
+     "time simulations of the engagement per Table 1 set; judged instead over the "
+     "ensemble of synchronizers (their assumed values sampled over their ranges) in "
+     "the engagement section"),
     ("gear-rattle", "Torque reversal and rattle findings",
      "time simulations with backlash per set; shipped set only"),
 )

@@ -31,6 +31,7 @@ from ...analysis.engagement.study import (
 )
 from ...analysis.intervals import (
     BOOTSTRAP_RESAMPLES,
+    bootstrap_interval,
     samples_for_wilson_half_width,
     wilson_half_width,
     wilson_interval,
@@ -105,20 +106,33 @@ def operating_point_study(params: str, runs: dict | None = None):
                              and c.model == model and c.engine == eng)
             ref = engagement(setup=setup, compare=False, sample_interval=None).summary
             results[model, eng] = mc
-            lr = mc.samples["min_lock_ratio"].to_numpy()
             common = {"model": model, "engine": eng, "gear": gear,
                       "target_gear": setup.info["target_gear"], "samples": SAMPLES,
                       "element4_velocity_p2p_rad_s": float(vel[i]),
                       "element4_acceleration_p2p_rad_s2": float(acc[i]),
                       "clash_slip_threshold_rad_s": ref["clash_slip_threshold_rad_s"]}
-            rows.append({**common, "harmonics": True, **_stats_row(mc.statistics),
-                         "dog_contact_slip_max_rad_s": float(
-                             np.abs(mc.samples["dog_contact_slip_rad_s"]).max()),
-                         "negative_lock_ratio_samples": int(np.sum(lr < 0))})
-            rows.append({**common, "harmonics": False, **_stats_row(mc.baseline),
-                         "dog_contact_slip_max_rad_s": mc.baseline["dog_contact_slip_rad_s"]
-                         ["p95"], "negative_lock_ratio_samples": 0})
+            for h, st, tab in ((True, mc.statistics, mc.samples),
+                               (False, mc.baseline, mc.baseline_samples)):
+                rows.append({**common, "harmonics": h, **_stats_row(st),
+                             **_p95_intervals(tab),
+                             "dog_contact_slip_max_rad_s": float(
+                                 np.abs(tab["dog_contact_slip_rad_s"]).max()),
+                             "negative_lock_ratio_samples": int(
+                                 np.sum(tab["min_lock_ratio"].to_numpy() < 0))})
     return pd.DataFrame(rows), results
+
+
+def _p95_intervals(tab: pd.DataFrame) -> dict:
+    """95 % bootstrap intervals of the 95th percentiles of sync time (s) and friction
+    work (J) of one Monte Carlo's samples (seed :data:`SEED`)."""
+    out = {}
+    for col, name, unit in (("sync_time_s", "sync_time", "s"),
+                            ("friction_work_j", "friction_work", "j")):
+        iv = bootstrap_interval(tab[col].to_numpy(float), "p95",
+                                resamples=BOOTSTRAP_RESAMPLES, seed=SEED)
+        out[f"{name}_p95_low_{unit}"] = iv.low
+        out[f"{name}_p95_high_{unit}"] = iv.high
+    return out
 
 
 def gear_sweep(params: str, runs: dict | None = None) -> EngagementMap:
@@ -413,8 +427,11 @@ def build(ctx: ReportContext) -> Section:
         f"Synchronizer engagement at gear {op['gear']} -> {int(op['gear']) + 1}, "
         f"{op['engine_speed_rad_s']:g} rad/s, {op['mean_torque_nm']:g} N m: Monte Carlo "
         "statistics with and without engine harmonics, per transmission and engine "
-        "(probabilities' 95 % Wilson upper ends shown; the CSV has every column: lower "
-        "ends, medians, dog-contact slip, lock ratio, element 4's vibration)", tab,
+        "(the p95's 95 % bootstrap interval; the probabilities' 95 % Wilson upper ends, "
+        f"{wilson_interval(0, SAMPLES)[1]:.4f} where no event was seen in {SAMPLES}; the "
+        "CSV has every column: the "
+        "probabilities, the intervals of friction work, medians, dog-contact slip, lock "
+        "ratio, element 4's vibration)", tab,
         shown=SHOWN_COLUMNS))
     sec.tables.append(Table(
         "engagement_harmonics_effect",
@@ -470,9 +487,8 @@ def build(ctx: ReportContext) -> Section:
 
 #: Columns of the report's tables shown on the page (the CSVs keep every column).
 SHOWN_COLUMNS = ("model", "engine", "harmonics", "sync_time_mean_s", "sync_time_p95_s",
-                 "friction_work_p95_j", "premature_unblock_probability",
-                 "premature_unblock_probability_high", "clash_probability",
-                 "clash_probability_high")
+                 "sync_time_p95_low_s", "sync_time_p95_high_s", "friction_work_p95_j",
+                 "premature_unblock_probability_high", "clash_probability_high")
 EFFECT_COLUMNS = ("model", "engine", "metric", "statistic", "relative", "relative_low",
                   "relative_high", "detectable")
 SWEEP_COLUMNS = ("gear", "model", "harmonics", "sync_time_mean_s", "sync_time_p95_s",
