@@ -66,6 +66,7 @@ def _tabs(rel_single, rel_dual, p_on=0.0, p_off=0.0):
                 v = 1.0 + r if h else 1.0
                 tabs[m, e, h] = pd.DataFrame({
                     "sync_time_p95_s": [v], "friction_work_p95_j": [v],
+                    "sync_time_mean_s": [v], "friction_work_mean_j": [v],
                     "premature_unblock_probability": [p_on if h else p_off],
                     "clash_probability": [0.0]})
     return tabs

@@ -47,6 +47,8 @@ __all__ = ["BASE", "ENGAGEMENTS", "SEED", "OUTPUTS", "FINDINGS", "CHANGE_FRACTIO
            "SyncEnsemble", "sync_ensemble", "sobol_indices", "design", "shipped_path",
            "ENSEMBLE_COMMAND", "write_ensemble", "read_ensemble"]
 
+#: Synchronizer values that are whole numbers (rounded in the design).
+WHOLE = ("cone_faces", "dog_teeth")
 #: Saltelli base sample N (a power of 2) and engagements per member M.
 BASE = 64
 ENGAGEMENTS = 32
@@ -73,11 +75,11 @@ CHANGE_FRACTION = 0.10
 FINDINGS = {
     "harmonics_change_engagement": (
         "Engine harmonics change the synchronizer engagement at the paper's operating "
-        "point (p95 of synchronization time or friction work differs by more than "
-        f"{100 * CHANGE_FRACTION:.0f} % from the same engagements without harmonics, or a "
-        "clash / premature-unblock probability changes).",
-        "largest |relative p95 difference| over transmissions, engines, sync time and "
-        "friction work"),
+        "point (the mean or p95 of synchronization time or friction work differs by more "
+        f"than {100 * CHANGE_FRACTION:.0f} % from the same engagements without harmonics, "
+        "or a clash / premature-unblock probability changes).",
+        "largest |relative difference| of mean or p95 over transmissions, engines, sync "
+        "time and friction work"),
     "no_unblock_no_clash": (
         "The harmonics cause neither premature ring unblocking nor clash, for any engine "
         "or transmission.",
@@ -129,10 +131,8 @@ def design(sync, base: int = BASE, seed: int = SEED) -> pd.DataFrame:
     prob = _problem(sync)
     X = sobol.sample(prob, base, calc_second_order=False, scramble=True, seed=seed)
     df = pd.DataFrame(X, columns=prob["names"])
-    from ...synchronizer import SYNCHRONIZER_KEYS
-
     for k in df.columns:
-        if SYNCHRONIZER_KEYS[k][0] == "1" and k in ("cone_faces", "dog_teeth"):
+        if k in WHOLE:
             df[k] = np.round(df[k])
     d = prob["num_vars"]
     df.insert(0, "verdict_member", np.arange(len(df)) % (d + 2) == 0)
@@ -269,7 +269,7 @@ class SyncEnsemble:
         return plot_sobol(self.sobol(), ax)
 
 
-def _relative_p95(tabs, m, e, q):
+def _relative(tabs, m, e, q):
     on, off = tabs[m, e, True][q].to_numpy(float), tabs[m, e, False][q].to_numpy(float)
     return (on - off) / off
 
@@ -278,11 +278,12 @@ def evaluate_findings(tabs: dict, vibration: dict) -> tuple[dict, dict]:
     """Per member (rows of each case table, same order): whether each of
     :data:`FINDINGS` holds, and its metric. ``tabs[(model, engine, harmonics)]`` has
     the per-case statistics; ``vibration[(model, engine)]`` or ``"model/engine"``:
-    element 4's velocity p2p. The tests are those of the report's engagement section."""
+    element 4's velocity p2p. The tests are those of the report's engagement section, on
+    the point estimates (a member's M engagements give no useful interval)."""
     vib = {tuple(k.split("/")) if isinstance(k, str) else k: v for k, v in vibration.items()}
     qs = ("sync_time_p95_s", "friction_work_p95_j")
-    rel = {(m, e, q): _relative_p95(tabs, m, e, q) for m in MODELS for e in ENGINES
-           for q in qs}
+    rel = {(m, e, q): _relative(tabs, m, e, q) for m in MODELS for e in ENGINES
+           for q in (*qs, "sync_time_mean_s", "friction_work_mean_j")}
     holds, metric = {}, {}
     big = np.max([np.abs(r) for r in rel.values()], axis=0)
     prob_change = np.any([
@@ -404,7 +405,9 @@ def sync_ensemble(synchronizer=None, params: str = "walker2014-table1-fit",
     names = [c for c in members.columns if c not in ("member", "verdict_member")]
     prob = _problem(sync)
     rows = []
-    inputs_of: dict = {}  # engine -> (crank angles, dog offsets): the same in every member
+    # engine -> (crank angles, dog offsets as fractions of the pitch): the same random
+    # inputs in every member (a sampled tooth count changes the pitch, not the fraction)
+    inputs_of: dict = {}
     for k, row in members.iterrows():
         over = {n: float(row[n]) for n in names}
         cases = [SOBOL_CASE] if not row.verdict_member else [
@@ -412,9 +415,11 @@ def sync_ensemble(synchronizer=None, params: str = "walker2014-table1-fit",
         for m, e in cases:
             setup = prepare(m, gear, e, speed, torque, params=params, synchronizer=sync,
                             sync_overrides=over)
+            pitch = setup.synchronizer.dog_pitch
             if e not in inputs_of:
-                inputs_of[e] = _samples(setup, engagements, seed)
-            th, ps = inputs_of[e]
+                th, ps = _samples(setup, engagements, seed)
+                inputs_of[e] = th, ps / pitch
+            th, ps = inputs_of[e][0], inputs_of[e][1] * pitch
             sides = [True] + ([False] if row.verdict_member else [])
             for h in sides:
                 s = setup if h else _without_harmonics(setup)
