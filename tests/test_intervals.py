@@ -112,3 +112,34 @@ def test_paired_difference_is_seeded_and_checks_its_input():
     with pytest.raises(InputError) as e:
         bootstrap_interval(np.array([1.0, np.nan]))
     assert e.value.field == "x"
+
+
+@pytest.mark.parametrize("n", [2, 7, 400, 401])
+def test_statistics_from_one_sort_are_numpys(n):
+    from dctvib.analysis.intervals import _sorted_statistics, statistic
+
+    x = np.random.default_rng(n).lognormal(size=n)
+    got = _sorted_statistics(np.sort(x), ("mean", "p50", "p95"))
+    for name, v in got.items():
+        # the same linear interpolation between order statistics: round-off only
+        assert v == pytest.approx(statistic(x, name), rel=1e-14)
+
+
+def test_paired_statistics_give_each_side_its_own_bootstrap_interval():
+    from dctvib.analysis.intervals import paired_statistics
+
+    rng = np.random.default_rng(11)
+    a, b = rng.gamma(2.0, size=120), rng.gamma(2.5, size=120)
+    r = paired_statistics(a, b, ("mean", "p95"), resamples=500, seed=3)
+    for name in ("mean", "p95"):
+        # the same seed draws the same rows: each side is the one-sample interval (to
+        # the round-off of a mean summed in another order: sorted or not)
+        for side, x in (("a", a), ("b", b)):
+            one = bootstrap_interval(x, name, resamples=500, seed=3)
+            got = r[name][side]
+            assert (got.value, got.low, got.high) == pytest.approx(
+                (one.value, one.low, one.high), rel=1e-12)
+        assert r[name]["difference"].value == pytest.approx(
+            r[name]["a"].value - r[name]["b"].value, rel=1e-12)
+    z = paired_statistics(a, np.zeros(120), ("mean",), resamples=200)["mean"]
+    assert z["relative"] is None  # no relative difference to a zero statistic

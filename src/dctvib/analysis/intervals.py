@@ -19,7 +19,8 @@ from ..errors import InputError
 
 __all__ = ["Interval", "z_value", "wilson_interval", "wilson_half_width",
            "samples_for_wilson_half_width", "statistic", "bootstrap_interval",
-           "paired_difference", "paired_differences", "STATISTICS", "LEVEL", "BOOTSTRAP_RESAMPLES"]
+           "paired_difference", "paired_statistics", "STATISTICS", "LEVEL",
+           "BOOTSTRAP_RESAMPLES"]
 
 #: Confidence level of every interval unless told otherwise.
 LEVEL = 0.95
@@ -130,34 +131,63 @@ def samples_for_wilson_half_width(half_width: float, p: float = 0.5,
     return hi if wilson_half_width(p, lo, level) > half_width else lo
 
 
+#: Probability of each percentile statistic.
+_QUANTILE = {"p50": 0.5, "p95": 0.95}
+
+
+def _check_name(name: str) -> str:
+    if name not in STATISTICS:
+        raise InputError(f"unknown statistic (known: {', '.join(STATISTICS)})",
+                         field="statistic", value=name)
+    return name
+
+
 def statistic(x: np.ndarray, name: str, axis: int = -1):
-    """The statistic ``name`` (:data:`STATISTICS`) of ``x`` along ``axis``."""
+    """The statistic ``name`` (:data:`STATISTICS`) of ``x`` along ``axis`` (numpy's
+    mean, and quantiles with linear interpolation)."""
+    _check_name(name)
     if name == "mean":
         return np.mean(x, axis=axis)
-    if name == "p50":
-        return np.quantile(x, 0.5, axis=axis)
-    if name == "p95":
-        return np.quantile(x, 0.95, axis=axis)
-    raise InputError(f"unknown statistic (known: {', '.join(STATISTICS)})",
-                     field="statistic", value=name)
+    return np.quantile(x, _QUANTILE[name], axis=axis)
 
 
-def _resampled(samples: list[np.ndarray], name: str, resamples: int, seed: int | None,
-               chunk_values: int = 4_000_000) -> list[np.ndarray]:
-    """``name`` of each of ``resamples`` bootstrap resamples, the same rows drawn for
-    every array of ``samples`` (chunked to about ``chunk_values`` values)."""
+def _sorted_statistics(s: np.ndarray, names) -> dict[str, np.ndarray]:
+    """Statistics of ``s``, sorted along its last axis (unless only the mean is asked
+    for): the mean, and quantiles interpolated linearly between order statistics
+    at position ``q (n - 1)`` (numpy's default method)."""
+    n = s.shape[-1]
+    out = {}
+    for name in names:
+        if name == "mean":
+            out[name] = np.mean(s, axis=-1)
+            continue
+        pos = _QUANTILE[name] * (n - 1)
+        lo = int(np.floor(pos))
+        hi = min(lo + 1, n - 1)
+        out[name] = s[..., lo] + (s[..., hi] - s[..., lo]) * (pos - lo)
+    return out
+
+
+def _resampled(samples: list[np.ndarray], names, resamples: int, seed: int | None,
+               chunk_values: int = 4_000_000) -> list[dict[str, np.ndarray]]:
+    """Each of ``names`` of each of ``resamples`` bootstrap resamples, the same rows
+    drawn for every array of ``samples`` (chunked to about ``chunk_values`` values)."""
     n = samples[0].size
     rng = np.random.default_rng(seed)
     per = max(1, chunk_values // max(n, 1))
-    out: list[list[np.ndarray]] = [[] for _ in samples]
+    out: list[dict[str, list]] = [{k: [] for k in names} for _ in samples]
     done = 0
     while done < resamples:
         b = min(per, resamples - done)
         idx = rng.integers(0, n, size=(b, n))
         for k, x in enumerate(samples):
-            out[k].append(statistic(x[idx], name, axis=1))
+            r = x[idx]
+            if any(n != "mean" for n in names):
+                r.sort(axis=1)  # one sort serves every percentile (the mean needs none)
+            for name, v in _sorted_statistics(r, names).items():
+                out[k][name].append(v)
         done += b
-    return [np.concatenate(o) for o in out]
+    return [{k: np.concatenate(v) for k, v in o.items()} for o in out]
 
 
 def _check_sample(x, field: str) -> np.ndarray:
@@ -184,12 +214,12 @@ def bootstrap_interval(x, name: str = "mean", *, level: float = LEVEL,
     """Percentile-bootstrap interval of the statistic ``name`` of the sample ``x``
     (Efron & Tibshirani 1993, Eq. 13.5), seeded."""
     x = _check_sample(x, "x")
-    statistic(x[:2], name)  # names the statistic before any work
+    _check_name(name)
     q = _tail(level)
-    b = _resampled([x], name, _check_resamples(resamples), seed)[0]
+    b = _resampled([x], [name], _check_resamples(resamples), seed)[0][name]
     lo, hi = np.quantile(b, [q, 1.0 - q])
-    return Interval(float(statistic(x, name)), float(lo), float(hi), float(level),
-                    "bootstrap")
+    value = _sorted_statistics(np.sort(x), [name])[name]
+    return Interval(float(value), float(lo), float(hi), float(level), "bootstrap")
 
 
 def paired_difference(a, b, name: str = "mean", *, relative: bool = False,
@@ -199,34 +229,42 @@ def paired_difference(a, b, name: str = "mean", *, relative: bool = False,
     the same random inputs (row ``i`` of ``a`` and of ``b`` share them), with a paired
     percentile-bootstrap interval: each resample draws the same rows of both. Identical
     samples give exactly 0 [0, 0]."""
-    d, r = paired_differences(a, b, name, relative=relative, level=level,
-                              resamples=resamples, seed=seed)
-    if relative and r is None:
+    r = paired_statistics(a, b, (name,), level=level, resamples=resamples, seed=seed)[name]
+    if relative and r["relative"] is None:
         raise InputError("a relative difference needs a statistic of b other than 0",
-                         field="b", value=d.value)
-    return r if relative else d
+                         field="b", value=r["b"].value)
+    return r["relative"] if relative else r["difference"]
 
 
-def paired_differences(a, b, name: str = "mean", *, relative: bool = True,
-                       level: float = LEVEL, resamples: int = BOOTSTRAP_RESAMPLES,
-                       seed: int | None = 0) -> tuple[Interval, Interval | None]:
-    """The difference and (``relative``, when ``stat(b) != 0``; else None) the relative
-    difference of :func:`paired_difference`, from one set of resamples."""
+def paired_statistics(a, b, names=STATISTICS, *, level: float = LEVEL,
+                      resamples: int = BOOTSTRAP_RESAMPLES, seed: int | None = 0
+                      ) -> dict[str, dict[str, Interval | None]]:
+    """Every statistic of ``names`` of two paired samples from ONE set of paired
+    resamples: name -> ``{"a", "b"}`` (each statistic with its percentile-bootstrap
+    interval), ``"difference"`` (``stat(a) - stat(b)``) and ``"relative"`` (divided by
+    ``stat(b)``; None when a resample's ``stat(b)`` is 0)."""
     a = _check_sample(a, "a")
     b = _check_sample(b, "b")
     if a.size != b.size:
         raise InputError(f"the paired samples differ in size ({a.size} and {b.size})",
                          field="b", value=b.size)
-    statistic(a[:2], name)
+    names = [_check_name(n) for n in names]
     q = _tail(level)
-    ra, rb = _resampled([a, b], name, _check_resamples(resamples), seed)
-    sa, sb = float(statistic(a, name)), float(statistic(b, name))
-    lo, hi = np.quantile(ra - rb, [q, 1.0 - q])
-    d = Interval(sa - sb, float(lo), float(hi), float(level), "bootstrap")
-    if not relative:
-        return d, None
-    if sb == 0 or np.any(rb == 0):
-        return d, None
-    rd = (ra - rb) / rb
-    lo, hi = np.quantile(rd, [q, 1.0 - q])
-    return d, Interval((sa - sb) / sb, float(lo), float(hi), float(level), "bootstrap")
+    ra, rb = _resampled([a, b], names, _check_resamples(resamples), seed)
+    sa = _sorted_statistics(np.sort(a), names)
+    sb = _sorted_statistics(np.sort(b), names)
+    lev = float(level)
+
+    def iv(value, boot):
+        lo, hi = np.quantile(boot, [q, 1.0 - q])
+        return Interval(float(value), float(lo), float(hi), lev, "bootstrap")
+
+    out = {}
+    for n in names:
+        va, vb = float(sa[n]), float(sb[n])
+        rel = None
+        if vb != 0 and not np.any(rb[n] == 0):
+            rel = iv((va - vb) / vb, (ra[n] - rb[n]) / rb[n])
+        out[n] = {"a": iv(va, ra[n]), "b": iv(vb, rb[n]),
+                  "difference": iv(va - vb, ra[n] - rb[n]), "relative": rel}
+    return out

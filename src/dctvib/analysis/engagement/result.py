@@ -183,7 +183,8 @@ class MonteCarloResult:
         difference with paired-bootstrap intervals, and for each event the difference
         of probabilities (paired bootstrap).
 
-        Columns: ``metric``, ``statistic``, ``with_harmonics``, ``without_harmonics``,
+        Columns: ``metric``, ``statistic``, ``with_harmonics``, ``without_harmonics``
+        (each with its own bootstrap interval ``with_low``, ``with_high``, ...),
         ``difference``, ``difference_low``, ``difference_high``, ``relative``,
         ``relative_low``, ``relative_high`` (fractions), ``detectable`` (False when the
         difference's interval includes zero: no detectable effect). Values in the
@@ -197,7 +198,7 @@ class MonteCarloResult:
             harmonics off).
         """
         from ...errors import InputError
-        from ..intervals import paired_difference, paired_differences, statistic
+        from ..intervals import paired_statistics
 
         if self.baseline_samples is None:
             raise InputError("the Monte Carlo has no run without harmonics (give "
@@ -211,15 +212,12 @@ class MonteCarloResult:
                 a_tab[m].to_numpy(float)
             b = np.abs(b_tab[m].to_numpy(float)) if m == "dog_contact_slip_rad_s" else \
                 b_tab[m].to_numpy(float)
-            for name in ("mean", "p50", "p95"):
-                d, r = paired_differences(a, b, name, **kw)
-                rows.append(_comparison_row(m, name, float(statistic(a, name)),
-                                            float(statistic(b, name)), d, r))
+            for name, r in paired_statistics(a, b, ("mean", "p50", "p95"), **kw).items():
+                rows.append(_comparison_row(m, name, r))
         for ev in EVENTS:
             a, b = a_tab[ev].to_numpy(float), b_tab[ev].to_numpy(float)
-            d = paired_difference(a, b, "mean", **kw)
-            rows.append(_comparison_row(f"{ev}_probability", "mean", float(a.mean()),
-                                        float(b.mean()), d, None))
+            r = paired_statistics(a, b, ("mean",), **kw)["mean"]
+            rows.append(_comparison_row(f"{ev}_probability", "mean", {**r, "relative": None}))
         return pd.DataFrame(rows)
 
     def plot(self, ax=None):
@@ -237,13 +235,17 @@ class MonteCarloResult:
         return plot_ecdf(self, ax, metrics)
 
 
-def _comparison_row(metric, name, a, b, d, r) -> dict:
+def _comparison_row(metric, name, r: dict) -> dict:
+    """One row of :meth:`MonteCarloResult.comparison` from a
+    :func:`~dctvib.analysis.intervals.paired_statistics` entry."""
     nan = float("nan")
-    return {"metric": metric, "statistic": name, "with_harmonics": a,
-            "without_harmonics": b, "difference": d.value, "difference_low": d.low,
-            "difference_high": d.high,
-            "relative": r.value if r else nan, "relative_low": r.low if r else nan,
-            "relative_high": r.high if r else nan, "detectable": not d.includes_zero}
+    a, b, d, rel = r["a"], r["b"], r["difference"], r["relative"]
+    return {"metric": metric, "statistic": name, "with_harmonics": a.value,
+            "with_low": a.low, "with_high": a.high, "without_harmonics": b.value,
+            "without_low": b.low, "without_high": b.high, "difference": d.value,
+            "difference_low": d.low, "difference_high": d.high,
+            "relative": rel.value if rel else nan, "relative_low": rel.low if rel else nan,
+            "relative_high": rel.high if rel else nan, "detectable": not d.includes_zero}
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,6 @@ from ...analysis.engagement.study import (
 )
 from ...analysis.intervals import (
     BOOTSTRAP_RESAMPLES,
-    bootstrap_interval,
     samples_for_wilson_half_width,
     wilson_half_width,
     wilson_interval,
@@ -114,7 +113,6 @@ def operating_point_study(params: str, runs: dict | None = None):
             for h, st, tab in ((True, mc.statistics, mc.samples),
                                (False, mc.baseline, mc.baseline_samples)):
                 rows.append({**common, "harmonics": h, **_stats_row(st),
-                             **_p95_intervals(tab),
                              "dog_contact_slip_max_rad_s": float(
                                  np.abs(tab["dog_contact_slip_rad_s"]).max()),
                              "negative_lock_ratio_samples": int(
@@ -122,16 +120,19 @@ def operating_point_study(params: str, runs: dict | None = None):
     return pd.DataFrame(rows), results
 
 
-def _p95_intervals(tab: pd.DataFrame) -> dict:
-    """95 % bootstrap intervals of the 95th percentiles of sync time (s) and friction
-    work (J) of one Monte Carlo's samples (seed :data:`SEED`)."""
-    out = {}
-    for col, name, unit in (("sync_time_s", "sync_time", "s"),
-                            ("friction_work_j", "friction_work", "j")):
-        iv = bootstrap_interval(tab[col].to_numpy(float), "p95",
-                                resamples=BOOTSTRAP_RESAMPLES, seed=SEED)
-        out[f"{name}_p95_low_{unit}"] = iv.low
-        out[f"{name}_p95_high_{unit}"] = iv.high
+def with_p95_intervals(tab: pd.DataFrame, eff: pd.DataFrame) -> pd.DataFrame:
+    """``tab`` (:func:`operating_point_study`) with the 95 % bootstrap interval of each
+    p95 of sync time (s) and friction work (J), from the paired effects
+    (:func:`harmonic_effects`: the same resamples)."""
+    out = tab.copy()
+    for metric, name, unit in (("sync_time_s", "sync_time", "s"),
+                               ("friction_work_j", "friction_work", "j")):
+        e = _effect(eff, "operating_point", metric)
+        for side, h in (("with", True), ("without", False)):
+            rows = out.harmonics == h
+            keys = list(zip(out.model[rows], out.engine[rows], strict=True))
+            out.loc[rows, f"{name}_p95_low_{unit}"] = [e[f"{side}_low"][k] for k in keys]
+            out.loc[rows, f"{name}_p95_high_{unit}"] = [e[f"{side}_high"][k] for k in keys]
     return out
 
 
@@ -422,6 +423,7 @@ def build(ctx: ReportContext) -> Section:
     ctx.cache["engagement_monte_carlo"] = results
     ctx.cache["engagement_gear_sweep"] = sweep
     eff = harmonic_effects(runs)
+    tab = with_p95_intervals(tab, eff)
     sec.tables.append(Table(
         "engagement_harmonics",
         f"Synchronizer engagement at gear {op['gear']} -> {int(op['gear']) + 1}, "
