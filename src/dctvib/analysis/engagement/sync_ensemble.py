@@ -476,11 +476,13 @@ def _main(argv=None) -> int:
     ap.add_argument("--engagements", type=int, default=ENGAGEMENTS)
     ap.add_argument("--out", default=None)
     a = ap.parse_args(argv)
+    def progress(k, n):
+        if k % 16 == 0 or k == n:
+            print(f"{k}/{n} members", flush=True)
+
     t0 = time.perf_counter()
     ens = sync_ensemble(a.synchronizer, a.params, base=a.base, engagements=a.engagements,
-                        use_shipped=False,
-                        progress=lambda k, n: print(f"{k}/{n} members", flush=True)
-                        if k % 16 == 0 or k == n else None)
+                        use_shipped=False, progress=progress)
     dt = time.perf_counter() - t0
     n_eng = len(ens.cases) * ens.info["engagements"]
     out = a.out or str(shipped_path(ens.info["synchronizer"]))
