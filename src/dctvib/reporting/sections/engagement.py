@@ -120,19 +120,21 @@ def operating_point_study(params: str, runs: dict | None = None):
     return pd.DataFrame(rows), results
 
 
-def with_p95_intervals(tab: pd.DataFrame, eff: pd.DataFrame) -> pd.DataFrame:
-    """``tab`` (:func:`operating_point_study`) with the 95 % bootstrap interval of each
+def with_p95_intervals(tab: pd.DataFrame, eff: pd.DataFrame, study: str = "operating_point",
+                       keys=("model", "engine")) -> pd.DataFrame:
+    """``tab`` (:func:`operating_point_study`, or the gear sweep's table with ``study``
+    ``gear_sweep`` and ``keys`` (model, gear)) with the 95 % bootstrap interval of each
     p95 of sync time (s) and friction work (J), from the paired effects
     (:func:`harmonic_effects`: the same resamples)."""
     out = tab.copy()
     for metric, name, unit in (("sync_time_s", "sync_time", "s"),
                                ("friction_work_j", "friction_work", "j")):
-        e = _effect(eff, "operating_point", metric)
+        e = _effect(eff, study, metric, keys=keys)
         for side, h in (("with", True), ("without", False)):
             rows = out.harmonics == h
-            keys = list(zip(out.model[rows], out.engine[rows], strict=True))
-            out.loc[rows, f"{name}_p95_low_{unit}"] = [e[f"{side}_low"][k] for k in keys]
-            out.loc[rows, f"{name}_p95_high_{unit}"] = [e[f"{side}_high"][k] for k in keys]
+            at = list(zip(*(out[k][rows] for k in keys), strict=True))
+            out.loc[rows, f"{name}_p95_low_{unit}"] = [e[f"{side}_low"][k] for k in at]
+            out.loc[rows, f"{name}_p95_high_{unit}"] = [e[f"{side}_high"][k] for k in at]
     return out
 
 
@@ -421,9 +423,11 @@ def build(ctx: ReportContext) -> Section:
         f"('{ctx.params}'). The synchronizer ensemble below samples every assumed value "
         "over its plausible range and gives each finding a verdict over it.")
     ctx.cache["engagement_monte_carlo"] = results
-    ctx.cache["engagement_gear_sweep"] = sweep
     eff = harmonic_effects(runs)
     tab = with_p95_intervals(tab, eff)
+    sweep = EngagementMap(with_p95_intervals(sweep.table, eff, "gear_sweep",
+                                             ("model", "gear")), sweep.info)
+    ctx.cache["engagement_gear_sweep"] = sweep
     sec.tables.append(Table(
         "engagement_harmonics",
         f"Synchronizer engagement at gear {op['gear']} -> {int(op['gear']) + 1}, "
@@ -476,7 +480,8 @@ def build(ctx: ReportContext) -> Section:
         f"work over {SAMPLES} engagements (single lay-shaft, inline four) with harmonics "
         "(solid) and on the same random inputs without (dashed), each side's 95th "
         "percentile dotted. Bottom: 95th percentiles over gears 1-5 (inline four), with "
-        "(solid) and without (dashed) harmonics.", _summary_figure(mc, sweep)))
+        "(solid) and without (dashed) harmonics, grey bands their 95 % bootstrap "
+        "intervals.", _summary_figure(mc, sweep)))
     if sob is not None and not sob.ST.isna().all():
         sec.figures.append(Figure(
             "engagement_sobol",
@@ -600,8 +605,12 @@ def _summary_figure(mc, sweep):
 
     fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
     mc.plot_ecdf(axes[0])
-    sweep.plot(axes[1, 0], "sync_time_p95_s")
+    for ax, col in ((axes[1, 0], "sync_time_p95_s"), (axes[1, 1], "friction_work_p95_j")):
+        sweep.plot(ax, col)
+        low, high = col.replace("_p95_", "_p95_low_"), col.replace("_p95_", "_p95_high_")
+        if low in sweep.table:  # the p95s' 95 % bootstrap intervals as bands
+            for (_, _), g in sweep.table.sort_values("gear").groupby(["model", "harmonics"]):
+                ax.fill_between(g.gear, g[low], g[high], color="0.5", alpha=0.2, lw=0)
     axes[1, 0].get_legend().remove()
-    sweep.plot(axes[1, 1], "friction_work_p95_j")
     fixed_margins(fig, left=0.85, right=2.30, bottom=0.65, top=0.40, wspace=0.70, hspace=0.70)
     return fig
