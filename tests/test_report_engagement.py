@@ -84,7 +84,9 @@ def study():
 
 
 def test_paired_effects_are_the_effects_put_in(study):
-    _, _, _, eff = study
+    _, _, sweep, eff = study
+    wide = E.with_p95_intervals(sweep, eff, "gear_sweep", ("model", "gear"))
+    assert (wide.sync_time_p95_low_s <= wide.sync_time_p95_high_s).all()
     e = eff[(eff.study == "operating_point") & (eff.statistic == "p95")]
     for (m, en), rel in EFFECT.items():
         for q in ("sync_time_s", "friction_work_j"):
@@ -164,7 +166,9 @@ def test_the_new_figures_margins_are_no_tighter_than_tight_layout(study):
 
     sweep = EngagementMap(pd.DataFrame([
         {"gear": g, "model": m, "harmonics": h, "sync_time_p95_s": 0.01 * g,
-         "friction_work_p95_j": 1.0 * g} for m in ("single", "dual")
+         "sync_time_p95_low_s": 0.009 * g, "sync_time_p95_high_s": 0.011 * g,
+         "friction_work_p95_j": 1.0 * g, "friction_work_p95_low_j": 0.9 * g,
+         "friction_work_p95_high_j": 1.1 * g} for m in ("single", "dual")
         for g in E.SWEEP_GEARS for h in (True, False)]),
         {"coords": ["gear", "model", "harmonics"]})
     tiny_sobol = pd.DataFrame([{"output": o, "parameter": p, "S1": 0.2, "S1_conf": 0.05,
@@ -172,6 +176,9 @@ def test_the_new_figures_margins_are_no_tighter_than_tight_layout(study):
                                for o in se.OUTPUTS for p in
                                ("cone_mu_dynamic", "ring_inertia",
                                 "target_open_input_inertia")])
-    for fig in (E._summary_figure(mc, sweep), E._sobol_figure(tiny_sobol)):
+    summary = E._summary_figure(mc, sweep)
+    # the p95 bands of the gear sweep: one per (model, harmonics) in each lower panel
+    assert [len(a.collections) for a in summary.axes[2:]] == [4, 4]
+    for fig in (summary, E._sobol_figure(tiny_sobol)):
         assert not _margins_no_tighter_than_tight_layout(fig)
     plt.close("all")
