@@ -218,6 +218,45 @@ def test_a_live_writers_temporary_and_lookalikes_are_left_alone(tmp_path, monkey
         proc.wait()
 
 
+def test_resume_leaves_a_live_writers_temporary_and_a_users_file_in_the_store(tmp_path,
+                                                                                monkeypatch):
+    """A resume cleans the store's temporaries as every write does (only stale ones): a
+    second process writing a chunk into the same store keeps its temporary (its rename
+    would fail), and a user's ``.sweep.json.swp`` (an editor's) stays."""
+    st = tmp_path / "st"
+    ref = design_sweep("single", SPACE, 24, store=st, **KW)
+    (st / "chunk-000001.parquet").unlink()
+    swap = st / ".sweep.json.swp"
+    swap.write_text("an editor's swap file")
+    proc, live = _writer(st / "chunk-000002.parquet")
+    try:
+        old = time.time() - 3600
+        for p in (swap, live):
+            os.utime(p, (old, old))
+        _as_next_process(monkeypatch)
+        res = design_sweep("single", SPACE, 24, store=st, resume=True, **KW)
+        assert_same_metrics(res.metrics, ref.metrics)
+        assert live.read_text() == "half a file" and proc.poll() is None
+        assert swap.read_text() == "an editor's swap file"
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+def test_a_file_system_without_locks_still_writes(tmp_path, monkeypatch):
+    """``flock`` refused (ENOLCK, EOPNOTSUPP: some network file systems) costs only the
+    lock, not the write: the file is written, the temporary renamed."""
+    import errno
+
+    def refuse(fd, op):
+        raise OSError(errno.ENOLCK, os.strerror(errno.ENOLCK))
+
+    monkeypatch.setattr(files.fcntl, "flock", refuse)
+    out = atomic_write(tmp_path / "x.csv", lambda t: Path(t).write_text("done"),
+                       field="--out")
+    assert out.read_text() == "done" and os.listdir(tmp_path) == ["x.csv"]
+
+
 def test_temporaries_fit_a_long_target_name(tmp_path):
     """A target name of 250 bytes is legal (255 here); its temporary's name is cut to
     fit (mkstemp's was 264 bytes: 'File name too long')."""

@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 import dctvib
+import dctvib.files
 from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
 from dctvib.errors import InputError
 from same_numbers import assert_same_csv, assert_same_metrics
@@ -53,7 +54,7 @@ def test_store_gives_the_same_result_and_resume_reads_it(tmp_path):
     assert {p.name: p.stat().st_mtime_ns for p in files} == stamp
 
 
-def test_corrupt_or_partial_chunks_are_recomputed_never_read(tmp_path):
+def test_corrupt_or_partial_chunks_are_recomputed_never_read(tmp_path, monkeypatch):
     st = tmp_path / "st"
     ref = design_sweep("single", SPACE, 300, store=st, **KW)
     good = (st / "chunk-000001.parquet").read_bytes()
@@ -70,7 +71,10 @@ def test_corrupt_or_partial_chunks_are_recomputed_never_read(tmp_path):
     pq.write_table(bad.replace_schema_metadata(t.schema.metadata),
                    st / "chunk-000002.parquet")
     os.replace(st / "chunk-000004.parquet", st / "chunk-000003.parquet")  # wrong index
-    (st / ".chunk-000005.parquet.tmp123.parquet").write_bytes(b"half")  # killed writer
+    killed = st / ".chunk-000005.parquet.dctvib-tmp-k9x0_abc.parquet"  # a killed writer's
+    killed.write_bytes(b"half")
+    os.utime(killed, (time.time() - 3600,) * 2)  # written before this process started
+    monkeypatch.setattr(dctvib.files, "_cleaned", set())  # as a fresh process
     calls = []
     res = design_sweep("single", SPACE, 300, store=st, resume=True,
                        progress=lambda d, t: calls.append(d), **KW)

@@ -19,8 +19,10 @@ deleted and its chunk recomputed, never used. A complete chunk of another sweep 
 in from a store of the same shape, say with another seed) is refused, naming the file and
 what differs: it is not this store's to delete, and its presence means stores were mixed
 up, which a silent recomputation would hide. Leftover temporary files of a killed writer
-are removed. A store of another sweep is refused, naming what differs; ``resume`` of a
-folder that holds no store is refused too (nothing to continue).
+are removed (the stale ones of :func:`dctvib.files.remove_stale_temporaries`: a live
+writer's, another process resuming the store, stays). A store of another sweep is
+refused, naming what differs; ``resume`` of a folder that holds no store is refused too
+(nothing to continue).
 
 Why Parquet: the unit of work is a chunk (a table of one row per design and one column
 per metric, written once, read whole), which is what a Parquet file is; pyarrow's
@@ -179,10 +181,12 @@ class ChunkStore:
         return stored
 
     def _remove_temporaries(self) -> None:
-        for p in self.path.iterdir():  # a killed writer's temporary files (never renamed)
-            if (p.name.startswith("." + _PREFIX) or p.name.startswith("." + MANIFEST)) \
-                    and p.is_file() and not p.is_symlink():
-                p.unlink(missing_ok=True)
+        """A killed writer's temporary files (never renamed): only the stale ones of
+        :func:`dctvib.files.remove_stale_temporaries`, never a live writer's (another
+        process resuming this store) nor a user's file (``.sweep.json.swp``)."""
+        from ...files import remove_stale_temporaries
+
+        remove_stale_temporaries(self.path)
 
     # -- chunks ------------------------------------------------------------------------
     def chunk_path(self, index: int) -> Path:
