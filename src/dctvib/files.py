@@ -124,6 +124,18 @@ def _remove_if_stale(path: str) -> bool:
         os.close(fd)
 
 
+def _lock(fd: int) -> None:
+    """Lock a temporary until its rename (a live writer's file is not stale). A file
+    system that refuses locks (ENOLCK, EOPNOTSUPP: some network ones) costs the lock,
+    not the write: there the cleaner's lock fails too, and it leaves every file alone."""
+    if fcntl is None:
+        return
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        pass
+
+
 def atomic_write(path: str | Path, write: Callable[[str], object],
                  field: str = "output") -> Path:
     """Call ``write(tmp_path)`` on a temporary file next to ``path``, then rename it.
@@ -170,8 +182,7 @@ def atomic_write(path: str | Path, write: Callable[[str], object],
         raise InputError(f"cannot write: {exc.strerror or exc}", field=field,
                          value=given) from None
     try:
-        if fcntl is not None:  # held until the rename: a live writer's file is not stale
-            fcntl.flock(fd, fcntl.LOCK_EX)
+        _lock(fd)
         write(tmp)
         umask = os.umask(0)
         os.umask(umask)
