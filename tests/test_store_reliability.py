@@ -383,3 +383,15 @@ def test_design_sweeps_are_unchanged_by_the_fingerprinted_chunks(tmp_path):
     assert_same_metrics(again.metrics, ref.metrics)
     for k in ref.samples:
         np.testing.assert_array_equal(again.samples[k], ref.samples[k])
+
+
+@pytest.mark.parametrize("name,head", [("x.CSV", b"K1,"), ("x.NC", b"CDF")])
+def test_out_suffix_in_capitals_writes_that_format(run_cli, tmp_path, monkeypatch, name,
+                                                   head):
+    """``--out`` is checked without regard to case (check_output_path): x.CSV is then a
+    CSV, not a NetCDF file under a .CSV name."""
+    monkeypatch.chdir(tmp_path)
+    r = run_cli("sweep", "--vary", "K1=500:50000", "--samples", "8", "--quiet",
+                "--out", name)
+    assert r.code == 0, r.err
+    assert Path(name).read_bytes().startswith(head)

@@ -4,6 +4,7 @@ rank-correlation sensitivities; optionally on a dask.distributed cluster."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import click
 
@@ -123,7 +124,7 @@ def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name,
     metric = metric or f"{'synchronizer' if dof == 'all' else dof}_acceleration_p2p_rad_s2"
     sens = result.sensitivity(metric)
     if out:
-        if out.endswith(".csv"):
+        if Path(out).suffix.lower() == ".csv":  # as check_output_path: x.CSV is a CSV
             atomic_write_bytes(out, result.to_dataframe().to_csv(index=False).encode(),
                                field="--out")
         else:
