@@ -162,6 +162,8 @@ def test_sigkill_at_chunk_boundaries_and_mid_chunk_then_resume(tmp_path):
             assert seen.setdefault(p.name, key) == key, f"{p.name} was rewritten"
     assert kills >= 2
     subprocess.run(_sweep_cmd(st, out) + ["--resume"], check=True, capture_output=True)
+    # the killed runs' temporaries (a kill mid-chunk-write leaves one) are gone
+    assert sorted(p.name for p in st.iterdir() if p.name.startswith(".")) == []
     for name, key in seen.items():  # completed chunks were read, not recomputed
         s = (st / name).stat()
         assert (s.st_ino, s.st_mtime_ns) == key
