@@ -107,14 +107,38 @@ def test_a_chunk_from_before_the_fingerprint_is_recomputed(tmp_path):
     ref = design_sweep("single", SPACE, 24, store=st, **KW)
     p = st / "chunk-000001.parquet"
     t = pq.read_table(p)
-    meta = {k: v for k, v in t.schema.metadata.items() if k != b"dctvib_sweep"}
+    meta = {k: v for k, v in t.schema.metadata.items() if k != b"dctvib_sweep_id"}
     pq.write_table(t.replace_schema_metadata(meta), p)
     calls = []
     res = design_sweep("single", SPACE, 24, store=st, resume=True,
                        progress=lambda d, n: calls.append(d), **KW)
     assert calls[0] == 2  # chunks 0 and 2 read, chunk 1 recomputed
     assert_same_metrics(res.metrics, ref.metrics)
-    assert b"dctvib_sweep" in pq.read_table(p).schema.metadata
+    assert b"dctvib_sweep_id" in pq.read_table(p).schema.metadata
+
+
+def test_a_chunk_carries_the_sweeps_id_not_its_whole_fingerprint(tmp_path):
+    """A fingerprint grows with the speeds (a slider-crank engine's harmonics at each):
+    83 kB at 200 speeds, which every chunk (21 kB of metrics here) carried twice (Parquet
+    keeps the Arrow schema, metadata included, besides): 8.6 times the file. A chunk
+    carries the sweep's SHA-256 and a summary instead, and a foreign one is still named."""
+    import pyarrow.parquet as pq
+
+    kw = dict(chunk_size=8, engine_name="si-inline4")
+    a, b = tmp_path / "A", tmp_path / "B"
+    for st, seed in ((a, 4), (b, 5)):
+        design_sweep("single", SPACE, 16, store=st, seed=seed,
+                     speed_range=np.linspace(50.0, 400.0, 200), **kw)
+    assert (a / "sweep.json").stat().st_size > 50_000
+    meta = pq.read_metadata(a / "chunk-000001.parquet").metadata
+    assert sum(len(k) + len(v) for k, v in meta.items()) < 8_000  # 162 kB before
+    assert len(meta[b"dctvib_sweep"]) < 2_000
+    (a / "chunk-000001.parquet").write_bytes((b / "chunk-000001.parquet").read_bytes())
+    with pytest.raises(InputError) as e:
+        design_sweep("single", SPACE, 16, store=a, resume=True, seed=4,
+                     speed_range=np.linspace(50.0, 400.0, 200), **kw)
+    assert e.value.value == str(a / "chunk-000001.parquet")
+    assert "another sweep (its seed is 5, this store's is 4)" in e.value.message
 
 
 # -- 3: gear ratios --------------------------------------------------------------------------

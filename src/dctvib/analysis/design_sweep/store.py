@@ -9,9 +9,12 @@ chunk's metrics are independent of the others. The store is a folder holding
   once;
 - ``chunk-000012.parquet``: the metrics of chunk 12, one column per metric, written to a
   temporary name, flushed to disk and renamed, so a file of that name is complete.
-  Its Parquet key-value metadata holds the chunk index, the sweep's fingerprint (the
-  JSON of ``sweep.json``) and a SHA-256 of the index, the fingerprint's SHA-256 and the
-  metric bytes: a chunk is bound to its sweep, not only to its place.
+  Its Parquet key-value metadata holds the chunk index, the sweep's id (the SHA-256 of
+  the fingerprint of ``sweep.json``), a SHA-256 of the index, that id and the metric
+  bytes (a chunk is bound to its sweep, not only to its place), and a summary of the
+  fingerprint to name what differs (a value longer than 400 characters of JSON, such as
+  the parameter values or per-speed engine harmonics, by a digest: a chunk does not
+  carry the whole fingerprint, which can be many times its metrics).
 
 On resume every chunk file is read back and its checksum verified; one that does not
 parse, has the wrong shape, index or checksum (a corrupt or partially written file) is
@@ -47,13 +50,26 @@ MANIFEST = "sweep.json"
 _PREFIX = "chunk-"
 
 
-def _canonical(fingerprint: dict) -> str:
-    """The fingerprint as compact JSON, keys sorted: what is hashed and stored."""
-    return json.dumps(fingerprint, sort_keys=True, separators=(",", ":"))
+def _canonical(value) -> str:
+    """A fingerprint (or one of its values) as compact JSON, keys sorted: what is hashed."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"))
 
 
-def _sweep_id(fingerprint_json: str) -> str:
-    return hashlib.sha256(fingerprint_json.encode()).hexdigest()
+def _sweep_id(fingerprint: dict) -> str:
+    """The SHA-256 of the fingerprint: what binds a chunk to its sweep."""
+    return hashlib.sha256(_canonical(fingerprint).encode()).hexdigest()
+
+
+def _summary(fingerprint: dict) -> dict:
+    """The fingerprint with every value longer than 400 characters of JSON replaced by
+    ``sha256:`` and 16 hex digits of its digest: what a chunk carries to name a
+    difference (short whatever the number of speeds or parameters)."""
+    out = {}
+    for key, value in fingerprint.items():
+        text = _canonical(value)
+        out[key] = value if len(text) <= 400 else \
+            "sha256:" + hashlib.sha256(text.encode()).hexdigest()[:16]
+    return out
 
 
 def _checksum(index: int, sweep_id: str, metrics: dict[str, np.ndarray]) -> str:
@@ -99,6 +115,7 @@ class ChunkStore:
     def __init__(self, path: Path, fingerprint: dict, n_chunks: int):
         self.path = Path(path)
         self.fingerprint = fingerprint
+        self.sweep_id = _sweep_id(fingerprint)
         self.n_chunks = int(n_chunks)
 
     # -- opening -----------------------------------------------------------------------
@@ -247,16 +264,15 @@ class ChunkStore:
             meta = table.schema.metadata or {}
             data = {name: table.column(name).to_numpy().astype(float, copy=True)
                     for name in table.column_names}
-            sweep = meta.get(b"dctvib_sweep", b"").decode()
+            sweep = meta.get(b"dctvib_sweep_id", b"").decode()
             claimed = int(meta.get(b"dctvib_chunk", b"-1"))
-            if meta.get(b"dctvib_sha256", b"").decode() != _checksum(
-                    claimed, _sweep_id(sweep), data):
+            if meta.get(b"dctvib_sha256", b"").decode() != _checksum(claimed, sweep, data):
                 return None
-            theirs = json.loads(sweep)
+            theirs = json.loads(meta.get(b"dctvib_sweep", b"null").decode())
         except Exception:  # noqa: BLE001 - any unreadable file is a corrupt chunk
             return None
-        if theirs != self.fingerprint:
-            differs = _first_difference(theirs, self.fingerprint, "this store's") \
+        if sweep != self.sweep_id:
+            differs = _first_difference(theirs, _summary(self.fingerprint), "this store's") \
                 if isinstance(theirs, dict) else None
             raise ForeignChunk(
                 "a chunk of another sweep" + (f" ({differs[1]})" if differs else "")
@@ -272,10 +288,10 @@ class ChunkStore:
         import pyarrow.parquet as pq
 
         cols = {k: np.ascontiguousarray(v, dtype=float) for k, v in metrics.items()}
-        sweep = _canonical(self.fingerprint)
         table = pa.table(cols).replace_schema_metadata({
-            "dctvib_chunk": str(index), "dctvib_sweep": sweep,
-            "dctvib_sha256": _checksum(index, _sweep_id(sweep), cols)})
+            "dctvib_chunk": str(index), "dctvib_sweep_id": self.sweep_id,
+            "dctvib_sweep": _canonical(_summary(self.fingerprint)),
+            "dctvib_sha256": _checksum(index, self.sweep_id, cols)})
 
         def put(tmp):
             with open(tmp, "wb") as f:
