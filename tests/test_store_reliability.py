@@ -281,6 +281,22 @@ def test_a_file_system_without_locks_still_writes(tmp_path, monkeypatch):
     assert out.read_text() == "done" and os.listdir(tmp_path) == ["x.csv"]
 
 
+def test_a_run_killed_while_writing_sweep_json_can_be_started_again(tmp_path, monkeypatch):
+    """Killed between mkdir and the rename of sweep.json, a first run leaves a folder
+    holding only its temporary: ``--resume`` is refused (no sweep.json) and a fresh start
+    must not be refused too ('not empty'), or the user is told to go round in circles."""
+    st = tmp_path / "st"
+    st.mkdir()
+    killed = st / ".sweep.json.dctvib-tmp-k9x0_abc.json"
+    killed.write_text('{"half": ')
+    os.utime(killed, (time.time() - 3600,) * 2)
+    _as_next_process(monkeypatch)
+    ref = design_sweep("single", SPACE, 16, **KW)
+    res = design_sweep("single", SPACE, 16, store=st, **KW)
+    assert_same_metrics(res.metrics, ref.metrics)
+    assert not killed.exists() and (st / "sweep.json").is_file()
+
+
 def test_temporaries_fit_a_long_target_name(tmp_path):
     """A target name of 250 bytes is legal (255 here); its temporary's name is cut to
     fit (mkstemp's was 264 bytes: 'File name too long')."""

@@ -167,6 +167,10 @@ class ChunkStore:
             raise InputError(f"no sweep store to resume ({what}): leave out --resume to "
                              "start the sweep", field="--store", value=str(path))
         else:
+            if path.exists():  # a run killed while writing sweep.json left its temporary
+                from ...files import remove_stale_temporaries
+
+                remove_stale_temporaries(path)
             if path.exists() and any(path.iterdir()):
                 raise InputError("exists, is not empty and holds no sweep store",
                                  field="--store", value=str(path))
