@@ -141,6 +141,20 @@ def test_a_chunk_carries_the_sweeps_id_not_its_whole_fingerprint(tmp_path):
     assert "another sweep (its seed is 5, this store's is 4)" in e.value.message
 
 
+def test_a_resume_with_equal_values_spelled_otherwise_reads_its_chunks(tmp_path):
+    """The store is one sweep's whatever the spelling of equal values (500 or 500.0, in
+    a script that resumes another's): the chunks are read, as the manifest is accepted."""
+    ints = DesignSpace((Dimension("K1", 500, 50000), Dimension("C1", 1, 10)))
+    floats = DesignSpace((Dimension("K1", 500.0, 50000.0), Dimension("C1", 1.0, 10.0)))
+    st = tmp_path / "st"
+    ref = design_sweep("single", ints, 24, store=st, **KW)
+    calls = []
+    res = design_sweep("single", floats, 24, store=st, resume=True,
+                       progress=lambda d, n: calls.append(d), **KW)
+    assert calls == [3]  # all three chunks read, none recomputed
+    assert_same_metrics(res.metrics, ref.metrics)
+
+
 # -- 3: gear ratios --------------------------------------------------------------------------
 
 @pytest.mark.parametrize("symbol,low,high", [("i1", -1.0, 1.0), ("i1", -3.9, -0.69),

@@ -161,6 +161,9 @@ class ChunkStore:
             if differs is not None:
                 raise InputError(f"the store holds another sweep: {differs[1]}",
                                  field="--resume", value=differs[0])
+            # equal, but perhaps spelled otherwise (500 and 500.0): the store's own
+            # fingerprint is the identity its chunks were written with
+            fingerprint = stored
         elif resume:
             what = "the folder holds no sweep.json" if path.is_dir() else \
                 "no such folder"
