@@ -153,6 +153,13 @@ def test_a_resume_with_equal_values_spelled_otherwise_reads_its_chunks(tmp_path)
                        progress=lambda d, n: calls.append(d), **KW)
     assert calls == [3]  # all three chunks read, none recomputed
     assert_same_metrics(res.metrics, ref.metrics)
+    other = tmp_path / "other"  # the same sweep, spelled with floats from the start
+    design_sweep("single", floats, 24, store=other, **KW)
+    (st / "chunk-000001.parquet").write_bytes((other / "chunk-000001.parquet").read_bytes())
+    calls.clear()
+    design_sweep("single", ints, 24, store=st, resume=True,
+                 progress=lambda d, n: calls.append(d), **KW)
+    assert calls == [3]  # a chunk of the same sweep is not foreign
 
 
 # -- 3: gear ratios --------------------------------------------------------------------------

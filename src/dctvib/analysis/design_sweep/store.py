@@ -55,9 +55,21 @@ def _canonical(value) -> str:
     return json.dumps(value, sort_keys=True, separators=(",", ":"))
 
 
+def _plain(value):
+    """``value`` with every integral float as an int (500.0 as 500, -0.0 as 0): equal
+    fingerprints (``==``, as the manifest is compared) give equal JSON, and so one id."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
+
+
 def _sweep_id(fingerprint: dict) -> str:
     """The SHA-256 of the fingerprint: what binds a chunk to its sweep."""
-    return hashlib.sha256(_canonical(fingerprint).encode()).hexdigest()
+    return hashlib.sha256(_canonical(_plain(fingerprint)).encode()).hexdigest()
 
 
 def _summary(fingerprint: dict) -> dict:
@@ -66,7 +78,7 @@ def _summary(fingerprint: dict) -> dict:
     difference (short whatever the number of speeds or parameters)."""
     out = {}
     for key, value in fingerprint.items():
-        text = _canonical(value)
+        text = _canonical(_plain(value))
         out[key] = value if len(text) <= 400 else \
             "sha256:" + hashlib.sha256(text.encode()).hexdigest()[:16]
     return out
