@@ -5,8 +5,8 @@ chunk's metrics are independent of the others. The store is a folder holding
 
 - ``sweep.json``: the sweep's fingerprint (model, parameter set and its content hash,
   gear, engine and its harmonics, operating point, DOF, speed range, design space,
-  sampling, seed, number of designs, chunk size, fixed values, dctvib version), written
-  once;
+  sampling, seed, number of designs, chunk size, fixed values, dctvib version and a
+  SHA-256 of the code computing the metrics), written once;
 - ``chunk-000012.parquet``: the metrics of chunk 12, one column per metric, written to a
   temporary name, flushed to disk and renamed, so a file of that name is complete.
   Its Parquet key-value metadata holds the chunk index, the sweep's id (the SHA-256 of
