@@ -432,8 +432,10 @@ def test_a_failed_write_names_the_option_and_keeps_the_old_file(run_cli, tmp_pat
     assert r.err_lines[0] == (f"dctvib: error: --out = '{out}': cannot write: No space left "
                               "on device")
     assert out.read_text() == "previous run" and os.listdir(tmp_path) == ["x.csv"]
-    with pytest.raises(OSError):  # still an OSError for the Python caller
+    with pytest.raises(OSError) as e:  # still an OSError for the Python caller
         atomic_write(out, lambda t: Path(t).write_bytes(b"0123456789abc"), field="--out")
+    assert (e.value.errno, e.value.strerror, e.value.filename) == (
+        28, "No space left on device", str(out))  # as the OSError it replaces
 
 
 def test_design_sweeps_are_unchanged_by_the_fingerprinted_chunks(tmp_path):

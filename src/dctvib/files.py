@@ -191,8 +191,10 @@ def atomic_write(path: str | Path, write: Callable[[str], object],
     except OSError as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
-        raise OutputError(f"cannot write: {exc.strerror or exc}", field=field,
-                          value=given) from exc
+        err = OutputError(f"cannot write: {exc.strerror or exc}", field=field, value=given)
+        # as the OSError it replaces for a Python caller: errno, strerror, the user's path
+        err.errno, err.strerror, err.filename = exc.errno, exc.strerror, given
+        raise err from exc
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
