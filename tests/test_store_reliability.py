@@ -107,14 +107,59 @@ def test_a_chunk_from_before_the_fingerprint_is_recomputed(tmp_path):
     ref = design_sweep("single", SPACE, 24, store=st, **KW)
     p = st / "chunk-000001.parquet"
     t = pq.read_table(p)
-    meta = {k: v for k, v in t.schema.metadata.items() if k != b"dctvib_sweep"}
+    meta = {k: v for k, v in t.schema.metadata.items() if k != b"dctvib_sweep_id"}
     pq.write_table(t.replace_schema_metadata(meta), p)
     calls = []
     res = design_sweep("single", SPACE, 24, store=st, resume=True,
                        progress=lambda d, n: calls.append(d), **KW)
     assert calls[0] == 2  # chunks 0 and 2 read, chunk 1 recomputed
     assert_same_metrics(res.metrics, ref.metrics)
-    assert b"dctvib_sweep" in pq.read_table(p).schema.metadata
+    assert b"dctvib_sweep_id" in pq.read_table(p).schema.metadata
+
+
+def test_a_chunk_carries_the_sweeps_id_not_its_whole_fingerprint(tmp_path):
+    """A fingerprint grows with the speeds (a slider-crank engine's harmonics at each):
+    83 kB at 200 speeds, which every chunk (21 kB of metrics here) carried twice (Parquet
+    keeps the Arrow schema, metadata included, besides): 8.6 times the file. A chunk
+    carries the sweep's SHA-256 and a summary instead, and a foreign one is still named."""
+    import pyarrow.parquet as pq
+
+    kw = dict(chunk_size=8, engine_name="si-inline4")
+    a, b = tmp_path / "A", tmp_path / "B"
+    for st, seed in ((a, 4), (b, 5)):
+        design_sweep("single", SPACE, 16, store=st, seed=seed,
+                     speed_range=np.linspace(50.0, 400.0, 200), **kw)
+    assert (a / "sweep.json").stat().st_size > 50_000
+    meta = pq.read_metadata(a / "chunk-000001.parquet").metadata
+    assert sum(len(k) + len(v) for k, v in meta.items()) < 8_000  # 162 kB before
+    assert len(meta[b"dctvib_sweep"]) < 2_000
+    (a / "chunk-000001.parquet").write_bytes((b / "chunk-000001.parquet").read_bytes())
+    with pytest.raises(InputError) as e:
+        design_sweep("single", SPACE, 16, store=a, resume=True, seed=4,
+                     speed_range=np.linspace(50.0, 400.0, 200), **kw)
+    assert e.value.value == str(a / "chunk-000001.parquet")
+    assert "another sweep (its seed is 5, this store's is 4)" in e.value.message
+
+
+def test_a_resume_with_equal_values_spelled_otherwise_reads_its_chunks(tmp_path):
+    """The store is one sweep's whatever the spelling of equal values (500 or 500.0, in
+    a script that resumes another's): the chunks are read, as the manifest is accepted."""
+    ints = DesignSpace((Dimension("K1", 500, 50000), Dimension("C1", 1, 10)))
+    floats = DesignSpace((Dimension("K1", 500.0, 50000.0), Dimension("C1", 1.0, 10.0)))
+    st = tmp_path / "st"
+    ref = design_sweep("single", ints, 24, store=st, **KW)
+    calls = []
+    res = design_sweep("single", floats, 24, store=st, resume=True,
+                       progress=lambda d, n: calls.append(d), **KW)
+    assert calls == [3]  # all three chunks read, none recomputed
+    assert_same_metrics(res.metrics, ref.metrics)
+    other = tmp_path / "other"  # the same sweep, spelled with floats from the start
+    design_sweep("single", floats, 24, store=other, **KW)
+    (st / "chunk-000001.parquet").write_bytes((other / "chunk-000001.parquet").read_bytes())
+    calls.clear()
+    design_sweep("single", ints, 24, store=st, resume=True,
+                 progress=lambda d, n: calls.append(d), **KW)
+    assert calls == [3]  # a chunk of the same sweep is not foreign
 
 
 # -- 3: gear ratios --------------------------------------------------------------------------
@@ -216,6 +261,61 @@ def test_a_live_writers_temporary_and_lookalikes_are_left_alone(tmp_path, monkey
     finally:
         proc.kill()
         proc.wait()
+
+
+def test_resume_leaves_a_live_writers_temporary_and_a_users_file_in_the_store(tmp_path,
+                                                                                monkeypatch):
+    """A resume cleans the store's temporaries as every write does (only stale ones): a
+    second process writing a chunk into the same store keeps its temporary (its rename
+    would fail), and a user's ``.sweep.json.swp`` (an editor's) stays."""
+    st = tmp_path / "st"
+    ref = design_sweep("single", SPACE, 24, store=st, **KW)
+    (st / "chunk-000001.parquet").unlink()
+    swap = st / ".sweep.json.swp"
+    swap.write_text("an editor's swap file")
+    proc, live = _writer(st / "chunk-000002.parquet")
+    try:
+        old = time.time() - 3600
+        for p in (swap, live):
+            os.utime(p, (old, old))
+        _as_next_process(monkeypatch)
+        res = design_sweep("single", SPACE, 24, store=st, resume=True, **KW)
+        assert_same_metrics(res.metrics, ref.metrics)
+        assert live.read_text() == "half a file" and proc.poll() is None
+        assert swap.read_text() == "an editor's swap file"
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+def test_a_file_system_without_locks_still_writes(tmp_path, monkeypatch):
+    """``flock`` refused (ENOLCK, EOPNOTSUPP: some network file systems) costs only the
+    lock, not the write: the file is written, the temporary renamed."""
+    import errno
+
+    def refuse(fd, op):
+        raise OSError(errno.ENOLCK, os.strerror(errno.ENOLCK))
+
+    monkeypatch.setattr(files.fcntl, "flock", refuse)
+    out = atomic_write(tmp_path / "x.csv", lambda t: Path(t).write_text("done"),
+                       field="--out")
+    assert out.read_text() == "done" and os.listdir(tmp_path) == ["x.csv"]
+
+
+def test_a_run_killed_while_writing_sweep_json_can_be_started_again(tmp_path, monkeypatch):
+    """Killed between mkdir and the rename of sweep.json, a first run leaves a folder
+    holding only its temporary: ``--resume`` is refused (no sweep.json) and a fresh start
+    must not be refused too ('not empty'), or the user is told to go round in circles."""
+    st = tmp_path / "st"
+    st.mkdir()
+    killed = st / ".sweep.json.dctvib-tmp-k9x0_abc.json"
+    killed.write_text('{"half": ')
+    os.utime(killed, (time.time() - 3600,) * 2)
+    _as_next_process(monkeypatch)
+    ref = design_sweep("single", SPACE, 16, **KW)
+    res = design_sweep("single", SPACE, 16, store=st, **KW)
+    assert_same_metrics(res.metrics, ref.metrics)
+    assert not killed.exists() and (st / "sweep.json").is_file()
 
 
 def test_temporaries_fit_a_long_target_name(tmp_path):
@@ -332,8 +432,10 @@ def test_a_failed_write_names_the_option_and_keeps_the_old_file(run_cli, tmp_pat
     assert r.err_lines[0] == (f"dctvib: error: --out = '{out}': cannot write: No space left "
                               "on device")
     assert out.read_text() == "previous run" and os.listdir(tmp_path) == ["x.csv"]
-    with pytest.raises(OSError):  # still an OSError for the Python caller
+    with pytest.raises(OSError) as e:  # still an OSError for the Python caller
         atomic_write(out, lambda t: Path(t).write_bytes(b"0123456789abc"), field="--out")
+    assert (e.value.errno, e.value.strerror, e.value.filename) == (
+        28, "No space left on device", str(out))  # as the OSError it replaces
 
 
 def test_design_sweeps_are_unchanged_by_the_fingerprinted_chunks(tmp_path):
@@ -344,3 +446,15 @@ def test_design_sweeps_are_unchanged_by_the_fingerprinted_chunks(tmp_path):
     assert_same_metrics(again.metrics, ref.metrics)
     for k in ref.samples:
         np.testing.assert_array_equal(again.samples[k], ref.samples[k])
+
+
+@pytest.mark.parametrize("name,head", [("x.CSV", b"K1,"), ("x.NC", b"CDF")])
+def test_out_suffix_in_capitals_writes_that_format(run_cli, tmp_path, monkeypatch, name,
+                                                   head):
+    """``--out`` is checked without regard to case (check_output_path): x.CSV is then a
+    CSV, not a NetCDF file under a .CSV name."""
+    monkeypatch.chdir(tmp_path)
+    r = run_cli("sweep", "--vary", "K1=500:50000", "--samples", "8", "--quiet",
+                "--out", name)
+    assert r.code == 0, r.err
+    assert Path(name).read_bytes().startswith(head)

@@ -5,13 +5,16 @@ chunk's metrics are independent of the others. The store is a folder holding
 
 - ``sweep.json``: the sweep's fingerprint (model, parameter set and its content hash,
   gear, engine and its harmonics, operating point, DOF, speed range, design space,
-  sampling, seed, number of designs, chunk size, fixed values, dctvib version), written
-  once;
+  sampling, seed, number of designs, chunk size, fixed values, dctvib version and a
+  SHA-256 of the code computing the metrics), written once;
 - ``chunk-000012.parquet``: the metrics of chunk 12, one column per metric, written to a
   temporary name, flushed to disk and renamed, so a file of that name is complete.
-  Its Parquet key-value metadata holds the chunk index, the sweep's fingerprint (the
-  JSON of ``sweep.json``) and a SHA-256 of the index, the fingerprint's SHA-256 and the
-  metric bytes: a chunk is bound to its sweep, not only to its place.
+  Its Parquet key-value metadata holds the chunk index, the sweep's id (the SHA-256 of
+  the fingerprint of ``sweep.json``), a SHA-256 of the index, that id and the metric
+  bytes (a chunk is bound to its sweep, not only to its place), and a summary of the
+  fingerprint to name what differs (a value longer than 400 characters of JSON, such as
+  the parameter values or per-speed engine harmonics, by a digest: a chunk does not
+  carry the whole fingerprint, which can be many times its metrics).
 
 On resume every chunk file is read back and its checksum verified; one that does not
 parse, has the wrong shape, index or checksum (a corrupt or partially written file) is
@@ -19,8 +22,10 @@ deleted and its chunk recomputed, never used. A complete chunk of another sweep 
 in from a store of the same shape, say with another seed) is refused, naming the file and
 what differs: it is not this store's to delete, and its presence means stores were mixed
 up, which a silent recomputation would hide. Leftover temporary files of a killed writer
-are removed. A store of another sweep is refused, naming what differs; ``resume`` of a
-folder that holds no store is refused too (nothing to continue).
+are removed (the stale ones of :func:`dctvib.files.remove_stale_temporaries`: a live
+writer's, another process resuming the store, stays). A store of another sweep is
+refused, naming what differs; ``resume`` of a folder that holds no store is refused too
+(nothing to continue).
 
 Why Parquet: the unit of work is a chunk (a table of one row per design and one column
 per metric, written once, read whole), which is what a Parquet file is; pyarrow's
@@ -45,13 +50,38 @@ MANIFEST = "sweep.json"
 _PREFIX = "chunk-"
 
 
-def _canonical(fingerprint: dict) -> str:
-    """The fingerprint as compact JSON, keys sorted: what is hashed and stored."""
-    return json.dumps(fingerprint, sort_keys=True, separators=(",", ":"))
+def _canonical(value) -> str:
+    """A fingerprint (or one of its values) as compact JSON, keys sorted: what is hashed."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"))
 
 
-def _sweep_id(fingerprint_json: str) -> str:
-    return hashlib.sha256(fingerprint_json.encode()).hexdigest()
+def _plain(value):
+    """``value`` with every integral float as an int (500.0 as 500, -0.0 as 0): equal
+    fingerprints (``==``, as the manifest is compared) give equal JSON, and so one id."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
+
+
+def _sweep_id(fingerprint: dict) -> str:
+    """The SHA-256 of the fingerprint: what binds a chunk to its sweep."""
+    return hashlib.sha256(_canonical(_plain(fingerprint)).encode()).hexdigest()
+
+
+def _summary(fingerprint: dict) -> dict:
+    """The fingerprint with every value longer than 400 characters of JSON replaced by
+    ``sha256:`` and 16 hex digits of its digest: what a chunk carries to name a
+    difference (short whatever the number of speeds or parameters)."""
+    out = {}
+    for key, value in fingerprint.items():
+        text = _canonical(_plain(value))
+        out[key] = value if len(text) <= 400 else \
+            "sha256:" + hashlib.sha256(text.encode()).hexdigest()[:16]
+    return out
 
 
 def _checksum(index: int, sweep_id: str, metrics: dict[str, np.ndarray]) -> str:
@@ -97,6 +127,7 @@ class ChunkStore:
     def __init__(self, path: Path, fingerprint: dict, n_chunks: int):
         self.path = Path(path)
         self.fingerprint = fingerprint
+        self.sweep_id = _sweep_id(fingerprint)
         self.n_chunks = int(n_chunks)
 
     # -- opening -----------------------------------------------------------------------
@@ -142,12 +173,19 @@ class ChunkStore:
             if differs is not None:
                 raise InputError(f"the store holds another sweep: {differs[1]}",
                                  field="--resume", value=differs[0])
+            # equal, but perhaps spelled otherwise (500 and 500.0): the store's own
+            # fingerprint is the identity its chunks were written with
+            fingerprint = stored
         elif resume:
             what = "the folder holds no sweep.json" if path.is_dir() else \
                 "no such folder"
             raise InputError(f"no sweep store to resume ({what}): leave out --resume to "
                              "start the sweep", field="--store", value=str(path))
         else:
+            if path.exists():  # a run killed while writing sweep.json left its temporary
+                from ...files import remove_stale_temporaries
+
+                remove_stale_temporaries(path)
             if path.exists() and any(path.iterdir()):
                 raise InputError("exists, is not empty and holds no sweep store",
                                  field="--store", value=str(path))
@@ -179,10 +217,12 @@ class ChunkStore:
         return stored
 
     def _remove_temporaries(self) -> None:
-        for p in self.path.iterdir():  # a killed writer's temporary files (never renamed)
-            if (p.name.startswith("." + _PREFIX) or p.name.startswith("." + MANIFEST)) \
-                    and p.is_file() and not p.is_symlink():
-                p.unlink(missing_ok=True)
+        """A killed writer's temporary files (never renamed): only the stale ones of
+        :func:`dctvib.files.remove_stale_temporaries`, never a live writer's (another
+        process resuming this store) nor a user's file (``.sweep.json.swp``)."""
+        from ...files import remove_stale_temporaries
+
+        remove_stale_temporaries(self.path)
 
     # -- chunks ------------------------------------------------------------------------
     def chunk_path(self, index: int) -> Path:
@@ -243,16 +283,15 @@ class ChunkStore:
             meta = table.schema.metadata or {}
             data = {name: table.column(name).to_numpy().astype(float, copy=True)
                     for name in table.column_names}
-            sweep = meta.get(b"dctvib_sweep", b"").decode()
+            sweep = meta.get(b"dctvib_sweep_id", b"").decode()
             claimed = int(meta.get(b"dctvib_chunk", b"-1"))
-            if meta.get(b"dctvib_sha256", b"").decode() != _checksum(
-                    claimed, _sweep_id(sweep), data):
+            if meta.get(b"dctvib_sha256", b"").decode() != _checksum(claimed, sweep, data):
                 return None
-            theirs = json.loads(sweep)
+            theirs = json.loads(meta.get(b"dctvib_sweep", b"null").decode())
         except Exception:  # noqa: BLE001 - any unreadable file is a corrupt chunk
             return None
-        if theirs != self.fingerprint:
-            differs = _first_difference(theirs, self.fingerprint, "this store's") \
+        if sweep != self.sweep_id:
+            differs = _first_difference(theirs, _summary(self.fingerprint), "this store's") \
                 if isinstance(theirs, dict) else None
             raise ForeignChunk(
                 "a chunk of another sweep" + (f" ({differs[1]})" if differs else "")
@@ -268,10 +307,10 @@ class ChunkStore:
         import pyarrow.parquet as pq
 
         cols = {k: np.ascontiguousarray(v, dtype=float) for k, v in metrics.items()}
-        sweep = _canonical(self.fingerprint)
         table = pa.table(cols).replace_schema_metadata({
-            "dctvib_chunk": str(index), "dctvib_sweep": sweep,
-            "dctvib_sha256": _checksum(index, _sweep_id(sweep), cols)})
+            "dctvib_chunk": str(index), "dctvib_sweep_id": self.sweep_id,
+            "dctvib_sweep": _canonical(_summary(self.fingerprint)),
+            "dctvib_sha256": _checksum(index, self.sweep_id, cols)})
 
         def put(tmp):
             with open(tmp, "wb") as f:
