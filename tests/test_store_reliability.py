@@ -458,3 +458,20 @@ def test_out_suffix_in_capitals_writes_that_format(run_cli, tmp_path, monkeypatc
                 "--out", name)
     assert r.code == 0, r.err
     assert Path(name).read_bytes().startswith(head)
+
+
+def test_a_store_of_an_earlier_dctvib_says_so(tmp_path):
+    """A store whose fingerprint has no ``code`` key (made before chunks carried the code
+    fingerprint) is refused as an earlier version's, not as "its code is null"."""
+    import json
+
+    st = tmp_path / "st"
+    design_sweep("single", SPACE, 16, store=st, **KW)
+    manifest = json.loads((st / "sweep.json").read_text())
+    manifest.pop("code")
+    (st / "sweep.json").write_text(json.dumps(manifest))
+    before = _snapshot(st)
+    with pytest.raises(InputError) as e:
+        design_sweep("single", SPACE, 16, store=st, resume=True, **KW)
+    assert e.value.field == "--store" and "made by an earlier dctvib" in e.value.message
+    assert _snapshot(st) == before

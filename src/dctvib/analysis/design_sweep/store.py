@@ -170,6 +170,10 @@ class ChunkStore:
                                  value=str(path))
             stored = cls._read_manifest(path)
             differs = _first_difference(stored, fingerprint)
+            if differs is not None and "code" not in stored:
+                raise InputError("the store was made by an earlier dctvib, whose stores "
+                                 "carry no code fingerprint: start the sweep in a new "
+                                 "folder", field="--store", value=str(path))
             if differs is not None:
                 raise InputError(f"the store holds another sweep: {differs[1]}",
                                  field="--resume", value=differs[0])
