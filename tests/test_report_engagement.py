@@ -45,14 +45,14 @@ def _mc(rel: float, n: int, seed: int) -> MonteCarloResult:
     return MonteCarloResult(on, statistics(on), {}, 0, statistics(base), base)
 
 
-def _runs():
+def _runs(effect=EFFECT, sign=1.0):
     runs = {}
-    for (m, e), rel in EFFECT.items():
-        runs[StudyCase("operating_point", m, e, 4, 400)] = (None, _mc(rel, 400, 1))
+    for (m, e), rel in effect.items():
+        runs[StudyCase("operating_point", m, e, 4, 400)] = (None, _mc(sign * rel, 400, 1))
     for m, scale in (("single", 1.0), ("dual", 0.5)):
         for g in E.SWEEP_GEARS:
             runs[StudyCase("gear_sweep", m, "inline4", g, 100)] = (
-                None, _mc(0.1 * g * scale, 100, g))
+                None, _mc(sign * 0.1 * g * scale, 100, g))
     return runs
 
 
@@ -182,3 +182,17 @@ def test_the_new_figures_margins_are_no_tighter_than_tight_layout(study):
     for fig in (summary, E._sobol_figure(tiny_sobol)):
         assert not _margins_no_tighter_than_tight_layout(fig)
     plt.close("all")
+
+
+def test_effects_that_lower_the_statistics_are_sized_by_their_magnitude():
+    # every effect negative (harmonics shorten and lighten the engagement): the dual's
+    # -20 % is a smaller effect than the single's -30 %, and the inline four (largest
+    # vibration) has the largest effect, -30 %
+    effect = {**EFFECT, ("single", "v8"): 0.02, ("dual", "v8"): 0.01}
+    runs = _runs(effect, sign=-1.0)
+    tab, sweep = _tables(runs)
+    _, _, dual, paper = E._findings(tab, sweep, E.harmonic_effects(runs))
+    assert dual.holds is True
+    assert "Dual smaller in sync time 3/3 engines, 5/5 gears" in dual.evidence
+    assert paper.holds is True
+    assert "inline4 > inline6 > v8" in paper.evidence

@@ -142,3 +142,17 @@ def test_the_shipped_ensemble_of_the_default_set_is_current():
     ens = se.sync_ensemble(None, use_shipped=True, compute=False)
     assert ens.info["source"] == "shipped"
     assert int(ens.cases.failed.sum()) == 0
+
+
+def test_an_effect_is_sized_by_its_magnitude_when_the_harmonics_lower_a_statistic():
+    # every effect negative: the dual's -0.2 is a SMALLER effect than the single's -0.3,
+    # and the largest-vibration engine (inline4) has the largest effect, -0.3
+    holds, metric = se.evaluate_findings(_tabs((-0.3, -0.01, -0.1), (-0.2, -0.005, -0.05)),
+                                         VIB)
+    assert holds["dual_smaller_effect"][0]
+    assert metric["dual_smaller_effect"][0] == pytest.approx(-0.005)
+    assert holds["largest_vibration_engine_most"][0]
+    assert metric["largest_vibration_engine_most"][0] == pytest.approx(0.15)
+    # a small negative effect is not a larger one than a big positive one
+    holds, _ = se.evaluate_findings(_tabs((0.3, 0.01, 0.1), (-0.4, 0.005, 0.05)), VIB)
+    assert not holds["dual_smaller_effect"][0]

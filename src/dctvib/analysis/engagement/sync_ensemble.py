@@ -85,15 +85,15 @@ FINDINGS = {
         "or transmission.",
         "largest premature-unblock or clash probability with harmonics"),
     "dual_smaller_effect": (
-        "The harmonics' effect on synchronization time and friction work (relative p95 "
-        "difference) is smaller in the dual than in the single lay-shaft for every engine "
-        "(gear 4 only: the gear sweep is not evaluated per member).",
-        "largest dual minus single relative p95 difference"),
+        "The harmonics' effect on synchronization time and friction work (magnitude of the "
+        "relative p95 difference) is smaller in the dual than in the single lay-shaft for "
+        "every engine (gear 4 only: the gear sweep is not evaluated per member).",
+        "largest dual minus single |relative p95 difference|"),
     "largest_vibration_engine_most": (
         "Paper: the engine giving element 4 the largest vibration changes the engagement "
-        "most (largest relative p95 difference of sync time and friction work), in both "
+        "most (largest |relative p95 difference| of sync time and friction work), in both "
         "transmissions.",
-        "smallest margin of the largest-vibration engine's effect over the others'"),
+        "smallest margin of the largest-vibration engine's |effect| over the others'"),
 }
 
 
@@ -296,16 +296,17 @@ def evaluate_findings(tabs: dict, vibration: dict) -> tuple[dict, dict]:
                     for p in ("premature_unblock_probability", "clash_probability")], axis=0)
     holds["no_unblock_no_clash"] = worst == 0
     metric["no_unblock_no_clash"] = worst
-    gap = np.max([rel["dual", e, q] - rel["single", e, q] for e in ENGINES for q in qs],
-                 axis=0)
+    # an effect's size is its magnitude: harmonics may lower a statistic as well as raise it
+    gap = np.max([np.abs(rel["dual", e, q]) - np.abs(rel["single", e, q]) for e in ENGINES
+                  for q in qs], axis=0)
     holds["dual_smaller_effect"] = gap < 0
     metric["dual_smaller_effect"] = gap
     margins = []
     for m in MODELS:
         top = max(ENGINES, key=lambda e: vib[m, e])
         for q in qs:
-            others = np.max([rel[m, e, q] for e in ENGINES if e != top], axis=0)
-            margins.append(rel[m, top, q] - others)
+            others = np.max([np.abs(rel[m, e, q]) for e in ENGINES if e != top], axis=0)
+            margins.append(np.abs(rel[m, top, q]) - others)
     margin = np.min(margins, axis=0)
     holds["largest_vibration_engine_most"] = margin > 0
     metric["largest_vibration_engine_most"] = margin

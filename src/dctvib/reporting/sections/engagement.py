@@ -290,7 +290,8 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
 
     cmp_op = {m: pairs(p95[m], ENGINES) for m in EFFECT_METRICS}
     cmp_sw = {m: pairs(sw[m], SWEEP_GEARS) for m in EFFECT_METRICS}
-    smaller = {m: sum(d.relative < s.relative for d, s in v.values())
+    # an effect's size is its magnitude: harmonics may lower a statistic as well as raise it
+    smaller = {m: sum(abs(d.relative) < abs(s.relative) for d, s in v.values())
                for m, v in {**{("op", k): v for k, v in cmp_op.items()},
                             **{("sw", k): v for k, v in cmp_sw.items()}}.items()}
     overlap = sum(not (d.relative_high < s.relative_low or s.relative_high < d.relative_low)
@@ -306,7 +307,8 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
     out.append(Finding(
         "The dual lay-shaft's lower transmission of the harmonics shows up in the "
         "engagement: the harmonics' effect on synchronization time and friction work "
-        "(relative difference of the 95th percentiles with and without harmonics) is "
+        "(magnitude of the relative difference of the 95th percentiles with and without "
+        "harmonics) is "
         "smaller in the dual than in the single lay-shaft, for every engine at gear 4 and "
         "every gear 1-5 with the inline four.",
         "element-4 velocity p2p dual/single: " + ", ".join(
@@ -325,9 +327,10 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
     # -- (c) the paper's claim -----------------------------------------------------------
     rel = {q: p95[q].relative for q in EFFECT_METRICS}
     top = {m: ENGINES[int(np.argmax([vr[m, e] for e in ENGINES]))] for m in MODELS}
-    largest = all(rel[q][m, top[m]] > max(rel[q][m, e] for e in ENGINES if e != top[m])
+    largest = all(abs(rel[q][m, top[m]]) > max(abs(rel[q][m, e]) for e in ENGINES
+                                               if e != top[m])
                   for m in MODELS for q in EFFECT_METRICS)
-    order = {(m, q): sorted(ENGINES, key=lambda e, m=m, q=q: -rel[q][m, e])
+    order = {(m, q): sorted(ENGINES, key=lambda e, m=m, q=q: -abs(rel[q][m, e]))
              for m in MODELS for q in EFFECT_METRICS}
     vib_order = {m: sorted(ENGINES, key=lambda e, m=m: -vr[m, e]) for m in MODELS}
     full = all(order[m, q] == vib_order[m] for m, q in order)
@@ -338,7 +341,7 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
     out.append(Finding(
         "Paper: increased vibration from the engine harmonics has a greater influence on "
         "synchronizer engagement; read as: the engine giving element 4 the largest "
-        "vibration changes the engagement most (largest relative p95 difference of both "
+        "vibration changes the engagement most (largest |relative p95 difference| of both "
         "synchronization time and friction work), in both transmissions.",
         "element-4 velocity p2p (rad/s): " + "; ".join(
             f"{m}: " + ", ".join(f"{e} {vr[m, e]:.3g}" for e in ENGINES) for m in MODELS)
@@ -348,7 +351,8 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
             f"{e} {_rel_text(p95['sync_time_s'].loc[(m, e)])} / "
             f"{_rel_text(p95['friction_work_j'].loc[(m, e)])}" for e in ENGINES)
             for m in MODELS)
-        + ". Engines ordered by effect " + ("match" if full else "do not all match")
+        + ". Engines ordered by the size of their effect "
+        + ("match" if full else "do not all match")
         + " their order by vibration (" + "; ".join(
             f"{m}/{EFFECT_METRICS[q]}: {' > '.join(o)}" for (m, q), o in order.items())
         + "). Over gears 1-5 (inline4) the rank correlation of element-4 velocity p2p "
