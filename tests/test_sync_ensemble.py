@@ -156,3 +156,16 @@ def test_an_effect_is_sized_by_its_magnitude_when_the_harmonics_lower_a_statisti
     # a small negative effect is not a larger one than a big positive one
     holds, _ = se.evaluate_findings(_tabs((0.3, 0.01, 0.1), (-0.4, 0.005, 0.05)), VIB)
     assert not holds["dual_smaller_effect"][0]
+
+
+def test_a_whole_number_value_takes_every_whole_number_of_its_range_equally_often():
+    sync = load_synchronizer(RANGED)
+    sync = dataclasses.replace(sync, ranges={**sync.ranges, "dog_teeth": (26.0, 28.0)})
+    d = se.design(sync, 64, seed=0)
+    teeth = d.dog_teeth.to_numpy()
+    assert set(np.unique(teeth)) == {26.0, 27.0, 28.0}
+    # 64 (D + 2) scrambled Sobol' points: each third holds its share to a few points
+    # (rounding a sample of [26, 28] would give 1/4, 1/2, 1/4)
+    for v in (26.0, 27.0, 28.0):
+        assert np.mean(teeth == v) == pytest.approx(1 / 3, abs=0.03)
+    assert np.mean(d.dog_teeth[d.verdict_member] == 27.0) == pytest.approx(1 / 3, abs=0.05)

@@ -119,7 +119,8 @@ def _problem(sync) -> dict:
 
 def design(sync, base: int = BASE, seed: int = SEED) -> pd.DataFrame:
     """The Saltelli-Sobol' design over the ranges of ``sync`` (``base`` (D + 2) rows,
-    D = values with a range; whole-number values rounded): one column per value, SI,
+    D = values with a range; whole-number values (:data:`WHOLE`) uniform over the whole
+    numbers of their range): one column per value, SI,
     and ``verdict_member`` (True on the rows of the design's first matrix)."""
     from SALib.sample import sobol
 
@@ -129,11 +130,17 @@ def design(sync, base: int = BASE, seed: int = SEED) -> pd.DataFrame:
     if base & (base - 1):
         raise InputError("must be a power of 2 (Sobol' sequence)", field="base", value=base)
     prob = _problem(sync)
-    X = sobol.sample(prob, base, calc_second_order=False, scramble=True, seed=seed)
+    # a whole-number value is sampled over [low - 1/2, high + 1/2] and rounded, so that
+    # every whole number of its range is equally likely (rounding a sample of [low, high]
+    # gives the two ends half the weight of the others)
+    wide = {**prob, "bounds": [[lo - 0.5, hi + 0.5] if k in WHOLE else [lo, hi]
+                               for k, (lo, hi) in zip(prob["names"], prob["bounds"],
+                                                      strict=True)]}
+    X = sobol.sample(wide, base, calc_second_order=False, scramble=True, seed=seed)
     df = pd.DataFrame(X, columns=prob["names"])
-    for k in df.columns:
+    for k, (lo, hi) in zip(prob["names"], prob["bounds"], strict=True):
         if k in WHOLE:
-            df[k] = np.round(df[k])
+            df[k] = np.clip(np.round(df[k]), lo, hi)
     d = prob["num_vars"]
     df.insert(0, "verdict_member", np.arange(len(df)) % (d + 2) == 0)
     df.insert(0, "member", np.arange(len(df)))
