@@ -122,6 +122,9 @@ def test_ensemble_verdicts_attach_with_their_fraction(monkeypatch):
     pd.testing.assert_frame_equal(sec.tables[0].frame, tiny.verdict_table())
     assert f"base N = 2, seed 0: {len(tiny.members)} members" in sec.paragraphs[0]
     assert "M = 2 engagements" in sec.paragraphs[0]
+    # the verdict members are the first matrix's rows, not the first members by number
+    assert "2 members of the design's first matrix (one in every D + 2 rows" in \
+        sec.paragraphs[0]
     v = tiny.verdicts()[0]
     f = E.attach(Finding("s", "e.", True), v, len(tiny.members), 2)
     assert f"holds in {v.count} of {v.holds.size}" in f.evidence

@@ -169,3 +169,11 @@ def test_a_whole_number_value_takes_every_whole_number_of_its_range_equally_ofte
     for v in (26.0, 27.0, 28.0):
         assert np.mean(teeth == v) == pytest.approx(1 / 3, abs=0.03)
     assert np.mean(d.dog_teeth[d.verdict_member] == 27.0) == pytest.approx(1 / 3, abs=0.05)
+
+
+def test_no_finished_member_gives_no_verdict_not_robust(tiny):
+    cases = tiny.cases.copy()
+    cases.loc[cases.model == "dual", "failed"] = 1  # every verdict member has a failure
+    v = dataclasses.replace(tiny, cases=cases).verdict_table()
+    assert (v.members == 0).all() and v.fraction.isna().all()
+    assert (v.label == "no verdict").all()

@@ -88,7 +88,7 @@ FINDINGS = {
         "The harmonics' effect on synchronization time and friction work (magnitude of the "
         "relative p95 difference) is smaller in the dual than in the single lay-shaft for "
         "every engine (gear 4 only: the gear sweep is not evaluated per member).",
-        "largest dual minus single |relative p95 difference|"),
+        "largest dual minus single |relative p95 difference| (gear 4, every engine)"),
     "largest_vibration_engine_most": (
         "Paper: the engine giving element 4 the largest vibration changes the engagement "
         "most (largest |relative p95 difference| of sync time and friction work), in both "
@@ -255,12 +255,14 @@ class SyncEnsemble:
 
     def verdict_table(self) -> pd.DataFrame:
         """One row per finding: ``finding``, ``holds_in``, ``members``, ``fraction``,
-        ``label``, ``metric``, ``metric_distribution``."""
+        ``label``, ``metric``, ``metric_distribution`` (label ``no verdict`` when no
+        member finished every engagement)."""
         rows = []
         for f in self.verdicts():
             n = f.holds.size
             rows.append({"finding": f.key, "holds_in": f.count, "members": n,
-                         "fraction": f.count / n if n else np.nan, "label": f.label,
+                         "fraction": f.count / n if n else np.nan,
+                         "label": f.label if n else "no verdict",
                          "metric": f.metric_name,
                          "metric_distribution": f.distribution() if n else ""})
         return pd.DataFrame(rows)
