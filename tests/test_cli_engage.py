@@ -150,3 +150,22 @@ def test_engage_map_names_the_signed_lock_ratio_and_the_intervals(_run):
     assert "min_cone_to_index_torque_ratio" in cell and "min_lock_ratio" not in cell
     assert cell["clash_probability_low"] <= cell["clash_probability"] <= \
         cell["clash_probability_high"]
+
+
+def test_engage_map_json_gives_null_for_a_cell_whose_rings_never_blocked(_run, monkeypatch):
+    import pandas as pd
+
+    import dctvib.analysis.engagement as eng
+    from dctvib.analysis.engagement import EngagementMap
+
+    cells = pd.DataFrame({"actuator_force": [400.0, 500.0], "clash_probability": [0.0, 0.1],
+                          "min_cone_to_index_torque_ratio": [1.3, float("nan")]})
+    monkeypatch.setattr(eng, "engagement_map",
+                        lambda *a, **k: EngagementMap(cells, {"coords": ["actuator_force"]}))
+    r = _run("engage-map", "--vary", "actuator_force=400,500", "--samples", "4",
+             "--format", "json")
+    assert r.code == 0, r.err
+    got = json.loads(r.out)["cells"]
+    assert got[0]["min_cone_to_index_torque_ratio"] == 1.3
+    assert got[1]["min_cone_to_index_torque_ratio"] is None
+    assert got[1]["clash_probability"] == 0.1

@@ -298,7 +298,9 @@ def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt):
     if plot_path is not None:
         plot_to_file(res.plot, plot_path)
     if fmt == "json":
-        emit_json({"samples": samples, "seed": seed, "cells": df.to_dict(orient="records")})
+        # NaN (e.g. the lock ratio of a cell whose rings never blocked) is JSON null
+        cells = df.astype(object).where(df.notna(), None).to_dict(orient="records")
+        emit_json({"samples": samples, "seed": seed, "cells": cells})
     elif fmt == "csv":
         emit_csv(df)
     else:
