@@ -177,3 +177,24 @@ def test_no_finished_member_gives_no_verdict_not_robust(tiny):
     v = dataclasses.replace(tiny, cases=cases).verdict_table()
     assert (v.members == 0).all() and v.fraction.isna().all()
     assert (v.label == "no verdict").all()
+
+
+def test_the_design_rows_feed_the_indices_in_salibs_order():
+    # an additive function of two of the sampled values on their ranges (normalized):
+    # y = 3 u_radius + u_mass gives S1 = ST = 0.9, 0.1 and 0 for the other eight values
+    sync = load_synchronizer(RANGED)
+    d = se.design(sync, 1024, seed=0)
+    names = [c for c in d.columns if c not in ("member", "verdict_member")]
+    bounds = [list(sync.ranges[k]) for k in names]
+
+    def u(k):
+        lo, hi = sync.ranges[k]
+        return (d[k].to_numpy() - lo) / (hi - lo)
+
+    y = 3 * u("cone_radius") + u("sleeve_mass")
+    t = se.sobol_indices({"y": y}, names, bounds).set_index("parameter")
+    want = {k: 0.0 for k in names} | {"cone_radius": 0.9, "sleeve_mass": 0.1}
+    # 1024 base samples: the estimators' error is about 0.01 here
+    for k, v in want.items():
+        assert t.S1[k] == pytest.approx(v, abs=0.03), k
+        assert t.ST[k] == pytest.approx(v, abs=0.03), k
