@@ -101,3 +101,13 @@ def test_ecdf_plot_draws_both_sides(mc):
     import matplotlib.pyplot as plt
 
     plt.close("all")
+
+
+def test_without_harmonics_the_crank_angle_does_not_matter_and_the_dog_offset_does():
+    base = _without_harmonics(prepare("single", 4, "inline4", 100.0, 100.0))
+    _, t = _mc_stats(base, np.array([0.0, 1.0, 3.0, 7.0, 0.0]),
+                     np.array([0.01, 0.01, 0.01, 0.01, -0.04]))
+    for c in ("sync_time_s", "friction_work_j", "dog_contact_slip_rad_s",
+              "complete_time_s"):
+        assert np.ptp(t[c].to_numpy()[:4]) == 0.0, c  # the same computation bit for bit
+    assert t.complete_time_s[4] != t.complete_time_s[0]
