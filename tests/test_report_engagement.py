@@ -199,3 +199,17 @@ def test_effects_that_lower_the_statistics_are_sized_by_their_magnitude():
     assert "Dual smaller in sync time 3/3 engines, 5/5 gears" in dual.evidence
     assert paper.holds is True
     assert "inline4 > inline6 > v8" in paper.evidence
+
+
+def test_the_stated_coverage_of_the_p95_intervals_is_what_they_cover():
+    from dctvib.analysis.intervals import bootstrap_interval
+
+    rng = np.random.default_rng(2024)
+    true = -np.log(0.05)  # 95th percentile of the unit exponential
+    for n, stated in E.P95_COVERAGE.items():
+        reps = 400
+        ivs = [bootstrap_interval(x, "p95", resamples=1000, seed=r)
+               for r, x in enumerate(rng.exponential(1.0, (reps, n)))]
+        hits = sum(iv.low <= true <= iv.high for iv in ivs)
+        # binomial standard error of 400 repetitions: about 0.015
+        assert hits / reps == pytest.approx(stated, abs=0.04), n

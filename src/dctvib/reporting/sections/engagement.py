@@ -48,6 +48,10 @@ from ..document import Figure, Finding, ReportContext, Section, Table
 CHANGE_FRACTION = se.CHANGE_FRACTION
 #: The Wilson half-width (at p = 0.5, the widest) the study's sample size was chosen for.
 STATED_HALF_WIDTH = 0.05
+#: Coverage of the nominal 95 % percentile-bootstrap interval of a 95th percentile, by
+#: sample size (simulated: exponential and uniform samples, 800 repetitions each, 1000
+#: resamples; the percentile interval of a tail quantile is too narrow at these sizes).
+P95_COVERAGE = {SWEEP_SAMPLES: 0.88, SAMPLES: 0.93}
 SYNC = "synchronizer"
 TITLE = "Synchronizer engagement under engine harmonics"
 
@@ -417,8 +421,12 @@ def build(ctx: ReportContext) -> Section:
         f"interval is [0, {100 * wilson_interval(0, SAMPLES)[1]:.2f} %]; the gear sweep's "
         f"{SWEEP_SAMPLES} give at most {100 * wilson_half_width(0.5, SWEEP_SAMPLES):.1f} "
         "points. A difference whose interval includes zero is reported as no detectable "
-        "effect. The full distributions with and without harmonics are in the ECDF "
-        "figure.")
+        "effect. The percentile-bootstrap interval of a 95th percentile covers less than "
+        "its nominal 95 %: about " + " and ".join(
+            f"{100 * c:.0f} % at {n}" for n, c in sorted(P95_COVERAGE.items()))
+        + " samples (simulated on known distributions), so the p95 intervals, the gear "
+        "sweep's most, are somewhat too narrow. The full distributions with and without "
+        "harmonics are in the ECDF figure.")
     sec.paragraphs.append(
         f"ASSUMPTION: the verdicts on the shipped set rest on an assumed synchronizer "
         f"parameter set ('{sync_name}': typical published values for a single-cone DCT "
