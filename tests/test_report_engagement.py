@@ -213,3 +213,10 @@ def test_the_stated_coverage_of_the_p95_intervals_is_what_they_cover():
         hits = sum(iv.low <= true <= iv.high for iv in ivs)
         # binomial standard error of 400 repetitions: about 0.015
         assert hits / reps == pytest.approx(stated, abs=0.04), n
+
+
+def test_the_summary_does_not_claim_an_ensemble_verdict_that_may_be_missing():
+    from dctvib.analysis.calibration.all_verdicts import NOT_EVALUATED
+
+    why = next(w for sec, _, w in NOT_EVALUATED if sec == "engagement")
+    assert "when its shipped result is current, else on the shipped set only" in why

@@ -102,7 +102,8 @@ NOT_EVALUATED = (
     ("engagement", "Synchronizer engagement findings",
      "time simulations of the engagement per Table 1 set; judged instead over the "
      "ensemble of synchronizers (their assumed values sampled over their ranges) in "
-     "the engagement section"),
+     "the engagement section when its shipped result is current, else on the shipped "
+     "set only"),
     ("gear-rattle", "Torque reversal and rattle findings",
      "time simulations with backlash per set; shipped set only"),
 )

@@ -432,8 +432,9 @@ def build(ctx: ReportContext) -> Section:
         f"parameter set ('{sync_name}': typical published values for a single-cone DCT "
         "synchronizer where a source gives one, assumed where none does; the paper gives "
         f"none) and on the powertrain parameters fitted to the paper's Table 1 "
-        f"('{ctx.params}'). The synchronizer ensemble below samples every assumed value "
-        "over its plausible range and gives each finding a verdict over it.")
+        f"('{ctx.params}'). The synchronizer ensemble below, when its shipped result is "
+        "current, samples every assumed value over its plausible range and gives each "
+        "finding a verdict over it.")
     ctx.cache["engagement_monte_carlo"] = results
     eff = harmonic_effects(runs)
     tab = with_p95_intervals(tab, eff)
