@@ -111,3 +111,18 @@ def test_without_harmonics_the_crank_angle_does_not_matter_and_the_dog_offset_do
               "complete_time_s"):
         assert np.ptp(t[c].to_numpy()[:4]) == 0.0, c  # the same computation bit for bit
     assert t.complete_time_s[4] != t.complete_time_s[0]
+
+
+def test_statistics_of_engagements_whose_rings_never_blocked_give_nan_quietly(mc):
+    import warnings
+
+    from dctvib.analysis.engagement.run import statistics
+
+    tab = mc.samples.copy()
+    tab["min_lock_ratio"] = np.nan
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no "All-NaN slice" RuntimeWarning on stderr
+        st = statistics(tab)
+    assert math.isnan(st["min_lock_ratio"])
+    tab.loc[3, "min_lock_ratio"] = -0.2
+    assert statistics(tab)["min_lock_ratio"] == -0.2

@@ -338,7 +338,9 @@ def statistics(samples: pd.DataFrame) -> dict:
         "sync_time_s": _mp(col["sync_time_s"]),
         "friction_work_j": _mp(col["friction_work_j"]),
         "dog_contact_slip_rad_s": _mp(np.abs(col["dog_contact_slip_rad_s"])),
-        "min_lock_ratio": float(np.nanmin(col["min_lock_ratio"])),
+        # NaN where no ring blocked (np.nanmin would warn on an all-NaN column)
+        "min_lock_ratio": (float(np.nanmin(col["min_lock_ratio"]))
+                           if np.any(np.isfinite(col["min_lock_ratio"])) else float("nan")),
         "second_bump_force_n": _mp(col["second_bump_force_n"]),
     })
     return out
