@@ -45,14 +45,14 @@ def _mc(rel: float, n: int, seed: int) -> MonteCarloResult:
     return MonteCarloResult(on, statistics(on), {}, 0, statistics(base), base)
 
 
-def _runs():
+def _runs(effect=EFFECT, sign=1.0):
     runs = {}
-    for (m, e), rel in EFFECT.items():
-        runs[StudyCase("operating_point", m, e, 4, 400)] = (None, _mc(rel, 400, 1))
+    for (m, e), rel in effect.items():
+        runs[StudyCase("operating_point", m, e, 4, 400)] = (None, _mc(sign * rel, 400, 1))
     for m, scale in (("single", 1.0), ("dual", 0.5)):
         for g in E.SWEEP_GEARS:
             runs[StudyCase("gear_sweep", m, "inline4", g, 100)] = (
-                None, _mc(0.1 * g * scale, 100, g))
+                None, _mc(sign * 0.1 * g * scale, 100, g))
     return runs
 
 
@@ -122,6 +122,9 @@ def test_ensemble_verdicts_attach_with_their_fraction(monkeypatch):
     pd.testing.assert_frame_equal(sec.tables[0].frame, tiny.verdict_table())
     assert f"base N = 2, seed 0: {len(tiny.members)} members" in sec.paragraphs[0]
     assert "M = 2 engagements" in sec.paragraphs[0]
+    # the verdict members are the first matrix's rows, not the first members by number
+    assert "2 members of the design's first matrix (one in every D + 2 rows" in \
+        sec.paragraphs[0]
     v = tiny.verdicts()[0]
     f = E.attach(Finding("s", "e.", True), v, len(tiny.members), 2)
     assert f"holds in {v.count} of {v.holds.size}" in f.evidence
@@ -182,3 +185,38 @@ def test_the_new_figures_margins_are_no_tighter_than_tight_layout(study):
     for fig in (summary, E._sobol_figure(tiny_sobol)):
         assert not _margins_no_tighter_than_tight_layout(fig)
     plt.close("all")
+
+
+def test_effects_that_lower_the_statistics_are_sized_by_their_magnitude():
+    # every effect negative (harmonics shorten and lighten the engagement): the dual's
+    # -20 % is a smaller effect than the single's -30 %, and the inline four (largest
+    # vibration) has the largest effect, -30 %
+    effect = {**EFFECT, ("single", "v8"): 0.02, ("dual", "v8"): 0.01}
+    runs = _runs(effect, sign=-1.0)
+    tab, sweep = _tables(runs)
+    _, _, dual, paper = E._findings(tab, sweep, E.harmonic_effects(runs))
+    assert dual.holds is True
+    assert "Dual smaller in sync time 3/3 engines, 5/5 gears" in dual.evidence
+    assert paper.holds is True
+    assert "inline4 > inline6 > v8" in paper.evidence
+
+
+def test_the_stated_coverage_of_the_p95_intervals_is_what_they_cover():
+    from dctvib.analysis.intervals import bootstrap_interval
+
+    rng = np.random.default_rng(2024)
+    true = -np.log(0.05)  # 95th percentile of the unit exponential
+    for n, stated in E.P95_COVERAGE.items():
+        reps = 400
+        ivs = [bootstrap_interval(x, "p95", resamples=1000, seed=r)
+               for r, x in enumerate(rng.exponential(1.0, (reps, n)))]
+        hits = sum(iv.low <= true <= iv.high for iv in ivs)
+        # binomial standard error of 400 repetitions: about 0.015
+        assert hits / reps == pytest.approx(stated, abs=0.04), n
+
+
+def test_the_summary_does_not_claim_an_ensemble_verdict_that_may_be_missing():
+    from dctvib.analysis.calibration.all_verdicts import NOT_EVALUATED
+
+    why = next(w for sec, _, w in NOT_EVALUATED if sec == "engagement")
+    assert "when its shipped result is current, else on the shipped set only" in why

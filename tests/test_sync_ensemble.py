@@ -142,3 +142,59 @@ def test_the_shipped_ensemble_of_the_default_set_is_current():
     ens = se.sync_ensemble(None, use_shipped=True, compute=False)
     assert ens.info["source"] == "shipped"
     assert int(ens.cases.failed.sum()) == 0
+
+
+def test_an_effect_is_sized_by_its_magnitude_when_the_harmonics_lower_a_statistic():
+    # every effect negative: the dual's -0.2 is a SMALLER effect than the single's -0.3,
+    # and the largest-vibration engine (inline4) has the largest effect, -0.3
+    holds, metric = se.evaluate_findings(_tabs((-0.3, -0.01, -0.1), (-0.2, -0.005, -0.05)),
+                                         VIB)
+    assert holds["dual_smaller_effect"][0]
+    assert metric["dual_smaller_effect"][0] == pytest.approx(-0.005)
+    assert holds["largest_vibration_engine_most"][0]
+    assert metric["largest_vibration_engine_most"][0] == pytest.approx(0.15)
+    # a small negative effect is not a larger one than a big positive one
+    holds, _ = se.evaluate_findings(_tabs((0.3, 0.01, 0.1), (-0.4, 0.005, 0.05)), VIB)
+    assert not holds["dual_smaller_effect"][0]
+
+
+def test_a_whole_number_value_takes_every_whole_number_of_its_range_equally_often():
+    sync = load_synchronizer(RANGED)
+    sync = dataclasses.replace(sync, ranges={**sync.ranges, "dog_teeth": (26.0, 28.0)})
+    d = se.design(sync, 64, seed=0)
+    teeth = d.dog_teeth.to_numpy()
+    assert set(np.unique(teeth)) == {26.0, 27.0, 28.0}
+    # 64 (D + 2) scrambled Sobol' points: each third holds its share to a few points
+    # (rounding a sample of [26, 28] would give 1/4, 1/2, 1/4)
+    for v in (26.0, 27.0, 28.0):
+        assert np.mean(teeth == v) == pytest.approx(1 / 3, abs=0.03)
+    assert np.mean(d.dog_teeth[d.verdict_member] == 27.0) == pytest.approx(1 / 3, abs=0.05)
+
+
+def test_no_finished_member_gives_no_verdict_not_robust(tiny):
+    cases = tiny.cases.copy()
+    cases.loc[cases.model == "dual", "failed"] = 1  # every verdict member has a failure
+    v = dataclasses.replace(tiny, cases=cases).verdict_table()
+    assert (v.members == 0).all() and v.fraction.isna().all()
+    assert (v.label == "no verdict").all()
+
+
+def test_the_design_rows_feed_the_indices_in_salibs_order():
+    # an additive function of two of the sampled values on their ranges (normalized):
+    # y = 3 u_radius + u_mass gives S1 = ST = 0.9, 0.1 and 0 for the other eight values
+    sync = load_synchronizer(RANGED)
+    d = se.design(sync, 1024, seed=0)
+    names = [c for c in d.columns if c not in ("member", "verdict_member")]
+    bounds = [list(sync.ranges[k]) for k in names]
+
+    def u(k):
+        lo, hi = sync.ranges[k]
+        return (d[k].to_numpy() - lo) / (hi - lo)
+
+    y = 3 * u("cone_radius") + u("sleeve_mass")
+    t = se.sobol_indices({"y": y}, names, bounds).set_index("parameter")
+    want = {k: 0.0 for k in names} | {"cone_radius": 0.9, "sleeve_mass": 0.1}
+    # 1024 base samples: the estimators' error is about 0.01 here
+    for k, v in want.items():
+        assert t.S1[k] == pytest.approx(v, abs=0.03), k
+        assert t.ST[k] == pytest.approx(v, abs=0.03), k

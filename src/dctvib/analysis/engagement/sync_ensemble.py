@@ -85,15 +85,15 @@ FINDINGS = {
         "or transmission.",
         "largest premature-unblock or clash probability with harmonics"),
     "dual_smaller_effect": (
-        "The harmonics' effect on synchronization time and friction work (relative p95 "
-        "difference) is smaller in the dual than in the single lay-shaft for every engine "
-        "(gear 4 only: the gear sweep is not evaluated per member).",
-        "largest dual minus single relative p95 difference"),
+        "The harmonics' effect on synchronization time and friction work (magnitude of the "
+        "relative p95 difference) is smaller in the dual than in the single lay-shaft for "
+        "every engine (gear 4 only: the gear sweep is not evaluated per member).",
+        "largest dual minus single |relative p95 difference| (gear 4, every engine)"),
     "largest_vibration_engine_most": (
         "Paper: the engine giving element 4 the largest vibration changes the engagement "
-        "most (largest relative p95 difference of sync time and friction work), in both "
+        "most (largest |relative p95 difference| of sync time and friction work), in both "
         "transmissions.",
-        "smallest margin of the largest-vibration engine's effect over the others'"),
+        "smallest margin of the largest-vibration engine's |effect| over the others'"),
 }
 
 
@@ -119,7 +119,8 @@ def _problem(sync) -> dict:
 
 def design(sync, base: int = BASE, seed: int = SEED) -> pd.DataFrame:
     """The Saltelli-Sobol' design over the ranges of ``sync`` (``base`` (D + 2) rows,
-    D = values with a range; whole-number values rounded): one column per value, SI,
+    D = values with a range; whole-number values (:data:`WHOLE`) uniform over the whole
+    numbers of their range): one column per value, SI,
     and ``verdict_member`` (True on the rows of the design's first matrix)."""
     from SALib.sample import sobol
 
@@ -129,11 +130,17 @@ def design(sync, base: int = BASE, seed: int = SEED) -> pd.DataFrame:
     if base & (base - 1):
         raise InputError("must be a power of 2 (Sobol' sequence)", field="base", value=base)
     prob = _problem(sync)
-    X = sobol.sample(prob, base, calc_second_order=False, scramble=True, seed=seed)
+    # a whole-number value is sampled over [low - 1/2, high + 1/2] and rounded, so that
+    # every whole number of its range is equally likely (rounding a sample of [low, high]
+    # gives the two ends half the weight of the others)
+    wide = {**prob, "bounds": [[lo - 0.5, hi + 0.5] if k in WHOLE else [lo, hi]
+                               for k, (lo, hi) in zip(prob["names"], prob["bounds"],
+                                                      strict=True)]}
+    X = sobol.sample(wide, base, calc_second_order=False, scramble=True, seed=seed)
     df = pd.DataFrame(X, columns=prob["names"])
-    for k in df.columns:
+    for k, (lo, hi) in zip(prob["names"], prob["bounds"], strict=True):
         if k in WHOLE:
-            df[k] = np.round(df[k])
+            df[k] = np.clip(np.round(df[k]), lo, hi)
     d = prob["num_vars"]
     df.insert(0, "verdict_member", np.arange(len(df)) % (d + 2) == 0)
     df.insert(0, "member", np.arange(len(df)))
@@ -248,12 +255,14 @@ class SyncEnsemble:
 
     def verdict_table(self) -> pd.DataFrame:
         """One row per finding: ``finding``, ``holds_in``, ``members``, ``fraction``,
-        ``label``, ``metric``, ``metric_distribution``."""
+        ``label``, ``metric``, ``metric_distribution`` (label ``no verdict`` when no
+        member finished every engagement)."""
         rows = []
         for f in self.verdicts():
             n = f.holds.size
             rows.append({"finding": f.key, "holds_in": f.count, "members": n,
-                         "fraction": f.count / n if n else np.nan, "label": f.label,
+                         "fraction": f.count / n if n else np.nan,
+                         "label": f.label if n else "no verdict",
                          "metric": f.metric_name,
                          "metric_distribution": f.distribution() if n else ""})
         return pd.DataFrame(rows)
@@ -296,16 +305,17 @@ def evaluate_findings(tabs: dict, vibration: dict) -> tuple[dict, dict]:
                     for p in ("premature_unblock_probability", "clash_probability")], axis=0)
     holds["no_unblock_no_clash"] = worst == 0
     metric["no_unblock_no_clash"] = worst
-    gap = np.max([rel["dual", e, q] - rel["single", e, q] for e in ENGINES for q in qs],
-                 axis=0)
+    # an effect's size is its magnitude: harmonics may lower a statistic as well as raise it
+    gap = np.max([np.abs(rel["dual", e, q]) - np.abs(rel["single", e, q]) for e in ENGINES
+                  for q in qs], axis=0)
     holds["dual_smaller_effect"] = gap < 0
     metric["dual_smaller_effect"] = gap
     margins = []
     for m in MODELS:
         top = max(ENGINES, key=lambda e: vib[m, e])
         for q in qs:
-            others = np.max([rel[m, e, q] for e in ENGINES if e != top], axis=0)
-            margins.append(rel[m, top, q] - others)
+            others = np.max([np.abs(rel[m, e, q]) for e in ENGINES if e != top], axis=0)
+            margins.append(np.abs(rel[m, top, q]) - others)
     margin = np.min(margins, axis=0)
     holds["largest_vibration_engine_most"] = margin > 0
     metric["largest_vibration_engine_most"] = margin

@@ -48,6 +48,10 @@ from ..document import Figure, Finding, ReportContext, Section, Table
 CHANGE_FRACTION = se.CHANGE_FRACTION
 #: The Wilson half-width (at p = 0.5, the widest) the study's sample size was chosen for.
 STATED_HALF_WIDTH = 0.05
+#: Coverage of the nominal 95 % percentile-bootstrap interval of a 95th percentile, by
+#: sample size (simulated: exponential and uniform samples, 800 repetitions each, 1000
+#: resamples; the percentile interval of a tail quantile is too narrow at these sizes).
+P95_COVERAGE = {SWEEP_SAMPLES: 0.88, SAMPLES: 0.93}
 SYNC = "synchronizer"
 TITLE = "Synchronizer engagement under engine harmonics"
 
@@ -290,7 +294,8 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
 
     cmp_op = {m: pairs(p95[m], ENGINES) for m in EFFECT_METRICS}
     cmp_sw = {m: pairs(sw[m], SWEEP_GEARS) for m in EFFECT_METRICS}
-    smaller = {m: sum(d.relative < s.relative for d, s in v.values())
+    # an effect's size is its magnitude: harmonics may lower a statistic as well as raise it
+    smaller = {m: sum(abs(d.relative) < abs(s.relative) for d, s in v.values())
                for m, v in {**{("op", k): v for k, v in cmp_op.items()},
                             **{("sw", k): v for k, v in cmp_sw.items()}}.items()}
     overlap = sum(not (d.relative_high < s.relative_low or s.relative_high < d.relative_low)
@@ -306,7 +311,8 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
     out.append(Finding(
         "The dual lay-shaft's lower transmission of the harmonics shows up in the "
         "engagement: the harmonics' effect on synchronization time and friction work "
-        "(relative difference of the 95th percentiles with and without harmonics) is "
+        "(magnitude of the relative difference of the 95th percentiles with and without "
+        "harmonics) is "
         "smaller in the dual than in the single lay-shaft, for every engine at gear 4 and "
         "every gear 1-5 with the inline four.",
         "element-4 velocity p2p dual/single: " + ", ".join(
@@ -325,9 +331,10 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
     # -- (c) the paper's claim -----------------------------------------------------------
     rel = {q: p95[q].relative for q in EFFECT_METRICS}
     top = {m: ENGINES[int(np.argmax([vr[m, e] for e in ENGINES]))] for m in MODELS}
-    largest = all(rel[q][m, top[m]] > max(rel[q][m, e] for e in ENGINES if e != top[m])
+    largest = all(abs(rel[q][m, top[m]]) > max(abs(rel[q][m, e]) for e in ENGINES
+                                               if e != top[m])
                   for m in MODELS for q in EFFECT_METRICS)
-    order = {(m, q): sorted(ENGINES, key=lambda e, m=m, q=q: -rel[q][m, e])
+    order = {(m, q): sorted(ENGINES, key=lambda e, m=m, q=q: -abs(rel[q][m, e]))
              for m in MODELS for q in EFFECT_METRICS}
     vib_order = {m: sorted(ENGINES, key=lambda e, m=m: -vr[m, e]) for m in MODELS}
     full = all(order[m, q] == vib_order[m] for m, q in order)
@@ -338,7 +345,7 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
     out.append(Finding(
         "Paper: increased vibration from the engine harmonics has a greater influence on "
         "synchronizer engagement; read as: the engine giving element 4 the largest "
-        "vibration changes the engagement most (largest relative p95 difference of both "
+        "vibration changes the engagement most (largest |relative p95 difference| of both "
         "synchronization time and friction work), in both transmissions.",
         "element-4 velocity p2p (rad/s): " + "; ".join(
             f"{m}: " + ", ".join(f"{e} {vr[m, e]:.3g}" for e in ENGINES) for m in MODELS)
@@ -348,7 +355,8 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
             f"{e} {_rel_text(p95['sync_time_s'].loc[(m, e)])} / "
             f"{_rel_text(p95['friction_work_j'].loc[(m, e)])}" for e in ENGINES)
             for m in MODELS)
-        + ". Engines ordered by effect " + ("match" if full else "do not all match")
+        + ". Engines ordered by the size of their effect "
+        + ("match" if full else "do not all match")
         + " their order by vibration (" + "; ".join(
             f"{m}/{EFFECT_METRICS[q]}: {' > '.join(o)}" for (m, q), o in order.items())
         + "). Over gears 1-5 (inline4) the rank correlation of element-4 velocity p2p "
@@ -413,15 +421,20 @@ def build(ctx: ReportContext) -> Section:
         f"interval is [0, {100 * wilson_interval(0, SAMPLES)[1]:.2f} %]; the gear sweep's "
         f"{SWEEP_SAMPLES} give at most {100 * wilson_half_width(0.5, SWEEP_SAMPLES):.1f} "
         "points. A difference whose interval includes zero is reported as no detectable "
-        "effect. The full distributions with and without harmonics are in the ECDF "
-        "figure.")
+        "effect. The percentile-bootstrap interval of a 95th percentile covers less than "
+        "its nominal 95 %: about " + " and ".join(
+            f"{100 * c:.0f} % at {n}" for n, c in sorted(P95_COVERAGE.items()))
+        + " samples (simulated on known distributions), so the p95 intervals, the gear "
+        "sweep's most, are somewhat too narrow. The full distributions with and without "
+        "harmonics are in the ECDF figure.")
     sec.paragraphs.append(
         f"ASSUMPTION: the verdicts on the shipped set rest on an assumed synchronizer "
         f"parameter set ('{sync_name}': typical published values for a single-cone DCT "
         "synchronizer where a source gives one, assumed where none does; the paper gives "
         f"none) and on the powertrain parameters fitted to the paper's Table 1 "
-        f"('{ctx.params}'). The synchronizer ensemble below samples every assumed value "
-        "over its plausible range and gives each finding a verdict over it.")
+        f"('{ctx.params}'). The synchronizer ensemble below, when its shipped result is "
+        "current, samples every assumed value over its plausible range and gives each "
+        "finding a verdict over it.")
     ctx.cache["engagement_monte_carlo"] = results
     eff = harmonic_effects(runs)
     tab = with_p95_intervals(tab, eff)
@@ -543,8 +556,9 @@ def _ensemble(sec: Section):
         + f") sampled together by a Saltelli-Sobol' design (SALib, base N = "
         f"{ens.info['base']}, seed {ens.info['seed']}: {len(ens.members)} members), each "
         f"member a Monte Carlo of M = {ens.info['engagements']} engagements on the same "
-        "random inputs; the findings are evaluated on the design's first "
-        f"{int(ens.members.verdict_member.sum())} members (a scrambled Sobol' sequence), "
+        "random inputs; the findings are evaluated on the "
+        f"{int(ens.members.verdict_member.sum())} members of the design's first matrix "
+        "(one in every D + 2 rows: a scrambled Sobol' sequence over the ranges), "
         "every transmission and engine with and without harmonics, with the tests of the "
         "shipped set on the point estimates (no interval per member: with M engagements "
         "a member's probability is known to about +-"
