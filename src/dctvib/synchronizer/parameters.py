@@ -28,7 +28,7 @@ from ..errors import ParameterError
 __all__ = ["SynchronizerParameters", "load_synchronizer", "DEFAULT_SYNCHRONIZER",
            "SYNCHRONIZER_KEYS", "shipped_synchronizers"]
 
-DEFAULT_SYNCHRONIZER = "typical-dct-synchronizer"
+DEFAULT_SYNCHRONIZER = "walker2014-dct-synchronizer"
 _PROVENANCE = ("published", "fitted", "assumed", "measured")
 
 # name -> (unit, check); check(value) returns an error text or None
