@@ -159,27 +159,43 @@ def test_p6_after_indexing_the_sleeve_carries_the_target_to_the_end_stop():
     assert ve * t6 + 0.5 * a * t6**2 == pytest.approx(lo, rel=1e-6)
 
 
-@pytest.mark.xfail(strict=True, reason="kernel: the dog-chamfer contact has no exit when "
-                   "the impact throws the sleeve back past the chamfer's start; see "
-                   "docs/how-to/engagement.md, 'After synchronization'")
-def test_p5_sleeve_thrown_back_leaves_the_dog_chamfer():
+def test_p5_sleeve_thrown_back_leaves_the_dog_chamfer_and_meets_it_again():
     """With the offset on the other side (d = +1) the dogs' slip drives the chamfer
-    against the sleeve: the impact throws the sleeve back (x'_1 < 0). Once back at
-    x_dog the sleeve has left the chamfer; the kernel keeps the chamfer constraint and
-    lets the sleeve travel back towards the ring while 'indexing'."""
+    against the sleeve: the impact throws the sleeve back (x'_1 < 0) and it leaves the
+    chamfers at once. It flies back under F (x'' = F / m_s), returns to the dogs after
+    2 |x'_1| m_s / F with the slip of the impact, x'_1 / L_d, unchanged (no drag), and
+    meets them at the offset turned since. It never travels back towards the ring."""
     sync = load_synchronizer()
     psi0 = -0.5 * sync.dog_pitch / 2
     setup = prepare("single", 4, "inline4", 100.0, 100.0, harmonics=False, drag=False,
                     hub="fixed", sync_overrides={"actuator_force": F}, dog_offset=psi0)
     r = engagement(setup=setup, compare=False, sample_interval=1e-5)
-    x = r.series["sleeve_position_m"]
-    indexing = r.series["phase"] == 6
+    s = r.summary
     v = sync.values
     ms = v["sleeve_mass"]
     Jt = setup.info["target_inertia_kg_m2"]
     Ld = sync.dog_chamfer_lead
-    s = r.summary
+    M5 = ms + Jt / Ld**2
     v1 = (ms * s["dog_contact_sleeve_speed_m_s"] + Jt * s["dog_contact_slip_rad_s"] / Ld
-          ) / (ms + Jt / Ld**2)
-    assert v1 < 0  # thrown back: this case is the one the test is about
-    assert x[indexing].min() >= v["sleeve_dog_contact_travel"] - 1e-9
+          ) / M5
+    assert v1 < 0  # thrown back: the case this test is about
+    assert s["dog_contact_lost"]
+    assert s["dog_impact_impulse_n_s"] == pytest.approx(
+        ms * (s["dog_contact_sleeve_speed_m_s"] - v1), rel=REL)
+    # on the chamfers the sleeve is at or beyond their start; thrown back, it flies at
+    # most x'_1^2 m_s / (2 F) behind it (the first bounce is the largest)
+    x = r.series["sleeve_position_m"]
+    on_dogs = r.series["phase"] == 6
+    xdog = v["sleeve_dog_contact_travel"]
+    assert x[on_dogs].min() >= xdog - 1e-12
+    after = r.time_s >= s["dog_contact_time_s"]
+    back = v1**2 * ms / (2 * F)
+    assert xdog - x[after].min() == pytest.approx(back, rel=1e-3)  # sampled every 10 us
+    # the second contact: a free flight back and forth
+    contacts = [e["time_s"] for e in r.events if e["phase"] == "free_fly"]
+    t_back = 2 * abs(v1) * ms / F
+    assert contacts[1] == pytest.approx(s["dog_contact_time_s"], rel=1e-12)
+    assert contacts[2] - contacts[1] == pytest.approx(t_back, rel=1e-6)
+    # ... and it ends engaged, after indexing at some later contact
+    assert s["complete_time_s"] > s["engaged_time_s"] > contacts[-1]
+    assert any(e["phase"] == "indexing" for e in r.events)

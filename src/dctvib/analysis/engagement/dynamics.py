@@ -277,6 +277,7 @@ def _events(y, lam, diag, md, pr, n, i4, g):
     elif ph == INDEXING:
         g[0] = x - (pr[10] + pr[14] * max(0.0, abs(pr[16]) - pr[15]))
         g[1] = -lam[1]
+        g[2] = pr[10] - x  # pushed back off the chamfers
     elif ph == ENGAGING:
         g[0] = x - pr[11]
 

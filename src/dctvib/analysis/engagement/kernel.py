@@ -22,6 +22,8 @@ Constraint rows (velocity form):
     CH ring chamfer         w_r - w_4 + (sigma / L_r) x' = 0, force B = -sigma L_r A
                             (+ sigma_s kappa mu_d (e_r - e_t) while the cone slips)
     DC dog chamfer          w_t - w_4 - (d / L_d) x' = 0,     force B = d L_d A
+                            (left when the sleeve is pushed back to the chamfers' start:
+                            free fly again, next contact at the offset turned since)
     TH dogs engaged         w_t - w_4 = 0
 Chamfers slide without friction; chamfer friction enters through the index torque
 ``T_i`` of the blocking test (research notes section 1).
@@ -55,6 +57,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
     (0 complete, see :data:`STATUS_TEXT`).
     """
     A_, B_, C_, E3, E5, Dd = TABLEAU
+    pr = pr.copy()  # the dog offset and its reference angle change at a re-contact
     n = K.shape[0]
     N = n + 3
     NY = 2 * N + N_ACC

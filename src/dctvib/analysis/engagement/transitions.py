@@ -110,9 +110,17 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
         else:
             _passed(t, y, md, sm, slip, stol, wcone, y[N + it] - y[N + ir])
     elif ph == FREE_FLY:
-        sm[11] = t
-        sm[12] = slip
-        sm[13] = y[N + ix]
+        rel = y[it] - y[i4]
+        if sm[11] < 0.0:
+            # first dog contact: its offset is psi0; the summary keeps this contact
+            sm[11] = t
+            sm[12] = slip
+            sm[13] = y[N + ix]
+        else:
+            # again after being thrown back: the gear has turned by rel - rel_dog since
+            half = 0.5 * pr[29]
+            pr[16] = (pr[16] + rel - pr[32] + half) % pr[29] - half
+        pr[32] = rel
         off = abs(pr[16])
         if off <= pr[15]:
             sm[25] = 1.0
@@ -125,6 +133,10 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
         if k == 0:
             md[0] = ENGAGING
             sm[27] = t
+        elif k == 2:
+            # the dogs' slip pushed the sleeve back to the chamfers' start: it leaves them
+            sm[28] = 1.0
+            md[0] = FREE_FLY
         else:
             sm[28] = 1.0
             md[0] = ENGAGING
@@ -134,11 +146,18 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
         sm[16] = t
     _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
     if md[0] == INDEXING and ph == FREE_FLY:
-        # impulse of the dog impact along the chamfer constraint (N s of axial force)
+        # impulse of the (first) dog impact along the chamfer constraint (N s, axial)
         v0 = y[N + ix]
         loss = _project(y, md, A, MB, Sinv, J, K, pr, n)
-        sm[14] = pr[2] * (v0 - y[N + ix])
+        if sm[11] == t:  # the first contact (a re-contact keeps its impulse)
+            sm[14] = pr[2] * (v0 - y[N + ix])
         sm[17] += loss
+        if y[N + ix] < 0.0:
+            # the impact threw the sleeve back: it leaves the chamfers at once (the event
+            # of INDEXING would miss it inside one long step of a smooth motion)
+            sm[28] = 1.0
+            md[0] = FREE_FLY
+            _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
     else:
         sm[17] += _project(y, md, A, MB, Sinv, J, K, pr, n)
     return md[0] == COMPLETE
