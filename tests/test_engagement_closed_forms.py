@@ -15,16 +15,16 @@ import pytest
 from dctvib.analysis.engagement import engagement
 from dctvib.synchronizer import index_torque_per_force, lock_ratio
 
-# the shipped typical-dct-synchronizer values, written out independently
-MU, R_C, ALPHA = 0.10, 0.030, 0.113446
-J_GEAR, J_OPEN = 0.002, 0.010
+# the shipped default walker2014-dct-synchronizer values, written out independently
+MU, R_C, ALPHA, FACES = 0.10, 0.035, 0.113446, 2
+J_GEAR, J_OPEN = 0.001, 0.010
 I4, I5 = 1.0, 0.85  # walker2014-table1-fit gear ratios 4 and 5
 
 
 def _closed(F, drag=0.0):
     J = J_GEAR + J_OPEN * I5**2            # target side reflected to the synchronizer
     dw = 100.0 / I5 - 100.0 / I4           # open shaft at engine speed, hub in 4th
-    Tc = F * MU * R_C / math.sin(ALPHA)
+    Tc = F * FACES * MU * R_C / math.sin(ALPHA)
     return J, dw, Tc, J * dw / (Tc + drag), Tc * J * dw**2 / (2 * (Tc + drag))
 
 
