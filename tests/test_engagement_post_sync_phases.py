@@ -196,6 +196,34 @@ def test_p5_sleeve_thrown_back_leaves_the_dog_chamfer_and_meets_it_again():
     t_back = 2 * abs(v1) * ms / F
     assert contacts[1] == pytest.approx(s["dog_contact_time_s"], rel=1e-12)
     assert contacts[2] - contacts[1] == pytest.approx(t_back, rel=1e-6)
+    # each bounce hits a gear turning against the sleeve at the last bounce's slip:
+    # x'_(k+1) = -x'_k (J_t / L_d^2 - m_s) / M5, so the flights shrink geometrically
+    rho = (Jt / Ld**2 - ms) / M5
+    assert (contacts[3] - contacts[2]) / (contacts[2] - contacts[1]) == pytest.approx(
+        rho, rel=1e-6)
     # ... and it ends engaged, after indexing at some later contact
     assert s["complete_time_s"] > s["engaged_time_s"] > contacts[-1]
     assert any(e["phase"] == "indexing" for e in r.events)
+
+
+def test_p5_shrinking_bounces_come_to_rest_on_the_chamfers():
+    """A start (crank angle, offset) whose bounces shrink before the gear has turned to
+    the next tooth: once a flight would be shorter than BOUNCE_TIME the sleeve rests on
+    the chamfers (a plastic impact with the sleeve held) and indexes from there; the
+    engagement ends and the energy balance holds with the coupled powertrain."""
+    from dctvib.analysis.engagement.transitions import BOUNCE_TIME
+
+    r = engagement("single", 4, "inline4", 100.0, 100.0, compare=False,
+                   sample_interval=None, crank_angle=2.5549638088547897,
+                   dog_offset=-0.025221403831810957)
+    s = r.summary
+    contacts = [e["time_s"] for e in r.events if e["phase"] == "free_fly"]
+    flights = [b - a for a, b in zip(contacts[1:], contacts[2:], strict=False)]
+    assert s["dog_contact_lost"] and len(flights) > 10
+    assert all(f2 < f1 for f1, f2 in zip(flights, flights[1:], strict=False))
+    assert flights[-1] >= BOUNCE_TIME
+    idx = next(e["time_s"] for e in r.events if e["phase"] == "indexing")
+    assert idx - contacts[-1] >= BOUNCE_TIME
+    assert s["complete_time_s"] > s["engaged_time_s"] > idx
+    # round-off of the event location (about 1e-8 J on works of 10 J, as the default)
+    assert abs(s["energy_residual_j"]) < 1e-6

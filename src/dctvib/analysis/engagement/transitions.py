@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from .dynamics import _deriv, _operator, _project
+from .dynamics import _actuator, _deriv, _operator, _project, _solve_operator
 from .layout import (
     AT_STOP,
     COMPLETE,
@@ -17,7 +17,12 @@ from .layout import (
     SWING,
 )
 
-__all__ = ["_track", "_transition", "_passed"]
+__all__ = ["_track", "_transition", "_passed", "BOUNCE_TIME"]
+
+#: s: a sleeve thrown back off the dog chamfers for a shorter flight than this rests on
+#: them instead (ends the geometrically shrinking bounces; 1e-5 s is a tenth of the
+#: default sampling interval)
+BOUNCE_TIME = 1e-5
 
 
 @njit(cache=True)
@@ -153,11 +158,26 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
             sm[14] = pr[2] * (v0 - y[N + ix])
         sm[17] += loss
         if y[N + ix] < 0.0:
-            # the impact threw the sleeve back: it leaves the chamfers at once (the event
-            # of INDEXING would miss it inside one long step of a smooth motion)
             sm[28] = 1.0
-            md[0] = FREE_FLY
-            _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
+            if -2.0 * pr[2] * y[N + ix] < BOUNCE_TIME * _actuator(t, at, af):
+                # the bounces have shrunk to a flight shorter than BOUNCE_TIME (they
+                # shrink geometrically, a Zeno sequence): the sleeve comes to rest on the
+                # chamfers, a second plastic impact with the sleeve held (x' = 0)
+                m = md[5]
+                for j in range(N):
+                    A[m, j] = 0.0
+                    Bm[m, j] = 0.0
+                A[m, ix] = 1.0
+                Bm[m, ix] = 1.0
+                md[5] = m + 1
+                _solve_operator(m + 1, Minv, A, Bm, MB, R, Sinv, N)
+                sm[17] += _project(y, md, A, MB, Sinv, J, K, pr, n)
+                _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
+            else:
+                # the impact threw the sleeve back: it leaves the chamfers at once (the
+                # event of INDEXING would miss it inside one long step of a smooth motion)
+                md[0] = FREE_FLY
+                _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
     else:
         sm[17] += _project(y, md, A, MB, Sinv, J, K, pr, n)
     return md[0] == COMPLETE
