@@ -159,71 +159,51 @@ def test_p6_after_indexing_the_sleeve_carries_the_target_to_the_end_stop():
     assert ve * t6 + 0.5 * a * t6**2 == pytest.approx(lo, rel=1e-6)
 
 
-def test_p5_sleeve_thrown_back_leaves_the_dog_chamfer_and_meets_it_again():
-    """With the offset on the other side (d = +1) the dogs' slip drives the chamfer
-    against the sleeve: the impact throws the sleeve back (x'_1 < 0) and it leaves the
-    chamfers at once. It flies back under F (x'' = F / m_s), returns to the dogs after
-    2 |x'_1| m_s / F with the slip of the impact, x'_1 / L_d, unchanged (no drag), and
-    meets them at the offset turned since. It never travels back towards the ring."""
+def test_p5_sleeve_on_the_dog_tips_while_the_gear_turns_against_it():
+    """With the offset on the other side (d = +1) the dogs' slip turns the chamfer
+    against the sleeve faster than the sleeve comes on: the chamfer constraint would throw
+    the sleeve back (x'_1 < 0). The sleeve's teeth stay on the dog tips instead (x' = 0,
+    the frictionless tips take no torque, the slip is kept), the gear turns under them by
+    half a pitch - |psi_0| at the constant slip (no drag, hub fixed) and the sleeve meets
+    the next tooth's chamfer at the far edge, -pitch/2 + 0, with the gear now turning
+    into the gap: x'_1 = J_t slip d / (L_d M5) from rest, over L_d (pitch/2 - gap)."""
     sync = load_synchronizer()
     psi0 = -0.5 * sync.dog_pitch / 2
-    setup = prepare("single", 4, "inline4", 100.0, 100.0, harmonics=False, drag=False,
-                    hub="fixed", sync_overrides={"actuator_force": F}, dog_offset=psi0)
-    r = engagement(setup=setup, compare=False, sample_interval=1e-5)
-    s = r.summary
-    v = sync.values
+    s, setup = _run(offset=psi0)
+    v, Jt, _, Ld, _ = _geometry(setup)
     ms = v["sleeve_mass"]
-    Jt = setup.info["target_inertia_kg_m2"]
-    Ld = sync.dog_chamfer_lead
     M5 = ms + Jt / Ld**2
-    v1 = (ms * s["dog_contact_sleeve_speed_m_s"] + Jt * s["dog_contact_slip_rad_s"] / Ld
-          ) / M5
-    assert v1 < 0  # thrown back: the case this test is about
+    v0, slip = s["dog_contact_sleeve_speed_m_s"], s["dog_contact_slip_rad_s"]
+    assert (ms * v0 + Jt * slip * (+1.0) / Ld) / M5 < 0  # would be thrown back
     assert s["dog_contact_lost"]
-    assert s["dog_impact_impulse_n_s"] == pytest.approx(
-        ms * (s["dog_contact_sleeve_speed_m_s"] - v1), rel=REL)
-    # on the chamfers the sleeve is at or beyond their start; thrown back, it flies at
-    # most x'_1^2 m_s / (2 F) behind it (the first bounce is the largest)
-    x = r.series["sleeve_position_m"]
-    on_dogs = r.series["phase"] == 6
-    xdog = v["sleeve_dog_contact_travel"]
-    assert x[on_dogs].min() >= xdog - 1e-12
-    after = r.time_s >= s["dog_contact_time_s"]
-    back = v1**2 * ms / (2 * F)
-    assert xdog - x[after].min() == pytest.approx(back, rel=1e-3)  # sampled every 10 us
-    # the second contact: a free flight back and forth
-    contacts = [e["time_s"] for e in r.events if e["phase"] == "free_fly"]
-    t_back = 2 * abs(v1) * ms / F
-    assert contacts[1] == pytest.approx(s["dog_contact_time_s"], rel=1e-12)
-    assert contacts[2] - contacts[1] == pytest.approx(t_back, rel=1e-6)
-    # each bounce hits a gear turning against the sleeve at the last bounce's slip:
-    # x'_(k+1) = -x'_k (J_t / L_d^2 - m_s) / M5, so the flights shrink geometrically
-    rho = (Jt / Ld**2 - ms) / M5
-    assert (contacts[3] - contacts[2]) / (contacts[2] - contacts[1]) == pytest.approx(
-        rho, rel=1e-6)
-    # ... and it ends engaged, after indexing at some later contact
-    assert s["complete_time_s"] > s["engaged_time_s"] > contacts[-1]
-    assert any(e["phase"] == "indexing" for e in r.events)
+    assert s["dog_impact_impulse_n_s"] == pytest.approx(ms * v0, rel=1e-12)
+    r = engagement(setup=setup, compare=False, sample_interval=None)
+    times = {e["phase"]: e["time_s"] for e in r.events}
+    half = sync.dog_pitch / 2
+    t_tips = (half - abs(psi0)) / abs(slip)
+    assert times["butting"] == pytest.approx(s["dog_contact_time_s"], rel=1e-12)
+    assert times["indexing"] - times["butting"] == pytest.approx(t_tips, rel=1e-7)
+    # the next chamfer: from rest, gear turning into the gap (offset +half, d = -1)
+    v1 = Jt * slip * (-1.0) / Ld / M5
+    assert v1 > 0
+    bump = F * (Jt / Ld**2) / M5
+    assert s["second_bump_force_n"] == pytest.approx(bump, rel=REL)
+    a = F / M5
+    travel = Ld * (half - v["dog_free_gap"])
+    t5 = (-v1 + math.sqrt(v1**2 + 2 * a * travel)) / a
+    assert s["engaged_time_s"] - times["indexing"] == pytest.approx(t5, rel=1e-6)
 
 
-def test_p5_shrinking_bounces_come_to_rest_on_the_chamfers():
-    """A start (crank angle, offset) whose bounces shrink before the gear has turned to
-    the next tooth: once a flight would be shorter than BOUNCE_TIME the sleeve rests on
-    the chamfers (a plastic impact with the sleeve held) and indexes from there; the
-    engagement ends and the energy balance holds with the coupled powertrain."""
-    from dctvib.analysis.engagement.transitions import BOUNCE_TIME
-
+def test_p5_on_the_dog_tips_energy_balance_with_the_powertrain():
+    """The same with the powertrain coupled and the engine's harmonics (the start that
+    ended in a Zeno sequence of bounces before the tips were modelled): it engages and
+    its energy balances to the round-off of the event location (1e-8 J of works of
+    about 10 J, as every engagement)."""
     r = engagement("single", 4, "inline4", 100.0, 100.0, compare=False,
                    sample_interval=None, crank_angle=2.5549638088547897,
                    dog_offset=-0.025221403831810957)
     s = r.summary
-    contacts = [e["time_s"] for e in r.events if e["phase"] == "free_fly"]
-    flights = [b - a for a, b in zip(contacts[1:], contacts[2:], strict=False)]
-    assert s["dog_contact_lost"] and len(flights) > 10
-    assert all(f2 < f1 for f1, f2 in zip(flights, flights[1:], strict=False))
-    assert flights[-1] >= BOUNCE_TIME
-    idx = next(e["time_s"] for e in r.events if e["phase"] == "indexing")
-    assert idx - contacts[-1] >= BOUNCE_TIME
-    assert s["complete_time_s"] > s["engaged_time_s"] > idx
-    # round-off of the event location (about 1e-8 J on works of 10 J, as the default)
+    phases = [e["phase"] for e in r.events]
+    assert s["dog_contact_lost"] and "butting" in phases
+    assert phases.index("butting") < phases.index("indexing") < phases.index("complete")
     assert abs(s["energy_residual_j"]) < 1e-6

@@ -12,6 +12,7 @@ from numba import njit
 from ..law_kernel import law_torque
 from .layout import (
     AT_STOP,
+    BUTTING,
     COMPLETE,
     ENGAGING,
     FIRST,
@@ -57,11 +58,11 @@ def _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4):
             Bm[r, j] = 0.0
     m = 0
     if ph == NEUTRAL or ph == FIRST or ph == AT_STOP or ph == FREE_FLY or ph == INDEXING \
-            or ph == ENGAGING or ph == COMPLETE:
+            or ph == ENGAGING or ph == COMPLETE or ph == BUTTING:
         A[m, ir] = 1.0
         A[m, i4] -= 1.0
         m += 1
-    if ph == NEUTRAL or ph == AT_STOP or ph == COMPLETE:
+    if ph == NEUTRAL or ph == AT_STOP or ph == COMPLETE or ph == BUTTING:
         A[m, ix] = 1.0
         m += 1
     if ph == ON_CHAMFER:
@@ -283,7 +284,12 @@ def _events(y, lam, diag, md, pr, n, i4, g):
     elif ph == INDEXING:
         g[0] = x - (pr[10] + pr[14] * max(0.0, abs(pr[16]) - pr[15]))
         g[1] = -lam[1]
-        g[2] = pr[10] - x  # pushed back off the chamfers
+        g[2] = pr[10] - x  # pushed back to the chamfers' start
+    elif ph == BUTTING:
+        # offset of the sleeve teeth from the gap now; the tip is at half a pitch
+        psi = pr[16] + (y[it] - y[i4]) - pr[32]
+        g[0] = abs(psi) - 0.5 * pr[29]
+        g[1] = -(y[N + it] - y[N + i4]) if psi > 0 else (y[N + it] - y[N + i4])
     elif ph == ENGAGING:
         g[0] = x - pr[11]
 

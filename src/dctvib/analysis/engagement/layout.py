@@ -5,6 +5,7 @@ from __future__ import annotations
 
 __all__ = ["P", "S", "N_PAR", "N_SUM", "N_ACC", "N_DIAG", "STATUS_TEXT", "NEUTRAL", "FIRST",
            "AT_STOP", "ON_CHAMFER", "SWING", "FREE_FLY", "INDEXING", "ENGAGING", "COMPLETE",
+           "BUTTING",
            "EPS"]
 
 # float parameter slots
@@ -30,5 +31,6 @@ STATUS_TEXT = {1: "step size fell below the round-off limit", 2: "non-finite sta
                3: "step limit reached", 4: "time limit reached before the end stop",
                5: "event limit reached (chattering contact)"}
 
-NEUTRAL, FIRST, AT_STOP, ON_CHAMFER, SWING, FREE_FLY, INDEXING, ENGAGING, COMPLETE = range(9)
+NEUTRAL, FIRST, AT_STOP, ON_CHAMFER, SWING, FREE_FLY, INDEXING, ENGAGING, COMPLETE, \
+    BUTTING = range(10)
 EPS = 2.220446049250313e-16

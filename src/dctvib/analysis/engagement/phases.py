@@ -24,6 +24,7 @@ class Phase(IntEnum):
     INDEXING = 6       #: sleeve on the dog chamfers turning the gear (step 5)
     ENGAGING = 7       #: dogs in mesh, sleeve travelling to its end stop (step 6)
     COMPLETE = 8       #: end stop reached (step 6)
+    BUTTING = 9        #: sleeve held on the dog tips, the gear turning under it (step 5)
 
 
 STEP_NAMES = {1: "initial_displacement", 2: "speed_synchronization", 3: "ring_unblocking",
@@ -31,4 +32,4 @@ STEP_NAMES = {1: "initial_displacement", 2: "speed_synchronization", 3: "ring_un
 
 STEP_OF_PHASE = {Phase.NEUTRAL: 1, Phase.FIRST: 1, Phase.AT_STOP: 2, Phase.ON_CHAMFER: 3,
                  Phase.SWING: 3, Phase.FREE_FLY: 4, Phase.INDEXING: 5, Phase.ENGAGING: 6,
-                 Phase.COMPLETE: 6}
+                 Phase.COMPLETE: 6, Phase.BUTTING: 5}

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from numba import njit
 
-from .dynamics import _actuator, _deriv, _operator, _project, _solve_operator
+from .dynamics import _deriv, _operator, _project
 from .layout import (
     AT_STOP,
+    BUTTING,
     COMPLETE,
     ENGAGING,
     FIRST,
@@ -17,12 +18,7 @@ from .layout import (
     SWING,
 )
 
-__all__ = ["_track", "_transition", "_passed", "BOUNCE_TIME"]
-
-#: s: a sleeve thrown back off the dog chamfers for a shorter flight than this rests on
-#: them instead (ends the geometrically shrinking bounces; 1e-5 s is a tenth of the
-#: default sampling interval)
-BOUNCE_TIME = 1e-5
+__all__ = ["_track", "_transition", "_passed"]
 
 
 @njit(cache=True)
@@ -114,7 +110,9 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
             md[3] = 1 if sc >= 0 else -1
         else:
             _passed(t, y, md, sm, slip, stol, wcone, y[N + it] - y[N + ir])
-    elif ph == FREE_FLY:
+    elif ph == FREE_FLY or ph == BUTTING:
+        # a dog contact: first from the free fly, or again from the dog tips (k = 0: the
+        # next tooth's chamfer, k = 1: the gear turning back onto this one)
         rel = y[it] - y[i4]
         if sm[11] < 0.0:
             # first dog contact: its offset is psi0; the summary keeps this contact
@@ -139,9 +137,10 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
             md[0] = ENGAGING
             sm[27] = t
         elif k == 2:
-            # the dogs' slip pushed the sleeve back to the chamfers' start: it leaves them
+            # the dogs' slip pushed the sleeve back to the chamfers' start: it is held on
+            # the dog tips while the gear turns under it
             sm[28] = 1.0
-            md[0] = FREE_FLY
+            md[0] = BUTTING
         else:
             sm[28] = 1.0
             md[0] = ENGAGING
@@ -150,34 +149,23 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
         md[0] = COMPLETE
         sm[16] = t
     _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
-    if md[0] == INDEXING and ph == FREE_FLY:
-        # impulse of the (first) dog impact along the chamfer constraint (N s, axial)
+    if md[0] == INDEXING and (ph == FREE_FLY or ph == BUTTING):
+        # impact on the dog chamfers: plastic along the chamfer constraint
         v0 = y[N + ix]
+        v_before = y[N:2 * N].copy()
         loss = _project(y, md, A, MB, Sinv, J, K, pr, n)
+        if y[N + ix] < 0.0 and not (ph == BUTTING and k == 1):
+            # the gear turns against the sleeve faster than the sleeve comes on: the
+            # chamfer would throw it back. The sleeve's teeth stay on the dog tips
+            # instead (a frictionless tip takes no torque: only the sleeve stops)
+            y[N:2 * N] = v_before
+            sm[28] = 1.0
+            md[0] = BUTTING
+            _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
+            loss = _project(y, md, A, MB, Sinv, J, K, pr, n)
         if sm[11] == t:  # the first contact (a re-contact keeps its impulse)
             sm[14] = pr[2] * (v0 - y[N + ix])
         sm[17] += loss
-        if y[N + ix] < 0.0:
-            sm[28] = 1.0
-            if -2.0 * pr[2] * y[N + ix] < BOUNCE_TIME * _actuator(t, at, af):
-                # the bounces have shrunk to a flight shorter than BOUNCE_TIME (they
-                # shrink geometrically, a Zeno sequence): the sleeve comes to rest on the
-                # chamfers, a second plastic impact with the sleeve held (x' = 0)
-                m = md[5]
-                for j in range(N):
-                    A[m, j] = 0.0
-                    Bm[m, j] = 0.0
-                A[m, ix] = 1.0
-                Bm[m, ix] = 1.0
-                md[5] = m + 1
-                _solve_operator(m + 1, Minv, A, Bm, MB, R, Sinv, N)
-                sm[17] += _project(y, md, A, MB, Sinv, J, K, pr, n)
-                _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
-            else:
-                # the impact threw the sleeve back: it leaves the chamfers at once (the
-                # event of INDEXING would miss it inside one long step of a smooth motion)
-                md[0] = FREE_FLY
-                _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
     else:
         sm[17] += _project(y, md, A, MB, Sinv, J, K, pr, n)
     return md[0] == COMPLETE
