@@ -51,7 +51,7 @@ def test_sync_with_constant_drag_of_either_sign(drag):
     r = engagement("single", 4, "inline4", 100.0, 100.0, harmonics=False, drag=True,
                    hub="fixed", sample_interval=None,
                    sync_overrides={"drag_constant": drag, "drag_viscous": 0.0,
-                                   "drag_quadratic": 0.0})
+                                   "drag_quadratic": 0.0, "actuator_force": 400.0})
     s = r.summary
     # the drag also acts during the ~2 ms of free travel before cone contact: take the
     # slip at the contact as dw (it is dw0 - T_d t_contact / J)

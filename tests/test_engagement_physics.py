@@ -39,8 +39,10 @@ def test_slip_carries_the_hub_oscillation_at_the_engine_orders():
     oscillation is the hub's: a fit of the slip to a line plus orders 2 and 4 (inline 4)
     gives the hub amplitude of the linear steady state (independent path: the setup's
     per-order solution) within 10 %."""
+    # a single 30 mm cone at 60 N: T_c = 1.6 N m, a synchronization of over 35 ms
     setup = prepare("single", 4, "inline4", 100.0, 100.0,
-                    sync_overrides={"actuator_force": 60.0})
+                    sync_overrides={"actuator_force": 60.0, "cone_faces": 1,
+                                    "cone_radius": 0.030})
     r = engagement(setup=setup, compare=False, sample_interval=2e-4)
     t, slip = r.time_s, r.series["slip_rad_s"]
     t0, t1 = r.phases[1]["start_s"], r.phases[1]["end_s"]
@@ -181,12 +183,13 @@ def test_engagement_map_on_dask_equals_in_process():
 
 
 def test_premature_unblocking_when_the_ring_cannot_block():
-    """Lock ratio below 1 (cone friction 0.07: T_c / T_i = 0.92): the index torque turns
-    the ring while the cone still slips, the sleeve passes with slip; with the shipped
-    friction (lock ratio 1.32) and no harmonics, never."""
+    """Lock ratio below 1 (a single 30 mm cone at friction 0.07: T_c / T_i = 0.92): the
+    index torque turns the ring while the cone still slips, the sleeve passes with slip;
+    with the shipped double cone (lock ratio 3.1) and no harmonics, never."""
     weak = engagement("single", 4, "inline4", 100.0, 100.0, harmonics=False, compare=False,
                       sample_interval=None,
-                      sync_overrides={"cone_mu_dynamic": 0.07, "cone_mu_static": 0.08})
+                      sync_overrides={"cone_mu_dynamic": 0.07, "cone_mu_static": 0.08,
+                                      "cone_faces": 1, "cone_radius": 0.030})
     s = weak.summary
     assert s["lock_ratio"] < 1 and s["premature_unblock"] and s["ring_passed_with_slip"]
     assert s["premature_unblock_time_s"] == pytest.approx(s["contact_time_s"], abs=1e-3)
