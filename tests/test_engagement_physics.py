@@ -39,10 +39,10 @@ def test_slip_carries_the_hub_oscillation_at_the_engine_orders():
     oscillation is the hub's: a fit of the slip to a line plus orders 2 and 4 (inline 4)
     gives the hub amplitude of the linear steady state (independent path: the setup's
     per-order solution) within 10 %."""
-    # a single 30 mm cone at 60 N: T_c = 1.6 N m, a synchronization of over 35 ms
+    # the typical set's single 30 mm cone at 60 N: T_c = 1.6 N m, over 35 ms of sync
     setup = prepare("single", 4, "inline4", 100.0, 100.0,
-                    sync_overrides={"actuator_force": 60.0, "cone_faces": 1,
-                                    "cone_radius": 0.030})
+                    synchronizer="typical-dct-synchronizer",
+                    sync_overrides={"actuator_force": 60.0})
     r = engagement(setup=setup, compare=False, sample_interval=2e-4)
     t, slip = r.time_s, r.series["slip_rad_s"]
     t0, t1 = r.phases[1]["start_s"], r.phases[1]["end_s"]
