@@ -48,7 +48,7 @@ def test_switches_reach_the_closed_form(_run):
              "--actuator-force", "500", "--format", "json")
     d = json.loads(r.out)
     J, dw = d["target_inertia_kg_m2"], d["slip_at_sync_start_rad_s"]
-    Tc = 500 * 0.1 * 0.03 / math.sin(0.113446)
+    Tc = 500 * 2 * 0.1 * 0.035 / math.sin(0.113446)  # the default's double 35 mm cone
     assert d["cone_torque_nm"] == pytest.approx(Tc, rel=1e-12)
     assert d["sync_time_s"] == pytest.approx(J * dw / Tc, rel=1e-6)
     assert d["sync_friction_work_j"] == pytest.approx(J * dw**2 / 2, rel=1e-6)
@@ -64,7 +64,7 @@ def test_switches_reach_the_closed_form(_run):
     (["--set", "sleeve_mass=0"], "sleeve_mass"),
     (["--set", "cone_radius=0"], "cone_radius"),
     (["--actuator-force", "-5"], "--actuator-force"),
-    (["--actuator-force", "20"], "criteria_time_limit"),
+    (["--actuator-force", "5"], "criteria_time_limit"),  # below the 10 N detent
     (["--target-gear", "4"], "target_gear"),
 ])
 def test_bad_input_one_line_exit_2(_run, args, field, tmp_path):

@@ -1,6 +1,6 @@
 """Synchronizer engagement with and without the engine harmonics.
 
-One engagement of the shipped `typical-dct-synchronizer` on the single lay-shaft
+One engagement of the shipped default `walker2014-dct-synchronizer` on the single lay-shaft
 powertrain in 4th gear (selecting 5th), inline-4 at 100 rad/s and 100 N m, vehicle free
 with the road load balancing the mean torque. The same engagement is rerun on the mean
 engine torque alone; the table lists both and their difference (the paper's question).
