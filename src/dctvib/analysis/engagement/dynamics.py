@@ -23,7 +23,7 @@ from .layout import (
     SWING,
 )
 
-__all__ = ["_actuator", "_operator", "_solve_operator", "_deriv", "_events", "_fires", "_energy", "_project"]
+__all__ = ["_actuator", "_operator", "_deriv", "_events", "_fires", "_energy", "_project"]
 
 
 @njit(cache=True)
@@ -95,12 +95,6 @@ def _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4):
             for j in range(N):
                 Bm[r, j] = A[r, j]
     md[5] = m
-    _solve_operator(m, Minv, A, Bm, MB, R, Sinv, N)
-
-
-@njit(cache=True)
-def _solve_operator(m, Minv, A, Bm, MB, R, Sinv, N):
-    """MB, Sinv and R of the ``m`` constraint rows in ``A`` (forces along ``Bm``)."""
     if m == 0:
         return
     # MB = Minv B^T (N x m); Sm = A MB (m x m)

@@ -22,8 +22,9 @@ Constraint rows (velocity form):
     CH ring chamfer         w_r - w_4 + (sigma / L_r) x' = 0, force B = -sigma L_r A
                             (+ sigma_s kappa mu_d (e_r - e_t) while the cone slips)
     DC dog chamfer          w_t - w_4 - (d / L_d) x' = 0,     force B = d L_d A
-                            (left when the sleeve is pushed back to the chamfers' start:
-                            free fly again, next contact at the offset turned since)
+                            (a contact that would throw the sleeve back, or a sleeve
+                            pushed back to the chamfers' start, goes to BUTTING: SF with
+                            the gear free, until the next tooth's chamfer or this one)
     TH dogs engaged         w_t - w_4 = 0
 Chamfers slide without friction; chamfer friction enters through the index torque
 ``T_i`` of the blocking test (research notes section 1).

@@ -15,7 +15,7 @@ P = dict(Jt=0, Jr=1, ms=2, kmud=3, kmus=4, ki=5, Lr=6, phic=7, xring=8, xpass=9,
          pitch=29, wframe=30, meanon=31, rel_dog=32)
 # psi0 is the dog offset at the first contact; the kernel works on a copy of pr in which
 # psi0 becomes the offset of the latest contact and rel_dog the target's angle to the hub
-# then (a sleeve thrown back off the dog chamfers meets them again further on)
+# then (a sleeve held on the dog tips meets the next chamfer further on)
 N_PAR = 33
 # summary slots
 S = dict(t_contact=0, slip_contact=1, t_sync=2, w_contact=3, w_sync=4, min_lr=5,
