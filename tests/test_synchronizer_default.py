@@ -12,6 +12,7 @@ from dctvib.analysis.engagement.study import ENGINES, MODELS, SWEEP_GEARS
 from dctvib.synchronizer import (
     DEFAULT_SYNCHRONIZER,
     load_synchronizer,
+    lock_ratio,
     shipped_synchronizers,
 )
 
@@ -37,6 +38,32 @@ def test_every_assumed_value_of_the_default_has_a_range_holding_it():
         assert lo <= s.values[k] <= hi, k
     # every note says where the value comes from
     assert all(note for _, note in s.provenance.values())
+
+
+def test_every_draw_from_the_ranges_is_a_valid_set():
+    """An ensemble samples the ranges independently: every draw (uniform, seeded) and
+    every corner of the interacting ring values (chamfer angle, index radius, clearance,
+    frictions) is a set that loads (travels in order, static friction >= dynamic) and
+    still blocks (lock ratio > 1)."""
+    import itertools
+
+    base = load_synchronizer()
+    rng = np.random.default_rng(0)
+    keys = sorted(base.ranges)
+    draws = [{k: rng.uniform(*base.ranges[k]) for k in keys} for _ in range(300)]
+    ring = ("ring_index_chamfer_angle", "ring_index_radius", "ring_index_clearance",
+            "ring_mu_index", "cone_mu_dynamic", "cone_mu_static", "cone_radius",
+            "cone_half_angle")
+    for corner in itertools.product(*(base.ranges[k] for k in ring)):
+        draws.append(dict(zip(ring, corner, strict=True)))
+    for d in draws:
+        d = {k: (round(v) if k == "cone_faces" else v) for k, v in d.items()}
+        s = base.with_overrides(d)
+        v = s.values
+        lr = lock_ratio(v["cone_mu_dynamic"], v["cone_radius"], v["cone_half_angle"],
+                        v["ring_index_radius"], v["ring_index_chamfer_angle"],
+                        v["ring_mu_index"], v["cone_faces"])
+        assert lr > 1.0, d
 
 
 def test_the_hub_vibration_that_sets_the_force_floor():
