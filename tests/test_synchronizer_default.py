@@ -30,10 +30,13 @@ def test_default_is_the_walker2014_set_and_the_typical_set_is_still_shipped():
 
 def test_every_assumed_value_of_the_default_has_a_range_holding_it():
     s = load_synchronizer()
-    assumed = [k for k, (p, _) in s.provenance.items() if p == "assumed"]
-    assert len(assumed) >= 15
+    # the criteria are acceptance limits, not uncertain properties: never sampled
+    assumed = [k for k, (p, _) in s.provenance.items()
+               if p == "assumed" and not k.startswith("criteria_")]
+    assert len(assumed) == 14
     missing = [k for k in assumed if k not in s.ranges]
     assert missing == []
+    assert not any(k.startswith("criteria_") for k in s.ranges)
     for k, (lo, hi) in s.ranges.items():
         assert lo <= s.values[k] <= hi, k
     # every note says where the value comes from
