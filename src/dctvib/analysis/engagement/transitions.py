@@ -7,6 +7,7 @@ from numba import njit
 from .dynamics import _deriv, _operator, _project
 from .layout import (
     AT_STOP,
+    BUTTING,
     COMPLETE,
     ENGAGING,
     FIRST,
@@ -109,10 +110,20 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
             md[3] = 1 if sc >= 0 else -1
         else:
             _passed(t, y, md, sm, slip, stol, wcone, y[N + it] - y[N + ir])
-    elif ph == FREE_FLY:
-        sm[11] = t
-        sm[12] = slip
-        sm[13] = y[N + ix]
+    elif ph == FREE_FLY or ph == BUTTING:
+        # a dog contact: first from the free fly, or again from the dog tips (k = 0: the
+        # next tooth's chamfer, k = 1: the gear turning back onto this one)
+        rel = y[it] - y[i4]
+        if sm[11] < 0.0:
+            # first dog contact: its offset is psi0; the summary keeps this contact
+            sm[11] = t
+            sm[12] = slip
+            sm[13] = y[N + ix]
+        else:
+            # again after being thrown back: the gear has turned by rel - rel_dog since
+            half = 0.5 * pr[29]
+            pr[16] = (pr[16] + rel - pr[32] + half) % pr[29] - half
+        pr[32] = rel
         off = abs(pr[16])
         if off <= pr[15]:
             sm[25] = 1.0
@@ -125,6 +136,11 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
         if k == 0:
             md[0] = ENGAGING
             sm[27] = t
+        elif k == 2:
+            # the dogs' slip pushed the sleeve back to the chamfers' start: it is held on
+            # the dog tips while the gear turns under it
+            sm[28] = 1.0
+            md[0] = BUTTING
         else:
             sm[28] = 1.0
             md[0] = ENGAGING
@@ -133,11 +149,22 @@ def _transition(k, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4, lam, dia
         md[0] = COMPLETE
         sm[16] = t
     _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
-    if md[0] == INDEXING and ph == FREE_FLY:
-        # impulse of the dog impact along the chamfer constraint (N s of axial force)
+    if md[0] == INDEXING and (ph == FREE_FLY or ph == BUTTING):
+        # impact on the dog chamfers: plastic along the chamfer constraint
         v0 = y[N + ix]
+        v_before = y[N:2 * N].copy()
         loss = _project(y, md, A, MB, Sinv, J, K, pr, n)
-        sm[14] = pr[2] * (v0 - y[N + ix])
+        if y[N + ix] < 0.0 and not (ph == BUTTING and k == 1):
+            # the gear turns against the sleeve faster than the sleeve comes on: the
+            # chamfer would throw it back. The sleeve's teeth stay on the dog tips
+            # instead (a frictionless tip takes no torque: only the sleeve stops)
+            y[N:2 * N] = v_before
+            sm[28] = 1.0
+            md[0] = BUTTING
+            _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
+            loss = _project(y, md, A, MB, Sinv, J, K, pr, n)
+        if sm[11] == t:  # the first contact (a re-contact keeps its impulse)
+            sm[14] = pr[2] * (v0 - y[N + ix])
         sm[17] += loss
     else:
         sm[17] += _project(y, md, A, MB, Sinv, J, K, pr, n)
