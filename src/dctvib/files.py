@@ -32,8 +32,8 @@ try:
 except ImportError:  # pragma: no cover - not POSIX: temporaries are not cleaned up
     fcntl = None
 
-__all__ = ["atomic_write", "read_text_limited", "load_toml", "MAX_INPUT_BYTES",
-           "check_file_name", "remove_stale_temporaries", "TEMP_MARK"]
+__all__ = ["atomic_write", "refuse_directory_name", "read_text_limited", "load_toml",
+           "MAX_INPUT_BYTES", "check_file_name", "remove_stale_temporaries", "TEMP_MARK"]
 
 #: Largest input file read (parameter, engine, damper, synchronizer, actuator files).
 MAX_INPUT_BYTES = 8 * 1024 * 1024
@@ -124,6 +124,20 @@ def _remove_if_stale(path: str) -> bool:
         os.close(fd)
 
 
+def refuse_directory_name(path, field: str) -> None:
+    """Refuse an output name that ends in a slash (``out.csv/``): ``Path`` would drop
+    the slash and a file would be written where the user named a directory.
+
+    Raises
+    ------
+    InputError
+        Naming ``field`` and the name as given.
+    """
+    if isinstance(path, str) and path.endswith(("/", "/.", os.sep)):
+        raise InputError("names a directory (it ends in a slash): give a file name",
+                         field=field, value=path)
+
+
 def atomic_write(path: str | Path, write: Callable[[str], object],
                  field: str = "output") -> Path:
     """Call ``write(tmp_path)`` on a temporary file next to ``path``, then rename it.
@@ -142,6 +156,7 @@ def atomic_write(path: str | Path, write: Callable[[str], object],
         (an ``OSError`` too) naming ``field`` and the user's path if the file system
         refuses the write (no space, no permission); the earlier file stays intact.
     """
+    refuse_directory_name(path, field)
     path = Path(path)
     given = str(path)
     if not given.strip():

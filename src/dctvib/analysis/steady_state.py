@@ -38,13 +38,17 @@ _TWO_PI = 2.0 * np.pi
 
 
 def check_speeds(speed, field: str = "speed") -> np.ndarray:
-    """Engine speeds (rad/s) as a float array, each finite and >= 0.
+    """Engine speeds (rad/s) as a float array, each finite and >= 0; strings carry their
+    unit (``"3000rpm"``, ``["1000rpm", "2000rpm"]``: :func:`dctvib.units.speeds_rad_s`).
 
     Raises
     ------
     ExcitationError
         Naming ``field`` and the first bad value.
     """
+    from ..units import speeds_rad_s
+
+    speed = speeds_rad_s(speed, field)
     try:
         if np.asarray(speed).dtype == bool:
             raise TypeError  # True is not a speed

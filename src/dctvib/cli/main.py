@@ -78,6 +78,17 @@ def main(argv: list[str] | None = None) -> int:
     error says what went wrong in one line).
     """
     args = sys.argv[1:] if argv is None else [str(a) for a in argv]
+    if sys.stderr is None:  # no standard error: nothing to track
+        return _main(args)
+    tracked = sys.stderr = _LineTracker(sys.stderr)
+    try:
+        return _main(args)
+    finally:
+        if sys.stderr is tracked:
+            sys.stderr = tracked.stream
+
+
+def _main(args: list[str]) -> int:
     try:
         import warnings
 
@@ -237,9 +248,30 @@ def _os_message(exc: OSError) -> str:
     return f"system = {_fmt(type(exc).__name__)}: {why}"
 
 
+class _LineTracker:
+    """Standard error as a command sees it, remembering whether the last text written
+    left a line open (a progress bar's ``\\r``), so that the error line starts a line of
+    its own. Everything else is the wrapped stream's."""
+
+    def __init__(self, stream):
+        self.stream = stream
+        self.open_line = False
+
+    def write(self, text):  # noqa: D102 - file protocol
+        n = self.stream.write(text)
+        if text:
+            self.open_line = not str(text).endswith("\n")
+        return n
+
+    def __getattr__(self, name):
+        return getattr(self.stream, name)
+
+
 def _fail(message: str) -> None:
     line = " ".join(str(message).split())
     try:
+        if getattr(sys.stderr, "open_line", False):
+            sys.stderr.write("\n")  # end the progress line the error interrupted
         sys.stderr.write(f"dctvib: error: {line}\n")
         sys.stderr.flush()
     except (OSError, ValueError):  # standard error closed: the exit status still says it

@@ -57,6 +57,7 @@ def parse_range(text: str, field: str = "--speed-range", default_n: int = 200) -
             from .units import parse_speed
 
             low, high = parse_speed(parts[0], field), parse_speed(parts[1], field)
+            _same_units(parts[0], parts[1], field, text)
         else:
             low, high = float(parts[0]), float(parts[1])
         n = int(parts[2]) if len(parts) == 3 else default_n
@@ -72,6 +73,17 @@ def parse_range(text: str, field: str = "--speed-range", default_n: int = 200) -
     if n < 2 or n > MAX_RANGE_POINTS:
         raise InputError(f"N must be from 2 to {MAX_RANGE_POINTS}", field=field, value=text)
     return np.linspace(low, high, n)
+
+
+def _same_units(low: str, high: str, field: str, text: str) -> None:
+    """Refuse a speed range whose ends carry different units (``1000:6000rpm``)."""
+    from ..units import parse_speed_text
+
+    units = [parse_speed_text(p, field)[1] for p in (low, high)]
+    if units[0] != units[1]:
+        raise InputError(f"LOW is in {units[0]} and HIGH in {units[1]}: give both ends the "
+                         "same unit (1000rpm:6000rpm, or rad/s without a suffix)",
+                         field=field, value=text)
 
 
 def model_options(func=None, *, grounded_flag: bool = True):

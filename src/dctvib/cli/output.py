@@ -9,7 +9,7 @@ import click
 import numpy as np
 
 from ..errors import InputError
-from ..files import atomic_write, check_file_name
+from ..files import atomic_write, check_file_name, refuse_directory_name
 
 __all__ = ["emit_json", "emit_table", "emit_csv", "to_jsonable", "atomic_write_bytes",
            "save_figure", "plot_to_file", "check_output_path"]
@@ -55,6 +55,7 @@ def atomic_write_bytes(path: str | Path, data: bytes, field: str = "output") -> 
 
 def save_figure(fig, path: str | Path) -> None:
     """Save a matplotlib figure atomically (format from the file extension)."""
+    refuse_directory_name(path, "--plot")
     path = Path(path)
     suffix = path.suffix.lower().lstrip(".") or "png"
     if suffix not in ("png", "pdf", "svg"):
@@ -94,6 +95,7 @@ def check_output_path(path: str | None, field: str, suffixes) -> Path | None:
     """
     if path is None:
         return None
+    refuse_directory_name(path, field)
     p = Path(path)
     if p.suffix.lower() not in suffixes:
         raise InputError(f"file must end in {' or '.join(suffixes)}", field=field, value=path)

@@ -5,38 +5,28 @@ Values are converted to rad/s (SI) before anything else sees them."""
 from __future__ import annotations
 
 import math
-import re
 
 import click
 
 from ..errors import InputError
+from ..units import RPM_TO_RAD_S, speed_rad_s
 
 __all__ = ["SPEED", "parse_speed", "RPM_TO_RAD_S"]
 
-RPM_TO_RAD_S = 2.0 * math.pi / 60.0
-_NUM = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z/]*)\s*$")
-
 
 def parse_speed(text, field: str = "--speed") -> float:
-    """``"1500rpm"`` -> 157.0796 rad/s; ``"100"`` or ``"100rad/s"`` -> 100.0 rad/s.
+    """``"1500rpm"`` -> 157.0796 rad/s; ``"100"`` or ``"100rad/s"`` -> 100.0 rad/s
+    (:func:`dctvib.units.speed_rad_s`), within the engine speed bounds.
 
     Raises
     ------
     InputError
-        An unknown unit suffix (``1500rmp``) or not a number, naming ``field``.
+        An unknown unit suffix (``1500rmp``), not a number or out of bounds, naming
+        ``field``.
     """
     if isinstance(text, int | float) and not isinstance(text, bool):
         return _bounded(float(text), field, text)
-    m = _NUM.match(str(text))
-    if not m:
-        raise InputError("must be a speed in rad/s or rpm, e.g. 157.08 or 1500rpm",
-                         field=field, value=text)
-    value, unit = float(m.group(1)), m.group(2).lower()
-    if unit in ("", "rad/s", "rads"):
-        return _bounded(value, field, text)
-    if unit == "rpm":
-        return _bounded(value * RPM_TO_RAD_S, field, text)
-    raise InputError("unknown unit: give rad/s (default) or rpm", field=field, value=text)
+    return _bounded(speed_rad_s(str(text), field), field, text)
 
 
 def _bounded(v: float, field: str, text) -> float:

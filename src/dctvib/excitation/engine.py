@@ -45,18 +45,23 @@ MIN_SPEED_RAD_S = 1e-9
 
 def check_speed(speed, field: str = "speed") -> float:
     """Return an engine speed (rad/s) if finite, >= 0 and at most
-    :data:`MAX_SPEED_RAD_S`, else raise ExcitationError (True is not a speed)."""
+    :data:`MAX_SPEED_RAD_S`, else raise ExcitationError (True is not a speed). A string
+    carries its unit: ``"3000rpm"``, ``"314.16rad/s"`` (:func:`dctvib.units.speed_rad_s`)."""
+    from ..units import speed_rad_s
+
+    given = speed
+    speed = speed_rad_s(speed, field)
     try:
         if isinstance(speed, bool):
             raise TypeError  # True is not a speed
         v = float(speed)
     except (TypeError, ValueError):
-        raise ExcitationError("must be a number (rad/s)", field=field, value=speed) from None
+        raise ExcitationError("must be a number (rad/s)", field=field, value=given) from None
     if not math.isfinite(v) or v < 0:
-        raise ExcitationError("must be a finite speed >= 0 rad/s", field=field, value=speed)
+        raise ExcitationError("must be a finite speed >= 0 rad/s", field=field, value=given)
     if v > MAX_SPEED_RAD_S:
         raise ExcitationError(f"must be at most {MAX_SPEED_RAD_S:g} rad/s", field=field,
-                              value=speed)
+                              value=given)
     return v
 
 

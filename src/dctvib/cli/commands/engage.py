@@ -210,11 +210,8 @@ _BOOL_COORDS = {"harmonics", "drag"}
 
 
 def parse_vary(items) -> dict[str, list]:
-    """``--vary KEY=V1,V2,...`` (or ``KEY=LOW:HIGH:N`` for numbers) into a grid."""
-    import numpy as np
-
-    from ..options import parse_range
-
+    """``--vary KEY=V1,V2,...`` (or ``KEY=LOW:HIGH[:N]`` for numbers, N = 5 by default)
+    into a grid; each key at most once, integer coordinates (gear) whole numbers."""
     grid: dict[str, list] = {}
     for item in items:
         key, sep, val = item.partition("=")
@@ -222,41 +219,51 @@ def parse_vary(items) -> dict[str, list]:
         if not sep or not key or not val:
             raise InputError("expected KEY=V1,V2,... or KEY=LOW:HIGH:N", field="--vary",
                              value=item)
-        if key == "speed":
+        if key in grid:
+            raise InputError(f"'{key}' is varied twice; give all its values in one --vary "
+                             f"{key}=V1,V2,...", field="--vary", value=item)
+        grid[key] = _vary_values(key, val)
+    return grid
+
+
+def _vary_values(key: str, val: str) -> list:
+    """The values of one ``--vary`` coordinate (SI units; speeds may carry rpm)."""
+    import numpy as np
+
+    from ..options import parse_range
+
+    if key == "speed":
+        if ":" in val:
+            speeds = parse_range(val, field=key, default_n=5)
+        else:
             from ..units import parse_speed
 
-            if ":" in val:
-                parts = val.split(":")
-                if len(parts) not in (2, 3):
-                    raise InputError("expected LOW:HIGH[:N]", field=key, value=val)
-                lo, hi = parse_speed(parts[0], key), parse_speed(parts[1], key)
-                n = int(parts[2]) if len(parts) == 3 and parts[2].isdigit() else 5
-                if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi) or \
-                        not 2 <= n <= 1000:
-                    raise InputError("needs 0 < LOW < HIGH and 2 <= N <= 1000", field=key,
-                                     value=val)
-                grid[key] = list(np.linspace(lo, hi, n))
-            else:
-                grid[key] = [parse_speed(v, key) for v in val.split(",")]
-        elif key in _TEXT_COORDS:
-            grid[key] = [v.strip() for v in val.split(",")]
-        elif key in _BOOL_COORDS:
-            vals = [v.strip() for v in val.split(",")]
-            if any(v not in ("on", "off") for v in vals):
-                raise InputError("values are on/off", field=key, value=val)
-            grid[key] = [v == "on" for v in vals]
-        elif ":" in val:
-            arr = parse_range(val, field=key, default_n=5)
-            grid[key] = [int(round(v)) for v in arr] if key in _INT_COORDS else list(arr)
-        else:
-            try:
-                nums = [float(v) for v in val.split(",")]
-            except ValueError:
-                raise InputError("values must be numbers", field=key, value=val) from None
-            if not all(np.isfinite(nums)):
-                raise InputError("values must be finite", field=key, value=val)
-            grid[key] = [int(v) for v in nums] if key in _INT_COORDS else nums
-    return grid
+            speeds = [parse_speed(v, key) for v in val.split(",")]
+        if min(speeds) <= 0:
+            raise InputError("engine speeds must be > 0 rad/s", field=key, value=val)
+        return [float(v) for v in speeds]
+    if key in _TEXT_COORDS:
+        return [v.strip() for v in val.split(",")]
+    if key in _BOOL_COORDS:
+        vals = [v.strip() for v in val.split(",")]
+        if any(v not in ("on", "off") for v in vals):
+            raise InputError("values are on/off", field=key, value=val)
+        return [v == "on" for v in vals]
+    if ":" in val:
+        nums = [float(v) for v in parse_range(val, field=key, default_n=5)]
+    else:
+        try:
+            nums = [float(v) for v in val.split(",")]
+        except ValueError:
+            raise InputError("values must be numbers", field=key, value=val) from None
+        if not all(np.isfinite(nums)):
+            raise InputError("values must be finite", field=key, value=val)
+    if key in _INT_COORDS:
+        if any(v != round(v) for v in nums):
+            raise InputError("must be whole numbers (a gear), e.g. 2,3,4 or 2:6:5",
+                             field=key, value=val)
+        return [int(round(v)) for v in nums]
+    return nums
 
 
 @click.command("engage-map")

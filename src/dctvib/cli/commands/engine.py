@@ -22,6 +22,7 @@ from ...excitation.slider_crank.presets import PHYSICAL_ENGINES, is_physical, ph
 from ...files import atomic_write
 from ..options import format_option
 from ..output import emit_csv, emit_json, emit_table, plot_to_file
+from ..units import SPEED
 
 __all__ = ["engine_cmd", "engine_payload"]
 
@@ -79,9 +80,9 @@ def _table2_payload(model, speed, torque, max_order) -> dict:
               metavar="|".join(PHYSICAL_ENGINES + tuple(ENGINES)) + "|FILE.toml",
               help="Slider-crank preset or file (evaluated at --speed and --torque), or a "
                    "Table 2 engine / order-list file (fixed orders).")
-@click.option("--speed", "speed", type=float, default=100.0, show_default=True,
-              metavar="RAD_S", help="Crank speed, rad/s (>= 0): the inertia torque grows "
-                                    "with its square.")
+@click.option("--speed", "speed", type=SPEED, default=100.0, show_default=True,
+              metavar="RAD_S|Nrpm", help="Crank speed, rad/s (>= 0; or 3000rpm): the inertia "
+                                         "torque grows with its square.")
 @click.option("--torque", "torque", type=float, default=None, metavar="NM",
               help="Mean (indicated) torque, N m (> 0), that sets the load [default: 100, "
                    "or a pressure trace's own].")
