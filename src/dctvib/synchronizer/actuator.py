@@ -15,7 +15,8 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["ActuatorForce", "step", "ramp", "table", "from_csv"]
+__all__ = ["ActuatorForce", "step", "ramp", "table", "from_csv", "TIME_COLUMNS",
+           "FORCE_COLUMNS"]
 
 
 @dataclass(frozen=True)
@@ -25,7 +26,7 @@ class ActuatorForce:
     Attributes
     ----------
     time_s : ndarray
-        Strictly increasing times, s, from 0.
+        Strictly increasing times, s, the first 0.
     force_n : ndarray
         Forces at those times, N (> 0 after the first point for a table).
     kind : str
@@ -45,10 +46,13 @@ class ActuatorForce:
         if not (np.all(np.isfinite(t)) and np.all(np.isfinite(f))):
             raise InputError("times and forces must be finite", field="actuator",
                              value=t.tolist()[:4])
-        if t[0] < 0 or np.any(np.diff(t) <= 0):
-            bad = t[0] if t[0] < 0 else t[1:][np.diff(t) <= 0][0]
-            raise InputError("actuator times must start at >= 0 s and strictly increase",
-                             field="actuator_time_s", value=float(bad))
+        if t[0] != 0:
+            raise InputError("actuator times must start at 0 s: the force before the first "
+                             "point is not defined (add a point at 0 s)",
+                             field="actuator_time_s", value=float(t[0]))
+        if np.any(np.diff(t) <= 0):
+            raise InputError("actuator times must strictly increase",
+                             field="actuator_time_s", value=float(t[1:][np.diff(t) <= 0][0]))
         if np.any(f < 0) or f.max() <= 0:
             raise InputError("actuator forces must be >= 0 N and not all zero",
                              field="actuator_force_n", value=float(f.min()))
@@ -88,34 +92,71 @@ def ramp(force: float, rise_time: float) -> ActuatorForce:
 
 
 def table(times, forces) -> ActuatorForce:
-    """A force table ``(times s, forces N)``, linear between points, held after the last."""
+    """A force table ``(times s, forces N)`` from t = 0, linear between points, held after
+    the last."""
     return ActuatorForce(np.asarray(times, dtype=float), np.asarray(forces, dtype=float),
                          "table")
 
 
+#: Header names of an actuator table's columns -> factor to SI (s, N).
+TIME_COLUMNS = {"time_s": 1.0, "time_ms": 1e-3}
+FORCE_COLUMNS = {"force_n": 1.0, "force_kn": 1e3}
+
+
+def _column_factors(row, path) -> tuple[float, float]:
+    """The SI factors of a header line ``time_s|time_ms, force_n|force_kn`` (any case)."""
+    names = [c.strip().lower() for c in row]
+    if len(names) != 2 or names[0] not in TIME_COLUMNS or names[1] not in FORCE_COLUMNS:
+        raise InputError(f"the header of {path} must name the columns' units: "
+                         f"{'|'.join(TIME_COLUMNS)},{'|'.join(FORCE_COLUMNS)}",
+                         field="actuator_table header", value=",".join(c.strip() for c in row))
+    return TIME_COLUMNS[names[0]], FORCE_COLUMNS[names[1]]
+
+
 def from_csv(path: str | Path) -> ActuatorForce:
-    """Read a two-column CSV ``time_s,force_n`` (a header line is allowed)."""
+    """Read a two-column CSV of force against time, linear between rows, held after the
+    last; the first row at t = 0.
+
+    The header names the units: ``time_s`` or ``time_ms``, then ``force_n`` or
+    ``force_kn`` (any case), converted to s and N; without a header the columns are s
+    and N. Lines starting with ``#`` are skipped.
+
+    Raises
+    ------
+    InputError
+        An unknown header (``t,force_kN``), a row that is not two numbers, no rows, or
+        rows that do not start at 0 s and strictly increase.
+    """
     import io
 
     from ..files import read_text_limited
 
     rows = []
+    factors = (1.0, 1.0)
     try:
-        with io.StringIO(read_text_limited(path, "actuator_table"), newline="") as fh:
-            for i, row in enumerate(csv.reader(fh)):
-                if not row or row[0].strip().startswith("#"):
-                    continue
-                try:
-                    rows.append((float(row[0]), float(row[1])))
-                except (ValueError, IndexError):
-                    if i == 0:
-                        continue  # header
-                    raise InputError(f"line {i + 1} is not 'time_s,force_n'",
-                                     field="actuator_table", value=str(path)) from None
+        text = read_text_limited(path, "actuator_table")
     except OSError as exc:
         raise InputError(f"cannot read: {exc.strerror}", field="actuator_table",
                          value=str(path)) from None
+    header_allowed = True  # the first line that is not blank or a comment
+    with io.StringIO(text, newline="") as fh:
+        for i, row in enumerate(csv.reader(fh)):
+            if not "".join(row).strip() or row[0].strip().startswith("#"):
+                continue
+            try:
+                if len(row) != 2:
+                    raise ValueError
+                rows.append((float(row[0]), float(row[1])))
+            except ValueError:
+                if header_allowed:
+                    factors = _column_factors(row, path)
+                    header_allowed = False
+                    continue
+                raise InputError(f"line {i + 1} is not two numbers (time, force)",
+                                 field="actuator_table", value=str(path)) from None
+            header_allowed = False
     if not rows:
         raise InputError("no rows", field="actuator_table", value=str(path))
     t, f = zip(*rows, strict=True)
-    return table(t, f)
+    return table(np.asarray(t) * factors[0], np.asarray(f) * factors[1])
+

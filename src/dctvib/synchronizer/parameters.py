@@ -35,7 +35,6 @@ _PROVENANCE = ("published", "fitted", "assumed", "measured")
 _FRICTION = ("1", lambda v: None if 0.0 < v <= 1.0 else "must be in (0, 1]")
 _POSITIVE = lambda unit: (unit, lambda v: None if v > 0.0 else "must be > 0")  # noqa: E731
 _NONNEG = lambda unit: (unit, lambda v: None if v >= 0.0 else "must be >= 0")  # noqa: E731
-_ANY = lambda unit: (unit, lambda v: None)  # noqa: E731
 _COUNT = ("1", lambda v: None if v >= 1 and float(v).is_integer() else
           "must be a whole number >= 1")
 _CHAMFER = ("rad", lambda v: None if 0.0 < v < math.pi / 2 else
@@ -67,7 +66,11 @@ SYNCHRONIZER_KEYS: dict[str, tuple[str, Any]] = {
     "dog_free_gap": _NONNEG("rad"),
     "target_gear_inertia": _POSITIVE("kg m^2"),
     "target_open_input_inertia": _NONNEG("kg m^2"),
-    "drag_constant": _ANY("N m"),
+    # T = d0 sign(w) + d1 w + d2 w|w| opposes the target's motion only for d0 >= 0; a
+    # negative d0 would drive the target and supply energy
+    "drag_constant": ("N m", lambda v: None if v >= 0.0 else
+                      "must be >= 0: a negative constant drag drives the target and "
+                      "supplies energy instead of dissipating it"),
     "drag_viscous": _NONNEG("N m s/rad"),
     "drag_quadratic": _NONNEG("N m s^2/rad^2"),
     "actuator_force": _POSITIVE("N"),

@@ -23,8 +23,18 @@ __all__ = ["engage", "engage_map"]
 _ON_OFF = click.Choice(["on", "off"])
 
 
-def _split_sets(sets):
+def _split_sets(sets, model: str):
+    """``--set`` items -> (powertrain overrides, synchronizer overrides); a key that is
+    neither is refused with both lists."""
+    from ...parameters.symbols import GEAR_KEYS, MODEL_SYMBOLS, VEHICLE_SYMBOLS
+
     values = parse_sets(sets)
+    powertrain = sorted({*MODEL_SYMBOLS[model], *VEHICLE_SYMBOLS, *GEAR_KEYS})
+    for key in values:
+        if key not in SYNCHRONIZER_KEYS and key not in powertrain:
+            raise InputError(f"unknown parameter (powertrain, {model} model: "
+                             f"{', '.join(powertrain)}; synchronizer: "
+                             f"{', '.join(SYNCHRONIZER_KEYS)})", field="--set", value=key)
     sync = {k: v for k, v in values.items() if k in SYNCHRONIZER_KEYS}
     pt = {k: v for k, v in values.items() if k not in SYNCHRONIZER_KEYS}
     return pt, sync
@@ -101,7 +111,7 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
                     damper):
     from ...synchronizer import load_synchronizer
 
-    pt_sets, sync_sets = _split_sets(sets)
+    pt_sets, sync_sets = _split_sets(sets, model)
     sync = load_synchronizer(synchronizer, sync_sets)
     act = _actuator(actuator_force, actuator_ramp, actuator_table, sync.values)
     return dict(model=model, gear=gear, engine=engine_name, speed=speed, torque=torque,
