@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from ...errors import InputError
 from ..result_repr import result_repr, result_repr_html
 
 __all__ = ["RattleResult"]
@@ -66,7 +67,20 @@ class RattleResult:
         """Per backlash coupling, from ``t_from`` (s) on: ``contact_loss_fraction``
         (time in the gap / time), ``impacts_per_s``, ``mean_impact_speed_rad_s``,
         ``max_impact_speed_rad_s``, ``rattle_index_w`` (impact energy per second,
-        ``sum J_red v^2 / 2 / time``)."""
+        ``sum J_red v^2 / 2 / time``).
+
+        Raises
+        ------
+        InputError
+            If ``t_from`` leaves less than two samples of the series (a fraction over
+            a window shorter than one sample is no measurement).
+        """
+        from ...validate import number
+
+        t_from = number(t_from, "t_from", low=float(self.time_s[0]))
+        if np.count_nonzero(self.time_s >= t_from) < 2:
+            raise InputError(f"leaves less than two samples: the series ends at "
+                             f"{self.time_s[-1]:.6g} s", field="t_from", value=t_from)
         T = self.time_s[-1] - t_from
         rows = []
         for j, name in enumerate(self.couplings):

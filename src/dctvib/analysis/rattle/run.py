@@ -100,7 +100,10 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
     duration = va.positive(duration, "duration", unit="s")
     rtol = va.number(rtol, "rtol", low=0.0, low_open=True, high=0.5)
     atol = va.number(atol, "atol", low=0.0, low_open=True, high=0.5)
-    speed = va.non_negative(speed, "speed", optional=True, unit="rad/s")
+    if speed is not None:
+        from ...excitation import check_speed
+
+        speed = check_speed(speed, "speed")
     sample_interval = va.positive(sample_interval, "sample_interval", optional=True,
                                   unit="s")
     max_steps = va.integer(max_steps, "max_steps", low=1)

@@ -61,6 +61,7 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
     pt = powertrain(model, params, gear, False, parse_sets(sets), specs)
     op = operating_point(pt, torque, speed, balance="incline")
     loads = powertrain_loads(pt, engine_name, torque, speed, incline=op.incline)
+    _check_window(engine_name, speed, torque, duration, settle)
     res = rattle(pt.system, loads, duration, initial="periodic",
                  sample_interval=min(2e-4, duration / 2000))
     metrics = res.metrics(t_from=settle)
@@ -86,3 +87,21 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
         rev = lin.reversing
         click.echo("linear model (rigid meshes): torque reverses in " + (
             ", ".join(rev) if rev else "no coupling or mesh"))
+
+
+def _check_window(engine_name, speed: float, torque: float, duration: float,
+                  settle: float) -> None:
+    """Refuse a metrics window ``duration - settle`` (s) shorter than one period of the
+    engine's lowest order, 2 pi / (q_min Omega): the contact-loss fraction and the impact
+    rate are averages over the excitation's cycle and mean nothing over less."""
+    from ...excitation import engine
+
+    orders = engine(engine_name, speed=speed, mean_torque=torque).orders
+    if speed <= 0 or orders.size == 0:
+        return
+    period = 2 * math.pi / (float(orders.min()) * speed)
+    if duration - settle < period:
+        raise InputError(f"the metrics window --duration - --settle = {duration - settle:.4g}"
+                         f" s is shorter than one period of the lowest engine order, "
+                         f"{period:.4g} s at {speed:g} rad/s", field="--duration",
+                         value=duration)

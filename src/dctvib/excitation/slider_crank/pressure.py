@@ -44,7 +44,7 @@ from .geometry import CylinderGeometry, positive
 from .quadrature import cumulative_integral
 
 __all__ = ["LoadControl", "WiebeCombustion", "SingleZonePressure", "TracePressure",
-           "wrap_cycle"]
+           "MIN_PEAK_PRESSURE_PA", "MAX_PEAK_PRESSURE_PA", "wrap_cycle"]
 
 
 def wrap_cycle(theta):
@@ -207,6 +207,17 @@ class SingleZonePressure:
 
 
 @dataclass(frozen=True)
+#: Plausible peak of a measured firing cylinder pressure, Pa (ASSUMED range): 5 bar is
+#: below the compression alone of a throttled gasoline engine at idle (p_in 0.3 bar x
+#: CR 10^1.3 = 6 bar); 300 bar is twice the 141-152 bar measured on the MWM diesel behind
+#: ``diesel-inline6`` (Aalto-Arotor/openTorsion, after Mendes et al., Proc. IMechE K 2008)
+#: and above the 200-250 bar of current heavy-duty diesels (engineering judgement). The
+#: shipped engines peak at 30-152 bar. A trace in bar, kPa or MPa under a ``pressure_pa``
+#: header peaks below 5 bar.
+MIN_PEAK_PRESSURE_PA = 5e5
+MAX_PEAK_PRESSURE_PA = 3e7
+
+
 class TracePressure:
     """A measured pressure against crank angle from the firing TDC (module docstring).
 
@@ -269,6 +280,13 @@ class TracePressure:
             k = int(np.argmax(bad))
             raise ExcitationError(f"pressure must be finite and >= 0 Pa (row {k + 1})",
                                   field="pressure_pa", value=float(p[k]))
+        peak = float(p.max())
+        if not MIN_PEAK_PRESSURE_PA <= peak <= MAX_PEAK_PRESSURE_PA:
+            raise ExcitationError(
+                f"peak cylinder pressure {peak / 1e5:.4g} bar is outside the "
+                f"{MIN_PEAK_PRESSURE_PA / 1e5:g}-{MAX_PEAK_PRESSURE_PA / 1e5:g} bar of a "
+                "firing engine: is the trace in Pa (not bar, kPa or MPa)?",
+                field="pressure_pa", value=peak)
         g = positive(self.gamma, "gamma", "-")
         if g <= 1.0:
             raise ExcitationError("must be > 1", field="gamma", value=g)
