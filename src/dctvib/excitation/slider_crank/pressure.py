@@ -206,7 +206,6 @@ class SingleZonePressure:
         return P0, P1
 
 
-@dataclass(frozen=True)
 #: Plausible peak of a measured firing cylinder pressure, Pa (ASSUMED range): 5 bar is
 #: below the compression alone of a throttled gasoline engine at idle (p_in 0.3 bar x
 #: CR 10^1.3 = 6 bar); 300 bar is twice the 141-152 bar measured on the MWM diesel behind
@@ -218,6 +217,7 @@ MIN_PEAK_PRESSURE_PA = 5e5
 MAX_PEAK_PRESSURE_PA = 3e7
 
 
+@dataclass(frozen=True)
 class TracePressure:
     """A measured pressure against crank angle from the firing TDC (module docstring).
 
