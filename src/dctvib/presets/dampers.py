@@ -138,6 +138,10 @@ def damper(kind: str | DamperKind | Path, K1: float, **overrides) -> Damper:
     if unknown:
         key = sorted(unknown)[0]
         raise ParameterError("unknown damper override", field=key, value=overrides[key])
+    for key, val in overrides.items():
+        if not (isinstance(val, int | float) and not isinstance(val, bool)):
+            raise ParameterError("must be a number", field=key, value=val)
+        _magnitude(val, key, "(SI)")
     d = dict(DEFAULTS[kind])
     if kind is DamperKind.LINEAR:
         return Damper("linear", None, description=f"linear K1 = {K1:g} N m/rad")
@@ -200,6 +204,12 @@ def load_damper(path: str | Path, K1: float) -> Damper:
         if key in raw and not (isinstance(raw[key], int | float)
                                and not isinstance(raw[key], bool)):
             raise ParameterError("must be a number", field=key, value=raw[key])
+    for i, b in enumerate(raw.get("breakpoints", [])):
+        _magnitude(b, f"breakpoints[{i}]", "rad")
+    for key in ("H1", "H2", "phi1", "phi2", "smoothing", "velocity_smoothing",
+                "displacement_smoothing"):
+        if key in raw:
+            _magnitude(raw[key], key, "(SI)")
     for key in ("H1", "H2", "smoothing", "velocity_smoothing", "displacement_smoothing"):
         if key in raw and raw[key] < 0:
             raise ParameterError("must be >= 0", field=key, value=raw[key])
@@ -250,7 +260,20 @@ def _numbers(val) -> bool:
 
 
 def _stage(k, i: int) -> float:
+    """A stage stiffness, N m/rad: 0 or within the magnitudes of any parameter value
+    (:data:`dctvib.parameters.parameter_set.MAX_MAGNITUDE`, as ``--set K1=...``)."""
+    _magnitude(k, f"stages[{i}]", "N m/rad")
     if k < 0:
         raise ParameterError("stage stiffness must be >= 0 N m/rad", field=f"stages[{i}]",
                              value=k)
     return float(k)
+
+
+def _magnitude(x, field: str, unit: str) -> None:
+    """Refuse a non-zero value outside the parameter magnitudes (1e-30 to 1e30)."""
+    from ..parameters.parameter_set import MAX_MAGNITUDE, MIN_MAGNITUDE
+
+    if x != 0 and not MIN_MAGNITUDE <= abs(x) <= MAX_MAGNITUDE:
+        raise ParameterError(f"must be 0 or from {MIN_MAGNITUDE:g} to {MAX_MAGNITUDE:g} "
+                             f"{unit} in magnitude (values double precision carries through "
+                             "the modes and responses)", field=field, value=x)

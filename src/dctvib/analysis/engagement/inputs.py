@@ -172,6 +172,33 @@ def _check_offset(value, sync: SynchronizerParameters) -> float:
     return v
 
 
+#: Largest ratio of the inertias the engagement's constraints couple (ring, target, hub),
+#: the same order of magnitude as 1 / sqrt(machine epsilon): the locked ring's constraint
+#: matrix holds 1/J_ring + 1/J_hub next to 1/J_ring, and its determinant loses the
+#: smaller inertia's digits to cancellation (singular to machine precision at 1e16).
+MAX_INERTIA_SPREAD = 1e10
+
+
+def _check_inertia_spread(inertias: dict[str, float]) -> None:
+    """Refuse inertias (kg m^2) of the ring, the target and the hub (its effective
+    inertia, 0 for a fixed hub) that span more than :data:`MAX_INERTIA_SPREAD`, naming
+    the one furthest (in log) from the others' median."""
+    vals = {k: float(v) for k, v in inertias.items() if v > 0}
+    if max(vals.values()) <= MAX_INERTIA_SPREAD * min(vals.values()):
+        return
+    logs = {k: math.log10(v) for k, v in vals.items()}
+
+    def distance(k):
+        others = sorted(v for j, v in logs.items() if j != k)
+        return abs(logs[k] - others[len(others) // 2])
+
+    worst = max(logs, key=distance)
+    others = ", ".join(f"{k} {v:.3g}" for k, v in vals.items() if k != worst)
+    raise InputError(f"kg m^2 is more than a factor {MAX_INERTIA_SPREAD:g} from the other "
+                     f"inertias the synchronizer couples ({others} kg m^2): double precision "
+                     "cannot resolve the locked ring", field=worst, value=vals[worst])
+
+
 def _speed_ratio(model, params, gear, overrides) -> float:
     """Synchronizer speed / engine speed with ``gear`` engaged (rigid-body mode)."""
     pt = powertrain(model, params, gear, grounded=False, overrides=overrides)
@@ -363,6 +390,9 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
                 w = o * speed
                 Z = K_lin - w**2 * Jp + 1j * w * Cp
                 X[:, k] = np.linalg.solve(Z, ge * T0 * a * np.exp(1j * p))
+    _check_inertia_spread({"ring_inertia": sv["ring_inertia"], "target_gear_inertia": Jt,
+                           "hub_effective_inertia": 1.0 / Minv_p[i4, i4] if Minv_p[i4, i4] > 0
+                           else 0.0})
     N = n + 3
     Minv = np.zeros((N, N))
     Minv[:n, :n] = Minv_p
