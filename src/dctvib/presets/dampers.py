@@ -33,6 +33,7 @@ Damper file (TOML, all keys optional; SI units; twist = theta_clutch - theta_eng
 
 from __future__ import annotations
 
+import numbers
 import tomllib
 from dataclasses import dataclass
 from enum import StrEnum
@@ -139,7 +140,7 @@ def damper(kind: str | DamperKind | Path, K1: float, **overrides) -> Damper:
         key = sorted(unknown)[0]
         raise ParameterError("unknown damper override", field=key, value=overrides[key])
     for key, val in overrides.items():
-        if not (isinstance(val, int | float) and not isinstance(val, bool)):
+        if isinstance(val, bool) or not isinstance(val, numbers.Real):
             raise ParameterError("must be a number", field=key, value=val)
         _magnitude(val, key, "(SI)")
     d = dict(DEFAULTS[kind])
