@@ -198,7 +198,8 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
         Engine (Table 2 preset name, TOML file or model); a slider-crank engine
         (``si-inline4``, ...) has its order spectrum evaluated at every speed.
     speeds : array_like
-        Engine speeds, rad/s (>= 0, at least two, strictly increasing).
+        Engine speeds, rad/s (>= 0, at least two, strictly increasing); a list of strings
+        carries its unit (``["1000rpm", "2000rpm"]``; or ``dctvib.rpm(array)``).
     mean_torque : float
         Mean engine torque T_E0, N m.
     dof : str

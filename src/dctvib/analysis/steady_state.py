@@ -137,8 +137,9 @@ def steady_state(system: AssembledSystem, engine, speed, mean_torque=100.0, *,
     engine : EngineModel, str, sequence of them, or EngineBatch
         Engine (``inline4``, ``inline6``, ``v8``, a TOML file, an EngineModel); a
         sequence adds an engine batch axis of its length.
-    speed : float or array_like
-        Engine speed Omega, rad/s (>= 0); an array adds batch axes.
+    speed : float, str or array_like
+        Engine speed Omega, rad/s (>= 0); an array adds batch axes; strings carry their
+        unit (``"3000rpm"``, ``["1000rpm", "2000rpm"]``).
     mean_torque : float or array_like
         Mean engine torque T_E0, N m (finite); sets the harmonic amplitudes A_k T_E0.
     input : str

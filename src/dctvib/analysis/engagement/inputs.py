@@ -182,15 +182,15 @@ MAX_INERTIA_SPREAD = 1e10
 def _check_inertia_spread(inertias: dict[str, float]) -> None:
     """Refuse inertias (kg m^2) of the ring, the target and the hub (its effective
     inertia, 0 for a fixed hub) that span more than :data:`MAX_INERTIA_SPREAD`, naming
-    the one furthest (in log) from the others' median."""
+    the one furthest (in log) from the others' geometric mean."""
     vals = {k: float(v) for k, v in inertias.items() if v > 0}
     if max(vals.values()) <= MAX_INERTIA_SPREAD * min(vals.values()):
         return
     logs = {k: math.log10(v) for k, v in vals.items()}
 
     def distance(k):
-        others = sorted(v for j, v in logs.items() if j != k)
-        return abs(logs[k] - others[len(others) // 2])
+        others = [v for j, v in logs.items() if j != k]
+        return abs(logs[k] - sum(others) / len(others))
 
     worst = max(logs, key=distance)
     others = ", ".join(f"{k} {v:.3g}" for k, v in vals.items() if k != worst)
@@ -227,8 +227,9 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         Engaged (driving) gear 1-6.
     engine : str or EngineModel
         Engine (Table 2 presets ``inline4``, ``inline6``, ``v8`` or a TOML file).
-    speed : float
-        Engine speed Omega, rad/s (> 0).
+    speed : float or str
+        Engine speed Omega, rad/s (> 0), or a string with its unit (``"1500rpm"``,
+        :func:`dctvib.units.speed_rad_s`).
     torque : float
         Mean engine torque T_E0, N m.
     target_gear : int, optional

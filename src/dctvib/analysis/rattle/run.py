@@ -88,6 +88,9 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
         periodic response of the closed-mesh linear system to the engine orders (time
         form of Eq. 15) at t = 0, so that the start transient is only what the
         clearances add.
+    speed : float or str, optional
+        Engine speed of the steady start, rad/s, or a string with its unit (``"1500rpm"``);
+        default the engine's Omega.
     rtol, atol : float
         DOP853 tolerances (atol in rad and rad/s of the integrator's coordinates).
     sample_interval : float, optional

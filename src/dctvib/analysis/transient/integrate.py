@@ -116,8 +116,9 @@ def simulate(system: AssembledSystem, loads: Sequence[Load], duration: float, *,
         Simulated time, s, > 0.
     initial : {"steady", "rest"} or InitialState
         Steady operation with shafts pre-wound (see :mod:`.initial`), rest, or given.
-    speed : float, optional
-        Engine speed of the steady initial state, rad/s (default the engine's Omega).
+    speed : float or str, optional
+        Engine speed of the steady initial state, rad/s (default the engine's Omega), or
+        a string with its unit (``"1500rpm"``).
     t_start : float
         Initial time, s (the phase origin of the time-form harmonics).
     sample_interval : float, optional
