@@ -1,0 +1,141 @@
+"""Issue 24 item 10: engine speeds in rpm wherever users type one, on the command line
+(every speed option and range) and in Python (``dctvib.rpm`` and ``speed="3000rpm"``),
+parsed in one place (``dctvib.units``) and converted to rad/s before any numerics."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from dctvib.errors import DctvibError
+
+W3000 = 3000 * 2 * math.pi / 60  # 314.159... rad/s
+
+
+def test_rpm_helper():
+    import dctvib
+
+    # 3000 * (2 pi / 60): one rounding of the product, so within one ulp of 100 pi
+    assert dctvib.rpm(3000) == pytest.approx(100 * math.pi, rel=2.3e-16)
+    np.testing.assert_allclose(dctvib.rpm(np.array([60.0, 1500.0])),
+                               [2 * math.pi, 50 * math.pi], rtol=2.3e-16)
+    for bad in ("3000", True, None, float("nan"), [1.0, float("inf")]):
+        with pytest.raises(DctvibError) as exc:
+            dctvib.rpm(bad)
+        assert exc.value.field == "rpm"
+
+
+@pytest.mark.parametrize("text, rad_s", [("3000rpm", W3000), ("3000 RPM", W3000),
+                                         ("157.5", 157.5), ("157.5rad/s", 157.5),
+                                         (157.5, 157.5)])
+def test_speed_text(text, rad_s):
+    from dctvib.excitation import check_speed
+    from dctvib.units import speed_rad_s
+
+    assert speed_rad_s(text) == pytest.approx(rad_s, rel=2.3e-16)
+    assert check_speed(text) == pytest.approx(rad_s, rel=2.3e-16)
+
+
+@pytest.mark.parametrize("text", ["3000rmp", "fast", "-3000rpm", "1e7rpm"])
+def test_bad_speed_text_names_the_field(text):
+    from dctvib.excitation import check_speed
+
+    with pytest.raises(DctvibError) as exc:
+        check_speed(text, "speed")
+    assert exc.value.field == "speed" and exc.value.value == text
+
+
+def test_steady_state_and_campbell_take_rpm():
+    from dctvib.analysis.campbell import campbell
+    from dctvib.analysis.steady_state import steady_state
+    from dctvib.excitation import engine
+    from dctvib.presets import powertrain
+
+    pt = powertrain("single")
+    eng = engine("inline4")
+    a = steady_state(pt.system, eng, "3000rpm").to_dataframe()
+    b = steady_state(pt.system, eng, W3000).to_dataframe()
+    # the same float reaches the solver: bit-identical inputs, identical results
+    assert a.equals(b)
+    c = campbell(pt.system, eng, ["1000rpm", "2000rpm", "3000rpm"])
+    np.testing.assert_allclose(c.speed_rad_s, np.array([1000, 2000, 3000]) * math.pi / 30,
+                               rtol=2.3e-16)
+    np.testing.assert_allclose(c.speed_rpm, [1000, 2000, 3000], rtol=1e-15)
+
+
+def test_engagement_setup_takes_rpm():
+    from dctvib.analysis.engagement import prepare
+
+    a = prepare(speed="1500rpm", hub="fixed")
+    b = prepare(speed=1500 * math.pi / 30, hub="fixed")
+    assert a.info["engine_speed_rad_s"] == b.info["engine_speed_rad_s"]
+    np.testing.assert_array_equal(a.y0, b.y0)
+    with pytest.raises(DctvibError) as exc:
+        prepare(speed="1500rmp", hub="fixed")
+    assert exc.value.field == "speed"
+
+
+def test_transient_steady_start_takes_rpm():
+    from dctvib.analysis.transient.initial import steady
+    from dctvib.analysis.transient.inputs import compile_loads
+    from dctvib.analysis.transient.scenario import powertrain_loads
+    from dctvib.presets import powertrain
+
+    pt = powertrain("single", grounded=True)
+    plan = compile_loads(pt.system, powertrain_loads(pt, "inline4", 100.0, W3000))
+    a = steady(pt.system, plan, "3000rpm")
+    b = steady(pt.system, plan, W3000)
+    np.testing.assert_array_equal(a.speeds, b.speeds)
+
+
+def _speed_params():
+    """(command, option) of every CLI option whose name says it is a speed."""
+    from dctvib.cli.commands import COMMANDS
+
+    return [(cmd.name, p) for cmd in COMMANDS for p in cmd.params
+            if "speed" in p.name and p.name != "open_shaft_speed" or p.name == "speed"]
+
+
+def test_every_cli_speed_option_takes_rpm():
+    """Every single-speed option is the SPEED type; every speed range is parsed by
+    parse_range with a speed field (rpm ends accepted)."""
+    from dctvib.cli.options import parse_range
+    from dctvib.cli.units import SpeedType
+
+    seen = set()
+    for name, p in _speed_params():
+        seen.add(name)
+        if p.name.endswith("range"):
+            assert p.type.name == "text", (name, p.name)
+        else:
+            assert isinstance(p.type, SpeedType), (name, p.name, p.type)
+    for name in ("engine", "response", "campbell", "simulate", "sweep-speed", "engage",
+                 "rattle", "rattle-study", "sweep"):
+        assert name in seen, name
+    np.testing.assert_allclose(parse_range("1000rpm:6000rpm:3", "--speed-range"),
+                               np.array([1000, 3500, 6000]) * math.pi / 30, rtol=2.3e-16)
+
+
+def test_engine_command_takes_rpm(run_cli):
+    a = run_cli("engine", "--speed", "3000rpm", "--format", "json")
+    b = run_cli("engine", "--speed", repr(W3000), "--format", "json")
+    assert a.code == 0 and b.code == 0, a.err
+    assert json.loads(a.out) == json.loads(b.out)
+    assert json.loads(a.out)["speed_rad_s"] == pytest.approx(W3000, rel=2.3e-16)
+    bad = run_cli("engine", "--speed", "3000rmp")
+    assert bad.code == 2 and bad.err_lines == [
+        "dctvib: error: --speed = '3000rmp': unknown unit: give rad/s (default) or rpm"]
+
+
+def test_campbell_and_engage_map_take_rpm(run_cli):
+    r = run_cli("campbell", "--speed-range", "1000rpm:2000rpm:3", "--format", "json")
+    assert r.code == 0, r.err
+    np.testing.assert_allclose(json.loads(r.out)["speed_rpm"], [1000, 1500, 2000],
+                               rtol=1e-15)
+    from dctvib.cli.commands.engage import parse_vary
+
+    np.testing.assert_allclose(parse_vary(["speed=1000rpm,2000rpm"])["speed"],
+                               [1000 * math.pi / 30, 2000 * math.pi / 30], rtol=2.3e-16)
