@@ -139,3 +139,20 @@ def test_campbell_and_engage_map_take_rpm(run_cli):
 
     np.testing.assert_allclose(parse_vary(["speed=1000rpm,2000rpm"])["speed"],
                                [1000 * math.pi / 30, 2000 * math.pi / 30], rtol=2.3e-16)
+
+
+def test_torque_reversal_and_design_sweep_take_rpm():
+    import dctvib
+    from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
+    from dctvib.analysis.torque_reversal import torque_reversal
+    from dctvib.presets import powertrain
+
+    pt = powertrain("single", grounded=True)
+    assert torque_reversal(pt, "inline4", speed="3000rpm").as_dict() == \
+        torque_reversal(pt, "inline4", speed=dctvib.rpm(3000)).as_dict()
+    space = DesignSpace((Dimension.parse("K1=500:50000"),))
+    a = design_sweep("single", space, 4, speed="2000rpm",
+                     speed_range=["1000rpm", "3000rpm"]).to_dataframe()
+    b = design_sweep("single", space, 4, speed=dctvib.rpm(2000),
+                     speed_range=dctvib.rpm(np.array([1000.0, 3000.0]))).to_dataframe()
+    assert a.equals(b)  # the same floats reach the same batched solve

@@ -163,8 +163,9 @@ def torque_reversal(pt, engine="inline4", speed=100.0, mean_torque: float = 100.
         Free or grounded preset; its meshes may be flexible, its parameters a batch.
     engine : str or EngineModel
         A slider-crank engine has its spectrum taken at each speed.
-    speed : float or array_like
-        Engine speed Omega, rad/s (> 0); an array adds batch axes (batched, one call).
+    speed : float, str or array_like
+        Engine speed Omega, rad/s (> 0); an array adds batch axes (batched, one call);
+        strings carry their unit (``"3000rpm"``).
     mean_torque : float
         T_E0, N m.
     system : AssembledSystem, optional
@@ -182,6 +183,9 @@ def torque_reversal(pt, engine="inline4", speed=100.0, mean_torque: float = 100.
                          value=type(pt).__name__)
     system = None if system is None else va.system_of(system, "system")
     mean_torque = check_torque(mean_torque, "mean_torque")
+    from ..units import speeds_rad_s
+
+    speed = speeds_rad_s(speed, "speed")  # "3000rpm" -> rad/s
     try:
         if np.asarray(speed).dtype.kind not in "iuf":
             raise TypeError  # a boolean or a text is not a speed

@@ -39,15 +39,16 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
         Parameter set and gear for the parameters not varied.
     engine_name : str or EngineModel
         Engine (Table 2 preset, TOML file or model).
-    speed : float
-        Operating engine speed, rad/s.
+    speed : float or str
+        Operating engine speed, rad/s, or a string with its unit (``"2000rpm"``).
     mean_torque : float
         Mean engine torque T_E0, N m.
     dof : str
         Degree of freedom whose motion is the metric (default the synchronizer); its
         peak-to-peak alone is computed. ``"all"``: the peak-to-peak of every DOF.
     speed_range : array_like, optional
-        Engine speeds (rad/s) for the worst-case envelope over speed.
+        Engine speeds (rad/s; a list of strings carries its unit, ``["1000rpm", ...]``)
+        for the worst-case envelope over speed.
     sampling, seed : Sampling, int
         Sampling plan and random seed.
     chunk_size : int
@@ -85,7 +86,10 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
                  mean_torque=check_torque(mean_torque, "mean_torque"))
     speeds = ()
     if speed_range is not None:
-        speeds = tuple(check_speed(s, "speed_range") for s in np.asarray(speed_range, float))
+        from ...units import speeds_rad_s
+
+        speeds = tuple(check_speed(s, "speed_range") for s in
+                       np.asarray(speeds_rad_s(speed_range, "speed_range"), float))
         if speeds and min(speeds) <= 0:  # as campbell: at 0 the 'harmonics' are static
             raise InputError("engine speeds must be > 0 rad/s", field="speed_range",
                              value=min(speeds))

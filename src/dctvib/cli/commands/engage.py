@@ -92,7 +92,8 @@ def common_options(f):
         click.option("--actuator-ramp", "actuator_ramp", type=float, default=None,
                      metavar="S", help="Rise time of the force, s (0: a step)."),
         click.option("--actuator-table", "actuator_table", default=None,
-                     metavar="FILE.csv", help="Force against time: CSV time_s,force_n."),
+                     metavar="FILE.csv", help="Force against time from t = 0: CSV with "
+                                              "header time_s|time_ms,force_n|force_kn."),
         click.option("--rtol", "rtol", type=float, default=1e-9, show_default=True,
                      help="Relative tolerance of the integrator."),
         click.option("--damper", "damper", default="linear", show_default=True,

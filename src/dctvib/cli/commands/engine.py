@@ -93,7 +93,8 @@ def _table2_payload(model, speed, torque, max_order) -> dict:
                    "so that the mean torque stays --torque.")
 @click.option("--pressure-trace", "trace", default=None, metavar="FILE.csv",
               help="Measured cylinder pressure (columns crank_angle_deg from firing TDC, "
-                   "pressure_pa) instead of the engine's single-zone cycle.")
+                   "pressure_pa in Pa, peak 5-300 bar) instead of the engine's single-zone "
+                   "cycle.")
 @click.option("--max-order", "max_order", type=click.FloatRange(12.0, 48.0), default=12.0,
               show_default=True, help="Highest order listed (half-order steps).")
 @click.option("--points", "points", type=click.IntRange(2, 100_000), default=721,

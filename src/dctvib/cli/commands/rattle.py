@@ -32,7 +32,9 @@ __all__ = ["rattle_cmd"]
 @click.option("--duration", "duration", type=float, default=1.0, show_default=True,
               metavar="S", help="Simulated time, s.")
 @click.option("--settle", "settle", type=float, default=0.5, show_default=True,
-              metavar="S", help="Metrics from this time on, s (the start transient left out).")
+              metavar="S", help="Metrics from this time on, s (the start transient left out;"
+                                " at least one period of the lowest engine order before "
+                                "--duration).")
 @click.option("--out", "out", default=None, metavar="FILE.csv",
               help="Write the time series (twist, contact state), atomically.")
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
