@@ -69,14 +69,17 @@ def summarize(SM: np.ndarray, setup: EngagementSetup) -> dict[str, np.ndarray]:
         cone_mu=np.full(g["status"].shape, sv["cone_mu_dynamic"]))
 
 
-def _check_status(status, t_end, log_ph, field="criteria_time_limit", limit=None):
+def _check_status(status, t_end, log_ph, field="criteria_time_limit", limit=None,
+                  peak_force=None):
     if status == 0:
         return
     reached = _PHASE_NAMES.get(int(log_ph[-1]) % 16, "?") if len(log_ph) else "neutral"
     if status == 4:
         raise SolverError(f"the engagement did not finish within the time limit: at "
-                          f"{t_end:.4g} s it was in phase '{reached}'; raise "
-                          "criteria_time_limit or the actuator force", field=field,
+                          f"{t_end:.4g} s it was in phase '{reached}'"
+                          + (f" with an actuator force of at most {peak_force:.4g} N"
+                             if peak_force is not None else "")
+                          + "; raise criteria_time_limit or the actuator force", field=field,
                           value=limit)
     raise SolverError(f"{STATUS_TEXT.get(status, 'failed')} at {t_end:.4g} s in phase "
                       f"'{reached}'", field="engagement", value=status)
@@ -134,7 +137,8 @@ def engagement(model: str = "single", gear: int = 4, engine: Any = "inline4",
     if setup is None:
         setup = prepare(model, gear, engine, speed, torque, **options)
     status, sm, t, Y, D, log_ph, log_t, _y = run_one(setup, sample_interval)
-    _check_status(status, sm[S["t_end"]], log_ph, limit=float(setup.pr[25]))
+    _check_status(status, sm[S["t_end"]], log_ph, limit=float(setup.pr[25]),
+                  peak_force=setup.actuator.peak)
     summary = _scalar_summary(sm, setup)
     n = setup.n
     N = n + 3
