@@ -190,8 +190,26 @@ def test_damper_override_beyond_double_precision_refused():
 def test_ring_inertia_far_below_the_others_refused(run_cli, hub):
     """1e-30 kg m^2 against the 0.009 kg m^2 target: the locked ring's constraint
     matrix is singular to machine precision (was a LinAlgError traceback)."""
+    # (a range on ring_inertia in the synchronizer set may refuse it first: same field)
     refused(run_cli("engage", "--format", "json", "--hub", hub, "--set",
-                    "ring_inertia=1e-30"), "ring_inertia = 1e-30", "target_gear_inertia")
+                    "ring_inertia=1e-30"), "ring_inertia = 1e-30")
+
+
+def test_rattle_metrics_need_two_samples():
+    from dctvib.analysis.rattle import rattle
+    from dctvib.analysis.transient import operating_point, powertrain_loads
+    from dctvib.presets import powertrain
+
+    pt = powertrain("single", grounded=False, meshes={"i1": {"backlash": 0.001}})
+    op = operating_point(pt, 100.0, 100.0, balance="incline")
+    res = rattle(pt.system, powertrain_loads(pt, "inline4", 100.0, 100.0,
+                                             incline=op.incline), 0.02,
+                 initial="periodic", sample_interval=1e-3)
+    assert res.metrics(t_from=0.0)["contact_loss_fraction"].between(0, 1).all()
+    for t_from in (0.0195, 0.5, -1.0, float("nan")):  # one sample left, none, before t0
+        with pytest.raises(DctvibError) as exc:
+            res.metrics(t_from=t_from)
+        assert exc.value.field == "t_from"
 
 
 def test_inertia_spread_names_the_outlier():
