@@ -18,7 +18,7 @@ from dctvib.synchronizer import index_torque_per_force, lock_ratio
 # the shipped typical-dct-synchronizer values, written out independently
 MU, R_C, ALPHA = 0.10, 0.030, 0.113446
 J_GEAR, J_OPEN = 0.002, 0.010
-I4, I5 = 1.0, 0.85  # walker2014-table1-fit gear ratios 4 and 5
+I3, I4, I5 = 1.44, 1.0, 0.85  # walker2014-table1-fit gear ratios 3, 4 and 5
 
 
 def _closed(F, drag=0.0):
@@ -43,22 +43,29 @@ def test_sync_time_and_work_without_drag(force):
     assert W == pytest.approx(J * dw**2 / 2, rel=1e-12)
 
 
-@pytest.mark.parametrize("drag", [0.8, -0.8])
-def test_sync_with_constant_drag_of_either_sign(drag):
-    """A constant drag T_d on the target (positive: it slows the faster target, helping
-    the cone on this up-shift pre-selection; negative: it opposes)."""
-    J, dw, Tc, ts, W = _closed(400.0, drag)
-    r = engagement("single", 4, "inline4", 100.0, 100.0, harmonics=False, drag=True,
-                   hub="fixed", sample_interval=None,
+@pytest.mark.parametrize("target_gear, ratio", [(5, I5), (3, I3)])
+def test_sync_with_constant_drag_helping_or_opposing(target_gear, ratio):
+    """A constant drag T_d = 0.8 N m on the target, slowing it: on the up-shift
+    pre-selection (4 -> 5, the target faster) it helps the cone, on the down-shift
+    (4 -> 3, the target slower, to be sped up) it opposes it. t_s = J |dw| / (T_c +- T_d).
+    (A negative constant drag, which would drive the target, is refused.)"""
+    drag = 0.8
+    J = J_GEAR + J_OPEN * ratio**2
+    dw = 100.0 / ratio - 100.0 / I4
+    Tc = 400.0 * MU * R_C / math.sin(ALPHA)
+    r = engagement("single", 4, "inline4", 100.0, 100.0, target_gear=target_gear,
+                   harmonics=False, drag=True, hub="fixed", sample_interval=None,
                    sync_overrides={"drag_constant": drag, "drag_viscous": 0.0,
                                    "drag_quadratic": 0.0})
     s = r.summary
+    assert s["target_inertia_kg_m2"] == pytest.approx(J, rel=1e-12)
     # the drag also acts during the ~2 ms of free travel before cone contact: take the
     # slip at the contact as dw (it is dw0 - T_d t_contact / J)
     dw_c = s["slip_at_sync_start_rad_s"]
     assert dw_c == pytest.approx(dw - drag * s["contact_time_s"] / J, rel=1e-9)
-    assert s["sync_time_s"] == pytest.approx(J * dw_c / (Tc + drag), rel=1e-6)
-    assert s["sync_friction_work_j"] == pytest.approx(Tc * J * dw_c**2 / (2 * (Tc + drag)),
+    net = Tc + math.copysign(drag, dw_c)  # the drag slows the target: helps if dw > 0
+    assert s["sync_time_s"] == pytest.approx(J * abs(dw_c) / net, rel=1e-6)
+    assert s["sync_friction_work_j"] == pytest.approx(Tc * J * dw_c**2 / (2 * net),
                                                       rel=1e-6)
 
 
