@@ -107,7 +107,9 @@ COMMANDS = {
                    "--samples": either("2"), "--seed": either("0"),
                    "--format": either("json", "csv")},
     "rattle": {"--mesh": either("i1:backlash=1e-4", "i2:backlash=2e-4"),
-               "--speed": either(speeds()), "--duration": either("0.03", "0.05"),
+               # the metrics window (duration - settle) must hold one period of order 2,
+               # pi / speed: 0.04 s above 79 rad/s, 0.07 s above 45 rad/s
+               "--speed": either(speeds()), "--duration": either("0.05", "0.08"),
                "--settle": either("0.01"), "--format": either("json", "csv")},
     "calibrate": {"--vary": either("K1=1000:10000", "K2=5000:50000:log"),
                   "--starts": either("1"), "--seed": either("0"),
@@ -215,7 +217,7 @@ def test_fuzz_command_options(command, folder):
         if command in ("simulate", "response", "rattle") and "--speed" not in argv:
             argv += ["--speed", "100"]
         if command == "rattle" and "--duration" not in argv:
-            argv += ["--duration", "0.03"]
+            argv += ["--duration", "0.08"]
         _clean(folder)
         CODES.setdefault(command, []).append(check_contract(argv, folder))
 

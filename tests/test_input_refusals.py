@@ -169,6 +169,14 @@ def test_pressure_trace_in_pa_accepted(run_cli, tmp_path):
 
 # --- item 6: tracebacks from extreme values -------------------------------------------
 
+def test_subnormal_simulation_time_refused(run_cli):
+    """Found by the fuzzing: 1e-320 s was a ZeroDivisionError in the step-size control."""
+    refused(run_cli("simulate", "--speed", "100", "--duration", "1e-320"),
+            "duration = 1e-320", "1e-09 s")
+    assert run_cli("simulate", "--speed", "100", "--duration", "1e-9",
+                   "--format", "json").code == 0
+
+
 def test_damper_stage_beyond_double_precision_refused(run_cli, tmp_path):
     f = tmp_path / "damper.toml"
     f.write_text("stages = [1e308, 1.0]\nbreakpoints = [0.0]\n")

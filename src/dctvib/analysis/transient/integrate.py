@@ -96,6 +96,11 @@ def _default_interval(system: AssembledSystem, loads) -> float:
     return dt
 
 
+#: Shortest simulated time, s: a nanosecond, far below any torsional period (the modes
+#: are below 10 kHz) and far above the subnormal spans the step-size control divides by.
+MIN_DURATION_S = 1e-9
+
+
 def simulate(system: AssembledSystem, loads: Sequence[Load], duration: float, *,
              initial: str | InitialState = "steady", speed: float | None = None,
              t_start: float = 0.0, sample_interval: float | None = None,
@@ -113,7 +118,7 @@ def simulate(system: AssembledSystem, loads: Sequence[Load], duration: float, *,
         :class:`EngineTorque` (Eq. 15), :class:`RoadLoadTorque` (Eq. 13),
         :class:`ConstantTorque`, :class:`TorqueFunction`.
     duration : float
-        Simulated time, s, > 0.
+        Simulated time, s, at least :data:`MIN_DURATION_S` (1e-9 s).
     initial : {"steady", "rest"} or InitialState
         Steady operation with shafts pre-wound (see :mod:`.initial`), rest, or given.
     speed : float or str, optional
@@ -152,7 +157,7 @@ def simulate(system: AssembledSystem, loads: Sequence[Load], duration: float, *,
     from ...limits import check_memory, check_steps
 
     system = validate.system_of(system)
-    duration = validate.positive(duration, "duration", unit="s")
+    duration = validate.number(duration, "duration", low=MIN_DURATION_S, unit="s")
     rtol = validate.number(rtol, "rtol", low=0.0, low_open=True, high=0.5)
     atol = validate.positive(atol, "atol")
     max_steps = validate.integer(max_steps, "max_steps", low=1, optional=True)
