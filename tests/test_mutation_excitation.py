@@ -192,7 +192,8 @@ def test_cycle_revolutions_below_one_and_stored_as_float():
 
 
 @pytest.mark.parametrize("bad, words", [
-    ("fast", "must be a number (rad/s)"), (True, "must be a number (rad/s)"),
+    ("fast", "must be a speed in rad/s or rpm"), ("1500rmp", "unknown unit"),
+    (None, "must be a number (rad/s)"), (True, "must be a number (rad/s)"),
     (-1.0, "must be a finite speed >= 0 rad/s"), (math.inf, "must be a finite speed >= 0"),
     (1e7, "must be at most"),
 ])

@@ -61,9 +61,12 @@ def test_check_speeds_returns_floats():
 
 
 def test_check_speeds_not_a_number_names_value():
-    with pytest.raises(ExcitationError) as exc:
+    with pytest.raises(ExcitationError) as exc:  # a string is read with its unit
         check_speeds("fast", field="speed_x")
     assert (exc.value.field, exc.value.value) == ("speed_x", "fast")
+    assert exc.value.message == "must be a speed in rad/s or rpm, e.g. 157.08 or 1500rpm"
+    with pytest.raises(ExcitationError) as exc:
+        check_speeds(object(), field="speed_x")
     assert exc.value.message == "must be a number (rad/s)"
 
 

@@ -46,9 +46,9 @@ def check_speeds(speed, field: str = "speed") -> np.ndarray:
     ExcitationError
         Naming ``field`` and the first bad value.
     """
-    from ..units import speeds_rad_s
+    from ..excitation.engine import speed_with_unit
 
-    speed = speeds_rad_s(speed, field)
+    speed = speed_with_unit(speed, field)
     try:
         if np.asarray(speed).dtype == bool:
             raise TypeError  # True is not a speed

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import ExcitationError
+from ..errors import ExcitationError, InputError
 
 __all__ = ["Harmonic", "EngineModel", "EngineKind", "ENGINES", "engine",
            "check_speed", "check_torque", "REFERENCE_SPEED_RAD_S", "REFERENCE_TORQUE_NM"]
@@ -43,14 +43,23 @@ MAX_SPEED_RAD_S = 1e6
 MIN_SPEED_RAD_S = 1e-9
 
 
+def speed_with_unit(speed, field: str = "speed"):
+    """:func:`dctvib.units.speeds_rad_s` (a string carries its unit, ``"3000rpm"``;
+    anything else passes through), its refusal an ExcitationError naming ``field``."""
+    from ..units import speeds_rad_s
+
+    try:
+        return speeds_rad_s(speed, field)
+    except InputError as exc:
+        raise ExcitationError(exc.message, field=field, value=speed) from None
+
+
 def check_speed(speed, field: str = "speed") -> float:
     """Return an engine speed (rad/s) if finite, >= 0 and at most
     :data:`MAX_SPEED_RAD_S`, else raise ExcitationError (True is not a speed). A string
     carries its unit: ``"3000rpm"``, ``"314.16rad/s"`` (:func:`dctvib.units.speed_rad_s`)."""
-    from ..units import speed_rad_s
-
     given = speed
-    speed = speed_rad_s(speed, field)
+    speed = speed_with_unit(speed, field)
     try:
         if isinstance(speed, bool):
             raise TypeError  # True is not a speed
