@@ -38,13 +38,17 @@ _TWO_PI = 2.0 * np.pi
 
 
 def check_speeds(speed, field: str = "speed") -> np.ndarray:
-    """Engine speeds (rad/s) as a float array, each finite and >= 0.
+    """Engine speeds (rad/s) as a float array, each finite and >= 0; strings carry their
+    unit (``"3000rpm"``, ``["1000rpm", "2000rpm"]``: :func:`dctvib.units.speeds_rad_s`).
 
     Raises
     ------
     ExcitationError
         Naming ``field`` and the first bad value.
     """
+    from ..excitation.engine import speed_with_unit
+
+    speed = speed_with_unit(speed, field)
     try:
         if np.asarray(speed).dtype == bool:
             raise TypeError  # True is not a speed
@@ -133,8 +137,9 @@ def steady_state(system: AssembledSystem, engine, speed, mean_torque=100.0, *,
     engine : EngineModel, str, sequence of them, or EngineBatch
         Engine (``inline4``, ``inline6``, ``v8``, a TOML file, an EngineModel); a
         sequence adds an engine batch axis of its length.
-    speed : float or array_like
-        Engine speed Omega, rad/s (>= 0); an array adds batch axes.
+    speed : float, str or array_like
+        Engine speed Omega, rad/s (>= 0); an array adds batch axes; strings carry their
+        unit (``"3000rpm"``, ``["1000rpm", "2000rpm"]``).
     mean_torque : float or array_like
         Mean engine torque T_E0, N m (finite); sets the harmonic amplitudes A_k T_E0.
     input : str

@@ -88,6 +88,9 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
         periodic response of the closed-mesh linear system to the engine orders (time
         form of Eq. 15) at t = 0, so that the start transient is only what the
         clearances add.
+    speed : float or str, optional
+        Engine speed of the steady start, rad/s, or a string with its unit (``"1500rpm"``);
+        default the engine's Omega.
     rtol, atol : float
         DOP853 tolerances (atol in rad and rad/s of the integrator's coordinates).
     sample_interval : float, optional
@@ -100,7 +103,10 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
     duration = va.positive(duration, "duration", unit="s")
     rtol = va.number(rtol, "rtol", low=0.0, low_open=True, high=0.5)
     atol = va.number(atol, "atol", low=0.0, low_open=True, high=0.5)
-    speed = va.non_negative(speed, "speed", optional=True, unit="rad/s")
+    if speed is not None:
+        from ...excitation import check_speed
+
+        speed = check_speed(speed, "speed")
     sample_interval = va.positive(sample_interval, "sample_interval", optional=True,
                                   unit="s")
     max_steps = va.integer(max_steps, "max_steps", low=1)

@@ -23,8 +23,18 @@ __all__ = ["engage", "engage_map"]
 _ON_OFF = click.Choice(["on", "off"])
 
 
-def _split_sets(sets):
+def _split_sets(sets, model: str):
+    """``--set`` items -> (powertrain overrides, synchronizer overrides); a key that is
+    neither is refused with both lists."""
+    from ...parameters.symbols import GEAR_KEYS, MODEL_SYMBOLS, VEHICLE_SYMBOLS
+
     values = parse_sets(sets)
+    powertrain = sorted({*MODEL_SYMBOLS[model], *VEHICLE_SYMBOLS, *GEAR_KEYS})
+    for key in values:
+        if key not in SYNCHRONIZER_KEYS and key not in powertrain:
+            raise InputError(f"unknown parameter (powertrain, {model} model: "
+                             f"{', '.join(powertrain)}; synchronizer: "
+                             f"{', '.join(SYNCHRONIZER_KEYS)})", field="--set", value=key)
     sync = {k: v for k, v in values.items() if k in SYNCHRONIZER_KEYS}
     pt = {k: v for k, v in values.items() if k not in SYNCHRONIZER_KEYS}
     return pt, sync
@@ -82,7 +92,8 @@ def common_options(f):
         click.option("--actuator-ramp", "actuator_ramp", type=float, default=None,
                      metavar="S", help="Rise time of the force, s (0: a step)."),
         click.option("--actuator-table", "actuator_table", default=None,
-                     metavar="FILE.csv", help="Force against time: CSV time_s,force_n."),
+                     metavar="FILE.csv", help="Force against time from t = 0: CSV with "
+                                              "header time_s|time_ms,force_n|force_kn."),
         click.option("--rtol", "rtol", type=float, default=1e-9, show_default=True,
                      help="Relative tolerance of the integrator."),
         click.option("--damper", "damper", default="linear", show_default=True,
@@ -101,7 +112,7 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
                     damper):
     from ...synchronizer import load_synchronizer
 
-    pt_sets, sync_sets = _split_sets(sets)
+    pt_sets, sync_sets = _split_sets(sets, model)
     sync = load_synchronizer(synchronizer, sync_sets)
     act = _actuator(actuator_force, actuator_ramp, actuator_table, sync.values)
     return dict(model=model, gear=gear, engine=engine_name, speed=speed, torque=torque,
@@ -210,11 +221,8 @@ _BOOL_COORDS = {"harmonics", "drag"}
 
 
 def parse_vary(items) -> dict[str, list]:
-    """``--vary KEY=V1,V2,...`` (or ``KEY=LOW:HIGH:N`` for numbers) into a grid."""
-    import numpy as np
-
-    from ..options import parse_range
-
+    """``--vary KEY=V1,V2,...`` (or ``KEY=LOW:HIGH[:N]`` for numbers, N = 5 by default)
+    into a grid; each key at most once, integer coordinates (gear) whole numbers."""
     grid: dict[str, list] = {}
     for item in items:
         key, sep, val = item.partition("=")
@@ -222,41 +230,51 @@ def parse_vary(items) -> dict[str, list]:
         if not sep or not key or not val:
             raise InputError("expected KEY=V1,V2,... or KEY=LOW:HIGH:N", field="--vary",
                              value=item)
-        if key == "speed":
+        if key in grid:
+            raise InputError(f"'{key}' is varied twice; give all its values in one --vary "
+                             f"{key}=V1,V2,...", field="--vary", value=item)
+        grid[key] = _vary_values(key, val)
+    return grid
+
+
+def _vary_values(key: str, val: str) -> list:
+    """The values of one ``--vary`` coordinate (SI units; speeds may carry rpm)."""
+    import numpy as np
+
+    from ..options import parse_range
+
+    if key == "speed":
+        if ":" in val:
+            speeds = parse_range(val, field=key, default_n=5)
+        else:
             from ..units import parse_speed
 
-            if ":" in val:
-                parts = val.split(":")
-                if len(parts) not in (2, 3):
-                    raise InputError("expected LOW:HIGH[:N]", field=key, value=val)
-                lo, hi = parse_speed(parts[0], key), parse_speed(parts[1], key)
-                n = int(parts[2]) if len(parts) == 3 and parts[2].isdigit() else 5
-                if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi) or \
-                        not 2 <= n <= 1000:
-                    raise InputError("needs 0 < LOW < HIGH and 2 <= N <= 1000", field=key,
-                                     value=val)
-                grid[key] = list(np.linspace(lo, hi, n))
-            else:
-                grid[key] = [parse_speed(v, key) for v in val.split(",")]
-        elif key in _TEXT_COORDS:
-            grid[key] = [v.strip() for v in val.split(",")]
-        elif key in _BOOL_COORDS:
-            vals = [v.strip() for v in val.split(",")]
-            if any(v not in ("on", "off") for v in vals):
-                raise InputError("values are on/off", field=key, value=val)
-            grid[key] = [v == "on" for v in vals]
-        elif ":" in val:
-            arr = parse_range(val, field=key, default_n=5)
-            grid[key] = [int(round(v)) for v in arr] if key in _INT_COORDS else list(arr)
-        else:
-            try:
-                nums = [float(v) for v in val.split(",")]
-            except ValueError:
-                raise InputError("values must be numbers", field=key, value=val) from None
-            if not all(np.isfinite(nums)):
-                raise InputError("values must be finite", field=key, value=val)
-            grid[key] = [int(v) for v in nums] if key in _INT_COORDS else nums
-    return grid
+            speeds = [parse_speed(v, key) for v in val.split(",")]
+        if min(speeds) <= 0:
+            raise InputError("engine speeds must be > 0 rad/s", field=key, value=val)
+        return [float(v) for v in speeds]
+    if key in _TEXT_COORDS:
+        return [v.strip() for v in val.split(",")]
+    if key in _BOOL_COORDS:
+        vals = [v.strip() for v in val.split(",")]
+        if any(v not in ("on", "off") for v in vals):
+            raise InputError("values are on/off", field=key, value=val)
+        return [v == "on" for v in vals]
+    if ":" in val:
+        nums = [float(v) for v in parse_range(val, field=key, default_n=5)]
+    else:
+        try:
+            nums = [float(v) for v in val.split(",")]
+        except ValueError:
+            raise InputError("values must be numbers", field=key, value=val) from None
+        if not all(np.isfinite(nums)):
+            raise InputError("values must be finite", field=key, value=val)
+    if key in _INT_COORDS:
+        if any(v != round(v) for v in nums):
+            raise InputError("must be whole numbers (a gear), e.g. 2,3,4 or 2:6:5",
+                             field=key, value=val)
+        return [int(round(v)) for v in nums]
+    return nums
 
 
 @click.command("engage-map")
