@@ -11,11 +11,15 @@ from dctvib.analysis.calibration.ensemble import (
     REGENERATION_RTOL,
     ensemble_bounds,
     ensemble_problem,
+    joint_ensemble_problem,
     load_ensemble,
+    numerics_fingerprint,
     parameter_set_toml,
+    regenerate_joint_prefix,
     regenerate_prefix,
     shipped_ensemble_path,
 )
+from dctvib.analysis.calibration.paired_problem import SHARED
 from dctvib.analysis.calibration.verdicts import FINDINGS, evaluate_findings, robustness_label
 from dctvib.errors import InputError
 
@@ -42,29 +46,91 @@ def test_every_member_reproduces_table1(ensembles, model):
     assert len(np.unique(ens.values, axis=0)) == ens.size
 
 
+def test_pairs_share_the_shared_symbols_and_reproduce_both_columns(ensembles):
+    """Member k of the single ensemble and member k of the dual one: the same attempt, the
+    same float for every shared symbol (written once per file from one joint vector), and
+    together both Table 1 columns within the printed precision (one batched call)."""
+    s, d = ensembles["single"], ensembles["dual"]
+    assert s.size == d.size == 200
+    np.testing.assert_array_equal(s.attempts, d.attempts)
+    assert tuple(s.meta["shared"]) == tuple(d.meta["shared"]) == SHARED
+    assert set(SHARED) == {"J1", "J2", "K1", "C1", "K2", "K5", "C5"}
+    for name in SHARED:
+        np.testing.assert_array_equal(s.values[:, s.names.index(name)],
+                                      d.values[:, d.names.index(name)])
+    prob = joint_ensemble_problem()
+    x = np.empty((s.size, prob.space.n))
+    for m, e in ensembles.items():
+        x[:, prob.columns(m)] = e.values
+    r = (prob.predict(x) - prob.values) / prob.tolerances
+    assert r.shape == (200, 20) and np.max(np.abs(r)) <= 1.0
+    # the pair's shared values differ from member to member (sampled, not one fit)
+    assert len(np.unique(s.values[:, s.names.index("K1")])) == s.size
+
+
+def test_no_exact_joint_solution_the_damper_mode_ties_the_columns():
+    """Why the joint members are least-squares end points: the shared damper ties the
+    damper mode's frequency and damping across the models, so the joint Jacobian at a
+    member has one singular value ~1e-10 of the largest, along the single-minus-dual
+    difference of that mode (rows 2, 3 and 12, 13: Table 1's 33 Hz, 11.3 % / 11.4 %)."""
+    from dctvib.analysis.calibration.solver import central_jacobian
+
+    prob = joint_ensemble_problem()
+    ens = {m: load_ensemble(m) for m in MODELS}
+    x = np.empty((1, prob.space.n))
+    for m, e in ens.items():
+        x[:, prob.columns(m)] = e.values[:1]
+    J = central_jacobian(prob, prob.space.to_unit(x))[0]
+    u, sv, _ = np.linalg.svd(J)
+    assert sv[-1] / sv[0] < 1e-8 < sv[-2] / sv[0]
+    big = np.flatnonzero(np.abs(u[:, -1]) > 0.2)
+    assert set(big) == {2, 3, 12, 13}
+    assert np.sign(u[2, -1]) == -np.sign(u[12, -1])   # single's f against the dual's
+
+
 @pytest.mark.parametrize("model", MODELS)
 def test_provenance_header(ensembles, model):
     text = shipped_ensemble_path(model).read_text(encoding="utf-8")
     ens = ensembles[model]
-    cmd = f"dctvib calibrate --model {model} --ensemble {ens.size} --seed {ens.meta['seed']}"
+    cmd = f"dctvib calibrate --joint --ensemble {ens.size} --seed {ens.meta['seed']}"
     assert cmd in text.splitlines()[2]
+    assert "paired with member k" in text.splitlines()[1]
+    assert ens.meta["joint"] is True
     for key in ("seed", "code_version", "sampler", "command", "base_set"):
         assert key in ens.meta
     assert set(ens.meta["bounds"]) == set(ens.names)
     assert all(src for _, _, src in ens.meta["bounds"].values())
 
 
-@pytest.mark.parametrize("model", MODELS)
-def test_regenerating_the_first_chunk_from_the_seed_gives_the_shipped_prefix(ensembles,
-                                                                              model):
-    """Runs under any numpy / BLAS: a member is the solution nearest to its seeded start,
-    not the round-off sensitive end of the solver's path, so the regenerated members are
-    the shipped ones (same attempts accepted) to REGENERATION_RTOL (1e-6; the iteration's
-    floor is about 2e-8 relative, the file stores 10 significant digits)."""
-    ens = ensembles[model]
-    rows = regenerate_prefix(ens, CHUNK)
-    assert len(rows) == int(np.sum(ens.attempts < CHUNK)) > 0
-    np.testing.assert_allclose(rows, ens.values[:len(rows)], rtol=REGENERATION_RTOL, atol=0)
+def test_regenerating_the_first_chunk_from_the_seed_gives_the_shipped_prefix(ensembles):
+    """The joint members are least-squares end points (no exact joint solution), so their
+    regeneration needs the numerical core's bits of the file (the ``numerics``
+    fingerprint); then the same path gives the same members, which the file stores to 10
+    significant digits: equal to the rounding, compared at REGENERATION_RTOL (1e-6)."""
+    ens = ensembles["single"]
+    seed = int(ens.meta["seed"])
+    if numerics_fingerprint(joint_ensemble_problem(), seed) != ens.meta["numerics"]:
+        pytest.skip("the numerical core's bits differ from the shipped ensembles': "
+                    "regenerate them with " + ens.meta["command"])
+    rows = regenerate_joint_prefix(seed, CHUNK)
+    for m in MODELS:
+        e = ensembles[m]
+        assert len(rows[m]) == int(np.sum(e.attempts < CHUNK)) > 0
+        np.testing.assert_allclose(rows[m], e.values[:len(rows[m])], rtol=REGENERATION_RTOL,
+                                   atol=0)
+    np.testing.assert_array_equal(regenerate_prefix(ens, CHUNK), rows["single"])
+
+
+def test_per_model_sampler_still_regenerates_its_own_prefix(tmp_path):
+    """``--model single --ensemble`` (one column, no pairing) is still the nearest-solution
+    sampler: its first members regenerate to REGENERATION_RTOL under any BLAS."""
+    from dctvib.analysis.calibration.ensemble import generate_ensemble
+
+    ens = generate_ensemble("single", 3, seed=7)
+    assert "joint" not in ens.meta
+    back = load_ensemble(ens.save(tmp_path / "one.toml"))
+    rows = regenerate_prefix(back, CHUNK)
+    np.testing.assert_allclose(rows[:3], back.values, rtol=REGENERATION_RTOL, atol=0)
 
 
 def test_nearest_solution_is_path_independent():
@@ -146,7 +212,40 @@ def test_bad_ensemble_inputs(run_cli, tmp_path):
     assert r.code == 2 and r.err_lines[0].startswith("dctvib: error: --out = None")
     r = run_cli("calibrate", "--ensemble", "3", "--vary", "K1=1:2", "--out", tmp_path / "e.toml")
     assert r.code == 2 and r.err_lines[0].startswith("dctvib: error: --vary = 'K1=1:2'")
+    r = run_cli("calibrate", "--joint", "--ensemble", "3", "--out", tmp_path / "e.toml")
+    assert r.code == 2 and r.err_lines[0].startswith("dctvib: error: --out = ")
+    assert "{model}" in r.err_lines[0]
+    r = run_cli("calibrate", "--joint", "--vary", "K1=500:5000")
+    assert r.code == 2 and r.err_lines[0].startswith("dctvib: error: --joint = True")
     bad = tmp_path / "bad.toml"
     bad.write_text("[meta]\nmodel = 'single'\n")
     with pytest.raises(InputError):
         load_ensemble(bad)
+
+
+def test_paired_problem_blocks_are_the_two_models_own():
+    """The paired problem is the two models' problems side by side: the shared unit
+    coordinates reach both, a model's own reach only its own, its residuals are each
+    model's residuals exactly (same calls), and its block Jacobian has exact zeros where a
+    model's residuals do not depend on the other's own parameters and elsewhere equals a
+    forward difference of the paired residual itself (to 1e-6 of the largest entry: the
+    two differ only in batch shape, round-off ~1e-16 / step 1e-7)."""
+    from dctvib.analysis.calibration.problem import ModalProblem
+
+    prob = joint_ensemble_problem()
+    assert prob.space.n == 7 + 8 + 10 and len(prob.values) == 20
+    z = np.random.default_rng(5).random((2, prob.space.n))
+    parts = prob.split(z)
+    r = prob.residual(z)
+    np.testing.assert_array_equal(r[:, :10], prob.problems["single"].residual(parts["single"]))
+    np.testing.assert_array_equal(r[:, 10:], prob.problems["dual"].residual(parts["dual"]))
+    J = prob.jacobian(z, r)
+    ref = ModalProblem.jacobian(prob, z, r)          # the generic stencil, through residual
+    names = prob.space.names
+    dual_own = [j for j, n in enumerate(names) if n.startswith("dual.")]
+    single_own = [j for j, n in enumerate(names) if n.startswith("single.")]
+    assert np.all(J[:, :10][:, :, dual_own] == 0) and np.all(J[:, 10:][:, :, single_own] == 0)
+    np.testing.assert_allclose(J, ref, rtol=0, atol=1e-6 * np.max(np.abs(ref)))
+    for m in MODELS:
+        assert [names[j].split(".")[-1] for j in prob.columns(m)] == list(
+            prob.problems[m].space.names)

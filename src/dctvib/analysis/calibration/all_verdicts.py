@@ -17,7 +17,8 @@ from . import nonlinear_ensemble as nle
 from .ensemble_findings import EXTRA_FINDINGS, extra_findings
 from .verdicts import FINDINGS, EnsembleVerdicts, FindingVerdict, evaluate_findings
 
-__all__ = ["evaluate_all", "SECTION_OF", "NONLINEAR_FINDINGS", "NOT_PARAMETER_DEPENDENT",
+__all__ = ["evaluate_all", "SECTION_OF", "COMPARATIVE", "NONLINEAR_FINDINGS",
+           "NOT_PARAMETER_DEPENDENT",
            "NOT_EVALUATED", "BY_CONSTRUCTION", "INDEPENDENT", "nonlinear_from_cache"]
 
 BY_CONSTRUCTION = "holds by construction"
@@ -62,6 +63,11 @@ NONLINEAR_FINDINGS = {
         "alternative, under every reading of Eq. 21.",
         "largest dual / single angle p2p over dampers and readings"),
 }
+
+#: The findings that compare the two transmissions (dual against single), set by set.
+COMPARATIVE = ("fig7c_v8_half", "dual_below_single", "physical_fig7c_same",
+               "phases_ranking_dual", "nonlinear_dual_below", "nonlinear_dual_below_eq19",
+               "readings_dual_below")
 
 SECTION_OF = {**{k: "forced-response" for k in FINDINGS},
               **{k: v[0] for k, v in EXTRA_FINDINGS.items()},

@@ -12,6 +12,25 @@ alone; random starts spread them along the directions Table 1 leaves free. Attem
 fixed chunks of :data:`CHUNK`, so regenerating the first chunk reproduces the first
 members of a shipped file.
 
+Joint sampler (the shipped ensembles, :func:`generate_joint_ensemble`): the two
+transmissions are sampled together, the symbols they share (:data:`.paired_problem.SHARED`:
+J1, J2, K1, C1, K2, K5, C5 of Eqs. 1-2, 5-8, 11-12; J6 fixed) once per member and each
+model's own parameters beside them (:class:`.paired_problem.PairedProblem`), every attempt
+fitted to both Table 1 columns at once (20 jittered targets, 25 parameters). Member ``k``
+of the single ensemble and member ``k`` of the dual one are one such fit: the same attempt,
+the same shared values. The two columns have no exact joint solution: with K1, C1 and the
+engine-side inertias shared, the damper mode's frequency and damping ratio are tied
+across the models (to first order ``zeta / f`` is the same, ``pi C1 / K1``), while Table 1
+prints 33 Hz for both with 11.3 % and 11.4 %; the exact targets' least-squares fit leaves
+the single's 33 Hz mode about 0.18 Hz low and the dual's 0.18 Hz high (0.35 of the +-0.5 Hz
+precision;
+the joint Jacobian has one singular value about 1e-10 of the largest, along that
+difference). So a joint member is the least-squares end point (batched Levenberg-Marquardt,
+then ``least_squares`` to convergence) of its jittered targets, kept if it reproduces both
+original columns within tolerance; there is no exact solution manifold to take the point
+nearest to the start on, and a member is reproduced only by the same bits of the numerical
+core (``numerics`` in the meta says which; the regeneration test runs while it matches).
+
 Reproducibility: the Levenberg-Marquardt path is round-off sensitive (where it lands on
 the manifold of solutions depends on every bit of every step), so a member is not the
 path's end point but the nearest solution to its start, a function of the seed alone. A
@@ -45,6 +64,7 @@ import numpy as np
 
 from ...errors import InputError
 from .calibrate import EXACT, WITHIN
+from .paired_problem import JOINT_MODELS, SHARED, PairedProblem
 from .problem import ModalProblem, make_problem
 from .solver import batched_lm, nearest_solution, polish
 from .space import ParameterSpace, Variable
@@ -52,6 +72,8 @@ from .targets import load_targets
 
 __all__ = ["Ensemble", "ensemble_bounds", "regenerate_prefix", "CHUNK", "JITTER", "DEFAULT_SEED",
            "ensemble_space", "generate_ensemble", "load_ensemble", "ensemble_problem",
+           "generate_joint_ensemble", "joint_ensemble_problem", "regenerate_joint_command",
+           "regenerate_joint_prefix",
            "shipped_ensemble_path", "regenerate_command", "parameter_set_toml",
            "numerics_fingerprint", "REGENERATION_RTOL"]
 
@@ -60,6 +82,9 @@ JITTER = 0.9
 DEFAULT_SEED = 2014
 DEFAULT_MEMBERS = 200
 SIG_DIGITS = 10
+#: ``least_squares`` evaluations of a joint member's polish (its least-squares minimum is
+#: not an exact solution, so every member is polished to convergence).
+JOINT_POLISH_NFEV = 100
 #: Regenerated members agree with the shipped file to this relative tolerance (the nearest
 #: solution is converged to a step of 1e-7 in unit coordinates, floor about 1e-8, i.e.
 #: about 2e-8 relative in a parameter over a factor-9 log range; 1e-6 leaves margin).
@@ -137,17 +162,24 @@ def _round(x: np.ndarray) -> np.ndarray:
     return np.array([float(f"{v:.{SIG_DIGITS}g}") for v in np.ravel(x)]).reshape(np.shape(x))
 
 
-def _run_chunk(problem: ModalProblem, seed: int, first: int, size: int):
+def _run_chunk(problem: ModalProblem | PairedProblem, seed: int, first: int, size: int):
     n, m = problem.space.n, len(problem.values)
     draws = [_attempt_draws(seed, a, n, m) for a in range(first, first + size)]
     z0 = np.array([d[0] for d in draws])
     centers = problem.values + np.array([d[1] for d in draws]) * problem.tolerances
+    joint = isinstance(problem, PairedProblem)
     z, cost = batched_lm(problem, z0, centers)
     for s in range(size):
         if cost[s] > EXACT:
-            z[s], _, _ = polish(problem, z[s], centers[s])
-    # path-independent end point: the solution nearest to the start (round-off safe)
-    z, near = nearest_solution(problem, z, z0, centers)
+            z[s], _, _ = polish(problem, z[s], centers[s],
+                                max_nfev=JOINT_POLISH_NFEV if joint else 40)
+    if joint:
+        # no exact solution: the shared damper ties the damper mode's f and zeta across
+        # the two columns (module docstring), so the member is the least-squares end point
+        near = np.ones(size, bool)
+    else:
+        # path-independent end point: the solution nearest to the start (round-off safe)
+        z, near = nearest_solution(problem, z, z0, centers)
     x = _round(problem.space.to_physical(z))
     err = np.max(np.abs((problem.predict(x) - problem.values) / problem.tolerances), axis=1)
     return x, near & (err <= WITHIN / (1.0 + 1e-3))
@@ -223,8 +255,10 @@ class Ensemble:
         """The ensemble file: provenance header and ``[meta]``, ``[bounds]``, ``[fixed]``,
         then one ``[[member]]`` per set (values to 10 significant digits)."""
         m = self.meta
+        pair = (f" (member k paired with member k of the other model, shared "
+                f"{', '.join(m['shared'])} equal)" if m.get("joint") else "")
         out = ["# dctvib parameter ensemble: sets reproducing Table 1 of Walker & Zhang (2014)",
-               f"# model: {self.model}; regenerate with:",
+               f"# model: {self.model}{pair}; regenerate with:",
                f"#   {m.get('command', '')}",
                f"# seed {m.get('seed')}, dctvib {m.get('code_version')}, "
                f"sampler {m.get('sampler')}",
@@ -233,6 +267,9 @@ class Ensemble:
                   "members", "attempts", "numerics"):
             v = m.get(k)
             out.append(f"{k} = {v!r}" if not isinstance(v, str) else f'{k} = "{v}"')
+        if m.get("joint"):
+            out += ["joint = true",
+                    "shared = [" + ", ".join(f'"{n}"' for n in m["shared"]) + "]"]
         out.append("parameters = [" + ", ".join(f'"{n}"' for n in self.names) + "]")
         out += ["", "[bounds]"]
         for n, (lo, hi, src) in m["bounds"].items():
@@ -286,25 +323,12 @@ def regenerate_command(model: str, members: int, seed: int, out: str = "FILE.tom
             f"--out {out}")
 
 
-def generate_ensemble(model: str, members: int = DEFAULT_MEMBERS, seed: int = DEFAULT_SEED,
-                      max_attempts: int | None = None, progress=None,
-                      out_name: str | None = None) -> Ensemble:
-    """Sample ``members`` sets reproducing Table 1 (see the module docstring).
-
-    Raises
-    ------
-    InputError
-        ``members < 1``.
-    ConvergenceError
-        Fewer than ``members`` sets found in ``max_attempts`` attempts.
-    """
-    from ... import __version__
+def _sample(problem, members: int, seed: int, max_attempts: int | None, progress):
+    """Run chunks of attempts until ``members`` are accepted: (values, attempts, tried)."""
     from ...errors import ConvergenceError
 
     if members < 1:
         raise InputError("need at least one member", field="--ensemble", value=members)
-    space = ensemble_space(model)
-    problem = ensemble_problem(model, space)
     max_attempts = max_attempts or 4 * members + 4 * CHUNK
     xs, att = [], []
     first = 0
@@ -320,22 +344,107 @@ def generate_ensemble(model: str, members: int = DEFAULT_MEMBERS, seed: int = DE
     if len(xs) < members:
         raise ConvergenceError(f"only {len(xs)} consistent sets in {first} attempts",
                                field="--ensemble", value=members)
+    return np.array(xs), np.array(att, int)
+
+
+def _meta(model: str, command: str, seed: int, sampler: str, members: int, att, numerics):
+    from ... import __version__
+
+    return {"model": model, "targets": "table1", "base_set": BASE_SET, "command": command,
+            "seed": int(seed), "code_version": __version__, "sampler": sampler,
+            "members": members, "attempts": int(att[-1] + 1), "numerics": numerics,
+            "bounds": ensemble_bounds(model)}
+
+
+def generate_ensemble(model: str, members: int = DEFAULT_MEMBERS, seed: int = DEFAULT_SEED,
+                      max_attempts: int | None = None, progress=None,
+                      out_name: str | None = None) -> Ensemble:
+    """Sample ``members`` sets of one model reproducing its Table 1 column (see the module
+    docstring); the shipped ensembles are :func:`generate_joint_ensemble`'s.
+
+    Raises
+    ------
+    InputError
+        ``members < 1``.
+    ConvergenceError
+        Fewer than ``members`` sets found in ``max_attempts`` attempts.
+    """
+    space = ensemble_space(model)
+    problem = ensemble_problem(model, space)
+    xs, att = _sample(problem, members, seed, max_attempts, progress)
     fixed = {k: v for k, v in problem.base.items() if k not in space.names}
     name = out_name or f"src/dctvib/data/ensembles/{shipped_ensemble_path(model).name}"
-    meta = {"model": model, "targets": "table1", "base_set": BASE_SET,
-            "command": regenerate_command(model, members, seed, name), "seed": int(seed),
-            "code_version": __version__,
-            "sampler": f"jittered-target multistart v2, nearest solution to the start "
-                       f"(chunk {CHUNK}, jitter {JITTER})",
-            "members": members, "attempts": int(att[-1] + 1),
-            "numerics": numerics_fingerprint(problem, seed),
-            "bounds": ensemble_bounds(model)}
-    return Ensemble(model, space.names, np.array(xs), np.array(att, int), fixed, meta)
+    meta = _meta(model, regenerate_command(model, members, seed, name), seed,
+                 f"jittered-target multistart v2, nearest solution to the start "
+                 f"(chunk {CHUNK}, jitter {JITTER})", members, att,
+                 numerics_fingerprint(problem, seed))
+    return Ensemble(model, space.names, xs, att, fixed, meta)
+
+
+def joint_ensemble_problem() -> PairedProblem:
+    """Both Table 1 columns over the shared symbols once and each model's own
+    (:class:`.paired_problem.PairedProblem` of the two :func:`ensemble_problem`)."""
+    return PairedProblem.of({m: ensemble_problem(m) for m in JOINT_MODELS})
+
+
+def generate_joint_ensemble(members: int = DEFAULT_MEMBERS, seed: int = DEFAULT_SEED,
+                            max_attempts: int | None = None, progress=None,
+                            out_pattern: str | None = None) -> dict[str, Ensemble]:
+    """Sample ``members`` pairs (single, dual) with the shared symbols (:data:`.paired_problem.
+    SHARED`) equal in both, each pair reproducing both Table 1 columns (module docstring).
+
+    Returns ``{model: Ensemble}``: member ``k`` of each comes from the same attempt and
+    holds the same shared values (the same float); ``meta["shared"]`` names them.
+
+    Raises
+    ------
+    InputError
+        ``members < 1``.
+    ConvergenceError
+        Fewer than ``members`` pairs found in ``max_attempts`` attempts.
+    """
+    problem = joint_ensemble_problem()
+    xs, att = _sample(problem, members, seed, max_attempts, progress)
+    pattern = out_pattern or "src/dctvib/data/ensembles/walker2014-table1-{model}.toml"
+    numerics = numerics_fingerprint(problem, seed)
+    sampler = (f"joint jittered-target multistart v1, least-squares end point of both "
+               f"columns (chunk {CHUNK}, jitter {JITTER}, polish {JOINT_POLISH_NFEV})")
+    parts = problem.split(xs)
+    out = {}
+    for m in JOINT_MODELS:
+        sub = problem.problems[m]
+        meta = _meta(m, regenerate_joint_command(members, seed, pattern), seed, sampler,
+                     members, att, numerics)
+        meta.update(joint=True, shared=list(SHARED))
+        fixed = {k: v for k, v in sub.base.items() if k not in sub.space.names}
+        out[m] = Ensemble(m, sub.space.names, parts[m], att, fixed, meta)
+    return out
+
+
+def regenerate_joint_command(members: int, seed: int,
+                             out: str = "walker2014-table1-{model}.toml") -> str:
+    """The documented command that regenerates the shipped (joint) ensembles."""
+    return f"dctvib calibrate --joint --ensemble {members} --seed {seed} --out {out}"
+
+
+def regenerate_joint_prefix(seed: int = DEFAULT_SEED, attempts: int = CHUNK
+                            ) -> dict[str, np.ndarray]:
+    """Re-run the first ``attempts`` (a multiple of CHUNK) attempts of the joint sampler:
+    ``{model: rows}``, the first members of faithful joint files."""
+    problem = joint_ensemble_problem()
+    rows = []
+    for first in range(0, attempts, CHUNK):
+        x, ok = _run_chunk(problem, int(seed), first, CHUNK)
+        rows.extend(x[ok])
+    return problem.split(np.array(rows))
 
 
 def regenerate_prefix(ens: Ensemble, attempts: int = CHUNK) -> np.ndarray:
     """Re-run the first ``attempts`` (a multiple of CHUNK) attempts of ``ens``'s sampler
-    and return the members they give (the first rows of a faithful file)."""
+    and return the members they give (the first rows of a faithful file); for a joint
+    ensemble the joint sampler's, ``ens.model``'s columns."""
+    if ens.meta.get("joint"):
+        return regenerate_joint_prefix(int(ens.meta["seed"]), attempts)[ens.model]
     problem = ensemble_problem(ens.model)
     rows = []
     for first in range(0, attempts, CHUNK):

@@ -2,7 +2,11 @@
 parameter sets at once (an ensemble), with the same tests the report applies to one set.
 
 A *set* here is a pair: member k of the single lay-shaft ensemble with member k of the dual
-one (the two transmissions are fitted separately, so their shared parameters differ). Each
+one. The shipped ensembles are sampled jointly (:func:`.ensemble.generate_joint_ensemble`):
+the pair has the same shared symbols (J1, J2, K1, C1, K2, K5, C5; J6 fixed), so a
+comparative finding (dual against single) compares the transmissions with the same engine,
+damper, input shaft and vehicle; for ensembles sampled one model at a time the pairing is
+by index only and the shared parameters differ. Each
 study is one batched steady-state call per model on the grounded model (Eqs. 16-19) at the
 paper's operating point; the batch is (sets, variants).
 """

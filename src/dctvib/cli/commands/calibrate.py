@@ -30,21 +30,31 @@ def _variables(vary, start):
     return ParameterSpace.of(variables).variables
 
 
-def _ensemble(model, members, seed, out, vary):
-    from ...analysis.calibration.ensemble import generate_ensemble
+def _ensemble(model, members, seed, out, vary, joint):
+    from ...analysis.calibration.ensemble import generate_ensemble, generate_joint_ensemble
 
     if vary:
         raise InputError("--ensemble uses the documented bounds; do not combine with --vary",
                          field="--vary", value=vary[0])
     if out is None or not out.endswith(".toml"):
         raise InputError("--ensemble needs --out FILE.toml", field="--out", value=out)
+    if joint and "{model}" not in out:
+        raise InputError("--joint writes one file per model: put {model} in --out",
+                         field="--out", value=out)
 
     def progress(found, tried):
         click.echo(f"{found} of {members} sets after {tried} attempts", err=True)
 
-    ens = generate_ensemble(model, members, seed, progress=progress, out_name=out)
-    ens.save(out)
-    click.echo(f"wrote {out}: {ens.size} {model} sets")
+    if not joint:
+        ens = generate_ensemble(model, members, seed, progress=progress, out_name=out)
+        ens.save(out)
+        click.echo(f"wrote {out}: {ens.size} {model} sets")
+        return
+    pairs = generate_joint_ensemble(members, seed, progress=progress, out_pattern=out)
+    for m, ens in pairs.items():
+        path = out.replace("{model}", m)
+        ens.save(path)
+        click.echo(f"wrote {path}: {ens.size} {m} sets (joint: member k pairs with member k)")
 
 
 @click.command(name="calibrate")
@@ -64,6 +74,11 @@ def _ensemble(model, members, seed, out, vary):
               help="Instead of one fit: sample this many sets reproducing Table 1 within "
                    "the documented plausible bounds (dctvib.analysis.calibration.ensemble) "
                    "and write them to --out FILE.toml with provenance (seeded by --seed).")
+@click.option("--joint", "joint", is_flag=True, default=False,
+              help="With --ensemble: sample both transmissions together, the shared "
+                   "symbols (J1, J2, K1, C1, K2, K5, C5) once per member, each member "
+                   "reproducing both Table 1 columns; --out names the files with {model} "
+                   "(walker2014-table1-{model}.toml). --model is then ignored.")
 @click.option("--start", "start", multiple=True, metavar="NAME=VALUE",
               help="Value of a varied parameter at the first start (default: the base "
                    "set's value if inside the bounds).")
@@ -80,7 +95,7 @@ def _ensemble(model, members, seed, out, vary):
                    "running scheduler (tcp://host:8786). Same result as in-process.")
 @format_option()
 def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, vary, ensemble,
-                  start, starts, seed, loss, out, fmt, scheduler=None):
+                  start, starts, seed, loss, out, fmt, scheduler=None, joint=False):
     """Fit parameters to target natural frequencies (Hz) and damping ratios.
 
     Prints every distinct set found within the targets' tolerances and the
@@ -88,8 +103,10 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, v
     Parameters not named by --vary keep the --params set's values (or --set values).
     """
     if ensemble is not None:
-        _ensemble(model, ensemble, seed, out, vary)
+        _ensemble(model, ensemble, seed, out, vary, joint)
         return
+    if joint:
+        raise InputError("--joint needs --ensemble N", field="--joint", value=True)
     if not vary:
         raise InputError("name at least one parameter to fit with --vary NAME=LOW:HIGH",
                          field="--vary", value=None)

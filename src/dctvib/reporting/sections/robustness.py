@@ -17,6 +17,7 @@ import pandas as pd
 
 from ...analysis.calibration import verdict_store
 from ...analysis.calibration.all_verdicts import (
+    COMPARATIVE,
     NOT_EVALUATED,
     NOT_PARAMETER_DEPENDENT,
     SECTION_OF,
@@ -67,6 +68,20 @@ def holds_of_label(label: str) -> bool | None:
     return None
 
 
+def pairing(ens: dict) -> str:
+    """How the sets pair the two ensembles' members (one sentence, from their meta)."""
+    m = ens["single"].meta
+    if m.get("joint") and ens["dual"].meta.get("joint"):
+        return ("A set pairs member k of the single lay-shaft ensemble with member k of "
+                "the dual one, sampled jointly: the same " + ", ".join(m["shared"])
+                + " (engine, damper, input shaft, vehicle) in both, each pair reproducing "
+                "both Table 1 columns, so a comparison of the two is one of the "
+                "transmissions alone.")
+    return ("A set pairs member k of the single lay-shaft ensemble with member k of the "
+            "dual one, sampled independently: their shared parameters differ, so a "
+            "comparison of the two also compares different engines and dampers.")
+
+
 def attach(ctx: ReportContext, finding: Finding, key: str) -> Finding:
     """Give ``finding`` (a section's statement on the shipped set) its ensemble verdict:
     ``verdict`` = the robustness label, ``holds`` consistent with it, and the evidence
@@ -82,6 +97,8 @@ def attach(ctx: ReportContext, finding: Finding, key: str) -> Finding:
     finding.evidence += (f" Over the ensemble: holds in {f.count} of {f.holds.size} "
                          f"consistent sets [{f.label}] (shipped set: {shipped}); "
                          f"{f.metric_name}: {f.distribution()}.")
+    if key in COMPARATIVE:
+        finding.evidence += " " + pairing(ev["ensembles"])
     finding.verdict = f.label
     finding.holds = holds_of_label(f.label)
     return finding
@@ -153,11 +170,13 @@ def build(ctx: ReportContext) -> Section:
             f"{m}: {k} of {ens[m].size} sets within tolerance, worst "
             f"{err:.3f} tolerances" for m, (k, err) in checks.items()) + ". Sampler: "
         f"{m0['sampler']}, seed {m0['seed']}, dctvib {m0['code_version']}; regenerate with "
-        f"'{m0['command']}' (and --model dual). Bounds: K1 and C1 the paper's own Fig. 10/11 "
+        f"'{m0['command']}'" + ("" if m0.get("joint") else " (and --model dual)")
+        + ". Bounds: K1 and C1 the paper's own Fig. 10/11 "
         "ranges, final drives 3-5.5, every other inertia and stiffness within a factor 3 of "
         "the shipped fit (engineering judgement; the paper gives no values); J6 and i1 fixed.")
     sec.paragraphs.append(
-        f"A set below is the pair (member k single, member k dual), k = 1..{n}; each finding "
+        pairing(ens) + f" A set below is the pair (member k single, member k dual), "
+        f"k = 1..{n}; each finding "
         "is tested exactly as in its own section (named in the table), batched over the sets "
         "(steady-state and modal calls with parameter arrays; the design sweep with "
         "128 Latin-hypercube designs per set instead of 4096; the order phases on a 12-step "
