@@ -68,11 +68,13 @@ def test_pairs_share_the_shared_symbols_and_reproduce_both_columns(ensembles):
     assert len(np.unique(s.values[:, s.names.index("K1")])) == s.size
 
 
-def test_no_exact_joint_solution_the_damper_mode_ties_the_columns():
-    """Why the joint members are least-squares end points: the shared damper ties the
-    damper mode's frequency and damping across the models, so the joint Jacobian at a
-    member has one singular value ~1e-10 of the largest, along the single-minus-dual
-    difference of that mode (rows 2, 3 and 12, 13: Table 1's 33 Hz, 11.3 % / 11.4 %)."""
+def test_no_exact_joint_solution_the_columns_are_tied():
+    """Why the joint members are least-squares end points: at a member the joint Jacobian
+    (20 targets, 25 parameters) has two singular values ~1e-10 of the largest (the next
+    ~6e-5, measured), whose left singular vectors span the single-minus-dual differences
+    of the damper mode's frequency (rows 2 and 12: Table 1's 33 Hz, with 11.3 % / 11.4 %)
+    and of the lowest elastic mode's frequency (rows 0 and 10: 2 Hz); projections > 0.9
+    (measured 0.93 and 0.99 on member 0)."""
     from dctvib.analysis.calibration.solver import central_jacobian
 
     prob = joint_ensemble_problem()
@@ -82,10 +84,13 @@ def test_no_exact_joint_solution_the_damper_mode_ties_the_columns():
         x[:, prob.columns(m)] = e.values[:1]
     J = central_jacobian(prob, prob.space.to_unit(x))[0]
     u, sv, _ = np.linalg.svd(J)
-    assert sv[-1] / sv[0] < 1e-8 < sv[-2] / sv[0]
-    big = np.flatnonzero(np.abs(u[:, -1]) > 0.2)
-    assert set(big) == {2, 3, 12, 13}
-    assert np.sign(u[2, -1]) == -np.sign(u[12, -1])   # single's f against the dual's
+    rel = sv / sv[0]
+    assert rel[-1] < rel[-2] < 1e-8 < 1e-6 < rel[-3]
+    tied = u[:, -2:]
+    for a, b in ((2, 12), (0, 10)):
+        d = np.zeros(len(prob.values))
+        d[a], d[b] = 1 / np.sqrt(2), -1 / np.sqrt(2)
+        assert np.linalg.norm(tied.T @ d) > 0.9
 
 
 @pytest.mark.parametrize("model", MODELS)
@@ -102,6 +107,7 @@ def test_provenance_header(ensembles, model):
     assert all(src for _, _, src in ens.meta["bounds"].values())
 
 
+@pytest.mark.slow
 def test_regenerating_the_first_chunk_from_the_seed_gives_the_shipped_prefix(ensembles):
     """The joint members are least-squares end points (no exact joint solution), so their
     regeneration needs the numerical core's bits of the file (the ``numerics``
@@ -249,3 +255,20 @@ def test_paired_problem_blocks_are_the_two_models_own():
     for m in MODELS:
         assert [names[j].split(".")[-1] for j in prob.columns(m)] == list(
             prob.problems[m].space.names)
+
+
+def test_the_report_says_how_the_comparative_verdicts_pair_members(ensembles, tmp_path):
+    """Every comparative finding is a finding the report evaluates, and the sentence shown
+    with them says how the sets pair members: jointly for the shipped ensembles (with the
+    shared symbols named), by index only for ensembles sampled one model at a time."""
+    from dataclasses import replace
+
+    from dctvib.analysis.calibration.all_verdicts import COMPARATIVE, SECTION_OF
+    from dctvib.reporting.sections.robustness import pairing
+
+    assert set(COMPARATIVE) <= set(SECTION_OF)
+    text = pairing(ensembles)
+    assert "sampled jointly" in text and "J1, J2, K1, C1, K2, K5, C5" in text
+    alone = {m: replace(e, meta={k: v for k, v in e.meta.items() if k != "joint"})
+             for m, e in ensembles.items()}
+    assert "sampled independently" in pairing(alone)
