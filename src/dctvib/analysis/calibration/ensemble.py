@@ -19,25 +19,28 @@ model's own parameters beside them (:class:`.paired_problem.PairedProblem`), eve
 fitted to both Table 1 columns at once (20 jittered targets, 25 parameters). Member ``k``
 of the single ensemble and member ``k`` of the dual one are one such fit: the same attempt,
 the same shared values. The two columns have no exact joint solution: with K1, C1 and the
-engine-side inertias shared, the damper mode's frequency and damping ratio are tied
-across the models (to first order ``zeta / f`` is the same, ``pi C1 / K1``), while Table 1
-prints 33 Hz for both with 11.3 % and 11.4 %; the exact targets' least-squares fit leaves
-the single's 33 Hz mode about 0.18 Hz low and the dual's 0.18 Hz high (0.35 of the +-0.5 Hz
-precision;
-the joint Jacobian has one singular value about 1e-10 of the largest, along that
-difference). So a joint member is the least-squares end point (batched Levenberg-Marquardt,
-then ``least_squares`` to convergence) of its jittered targets, kept if it reproduces both
-original columns within tolerance; there is no exact solution manifold to take the point
-nearest to the start on, and a member is reproduced only by the same bits of the numerical
-core (``numerics`` in the meta says which; the regeneration test runs while it matches).
+engine-side inertias shared, the damper mode's frequency and damping ratio are tied across
+the models (to first order ``zeta / f`` is the same, ``pi C1 / K1``), while Table 1 prints
+33 Hz for both with 11.3 % and 11.4 %; the exact targets' least-squares fit from the
+shipped set leaves the single's 33 Hz mode about 0.18 Hz low and the dual's 0.18 Hz high
+(0.35 of the +-0.5 Hz precision), and over the shipped pairs the dual's lies 0.05-0.58 Hz
+above the single's (median 0.35 Hz). The joint Jacobian at a member has two singular values
+about 1e-10 of the largest, spanning the single-minus-dual differences of that mode's
+frequency and of the lowest elastic mode's (2 Hz). So a joint member is the least-squares
+end point (batched Levenberg-Marquardt, then ``least_squares`` to convergence) of its
+jittered targets, kept if it reproduces both original columns within tolerance; there is no
+exact solution manifold to take the point nearest to the start on, and a member is
+reproduced only by the same bits of the numerical core (``numerics`` in the meta says
+which; the regeneration test runs while it matches).
 
-Reproducibility: the Levenberg-Marquardt path is round-off sensitive (where it lands on
-the manifold of solutions depends on every bit of every step), so a member is not the
-path's end point but the nearest solution to its start, a function of the seed alone. A
-regeneration under another numpy / BLAS / LAPACK reproduces the shipped values to
-:data:`REGENERATION_RTOL` (the file stores :data:`SIG_DIGITS` significant digits), and
-the same members (the acceptance test has a 1e-3 margin). ``numerics`` in the file's
-meta is the SHA-256 of the first chunk's residual and Jacobian bits, provenance only.
+Reproducibility (the one-model sampler): the Levenberg-Marquardt path is round-off
+sensitive (where it lands on the manifold of solutions depends on every bit of every step),
+so a member is not the path's end point but the nearest solution to its start, a function
+of the seed alone. A regeneration under another numpy / BLAS / LAPACK reproduces the
+shipped values to :data:`REGENERATION_RTOL` (the file stores :data:`SIG_DIGITS` significant
+digits), and the same members (the acceptance test has a 1e-3 margin). ``numerics`` in the
+file's meta is the SHA-256 of the first chunk's residual and Jacobian bits, provenance
+only.
 
 Bounds (:func:`ensemble_bounds`) and where they come from:
 
