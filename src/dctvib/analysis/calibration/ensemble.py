@@ -393,8 +393,9 @@ def joint_ensemble_problem() -> PairedProblem:
 def generate_joint_ensemble(members: int = DEFAULT_MEMBERS, seed: int = DEFAULT_SEED,
                             max_attempts: int | None = None, progress=None,
                             out_pattern: str | None = None) -> dict[str, Ensemble]:
-    """Sample ``members`` pairs (single, dual) with the shared symbols (:data:`.paired_problem.
-    SHARED`) equal in both, each pair reproducing both Table 1 columns (module docstring).
+    """Sample ``members`` pairs (single, dual) with the shared symbols
+    (:data:`.paired_problem.SHARED`) equal in both, each pair reproducing both Table 1
+    columns (module docstring).
 
     Returns ``{model: Ensemble}``: member ``k`` of each comes from the same attempt and
     holds the same shared values (the same float); ``meta["shared"]`` names them.
