@@ -8,7 +8,10 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 
-from dctvib.analysis.calibration.all_verdicts import NONLINEAR_FINDINGS  # noqa: E402
+from dctvib.analysis.calibration.all_verdicts import (  # noqa: E402
+    COMPARATIVE,
+    NONLINEAR_FINDINGS,
+)
 from dctvib.analysis.calibration.ensemble_findings import EXTRA_FINDINGS  # noqa: E402
 from dctvib.analysis.calibration.verdicts import FINDINGS  # noqa: E402
 from dctvib.reporting.document import ReportContext  # noqa: E402
@@ -57,6 +60,8 @@ def test_attach_sets_label_and_consistent_holds():
         assert f.verdict == v.label
         assert f.holds is robustness.holds_of_label(v.label)
         assert f"holds in {v.count} of {v.holds.size}" in f.evidence
+        # the comparative findings (dual against single) say how the sets pair members
+        assert (robustness.pairing(ev["ensembles"]) in f.evidence) == (v.key in COMPARATIVE)
     f = robustness.attach(ctx, Finding("s", "e.", True), "no-such-finding")
     assert f.verdict is None and f.holds is True and f.evidence == "e."
 
