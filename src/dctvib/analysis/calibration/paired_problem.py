@@ -9,6 +9,13 @@ each model's own (gear pair, synchronizer, lay-shafts, final drives). Its residu
 the two models' residuals side by side (both Table 1 columns), its Jacobian the two
 models' Jacobians in their blocks (a model's residuals do not depend on the other's own
 parameters: exact zeros there), so the solvers of :mod:`.solver` fit both columns at once.
+
+The other symbols the two sets of equations both print (J3A, J3B, J4, J5A, J5B, K3, K4, i2)
+belong to the transmission itself, whose layout differs (K3 and K4 are other shafts in
+Eqs. 3-5 than in 9-11, i2 drives one of two lay-shafts; in the shipped set the single's J3B
+is the engaged gear with its lay-shaft, the dual's the gear alone), so each model keeps its
+own. J5B (final drive and differential) is arguably
+one part in both; it is not shared here, as in the issue that asked for the joint ensemble.
 """
 
 from __future__ import annotations
