@@ -207,3 +207,21 @@ def test_p5_on_the_dog_tips_energy_balance_with_the_powertrain():
     assert s["dog_contact_lost"] and "butting" in phases
     assert phases.index("butting") < phases.index("indexing") < phases.index("complete")
     assert abs(s["energy_residual_j"]) < 1e-6
+
+
+def test_time_series_names_the_step_of_every_sample_including_the_dog_tips():
+    """to_dataframe's ``step`` column: every sample in a named step of the paper; the
+    samples on the dog tips (phase code 9, butting) belong to step 5, hub indexing, and the
+    column's step follows the phase code everywhere (STEP_OF_PHASE)."""
+    from dctvib.analysis.engagement.phases import STEP_NAMES, STEP_OF_PHASE, Phase
+
+    sync = load_synchronizer()
+    setup = prepare("single", 4, "inline4", 100.0, 100.0, harmonics=False, drag=False,
+                    hub="fixed", sync_overrides={"actuator_force": F},
+                    dog_offset=-0.5 * sync.dog_pitch / 2)
+    df = engagement(setup=setup, compare=False, sample_interval=1e-5).to_dataframe()
+    tips = df["phase"] == int(Phase.BUTTING)
+    assert tips.sum() > 10  # the tips are held for about 3.5 ms
+    assert set(df.loc[tips, "step"]) == {"hub_indexing"}
+    expected = [STEP_NAMES[STEP_OF_PHASE[Phase(int(p))]] for p in df["phase"]]
+    assert list(df["step"]) == expected

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 
 from ..result_repr import result_repr, result_repr_html
-from .phases import STEP_NAMES
+from .phases import STEP_NAMES, STEP_OF_PHASE
 
 __all__ = ["EngagementResult", "MonteCarloResult", "EngagementMap"]
 
@@ -81,7 +81,8 @@ class EngagementResult:
         return plot_engagement(self, ax)
 
 
-_STEP_CODE = {0: 1, 1: 1, 2: 2, 3: 3, 4: 3, 5: 4, 6: 5, 7: 6, 8: 6}
+#: Kernel phase code -> the paper's step (every phase, BUTTING's samples in step 5).
+_STEP_CODE = {int(p): step for p, step in STEP_OF_PHASE.items()}
 
 
 #: Sample columns :meth:`MonteCarloResult.comparison` compares (dog-contact slip as its
