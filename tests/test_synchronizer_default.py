@@ -33,7 +33,7 @@ def test_every_assumed_value_of_the_default_has_a_range_holding_it():
     # the criteria are acceptance limits, not uncertain properties: never sampled
     assumed = [k for k, (p, _) in s.provenance.items()
                if p == "assumed" and not k.startswith("criteria_")]
-    assert len(assumed) == 14
+    assert len(assumed) == 15
     missing = [k for k in assumed if k not in s.ranges]
     assert missing == []
     assert not any(k.startswith("criteria_") for k in s.ranges)
@@ -41,6 +41,17 @@ def test_every_assumed_value_of_the_default_has_a_range_holding_it():
         assert lo <= s.values[k] <= hi, k
     # every note says where the value comes from
     assert all(note for _, note in s.provenance.values())
+
+
+def test_a_value_chosen_inside_a_published_bound_is_assumed():
+    """S17 gives the carbon lining's static friction only as a bound (mu_s >= 0.10); the
+    0.12 chosen above it is not a published number: assumed, with the bound as the range's
+    low end."""
+    s = load_synchronizer()
+    prov, note = s.provenance["cone_mu_static"]
+    assert prov == "assumed"
+    assert "S17" in note
+    assert s.ranges["cone_mu_static"][0] == 0.10
 
 
 def test_every_draw_from_the_ranges_is_a_valid_set():
