@@ -23,7 +23,7 @@ from pathlib import Path
 from .document import Figure, ReportContext, Section, SectionBuilder
 
 __all__ = ["CHAINS", "COST_S", "build_section", "default_workers", "plan", "run_parallel",
-           "start_pool", "stop_pool", "write_section"]
+           "predicted_finish", "start_pool", "stop_pool", "write_section"]
 
 #: (earlier, later) section modules: the later one reads the earlier one's ``ctx.cache``.
 CHAINS = (("nonlinear", "hysteresis_readings"),)
@@ -60,6 +60,50 @@ def default_workers() -> int:
 
 def _module(build: SectionBuilder) -> str:
     return getattr(build, "__module__", "").rsplit(".", 1)[-1]
+
+
+#: Seconds the shared results (:data:`SHARED`) take in the calling process before it
+#: builds a section (measured with the entries of :data:`COST_S`, 2026-12-24, on a
+#: loaded machine, scaled to them: 1.3 s against their sum of 14.4 s).
+SHARED_COST_S = 2.3
+#: Seconds before a started worker takes its first task (spawn and the sections' imports,
+#: on the scale of :data:`COST_S`; about 1.5 s measured on a loaded machine, 2026-12-24).
+WORKER_START_S = 1.5
+
+
+def predicted_finish(builders: Sequence[SectionBuilder], workers: int) -> dict[str, float]:
+    """When each section should end (s after the start) by :data:`COST_S`, for the
+    progress estimate of ``dctvib reproduce``: in order in one process (``workers`` 1),
+    else the schedule of :func:`run_parallel` replayed with those costs (the workers
+    take the tasks that need no shared result once started, :data:`WORKER_START_S`, this
+    process the rest after :data:`SHARED_COST_S`). Keys are the section titles."""
+    names = [_module(b) for b in builders]
+    titles = [getattr(b, "title", b.__name__) for b in builders]
+    cost = [COST_S.get(n, 1.0) for n in names]
+    finish: dict[str, float] = {}
+    if workers <= 1 or len(builders) <= 1:
+        t = SHARED_COST_S if any(n in SHARED_BY for n in names) else 0.0
+        for title, c in zip(titles, cost, strict=True):
+            t += c
+            finish[title] = t
+        return finish
+    queue = plan(builders)
+    needs = [any(names[i] in SHARED_BY for i in task) for task in queue]
+    shared = SHARED_COST_S if any(needs) else 0.0
+    free = [WORKER_START_S] * (workers - 1) + [shared]  # the pool's workers, then this one
+    while queue:
+        p = min(range(workers), key=lambda k: (free[k], k))
+        k = next((j for j in range(len(queue)) if free[p] >= shared or not needs[j]), None)
+        if k is None:  # a worker waits for the shared results
+            free[p] = shared
+            continue
+        needs.pop(k)
+        t = free[p]
+        for i in queue.pop(k):
+            t += cost[i]
+            finish[titles[i]] = t
+        free[p] = t
+    return finish
 
 
 def plan(builders: Sequence[SectionBuilder]) -> list[list[int]]:

@@ -241,7 +241,7 @@ def _samples(setup: EngagementSetup, samples: int, seed: int | None):
 
 
 def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
-                seed: int | None = 0, *, compare: bool = True, **options
+                seed: int | None = 0, *, compare: bool = True, progress=None, **options
                 ) -> MonteCarloResult:
     """Engagements at random start crank angles ``U(0, cycle)`` and dog-tooth offsets
     ``U(-pitch/2, pitch/2)``, run in one compiled parallel batch.
@@ -256,6 +256,9 @@ def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
         Seed of numpy's default generator: the same seed gives the same samples.
     compare : bool
         Also run the same samples on the mean engine torque alone.
+    progress : callable, optional
+        ``progress(done, total)`` (engagements) after each of about 50 batches (the
+        samples are the same, batched or not).
 
     Raises
     ------
@@ -274,17 +277,34 @@ def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
     check_work("samples", samples, estimate_engagements_work(samples * (1 + bool(compare))),
                "give fewer samples")
     theta, psi = _samples(setup, samples, seed)
-    stats, table = _mc_stats(setup, theta, psi)
+    both = compare and setup.info["harmonics"]
+    total = samples * (1 + both)
+    stats, table = _mc_stats(setup, theta, psi, _offset(progress, 0, total))
     baseline = base_table = None
-    if compare and setup.info["harmonics"]:
+    if both:
         base = _without_harmonics(setup)
-        baseline, base_table = _mc_stats(base, theta, psi)
+        baseline, base_table = _mc_stats(base, theta, psi, _offset(progress, samples, total))
     return MonteCarloResult(table, stats, dict(setup.info), seed, baseline, base_table)
 
 
-def _mc_stats(setup, theta, psi):
+def _offset(progress, start, total):
+    """``progress`` for one of the Monte Carlo's batches of runs starting at ``start``."""
+    if progress is None:
+        return None
+    return lambda done: progress(start + done, total)
+
+
+def _mc_stats(setup, theta, psi, progress=None):
     setups = [setup.at(a, b) for a, b in zip(theta, psi, strict=True)]
-    SM = run_batch(setups)
+    if progress is None:
+        SM = run_batch(setups)
+    else:  # in batches of at least 64 (each keeps the cores busy), about 50 of them
+        step = max(64, -(-len(setups) // 50))
+        parts = []
+        for k in range(0, len(setups), step):
+            parts.append(run_batch(setups[k:k + step]))
+            progress(min(k + step, len(setups)))
+        SM = np.concatenate(parts)
     d = summarize(SM, setup)
     bad = np.flatnonzero(d["status"] != 0)
     if bad.size:
@@ -328,7 +348,7 @@ def _mp(x):
 
 
 def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int = 0, *,
-                   scheduler: str | None = None, progress: bool = False,
+                   scheduler: str | None = None, progress=False,
                    **fixed) -> EngagementMap:
     """Monte Carlo statistics over the Cartesian product of ``grid``.
 
@@ -344,6 +364,9 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
     scheduler : str, optional
         ``local`` (a LocalCluster here) or the address of a dask.distributed scheduler
         (``tcp://HOST:PORT``): cells are evaluated there.
+    progress : bool or callable
+        ``progress(done, total)`` (cells) as each cell finishes; True: a
+        :class:`dctvib.progress.Progress` line on standard error.
     **fixed
         Values held fixed (same names as ``grid``).
 
@@ -358,7 +381,8 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
 
     seed = check_seed(seed)
     samples = integer(samples, "samples", low=1, high=1_000_000)
-    flag(progress, "progress")
+    if not callable(progress):
+        flag(progress, "progress")
     if scheduler is not None and not isinstance(scheduler, str):
         raise InputError("must be 'local' or a scheduler address (tcp://HOST:PORT)",
                          field="scheduler", value=scheduler)
@@ -387,18 +411,30 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
                estimate_engagements_work(len(cells) * samples),
                "give fewer samples or cells")
     jobs = [(dict(fixed, **c), samples, seed) for c in cells]
-    if scheduler:
-        from ...cluster import client_for
+    from contextlib import nullcontext
 
-        with client_for(scheduler, field="scheduler") as client:
-            rows = client.gather(client.map(_cell, jobs, pure=False))
-    else:
-        it = jobs
-        if progress:
-            from tqdm import tqdm
+    from ...progress import Progress
 
-            it = tqdm(jobs, desc="engagement map", unit="cell")
-        rows = [_cell(j) for j in it]
+    own = progress is True
+    with (Progress("engage-map", len(jobs), "cells") if own else nullcontext()) as bar:
+        report = bar if own else (progress or None)
+        if scheduler:
+            from ...cluster import client_for
+
+            with client_for(scheduler, field="scheduler") as client:
+                futures = client.map(_cell, jobs, pure=False)
+                if report:
+                    from distributed import as_completed
+
+                    for k, _ in enumerate(as_completed(futures)):
+                        report(k + 1, len(jobs))
+                rows = client.gather(futures)
+        else:
+            rows = []
+            for j in jobs:
+                rows.append(_cell(j))
+                if report:
+                    report(len(rows), len(jobs))
     table = pd.DataFrame([{**c, **r} for c, r in zip(cells, rows, strict=True)])
     return EngagementMap(table, {"coords": keys, "samples": samples, "seed": seed,
                                  "fixed": fixed})

@@ -13,7 +13,8 @@ from ...errors import InputError
 from ...excitation import ENGINES
 from ...files import atomic_write
 from ...synchronizer import DEFAULT_SYNCHRONIZER, SYNCHRONIZER_KEYS, from_csv, ramp
-from ..options import format_option, model_options, parse_sets
+from ...progress import Progress
+from ..options import format_option, model_options, parse_sets, quiet_option
 from ..output import check_output_path, emit_csv, emit_json, emit_table, plot_to_file
 from ..units import SPEED
 from ..vehicle_option import DEFAULT_VEHICLE, VEHICLES
@@ -129,10 +130,11 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
               help="Plot the engagement (or the Monte Carlo histograms).")
 @format_option(choices=("table", "json", "csv"))
+@quiet_option
 def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, vehicle,
            synchronizer, harmonics, drag, hub, drag_reference, open_shaft_speed,
            actuator_force, actuator_ramp, actuator_table, rtol, damper, crank_angle,
-           dog_offset, samples, seed, out, plot, fmt):
+           dog_offset, samples, seed, out, plot, fmt, quiet):
     """One synchronizer engagement under the engine's harmonics (or a Monte Carlo).
 
     Synchronizer values are set like parameters: --set cone_mu_dynamic=0.08.
@@ -153,7 +155,8 @@ def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, v
     payload = result.to_dict()
     mc = None
     if samples is not None:
-        mc = monte_carlo(setup, samples, seed)
+        with Progress("engage", None, "engagements", quiet=quiet) as bar:
+            mc = monte_carlo(setup, samples, seed, progress=bar)
         payload["monte_carlo"] = mc.to_dict()
         payload["monte_carlo"]["seed"] = seed
     if out_path is not None:
@@ -274,7 +277,8 @@ def parse_vary(items) -> dict[str, list]:
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
               help="Plot clash probability against the first numeric coordinate.")
 @format_option(choices=("table", "json", "csv"))
-def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt):
+@quiet_option
+def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt, quiet):
     """Engagement statistics over a grid of designs and operating points."""
     from ...analysis.engagement import engagement_map
 
@@ -287,7 +291,8 @@ def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt):
 
         check_address(scheduler)
     grid = parse_vary(vary)
-    res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=True)
+    with Progress("engage-map", None, "cells", quiet=quiet) as bar:
+        res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=bar)
     df = res.to_dataframe()
     if max_clash is not None:
         df["meets_max_clash"] = df["clash_probability"] <= max_clash

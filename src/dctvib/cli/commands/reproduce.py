@@ -60,23 +60,40 @@ def _build(out, params, force, quiet, workers, pool):
 
     load_parameter_set(params)  # fail fast on a bad set, before any work
     started: list[str] = []
-    # the total is read once the report has imported its sections (importing them here
-    # would delay this process's share of the work)
-    with Progress("reproduce", None, "section", quiet=quiet, interval=0.0) as bar:
-        def progress(title):  # as each section starts (one process) or ends (several)
-            from ...reporting.sections import SECTIONS
+    # the work unit: when each section should end by its measured cost, s (the estimate
+    # of the time left is then the elapsed time scaled by how far the schedule has come)
+    finish: dict[str, float] = {}
 
-            total = float(len(SECTIONS))
-            if workers > 1:
+    def show(done, total):
+        return f"{len(started)}/{len(finish) or '?'} sections"
+
+    # the schedule is read once the report has imported its sections (importing them
+    # here would delay this process's share of the work)
+    with Progress("reproduce", None, "s of work", quiet=quiet, interval=0.0,
+                  show=show) as bar:
+        def progress(title):  # as each section starts (one process) or ends (several)
+            if not finish:
+                from ...reporting.parallel import predicted_finish
+                from ...reporting.sections import SECTIONS
+
+                finish.update(predicted_finish(SECTIONS, workers))
+            total = max(finish.values())
+            if workers == 1:  # a section starts: the one before it has ended
+                done = finish.get(started[-1], 0.0) if started else 0.0
                 started.append(title)
-                bar.update(len(started), total, note=f"{title}: done")
+                note = f"{title} ..."
             else:
-                bar.update(len(started), total, note=f"{title} ...")
-                started.append(title)
+                started.append(title)  # the k-th to end, in whichever order they do
+                ends = sorted(finish.values())
+                done = ends[min(len(started), len(ends)) - 1]
+                note = f"{title}: done"
+            bar.update(total if len(started) >= len(finish) and workers > 1 else done,
+                       total, note=note)
 
         result = build_report(out, params=params, progress=progress, force=force,
                               workers=workers, pool=pool)
-        bar.update(len(started), note="done")
+        if workers == 1 and finish:  # the last section has ended
+            bar.update(max(finish.values()), note="done")
     return result, CATEGORIES
 
 

@@ -1,0 +1,156 @@
+"""Issue 24 item 11: the time left that the progress line estimates is honest.
+
+``dctvib reproduce`` first estimated "about 384.5 s left" and finished in 97 s: it counted
+sections one each, and the first to end is one of the longest. The estimate now follows
+the sections' measured costs (``reporting.parallel.predicted_finish``); these tests replay
+a run on a scripted clock: the same schedule with every section's cost off by up to
++-30 % (its own noise) and all slower by a uniform factor (a loaded machine), and require
+every estimate to be within a factor 2 of the true time left (a last section 30 % slow
+while the others were 30 % fast is off by 1.86). The old count gave 5x on the same sequence.
+The commands that can run past 2 s (engage --samples, engage-map) report through the same
+class, take --quiet and never write a carriage return to a non-terminal.
+"""
+
+from __future__ import annotations
+
+import io
+import re
+
+import numpy as np
+import pytest
+
+from dctvib import progress as progress_module
+from dctvib.progress import MIN_FRACTION, Progress, estimate_left
+
+#: Largest ratio allowed between the estimated and the true time left (either way).
+FACTOR = 2.0
+
+
+class _Clock:
+    """A scripted ``time`` module: ``perf_counter`` returns ``now``."""
+
+    def __init__(self):
+        self.now = 0.0
+
+    def perf_counter(self):
+        return self.now
+
+
+def test_estimate_is_linear_in_the_work_and_waits_for_a_fraction():
+    assert estimate_left(10.0, 25.0, 100.0) == pytest.approx(30.0, rel=1e-12)
+    assert estimate_left(10.0, 0.9 * MIN_FRACTION * 100, 100.0) is None  # too early
+    assert estimate_left(10.0, 100.0, 100.0) is None and estimate_left(1.0, 1.0, None) is None
+
+
+def test_plain_line_uses_the_scripted_clock_and_rounds_long_estimates():
+    clock = _Clock()
+    s = io.StringIO()
+    with Progress("job", 100, "cells", stream=s, interval=0.0, clock=clock.perf_counter) as p:
+        clock.now = 20.0
+        p.update(10)
+    line = s.getvalue().splitlines()[0]
+    assert line == "dctvib: job: 10/100 cells (10%), 20.0 s elapsed, about 180 s left"
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+@pytest.mark.parametrize("slowdown", [1.0, 4.0])
+def test_reproduce_estimate_within_a_factor_on_a_scripted_run(monkeypatch, capsys, workers,
+                                                              slowdown):
+    from dctvib.cli.commands import reproduce as cmd
+    from dctvib.reporting import parallel
+    from dctvib.reporting.sections import SECTIONS
+
+    clock = _Clock()
+    finish = parallel.predicted_finish(SECTIONS, workers)
+    # the true run: the same schedule with every section's cost off by up to +-30 %
+    rng = np.random.default_rng(7)
+    noisy = {k: v * rng.uniform(0.7, 1.3) for k, v in parallel.COST_S.items()}
+    monkeypatch.setattr(parallel, "COST_S", noisy)
+    true = {t: slowdown * v for t, v in parallel.predicted_finish(SECTIONS, workers).items()}
+    monkeypatch.setattr(parallel, "COST_S", {k: v for k, v in parallel.COST_S.items()})
+    monkeypatch.undo()
+    monkeypatch.setattr(progress_module, "time", clock)
+    order = sorted(true, key=true.get)
+    end = true[order[-1]]
+    if workers == 1:  # one after the other, each reported as it starts
+        events = [(true[order[k - 1]] if k else 0.0, t) for k, t in enumerate(order)]
+    else:  # each reported as it ends
+        events = [(true[t], t) for t in order]
+
+    def fake(out, params=None, progress=None, **kw):
+        for t, title in events:
+            clock.now = t
+            progress(title)
+        clock.now = end
+
+    monkeypatch.setattr("dctvib.reporting.build_report", fake)
+    capsys.readouterr()
+    cmd._build("unused", "walker2014-table1-fit", False, False, workers, None)
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) >= len(events)
+    checked = 0
+    for line in lines:
+        m = re.search(r", ([\d.]+) s elapsed, about ([\d.]+) s left", line)
+        if not m:
+            continue
+        elapsed, left = float(m.group(1)), float(m.group(2))
+        true = end - elapsed
+        if true < 1.0:  # the last second: rounding of the printed figures
+            continue
+        checked += 1
+        assert true / FACTOR <= left <= true * FACTOR, (line, true)
+    assert checked >= 5
+    assert re.match(rf"dctvib: reproduce: \d+/{len(finish)} sections \(", lines[0])
+
+
+def test_count_of_sections_was_not_honest():
+    """The same scripted run (2 workers, uniform costs) with the old unit, one per
+    section: its first estimate is off by more than the factor (why it changed)."""
+    from dctvib.reporting import parallel
+    from dctvib.reporting.sections import SECTIONS
+
+    finish = parallel.predicted_finish(SECTIONS, 2)
+    first = min(finish.values())
+    total = max(finish.values())
+    counted = estimate_left(first, 1, len(finish))
+    assert counted / (total - first) > FACTOR
+
+
+def _err_without_lines(err: str) -> str:
+    return "\n".join(ln for ln in err.splitlines() if not ln.startswith("dctvib: "))
+
+
+def test_engage_samples_reports_progress_and_takes_quiet(run_cli, monkeypatch):
+    monkeypatch.setenv("DCTVIB_PROGRESS_INTERVAL", "0")
+    argv = ["engage", "--samples", "200", "--format", "json"]
+    r = run_cli(*argv)
+    assert r.code == 0, r.err
+    lines = [ln for ln in r.err_lines if ln.startswith("dctvib: engage: ")]
+    assert lines and lines[-1].startswith("dctvib: engage: 400/400 engagements (100%)")
+    assert "\r" not in r.err
+    q = run_cli(*argv, "--quiet")
+    assert q.code == 0 and q.err == "" and q.out == r.out
+
+
+def test_engage_map_progress_is_plain_lines_on_a_non_terminal(run_cli, monkeypatch):
+    monkeypatch.setenv("DCTVIB_PROGRESS_INTERVAL", "0")
+    argv = ["engage-map", "--vary", "speed=80,120", "--samples", "64", "--format", "csv"]
+    r = run_cli(*argv)
+    assert r.code == 0, r.err
+    assert "\r" not in r.err and "\r" not in r.out
+    lines = [ln for ln in r.err_lines if ln.startswith("dctvib: engage-map: ")]
+    assert lines[-1].startswith("dctvib: engage-map: 2/2 cells (100%)"), r.err
+    q = run_cli(*argv, "--quiet")
+    assert q.code == 0 and q.err == "" and q.out == r.out
+
+
+def test_monte_carlo_batches_give_the_same_samples():
+    from dctvib.analysis.engagement import monte_carlo, prepare
+
+    setup = prepare("single", 4, "inline4", 100.0, 100.0)
+    calls = []
+    a = monte_carlo(setup, 150, 3, compare=False)
+    b = monte_carlo(setup, 150, 3, compare=False, progress=lambda d, t: calls.append((d, t)))
+    # each engagement is integrated alone; batching only changes which call runs it
+    assert a.to_dataframe().equals(b.to_dataframe())
+    assert calls[-1] == (150, 150) and [d for d, _ in calls] == sorted(d for d, _ in calls)
