@@ -43,8 +43,12 @@ def emit_csv(df) -> None:
 
 
 def emit_table(df, floatfmt: str = "{:.6g}") -> None:
-    """Print a DataFrame as an aligned text table."""
-    click.echo(df.to_string(index=False, float_format=lambda x: floatfmt.format(x)))
+    """Print a DataFrame as an aligned text table for a reader: significant digits,
+    round-off as 0, None as ``-``, transposed or folded when wider than the terminal
+    (:mod:`.table_format`)."""
+    from .table_format import render_table
+
+    click.echo(render_table(df, floatfmt))
 
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> None:

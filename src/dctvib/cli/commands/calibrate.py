@@ -9,7 +9,8 @@ import click
 
 from ...analysis.calibration import LOSSES, ParameterSpace, calibrate, parse_vary
 from ...errors import InputError
-from ..options import format_option, model_options, parse_sets
+from ...progress import Progress
+from ..options import format_option, model_options, parse_sets, quiet_option
 from ..output import atomic_write_bytes, emit_csv, emit_json, emit_table, to_jsonable
 from ..vehicle_option import DEFAULT_VEHICLE, VEHICLES, grounded_alias_option, resolve_vehicle
 
@@ -30,7 +31,7 @@ def _variables(vary, start):
     return ParameterSpace.of(variables).variables
 
 
-def _ensemble(model, members, seed, out, vary):
+def _ensemble(model, members, seed, out, vary, quiet=False):
     from ...analysis.calibration.ensemble import generate_ensemble
 
     if vary:
@@ -39,10 +40,11 @@ def _ensemble(model, members, seed, out, vary):
     if out is None or not out.endswith(".toml"):
         raise InputError("--ensemble needs --out FILE.toml", field="--out", value=out)
 
-    def progress(found, tried):
-        click.echo(f"{found} of {members} sets after {tried} attempts", err=True)
+    with Progress("calibrate", members, "sets", quiet=quiet) as bar:
+        def progress(found, tried):
+            bar.update(found, note=f"{tried} attempts")
 
-    ens = generate_ensemble(model, members, seed, progress=progress, out_name=out)
+        ens = generate_ensemble(model, members, seed, progress=progress, out_name=out)
     ens.save(out)
     click.echo(f"wrote {out}: {ens.size} {model} sets")
 
@@ -79,8 +81,9 @@ def _ensemble(model, members, seed, out, vary):
                    "task): 'local' starts a LocalCluster, otherwise the address of a "
                    "running scheduler (tcp://host:8786). Same result as in-process.")
 @format_option()
+@quiet_option
 def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, vary, ensemble,
-                  start, starts, seed, loss, out, fmt, scheduler=None):
+                  start, starts, seed, loss, out, fmt, quiet=False, scheduler=None):
     """Fit parameters to target natural frequencies (Hz) and damping ratios.
 
     Prints every distinct set found within the targets' tolerances and the
@@ -88,7 +91,7 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, v
     Parameters not named by --vary keep the --params set's values (or --set values).
     """
     if ensemble is not None:
-        _ensemble(model, ensemble, seed, out, vary)
+        _ensemble(model, ensemble, seed, out, vary, quiet)
         return
     if not vary:
         raise InputError("name at least one parameter to fit with --vary NAME=LOW:HIGH",

@@ -10,10 +10,10 @@ import click
 import pandas as pd
 
 from ...errors import InputError
-from ...excitation import ENGINES
 from ...files import atomic_write
-from ...synchronizer import DEFAULT_SYNCHRONIZER, SYNCHRONIZER_KEYS, from_csv, ramp
 from ...progress import Progress
+from ...synchronizer import DEFAULT_SYNCHRONIZER, SYNCHRONIZER_KEYS, from_csv, ramp
+from ..engine_names import ENGINE_METAVAR, engine_help
 from ..options import format_option, model_options, parse_sets, quiet_option
 from ..output import check_output_path, emit_csv, emit_json, emit_table, plot_to_file
 from ..units import SPEED
@@ -52,7 +52,8 @@ def common_options(f):
         click.option("--target-gear", "target_gear", type=int, default=None,
                      help="Gear being selected (default: the next gear up; from 6th, 5th)."),
         click.option("--engine", "engine_name", default="inline4", show_default=True,
-                     metavar="|".join(ENGINES) + "|FILE.toml", help="Engine (Table 2)."),
+                     metavar=ENGINE_METAVAR,
+                     help=engine_help("its order spectrum at --speed and --torque")),
         click.option("--speed", "speed", type=SPEED, default=100.0, show_default=True,
                      metavar="RAD_S|Nrpm", help="Engine speed Omega, rad/s (or 1500rpm)."),
         click.option("--torque", "torque", type=float, default=100.0, show_default=True,

@@ -8,8 +8,8 @@ import math
 import click
 
 from ...errors import InputError
-from ...excitation import ENGINES
 from ...files import atomic_write
+from ..engine_names import ENGINE_METAVAR, engine_help
 from ..mesh_option import mesh_option, parse_meshes
 from ..options import format_option, model_options, parse_sets
 from ..output import check_output_path, emit_csv, emit_json, emit_table, plot_to_file
@@ -22,9 +22,8 @@ __all__ = ["rattle_cmd"]
 @model_options(grounded_flag=False)
 @mesh_option
 @click.option("--engine", "engine_name", default="inline4", show_default=True,
-              metavar="|".join(ENGINES) + "|si-inline4|...|FILE.toml",
-              help="Engine: Table 2, a slider-crank preset (si-inline4, si-inline6, si-v8, "
-                   "diesel-inline6; its spectrum at --speed and --torque) or a file.")
+              metavar=ENGINE_METAVAR,
+              help=engine_help("its order spectrum at --speed and --torque"))
 @click.option("--speed", "speed", type=SPEED, default=100.0, show_default=True,
               metavar="RAD_S|Nrpm", help="Engine speed Omega, rad/s (or 1500rpm).")
 @click.option("--torque", "torque", type=float, default=100.0, show_default=True,

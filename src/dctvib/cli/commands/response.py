@@ -13,8 +13,9 @@ import math
 import click
 
 from ...analysis.steady_state import steady_state
-from ...excitation import ENGINES, check_speed, check_torque, engine
+from ...excitation import check_speed, check_torque, engine
 from ...presets import powertrain
+from ..engine_names import ENGINE_METAVAR, engine_help
 from ..mesh_option import mesh_option, parse_meshes
 from ..nonlinear import (
     damper_option,
@@ -43,11 +44,7 @@ def engine_option(f):
     """--engine PRESET|FILE.toml."""
     return click.option(
         "--engine", "engine_name", default="inline4", show_default=True,
-        metavar="|".join(ENGINES) + "|si-inline4|...|FILE.toml",
-        help="Engine of the paper's Table 2; a slider-crank preset (si-inline4, si-inline6, "
-             "si-v8, diesel-inline6, e.g. si-inline4:misfire=3) whose order spectrum is "
-             "taken at each speed; or a TOML file with 'orders', 'amplitudes' and optional "
-             "'phases' (rad).")(f)
+        metavar=ENGINE_METAVAR, help=engine_help())(f)
 
 
 def torque_option(f):

@@ -9,9 +9,10 @@ import numpy as np
 
 from ...analysis.transient import ExcitationForm, operating_point, powertrain_loads, simulate
 from ...errors import InputError
-from ...excitation import ENGINES, check_incline, engine
+from ...excitation import check_incline, engine
 from ...presets import powertrain
 from ...progress import Progress
+from ..engine_names import ENGINE_METAVAR, engine_help
 from ..mesh_option import mesh_option, parse_meshes
 from ..options import format_option, model_options, parse_sets, quiet_option
 from ..output import check_output_path, emit_json, emit_table, plot_to_file
@@ -56,9 +57,8 @@ def simulate_payload(pt, result, eng, speed, incline) -> dict:
 @model_options(grounded_flag=False)
 @mesh_option
 @click.option("--engine", "engine_name", default="inline4", show_default=True,
-              metavar="|".join(ENGINES) + "|FILE.toml",
-              help="Engine of the paper's Table 2 or a TOML file (orders, amplitudes, "
-                   "phases).")
+              metavar=ENGINE_METAVAR,
+              help=engine_help("its order spectrum at --speed and --torque"))
 @click.option("--torque", "torque", type=float, default=100.0, show_default=True,
               metavar="NM", help="Mean engine torque T_E0, N m.")
 @click.option("--speed", "speed", type=SPEED, required=True, metavar="RAD_S|Nrpm",

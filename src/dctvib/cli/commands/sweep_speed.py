@@ -16,6 +16,7 @@ from ...analysis.torque_reversal import torque_reversal
 from ...excitation import engine
 from ...excitation.engine import check_torque
 from ...progress import Progress
+from ..engine_names import ENGINE_METAVAR, engine_help
 from ..mesh_option import mesh_option, parse_meshes
 from ..nonlinear import build_damped, damper_option, mean_torque_option
 from ..options import format_option, model_options, parse_range, quiet_option
@@ -58,10 +59,8 @@ def sweep_payload(pt, eng, dmp, res, dof: str, torque: float) -> dict:
 @grounded_only_vehicle_option
 @mesh_option
 @click.option("--engine", "engine_name", default="inline4", show_default=True,
-              metavar="inline4|inline6|v8|si-inline4|...|FILE.toml",
-              help="Engine: paper Table 2, a slider-crank preset (si-inline4, si-inline6, "
-                   "si-v8, diesel-inline6: its spectrum followed along the speeds) or a "
-                   "file.")
+              metavar=ENGINE_METAVAR,
+              help=engine_help("its spectrum followed along the speeds"))
 @click.option("--torque", "torque", type=float, default=100.0, show_default=True,
               metavar="NM", help="Mean engine torque T_E0, N m (sets A_k T_E0).")
 @damper_option()
