@@ -31,7 +31,12 @@ def test_summary_is_first_and_uses_the_ensemble_labels():
     table = {t.name: t.frame for t in head.tables}["summary_robustness"]
     assert len(table) == len(keys)
     for (_, r), v in zip(table.iterrows(), ev["verdicts"].findings, strict=True):
-        assert r.robustness == v.label and r.holds_in_sets == v.count
+        # in the report's one vocabulary: the verdict, and the ensemble as its basis
+        want = {"robust: holds in all": "borne out", "robust: fails in all": "not borne out"}
+        assert r.verdict == want.get(v.label, "parameter-dependent"), (r.verdict, v.label)
+        assert r.basis.endswith("consistent parameter set" if v.label.startswith("robust")
+                                else "consistent parameter sets, not others")
+        assert r.holds_in_sets == v.count
         assert r.n_sets == v.holds.size
     sec = robustness.build(ctx)                       # reuses the cached evaluation
     assert ctx.cache[robustness.KEY] is ev

@@ -73,9 +73,31 @@ def report_dir(tmp_path_factory) -> Path:
 
     out = tmp_path_factory.mktemp("browser") / "report"
     # two fast sections with a wide table (Table 1 comparison, 12 columns), a long one
-    # (the parameters, collapsed), figures with legends and the verdict summary on top
-    build_report(out, sections=[parameters.build, free_vibration.build])
+    # (the parameters, collapsed), figures with legends and the verdict summary on top;
+    # and tables as wide as the engagement section's (20 columns of long headers, 1 610 px
+    # before they wrapped) and the per-set verdicts (43 columns)
+    build_report(out, sections=[parameters.build, free_vibration.build, _wide_section])
     return out
+
+
+def _wide_section(ctx):
+    import numpy as np
+    import pandas as pd
+
+    from dctvib.reporting.document import Section, Table
+
+    rng = np.random.default_rng(1)
+    sec = Section("wide", "Wide tables")
+    names = ["premature_unblock_probability", "clash_probability", "sync_time_p95_s",
+             "friction_work_mean_j", "dog_contact_slip_mean_rad_s", "second_bump_force_n",
+             "specific_sync_friction_work_j_mm2", "peak_specific_friction_power_w_mm2"]
+    wide = pd.DataFrame({"model": ["single", "dual"] * 4, "engine": ["inline4"] * 8,
+                         **{f"{n}_{k}" if k else n: rng.uniform(0, 1e3, 8)
+                            for k in range(3) for n in names[:6]}})
+    sec.tables.append(Table("wide_engagement", "An engagement-like table", wide))
+    sec.tables.append(Table("very_wide", "A table of 43 columns", pd.DataFrame(
+        {f"finding_{k}_metric_rad_s": rng.normal(size=30) for k in range(43)})))
+    return sec
 
 
 def _check(page, url: str) -> tuple[dict, list]:
@@ -111,9 +133,18 @@ def test_report_has_no_overflow_and_no_broken_image(report_dir):
                 ".map(a => a.getAttribute('href').slice(1))"
                 ".filter(id => !document.getElementById(id))")
             assert not missing, missing
+            # each finding once: a restatement of another section's finding is not listed
             assert page.evaluate(
                 "() => document.querySelectorAll('table.verdicts tbody tr').length") == \
-                page.evaluate("() => document.querySelectorAll('.finding').length")
+                page.evaluate("() => document.querySelectorAll('.finding:not(.restated)')"
+                              ".length")
+            # no table hides columns behind a scroll in its 1 100 px box (issue 24 item 12)
+            scrolled = page.evaluate(
+                "() => Array.from(document.querySelectorAll('.table-wrap'))"
+                ".filter(w => w.scrollWidth > w.clientWidth + 1)"
+                ".map(w => (w.querySelector('caption') || w).textContent.slice(0, 80)"
+                " + ': ' + w.scrollWidth + ' px in ' + w.clientWidth)")
+            assert not scrolled, scrolled
             if not os.environ.get("DCTVIB_BROWSER_REPORT"):
                 assert n_details >= 1  # the 40-row parameter table is collapsed
         finally:

@@ -77,8 +77,9 @@ def test_report_table_rendering_and_verdict_summary(tmp_path):
     assert res.categories == ("borne out", "not borne out", "no verdict",
                               "parameter-dependent")
     # the summary counts every kind and links each verdict to its finding
+    text = " ".join(re.sub(r"<[^>]+>", "", page).split())
     assert "4 findings checked: 1 borne out, 1 not borne out, 1 parameter-dependent, " \
-           "1 shown with no verdict" in " ".join(page.split())
+           "1 shown with no verdict" in text
     for i in range(1, 5):
         assert f'href="#demo-finding-{i}"' in page and f'id="demo-finding-{i}"' in page
     # a long table is collapsed, its CSV linked; headers human; booleans yes/no

@@ -36,14 +36,20 @@ class ReportResult:
 #: Tables longer than this are collapsed in a ``<details>`` element (CSV linked).
 LONG_TABLE_ROWS = 25
 #: A table with more columns than this and at most :data:`TRANSPOSE_MAX_ROWS` rows is
-#: shown transposed (one row per column); any other wide table scrolls in its box.
+#: shown transposed (one row per column); any other wide table is set in smaller type
+#: with its headers wrapped (the page's CSS), and split as below, to fit the page's
+#: 1 100 px (``tests/test_report_browser.py`` checks that no table scrolls).
 WIDE_TABLE_COLUMNS = 9
 TRANSPOSE_MAX_ROWS = 3
+#: A table with more columns than this is shown as several tables of at most this many,
+#: each repeating the first column (the CSV keeps them together).
+SPLIT_TABLE_COLUMNS = 16
 
 
 def _table_html(t) -> dict:
     """One table as the page shows it: human headers and numbers (:mod:`.format`),
-    transposed when wide and short, collapsed when long."""
+    transposed when wide and short, split into blocks of columns when wider than the
+    page, collapsed when long."""
     from .format import format_frame
 
     frame = format_frame(t.frame)
@@ -53,9 +59,22 @@ def _table_html(t) -> dict:
         shown.columns = ["Quantity"] + [f"Row {i + 1}" for i in range(len(frame))]
     else:
         shown = frame
-    body = shown.to_html(index=False, border=0, escape=True)
-    cut = body.index(">") + 1
-    body = body[:cut] + f"<caption>{html.escape(t.caption)}</caption>" + body[cut:]
+    wide = shown.shape[1] > WIDE_TABLE_COLUMNS  # smaller type, headers wrapped (CSS)
+    n = shown.shape[1]
+    if n > SPLIT_TABLE_COLUMNS:
+        step = SPLIT_TABLE_COLUMNS - 1
+        blocks = [[0, *range(k, min(k + step, n))] for k in range(1, n, step)]
+    else:
+        blocks = [list(range(n))]
+    parts = []
+    for b in blocks:
+        caption = t.caption if len(blocks) == 1 else (
+            f"{t.caption} (columns {b[1] + 1}-{b[-1] + 1} of {n}, with the first)")
+        body = shown.iloc[:, b].to_html(index=False, border=0, escape=True,
+                                        classes="wide" if wide else None)
+        cut = body.index(">") + 1
+        parts.append(body[:cut] + f"<caption>{html.escape(caption)}</caption>" + body[cut:])
+    body = "\n".join(parts)
     return {"name": t.name, "caption": t.caption, "rows": len(t.frame),
             "long": len(t.frame) > LONG_TABLE_ROWS, "transposed": transposed,
             "html": body}
@@ -72,29 +91,29 @@ def _render(sections: list[Section], params: str) -> str:
         loader=jinja2.PackageLoader("dctvib.reporting", "templates"),
         autoescape=jinja2.select_autoescape(["html"]),
     )
-    view, verdicts = [], []
+    from .glance import anchor, glance
+
+    summary = glance(sections)
+    listed = {r["anchor"] for r in summary["headline"]} | {
+        r["anchor"] for g in summary["groups"] for r in g["rows"]}
+    view = []
     for s in sections:
         tables = []
         for t in s.tables:
             d = dict(t.html or _table_html(t))
             d["html"] = markupsafe.Markup(d["html"])
             tables.append(d)
-        findings = []
-        for i, f in enumerate(s.findings):
-            anchor = f"{s.key}-finding-{i + 1}"
-            findings.append({"anchor": anchor, "statement": f.statement,
-                             "evidence": f.evidence, "holds": f.holds,
-                             "verdict": f.verdict_text, "category": f.category})
-            verdicts.append({"number": len(verdicts) + 1, "anchor": anchor,
-                             "statement": f.statement, "verdict": f.verdict_text,
-                             "category": f.category, "section": s.title})
+        findings = [{"anchor": anchor(s, i), "statement": f.statement,
+                     "evidence": f.evidence, "holds": f.holds, "verdict": f.category,
+                     "basis": f.basis, "category": f.category,
+                     "listed": anchor(s, i) in listed}
+                    for i, f in enumerate(s.findings)]
         view.append({"key": s.key, "title": s.title, "paragraphs": s.paragraphs,
                      "findings": findings, "tables": tables,
                      "figures": [{"name": f.name, "caption": f.caption} for f in s.figures]})
-    counts = {c: sum(1 for v in verdicts if v["category"] == c) for c in CATEGORIES}
     tpl = env.get_template("report.html")
     return tpl.render(sections=view, params=params, version=__version__,
-                      verdicts=verdicts, counts=counts,
+                      glance=summary, categories=CATEGORIES,
                       generated=datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"))
 
 
@@ -274,6 +293,9 @@ def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-ta
     finally:
         if pool is not None:
             stop_pool(pool)
-    findings = tuple((f.statement, f.holds) for s in done for f in s.findings)
-    categories = tuple(f.category for s in done for f in s.findings)
+    from .glance import unique_findings
+
+    once = [f for _, _, f in unique_findings(done)]  # as the page lists and counts them
+    findings = tuple((f.statement, f.holds) for f in once)
+    categories = tuple(f.category for f in once)
     return ReportResult(out, tuple(files), tuple(s.key for s in done), findings, categories)

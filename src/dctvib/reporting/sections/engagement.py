@@ -204,7 +204,7 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame) -> list[Finding]:
         + ". Largest dog-contact slip with harmonics "
         f"{w.dog_contact_slip_max_rad_s.max():.3g} rad/s against a clash threshold of "
         f"about {w.clash_slip_threshold_rad_s.min():.3g} rad/s (margin x"
-        f"{margin.min():.2g} at least).", none))
+        f"{margin.min():.2g} at least).", none, headline=True))
     # -- (b) dual against single ----------------------------------------------------------
     sw = sweep.copy()
     swx = {m: _excess(sw, m, ("model", "gear")) for m in ("sync_time", "friction_work")}
@@ -266,7 +266,7 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame) -> list[Finding]:
             f"{m}/{q.replace('_', ' ')}: {' > '.join(o)}" for (m, q), o in order.items())
         + "). Over gears 1-5 (inline4) the rank correlation of element-4 velocity p2p "
         "with the friction-work effect is " + ", ".join(
-            f"{m} {rho[m]:+.2f}" for m in MODELS) + ".", bool(largest)))
+            f"{m} {rho[m]:+.2f}" for m in MODELS) + ".", bool(largest), headline=True))
     return out
 
 

@@ -290,7 +290,7 @@ def _findings(rmap: pd.DataFrame, study: pd.DataFrame) -> list[Finding]:
         "; ".join(f"{r.model}: contact lost {100 * r.contact_loss_fraction:.1f} % of the "
                   f"time, {r.impacts_per_s:.0f} impacts/s, rattle index "
                   f"{r.rattle_index_w:.3g} W" for r in rat.itertuples()),
-        bool((rat.contact_loss_fraction > 0.01).any())))
+        bool((rat.contact_loss_fraction > 0.01).any()), headline=True))
     diff = []
     for r in lin.drop_duplicates(["model", "engine"]).itertuples():
         diff.append((r.model, r.engine,

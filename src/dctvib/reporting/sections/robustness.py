@@ -84,6 +84,7 @@ def attach(ctx: ReportContext, finding: Finding, key: str) -> Finding:
                          f"{f.metric_name}: {f.distribution()}.")
     finding.verdict = f.label
     finding.holds = holds_of_label(f.label)
+    finding.key = key
     return finding
 
 
@@ -171,12 +172,12 @@ def build(ctx: ReportContext) -> Section:
     rows = verdict_rows(ev)
     for r in rows.itertuples():
         sec.findings.append(Finding(
-            r.statement + f" [{r.robustness}]",
+            r.statement,
             f"Holds in {r.holds_in_sets} of {r.n_sets} consistent sets. Shipped set: "
             f"{'holds' if r.shipped_set_holds else 'does not hold'} ({r.metric} = "
             f"{r.shipped_set_metric:.4g}). Ensemble {r.metric}: "
             f"{r.ensemble_metric_distribution}.", holds_of_label(r.robustness),
-            r.robustness))
+            r.robustness, key=r.finding, restated=True))  # each stated in its own section
     sec.tables.append(Table("ensemble_verdicts", "The paper's findings over the ensemble "
                             "(k of N consistent sets) and on the shipped set", rows))
     sec.tables.append(Table("findings_without_ensemble", "Findings that need no ensemble "
