@@ -89,6 +89,6 @@ def test_plot_smoke():
 
     sys = powertrain("dual", grounded=True).system
     r = campbell(sys, ENGINES["v8"], np.linspace(10, 300, 30))
-    axes = r.plot()
+    axes = r.plot().axes
     assert len(axes[0].lines) >= 3
     plt.close(axes[0].figure)

@@ -162,7 +162,7 @@ def test_sweep_plot_marks_unstable_branch(duffing_curve):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    ax = duffing_curve.plot(dof="x")
+    ax = duffing_curve.plot(dof="x").axes[0]
     labels = [line.get_label() for line in ax.lines]
     assert "nonlinear, unstable" in labels and "linear damper" in labels
     plt.close("all")

@@ -155,7 +155,7 @@ def test_result_exports_and_plot(tmp_path):
     path = tmp_path / "s.nc"
     ds.to_netcdf(path)
     assert path.stat().st_size > 0
-    axes = res.plot("synchronizer_angle_p2p_rad")
+    axes = res.plot("synchronizer_angle_p2p_rad").axes
     assert len(axes) == 2 and axes[0].get_xscale() == "log"  # K1 sampled on a log scale
     assert axes[1].get_xscale() == "linear"  # C1 sampled linearly
     best = res.best("synchronizer_angle_p2p_rad", 3)

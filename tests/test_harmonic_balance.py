@@ -210,7 +210,7 @@ def test_plots_return_axes():
 
     _, system = _system("single", "alt4")
     res = periodic_response(system, "inline4", TORQUE, SPEED, harmonics=32, htol=1.0)
-    axes = res.plot()
+    axes = res.plot().axes
     assert len(axes) == 3 and len(axes[0].lines) == 1
     ax = plot_damper_law(damper("alt3", 4500.0).law, 0.05, label="alt3")
     assert len(ax.lines) == 1

@@ -16,6 +16,7 @@ import numpy as np
 from ..errors import ExcitationError
 from ..model import AssembledSystem
 from .engine_speeds import engine_for_speeds
+from .figure import returns_figure
 from .modal import OSCILLATORY, modal_analysis
 from .result_repr import result_repr, result_repr_html
 from .steady_state import check_speeds, steady_state
@@ -172,6 +173,7 @@ class CampbellResult:
             "angle_p2p_rad": np.repeat(self.angle_p2p_rad, K),
         })
 
+    @returns_figure
     def plot(self, axes=None):
         """Campbell chart (order lines, natural frequencies, crossings) above the
         order-resolved angle amplitude at the DOF; see :mod:`dctvib.plotting.campbell`."""

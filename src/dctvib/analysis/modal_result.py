@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .figure import returns_figure
 from .result_repr import result_repr, result_repr_html
 
 __all__ = ["ModalResult", "UndampedModalResult", "RIGID", "OSCILLATORY", "OVERDAMPED"]
@@ -141,6 +142,7 @@ class ModalResult:
             ds = ds.assign_coords({k: (bdims, np.broadcast_to(v, self.batch_shape))})
         return ds
 
+    @returns_figure
     def plot(self, ax=None, modes=None):
         """Plot the mode shapes (magnitude with sign of the real part) of a single system."""
         from ..plotting.modal import plot_mode_shapes
@@ -198,6 +200,7 @@ class UndampedModalResult:
                 "frequency_hz": flat.reshape(-1)}
         return pd.DataFrame(data)
 
+    @returns_figure
     def plot(self, ax=None):
         """Bar chart of the undamped natural frequencies of a single system."""
         from ..plotting.modal import plot_undamped_frequencies

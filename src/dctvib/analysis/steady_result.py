@@ -8,6 +8,7 @@ from functools import cached_property
 import numpy as np
 
 from ..errors import ExcitationError
+from .figure import returns_figure
 from .periodic import evaluate, peak_to_peak
 from .result_repr import result_repr, result_repr_html
 from .steady_history import SteadyStateHistory
@@ -453,6 +454,7 @@ class SteadyStateResult:
             ds = ds.assign_coords({k: (bd, np.broadcast_to(v, self.batch_shape))})
         return ds
 
+    @returns_figure
     def plot(self, dof: str = "synchronizer", revolutions: float = 2.0, points: int = 721,
              axes=None, labels=None, title=None):
         """Angle, velocity and acceleration of ``dof`` over ``revolutions`` revolutions,

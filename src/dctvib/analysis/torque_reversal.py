@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from .figure import returns_figure
+
 __all__ = ["TorqueReversal", "torque_reversal", "signal_extremes"]
 
 _TWO_PI = 2.0 * np.pi
@@ -116,6 +118,7 @@ class TorqueReversal:
         df = pd.DataFrame(data)
         return df if self.batch_shape else df.drop(columns="variant")
 
+    @returns_figure
     def plot(self, ax=None):
         """Range of each element's torque over the cycle, reversals marked."""
         from ..plotting.torque_reversal import plot_torque_reversal

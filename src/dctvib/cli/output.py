@@ -68,21 +68,23 @@ def save_figure(fig, path: str | Path) -> None:
 
 
 def plot_to_file(draw, path: str | Path, title: str | None = None) -> None:
-    """Run ``draw()`` (returning an Axes or a sequence of them) on the Agg backend, set
-    ``title`` on the first Axes, save the figure atomically to ``path`` and close it."""
+    """Run ``draw()`` (returning a Figure, as every result's ``plot()`` does, or an Axes
+    or a sequence of them) on the Agg backend, set ``title`` on the first Axes, save the
+    figure atomically to ``path`` and close it."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    axes = draw()
-    first = axes if hasattr(axes, "figure") else np.ravel(axes)[0]
+    from ..analysis.figure import figure_of
+
+    fig = figure_of(draw())
     if title:
-        first.set_title(title)
+        fig.axes[0].set_title(title)
     try:
-        save_figure(first.figure, path)
+        save_figure(fig, path)
     finally:
-        plt.close(first.figure)
+        plt.close(fig)
 
 
 def check_output_path(path: str | None, field: str, suffixes) -> Path | None:

@@ -16,7 +16,8 @@ def _axes(ax, n=1, figsize=(7, 4)):
 
 
 def plot_periodic_response(result, dof: str = "synchronizer", axes=None, n_points=512):
-    """Angle (rad), velocity (rad/s) and acceleration (rad/s^2) of ``dof`` over one period."""
+    """Angle (rad), velocity (rad/s) and acceleration (rad/s^2) of ``dof`` over one period;
+    returns the Figure (what every result's ``plot()`` returns, :mod:`dctvib.analysis.figure`)."""
     axes = _axes(axes, 3, (7, 6))
     k = result.dof(dof)
     t, q, v, a = result.time_history(n_points)
@@ -28,12 +29,13 @@ def plot_periodic_response(result, dof: str = "synchronizer", axes=None, n_point
     axes[0].set_title(f"element {result.labels[k]} ({result.dofs[k]}), "
                       f"{result.speed_rad_s:g} rad/s, {result.method}, H = {result.harmonics}")
     axes[-1].set_xlabel("time (ms)")
-    return axes
+    return axes[0].figure
 
 
 def plot_speed_sweep(result, dof: str = "synchronizer", quantity: str = "angle", ax=None):
     """Peak-to-peak ``quantity`` (angle rad / velocity rad/s / acceleration rad/s^2) of
-    ``dof`` against engine speed: stable solid, unstable dashed, linear dotted."""
+    ``dof`` against engine speed: stable solid, unstable dashed, linear dotted; returns the
+    Figure."""
     ax = _axes(ax)
     k = result.dof(dof)
     field, unit = {"angle": ("angle_p2p_rad", "rad"),
@@ -54,7 +56,7 @@ def plot_speed_sweep(result, dof: str = "synchronizer", quantity: str = "angle",
     ax.set_xlabel("engine speed (rad/s)")
     ax.set_ylabel(f"element {result.labels[k]} p2p {quantity} ({unit})")
     ax.legend(fontsize=7)
-    return ax
+    return ax.figure
 
 
 def plot_damper_law(law, twist_amplitude: float, ax=None, rate_amplitude: float | None = None,

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...errors import ConvergenceError, InputError
+from ..figure import returns_figure
 from ..result_repr import result_repr, result_repr_html
 from .identifiability import Identifiability, identifiability
 from .problem import ModalProblem, make_problem
@@ -121,6 +122,7 @@ class CalibrationResult:
                 "sets": [s.to_dict() for s in self.sets],
                 "identifiability": self.identifiability.to_dict()}
 
+    @returns_figure
     def plot(self, axes=None):
         """Parameter values of the sets (normalised to their bounds) and the singular
         values at the best set."""

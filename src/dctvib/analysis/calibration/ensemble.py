@@ -44,6 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import InputError
+from ..figure import returns_figure
 from .calibrate import EXACT, WITHIN
 from .problem import ModalProblem, make_problem
 from .solver import batched_lm, nearest_solution, polish
@@ -252,6 +253,7 @@ class Ensemble:
                                                                   encoding="utf-8"),
                             field="--out")
 
+    @returns_figure
     def plot(self, ax=None):
         """Per-parameter ranges (normalised to the bounds)."""
         from ...plotting.calibration import plot_ensemble_ranges

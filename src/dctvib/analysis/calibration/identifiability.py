@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..figure import returns_figure
 from .problem import ModalProblem
 
 __all__ = ["Identifiability", "identifiability"]
@@ -103,6 +104,7 @@ class Identifiability:
                 "identifiable": {p: bool(i) for p, i in
                                  zip(self.parameters, self.identifiable, strict=True)}}
 
+    @returns_figure
     def plot(self, axes=None):
         """Singular values and directions (heat map)."""
         from ...plotting.calibration import plot_identifiability

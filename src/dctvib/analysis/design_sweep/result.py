@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...errors import InputError
+from ..figure import returns_figure
 from ..result_repr import result_repr, result_repr_html
 
 __all__ = ["SweepResult"]
@@ -85,6 +86,7 @@ class SweepResult:
         idx = np.argsort(y)[:n]
         return self.to_dataframe().iloc[idx].reset_index(drop=True)
 
+    @returns_figure
     def plot(self, metric: str, axes=None):
         """Scatter of ``metric`` against each varied parameter."""
         from ...plotting.design_sweep import plot_sweep

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from ..figure import returns_figure
 from ..result_repr import result_repr, result_repr_html
 from .phases import STEP_NAMES
 
@@ -74,6 +75,7 @@ class EngagementResult:
         ds.attrs.update({k: str(v) for k, v in self.info.items()})
         return ds
 
+    @returns_figure
     def plot(self, ax=None):
         """Slip, sleeve travel, cone and index torque against time (matplotlib)."""
         from ...plotting.engagement import plot_engagement
@@ -122,6 +124,7 @@ class MonteCarloResult:
             out["without_harmonics"] = self.baseline
         return _plain(out)
 
+    @returns_figure
     def plot(self, ax=None):
         """Histograms of synchronization time and friction work."""
         from ...plotting.engagement import plot_monte_carlo
@@ -152,6 +155,7 @@ class EngagementMap:
         coords = [c for c in self.info.get("coords", []) if c in self.table]
         return self.table.set_index(coords).to_xarray()
 
+    @returns_figure
     def plot(self, ax=None, metric: str = "clash_probability"):
         """``metric`` against engine speed, one line per other coordinate combination."""
         from ...plotting.engagement import plot_map

@@ -37,6 +37,7 @@ import numpy as np
 import pandas as pd
 
 from ...errors import InputError
+from ..figure import returns_figure
 from .inputs import EngagementSetup, prepare
 from .result import MonteCarloResult
 from .run import monte_carlo, statistics
@@ -123,6 +124,7 @@ class EngagementStudy:
         """The samples of every case."""
         return self.samples.copy()
 
+    @returns_figure
     def plot(self, ax=None, case: StudyCase | None = None):
         """Histograms of one case (default the first: single lay-shaft, inline four at the
         operating point) with the value without harmonics marked."""

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from ..figure import returns_figure
 from ..result_repr import result_repr, result_repr_html
 
 __all__ = ["RattleResult"]
@@ -121,6 +122,7 @@ class RattleResult:
                              "state": self.event_state,
                              "twist_rate_rad_s": self.event_twist_rate_rad_s})
 
+    @returns_figure
     def plot(self, ax=None, coupling: int = 0):
         """Relative mesh displacement against the clearance, contact shaded."""
         from ...plotting.rattle import plot_rattle

@@ -30,6 +30,7 @@ import numpy as np
 import pandas as pd
 
 from ...errors import InputError
+from ..figure import returns_figure
 from ..result_repr import result_repr, result_repr_html
 
 __all__ = ["RattleStudyGrid", "RattleStudyResult", "rattle_study", "shipped_study",
@@ -146,6 +147,7 @@ class RattleStudyResult:
                     non.sync_p2p_change.abs().median()) if len(non) else np.nan})
         return pd.DataFrame(rows)
 
+    @returns_figure
     def plot(self, model: str = "single", engine: str = "inline4", damper: str = "linear",
              axes=None, legend: bool = True):
         """Contact-loss fraction and element 4's change over speed, one line per gear

@@ -9,6 +9,7 @@ import numpy as np
 
 from ...errors import InputError
 from ...files import atomic_write
+from ..figure import returns_figure
 from ..result_repr import result_repr, result_repr_html
 
 __all__ = ["TransientResult", "SolverStats"]
@@ -208,6 +209,7 @@ class TransientResult:
         ds = self.to_xarray()
         return atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="scipy"))
 
+    @returns_figure
     def plot(self, axes=None, dofs=("engine", "synchronizer", "vehicle"),
              oscillation="synchronizer"):
         """Speeds of ``dofs`` (rad/s) and the oscillation of ``oscillation`` (rad)."""

@@ -34,6 +34,7 @@ from ...excitation import engine as engine_preset
 from ...parameters import DEFAULT_SET
 from ...presets import ENGINE_INPUT, powertrain
 from ...presets.names import SYNCHRONIZER
+from ..figure import returns_figure
 from .integrate import simulate
 from .scenario import operating_point, powertrain_loads
 
@@ -145,6 +146,7 @@ class SimplificationCheck:
             "vehicle_to_final_drive_ratio": np.abs(self.vehicle_ratio),
         })
 
+    @returns_figure
     def plot(self, axes=None):
         """Element 4 over the last fundamental periods: simulated vs the grounded model."""
         from ...plotting.transient import plot_simplification

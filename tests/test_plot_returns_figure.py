@@ -1,0 +1,185 @@
+"""Issue 24 item 13: ``plot()`` returns one documented type across results, the
+:class:`matplotlib.figure.Figure` it drew on (it returned an Axes here, an array of
+Axes there, a tuple elsewhere). Every result class with a ``plot`` method is listed below
+and checked; a new one that is not fails the inventory test."""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+import dctvib.analysis  # noqa: E402
+from dctvib import modal_analysis, powertrain  # noqa: E402
+
+
+def _modal():
+    return modal_analysis(powertrain("single").system)
+
+
+def _undamped():
+    from dctvib.analysis.modal import undamped_modes
+
+    return undamped_modes(powertrain("single").system)
+
+
+def _steady():
+    from dctvib.analysis.steady_state import steady_state
+
+    return steady_state(powertrain("single").system, "inline4", speed=100.0, mean_torque=100.0)
+
+
+def _campbell():
+    from dctvib.analysis.campbell import campbell
+
+    return campbell(powertrain("single").system, "inline4", np.linspace(50, 100, 5), 100.0)
+
+
+def _transient():
+    from dctvib.analysis.transient import powertrain_loads, simulate
+
+    pt = powertrain("single", grounded=False)
+    return simulate(pt.system, powertrain_loads(pt, "inline4", 100.0, 100.0, incline=0.02),
+                    0.05, sample_interval=1e-3)
+
+
+def _simplification():
+    from dctvib.analysis.transient.simplification import simplification_check
+
+    return simplification_check("single", duration=1.0, fit_time=0.5)
+
+
+def _sweep():
+    from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
+
+    return design_sweep("single", DesignSpace((Dimension.parse("K1=500:50000:log"),)), 16,
+                        seed=1)
+
+
+def _reversal():
+    from dctvib.analysis.torque_reversal import torque_reversal
+
+    return torque_reversal(powertrain("single"))
+
+
+def _engagement():
+    from dctvib.analysis.engagement import engagement
+
+    return engagement(sample_interval=1e-4)
+
+
+def _monte_carlo():
+    from dctvib.analysis.engagement import monte_carlo, prepare
+
+    return monte_carlo(prepare("single", 4, "inline4", 100.0, 100.0), 32, 1)
+
+
+def _map():
+    from dctvib.analysis.engagement import engagement_map
+
+    return engagement_map({"speed": [90.0, 110.0]}, 16, 0)
+
+
+def _study():
+    from dctvib.analysis.engagement.study import read_study, shipped_path
+
+    return read_study(shipped_path())  # the shipped samples, whatever their fingerprints
+
+
+def _rattle():
+    from dctvib.model import Backlash, TorsionalNetwork, assemble
+    from dctvib.analysis.rattle import rattle
+
+    net = (TorsionalNetwork(name="gap").add_inertia("x", 0.02)
+           .couple("gap", "x", None, stiffness=5e3, law=Backlash(0.02, 5e3, 0.0, 0.0))
+           .add_input("u", "x"))
+    return rattle(assemble(net), [], 0.01, initial="rest")
+
+
+def _rattle_study():
+    from dctvib.analysis.rattle.study import RattleStudyGrid, rattle_study
+
+    grid = RattleStudyGrid(models=("single",), engines=("inline4",), gears=(4,),
+                           dampers=("linear",), speeds_rad_s=(100.0, 300.0))
+    return rattle_study("walker2014-table1-fit", grid)
+
+
+def _calibration():
+    from dctvib.analysis.calibration import calibrate
+
+    return calibrate("single", "table1", {"K1": (500, 5e4), "C1": (0.5, 10), "K3": (1e4, 1e5),
+                                          "K4": (2e4, 3e5), "J4": (0.004, 0.04),
+                                          "K5": (400, 4000), "C5": (8, 80)}, starts=4, seed=1)
+
+
+def _ensemble():
+    from dctvib.analysis.calibration.ensemble import load_ensemble
+
+    return load_ensemble("single")
+
+
+def _identifiability():
+    return _calibration().identifiability
+
+
+def _continuation():
+    from dctvib.analysis.harmonic_balance import continue_speed
+
+    return continue_speed(powertrain("single", grounded=True).system, "inline4", 100.0, 90.0,
+                          110.0, n_points=5, stability=False)
+
+
+def _periodic():
+    from dctvib.analysis.harmonic_balance.periodic import periodic_response
+
+    return periodic_response(powertrain("single", grounded=True).system, "inline4", 100.0,
+                             100.0)
+
+
+CASES = {"ModalResult": _modal, "UndampedModalResult": _undamped,
+         "SteadyStateResult": _steady, "CampbellResult": _campbell,
+         "TransientResult": _transient, "SimplificationCheck": _simplification,
+         "SweepResult": _sweep, "TorqueReversal": _reversal,
+         "EngagementResult": _engagement, "MonteCarloResult": _monte_carlo,
+         "EngagementMap": _map, "EngagementStudy": _study, "RattleResult": _rattle,
+         "RattleStudyResult": _rattle_study, "CalibrationResult": _calibration,
+         "Ensemble": _ensemble, "Identifiability": _identifiability,
+         "SpeedSweepResult": _continuation, "PeriodicResponse": _periodic}
+
+
+#: Arguments ``plot`` needs (it has no default for them).
+ARGS = {"SweepResult": ("synchronizer_angle_p2p_rad",)}
+
+
+def _classes_with_plot() -> set[str]:
+    names = set()
+    for mod in pkgutil.walk_packages(dctvib.analysis.__path__, "dctvib.analysis."):
+        m = importlib.import_module(mod.name)
+        for name, cls in inspect.getmembers(m, inspect.isclass):
+            if cls.__module__ == m.__name__ and callable(getattr(cls, "plot", None)):
+                names.add(name)
+    return names
+
+
+def test_every_result_class_with_plot_is_checked():
+    assert _classes_with_plot() == set(CASES)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_plot_returns_the_figure_it_drew_on(name):
+    result = CASES[name]()
+    assert type(result).__name__ == name
+    fig = result.plot(*ARGS.get(name, ()))
+    try:
+        assert isinstance(fig, Figure), type(fig)
+        assert fig.axes and any(ax.has_data() for ax in fig.axes)
+    finally:
+        plt.close(fig if isinstance(fig, Figure) else "all")
