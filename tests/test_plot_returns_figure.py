@@ -95,8 +95,8 @@ def _study():
 
 
 def _rattle():
-    from dctvib.model import Backlash, TorsionalNetwork, assemble
     from dctvib.analysis.rattle import rattle
+    from dctvib.model import Backlash, TorsionalNetwork, assemble
 
     net = (TorsionalNetwork(name="gap").add_inertia("x", 0.02)
            .couple("gap", "x", None, stiffness=5e3, law=Backlash(0.02, 5e3, 0.0, 0.0))
