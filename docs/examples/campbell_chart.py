@@ -19,5 +19,6 @@ crossings = result.resonances()
 crossings.to_csv("campbell_crossings.csv", index=False)
 print(crossings.to_string(index=False))
 
-result.plot()
-plt.gcf().savefig("campbell.png", dpi=110, bbox_inches="tight")
+fig = result.plot()  # the matplotlib Figure; legend and mode labels inside its canvas
+fig.savefig("campbell.png", dpi=110)
+plt.close(fig)
