@@ -154,3 +154,18 @@ def test_monte_carlo_batches_give_the_same_samples():
     # each engagement is integrated alone; batching only changes which call runs it
     assert a.to_dataframe().equals(b.to_dataframe())
     assert calls[-1] == (150, 150) and [d for d, _ in calls] == sorted(d for d, _ in calls)
+
+
+def test_terminal_bar_shows_the_same_estimate():
+    class _Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    clock = _Clock()
+    s = _Tty()
+    with Progress("job", 10, "cells", stream=s, clock=clock.perf_counter) as p:
+        clock.now = 4.0
+        p.update(2)
+        frame = s.getvalue().split("\r")[-1]
+    assert "2/10 cells (20%), 4.0 s elapsed, about 16 s left" in frame, frame
+    assert "it/s" not in frame and "cells/s" not in frame  # not tqdm's own rate

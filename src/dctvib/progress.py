@@ -101,9 +101,8 @@ class Progress:
 
             # tqdm's own rate and remaining time are replaced by this class's estimate
             self._bar = tqdm(total=total, unit=unit, desc=desc, file=self.stream,
-                             leave=False, dynamic_ncols=True,
-                             bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix}")
-            self._bar.set_postfix_str(self._text(self._t0), refresh=True)
+                             leave=False, dynamic_ncols=True)
+            self._show_on_bar(self._t0)
         else:
             self._plain = True
 
@@ -132,13 +131,20 @@ class Progress:
             if total is not None and self._bar.total != self.total:
                 self._bar.total = self.total
             self._bar.n = int(self.done) if self.done == int(self.done) else self.done
-            self._bar.set_postfix_str(self._text(now), refresh=True)
+            self._show_on_bar(now)
             return
         if now - self._last >= self._interval:
             self._last = now
             self._printed = True
             self._line(now)
             self._shown = (self.done, self.note)
+
+    def _show_on_bar(self, now: float) -> None:
+        """The bar with this class's text after it (not tqdm's own rate and estimate)."""
+        text = self._text(now).replace("{", "{{").replace("}", "}}")
+        self._bar.bar_format = ("{desc}: {percentage:3.0f}%|{bar}| " if self.total else
+                                "{desc}: ") + text
+        self._bar.refresh()
 
     def left(self) -> float | None:
         """The estimate of the seconds left now (:func:`estimate_left`), or None."""
