@@ -169,3 +169,28 @@ def test_terminal_bar_shows_the_same_estimate():
         frame = s.getvalue().split("\r")[-1]
     assert "2/10 cells (20%), 4.0 s elapsed, about 16 s left" in frame, frame
     assert "it/s" not in frame and "cells/s" not in frame  # not tqdm's own rate
+
+
+def test_calibrate_reports_its_starts_and_takes_quiet(run_cli, monkeypatch):
+    monkeypatch.setenv("DCTVIB_PROGRESS_INTERVAL", "0")
+    argv = ["calibrate", "--vary", "K1=500:50000", "--vary", "C1=0.5:10", "--vary",
+            "K3=1e4:1e5", "--vary", "K4=2e4:3e5", "--vary", "J4=0.004:0.04", "--vary",
+            "K5=400:4000", "--vary", "C5=8:80", "--starts", "20", "--seed", "1",
+            "--format", "json"]
+    r = run_cli(*argv)
+    assert r.code == 0, r.err
+    lines = [ln for ln in r.err_lines if ln.startswith("dctvib: calibrate: ")]
+    assert [ln.split()[2] for ln in lines] == ["16/20", "20/20"], r.err
+    q = run_cli(*argv, "--quiet")
+    assert q.code == 0 and q.err == "" and q.out == r.out
+
+
+@pytest.mark.slow
+def test_engage_map_on_a_cluster_reports_its_cells(run_cli, monkeypatch):
+    pytest.importorskip("distributed")
+    monkeypatch.setenv("DCTVIB_PROGRESS_INTERVAL", "0")
+    r = run_cli("engage-map", "--vary", "speed=80,120", "--samples", "16", "--scheduler",
+                "local", "--format", "csv")
+    assert r.code == 0, r.err
+    lines = [ln for ln in r.err_lines if ln.startswith("dctvib: engage-map: ")]
+    assert [ln.split()[2] for ln in lines] == ["1/2", "2/2"], r.err

@@ -156,7 +156,7 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
               grounded: bool = False, fixed: Mapping[str, float] | None = None,
               base: Mapping[str, float] | None = None, starts: int = 20,
               seed: int | None = 0, loss: str = "linear",
-              rank_tol: float = 1e-6, scheduler=None) -> CalibrationResult:
+              rank_tol: float = 1e-6, scheduler=None, progress=None) -> CalibrationResult:
     """Fit the ``vary`` parameters to target modes, from ``starts`` starts.
 
     Parameters
@@ -185,6 +185,8 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
         (``"local"``, ``"tcp://HOST:PORT"``, a ``Client`` or a ``LocalCluster``); the
         result equals the in-process one (same chunking,
         :mod:`.distributed`).
+    progress : callable, optional
+        ``progress(done, total)`` (starts fitted) after each chunk of 16 starts.
 
     Returns
     -------
@@ -216,7 +218,7 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
         raise InputError(f"loss must be one of {', '.join(LOSSES)}", field="--loss", value=loss)
     from .distributed import fit_chunked
 
-    z, r = fit_chunked(problem, z0, loss=loss, scheduler=scheduler)
+    z, r = fit_chunked(problem, z0, loss=loss, scheduler=scheduler, progress=progress)
     err = np.max(np.abs(r), axis=1)
     x = space.to_physical(z)
     ok = np.flatnonzero(err <= WITHIN)

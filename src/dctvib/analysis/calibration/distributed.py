@@ -59,18 +59,27 @@ def _fit(problem, z0, loss):
     return fit_starts(problem, z0, loss=loss)
 
 
-def fit_chunked(problem, z0: np.ndarray, loss: str = "linear", scheduler=None
-                ) -> tuple[np.ndarray, np.ndarray]:
+def fit_chunked(problem, z0: np.ndarray, loss: str = "linear", scheduler=None,
+                progress=None) -> tuple[np.ndarray, np.ndarray]:
     """:func:`.calibrate.fit_starts` over ``z0`` (S, n_var) in chunks of
     :data:`START_CHUNK`; ``scheduler`` None: in this process, else one task per chunk on
-    the cluster (:func:`client_context`). Returns end points and residuals, (S, ...)."""
+    the cluster (:func:`client_context`); ``progress(done, total)`` (starts) after each
+    chunk. Returns end points and residuals, (S, ...)."""
     z0 = np.atleast_2d(z0)
     chunks = [z0[i:i + START_CHUNK] for i in range(0, len(z0), START_CHUNK)]
     if scheduler is None:
-        parts = [_fit(problem, c, loss) for c in chunks]
+        parts = []
+        for c in chunks:
+            parts.append(_fit(problem, c, loss))
+            if progress:
+                progress(sum(len(p[0]) for p in parts), len(z0))
     else:
         with client_context(scheduler) as client:
             [prob] = client.scatter([problem], broadcast=True)
             futures = [client.submit(_fit, prob, c, loss, pure=False) for c in chunks]
+            if progress:  # in submission order (each future waited for in turn)
+                for k, f in enumerate(futures):
+                    f.result()
+                    progress(min((k + 1) * START_CHUNK, len(z0)), len(z0))
             parts = client.gather(futures)
     return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))

@@ -423,10 +423,9 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
 
             with client_for(scheduler, field="scheduler") as client:
                 futures = client.map(_cell, jobs, pure=False)
-                if report:
-                    from distributed import as_completed
-
-                    for k, _ in enumerate(as_completed(futures)):
+                if report:  # in submission order (each future waited for in turn)
+                    for k, f in enumerate(futures):
+                        f.result()
                         report(k + 1, len(jobs))
                 rows = client.gather(futures)
         else:

@@ -106,9 +106,10 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, v
         from ...cluster import check_address
 
         check_address(scheduler)
-    res = calibrate(model, targets, variables, params=params, gear=gear, grounded=grounded,
-                    fixed=parse_sets(sets), starts=starts, seed=seed, loss=loss,
-                    scheduler=scheduler)
+    with Progress("calibrate", starts, "starts", quiet=quiet) as bar:
+        res = calibrate(model, targets, variables, params=params, gear=gear,
+                        grounded=grounded, fixed=parse_sets(sets), starts=starts, seed=seed,
+                        loss=loss, scheduler=scheduler, progress=bar)
     payload = res.to_dict()
     if out is not None:
         if out.endswith(".json"):
