@@ -74,6 +74,9 @@ def test_repr_says_its_numbers(mc):
     lo, hi = st["clash_probability_ci95"]
     assert f"P(clash): {st['clash_probability']:.4g} (95 % Wilson [{lo:.3g}, {hi:.3g}])" \
         in text
+    from dctvib.analysis.result_repr import MAX_LINES
+
+    assert len(text.splitlines()) <= MAX_LINES  # as concise as every result's repr
 
 
 def test_no_premature_unblock_gives_nan_and_json_null():

@@ -35,10 +35,16 @@ def _result_classes():
     return found
 
 
+# classes with a repr of their own, as concise (statistics with intervals; asserted in
+# tests/test_engagement_statistics.py), still at most MAX_LINES lines
+OWN_REPR = {"MonteCarloResult"}
+
+
 def test_every_result_class_uses_the_concise_repr():
     classes = _result_classes()
     assert len(classes) >= 12  # the classes the issue lists, and the waveform one
-    plain = [n for n, c in classes.items() if c.__repr__ is not result_repr
+    plain = [n for n, c in classes.items()
+             if (c.__repr__ is not result_repr and n not in OWN_REPR)
              or not hasattr(c, "_repr_html_")]
     assert not plain, f"result classes without the concise repr: {plain}"
 

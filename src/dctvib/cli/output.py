@@ -43,8 +43,12 @@ def emit_csv(df) -> None:
 
 
 def emit_table(df, floatfmt: str = "{:.6g}") -> None:
-    """Print a DataFrame as an aligned text table."""
-    click.echo(df.to_string(index=False, float_format=lambda x: floatfmt.format(x)))
+    """Print a DataFrame as an aligned text table for a reader: significant digits,
+    round-off as 0, None as ``-``, transposed or folded when wider than the terminal
+    (:mod:`.table_format`)."""
+    from .table_format import render_table
+
+    click.echo(render_table(df, floatfmt))
 
 
 def atomic_write_bytes(path: str | Path, data: bytes, field: str = "output") -> None:
@@ -66,21 +70,23 @@ def save_figure(fig, path: str | Path) -> None:
 
 
 def plot_to_file(draw, path: str | Path, title: str | None = None) -> None:
-    """Run ``draw()`` (returning an Axes or a sequence of them) on the Agg backend, set
-    ``title`` on the first Axes, save the figure atomically to ``path`` and close it."""
+    """Run ``draw()`` (returning a Figure, as every result's ``plot()`` does, or an Axes
+    or a sequence of them) on the Agg backend, set ``title`` on the first Axes, save the
+    figure atomically to ``path`` and close it."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    axes = draw()
-    first = axes if hasattr(axes, "figure") else np.ravel(axes)[0]
+    from ..analysis.figure import figure_of
+
+    fig = figure_of(draw())
     if title:
-        first.set_title(title)
+        fig.axes[0].set_title(title)
     try:
-        save_figure(first.figure, path)
+        save_figure(fig, path)
     finally:
-        plt.close(first.figure)
+        plt.close(fig)
 
 
 def check_output_path(path: str | None, field: str, suffixes) -> Path | None:

@@ -66,6 +66,7 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import InputError
+from ..figure import returns_figure
 from .calibrate import EXACT, WITHIN
 from .paired_problem import JOINT_MODELS, SHARED, PairedProblem
 from .problem import ModalProblem, make_problem
@@ -292,6 +293,7 @@ class Ensemble:
                                                                   encoding="utf-8"),
                             field="--out")
 
+    @returns_figure
     def plot(self, ax=None):
         """Per-parameter ranges (normalised to the bounds)."""
         from ...plotting.calibration import plot_ensemble_ranges

@@ -39,6 +39,7 @@ import numpy as np
 import pandas as pd
 
 from ...errors import InputError
+from ..figure import returns_figure
 from .inputs import prepare
 from .integrate import run_batch
 from .run import _samples, _without_harmonics, summarize
@@ -271,6 +272,7 @@ class SyncEnsemble:
         """Every case of every member with the member's values."""
         return self.cases.merge(self.members, on="member")
 
+    @returns_figure
     def plot(self, ax=None):
         """Sobol' S1 and ST per output (bar chart with confidence intervals)."""
         from ...plotting.engagement import plot_sobol

@@ -9,7 +9,8 @@ import click
 
 from ...analysis.calibration import LOSSES, ParameterSpace, calibrate, parse_vary
 from ...errors import InputError
-from ..options import format_option, model_options, parse_sets
+from ...progress import Progress
+from ..options import format_option, model_options, parse_sets, quiet_option
 from ..output import atomic_write_bytes, emit_csv, emit_json, emit_table, to_jsonable
 from ..vehicle_option import DEFAULT_VEHICLE, VEHICLES, grounded_alias_option, resolve_vehicle
 
@@ -30,7 +31,7 @@ def _variables(vary, start):
     return ParameterSpace.of(variables).variables
 
 
-def _ensemble(model, members, seed, out, vary, joint):
+def _ensemble(model, members, seed, out, vary, joint, quiet=False):
     from ...analysis.calibration.ensemble import generate_ensemble, generate_joint_ensemble
 
     if vary:
@@ -42,15 +43,19 @@ def _ensemble(model, members, seed, out, vary, joint):
         raise InputError("--joint writes one file per model: put {model} in --out",
                          field="--out", value=out)
 
-    def progress(found, tried):
-        click.echo(f"{found} of {members} sets after {tried} attempts", err=True)
+    with Progress("calibrate", members, "sets", quiet=quiet) as bar:
+        def progress(found, tried):
+            bar.update(found, note=f"{tried} attempts")
 
+        if not joint:
+            ens = generate_ensemble(model, members, seed, progress=progress, out_name=out)
+        else:
+            pairs = generate_joint_ensemble(members, seed, progress=progress,
+                                            out_pattern=out)
     if not joint:
-        ens = generate_ensemble(model, members, seed, progress=progress, out_name=out)
         ens.save(out)
         click.echo(f"wrote {out}: {ens.size} {model} sets")
         return
-    pairs = generate_joint_ensemble(members, seed, progress=progress, out_pattern=out)
     for m, ens in pairs.items():
         path = out.replace("{model}", m)
         ens.save(path)
@@ -94,8 +99,10 @@ def _ensemble(model, members, seed, out, vary, joint):
                    "task): 'local' starts a LocalCluster, otherwise the address of a "
                    "running scheduler (tcp://host:8786). Same result as in-process.")
 @format_option()
+@quiet_option
 def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, vary, ensemble,
-                  start, starts, seed, loss, out, fmt, scheduler=None, joint=False):
+                  start, starts, seed, loss, out, fmt, quiet=False, scheduler=None,
+                  joint=False):
     """Fit parameters to target natural frequencies (Hz) and damping ratios.
 
     Prints every distinct set found within the targets' tolerances and the
@@ -103,7 +110,7 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, v
     Parameters not named by --vary keep the --params set's values (or --set values).
     """
     if ensemble is not None:
-        _ensemble(model, ensemble, seed, out, vary, joint)
+        _ensemble(model, ensemble, seed, out, vary, joint, quiet)
         return
     if joint:
         raise InputError("--joint needs --ensemble N", field="--joint", value=True)
@@ -120,9 +127,10 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, v
         from ...cluster import check_address
 
         check_address(scheduler)
-    res = calibrate(model, targets, variables, params=params, gear=gear, grounded=grounded,
-                    fixed=parse_sets(sets), starts=starts, seed=seed, loss=loss,
-                    scheduler=scheduler)
+    with Progress("calibrate", starts, "starts", quiet=quiet) as bar:
+        res = calibrate(model, targets, variables, params=params, gear=gear,
+                        grounded=grounded, fixed=parse_sets(sets), starts=starts, seed=seed,
+                        loss=loss, scheduler=scheduler, progress=bar)
     payload = res.to_dict()
     if out is not None:
         if out.endswith(".json"):

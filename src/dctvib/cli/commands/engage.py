@@ -10,10 +10,11 @@ import click
 import pandas as pd
 
 from ...errors import InputError
-from ...excitation import ENGINES
 from ...files import atomic_write
+from ...progress import Progress
 from ...synchronizer import DEFAULT_SYNCHRONIZER, SYNCHRONIZER_KEYS, from_csv, ramp
-from ..options import format_option, model_options, parse_sets
+from ..engine_names import ENGINE_METAVAR, engine_help
+from ..options import format_option, model_options, parse_sets, quiet_option
 from ..output import check_output_path, emit_csv, emit_json, emit_table, plot_to_file
 from ..units import SPEED
 from ..vehicle_option import DEFAULT_VEHICLE, VEHICLES
@@ -61,7 +62,8 @@ def common_options(f):
         click.option("--target-gear", "target_gear", type=int, default=None,
                      help="Gear being selected (default: the next gear up; from 6th, 5th)."),
         click.option("--engine", "engine_name", default="inline4", show_default=True,
-                     metavar="|".join(ENGINES) + "|FILE.toml", help="Engine (Table 2)."),
+                     metavar=ENGINE_METAVAR,
+                     help=engine_help("its order spectrum at --speed and --torque")),
         click.option("--speed", "speed", type=SPEED, default=100.0, show_default=True,
                      metavar="RAD_S|Nrpm", help="Engine speed Omega, rad/s (or 1500rpm)."),
         click.option("--torque", "torque", type=float, default=100.0, show_default=True,
@@ -140,10 +142,11 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
               help="Plot the engagement (or the Monte Carlo histograms).")
 @format_option(choices=("table", "json", "csv"))
+@quiet_option
 def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, vehicle,
            synchronizer, harmonics, drag, hub, drag_reference, open_shaft_speed,
            actuator_force, actuator_ramp, actuator_table, rtol, damper, crank_angle,
-           dog_offset, samples, seed, out, plot, fmt):
+           dog_offset, samples, seed, out, plot, fmt, quiet):
     """One synchronizer engagement under the engine's harmonics (or a Monte Carlo).
 
     Synchronizer values are set like parameters: --set cone_mu_dynamic=0.08.
@@ -164,7 +167,8 @@ def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, v
     payload = result.to_dict()
     mc = None
     if samples is not None:
-        mc = monte_carlo(setup, samples, seed)
+        with Progress("engage", None, "engagements", quiet=quiet) as bar:
+            mc = monte_carlo(setup, samples, seed, progress=bar)
         payload["monte_carlo"] = mc.to_dict()
         payload["monte_carlo"]["seed"] = seed
     if out_path is not None:
@@ -294,7 +298,8 @@ def _vary_values(key: str, val: str) -> list:
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
               help="Plot clash probability against the first numeric coordinate.")
 @format_option(choices=("table", "json", "csv"))
-def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt):
+@quiet_option
+def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt, quiet):
     """Engagement statistics over a grid of designs and operating points."""
     from ...analysis.engagement import engagement_map
 
@@ -307,7 +312,8 @@ def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt):
 
         check_address(scheduler)
     grid = parse_vary(vary)
-    res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=True)
+    with Progress("engage-map", None, "cells", quiet=quiet) as bar:
+        res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=bar)
     df = res.to_dataframe()
     if max_clash is not None:
         df["meets_max_clash"] = df["clash_probability"] <= max_clash

@@ -284,7 +284,7 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
         + ". Largest dog-contact slip with harmonics "
         f"{w.dog_contact_slip_max_rad_s.max():.3g} rad/s against a clash threshold of "
         f"about {w.clash_slip_threshold_rad_s.min():.3g} rad/s (margin x"
-        f"{margin.min():.2g} at least).", none))
+        f"{margin.min():.2g} at least).", none, headline=True))
     # -- (b) dual against single ----------------------------------------------------------
     sw = {m: _effect(eff, "gear_sweep", m, keys=("model", "gear")) for m in EFFECT_METRICS}
     vr = w.element4_velocity_p2p_rad_s
@@ -362,7 +362,7 @@ def _findings(tab: pd.DataFrame, sweep: pd.DataFrame, eff: pd.DataFrame) -> list
         + "). Over gears 1-5 (inline4) the rank correlation of element-4 velocity p2p "
         "with the friction-work effect is " + ", ".join(f"{m} {rho[m]:+.2f}" for m in MODELS)
         + ".",
-        bool(largest)))
+        bool(largest), headline=True))
     return out
 
 
