@@ -7,8 +7,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from ..compiled import njit
 from ..errors import InputError
 
 __all__ = ["LAW_SIZE", "law_torque", "pack_law"]

@@ -4,8 +4,9 @@
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
+from ...compiled import njit
 from .inputs import EngagementSetup
 from .kernel import N_ACC, N_DIAG, N_SUM, run
 

@@ -32,8 +32,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from ...compiled import njit
 from ..law_kernel import LAW_SIZE, law_torque
 from ..transient.kernel import TABLEAU
 from .dynamics import _deriv, _energy, _events, _fires, _operator, _project

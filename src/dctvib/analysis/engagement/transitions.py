@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from numba import njit
-
+from ...compiled import njit
 from .dynamics import _deriv, _operator, _project
 from .layout import (
     AT_STOP,

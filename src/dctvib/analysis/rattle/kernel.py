@@ -17,8 +17,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from ...compiled import njit
 from ..law_kernel import law_torque
 from ..transient.kernel import TABLEAU, rhs
 

@@ -15,8 +15,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from ...compiled import njit
 from . import _dop853_tableau as tab
 
 __all__ = ["integrate_chunk", "initial_step", "rhs", "TABLEAU", "STATUS_TEXT"]

@@ -1,0 +1,235 @@
+"""numba's on-disk cache of dctvib's kernels follows every compiled source, not only the
+cached function's own file (dctvib.compiled)."""
+
+from __future__ import annotations
+
+import ast
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+import dctvib
+from dctvib import compiled
+
+PKG = Path(dctvib.__file__).resolve().parent
+
+# rattle_rhs (rattle/kernel.py) calls law_torque (law_kernel.py): one coordinate, no
+# backlash, a linear spring law k0 = 3 N m/rad at a twist of 0.5 rad, so the law's
+# torque is 1.5 N m and the acceleration out[1] = -1.5 rad/s^2 exactly (every product
+# and sum here is exact in binary floating point).
+_CALLER = textwrap.dedent("""
+    import numpy as np
+    from dctvib.analysis.rattle.kernel import rattle_rhs
+    f = np.zeros
+    P = (np.eye(1), f((1, 1)), f((1, 1)), f((1, 0)), f(0, np.int64), f(0), f(0), f(0),
+         f(0), f(0), f(0), f(0), f(1))
+    lw = f(25)
+    lw[0] = lw[7] = lw[8] = lw[9] = 1.0
+    lw[10] = 3.0
+    out = f(4)
+    rattle_rhs(0.0, np.array([0.5, 0.0]), out, P, f((0, 1)), f((0, 1)), f(0), f(0), f(0),
+               f(0, np.int64), 1, 0, lw, np.ones(1), np.ones(1))
+    hits = sum(rattle_rhs.stats.cache_hits.values())
+    print(repr(float(out[1])), hits)
+""")
+
+
+def _copy_package(tmp_path: Path) -> Path:
+    dst = tmp_path / "site" / "dctvib"
+    shutil.copytree(PKG, dst, ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"))
+    return dst
+
+
+def _run_caller(tmp_path: Path) -> tuple[float, int]:
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_CACHE")}
+    env.update(PYTHONPATH=str(tmp_path / "site"), DCTVIB_CACHE_DIR=str(tmp_path / "cache"),
+               NUMBA_NUM_THREADS="1")
+    done = subprocess.run([sys.executable, "-c", _CALLER], env=env, capture_output=True,
+                          text=True, cwd=tmp_path, timeout=600)
+    assert done.returncode == 0, done.stderr
+    value, hits = done.stdout.split()
+    return float(value), int(hits)
+
+
+@pytest.mark.slow
+def test_a_cached_caller_runs_the_edited_callee_of_another_file(tmp_path):
+    copy = _copy_package(tmp_path)
+    assert _run_caller(tmp_path) == (-1.5, 0)      # compiled, cache written
+    assert _run_caller(tmp_path) == (-1.5, 1)      # the cache is used when nothing changed
+    law = copy / "analysis" / "law_kernel.py"
+    src = law.read_text()
+    assert src.count("T = lw[10] * s") == 1
+    law.write_text(src.replace("T = lw[10] * s", "T = 2.0 * lw[10] * s"))
+    # the caller's file is untouched: numba's own cache would give -1.5 again
+    assert _run_caller(tmp_path) == (-3.0, 0)
+    assert _run_caller(tmp_path) == (-3.0, 1)
+
+
+def _jit_decorated(fn: ast.FunctionDef) -> bool:
+    for d in fn.decorator_list:
+        d = d.func if isinstance(d, ast.Call) else d
+        if isinstance(d, ast.Name) and d.id == "njit":
+            return True
+    return False
+
+
+def _module_file(path: Path, node: ast.ImportFrom) -> Path | None:
+    """The dctvib file a ``from X import ...`` in ``path`` reads from (None: another
+    package)."""
+    if node.level == 0:
+        if not (node.module or "").startswith("dctvib"):
+            return None
+        base, parts = PKG.parent, node.module.split(".")
+    else:
+        base, parts = path.parent, (node.module or "").split(".") if node.module else []
+        for _ in range(node.level - 1):
+            base = base.parent
+    target = base.joinpath(*parts)
+    return target.with_suffix(".py") if target.with_suffix(".py").is_file() \
+        else target / "__init__.py"
+
+
+def test_the_key_covers_every_module_the_kernels_compile():
+    """Every file with an @njit function is hashed, and so is every dctvib module from
+    which a jitted function uses a name (a constant or a function numba compiles in)."""
+    listed = {(PKG / rel).resolve() for rel in compiled.COMPILED_SOURCES}
+    assert all(p.is_file() for p in listed)
+    needed = set()
+    for path in PKG.rglob("*.py"):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        jitted = [n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)
+                  and _jit_decorated(n)]
+        if not jitted:
+            continue
+        needed.add(path.resolve())
+        used = {n.id for fn in jitted for n in ast.walk(fn) if isinstance(n, ast.Name)}
+        for node in tree.body:
+            if isinstance(node, ast.ImportFrom):
+                target = _module_file(path, node)
+                if target is None:
+                    continue
+                names = {a.asname or a.name for a in node.names}
+                if names & used:
+                    needed.add(target.resolve())
+                for a in node.names:  # a module imported whole: its constants may be used
+                    sub = target.parent / f"{a.name}.py"
+                    if target.name == "__init__.py" and sub.is_file():
+                        needed.add(sub.resolve())
+    needed.add((PKG / "compiled.py").resolve())
+    assert needed - listed == set(), "compiled sources missing from COMPILED_SOURCES"
+    assert listed - needed == set(), "COMPILED_SOURCES lists a file no kernel compiles"
+    # and no kernel is compiled by numba's own decorator, whose cache ignores the key
+    for path in PKG.rglob("*.py"):
+        text = path.read_text(encoding="utf-8")
+        assert "from numba import njit" not in text and "numba.njit(" not in text or \
+            path.name == "compiled.py", path
+
+
+def test_the_key_changes_with_the_version_and_any_compiled_source(tmp_path, monkeypatch):
+    copy = _copy_package(tmp_path)
+    out = []
+    for edit in (None, "analysis/engagement/layout.py", "analysis/law_kernel.py"):
+        if edit:
+            f = copy / edit
+            f.write_text(f.read_text() + "\n# edited\n")
+        done = subprocess.run(
+            [sys.executable, "-c", "from dctvib.compiled import cache_key; print(cache_key())"],
+            env={**os.environ, "PYTHONPATH": str(tmp_path / "site")}, capture_output=True,
+            text=True, check=True)
+        out.append(done.stdout.strip())
+    assert len(set(out)) == 3
+    assert all(k.startswith(dctvib.__version__ + "-") for k in out)
+    here = compiled.cache_key()
+    compiled.cache_key.cache_clear()
+    monkeypatch.setattr(dctvib, "__version__", "99.0")
+    try:
+        assert compiled.cache_key() == "99.0-" + here.split("-", 1)[1]
+    finally:
+        compiled.cache_key.cache_clear()
+
+
+@pytest.fixture
+def fresh_dir(monkeypatch):
+    cached = compiled.cache_dir
+    cached.cache_clear()
+    yield monkeypatch
+    cached.cache_clear()
+
+
+def test_the_cache_goes_under_dctvib_cache_dir_keyed(tmp_path, fresh_dir):
+    fresh_dir.setenv("DCTVIB_CACHE_DIR", str(tmp_path))
+    assert compiled.cache_dir() == tmp_path / "numba" / compiled.cache_key()
+    assert compiled.cache_dir().is_dir()
+
+
+def test_numbas_own_cache_dir_is_respected_with_a_subfolder(tmp_path, fresh_dir):
+    fresh_dir.delenv("DCTVIB_CACHE_DIR", raising=False)
+    fresh_dir.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    assert compiled.cache_dir() == tmp_path / "dctvib" / compiled.cache_key()
+
+
+def test_an_unwritable_cache_falls_back_to_the_temporary_folder_then_to_none(
+        tmp_path, fresh_dir):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")   # a folder under a regular file cannot be made, even by root
+    fresh_dir.setenv("DCTVIB_CACHE_DIR", str(blocker / "cache"))
+    fresh_dir.setenv("TMPDIR", str(tmp_path / "tmp"))
+    (tmp_path / "tmp").mkdir()
+    import tempfile
+    fresh_dir.setattr(tempfile, "tempdir", None)
+    got = compiled.cache_dir()
+    assert got is not None and got.parent.parent == tmp_path / "tmp"
+    compiled.cache_dir.cache_clear()
+    fresh_dir.setenv("TMPDIR", str(blocker))
+    fresh_dir.setattr(tempfile, "tempdir", str(blocker))
+    assert compiled.cache_dir() is None
+
+
+def test_without_a_cache_folder_kernels_compile_uncached_and_run(fresh_dir):
+    import numba
+    fresh_dir.setattr(compiled, "cache_dir", lambda: None)
+
+    @compiled.njit(cache=True)
+    def twice(x):
+        return 2.0 * x
+
+    assert twice(1.25) == 2.5      # exact: a product by 2
+    assert isinstance(twice, numba.core.registry.CPUDispatcher)
+    assert twice._cache.__class__.__name__ == "NullCache"
+
+
+def test_the_users_numba_cache_dir_is_left_as_it_was(tmp_path, fresh_dir):
+    from numba.core import config
+    fresh_dir.setenv("DCTVIB_CACHE_DIR", str(tmp_path))
+    fresh_dir.setattr(config, "CACHE_DIR", "/their/own")
+
+    @compiled.njit(cache=True)
+    def plus_one(x):
+        return x + 1.0
+
+    assert config.CACHE_DIR == "/their/own"
+    assert plus_one._cache._cache_path.startswith(str(tmp_path / "numba"))
+
+
+def test_old_keyed_folders_are_pruned_to_a_bound(tmp_path, fresh_dir):
+    fresh_dir.setenv("DCTVIB_CACHE_DIR", str(tmp_path))
+    root = tmp_path / "numba"
+    old = time.time() - 10 * 86400
+    for i in range(6):
+        d = root / f"0.0.{i}-{i:016x}"
+        d.mkdir(parents=True)
+        os.utime(d, (old + i, old + i))
+    recent = root / "0.0.9-recent"
+    recent.mkdir()                      # a day old at most: may be in use, kept
+    current = compiled.cache_dir()
+    left = sorted(p.name for p in root.iterdir())
+    assert current.name in left and recent.name in left
+    # the newest KEEP - 1 besides the current one stay: the recent one and 0.0.5, 0.0.4
+    assert left == sorted([current.name, recent.name, "0.0.5-0000000000000005",
+                           "0.0.4-0000000000000004"])
