@@ -29,13 +29,16 @@ def current():
     return S.engagement_study()
 
 
-def test_shipped_study_matches_this_installation(shipped, current):
-    study, setups = current
+def test_shipped_study_answers_this_installations_inputs(shipped, current):
+    """The shipped samples are for the setups this code prepares (their values'
+    fingerprint); whether they are what this code computes from them is
+    :func:`test_random_shipped_engagements_recomputed`'s question, answered by running
+    them again, not by a hash of the sources (which any edit changes, right or wrong)."""
+    _, setups = current
     assert len(setups) == len(S.cases()) == 16
-    assert study.info["source"] == "shipped", (
-        "the shipped engagement study is stale (its input or code fingerprint differs): "
-        f"regenerate it with `{S.STUDY_COMMAND}` and commit the file")
-    assert shipped.info["code"] == S.code_fingerprint()
+    assert shipped.info["inputs"] == S.inputs_fingerprint(setups, S.cases()), (
+        "the shipped engagement study is for other inputs: regenerate it with "
+        f"`{S.STUDY_COMMAND}` and commit the file")
 
 
 def test_shipped_study_has_every_case_with_and_without_harmonics(shipped):
@@ -75,8 +78,12 @@ def test_random_shipped_engagements_recomputed(shipped, current):
         d = summarize(SM, setup)
         assert int(d["status"][0]) == 0
         for col in ("sync_time_s", "sync_friction_work_j", "dog_contact_slip_rad_s",
-                    "complete_time_s"):
-            assert d[col][0] == pytest.approx(row[col], rel=1e-6, abs=1e-12), col
+                    "complete_time_s", "specific_sync_friction_work_j_mm2",
+                    "second_bump_force_n", "min_lock_ratio"):
+            # NaN where there is none (no blocking phase: no lock ratio) in both
+            assert d[col][0] == pytest.approx(row[col], rel=1e-6, abs=1e-12,
+                                              nan_ok=True), col
+        assert int(d["ring_releases"][0]) == int(row.ring_releases)
         assert SM[0, SLOTS["w_cone_total"]] == pytest.approx(row.friction_work_j, rel=1e-6)
         assert bool(d["clash"][0]) == bool(row.clash)
         assert bool(d["premature_unblock"][0]) == bool(row.premature_unblock)

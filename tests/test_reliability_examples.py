@@ -248,7 +248,11 @@ def test_click_usage_errors_in_the_message_format(run_cli, argv, start):
     assert line.startswith("dctvib: error: " + start), line
 
 
-def test_os_errors_name_the_users_path_not_a_temporary_file(run_cli, tmp_path):
+def test_os_errors_name_the_users_path_not_a_temporary_file(run_cli, tmp_path,
+                                                           monkeypatch):
+    # -q: the error line is the question, not the progress lines a slow first compile
+    # (or this interval of 0 s) puts on standard error before it
+    monkeypatch.setenv("DCTVIB_PROGRESS_INTERVAL", "0")
     ro = tmp_path / "ro"
     ro.mkdir()
     ro.chmod(0o500)
@@ -256,7 +260,7 @@ def test_os_errors_name_the_users_path_not_a_temporary_file(run_cli, tmp_path):
     try:
         if os.access(ro, os.W_OK):  # running as root: permissions do not bind
             target = "/proc/x.csv"
-        line = refused(run_cli("simulate", "--speed", "100", "--duration", "0.01",
+        line = refused(run_cli("simulate", "--speed", "100", "--duration", "0.01", "-q",
                                "--out", str(target)), str(target))
     finally:
         ro.chmod(0o700)

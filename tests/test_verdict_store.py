@@ -26,9 +26,27 @@ def members():
     return members
 
 
+def _shipped_doc() -> dict:
+    with gzip.open(V.store_path().open("rb")) as f:
+        return json.loads(f.read().decode("utf-8"))
+
+
 @pytest.fixture(scope="module")
 def stored(members):
-    return V.read(members, BASE_SET, BASE_SET)
+    """The shipped store read as though it had been written by this code: whether its
+    numbers are what this code computes is :func:`test_stored_verdicts_are_what_this_code_
+    computes`'s question, answered by recomputing them, not by a hash of the sources (which
+    any edit changes, right or wrong)."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(V, "code_fingerprint", lambda: _shipped_doc()["code"])
+        return V.read(members, BASE_SET, BASE_SET)
+
+
+@pytest.fixture
+def code_as_stored(monkeypatch):
+    """:func:`dctvib.analysis.calibration.verdict_store.read` as for a store this code wrote
+    (the reading logic under test, whatever has been edited since)."""
+    monkeypatch.setattr(V, "code_fingerprint", lambda: _shipped_doc()["code"])
 
 
 def _same(a, b, rtol):
@@ -46,7 +64,7 @@ def _same(a, b, rtol):
                                    equal_nan=True, err_msg=fa.key)
 
 
-def test_shipped_store_matches_this_installation(stored):
+def test_shipped_store_answers_the_shipped_members_and_set(stored):
     assert stored.why == "", (f"the shipped ensemble verdicts are stale ({stored.why}): "
                               f"regenerate them with `{V.COMMAND}` and commit the file")
     assert stored.members is not None and stored.shipped is not None
@@ -91,7 +109,8 @@ def test_members_fingerprint_sees_one_value_changed(members):
                                                                              BASE_SET)
 
 
-def test_other_parameter_values_recompute_the_shipped_part(members, tmp_path):
+def test_other_parameter_values_recompute_the_shipped_part(members, tmp_path,
+                                                          code_as_stored):
     other = tmp_path / "other.toml"
     other.write_text(f'extends = "{BASE_SET}"\n[single]\nJ1 = {{ value = 0.3, unit = '
                      '"kg m^2" }\n', encoding="utf-8")
@@ -104,9 +123,8 @@ def test_other_parameter_values_recompute_the_shipped_part(members, tmp_path):
     assert ev["shipped"]["fig7_inline4_largest"].holds.shape == (1,)
 
 
-def test_stale_or_broken_store_is_not_read(members, tmp_path):
-    with gzip.open(V.store_path().open("rb")) as f:
-        doc = json.loads(f.read().decode("utf-8"))
+def test_stale_or_broken_store_is_not_read(members, tmp_path, code_as_stored):
+    doc = _shipped_doc()
     stale = tmp_path / "stale.json.gz"
     stale.write_bytes(gzip.compress(json.dumps({**doc, "code": "0" * 64}).encode()))
     got = V.read(members, BASE_SET, BASE_SET, path=stale)
