@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Mutation testing of the physics core with mutmut 3; run before a release.
+# MUTATION_SCOPE=newer mutates the second scope instead (tools/mutation-scope-newer.toml).
 # The scope (pyproject.toml [tool.mutmut]): model/{assembly,components}.py, presets/,
 # excitation/{engine,road_load}.py and analysis/{modal,steady_state,dynamic_stiffness}.py,
 # 3 802 mutants, checked against the core's own tests (the list in
@@ -41,6 +42,22 @@ mkdir "$work/tree"
 tar -C "$repo" --exclude=./.venv --exclude=./.git --exclude=./build --exclude=./mutants \
     --exclude='__pycache__' --exclude='*.egg-info' -cf - . | tar -xf - -C "$work/tree"
 cd "$work/tree"
+# MUTATION_SCOPE=newer: tools/mutation-scope-newer.toml's [tool.mutmut] in place of
+# pyproject.toml's (the engagement's Python side, rattle, calibration verdicts, CLI options)
+scope="${MUTATION_SCOPE:-core}"
+if [ "$scope" != core ]; then
+    python3 - "$repo/tools/mutation-scope-$scope.toml" pyproject.toml <<'PY'
+import re, sys
+table = open(sys.argv[1], encoding="utf-8").read()
+table = table[re.search(r"^\[tool\.mutmut\]", table, re.M).start():]
+text = open(sys.argv[2], encoding="utf-8").read()
+start = re.search(r"^\[tool\.mutmut\]", text, re.M).start()
+nxt = re.search(r"^\[(?!tool\.mutmut\])", text[start + 1:], re.M)
+end = start + 1 + nxt.start() if nxt else len(text)
+open(sys.argv[2], "w", encoding="utf-8").write(text[:start] + table + text[end:])
+PY
+    echo "== scope $scope (tools/mutation-scope-$scope.toml)"
+fi
 workers="${MUTATION_WORKERS:-2}"
 echo "== mutmut run ($workers workers)"
 start=$(date +%s)
