@@ -158,7 +158,7 @@ def test_engage_map_options_are_the_librarys_grid(run_cli, tmp_path):
     out = tmp_path / "map.csv"
     r = run_cli("engage-map", "--vary", "speed=900rpm:1200rpm:2", "--vary", "model=single",
                 "--vary", "harmonics=off", "--vary", "cone_mu_dynamic=0.09:0.1:2",
-                "--samples", "3", "--seed", "2", "--max-clash", "0.5", "--out", str(out),
+                "--samples", "3", "--seed", "2", "--max-clash", "0", "--out", str(out),
                 "--format", "json")
     assert r.code == 0, r.err
     got = json.loads(r.out)
@@ -173,7 +173,8 @@ def test_engage_map_options_are_the_librarys_grid(run_cli, tmp_path):
     for k in ("sync_time_mean_s", "friction_work_mean_j", "clash_probability",
               "min_lock_ratio"):
         np.testing.assert_allclose(cells[k], want[k], rtol=1e-12, err_msg=k)
-    assert list(cells["meets_max_clash"]) == list(want["clash_probability"] <= 0.5)
+    # at most 0: the cells without a clash (the bound is inclusive)
+    assert list(cells["meets_max_clash"]) == list(want["clash_probability"] == 0.0)
     written = pd.read_csv(out)
     np.testing.assert_allclose(written["sync_time_mean_s"], want["sync_time_mean_s"],
                                rtol=1e-12)
