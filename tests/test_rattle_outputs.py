@@ -74,6 +74,10 @@ def test_metrics_from_a_later_time_start_in_the_state_then():
     assert b["impacts_per_s"] == 0.0 and b["rattle_index_w"] == 0.0
     # no impact: the speeds are 0, not NaN
     assert b["mean_impact_speed_rad_s"] == 0.0 and b["max_impact_speed_rad_s"] == 0.0
+    # t_from on a sample (as a settle time is): the state is that sample's, which holds
+    # the impact at 1.5 s, not the one before (the gaps are 3-6 and 7-10 s of 8 s)
+    m2 = _result().metrics(t_from=2.0).set_index("coupling").loc["a"]
+    assert m2["contact_loss_fraction"] == pytest.approx(6.0 / 8.0, rel=1e-15)
     # an event exactly at t_from counts (from t_from on, inclusive)
     m6 = _result().metrics(t_from=6.0).set_index("coupling").loc["a"]
     assert m6["impacts"] == 1
