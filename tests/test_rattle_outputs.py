@@ -84,6 +84,17 @@ def test_metrics_from_a_later_time_start_in_the_state_then():
     assert m6["contact_loss_fraction"] == pytest.approx(3.0 / 4.0, rel=1e-15)
 
 
+def test_metrics_from_the_start_take_the_first_samples_state():
+    """An impact at 0.5 s, between the first two samples: from 0 s the coupling is in the
+    gap for 0.5 s of 10 (the first sample's state, not the second's)."""
+    sb = np.array([0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1])
+    r = _result(contact_state=np.stack([np.zeros(11, int), sb], axis=1),
+                event_time_s=np.array([0.5]), event_coupling=np.array([1]),
+                event_state=np.array([1]), event_twist_rate_rad_s=np.array([3.0]))
+    b = r.metrics().set_index("coupling").loc["b"]
+    assert b["contact_loss_fraction"] == pytest.approx(0.05, rel=1e-15)
+
+
 def test_metrics_of_no_time_left_are_zero_not_nan():
     m = _result().metrics(t_from=10.0)
     for col in ("contact_loss_fraction", "impacts_per_s", "rattle_index_w"):
@@ -103,6 +114,8 @@ def test_impacts_and_time_series_tables_pass_the_values_through():
                                 "a_twist_rate_rad_s", "a_contact", "b_twist_rad",
                                 "b_twist_rate_rad_s", "b_contact"]
     np.testing.assert_array_equal(df["b_twist_rad"], r.twist_rad[:, 1])
+    speeds = _result(speed_rad_s=np.arange(11.0)[:, None] * 0.5).to_dataframe()
+    np.testing.assert_array_equal(speeds["x_speed_rad_s"], np.arange(11.0) * 0.5)
     np.testing.assert_array_equal(df["a_twist_rate_rad_s"], r.twist_rate_rad_s[:, 0])
     np.testing.assert_array_equal(df["a_contact"], r.contact_state[:, 0])
     assert r.duration_s == 10.0
@@ -122,6 +135,9 @@ def test_energy_residual_is_energy_change_minus_net_work():
     assert list(_result(**less).energy_residual_j()) == [0.0, -1.0]
     more = dict(base, damping_dissipation_j=np.array([0.0, 3.0]))
     assert list(_result(**more).energy_residual_j()) == [0.0, 2.0]
+    # works counted from the first sample: an offset of 7 J in them changes nothing
+    later = dict(base, load_work_j=base["load_work_j"] + 7.0)
+    assert list(_result(**later).energy_residual_j()) == [0.0, 0.0]
 
 
 def test_two_free_inertias_across_a_clearance():
