@@ -170,8 +170,9 @@ def test_engage_map_options_are_the_librarys_grid(run_cli, tmp_path):
     assert len(cells) == len(want) == 4
     np.testing.assert_allclose(cells["speed"], want["speed"], rtol=1e-12)
     np.testing.assert_allclose(cells["cone_mu_dynamic"], want["cone_mu_dynamic"], rtol=0)
-    for k in ("sync_time_mean_s", "friction_work_mean_j", "clash_probability",
-              "min_lock_ratio"):
+    numeric = [k for k in want.columns if want[k].dtype.kind == "f"]
+    assert {"sync_time_mean_s", "friction_work_mean_j", "clash_probability"} <= set(numeric)
+    for k in numeric:  # every statistic of a cell, whatever the library names it
         np.testing.assert_allclose(cells[k], want[k], rtol=1e-12, err_msg=k)
     # at most 0: the cells without a clash (the bound is inclusive)
     assert list(cells["meets_max_clash"]) == list(want["clash_probability"] == 0.0)
