@@ -111,3 +111,22 @@ def test_rattle_study_options_are_the_librarys_grid(run_cli, tmp_path):
     for k in ("speed_rad_s", "contact_loss_fraction", "impacts_per_s", "rattle_index_w"):
         np.testing.assert_allclose(pts[k], want[k], rtol=1e-12, err_msg=k)
     assert out.is_file()
+
+
+@pytest.mark.parametrize("args, line", [
+    (["--models", "single,triple"], "--models = 'single,triple': expected a comma-separated "
+                                    "list of single, dual"),
+    (["--engines", ","], "--engines = ',': expected a comma-separated list of inline4, "
+                         "inline6, v8"),
+    (["--dampers", "alt5"], "--dampers = 'alt5': expected a comma-separated list of linear, "
+                            "alt1, alt2, alt3, alt4"),
+    (["--gears", "4,7"], "--gears = '4,7': expected gears 1-6, comma-separated"),
+    (["--gears", "0"], "--gears = '0': expected gears 1-6, comma-separated"),
+    (["--gears", "x"], "--gears = 'x': expected gears 1-6, comma-separated"),
+])
+def test_rattle_study_names_the_option_its_value_and_the_choices(run_cli, args, line):
+    """The whole line: the field, the value as typed (quoted: it is text) and what is
+    expected (gears 1-6 at both ends)."""
+    r = run_cli("rattle-study", *args, "-q")
+    assert r.code == 2 and r.out == ""
+    assert r.err.strip() == f"dctvib: error: {line}"
