@@ -17,7 +17,9 @@ import pandas as pd
 import pytest
 
 from dctvib.analysis.engagement import engagement, engagement_map, monte_carlo, prepare
-from dctvib.synchronizer import ramp, table
+from dctvib.synchronizer import load_synchronizer, ramp, table
+
+F_SET = load_synchronizer(None).values["actuator_force"]  # N, the shipped set's
 
 # the command's defaults, spelled out for the library (whose vehicle default differs)
 BASE_CLI = ("engage", "--harmonics", "off", "--format", "json")
@@ -66,7 +68,7 @@ CASES = [
     (["--drag-reference", "slip"], dict(drag_reference="slip")),
     (["--open-shaft-speed", "90"], dict(open_shaft_speed=90.0)),
     (["--actuator-force", "520"], dict(actuator=ramp(520.0, 0.0))),
-    (["--actuator-ramp", "0.01"], dict(actuator=ramp(400.0, 0.01))),
+    (["--actuator-ramp", "0.01"], dict(actuator=ramp(F_SET, 0.01))),
     (["--actuator-force", "520", "--actuator-ramp", "0.01"],
      dict(actuator=ramp(520.0, 0.01))),
     (["--actuator-table", "FORCE_CSV"],
