@@ -70,11 +70,18 @@ def test_shipped_store_answers_the_shipped_members_and_set(stored):
     assert stored.members is not None and stored.shipped is not None
 
 
-def test_stored_verdicts_are_what_this_code_computes(members, stored):
+def test_stored_verdicts_are_what_this_code_computes(members, stored, monkeypatch):
     """Recomputed from scratch: the same findings, verdicts exactly and metrics to 1e-9
     (batched linear algebra: last digits may differ between library versions; the
     nonlinear metrics of the shipped set come from Newton iterations converged to 1e-10
     of the residual's scale, so 1e-7 there)."""
+    # the note says whether the nonlinear cache's code fingerprint is current, which any
+    # edit of the harmonic balance changes, right or wrong: compared as for a current
+    # cache (tests/test_ensemble_nonlinear.py recomputes the cache's numbers)
+    from dctvib.analysis.calibration import nonlinear_ensemble as nle
+
+    code = nle.load_cached().code
+    monkeypatch.setattr(nle, "code_fingerprint", lambda: code)
     verdicts, note, shipped = V.compute(members, BASE_SET, BASE_SET)
     assert note == stored.note
     _same(verdicts, stored.members, 1e-9)
