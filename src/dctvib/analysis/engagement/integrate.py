@@ -1,15 +1,49 @@
 """Running the kernel: one engagement with its time series, or a batch of them (numba
-``prange`` over the samples) for Monte Carlo and design maps."""
+``prange`` over the samples) for Monte Carlo and design maps, by the integrator alone or
+with the exact propagation of the linear phases (:mod:`.exact`)."""
 
 from __future__ import annotations
+
+from enum import StrEnum
 
 import numpy as np
 from numba import njit, prange
 
+from .exact import LEVELS, exact_tables, fast_path
 from .inputs import EngagementSetup
 from .kernel import N_ACC, N_DIAG, N_SUM, run
 
-__all__ = ["run_one", "run_batch", "tolerances", "MAX_STEPS", "MAX_EVENTS", "LOG_SIZE"]
+__all__ = ["run_one", "run_batch", "tolerances", "Method", "method_used", "MAX_STEPS",
+           "MAX_EVENTS", "LOG_SIZE"]
+
+
+class Method(StrEnum):
+    """How the phases are stepped: ``exact`` (the linear phases by their exact solution,
+    :mod:`.exact`, the rest by the integrator; the integrator alone where the setup has a
+    nonlinear term) or ``integrator`` (DOP853 throughout)."""
+
+    EXACT = "exact"
+    INTEGRATOR = "integrator"
+
+
+def method_used(setup: EngagementSetup, method: str | Method = Method.EXACT
+                ) -> tuple[str, str | None]:
+    """``(method, reason)``: the method a run of ``setup`` uses and, when ``exact`` was
+    asked for and does not apply, why (the integrator is used then)."""
+    method = Method(method)
+    if method == Method.INTEGRATOR:
+        return Method.INTEGRATOR.value, None
+    why = fast_path(setup)
+    return (Method.INTEGRATOR.value, why) if why else (Method.EXACT.value, None)
+
+
+def _tables(setup: EngagementSetup, method):
+    """Exponentials for the kernel (empty: integrator only) and the step, s."""
+    if method_used(setup, method)[0] == Method.EXACT:
+        x = exact_tables(setup)
+        return x.E, x.cfg, x.h, x.t_const
+    return (np.zeros((0, LEVELS, 1, 1)), -np.ones((9, 2, 2, 2, 2), dtype=np.int64), 1.0,
+            np.inf)
 
 MAX_STEPS = 2_000_000
 MAX_EVENTS = 20_000
@@ -31,9 +65,14 @@ def tolerances(setup: EngagementSetup, rtol: float | None = None):
 
 
 def run_one(setup: EngagementSetup, sample_interval: float | None = None,
-            rtol: float | None = None):
-    """Run one engagement; returns ``(status, summary, t, Y, D, log_phase, log_t)``."""
+            rtol: float | None = None, method: str | Method = Method.INTEGRATOR):
+    """Run one engagement; returns ``(status, summary, t, Y, D, log_phase, log_t, y)``.
+
+    ``method="exact"`` applies without samples only (``sample_interval`` None); the
+    energy accumulators in ``y`` other than the cone's are NaN after an exact phase.
+    """
     rtol, atol = tolerances(setup, rtol)
+    xE, xcfg, xh, xt = _tables(setup, method)
     y = setup.y0.copy()
     tlim = float(setup.pr[25])
     if sample_interval:
@@ -49,14 +88,14 @@ def run_one(setup: EngagementSetup, sample_interval: float | None = None,
                                setup.gv, setup.orders, setup.amps, setup.phases,
                                setup.actuator.time_s, setup.actuator.force_n, setup.i4, rtol,
                                atol, t_out, Y, D, log_ph, log_t, sm, MAX_STEPS, MAX_EVENTS,
-                               setup.lw, setup.dl)
+                               setup.lw, setup.dl, xE, xcfg, xh, xt)
     return (int(status), sm, t_out[:n_out], Y[:n_out], D[:n_out], log_ph[:n_log],
             log_t[:n_log], y)
 
 
 @njit(parallel=True, cache=True)
 def _batch(Y0, PR, PH, Minv, J, K, C, ge, gv, orders, amps, at, af, i4, rtol, atol, SM, lw,
-           dl):
+           dl, xE, xcfg, xh, xt):
     S = Y0.shape[0]
     for s in prange(S):
         y = Y0[s].copy()
@@ -67,16 +106,20 @@ def _batch(Y0, PR, PH, Minv, J, K, C, ge, gv, orders, amps, at, af, i4, rtol, at
         log_t = np.zeros(1)
         sm = np.zeros(N_SUM)
         run(y, PR[s], Minv, J, K, C, ge, gv, orders, amps, PH[s], at, af, i4, rtol, atol,
-            t_out, y_out, d_out, log_ph, log_t, sm, 2_000_000, 20_000, lw, dl)
+            t_out, y_out, d_out, log_ph, log_t, sm, 2_000_000, 20_000, lw, dl, xE, xcfg, xh,
+            xt)
         for k in range(N_SUM):
             SM[s, k] = sm[k]
 
 
-def run_batch(setups: list[EngagementSetup], rtol: float | None = None) -> np.ndarray:
+def run_batch(setups: list[EngagementSetup], rtol: float | None = None,
+              method: str | Method = Method.EXACT) -> np.ndarray:
     """Summaries (shape ``(len(setups), N_SUM)``) of engagements that share one powertrain
-    and mechanism and differ in start state, phases and dog offset (a Monte Carlo)."""
+    and mechanism and differ in start state, phases and dog offset (a Monte Carlo), by
+    ``method`` (see :func:`method_used`)."""
     base = setups[0]
     rtol, atol = tolerances(base, rtol)
+    xE, xcfg, xh, xt = _tables(base, method)
     Y0 = np.stack([s.y0 for s in setups])
     PR = np.stack([s.pr for s in setups])
     PH = np.stack([s.phases for s in setups]) if base.phases.size else np.zeros(
@@ -93,7 +136,7 @@ def run_batch(setups: list[EngagementSetup], rtol: float | None = None) -> np.nd
     try:
         _batch(Y0, PR, PH, base.Minv, base.J, base.K, base.C, base.ge, base.gv, base.orders,
                base.amps, base.actuator.time_s, base.actuator.force_n, base.i4, rtol, atol,
-               SM, base.lw, base.dl)
+               SM, base.lw, base.dl, xE, xcfg, xh, xt)
     finally:
         numba.set_num_threads(before)
     return SM

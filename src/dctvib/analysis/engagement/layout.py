@@ -18,8 +18,9 @@ S = dict(t_contact=0, slip_contact=1, t_sync=2, w_contact=3, w_sync=4, min_lr=5,
          premature=6, t_premature=7, pass_slip=8, t_pass=9, slip_pass=10, t_dog=11,
          slip_dog=12, v_dog=13, dog_impulse=14, bump=15, t_done=16, w_impact=17, e0=18,
          e1=19, status=20, n_events=21, peak_power=22, n_release=23, n_reblock=24,
-         aligned=25, t_end=26, t_engaged=27, dog_lost=28, steps=29, w_cone_total=30)
-N_SUM = 31
+         aligned=25, t_end=26, t_engaged=27, dog_lost=28, steps=29, w_cone_total=30,
+         exact_steps=31)
+N_SUM = 32
 N_ACC = 9   # W_engine, W_road, W_damp, W_cone, W_drag, W_actuator, W_detent, W_frame,
 #             W_law (work into a nonlinear damper law: its spring energy + hysteresis loss)
 N_DIAG = 7  # F, cone torque on target, index torque, contact force, drag, T_E, phase
