@@ -13,8 +13,8 @@ import math
 
 from numba import njit
 
-from .dynamics import _deriv, _events, _fires
-from .layout import EPS
+from .dynamics import _deriv, _events, _fires, _project
+from .layout import AT_STOP, EPS, ON_CHAMFER
 from .transitions import _track
 
 __all__ = ["_walk"]
@@ -52,9 +52,66 @@ def _to_y(Z, y, N, iw):
 
 
 @njit(cache=True)
+def _settle(Z, y, md, A, MB, Sinv, J, K, pr, n):
+    """``Z`` into ``y`` with the speeds projected back onto the phase's constraints
+    (``A p' = 0``; the exponential keeps them to the round-off of its entries only, which
+    adds up over the steps), and the projected speeds back into ``Z``."""
+    N = n + 3
+    _to_y(Z, y, N, Z.shape[0] - 1)
+    _project(y, md, A, MB, Sinv, J, K, pr, n)
+    for i in range(N, 2 * N):
+        Z[i] = y[i]
+
+
+@njit(cache=True)
+def _bisect(mode, k, tcap, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
+            af, MB, R, fs, n, i4, lw, dl, lam, diag, E, c, h, Zn, Zh, Zb, ytmp, fy, gt, A, Sinv, J):
+    """Dyadic bisection on ``[t, t + h]`` from the state ``Z`` at t: the first time at
+    which the predicate holds, returned as an offset ``hi`` with the state there in
+    ``Zb`` (``Zh``: the state at ``lo``, just before). Predicates: ``mode`` 0, event
+    ``k`` fires or the offset reaches ``tcap``; ``mode`` 1, the cone slip's rate of
+    approach to zero, d(-sgs (w_t - w_r))/dt, is negative."""
+    N = n + 3
+    D = Z.shape[0]
+    lo = 0.0
+    hi = h
+    for i in range(D):
+        Zh[i] = Z[i]
+    for lev in range(1, E.shape[1]):
+        dt = h * 2.0 ** -lev
+        if dt <= 4.0 * EPS * max(abs(t), 1e-12):
+            break
+        _mv(E, c, lev, Zh, Zn, D)
+        _trig(Zn, t + lo + dt, orders, phases, pr, N)
+        _settle(Zn, ytmp, md, A, MB, Sinv, J, K, pr, n)
+        _deriv(t + lo + dt, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
+               phases, at, af, MB, R, fs, n, i4, lw, dl)
+        if mode == 0:
+            _events(ytmp, lam, diag, md, pr, n, i4, gt)
+            yes = lo + dt >= tcap or _fires(gp[k], gt[k])
+        else:
+            yes = -md[3] * (fy[N + n] - fy[N + n + 1]) < 0.0
+        if yes:
+            hi = lo + dt
+            for i in range(D):
+                Zb[i] = Zn[i]
+        else:
+            lo += dt
+            for i in range(D):
+                Zh[i] = Zn[i]
+    return hi
+
+
+@njit(cache=True)
 def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB, R, fs, n,
-          i4, lw, dl, lam, diag, sm, E, cfg, h, Z, Zn, Zh, Zb, Zs, ytmp, fy, g, gt):
+          i4, lw, dl, lam, diag, sm, E, cfg, h, Z, Zn, Zh, Zb, Zs, ytmp, fy, g, gt, A, Sinv, J):
     """Step the phase in ``md`` exactly from ``(t, y)`` until an event fires.
+
+    While the cone slips, a step whose slip comes back toward zero and turns away again
+    inside it (rate of approach positive at its start, negative at its end) is searched
+    for a zero between: the maximum of the approach is located by bisection on its rate
+    and, if the slip has crossed zero there, the crossing before it (a graze of the
+    hub's oscillation that the check at the step ends alone would miss).
 
     Returns ``(k, t, steps)``: the event fired (-1: none; the walk stopped before the
     time limit or before a change of the drag's sign, which the integrator takes), the
@@ -69,6 +126,7 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
     if c < 0:
         return -1, t, 0
     tlim = pr[25]
+    slipping = md[1] == 0 and (md[0] == AT_STOP or md[0] == ON_CHAMFER)
     for i in range(2 * N):
         Z[i] = y[i]
     _trig(Z, t, orders, phases, pr, N)
@@ -78,6 +136,11 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
     Z[iw] = y[2 * N + 3]
     for i in range(y.shape[0]):
         ytmp[i] = y[i]
+    rate0 = 0.0
+    if slipping:
+        _deriv(t, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
+               af, MB, R, fs, n, i4, lw, dl)
+        rate0 = -md[3] * (fy[N + n] - fy[N + n + 1])
     steps = 0
     while True:
         if t + h > tlim:
@@ -85,55 +148,81 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
             return -1, t, steps
         _mv(E, c, 0, Z, Zn, D)
         _trig(Zn, t + h, orders, phases, pr, N)
-        _to_y(Zn, ytmp, N, iw)
+        _settle(Zn, ytmp, md, A, MB, Sinv, J, K, pr, n)
         if _drag_sign(ytmp, pr, n, i4) != sd:
             _to_y(Z, y, N, iw)
             return -1, t, steps
         _deriv(t + h, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases,
                at, af, MB, R, fs, n, i4, lw, dl)
         _events(ytmp, lam, diag, md, pr, n, i4, g)
+        rate1 = -md[3] * (fy[N + n] - fy[N + n + 1]) if slipping else 0.0
         any_fire = False
         for k in range(4):
             if _fires(gp[k], g[k]):
                 any_fire = True
-        if not any_fire:
+        graze = slipping and not any_fire and rate0 > 0.0 and rate1 < 0.0 and \
+            gp[0] < 0.0 and g[0] < 0.0
+        if graze:
+            # Hermite estimate of the largest approach inside; search only if it comes
+            # within half the nearer end value of zero
+            est = max(gp[0], g[0])
+            for j in range(1, 16):
+                s = j / 16.0
+                h00 = 2 * s**3 - 3 * s**2 + 1
+                h10 = s**3 - 2 * s**2 + s
+                h01 = -2 * s**3 + 3 * s**2
+                h11 = s**3 - s**2
+                v = h00 * gp[0] + h10 * h * rate0 + h01 * g[0] + h11 * h * rate1
+                est = max(est, v)
+            graze = est > 0.5 * max(gp[0], g[0])
+        t_hit = t + h
+        k_hit = -1
+        if graze:
+            tmax = _bisect(1, 0, h, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps,
+                           phases, at, af, MB, R, fs, n, i4, lw, dl, lam, diag, E, c, h, Zn,
+                           Zh, Zb, ytmp, fy, gt, A, Sinv, J)
+            # the approach at its largest: the state Zh just before tmax
+            _to_y(Zh, ytmp, N, iw)
+            _deriv(t + tmax, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
+                   phases, at, af, MB, R, fs, n, i4, lw, dl)
+            _events(ytmp, lam, diag, md, pr, n, i4, gt)
+            if _fires(gp[0], gt[0]) and tmax < h:
+                t_hit = t + _bisect(0, 0, tmax, t, Z, gp, md, pr, Minv, K, C, ge, gv,
+                                    orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl,
+                                    lam, diag, E, c, h, Zn, Zh, Zb, ytmp, fy, gt, A, Sinv, J)
+                k_hit = 0
+                for i in range(D):
+                    Zs[i] = Zb[i]
+            else:
+                # no zero: back to the step's end (the search used the work arrays)
+                _mv(E, c, 0, Z, Zn, D)
+                _trig(Zn, t + h, orders, phases, pr, N)
+                _settle(Zn, ytmp, md, A, MB, Sinv, J, K, pr, n)
+                _deriv(t + h, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
+                       phases, at, af, MB, R, fs, n, i4, lw, dl)
+        if not any_fire and k_hit < 0:
             t += h
             for i in range(D):
                 Z[i] = Zn[i]
             for k in range(4):
                 gp[k] = g[k]
+            rate0 = rate1
             _track(t, ytmp, md, pr, lam, diag, sm, n)
             steps += 1
             continue
         # locate the earliest event by bisection on the exact solution
-        k_hit = -1
-        t_hit = t + h
         for k in range(4):
             if not _fires(gp[k], g[k]):
                 continue
-            lo = 0.0
-            hi = h
-            for i in range(D):
-                Zb[i] = Zn[i]
-                Zh[i] = Z[i]    # Zh: the state at lo
-            for lev in range(1, E.shape[1]):
-                dt = h * 2.0 ** -lev
-                if dt <= 4.0 * EPS * max(abs(t), 1e-12):
-                    break
-                _mv(E, c, lev, Zh, Zn, D)
-                _trig(Zn, t + lo + dt, orders, phases, pr, N)
-                _to_y(Zn, ytmp, N, iw)
-                _deriv(t + lo + dt, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders,
-                       amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
-                _events(ytmp, lam, diag, md, pr, n, i4, gt)
-                if _fires(gp[k], gt[k]):
-                    hi = lo + dt
-                    for i in range(D):
-                        Zb[i] = Zn[i]
-                else:
-                    lo += dt
-                    for i in range(D):
-                        Zh[i] = Zn[i]
+            hi = _bisect(0, k, 2.0 * h, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps,
+                         phases, at, af, MB, R, fs, n, i4, lw, dl, lam, diag, E, c, h, Zn,
+                         Zh, Zb, ytmp, fy, gt, A, Sinv, J)
+            if hi == h:
+                for i in range(D):
+                    Zb[i] = 0.0
+                _mv(E, c, 0, Z, Zb, D)
+                _trig(Zb, t + h, orders, phases, pr, N)
+                _settle(Zb, ytmp, md, A, MB, Sinv, J, K, pr, n)
             if t + hi < t_hit or k_hit < 0:
                 t_hit = t + hi
                 k_hit = k

@@ -13,7 +13,7 @@ import pandas as pd
 
 from ...errors import InputError, SolverError
 from .inputs import EngagementSetup, prepare
-from .integrate import run_batch, run_one
+from .integrate import Method, method_used, run_batch, run_one
 from .kernel import STATUS_TEXT, S
 from .phases import STEP_NAMES, Phase
 from .result import EngagementMap, EngagementResult, MonteCarloResult
@@ -241,8 +241,8 @@ def _samples(setup: EngagementSetup, samples: int, seed: int | None):
 
 
 def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
-                seed: int | None = 0, *, compare: bool = True, **options
-                ) -> MonteCarloResult:
+                seed: int | None = 0, *, compare: bool = True,
+                method: str | Method = Method.EXACT, **options) -> MonteCarloResult:
     """Engagements at random start crank angles ``U(0, cycle)`` and dog-tooth offsets
     ``U(-pitch/2, pitch/2)``, run in one compiled parallel batch.
 
@@ -256,6 +256,10 @@ def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
         Seed of numpy's default generator: the same seed gives the same samples.
     compare : bool
         Also run the same samples on the mean engine torque alone.
+    method : {"exact", "integrator"}
+        ``exact``: the linear phases by their exact solution (:mod:`.exact`), the
+        integrator where that does not apply; ``info["method"]`` says which was used and
+        ``info["method_note"]`` why not exact.
 
     Raises
     ------
@@ -265,6 +269,7 @@ def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
     from ...validate import seed as check_seed
 
     seed = check_seed(seed)
+    method = _method(method)
     if setup is None:
         setup = prepare(**options)
     from ...limits import check_work, estimate_engagements_work
@@ -274,17 +279,27 @@ def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
     check_work("samples", samples, estimate_engagements_work(samples * (1 + bool(compare))),
                "give fewer samples")
     theta, psi = _samples(setup, samples, seed)
-    stats, table = _mc_stats(setup, theta, psi)
+    stats, table = _mc_stats(setup, theta, psi, method)
     baseline = base_table = None
     if compare and setup.info["harmonics"]:
         base = _without_harmonics(setup)
-        baseline, base_table = _mc_stats(base, theta, psi)
-    return MonteCarloResult(table, stats, dict(setup.info), seed, baseline, base_table)
+        baseline, base_table = _mc_stats(base, theta, psi, method)
+    used, why = method_used(setup, method)
+    info = dict(setup.info, method=used, method_note=why)
+    return MonteCarloResult(table, stats, info, seed, baseline, base_table)
 
 
-def _mc_stats(setup, theta, psi):
+def _method(value) -> Method:
+    try:
+        return Method(value)
+    except ValueError:
+        raise InputError("must be one of " + ", ".join(m.value for m in Method),
+                         field="method", value=value) from None
+
+
+def _mc_stats(setup, theta, psi, method=Method.EXACT):
     setups = [setup.at(a, b) for a, b in zip(theta, psi, strict=True)]
-    SM = run_batch(setups)
+    SM = run_batch(setups, method=method)
     d = summarize(SM, setup)
     bad = np.flatnonzero(d["status"] != 0)
     if bad.size:
@@ -441,5 +456,6 @@ def _cell(job) -> dict:
             "min_lock_ratio": st["min_lock_ratio"],
             "initial_slip_rad_s": float(setup.y0[setup.n + 3 + setup.n]
                                         - setup.y0[setup.n + 3 + setup.i4]),
-            "target_inertia_kg_m2": setup.info["target_inertia_kg_m2"]}
+            "target_inertia_kg_m2": setup.info["target_inertia_kg_m2"],
+            "method": mc.info["method"]}
 

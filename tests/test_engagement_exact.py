@@ -1,0 +1,149 @@
+"""Exact propagation of the linear engagement phases (analysis.engagement.exact and
+.propagate): the operator against the kernel's right-hand side, the exponentials against
+SciPy, agreement with the integrator, a closed form, and the fallback."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from dctvib.analysis.engagement import monte_carlo, prepare
+from dctvib.analysis.engagement.dynamics import _deriv, _operator
+from dctvib.analysis.engagement.exact import _configs, augmented_operator, exact_tables
+from dctvib.analysis.engagement.integrate import method_used, run_batch
+from dctvib.analysis.engagement.kernel import N_DIAG, S
+from dctvib.synchronizer import ramp
+
+LONG = {"actuator_force": 100.0, "target_open_input_inertia": 0.06}
+
+
+def _long(**kw):
+    kw.setdefault("vehicle", "grounded")
+    return prepare("single", 4, "inline4", 100.0, 100.0, sync_overrides=LONG, **kw)
+
+
+@pytest.mark.parametrize("drag_reference", ["housing", "slip"])
+def test_operator_is_the_kernels_right_hand_side(drag_reference):
+    """F Z against _deriv at random states, every covered configuration: accelerations
+    and cone power to 1e-12 of their scale (round-off of two sums of the same terms)."""
+    setup = _long(drag_reference=drag_reference)
+    n, N = setup.n, setup.n + 3
+    H = setup.orders.size
+    rng = np.random.default_rng(1)
+    F_act = float(setup.actuator.force_n[-1])
+    for key, _ in _configs():
+        Fm = augmented_operator(setup, key)
+        md = np.array([*key, 0], dtype=np.int64)
+        A, Bm, R = np.zeros((3, N)), np.zeros((3, N)), np.zeros((3, N))
+        MB, Si = np.zeros((N, 3)), np.zeros((3, 3))
+        _operator(md, setup.pr, setup.Minv, A, Bm, MB, R, Si, n, setup.i4)
+        for _ in range(3):
+            t = 0.05 + rng.uniform(0, 0.1)
+            y = setup.y0.copy()
+            y[:2 * N] += rng.normal(0, 0.1, 2 * N)
+            out = np.empty_like(y)
+            _deriv(t, y, out, np.zeros(3), np.zeros(N_DIAG), md, setup.pr, setup.Minv,
+                   setup.K, setup.C, setup.ge, setup.gv, setup.orders, setup.amps,
+                   setup.phases, np.array([0.0]), np.array([F_act]), MB, R, np.zeros(N), n,
+                   setup.i4, setup.lw, setup.dl)
+            Z = np.zeros(Fm.shape[0])
+            Z[:2 * N] = y[:2 * N]
+            a = setup.orders * setup.pr[22] * t + setup.phases
+            Z[2 * N:2 * N + 2 * H:2] = np.cos(a)
+            Z[2 * N + 1:2 * N + 2 * H:2] = np.sin(a)
+            w = y[N + n] + setup.pr[30] if drag_reference == "housing" else \
+                y[N + n] - y[N + setup.i4]
+            Z[-3], Z[-2] = 1.0, np.sign(w)
+            dZ = Fm @ Z
+            scale = np.abs(out[N:2 * N]).max()
+            np.testing.assert_allclose(dZ[N:2 * N], out[N:2 * N], rtol=0, atol=1e-12 * scale)
+            np.testing.assert_allclose(dZ[-1], out[2 * N + 3], rtol=1e-12, atol=1e-12)
+
+
+def test_exponentials_equal_scipy_expm():
+    """Balanced Taylor + squaring against scipy.linalg.expm to 1e-13 of the largest
+    entry, coarsest and finest levels."""
+    setup = _long()
+    x = exact_tables(setup)
+    for c, (key, _) in enumerate(_configs()):
+        Fm = augmented_operator(setup, key)
+        for k in (0, 3, 20):
+            ref = expm(Fm * x.h * 2.0 ** -k)
+            assert np.abs(x.E[c, k] - ref).max() <= 1e-13 * np.abs(ref).max()
+
+
+def _agree(setups, rtol=1e-12):
+    """Exact path (the integrator in its other phases at ``rtol``) against the integrator
+    at rtol 1e-12:
+    sync time and sync friction work to 1e-9 relative."""
+    ex = run_batch(setups, rtol=rtol, method="exact")
+    ref = run_batch(setups, rtol=1e-12, method="integrator")
+    assert np.all(ex[:, S["status"]] == 0) and np.all(ref[:, S["status"]] == 0)
+    assert np.all(ex[:, S["exact_steps"]] > 0)
+    ts = lambda sm: sm[:, S["t_sync"]] - sm[:, S["t_contact"]]  # noqa: E731
+    ws = lambda sm: sm[:, S["w_sync"]] - sm[:, S["w_contact"]]  # noqa: E731
+    np.testing.assert_allclose(ts(ex), ts(ref), rtol=1e-9, atol=0)
+    np.testing.assert_allclose(ws(ex), ws(ref), rtol=1e-9, atol=0)
+    return ex, ref
+
+
+@pytest.mark.parametrize("case", [
+    dict(),
+    dict(model="dual"),
+    dict(gear=2),
+    dict(engine="inline6"),
+    dict(engine="v8"),
+    dict(harmonics=False),
+    dict(drag=False),
+    dict(drag_reference="slip"),
+    dict(actuator=ramp(100.0, 0.02)),
+])
+def test_exact_agrees_with_the_integrator(case):
+    """Long engagements (sync 0.1-0.3 s), 4 random crank angles and dog offsets each."""
+    kw = dict(case)
+    model, gear, engine = kw.pop("model", "single"), kw.pop("gear", 4), \
+        kw.pop("engine", "inline4")
+    setup = prepare(model, gear, engine, 100.0, 100.0, sync_overrides=LONG,
+                    vehicle="grounded", **kw)
+    rng = np.random.default_rng(3)
+    setups = [setup.at(a, b) for a, b in zip(rng.uniform(0, setup.cycle_angle, 4),
+                                             rng.uniform(-0.05, 0.05, 4), strict=True)]
+    ex, _ = _agree(setups)
+    ts = ex[:, S["t_sync"]] - ex[:, S["t_contact"]]
+    assert np.all((ts > 0.05) & (ts < 0.4))
+
+
+def test_todays_default_agrees():
+    setup = prepare("single", 4, "inline4", 100.0, 100.0, vehicle="grounded")
+    _agree([setup.at(a, 0.02) for a in (0.0, 1.0, 2.5)])
+
+
+def test_closed_form_hub_fixed():
+    """Hub fixed, no harmonics, no drag: the target decelerates at T_c / J_t, so
+    t_s = J_t dw / T_c and W = J_t dw^2 / 2 (1e-11 relative)."""
+    setup = prepare("single", 4, "inline4", 100.0, 100.0, sync_overrides=LONG, hub="fixed",
+                    harmonics=False, drag=False)
+    sm = run_batch([setup], method="exact")[0]
+    assert sm[S["exact_steps"]] > 0
+    Jt = setup.info["target_inertia_kg_m2"]
+    dw = abs(sm[S["slip_contact"]])
+    Tc = setup.pr[3] * LONG["actuator_force"]
+    assert sm[S["t_sync"]] - sm[S["t_contact"]] == pytest.approx(Jt * dw / Tc, rel=1e-11)
+    assert sm[S["w_sync"]] - sm[S["w_contact"]] == pytest.approx(0.5 * Jt * dw**2,
+                                                                 rel=1e-11)
+
+
+def test_fallback_is_said():
+    """Where a nonlinear term is present the integrator runs and the result says so."""
+    assert method_used(_long()) == ("exact", None)
+    assert method_used(_long(), "integrator") == ("integrator", None)
+    used, why = method_used(_long(vehicle="free"))
+    assert used == "integrator" and "road load" in why
+    mc = monte_carlo(_long(vehicle="free"), 2, seed=0, compare=False)
+    assert mc.info["method"] == "integrator" and "road load" in mc.info["method_note"]
+    mc = monte_carlo(_long(), 2, seed=0, compare=False)
+    assert mc.info["method"] == "exact" and mc.info["method_note"] is None
+    ref = monte_carlo(_long(), 2, seed=0, compare=False, method="integrator")
+    np.testing.assert_allclose(mc.samples["sync_time_s"], ref.samples["sync_time_s"],
+                               rtol=1e-8)
