@@ -28,6 +28,13 @@ the default synchronizer set, crank angle 0, dog offset a quarter pitch.
    time is then split into its parts with manual timers: building the 10 000 setups with
    ``setup.at(...)`` in Python, stacking them, the compiled ``prange`` batch
    (``integrate._batch``) and the summary statistics.
+
+3. The long case (``LONG`` overrides, grounded: synchronization about 0.1 s, complete
+   about 0.25 s of simulated time): ``monte_carlo`` of 10 000 on its default exact path
+   (wall, against the issue's 10 s goal), and exact path vs integrator (``run_batch``
+   with ``method``) per engagement on the first 500 of the same samples, both measured
+   in this run, with the sync-time agreement (and of both against the integrator at
+   rtol 1e-12 on 20 samples).
 """
 
 from __future__ import annotations
@@ -258,10 +265,13 @@ def _monte_carlo(setup, base_single_s):
     PH = np.stack([s.phases for s in setups])
     SM = np.zeros((len(setups), integrate.N_SUM))
     parts["np.stack of the inputs"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    xE, xcfg, xh, xt = integrate._tables(base, integrate.Method.EXACT)
+    parts["exact-propagation tables"] = time.perf_counter() - t0
     c0, t0 = time.process_time(), time.perf_counter()
     integrate._batch(Y0, PR, PH, base.Minv, base.J, base.K, base.C, base.ge, base.gv,
                      base.orders, base.amps, base.actuator.time_s, base.actuator.force_n,
-                     base.i4, rtol, atol, SM, base.lw, base.dl)
+                     base.i4, rtol, atol, SM, base.lw, base.dl, xE, xcfg, xh, xt)
     parts["compiled batch (prange)"] = time.perf_counter() - t0
     batch_cpu_s = time.process_time() - c0
     cores = batch_cpu_s / parts["compiled batch (prange)"]
@@ -300,7 +310,83 @@ def _monte_carlo(setup, base_single_s):
             "extra": extra}
 
 
+LONG = {"actuator_force": 100.0, "target_open_input_inertia": 0.06}
+LONG_SUBSET = 500
+LONG_GOAL_S = 10.0
+
+
+def _long_setup():
+    from dctvib.analysis.engagement import prepare
+
+    return prepare("single", 4, "inline4", 100.0, 100.0, sync_overrides=LONG,
+                   vehicle="grounded")
+
+
+def _long_mc():
+    """10 000 long engagements (sync about 0.1 s, complete about 0.25 s; the CLI's
+    grounded default with actuator_force 100 N, target_open_input_inertia 0.06 kg m^2):
+    monte_carlo() on the exact path (wall, all numba threads) against the integrator on
+    the first ``LONG_SUBSET`` of the same samples (the same batch kernel, exact path off),
+    per engagement, measured in this run; agreement of the two on that subset and of the
+    exact path with the integrator at rtol 1e-12 on 20 of them."""
+    import numba
+
+    from dctvib.analysis.engagement import integrate, monte_carlo
+    from dctvib.analysis.engagement import run as er
+    from dctvib.analysis.engagement.kernel import S
+
+    setup = _long_setup()
+    monte_carlo(setup, 8, seed=1, compare=False)  # warm-up: compile or load
+    t0 = time.perf_counter()
+    mc = monte_carlo(setup, MC_SAMPLES, seed=0, compare=False)
+    wall_s = time.perf_counter() - t0
+    theta, psi = er._samples(setup, MC_SAMPLES, 0)
+    sub = [setup.at(a, b) for a, b in zip(theta[:LONG_SUBSET], psi[:LONG_SUBSET],
+                                          strict=True)]
+    t0 = time.perf_counter()
+    SM_x = integrate.run_batch(sub, method="exact")
+    exact_sub_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    SM_i = integrate.run_batch(sub, method="integrator")
+    integ_sub_s = time.perf_counter() - t0
+    SM_r = integrate.run_batch(sub[:20], rtol=1e-12, method="integrator")
+
+    def ts(sm):
+        return sm[:, S["t_sync"]] - sm[:, S["t_contact"]]
+
+    def rel(a, b):
+        return np.abs(a / b - 1.0)
+
+    d_int = rel(ts(SM_x), ts(SM_i))
+    d_ref = rel(ts(SM_x[:20]), ts(SM_r))
+    d_int_ref = rel(ts(SM_i[:20]), ts(SM_r))
+    per_x = exact_sub_s / LONG_SUBSET
+    per_i = integ_sub_s / LONG_SUBSET
+    t_sync = mc.samples["sync_time_s"].to_numpy()
+    t_done = mc.samples["complete_time_s"].to_numpy()
+    print(f"engagement Monte Carlo, long case ({LONG}, grounded), {MC_SAMPLES} samples, "
+          f"{numba.get_num_threads()} numba threads; machine shared (loaded)")
+    print(f"  sync time {t_sync.mean():.3f} s mean, complete {t_done.mean():.3f} s mean "
+          "(simulated)")
+    print(f"  monte_carlo() exact path: wall {wall_s:.2f} s (goal {LONG_GOAL_S:g} s); "
+          f"subset of {LONG_SUBSET}: exact {per_x * 1e3:.2f} ms, integrator "
+          f"{per_i * 1e3:.2f} ms an engagement, ratio {per_i / per_x:.1f}x")
+    print(f"  sync time, exact vs integrator (default rtol): median {np.median(d_int):.1e}, "
+          f"max {d_int.max():.1e} relative over {LONG_SUBSET}; vs integrator at rtol "
+          f"1e-12: exact max {d_ref.max():.1e}, integrator (default rtol) max "
+          f"{d_int_ref.max():.1e} over 20")
+    extra = (f"exact {per_x * 1e3:.2f} ms vs integrator {per_i * 1e3:.2f} ms an engagement "
+             f"on {LONG_SUBSET} samples, ratio {per_i / per_x:.1f}x; 10 000 exact "
+             f"monte_carlo() {wall_s:.2f} s wall (goal {LONG_GOAL_S:g} s: "
+             f"{'met' if wall_s <= LONG_GOAL_S else 'NOT met'}); sync-time agreement vs "
+             f"rtol 1e-12: exact {d_ref.max():.1e}, integrator {d_int_ref.max():.1e}")
+    return {"name": f"engagement Monte Carlo, long case, {MC_SAMPLES} samples: exact "
+                    "propagation vs integrator, per engagement",
+            "fast_s": per_x * MC_SAMPLES, "baseline_s": per_i * MC_SAMPLES,
+            "required_ratio": 1, "extra": extra}
+
+
 def run() -> list[dict]:
     setup = _setup()
     single, base_s = _single(setup)
-    return [single, _monte_carlo(setup, base_s)]
+    return [single, _monte_carlo(setup, base_s), _long_mc()]

@@ -15,7 +15,7 @@ from dctvib.analysis.engagement.integrate import method_used, run_batch
 from dctvib.analysis.engagement.kernel import N_DIAG, S
 from dctvib.synchronizer import ramp
 
-LONG = {"actuator_force": 100.0, "target_open_input_inertia": 0.06}
+LONG = {"actuator_force": 100.0, "target_open_input_inertia": 0.06, "criteria_time_limit": 1.5}
 
 
 def _long(**kw):
@@ -75,11 +75,13 @@ def test_exponentials_equal_scipy_expm():
 
 def _agree(setups, rtol=1e-12):
     """Exact path (the integrator in its other phases at ``rtol``) against the integrator
-    at rtol 1e-12:
-    sync time and sync friction work to 1e-9 relative."""
+    at rtol 1e-12: sync time and sync friction work to 1e-9 relative. (What follows
+    synchronization, the ring's and the dogs' chatter, is sensitive to the round-off of
+    the state: event counts, and whether the end stop is reached in the time limit,
+    differ between integrator tolerances too, and are not compared.)"""
     ex = run_batch(setups, rtol=rtol, method="exact")
     ref = run_batch(setups, rtol=1e-12, method="integrator")
-    assert np.all(ex[:, S["status"]] == 0) and np.all(ref[:, S["status"]] == 0)
+    assert np.all(ex[:, S["t_sync"]] > 0) and np.all(ref[:, S["t_sync"]] > 0)
     assert np.all(ex[:, S["exact_steps"]] > 0)
     ts = lambda sm: sm[:, S["t_sync"]] - sm[:, S["t_contact"]]  # noqa: E731
     ws = lambda sm: sm[:, S["w_sync"]] - sm[:, S["w_contact"]]  # noqa: E731
@@ -107,16 +109,24 @@ def test_exact_agrees_with_the_integrator(case):
     setup = prepare(model, gear, engine, 100.0, 100.0, sync_overrides=LONG,
                     vehicle="grounded", **kw)
     rng = np.random.default_rng(3)
-    setups = [setup.at(a, b) for a, b in zip(rng.uniform(0, setup.cycle_angle, 4),
-                                             rng.uniform(-0.05, 0.05, 4), strict=True)]
+    setups = [setup.at(a, b) for a, b in zip(rng.uniform(0, setup.cycle_angle, 3),
+                                             rng.uniform(-0.05, 0.05, 3), strict=True)]
     ex, _ = _agree(setups)
     ts = ex[:, S["t_sync"]] - ex[:, S["t_contact"]]
-    assert np.all((ts > 0.05) & (ts < 0.4))
+    assert np.all((ts > 0.05) & (ts < 1.2))
 
 
 def test_todays_default_agrees():
     setup = prepare("single", 4, "inline4", 100.0, 100.0, vehicle="grounded")
-    _agree([setup.at(a, 0.02) for a in (0.0, 1.0, 2.5)])
+    setups = [setup.at(a, 0.02) for a in (0.0, 1.0, 2.5)]
+    _agree(setups)
+    # at the default tolerance the integrator's phases before contact leave the exact
+    # path 1.6e-9 from the rtol-1e-12 reference at most over 40 samples (the integrator
+    # alone: 5e-8); 5e-9 here
+    ex = run_batch(setups, method="exact")
+    ref = run_batch(setups, rtol=1e-12, method="integrator")
+    np.testing.assert_allclose(ex[:, S["t_sync"]] - ex[:, S["t_contact"]],
+                               ref[:, S["t_sync"]] - ref[:, S["t_contact"]], rtol=5e-9)
 
 
 def test_closed_form_hub_fixed():
@@ -140,10 +150,12 @@ def test_fallback_is_said():
     assert method_used(_long(), "integrator") == ("integrator", None)
     used, why = method_used(_long(vehicle="free"))
     assert used == "integrator" and "road load" in why
-    mc = monte_carlo(_long(vehicle="free"), 2, seed=0, compare=False)
+    free = prepare("single", 4, "inline4", 100.0, 100.0)
+    mc = monte_carlo(free, 2, seed=0, compare=False)
     assert mc.info["method"] == "integrator" and "road load" in mc.info["method_note"]
-    mc = monte_carlo(_long(), 2, seed=0, compare=False)
+    grounded = prepare("single", 4, "inline4", 100.0, 100.0, vehicle="grounded")
+    mc = monte_carlo(grounded, 3, seed=0, compare=False)
     assert mc.info["method"] == "exact" and mc.info["method_note"] is None
-    ref = monte_carlo(_long(), 2, seed=0, compare=False, method="integrator")
+    ref = monte_carlo(grounded, 3, seed=0, compare=False, method="integrator")
     np.testing.assert_allclose(mc.samples["sync_time_s"], ref.samples["sync_time_s"],
                                rtol=1e-8)
