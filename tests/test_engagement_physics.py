@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from dctvib.analysis.engagement import engagement, monte_carlo, prepare
-from dctvib.analysis.engagement.integrate import run_batch, run_one
+from dctvib.analysis.engagement.integrate import no_exact, run_batch, run_one
 
 
 @pytest.mark.parametrize("model,vehicle", [("single", "free"), ("dual", "free"),
@@ -142,7 +142,7 @@ def test_nonlinear_dampers_energy_and_periodic_start(damper):
         setup.amps, setup.phases, np.zeros(1), np.zeros(1), setup.i4, rtol, atol,
         np.zeros(0), np.zeros((0, y.size)), np.zeros((0, N_DIAG)),
         np.zeros(2, dtype=np.int64), np.zeros(2), np.zeros(N_SUM), 10**6, 10, setup.lw,
-        setup.dl)
+        setup.dl, *no_exact())
     n = setup.n
     N = n + 3
     speeds0, speeds1 = setup.y0[N:N + n], y[N:N + n]

@@ -13,7 +13,8 @@ from .exact import LEVELS, exact_tables, fast_path
 from .inputs import EngagementSetup
 from .kernel import N_ACC, N_DIAG, N_SUM, run
 
-__all__ = ["run_one", "run_batch", "tolerances", "Method", "method_used", "MAX_STEPS",
+__all__ = ["run_one", "run_batch", "tolerances", "Method", "method_used", "no_exact",
+           "MAX_STEPS",
            "MAX_EVENTS", "LOG_SIZE"]
 
 
@@ -37,13 +38,18 @@ def method_used(setup: EngagementSetup, method: str | Method = Method.EXACT
     return (Method.INTEGRATOR.value, why) if why else (Method.EXACT.value, None)
 
 
+def no_exact():
+    """The kernel's exact-propagation arguments that turn it off (integrator only)."""
+    return (np.zeros((0, LEVELS, 1, 1)), -np.ones((9, 2, 2, 2, 2), dtype=np.int64), 1.0,
+            np.inf)
+
+
 def _tables(setup: EngagementSetup, method):
     """Exponentials for the kernel (empty: integrator only) and the step, s."""
     if method_used(setup, method)[0] == Method.EXACT:
         x = exact_tables(setup)
         return x.E, x.cfg, x.h, x.t_const
-    return (np.zeros((0, LEVELS, 1, 1)), -np.ones((9, 2, 2, 2, 2), dtype=np.int64), 1.0,
-            np.inf)
+    return no_exact()
 
 MAX_STEPS = 2_000_000
 MAX_EVENTS = 20_000

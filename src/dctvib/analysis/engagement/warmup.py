@@ -26,7 +26,7 @@ def warm_up(setup: EngagementSetup, fund: float) -> EngagementSetup:
     engagement (actuator off) for :data:`WARMUP_S` s from the mean state, fit the last two
     periods with a mean, a drift and the engine's harmonics, and store the harmonics."""
     from ...errors import SolverError
-    from .integrate import tolerances
+    from .integrate import no_exact, tolerances
     from .kernel import N_DIAG, N_SUM
 
     Om = setup.info["engine_speed_rad_s"]
@@ -50,7 +50,7 @@ def warm_up(setup: EngagementSetup, fund: float) -> EngagementSetup:
                            setup.orders, setup.engine_amps, setup.phases, np.zeros(1),
                            np.zeros(1), setup.i4, rtol, atol, t_out, Y, D,
                            np.zeros(4, dtype=np.int64), np.zeros(4), np.zeros(N_SUM),
-                           2_000_000, 100, setup.lw, setup.dl)
+                           2_000_000, 100, setup.lw, setup.dl, *no_exact())
     if status != 4 or n_out != t_out.size:
         raise SolverError(f"the warm-up of the nonlinear damper failed (status {status}, "
                           f"{n_out} of {t_out.size} samples)", field="damper",
