@@ -266,12 +266,12 @@ def _monte_carlo(setup, base_single_s):
     SM = np.zeros((len(setups), integrate.N_SUM))
     parts["np.stack of the inputs"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    xE, xcfg, xh, xt = integrate._tables(base, integrate.Method.EXACT)
+    xE, xcfg, xh, xt, xF = integrate._tables(base, integrate.Method.EXACT)
     parts["exact-propagation tables"] = time.perf_counter() - t0
     c0, t0 = time.process_time(), time.perf_counter()
     integrate._batch(Y0, PR, PH, base.Minv, base.J, base.K, base.C, base.ge, base.gv,
                      base.orders, base.amps, base.actuator.time_s, base.actuator.force_n,
-                     base.i4, rtol, atol, SM, base.lw, base.dl, xE, xcfg, xh, xt)
+                     base.i4, rtol, atol, SM, base.lw, base.dl, xE, xcfg, xh, xt, xF)
     parts["compiled batch (prange)"] = time.perf_counter() - t0
     batch_cpu_s = time.process_time() - c0
     cores = batch_cpu_s / parts["compiled batch (prange)"]
@@ -310,7 +310,7 @@ def _monte_carlo(setup, base_single_s):
             "extra": extra}
 
 
-LONG = {"actuator_force": 100.0, "target_open_input_inertia": 0.06}
+LONG = {"actuator_force": 300.0, "target_open_input_inertia": 0.2}
 LONG_SUBSET = 500
 LONG_GOAL_S = 10.0
 

@@ -50,6 +50,8 @@ class ExactTables:
     ----------
     E : ndarray, shape (n_cfg, LEVELS, D, D)
         ``expm(F_c h 2^-k)`` of each covered phase configuration c.
+    F : ndarray, shape (n_cfg, D, D)
+        The operators ``F_c`` (for the Taylor series that refines an event's time).
     cfg : ndarray of int, shape (9, 2, 2, 2, 2)
         Configuration index by (phase, cone stuck, ring side > 0, cone slip side > 0,
         dog side > 0); -1: not covered.
@@ -60,6 +62,7 @@ class ExactTables:
     """
 
     E: np.ndarray
+    F: np.ndarray
     cfg: np.ndarray
     h: float
     t_const: float
@@ -206,4 +209,5 @@ def exact_tables(setup: EngagementSetup, steps_per_period: int = STEPS_PER_PERIO
     for c, (_, keys) in enumerate(confs):
         for ph, st, a, b, d in keys:
             cfg[ph, st, (a + 1) // 2, (b + 1) // 2, (d + 1) // 2] = c
-    return ExactTables(E=E, cfg=cfg, h=h, t_const=float(setup.actuator.time_s[-1]))
+    return ExactTables(E=E, F=np.stack(ops), cfg=cfg, h=h,
+                       t_const=float(setup.actuator.time_s[-1]))

@@ -41,14 +41,14 @@ def method_used(setup: EngagementSetup, method: str | Method = Method.EXACT
 def no_exact():
     """The kernel's exact-propagation arguments that turn it off (integrator only)."""
     return (np.zeros((0, LEVELS, 1, 1)), -np.ones((9, 2, 2, 2, 2), dtype=np.int64), 1.0,
-            np.inf)
+            np.inf, np.zeros((0, 1, 1)))
 
 
 def _tables(setup: EngagementSetup, method):
     """Exponentials for the kernel (empty: integrator only) and the step, s."""
     if method_used(setup, method)[0] == Method.EXACT:
         x = exact_tables(setup)
-        return x.E, x.cfg, x.h, x.t_const
+        return x.E, x.cfg, x.h, x.t_const, x.F
     return no_exact()
 
 MAX_STEPS = 2_000_000
@@ -78,7 +78,7 @@ def run_one(setup: EngagementSetup, sample_interval: float | None = None,
     energy accumulators in ``y`` other than the cone's are NaN after an exact phase.
     """
     rtol, atol = tolerances(setup, rtol)
-    xE, xcfg, xh, xt = _tables(setup, method)
+    xE, xcfg, xh, xt, xF = _tables(setup, method)
     y = setup.y0.copy()
     tlim = float(setup.pr[25])
     if sample_interval:
@@ -94,14 +94,14 @@ def run_one(setup: EngagementSetup, sample_interval: float | None = None,
                                setup.gv, setup.orders, setup.amps, setup.phases,
                                setup.actuator.time_s, setup.actuator.force_n, setup.i4, rtol,
                                atol, t_out, Y, D, log_ph, log_t, sm, MAX_STEPS, MAX_EVENTS,
-                               setup.lw, setup.dl, xE, xcfg, xh, xt)
+                               setup.lw, setup.dl, xE, xcfg, xh, xt, xF)
     return (int(status), sm, t_out[:n_out], Y[:n_out], D[:n_out], log_ph[:n_log],
             log_t[:n_log], y)
 
 
 @njit(parallel=True, cache=True)
 def _batch(Y0, PR, PH, Minv, J, K, C, ge, gv, orders, amps, at, af, i4, rtol, atol, SM, lw,
-           dl, xE, xcfg, xh, xt):
+           dl, xE, xcfg, xh, xt, xF):
     S = Y0.shape[0]
     for s in prange(S):
         y = Y0[s].copy()
@@ -113,7 +113,7 @@ def _batch(Y0, PR, PH, Minv, J, K, C, ge, gv, orders, amps, at, af, i4, rtol, at
         sm = np.zeros(N_SUM)
         run(y, PR[s], Minv, J, K, C, ge, gv, orders, amps, PH[s], at, af, i4, rtol, atol,
             t_out, y_out, d_out, log_ph, log_t, sm, 2_000_000, 20_000, lw, dl, xE, xcfg, xh,
-            xt)
+            xt, xF)
         for k in range(N_SUM):
             SM[s, k] = sm[k]
 
@@ -125,7 +125,7 @@ def run_batch(setups: list[EngagementSetup], rtol: float | None = None,
     ``method`` (see :func:`method_used`)."""
     base = setups[0]
     rtol, atol = tolerances(base, rtol)
-    xE, xcfg, xh, xt = _tables(base, method)
+    xE, xcfg, xh, xt, xF = _tables(base, method)
     Y0 = np.stack([s.y0 for s in setups])
     PR = np.stack([s.pr for s in setups])
     PH = np.stack([s.phases for s in setups]) if base.phases.size else np.zeros(
@@ -142,7 +142,7 @@ def run_batch(setups: list[EngagementSetup], rtol: float | None = None,
     try:
         _batch(Y0, PR, PH, base.Minv, base.J, base.K, base.C, base.ge, base.gv, base.orders,
                base.amps, base.actuator.time_s, base.actuator.force_n, base.i4, rtol, atol,
-               SM, base.lw, base.dl, xE, xcfg, xh, xt)
+               SM, base.lw, base.dl, xE, xcfg, xh, xt, xF)
     finally:
         numba.set_num_threads(before)
     return SM

@@ -49,18 +49,18 @@ __all__ = ["run", "P", "S", "N_PAR", "N_SUM", "N_ACC", "N_DIAG", "TABLEAU", "STA
 @njit(cache=True)
 def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, atol,
         t_out, y_out, d_out, log_ph, log_t, sm, max_steps, max_events, lw, dl, xE, xcfg,
-        xh, xt):
+        xh, xt, xF):
     """Integrate one engagement from ``t = 0`` and state ``y`` (modified in place).
 
     Samples at ``t_out`` go to ``y_out`` and ``d_out`` (diagnostics); phase entries to
     ``log_ph``/``log_t``; the summary to ``sm`` (slots :data:`S`). Returns the status
     (0 complete, see :data:`STATUS_TEXT`).
 
-    With exponentials ``xE`` (configurations ``xcfg``, step ``xh``, force constant from
-    ``xt``; :mod:`.exact`; an empty ``xE`` turns it off) and no samples, a covered phase
-    after ``xt`` is stepped exactly (:func:`.propagate._walk`) instead of by DOP853; the
-    energy accumulators other than the cone's are then NaN and ``sm[S["exact_steps"]]``
-    counts those steps.
+    With exponentials ``xE`` and operators ``xF`` (configurations ``xcfg``, step ``xh``,
+    force constant from ``xt``; :mod:`.exact`; an empty ``xE`` turns it off) and no
+    samples, a covered phase after ``xt`` is stepped exactly (:func:`.propagate._walk`)
+    instead of by DOP853; the energy accumulators other than the cone's are then NaN and
+    ``sm[S["exact_steps"]]`` counts those steps.
     """
     A_, B_, C_, E3, E5, Dd = TABLEAU
     n = K.shape[0]
@@ -168,7 +168,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
             k_hit, t_x, nx = _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps,
                                    phases, at, af, MB, R, fs, n, i4, lw, dl, lam, diag, sm,
                                    xE, xcfg, xh, Zx[0], Zx[1], Zx[2], Zx[3], Zx[4], ytmp,
-                                   fy, g, gt, A, Sinv, J)
+                                   fy, g, gt, A, Sinv, J, xF)
             x_steps += nx
             t = t_x
             if nx > 0 or k_hit >= 0:

@@ -11,13 +11,16 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from .dynamics import _deriv, _events, _fires, _project
 from .layout import AT_STOP, EPS, ON_CHAMFER
 from .transitions import _track
 
-__all__ = ["_walk"]
+__all__ = ["_walk", "TAYLOR_LEVEL"]
+
+TAYLOR_LEVEL = 12  # bisection levels before the Illinois refinement (h 2^-12 < 1e-7 s)
 
 
 @njit(cache=True)
@@ -65,21 +68,34 @@ def _settle(Z, y, md, A, MB, Sinv, J, K, pr, n):
 
 @njit(cache=True)
 def _bisect(mode, k, tcap, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
-            af, MB, R, fs, n, i4, lw, dl, lam, diag, E, c, h, Zn, Zh, Zb, ytmp, fy, gt, A, Sinv, J):
-    """Dyadic bisection on ``[t, t + h]`` from the state ``Z`` at t: the first time at
-    which the predicate holds, returned as an offset ``hi`` with the state there in
-    ``Zb`` (``Zh``: the state at ``lo``, just before). Predicates: ``mode`` 0, event
-    ``k`` fires or the offset reaches ``tcap``; ``mode`` 1, the cone slip's rate of
-    approach to zero, d(-sgs (w_t - w_r))/dt, is negative."""
+            af, MB, R, fs, n, i4, lw, dl, lam, diag, E, c, h, Zn, Zh, Zb, ytmp, fy, gt, A, Sinv,
+            J, Fo, gend):
+    """The first time in ``[t, t + h]`` at which a predicate holds, from the state ``Z``
+    at t, returned as an offset ``hi`` with the state there in ``Zb`` (stale if ``hi`` is
+    ``h``, the step's end). Predicates: ``mode`` 0, event ``k`` fires or the offset
+    reaches ``tcap``; ``mode`` 1, the cone slip's rate of approach to zero,
+    d(-sgs (w_t - w_r))/dt, is negative.
+
+    Dyadic bisection, ``Z(lo + h 2^-j) = E_j Z(lo)``; for an event (``mode`` 0, no cap)
+    from ``h 2^-TAYLOR_LEVEL`` on, the Illinois method on the event function with the
+    state by its Taylor series about ``lo`` (degree 5: ``||F s|| < 1e-3`` there, below
+    round-off) down to the round-off of t. ``gend``: the event function at the step's end.
+    """
     N = n + 3
     D = Z.shape[0]
     lo = 0.0
     hi = h
+    f_lo = gp[k]
+    f_hi = gend
     for i in range(D):
         Zh[i] = Z[i]
+    illinois = mode == 0 and tcap > h and gp[k] < 0.0 and Fo.shape[0] > 0
     for lev in range(1, E.shape[1]):
         dt = h * 2.0 ** -lev
         if dt <= 4.0 * EPS * max(abs(t), 1e-12):
+            illinois = False
+            break
+        if illinois and lev > TAYLOR_LEVEL:
             break
         _mv(E, c, lev, Zh, Zn, D)
         _trig(Zn, t + lo + dt, orders, phases, pr, N)
@@ -93,18 +109,69 @@ def _bisect(mode, k, tcap, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps, p
             yes = -md[3] * (fy[N + n] - fy[N + n + 1]) < 0.0
         if yes:
             hi = lo + dt
+            f_hi = gt[k]
             for i in range(D):
                 Zb[i] = Zn[i]
         else:
             lo += dt
+            f_lo = gt[k]
             for i in range(D):
                 Zh[i] = Zn[i]
-    return hi
+    if not illinois or not (f_lo < 0.0 and f_hi >= 0.0):
+        return hi
+    T = np.empty((6, D))
+    for i in range(D):
+        T[0, i] = Zh[i]
+    for j in range(1, 6):
+        for i in range(D):
+            acc = 0.0
+            for m in range(D):
+                acc += Fo[c, i, m] * T[j - 1, m]
+            T[j, i] = acc / j
+    a = 0.0
+    b = hi - lo
+    fa = f_lo
+    fb = f_hi
+    side = 0
+    for _it in range(60):
+        if b - a <= 4.0 * EPS * max(abs(t), 1e-12):
+            break
+        x = a - fa * (b - a) / (fb - fa)
+        if not (a < x < b):
+            x = 0.5 * (a + b)
+            if not (a < x < b):
+                break
+        for i in range(D):
+            v = T[5, i]
+            for j in range(4, -1, -1):
+                v = v * x + T[j, i]
+            Zn[i] = v
+        _trig(Zn, t + lo + x, orders, phases, pr, N)
+        _settle(Zn, ytmp, md, A, MB, Sinv, J, K, pr, n)
+        _deriv(t + lo + x, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
+               phases, at, af, MB, R, fs, n, i4, lw, dl)
+        _events(ytmp, lam, diag, md, pr, n, i4, gt)
+        if _fires(gp[k], gt[k]):
+            b = x
+            fb = gt[k]
+            for i in range(D):
+                Zb[i] = Zn[i]
+            if side == -1:
+                fa *= 0.5
+            side = -1
+        else:
+            a = x
+            fa = gt[k]
+            if side == 1:
+                fb *= 0.5
+            side = 1
+    return lo + b
 
 
 @njit(cache=True)
 def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB, R, fs, n,
-          i4, lw, dl, lam, diag, sm, E, cfg, h, Z, Zn, Zh, Zb, Zs, ytmp, fy, g, gt, A, Sinv, J):
+          i4, lw, dl, lam, diag, sm, E, cfg, h, Z, Zn, Zh, Zb, Zs, ytmp, fy, g, gt, A, Sinv, J,
+          Fo):
     """Step the phase in ``md`` exactly from ``(t, y)`` until an event fires.
 
     While the cone slips, a step whose slip comes back toward zero and turns away again
@@ -180,7 +247,7 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
         if graze:
             tmax = _bisect(1, 0, h, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps,
                            phases, at, af, MB, R, fs, n, i4, lw, dl, lam, diag, E, c, h, Zn,
-                           Zh, Zb, ytmp, fy, gt, A, Sinv, J)
+                           Zh, Zb, ytmp, fy, gt, A, Sinv, J, Fo, 0.0)
             # the approach at its largest: the state Zh just before tmax
             _to_y(Zh, ytmp, N, iw)
             _deriv(t + tmax, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
@@ -189,7 +256,8 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
             if _fires(gp[0], gt[0]) and tmax < h:
                 t_hit = t + _bisect(0, 0, tmax, t, Z, gp, md, pr, Minv, K, C, ge, gv,
                                     orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl,
-                                    lam, diag, E, c, h, Zn, Zh, Zb, ytmp, fy, gt, A, Sinv, J)
+                                    lam, diag, E, c, h, Zn, Zh, Zb, ytmp, fy, gt, A, Sinv, J,
+                                    Fo, 0.0)
                 k_hit = 0
                 for i in range(D):
                     Zs[i] = Zb[i]
@@ -216,7 +284,7 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
                 continue
             hi = _bisect(0, k, 2.0 * h, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps,
                          phases, at, af, MB, R, fs, n, i4, lw, dl, lam, diag, E, c, h, Zn,
-                         Zh, Zb, ytmp, fy, gt, A, Sinv, J)
+                         Zh, Zb, ytmp, fy, gt, A, Sinv, J, Fo, g[k])
             if hi == h:
                 for i in range(D):
                     Zb[i] = 0.0
