@@ -31,10 +31,10 @@ the default synchronizer set, crank angle 0, dog offset a quarter pitch.
 
 3. The long case (``LONG`` overrides, grounded: synchronization about 0.1 s, complete
    about 0.25 s of simulated time): ``monte_carlo`` of 10 000 on its default exact path
-   (wall, against the issue's 10 s goal), and exact path vs integrator (``run_batch``
-   with ``method``) per engagement on the first 500 of the same samples, both measured
-   in this run, with the sync-time agreement (and of both against the integrator at
-   rtol 1e-12 on 20 samples).
+   (wall and CPU, against the issue's 10 s goal on 2 cores), and exact path vs integrator
+   (``run_batch`` with ``method``) per engagement in CPU time on the first 500 of the same
+   samples, both measured in this run, with the sync-time agreement (and of both against
+   the integrator at rtol 1e-12 on 20 samples).
 """
 
 from __future__ import annotations
@@ -325,10 +325,10 @@ def _long_setup():
 def _long_mc():
     """10 000 long engagements (sync about 0.1 s, complete about 0.25 s; the CLI's
     grounded default with actuator_force 100 N, target_open_input_inertia 0.06 kg m^2):
-    monte_carlo() on the exact path (wall, all numba threads) against the integrator on
-    the first ``LONG_SUBSET`` of the same samples (the same batch kernel, exact path off),
-    per engagement, measured in this run; agreement of the two on that subset and of the
-    exact path with the integrator at rtol 1e-12 on 20 of them."""
+    monte_carlo() on the exact path (wall and CPU, all numba threads) against the
+    integrator on the first ``LONG_SUBSET`` of the same samples (the same batch kernel,
+    exact path off), per engagement in CPU time, measured in this run; agreement of the
+    two on that subset and of both with the integrator at rtol 1e-12 on 20 of them."""
     import numba
 
     from dctvib.analysis.engagement import integrate, monte_carlo
@@ -337,18 +337,20 @@ def _long_mc():
 
     setup = _long_setup()
     monte_carlo(setup, 8, seed=1, compare=False)  # warm-up: compile or load
-    t0 = time.perf_counter()
+    c0, t0 = time.process_time(), time.perf_counter()
     mc = monte_carlo(setup, MC_SAMPLES, seed=0, compare=False)
     wall_s = time.perf_counter() - t0
+    cpu_s = time.process_time() - c0
     theta, psi = er._samples(setup, MC_SAMPLES, 0)
     sub = [setup.at(a, b) for a, b in zip(theta[:LONG_SUBSET], psi[:LONG_SUBSET],
                                           strict=True)]
-    t0 = time.perf_counter()
+    # CPU time of this process (the machine is shared: wall time measures the others)
+    t0 = time.process_time()
     SM_x = integrate.run_batch(sub, method="exact")
-    exact_sub_s = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    exact_sub_s = time.process_time() - t0
+    t0 = time.process_time()
     SM_i = integrate.run_batch(sub, method="integrator")
-    integ_sub_s = time.perf_counter() - t0
+    integ_sub_s = time.process_time() - t0
     SM_r = integrate.run_batch(sub[:20], rtol=1e-12, method="integrator")
 
     def ts(sm):
@@ -368,18 +370,21 @@ def _long_mc():
           f"{numba.get_num_threads()} numba threads; machine shared (loaded)")
     print(f"  sync time {t_sync.mean():.3f} s mean, complete {t_done.mean():.3f} s mean "
           "(simulated)")
-    print(f"  monte_carlo() exact path: wall {wall_s:.2f} s (goal {LONG_GOAL_S:g} s); "
-          f"subset of {LONG_SUBSET}: exact {per_x * 1e3:.2f} ms, integrator "
-          f"{per_i * 1e3:.2f} ms an engagement, ratio {per_i / per_x:.1f}x")
+    print(f"  monte_carlo() exact path: wall {wall_s:.2f} s, CPU {cpu_s:.2f} s (goal "
+          f"{LONG_GOAL_S:g} s wall on 2 cores: CPU / 2 = {cpu_s / 2:.2f} s); method "
+          f"{mc.info['method']}")
+    print(f"  subset of {LONG_SUBSET}, CPU an engagement: exact {per_x * 1e3:.2f} ms, "
+          f"integrator {per_i * 1e3:.2f} ms, ratio {per_i / per_x:.1f}x")
     print(f"  sync time, exact vs integrator (default rtol): median {np.median(d_int):.1e}, "
           f"max {d_int.max():.1e} relative over {LONG_SUBSET}; vs integrator at rtol "
           f"1e-12: exact max {d_ref.max():.1e}, integrator (default rtol) max "
           f"{d_int_ref.max():.1e} over 20")
-    extra = (f"exact {per_x * 1e3:.2f} ms vs integrator {per_i * 1e3:.2f} ms an engagement "
-             f"on {LONG_SUBSET} samples, ratio {per_i / per_x:.1f}x; 10 000 exact "
-             f"monte_carlo() {wall_s:.2f} s wall (goal {LONG_GOAL_S:g} s: "
-             f"{'met' if wall_s <= LONG_GOAL_S else 'NOT met'}); sync-time agreement vs "
-             f"rtol 1e-12: exact {d_ref.max():.1e}, integrator {d_int_ref.max():.1e}")
+    extra = (f"CPU an engagement: exact {per_x * 1e3:.2f} ms vs integrator "
+             f"{per_i * 1e3:.2f} ms on {LONG_SUBSET} samples, ratio {per_i / per_x:.1f}x; "
+             f"10 000 exact monte_carlo() {wall_s:.2f} s wall, {cpu_s:.2f} s CPU (goal "
+             f"{LONG_GOAL_S:g} s on 2 cores: {'met' if cpu_s / 2 <= LONG_GOAL_S else 'NOT met'}"
+             f" by CPU / 2); sync-time agreement vs rtol 1e-12: exact {d_ref.max():.1e}, "
+             f"integrator {d_int_ref.max():.1e}")
     return {"name": f"engagement Monte Carlo, long case, {MC_SAMPLES} samples: exact "
                     "propagation vs integrator, per engagement",
             "fast_s": per_x * MC_SAMPLES, "baseline_s": per_i * MC_SAMPLES,

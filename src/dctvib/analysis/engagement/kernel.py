@@ -168,7 +168,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
             k_hit, t_x, nx = _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps,
                                    phases, at, af, MB, R, fs, n, i4, lw, dl, lam, diag, sm,
                                    xE, xcfg, xh, Zx[0], Zx[1], Zx[2], Zx[3], Zx[4], ytmp,
-                                   fy, g, gt, A, Sinv, J, xF)
+                                   fy, g, gt, A, Sinv, xF)
             x_steps += nx
             t = t_x
             if nx > 0 or k_hit >= 0:

@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .dynamics import _deriv, _events, _fires, _project
+from .dynamics import _deriv, _events, _fires
 from .layout import AT_STOP, EPS, ON_CHAMFER
 from .transitions import _track
 
@@ -55,13 +55,26 @@ def _to_y(Z, y, N, iw):
 
 
 @njit(cache=True)
-def _settle(Z, y, md, A, MB, Sinv, J, K, pr, n):
+def _settle(Z, y, md, A, MB, Sinv, n):
     """``Z`` into ``y`` with the speeds projected back onto the phase's constraints
     (``A p' = 0``; the exponential keeps them to the round-off of its entries only, which
-    adds up over the steps), and the projected speeds back into ``Z``."""
+    adds up over the steps), and the projected speeds back into ``Z``: the kernel's
+    plastic projection (``dynamics._project``) without its energy bookkeeping."""
     N = n + 3
     _to_y(Z, y, N, Z.shape[0] - 1)
-    _project(y, md, A, MB, Sinv, J, K, pr, n)
+    m = md[5]
+    av = np.zeros(3)
+    for r in range(m):
+        acc = 0.0
+        for j in range(N):
+            acc += A[r, j] * y[N + j]
+        av[r] = acc
+    for r in range(m):
+        lamr = 0.0
+        for b in range(m):
+            lamr -= Sinv[r, b] * av[b]
+        for i in range(N):
+            y[N + i] += MB[i, r] * lamr
     for i in range(N, 2 * N):
         Z[i] = y[i]
 
@@ -69,7 +82,7 @@ def _settle(Z, y, md, A, MB, Sinv, J, K, pr, n):
 @njit(cache=True)
 def _bisect(mode, k, tcap, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
             af, MB, R, fs, n, i4, lw, dl, lam, diag, E, c, h, Zn, Zh, Zb, ytmp, fy, gt, A, Sinv,
-            J, Fo, gend):
+            Fo, gend):
     """The first time in ``[t, t + h]`` at which a predicate holds, from the state ``Z``
     at t, returned as an offset ``hi`` with the state there in ``Zb`` (stale if ``hi`` is
     ``h``, the step's end). Predicates: ``mode`` 0, event ``k`` fires or the offset
@@ -99,7 +112,7 @@ def _bisect(mode, k, tcap, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps, p
             break
         _mv(E, c, lev, Zh, Zn, D)
         _trig(Zn, t + lo + dt, orders, phases, pr, N)
-        _settle(Zn, ytmp, md, A, MB, Sinv, J, K, pr, n)
+        _settle(Zn, ytmp, md, A, MB, Sinv, n)
         _deriv(t + lo + dt, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
                phases, at, af, MB, R, fs, n, i4, lw, dl)
         if mode == 0:
@@ -147,7 +160,7 @@ def _bisect(mode, k, tcap, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps, p
                 v = v * x + T[j, i]
             Zn[i] = v
         _trig(Zn, t + lo + x, orders, phases, pr, N)
-        _settle(Zn, ytmp, md, A, MB, Sinv, J, K, pr, n)
+        _settle(Zn, ytmp, md, A, MB, Sinv, n)
         _deriv(t + lo + x, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
                phases, at, af, MB, R, fs, n, i4, lw, dl)
         _events(ytmp, lam, diag, md, pr, n, i4, gt)
@@ -170,7 +183,7 @@ def _bisect(mode, k, tcap, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps, p
 
 @njit(cache=True)
 def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB, R, fs, n,
-          i4, lw, dl, lam, diag, sm, E, cfg, h, Z, Zn, Zh, Zb, Zs, ytmp, fy, g, gt, A, Sinv, J,
+          i4, lw, dl, lam, diag, sm, E, cfg, h, Z, Zn, Zh, Zb, Zs, ytmp, fy, g, gt, A, Sinv,
           Fo):
     """Step the phase in ``md`` exactly from ``(t, y)`` until an event fires.
 
@@ -215,7 +228,7 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
             return -1, t, steps
         _mv(E, c, 0, Z, Zn, D)
         _trig(Zn, t + h, orders, phases, pr, N)
-        _settle(Zn, ytmp, md, A, MB, Sinv, J, K, pr, n)
+        _settle(Zn, ytmp, md, A, MB, Sinv, n)
         if _drag_sign(ytmp, pr, n, i4) != sd:
             _to_y(Z, y, N, iw)
             return -1, t, steps
@@ -247,7 +260,7 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
         if graze:
             tmax = _bisect(1, 0, h, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps,
                            phases, at, af, MB, R, fs, n, i4, lw, dl, lam, diag, E, c, h, Zn,
-                           Zh, Zb, ytmp, fy, gt, A, Sinv, J, Fo, 0.0)
+                           Zh, Zb, ytmp, fy, gt, A, Sinv, Fo, 0.0)
             # the approach at its largest: the state Zh just before tmax
             _to_y(Zh, ytmp, N, iw)
             _deriv(t + tmax, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
@@ -256,7 +269,7 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
             if _fires(gp[0], gt[0]) and tmax < h:
                 t_hit = t + _bisect(0, 0, tmax, t, Z, gp, md, pr, Minv, K, C, ge, gv,
                                     orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl,
-                                    lam, diag, E, c, h, Zn, Zh, Zb, ytmp, fy, gt, A, Sinv, J,
+                                    lam, diag, E, c, h, Zn, Zh, Zb, ytmp, fy, gt, A, Sinv,
                                     Fo, 0.0)
                 k_hit = 0
                 for i in range(D):
@@ -265,7 +278,7 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
                 # no zero: back to the step's end (the search used the work arrays)
                 _mv(E, c, 0, Z, Zn, D)
                 _trig(Zn, t + h, orders, phases, pr, N)
-                _settle(Zn, ytmp, md, A, MB, Sinv, J, K, pr, n)
+                _settle(Zn, ytmp, md, A, MB, Sinv, n)
                 _deriv(t + h, ytmp, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
                        phases, at, af, MB, R, fs, n, i4, lw, dl)
         if not any_fire and k_hit < 0:
@@ -284,13 +297,13 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
                 continue
             hi = _bisect(0, k, 2.0 * h, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps,
                          phases, at, af, MB, R, fs, n, i4, lw, dl, lam, diag, E, c, h, Zn,
-                         Zh, Zb, ytmp, fy, gt, A, Sinv, J, Fo, g[k])
+                         Zh, Zb, ytmp, fy, gt, A, Sinv, Fo, g[k])
             if hi == h:
                 for i in range(D):
                     Zb[i] = 0.0
                 _mv(E, c, 0, Z, Zb, D)
                 _trig(Zb, t + h, orders, phases, pr, N)
-                _settle(Zb, ytmp, md, A, MB, Sinv, J, K, pr, n)
+                _settle(Zb, ytmp, md, A, MB, Sinv, n)
             if t + hi < t_hit or k_hit < 0:
                 t_hit = t + hi
                 k_hit = k
