@@ -35,8 +35,10 @@ import numpy as np
 from .dynamics import _operator
 from .inputs import EngagementSetup
 from .layout import AT_STOP, ENGAGING, FREE_FLY, INDEXING, ON_CHAMFER, SWING, P
+from .phases import Phase
 
-__all__ = ["ExactTables", "fast_path", "exact_tables", "augmented_operator", "LEVELS"]
+__all__ = ["ExactTables", "fast_path", "exact_tables", "augmented_operator",
+           "no_configuration", "LEVELS"]
 
 LEVELS = 46          # halvings of the step for the bisection (h 2^-45 < 1e-17 s)
 STEPS_PER_PERIOD = 8  # event checks per period of the fastest mode or engine order
@@ -52,7 +54,7 @@ class ExactTables:
         ``expm(F_c h 2^-k)`` of each covered phase configuration c.
     F : ndarray, shape (n_cfg, D, D)
         The operators ``F_c`` (for the Taylor series that refines an event's time).
-    cfg : ndarray of int, shape (9, 2, 2, 2, 2)
+    cfg : ndarray of int, shape (number of phases, 2, 2, 2, 2)
         Configuration index by (phase, cone stuck, ring side > 0, cone slip side > 0,
         dog side > 0); -1: not covered.
     h : float
@@ -78,6 +80,11 @@ def fast_path(setup: EngagementSetup) -> str | None:
     if pr[P["d2"]] != 0.0:
         return "a quadratic drag on the target"
     return None
+
+
+def no_configuration() -> np.ndarray:
+    """The configuration table with no phase covered (every phase of :class:`.Phase`)."""
+    return -np.ones((len(Phase), 2, 2, 2, 2), dtype=np.int64)
 
 
 def _configs():
@@ -205,7 +212,7 @@ def exact_tables(setup: EngagementSetup, steps_per_period: int = STEPS_PER_PERIO
         w_max = max(w_max, float(np.max(np.abs(ev.imag))))
     h = 5e-4 if w_max <= 0 else min(5e-4, 2 * math.pi / w_max / steps_per_period)
     E = np.stack([_expm_levels(Fm, h, LEVELS) for Fm in ops])
-    cfg = -np.ones((9, 2, 2, 2, 2), dtype=np.int64)
+    cfg = no_configuration()
     for c, (_, keys) in enumerate(confs):
         for ph, st, a, b, d in keys:
             cfg[ph, st, (a + 1) // 2, (b + 1) // 2, (d + 1) // 2] = c

@@ -9,7 +9,7 @@ from enum import StrEnum
 import numpy as np
 from numba import njit, prange
 
-from .exact import LEVELS, exact_tables, fast_path
+from .exact import LEVELS, exact_tables, fast_path, no_configuration
 from .inputs import EngagementSetup
 from .kernel import N_ACC, N_DIAG, N_SUM, run
 
@@ -40,8 +40,8 @@ def method_used(setup: EngagementSetup, method: str | Method = Method.EXACT
 
 def no_exact():
     """The kernel's exact-propagation arguments that turn it off (integrator only)."""
-    return (np.zeros((0, LEVELS, 1, 1)), -np.ones((9, 2, 2, 2, 2), dtype=np.int64), 1.0,
-            np.inf, np.zeros((0, 1, 1)))
+    return (np.zeros((0, LEVELS, 1, 1)), no_configuration(), 1.0, np.inf,
+            np.zeros((0, 1, 1)))
 
 
 def _tables(setup: EngagementSetup, method):
