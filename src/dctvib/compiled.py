@@ -44,6 +44,7 @@ COMPILED_SOURCES = (
     "analysis/engagement/integrate.py",
     "analysis/engagement/kernel.py",
     "analysis/engagement/layout.py",
+    "analysis/engagement/propagate.py",
     "analysis/engagement/transitions.py",
 )
 

@@ -13,7 +13,7 @@ import pandas as pd
 
 from ...errors import InputError, SolverError
 from .inputs import EngagementSetup, prepare
-from .integrate import run_batch, run_one
+from .integrate import Method, method_used, run_batch, run_one
 from .kernel import STATUS_TEXT, S
 from .phases import STEP_NAMES, Phase
 from .result import EngagementMap, EngagementResult, MonteCarloResult
@@ -257,8 +257,8 @@ def _samples(setup: EngagementSetup, samples: int, seed: int | None):
 
 
 def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
-                seed: int | None = 0, *, compare: bool = True, progress=None, **options
-                ) -> MonteCarloResult:
+                seed: int | None = 0, *, compare: bool = True, progress=None,
+                method: str | Method = Method.EXACT, **options) -> MonteCarloResult:
     """Engagements at random start crank angles ``U(0, cycle)`` and dog-tooth offsets
     ``U(-pitch/2, pitch/2)``, run in one compiled parallel batch.
 
@@ -275,6 +275,10 @@ def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
     progress : callable, optional
         ``progress(done, total)`` (engagements) after each of about 50 batches (the
         samples are the same, batched or not).
+    method : {"exact", "integrator"}
+        ``exact``: the linear phases by their exact solution (:mod:`.exact`), the
+        integrator where that does not apply; ``info["method"]`` says which was used and
+        ``info["method_note"]`` why not exact.
 
     Raises
     ------
@@ -284,6 +288,7 @@ def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
     from ...validate import seed as check_seed
 
     seed = check_seed(seed)
+    method = _method(method)
     if setup is None:
         setup = prepare(**options)
     from ...limits import check_work, estimate_engagements_work
@@ -295,12 +300,15 @@ def monte_carlo(setup: EngagementSetup | None = None, samples: int = 1000,
     theta, psi = _samples(setup, samples, seed)
     both = compare and setup.info["harmonics"]
     total = samples * (1 + both)
-    stats, table = _mc_stats(setup, theta, psi, _offset(progress, 0, total))
+    stats, table = _mc_stats(setup, theta, psi, _offset(progress, 0, total), method)
     baseline = base_table = None
     if both:
         base = _without_harmonics(setup)
-        baseline, base_table = _mc_stats(base, theta, psi, _offset(progress, samples, total))
-    return MonteCarloResult(table, stats, dict(setup.info), seed, baseline, base_table)
+        baseline, base_table = _mc_stats(base, theta, psi, _offset(progress, samples, total),
+                                         method)
+    used, why = method_used(setup, method)
+    info = dict(setup.info, method=used, method_note=why)
+    return MonteCarloResult(table, stats, info, seed, baseline, base_table)
 
 
 def _offset(progress, start, total):
@@ -310,15 +318,23 @@ def _offset(progress, start, total):
     return lambda done: progress(start + done, total)
 
 
-def _mc_stats(setup, theta, psi, progress=None):
+def _method(value) -> Method:
+    try:
+        return Method(value)
+    except ValueError:
+        raise InputError("must be one of " + ", ".join(m.value for m in Method),
+                         field="method", value=value) from None
+
+
+def _mc_stats(setup, theta, psi, progress=None, method=Method.EXACT):
     setups = [setup.at(a, b) for a, b in zip(theta, psi, strict=True)]
     if progress is None:
-        SM = run_batch(setups)
+        SM = run_batch(setups, method=method)
     else:  # in batches of at least 64 (each keeps the cores busy), about 50 of them
         step = max(64, -(-len(setups) // 50))
         parts = []
         for k in range(0, len(setups), step):
-            parts.append(run_batch(setups[k:k + step]))
+            parts.append(run_batch(setups[k:k + step], method=method))
             progress(min(k + step, len(setups)))
         SM = np.concatenate(parts)
     d = summarize(SM, setup)
@@ -514,5 +530,6 @@ def _cell(job) -> dict:
             "min_cone_to_index_torque_ratio": st["min_lock_ratio"],
             "initial_slip_rad_s": float(setup.y0[setup.n + 3 + setup.n]
                                         - setup.y0[setup.n + 3 + setup.i4]),
-            "target_inertia_kg_m2": setup.info["target_inertia_kg_m2"]}
+            "target_inertia_kg_m2": setup.info["target_inertia_kg_m2"],
+            "method": mc.info["method"]}
 
