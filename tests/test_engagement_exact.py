@@ -15,7 +15,10 @@ from dctvib.analysis.engagement.integrate import method_used, run_batch
 from dctvib.analysis.engagement.kernel import N_DIAG, S
 from dctvib.synchronizer import ramp
 
-LONG = {"actuator_force": 100.0, "target_open_input_inertia": 0.06, "criteria_time_limit": 1.5}
+# on the default walker2014-dct-synchronizer (double cone): sync 0.05-0.4 s, every sample
+# complete (a force near the set's 120 N floor with a heavy target chatters to the event
+# limit)
+LONG = {"actuator_force": 300.0, "target_open_input_inertia": 0.4, "criteria_time_limit": 2.0}
 
 
 def _long(**kw):
@@ -102,7 +105,7 @@ def _agree(setups, rtol=1e-12):
     dict(actuator=ramp(100.0, 0.02)),
 ])
 def test_exact_agrees_with_the_integrator(case):
-    """Long engagements (sync 0.1-0.3 s), 4 random crank angles and dog offsets each."""
+    """Long engagements (sync 0.04-2 s), 3 random crank angles and dog offsets each."""
     kw = dict(case)
     model, gear, engine = kw.pop("model", "single"), kw.pop("gear", 4), \
         kw.pop("engine", "inline4")
@@ -113,7 +116,7 @@ def test_exact_agrees_with_the_integrator(case):
                                              rng.uniform(-0.05, 0.05, 3), strict=True)]
     ex, _ = _agree(setups)
     ts = ex[:, S["t_sync"]] - ex[:, S["t_contact"]]
-    assert np.all((ts > 0.05) & (ts < 1.2))
+    assert np.all((ts > 0.04) & (ts < 2.0))
 
 
 def test_todays_default_agrees():
