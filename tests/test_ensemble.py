@@ -271,4 +271,24 @@ def test_the_report_says_how_the_comparative_verdicts_pair_members(ensembles, tm
     assert "sampled jointly" in text and "J1, J2, K1, C1, K2, K5, C5" in text
     alone = {m: replace(e, meta={k: v for k, v in e.meta.items() if k != "joint"})
              for m, e in ensembles.items()}
-    assert "sampled independently" in pairing(alone)
+    assert "by index only" in pairing(alone)
+
+
+def test_pairing_sentence_checks_the_shared_values_not_only_the_meta(ensembles):
+    """"Sampled jointly" is said only when the pairs' shared values are the same floats
+    and member k of each is the same attempt: files that call themselves joint but whose
+    members do not pair (one shared value changed in one member; the dual's members
+    shifted by one) get the by-index sentence."""
+    from dataclasses import replace
+
+    from dctvib.reporting.sections.robustness import pairing
+
+    s, d = ensembles["single"], ensembles["dual"]
+    assert "sampled jointly" in pairing(ensembles)
+    vals = d.values.copy()
+    vals[57, d.names.index("K1")] *= 1.0 + 1e-12
+    for bad in (replace(d, values=vals),
+                replace(d, values=d.values[1:], attempts=d.attempts[1:])):
+        assert bad.meta.get("joint") is True
+        text = pairing({"single": s, "dual": bad})
+        assert "sampled jointly" not in text and "by index only" in text

@@ -68,17 +68,39 @@ def holds_of_label(label: str) -> bool | None:
     return None
 
 
+def jointly_paired(ens: dict) -> bool:
+    """Whether member k of the single ensemble and member k of the dual one are one joint
+    pair, checked on the values the verdicts use (the first ``min(sizes)`` members): both
+    files say they are joint with the same shared symbols, member k of each comes from the
+    same attempt, and every shared symbol holds the same float in both."""
+    s, d = ens["single"], ens["dual"]
+    shared = s.meta.get("shared")
+    if not (s.meta.get("joint") and d.meta.get("joint") and shared
+            and list(shared) == list(d.meta.get("shared", ()))):
+        return False
+    n = min(s.size, d.size)
+    if not np.array_equal(s.attempts[:n], d.attempts[:n]):
+        return False
+    try:
+        cols = [(s.names.index(k), d.names.index(k)) for k in shared]
+    except ValueError:
+        return False
+    return all(np.array_equal(s.values[:n, i], d.values[:n, j]) for i, j in cols)
+
+
 def pairing(ens: dict) -> str:
-    """How the sets pair the two ensembles' members (one sentence, from their meta)."""
-    m = ens["single"].meta
-    if m.get("joint") and ens["dual"].meta.get("joint"):
+    """How the sets pair the two ensembles' members (one sentence): "sampled jointly" only
+    when :func:`jointly_paired` finds the pairs' shared values equal, not from the files'
+    meta alone."""
+    if jointly_paired(ens):
         return ("A set pairs member k of the single lay-shaft ensemble with member k of "
-                "the dual one, sampled jointly: the same " + ", ".join(m["shared"])
+                "the dual one, sampled jointly: the same "
+                + ", ".join(ens["single"].meta["shared"])
                 + " (engine, damper, input shaft, vehicle) in both, each pair reproducing "
                 "both Table 1 columns, so a comparison of the two is one of the "
                 "transmissions alone.")
     return ("A set pairs member k of the single lay-shaft ensemble with member k of the "
-            "dual one, sampled independently: their shared parameters differ, so a "
+            "dual one by index only: their shared parameters differ, so a "
             "comparison of the two also compares different engines and dampers.")
 
 
