@@ -32,3 +32,39 @@ def test_stored_search_matches_the_code_and_its_sets_are_what_it_claims():
         assert np.max(np.abs(r)) == s["recomputed_error"]
         if s["fit_error"] <= 1.0:
             assert np.all(np.abs(r) <= 1.0)          # both tables reproduced
+
+
+def test_frequency_only_findings_say_how_far_the_unfitted_damping_ratios_are():
+    """A frequency-only search leaves the damping ratios free: the report's finding (and
+    table) must say how far the set found is from the printed damping ratios, recomputed
+    here from the set's own modes against the paper's tables (not the stored numbers), so
+    "possible" is not read as "reproduces Table 1 as printed"."""
+    from dctvib.parameters import paper_table
+    from dctvib.reporting.document import ReportContext
+    from dctvib.reporting.sections import table3_search
+
+    sec = table3_search.build(ReportContext("walker2014-table1-fit"))
+    reading2 = [f for f in sec.findings if "reading 2" in f.statement]
+    assert len(reading2) == 4
+    for s in load_stored():
+        prob = JointProblem(s["model"], False)
+        x = np.array([s["parameters"][n] for n in prob.space.names])
+        _, z1 = prob.full.modes(x[None, :-1])
+        _, z3 = prob.grounded.modes(x[None])
+        e1 = np.max(np.abs(z1[0] - paper_table("table1", s["model"]).damping_ratio[1:])) / 5e-4
+        e3 = np.max(np.abs(z3[0] - paper_table("table3", s["model"]).damping_ratio)) / 5e-4
+        np.testing.assert_allclose([s["damping_table1_error"], s["damping_table3_error"]],
+                                   [e1, e3], rtol=1e-9)
+        what = "frequencies only" if s["frequencies_only"] else "frequencies and damping"
+        f = next(f for f in reading2 if f.statement.startswith(f"{s['model']} lay-shaft")
+                 and what in f.statement)
+        if not s["frequencies_only"]:
+            assert "left free" not in f.evidence
+            continue
+        assert "damping ratios not fitted" in f.statement
+        if max(e1, e3) > 1.0:
+            assert (f"miss Table 1's by up to {e1:.3g} tolerances and Table 3's by up to "
+                    f"{e3:.3g}") in f.evidence
+            assert "does not reproduce Table 1 as printed" in f.evidence
+        else:
+            assert "within the printed precision as well" in f.evidence

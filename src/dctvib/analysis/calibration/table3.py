@@ -181,8 +181,10 @@ def to_toml(results: list[Table3Search]) -> str:
 def load_stored() -> list[dict]:
     """The shipped search results, each re-checked with the current code: adds
     ``recomputed_error`` (both tables), ``recomputed_table1_error``,
-    ``recomputed_table3_error``, ``frequency_hz`` (Table 1 modes 2-6 then Table 3 modes
-    1-5) and ``matches_code`` (recomputed errors equal the stored ones to 1e-6)."""
+    ``recomputed_table3_error``, ``damping_table1_error`` and ``damping_table3_error``
+    (largest damping-ratio error per table in tolerances, fitted or not),
+    ``frequency_hz`` and ``damping_ratio`` (Table 1 modes 2-6 then Table 3 modes 1-5) and
+    ``matches_code`` (recomputed errors equal the stored ones to 1e-6)."""
     import tomllib
 
     data = tomllib.loads(store_path().read_text(encoding="utf-8"))
@@ -192,12 +194,18 @@ def load_stored() -> list[dict]:
         x = np.array([s["parameters"][n] for n in prob.space.names])
         r = prob.weight * (prob.predict(x[None])[0] - prob.values) / prob.tolerances
         n1 = len(prob.full.values)
-        f1, _ = prob.full.modes(x[None, :-1])
-        f3, _ = prob.grounded.modes(x[None])
+        f1, z1 = prob.full.modes(x[None, :-1])
+        f3, z3 = prob.grounded.modes(x[None])
+        # the damping targets, also where a frequency-only search left them unfitted
+        rd = np.where(prob.is_damping, (prob.predict(x[None])[0] - prob.values)
+                      / prob.tolerances, 0.0)
         rec = dict(s, recomputed_error=float(np.max(np.abs(r))),
                    recomputed_table1_error=float(np.max(np.abs(r[:n1]))),
                    recomputed_table3_error=float(np.max(np.abs(r[n1:]))),
-                   frequency_hz=np.concatenate([f1[0], f3[0]]))
+                   damping_table1_error=float(np.max(np.abs(rd[:n1]))),
+                   damping_table3_error=float(np.max(np.abs(rd[n1:]))),
+                   frequency_hz=np.concatenate([f1[0], f3[0]]),
+                   damping_ratio=np.concatenate([z1[0], z3[0]]))
         rec["matches_code"] = bool(abs(rec["recomputed_error"] - s["fit_error"])
                                    <= 1e-6 * max(1.0, s["fit_error"]))
         out.append(rec)

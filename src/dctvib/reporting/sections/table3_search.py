@@ -73,6 +73,8 @@ def build(ctx: ReportContext) -> Section:
                      "joint_fit_error_tolerances": s["recomputed_error"],
                      "table1_error_tolerances": s["recomputed_table1_error"],
                      "table3_error_tolerances": s["recomputed_table3_error"],
+                     "table1_damping_error_tolerances": s["damping_table1_error"],
+                     "table3_damping_error_tolerances": s["damping_table3_error"],
                      "i1": s["parameters"]["i1"], "stored_matches_code": s["matches_code"],
                      **{f"table1_mode{k + 2}_hz": f for k, f in
                         enumerate(s["frequency_hz"][:5])},
@@ -86,18 +88,35 @@ def build(ctx: ReportContext) -> Section:
         what = "frequencies and damping ratios" if r.damping_targets else "frequencies only"
         stale = "" if r.stored_matches_code else " (stored result does not match the current " \
                                                  f"code: rerun '{COMMAND}')"
+        gives = ("gives Table 1 in fourth gear and Table 3 grounded in another gear"
+                 " (" if r.damping_targets else "gives the frequencies of Table 1 in fourth gear "
+                 "and of Table 3 grounded in another gear (damping ratios not fitted; ")
         sec.findings.append(Finding(
             f"{r.model} lay-shaft, reading 2 ({what}): a parameter set within the bounds "
-            "gives Table 1 in fourth gear and Table 3 grounded in another gear (search "
-            "result, not a proof).",
+            f"{gives}search result, not a proof).",
             f"Best joint fit {r.joint_fit_error_tolerances:.3g} tolerances off (Table 1 "
             f"{r.table1_error_tolerances:.3g}, Table 3 {r.table3_error_tolerances:.3g}) with "
             f"i1 = {r.i1:.3f}; before the joint fit the best ensemble member was "
             f"{r.grid_best_table3_error_tolerances:.3g} tolerances off Table 3 at i1 = "
-            f"{r.grid_best_i1:.3f}.{stale} An existence question, searched over every "
+            f"{r.grid_best_i1:.3f}.{stale}{_unfitted(r)} An existence question, searched "
+            "over every "
             "ensemble member (not a per-set verdict).", bool(ok) if r.stored_matches_code
             else None, "search over the ensemble"))
     return sec
+
+
+def _unfitted(r) -> str:
+    """For a frequency-only search: how far the set's damping ratios, left free, are from
+    the printed ones (so a set found is not read as reproducing Table 1 as printed)."""
+    if r.damping_targets:
+        return ""
+    if max(r.table1_damping_error_tolerances, r.table3_damping_error_tolerances) <= 1 + 1e-9:
+        return " Its damping ratios, not fitted, are within the printed precision as well."
+    return (f" Its damping ratios, left free, miss Table 1's by up to "
+            f"{r.table1_damping_error_tolerances:.3g} tolerances and Table 3's by up to "
+            f"{r.table3_damping_error_tolerances:.3g} (tolerance 0.05 percentage points), so "
+            "it does not reproduce Table 1 as printed, whose damping ratios every ensemble "
+            "member meets.")
 
 
 build.title = "Table 3 and Table 1 together: a joint search"
