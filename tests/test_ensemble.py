@@ -292,3 +292,28 @@ def test_pairing_sentence_checks_the_shared_values_not_only_the_meta(ensembles):
         assert bad.meta.get("joint") is True
         text = pairing({"single": s, "dual": bad})
         assert "sampled jointly" not in text and "by index only" in text
+
+
+def test_the_exact_scaling_that_moves_the_shared_symbols_leaves_both_models_modes():
+    """Why the joint Jacobian's two near-zero singular values are exact zeros: scaling
+    J1, J2, K1, C1, K2 and every transmission inertia and stiffness upstream of the final
+    drive (J3A, J3B, J4, J5A, J5C, K3, K4) by a, with the final-drive ratios i2, i3 divided
+    by sqrt(a), leaves the free-free modes of both models unchanged (the coordinates
+    upstream scale by 1/sqrt(a); kinetic and potential energies are the same), so the
+    shared symbols are not identifiable from Table 1 along this direction. Checked on five
+    pairs at a = 1.7 to 1e-10 relative (measured ~3e-12)."""
+    prob = joint_ensemble_problem()
+    ens = {m: load_ensemble(m) for m in MODELS}
+    x = np.empty((5, prob.space.n))
+    for m, e in ens.items():
+        x[:, prob.columns(m)] = e.values[:5]
+    y = x.copy()
+    names = prob.space.names
+    a = 1.7
+    for j, n in enumerate(names):
+        base = n.split(".")[-1]
+        if base in ("J1", "J2", "K1", "C1", "K2", "J3A", "J3B", "J4", "J5A", "J5C", "K3", "K4"):
+            y[:, j] *= a
+        elif base in ("i2", "i3"):
+            y[:, j] /= np.sqrt(a)
+    np.testing.assert_allclose(prob.predict(y), prob.predict(x), rtol=1e-10, atol=0)

@@ -25,13 +25,19 @@ the models (to first order ``zeta / f`` is the same, ``pi C1 / K1``), while Tabl
 shipped set leaves the single's 33 Hz mode about 0.18 Hz low and the dual's 0.18 Hz high
 (0.35 of the +-0.5 Hz precision), and over the shipped pairs the dual's lies 0.05-0.58 Hz
 above the single's (median 0.35 Hz). The joint Jacobian at a member has two singular values
-about 1e-10 of the largest, spanning the single-minus-dual differences of that mode's
-frequency and of the lowest elastic mode's (2 Hz). So a joint member is the least-squares
-end point (batched Levenberg-Marquardt, then ``least_squares`` to convergence) of its
-jittered targets, kept if it reproduces both original columns within tolerance; there is no
-exact solution manifold to take the point nearest to the start on, and a member is
-reproduced only by the same bits of the numerical core (``numerics`` in the meta says
-which; the regeneration test runs while it matches).
+about 1e-10 of the largest (zero to the accuracy of the finite differences), spanning the
+single-minus-dual differences of that mode's frequency and of the lowest elastic mode's
+(2 Hz). The rank deficiency is exact, not a first-order effect: of the 25 parameters only
+18 combinations reach the modes (with i1 fixed J3A, J3B enter as their sum, J5A, J5B, J5C
+as ``J5B + i2^2 J5A (+ i3^2 J5C)``, the dual's i3 only through ``i3^2 J4``, ``i3^2 K4``;
+and scaling J1, J2, K1, C1, K2 and every transmission inertia and stiffness upstream of
+the final drive by ``a`` with i2, i3 divided by ``sqrt(a)`` leaves both models' modes
+unchanged), so 20 targets over 18 combinations leave two unreachable. So a joint member is
+the least-squares end point (batched Levenberg-Marquardt, then ``least_squares`` to
+convergence) of its jittered targets, kept if it reproduces both original columns within
+tolerance; there is no exact solution manifold to take the point nearest to the start on,
+and a member is reproduced only by the same bits of the numerical core (``numerics`` in
+the meta says which; the regeneration test runs while it matches).
 
 Reproducibility (the one-model sampler): the Levenberg-Marquardt path is round-off
 sensitive (where it lands on the manifold of solutions depends on every bit of every step),
@@ -146,10 +152,11 @@ def _attempt_draws(seed: int, attempt: int, n_var: int, n_targets: int):
 def numerics_fingerprint(problem: ModalProblem, seed: int) -> str:
     """SHA-256 of the exact bits of the residuals and Jacobians at the first chunk's starts.
 
-    Provenance only: it tells whether the numerical code below the sampler (assembly,
-    modal analysis) gives the same bits as when the file was written. Regeneration does
-    not depend on it: members are nearest solutions to their starts, reproduced to
-    :data:`REGENERATION_RTOL` whatever the last bits.
+    It tells whether the numerical code below the sampler (assembly, modal analysis)
+    gives the same bits as when the file was written. For the one-model sampler that is
+    provenance only (members are nearest solutions to their starts, reproduced to
+    :data:`REGENERATION_RTOL` whatever the last bits); a joint member is a least-squares
+    end point, reproduced only while the fingerprint matches.
     """
     import hashlib
 
