@@ -317,3 +317,62 @@ def test_the_exact_scaling_that_moves_the_shared_symbols_leaves_both_models_mode
         elif base in ("i2", "i3"):
             y[:, j] /= np.sqrt(a)
     np.testing.assert_allclose(prob.predict(y), prob.predict(x), rtol=1e-10, atol=0)
+
+
+def _eqs_1_12_modes(model: str, p: dict) -> tuple[np.ndarray, np.ndarray]:
+    """Damped frequencies (Hz) and damping ratios of the elastic modes, straight from the
+    paper's Eqs. 1-6 / 7-12 (DOFs t1, t2, t3B, t4, t5B, t6; numpy only, batched)."""
+    B = len(p["J1"])
+    M, K, C = (np.zeros((B, 6, 6)) for _ in range(3))
+
+    def add(mat, k, *terms):            # k * (sum c_j t_j)^2 / 2 -> matrix entries
+        v = np.zeros((B, 6))
+        for dof, c in terms:
+            v[:, dof] += c
+        mat += k[:, None, None] * v[:, :, None] * v[:, None, :]
+
+    i1, i2 = p["i1"], p["i2"]
+    M[:, 0, 0], M[:, 1, 1], M[:, 3, 3], M[:, 5, 5] = p["J1"], p["J2"], p["J4"], p["J6"]
+    M[:, 2, 2] = p["J3B"] + i1**2 * p["J3A"]
+    add(K, p["K1"], (1, 1.0), (0, -1.0))
+    add(C, p["C1"], (1, 1.0), (0, -1.0))
+    add(K, p["K2"], (2, i1), (1, -1.0))
+    if model == "single":
+        M[:, 4, 4] = p["J5B"] + i2**2 * p["J5A"]
+        add(K, p["K3"], (2, 1.0), (3, -1.0))
+        add(K, p["K4"], (4, i2), (3, -1.0))
+    else:
+        M[:, 4, 4] = p["J5B"] + i2**2 * p["J5A"] + p["i3"]**2 * p["J5C"]
+        add(K, p["K3"], (4, i2), (2, -1.0))
+        add(K, p["K4"], (4, p["i3"]), (3, -1.0))
+    add(K, p["K5"], (4, 1.0), (5, -1.0))
+    add(C, p["C5"], (4, 1.0), (5, -1.0))
+    A = np.zeros((B, 12, 12))
+    A[:, :6, 6:] = np.eye(6)
+    A[:, 6:, :6] = -np.linalg.solve(M, K)
+    A[:, 6:, 6:] = -np.linalg.solve(M, C)
+    lam = np.linalg.eigvals(A)
+    # one of each oscillatory pair; the rigid-body pair (a double zero) has |lam| << 1 rad/s
+    key = np.where((lam.imag > 1e-6) & (np.abs(lam) > 1.0), lam.imag, np.inf)
+    lam = np.take_along_axis(lam, np.argsort(key, axis=1), axis=1)[:, :5]
+    return lam.imag / (2 * np.pi), -lam.real / np.abs(lam)
+
+
+def test_every_pair_reproduces_both_columns_by_an_independent_modal_analysis(ensembles):
+    """Cross-check without dctvib's assembly or modal code: both members of every pair,
+    put straight into Eqs. 1-12 (numpy eigenvalues of the state matrix), give their Table
+    1 column within the printed precision (+-0.5 Hz, +-0.05 percentage points), and the
+    shared values are bit-identical."""
+    table = {"single": ([2, 33, 77, 266, 561], [12.9, 11.3, 3.0, 0.3, 0.1]),
+             "dual": ([2, 33, 84, 383, 524], [11.9, 11.4, 2.5, 0.2, 0.1])}
+    for m, e in ensembles.items():
+        p = {n: e.values[:, j] for j, n in enumerate(e.names)}
+        p.update({k: np.full(e.size, float(v)) for k, v in e.fixed.items()})
+        f, z = _eqs_1_12_modes(m, p)
+        assert np.all(np.isfinite(f)) and f.shape == (200, 5)
+        assert np.max(np.abs(f - table[m][0])) <= 0.5
+        assert np.max(np.abs(z - np.array(table[m][1]) / 100)) <= 0.0005
+    s, d = ensembles["single"], ensembles["dual"]
+    for k in SHARED:
+        a, b = s.values[:, s.names.index(k)], d.values[:, d.names.index(k)]
+        assert np.array_equal(a.view(np.int64), b.view(np.int64))
