@@ -376,3 +376,25 @@ def test_every_pair_reproduces_both_columns_by_an_independent_modal_analysis(ens
     for k in SHARED:
         a, b = s.values[:, s.names.index(k)], d.values[:, d.names.index(k)]
         assert np.array_equal(a.view(np.int64), b.view(np.int64))
+
+
+def test_members_at_a_bound_are_counted_as_the_docs_say(ensembles):
+    """The joint members' least-squares end points are not pulled inwards along the
+    exactly redundant directions: the README and the module docstring state how many
+    members have a parameter at a bound (unit coordinate within 1e-4 of 0 or 1); those
+    numbers must be the shipped files' (the one-model sampler's members had none)."""
+    import re
+    from pathlib import Path
+
+    from dctvib.analysis.calibration.ensemble import AT_BOUND
+
+    readme = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
+    said = re.search(r"(\d+) single and (\d+) dual members have a parameter at a bound",
+                     " ".join(readme.split()))
+    assert said and (int(said[1]), int(said[2])) == (AT_BOUND["single"], AT_BOUND["dual"])
+    for m, e in ensembles.items():
+        b = e.meta["bounds"]
+        lo = np.array([b[n][0] for n in e.names])
+        hi = np.array([b[n][1] for n in e.names])
+        u = np.log(e.values / lo) / np.log(hi / lo)
+        assert int(np.sum(np.any((u < 1e-4) | (u > 1 - 1e-4), axis=1))) == AT_BOUND[m]

@@ -37,7 +37,10 @@ the least-squares end point (batched Levenberg-Marquardt, then ``least_squares``
 convergence) of its jittered targets, kept if it reproduces both original columns within
 tolerance; there is no exact solution manifold to take the point nearest to the start on,
 and a member is reproduced only by the same bits of the numerical core (``numerics`` in
-the meta says which; the regeneration test runs while it matches).
+the meta says which; the regeneration test runs while it matches). Along the exactly
+redundant directions nothing pulls the end point inwards: in the shipped pairs
+:data:`AT_BOUND` single and dual members have a parameter at a bound (the one-model
+sampler's nearest solutions have none).
 
 Reproducibility (the one-model sampler): the Levenberg-Marquardt path is round-off
 sensitive (where it lands on the manifold of solutions depends on every bit of every step),
@@ -84,7 +87,7 @@ __all__ = ["Ensemble", "ensemble_bounds", "regenerate_prefix", "CHUNK", "JITTER"
            "generate_joint_ensemble", "joint_ensemble_problem", "regenerate_joint_command",
            "regenerate_joint_prefix",
            "shipped_ensemble_path", "regenerate_command", "parameter_set_toml",
-           "numerics_fingerprint", "REGENERATION_RTOL"]
+           "numerics_fingerprint", "REGENERATION_RTOL", "AT_BOUND"]
 
 CHUNK = 16
 JITTER = 0.9
@@ -94,6 +97,9 @@ SIG_DIGITS = 10
 #: ``least_squares`` evaluations of a joint member's polish (its least-squares minimum is
 #: not an exact solution, so every member is polished to convergence).
 JOINT_POLISH_NFEV = 100
+#: Shipped joint members with a parameter at a bound (within 1e-4 in unit coordinates), per
+#: model, as stated in the README (checked by the tests against the shipped files).
+AT_BOUND = {"single": 117, "dual": 125}
 #: Regenerated members agree with the shipped file to this relative tolerance (the nearest
 #: solution is converged to a step of 1e-7 in unit coordinates, floor about 1e-8, i.e.
 #: about 2e-8 relative in a parameter over a factor-9 log range; 1e-6 leaves margin).
