@@ -68,3 +68,25 @@ def test_frequency_only_findings_say_how_far_the_unfitted_damping_ratios_are():
             assert "does not reproduce Table 1 as printed" in f.evidence
         else:
             assert "within the printed precision as well" in f.evidence
+
+
+def test_gear_scan_sentence_follows_the_scan(monkeypatch):
+    """The free-vibration gear scan's conclusion is computed, not fixed text: on the
+    shipped set no i1 gives Table 3's frequencies; with Table 3 replaced by the grounded
+    model's own frequencies at i1 = 1.5 (one scan point), the same finding names that i1."""
+    from types import SimpleNamespace
+
+    from dctvib.analysis import modal_analysis
+    from dctvib.presets import powertrain
+    from dctvib.reporting.sections import free_vibration as fv
+
+    f = fv._gear_scan_finding("walker2014-table1-fit")
+    assert "With the shipped set no gear ratio in the scan reproduces" in f.evidence
+    own = {m: modal_analysis(powertrain(m, "walker2014-table1-fit", grounded=True,
+                                        overrides={"i1": np.array([1.5])}).system
+                             ).frequency_hz[0] for m in ("single", "dual")}
+    monkeypatch.setattr(fv, "paper_table",
+                        lambda table, model: SimpleNamespace(frequency_hz=own[model]))
+    f = fv._gear_scan_finding("walker2014-table1-fit")
+    assert "no gear ratio" not in f.evidence
+    assert "reproduced by single: i1 = 1.50, dual: i1 = 1.50" in f.evidence

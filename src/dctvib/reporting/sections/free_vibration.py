@@ -196,13 +196,18 @@ def _figure8(params: str):
 def _gear_scan_finding(params: str) -> Finding:
     """Is Table 3 the grounded model in another gear? Scan i1 in one batched call."""
     ratios = np.linspace(0.5, 5.0, 901)
-    parts = []
+    parts, found = [], []
     for model in ("single", "dual"):
         target = paper_table("table3", model).frequency_hz
         res = modal_analysis(powertrain(model, params, grounded=True,
                                         overrides={"i1": ratios}).system)
         err = np.abs(np.log(res.frequency_hz / target)).max(axis=1)
         k = int(np.argmin(err))
+        # reproduces: all five frequencies within the printed precision (+-0.5 Hz)
+        # reproduces: every frequency within the printed precision (whole Hz: +-0.5 Hz)
+        off = np.max(np.abs(res.frequency_hz - target), axis=1)
+        if off.min() <= PAPER_FREQUENCY_PRECISION_HZ / 2:
+            found.append(f"{model}: i1 = {ratios[int(np.argmin(off))]:.2f}")
         parts.append(f"{model}: best i1 = {ratios[k]:.2f} gives "
                      + ", ".join(f"{f:.0f}" for f in res.frequency_hz[k])
                      + f" Hz against the paper's {', '.join(f'{t:g}' for t in target)} Hz "
@@ -213,7 +218,11 @@ def _gear_scan_finding(params: str) -> Finding:
         "Could Table 3 be the grounded model in another gear? A scan of the engaged ratio "
         "i1 from 0.5 to 5 (901 variants in one batched call) finds the ratio that best "
         "matches all five of its frequencies.",
-        "; ".join(parts) + ". No single gear ratio reproduces Table 3.", None)
+        "; ".join(parts) + ". With the shipped set "
+        + ("no gear ratio in the scan reproduces Table 3's frequencies (+-0.5 Hz)"
+           if not found else "Table 3's frequencies (+-0.5 Hz) are reproduced by "
+           + ", ".join(found))
+        + "; the search over every ensemble member is in section table3-search.", None)
 
 
 def _alone(f: np.ndarray, target: float, ratios: np.ndarray, m: int) -> str:
