@@ -271,4 +271,130 @@ def test_the_report_says_how_the_comparative_verdicts_pair_members(ensembles, tm
     assert "sampled jointly" in text and "J1, J2, K1, C1, K2, K5, C5" in text
     alone = {m: replace(e, meta={k: v for k, v in e.meta.items() if k != "joint"})
              for m, e in ensembles.items()}
-    assert "sampled independently" in pairing(alone)
+    assert "by index only" in pairing(alone)
+
+
+def test_pairing_sentence_checks_the_shared_values_not_only_the_meta(ensembles):
+    """"Sampled jointly" is said only when the pairs' shared values are the same floats
+    and member k of each is the same attempt: files that call themselves joint but whose
+    members do not pair (one shared value changed in one member; the dual's members
+    shifted by one) get the by-index sentence."""
+    from dataclasses import replace
+
+    from dctvib.reporting.sections.robustness import pairing
+
+    s, d = ensembles["single"], ensembles["dual"]
+    assert "sampled jointly" in pairing(ensembles)
+    vals = d.values.copy()
+    vals[57, d.names.index("K1")] *= 1.0 + 1e-12
+    for bad in (replace(d, values=vals),
+                replace(d, values=d.values[1:], attempts=d.attempts[1:])):
+        assert bad.meta.get("joint") is True
+        text = pairing({"single": s, "dual": bad})
+        assert "sampled jointly" not in text and "by index only" in text
+
+
+def test_the_exact_scaling_that_moves_the_shared_symbols_leaves_both_models_modes():
+    """Why the joint Jacobian's two near-zero singular values are exact zeros: scaling
+    J1, J2, K1, C1, K2 and every transmission inertia and stiffness upstream of the final
+    drive (J3A, J3B, J4, J5A, J5C, K3, K4) by a, with the final-drive ratios i2, i3 divided
+    by sqrt(a), leaves the free-free modes of both models unchanged (the coordinates
+    upstream scale by 1/sqrt(a); kinetic and potential energies are the same), so the
+    shared symbols are not identifiable from Table 1 along this direction. Checked on five
+    pairs at a = 1.7 to 1e-10 relative (measured ~3e-12)."""
+    prob = joint_ensemble_problem()
+    ens = {m: load_ensemble(m) for m in MODELS}
+    x = np.empty((5, prob.space.n))
+    for m, e in ens.items():
+        x[:, prob.columns(m)] = e.values[:5]
+    y = x.copy()
+    names = prob.space.names
+    a = 1.7
+    for j, n in enumerate(names):
+        base = n.split(".")[-1]
+        if base in ("J1", "J2", "K1", "C1", "K2", "J3A", "J3B", "J4", "J5A", "J5C", "K3", "K4"):
+            y[:, j] *= a
+        elif base in ("i2", "i3"):
+            y[:, j] /= np.sqrt(a)
+    np.testing.assert_allclose(prob.predict(y), prob.predict(x), rtol=1e-10, atol=0)
+
+
+def _eqs_1_12_modes(model: str, p: dict) -> tuple[np.ndarray, np.ndarray]:
+    """Damped frequencies (Hz) and damping ratios of the elastic modes, straight from the
+    paper's Eqs. 1-6 / 7-12 (DOFs t1, t2, t3B, t4, t5B, t6; numpy only, batched)."""
+    B = len(p["J1"])
+    M, K, C = (np.zeros((B, 6, 6)) for _ in range(3))
+
+    def add(mat, k, *terms):            # k * (sum c_j t_j)^2 / 2 -> matrix entries
+        v = np.zeros((B, 6))
+        for dof, c in terms:
+            v[:, dof] += c
+        mat += k[:, None, None] * v[:, :, None] * v[:, None, :]
+
+    i1, i2 = p["i1"], p["i2"]
+    M[:, 0, 0], M[:, 1, 1], M[:, 3, 3], M[:, 5, 5] = p["J1"], p["J2"], p["J4"], p["J6"]
+    M[:, 2, 2] = p["J3B"] + i1**2 * p["J3A"]
+    add(K, p["K1"], (1, 1.0), (0, -1.0))
+    add(C, p["C1"], (1, 1.0), (0, -1.0))
+    add(K, p["K2"], (2, i1), (1, -1.0))
+    if model == "single":
+        M[:, 4, 4] = p["J5B"] + i2**2 * p["J5A"]
+        add(K, p["K3"], (2, 1.0), (3, -1.0))
+        add(K, p["K4"], (4, i2), (3, -1.0))
+    else:
+        M[:, 4, 4] = p["J5B"] + i2**2 * p["J5A"] + p["i3"]**2 * p["J5C"]
+        add(K, p["K3"], (4, i2), (2, -1.0))
+        add(K, p["K4"], (4, p["i3"]), (3, -1.0))
+    add(K, p["K5"], (4, 1.0), (5, -1.0))
+    add(C, p["C5"], (4, 1.0), (5, -1.0))
+    A = np.zeros((B, 12, 12))
+    A[:, :6, 6:] = np.eye(6)
+    A[:, 6:, :6] = -np.linalg.solve(M, K)
+    A[:, 6:, 6:] = -np.linalg.solve(M, C)
+    lam = np.linalg.eigvals(A)
+    # one of each oscillatory pair; the rigid-body pair (a double zero) has |lam| << 1 rad/s
+    key = np.where((lam.imag > 1e-6) & (np.abs(lam) > 1.0), lam.imag, np.inf)
+    lam = np.take_along_axis(lam, np.argsort(key, axis=1), axis=1)[:, :5]
+    return lam.imag / (2 * np.pi), -lam.real / np.abs(lam)
+
+
+def test_every_pair_reproduces_both_columns_by_an_independent_modal_analysis(ensembles):
+    """Cross-check without dctvib's assembly or modal code: both members of every pair,
+    put straight into Eqs. 1-12 (numpy eigenvalues of the state matrix), give their Table
+    1 column within the printed precision (+-0.5 Hz, +-0.05 percentage points), and the
+    shared values are bit-identical."""
+    table = {"single": ([2, 33, 77, 266, 561], [12.9, 11.3, 3.0, 0.3, 0.1]),
+             "dual": ([2, 33, 84, 383, 524], [11.9, 11.4, 2.5, 0.2, 0.1])}
+    for m, e in ensembles.items():
+        p = {n: e.values[:, j] for j, n in enumerate(e.names)}
+        p.update({k: np.full(e.size, float(v)) for k, v in e.fixed.items()})
+        f, z = _eqs_1_12_modes(m, p)
+        assert np.all(np.isfinite(f)) and f.shape == (200, 5)
+        assert np.max(np.abs(f - table[m][0])) <= 0.5
+        assert np.max(np.abs(z - np.array(table[m][1]) / 100)) <= 0.0005
+    s, d = ensembles["single"], ensembles["dual"]
+    for k in SHARED:
+        a, b = s.values[:, s.names.index(k)], d.values[:, d.names.index(k)]
+        assert np.array_equal(a.view(np.int64), b.view(np.int64))
+
+
+def test_members_at_a_bound_are_counted_as_the_docs_say(ensembles):
+    """The joint members' least-squares end points are not pulled inwards along the
+    exactly redundant directions: the README and the module docstring state how many
+    members have a parameter at a bound (unit coordinate within 1e-4 of 0 or 1); those
+    numbers must be the shipped files' (the one-model sampler's members had none)."""
+    import re
+    from pathlib import Path
+
+    from dctvib.analysis.calibration.ensemble import AT_BOUND
+
+    readme = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
+    said = re.search(r"(\d+) single and (\d+) dual members have a parameter at a bound",
+                     " ".join(readme.split()))
+    assert said and (int(said[1]), int(said[2])) == (AT_BOUND["single"], AT_BOUND["dual"])
+    for m, e in ensembles.items():
+        b = e.meta["bounds"]
+        lo = np.array([b[n][0] for n in e.names])
+        hi = np.array([b[n][1] for n in e.names])
+        u = np.log(e.values / lo) / np.log(hi / lo)
+        assert int(np.sum(np.any((u < 1e-4) | (u > 1 - 1e-4), axis=1))) == AT_BOUND[m]
