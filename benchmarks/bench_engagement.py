@@ -29,8 +29,9 @@ the default synchronizer set, crank angle 0, dog offset a quarter pitch.
    ``setup.at(...)`` in Python, stacking them, the compiled ``prange`` batch
    (``integrate._batch``) and the summary statistics.
 
-3. The long case (``LONG`` overrides, grounded: synchronization about 0.1 s, complete
-   about 0.25 s of simulated time): ``monte_carlo`` of 10 000 on its default exact path
+3. The long case (``LONG`` overrides of the default set, grounded: synchronization
+   about 0.05-0.1 s, complete about 0.5 s of simulated time): ``monte_carlo`` of 10 000
+   on its default exact path
    (wall and CPU, against the issue's 10 s goal on 2 cores), and exact path vs integrator
    (``run_batch`` with ``method``) per engagement in CPU time on the first 500 of the same
    samples, both measured in this run, with the sync-time agreement (and of both against
@@ -310,7 +311,9 @@ def _monte_carlo(setup, base_single_s):
             "extra": extra}
 
 
-LONG = {"actuator_force": 300.0, "target_open_input_inertia": 0.2}
+# on the default walker2014-dct-synchronizer (double cone): sync about 0.05-0.1 s,
+# complete about 0.5 s; every sample completes (tests/test_engagement_exact.py's LONG)
+LONG = {"actuator_force": 300.0, "target_open_input_inertia": 0.4, "criteria_time_limit": 2.0}
 LONG_SUBSET = 500
 LONG_GOAL_S = 10.0
 
@@ -323,8 +326,8 @@ def _long_setup():
 
 
 def _long_mc():
-    """10 000 long engagements (sync about 0.1 s, complete about 0.25 s; the CLI's
-    grounded default with actuator_force 100 N, target_open_input_inertia 0.06 kg m^2):
+    """10 000 long engagements (sync about 0.05-0.1 s, complete about 0.5 s; the CLI's
+    grounded default with the ``LONG`` overrides):
     monte_carlo() on the exact path (wall and CPU, all numba threads) against the
     integrator on the first ``LONG_SUBSET`` of the same samples (the same batch kernel,
     exact path off), per engagement in CPU time, measured in this run; agreement of the
