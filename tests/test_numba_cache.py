@@ -225,11 +225,49 @@ def test_old_keyed_folders_are_pruned_to_a_bound(tmp_path, fresh_dir):
         d = root / f"0.0.{i}-{i:016x}"
         d.mkdir(parents=True)
         os.utime(d, (old + i, old + i))
-    recent = root / "0.0.9-recent"
+    recent = root / ("0.0.9-" + "a" * 16)
     recent.mkdir()                      # a day old at most: may be in use, kept
+    theirs = [root / "mine", root / "notes-0000000000000001.d"]  # not named as a key
+    for d in theirs:
+        d.mkdir()
+        os.utime(d, (old - 1, old - 1))
     current = compiled.cache_dir()
     left = sorted(p.name for p in root.iterdir())
     assert current.name in left and recent.name in left
-    # the newest KEEP - 1 besides the current one stay: the recent one and 0.0.5, 0.0.4
+    # the newest KEEP - 1 besides the current one stay: the recent one and 0.0.5, 0.0.4;
+    # folders not named by cache_key are not dctvib's to remove, however old
     assert left == sorted([current.name, recent.name, "0.0.5-0000000000000005",
-                           "0.0.4-0000000000000004"])
+                           "0.0.4-0000000000000004"] + [d.name for d in theirs])
+
+
+def test_a_cache_file_that_cannot_be_written_or_read_is_no_error(tmp_path, fresh_dir):
+    """A full disk, or a file removed or replaced meanwhile: numba's cache raises an
+    OSError at the kernel's first call; the kernel then runs compiled afresh."""
+    fresh_dir.setenv("DCTVIB_CACHE_DIR", str(tmp_path))
+
+    @compiled.njit(cache=True)
+    def triple(x):
+        return 3.0 * x
+
+    index = Path(triple._cache._cache_file._index_path)
+    assert index.is_relative_to(tmp_path / "numba")
+    (index / "occupied").mkdir(parents=True)   # neither opened nor replaced: OSError
+    assert triple(0.5) == 1.5                  # exact: a product by 3 of a power of 2
+
+
+def test_numbas_fallback_beside_the_sources_is_not_used(tmp_path, fresh_dir):
+    """When the keyed folder's subfolder for a source cannot be made, numba would cache
+    beside the sources, keyed on the file alone (the stale code this module prevents):
+    the kernel is compiled without a cache instead."""
+    from numba.core.caching import _CacheLocator
+
+    fresh_dir.setenv("DCTVIB_CACHE_DIR", str(tmp_path))
+    sub = _CacheLocator.get_suitable_cache_subpath(__file__)
+    (compiled.cache_dir() / sub).write_text("")   # a file where the folder would go
+
+    @compiled.njit(cache=True)
+    def quadruple(x):
+        return 4.0 * x
+
+    assert quadruple(0.5) == 2.0
+    assert quadruple._cache.__class__.__name__ == "NullCache"

@@ -23,6 +23,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
+import re
 import shutil
 import sys
 import tempfile
@@ -49,6 +50,7 @@ COMPILED_SOURCES = (
 
 #: Keyed cache folders kept (the current one included) before older ones are removed.
 KEEP = 4
+_KEYED = re.compile(r".+-[0-9a-f]{16}")  # a folder cache_key() names: the only ones pruned
 _MIN_AGE_S = 86400.0  # a folder younger than a day may belong to a running process
 
 
@@ -93,10 +95,12 @@ def _writable(path: Path) -> bool:
 
 
 def _prune(root: Path, current: Path) -> None:
-    """Remove keyed folders in ``root`` beyond the newest :data:`KEEP` that are older than
-    a day; errors (a folder in use, removed by another process) are ignored."""
+    """Remove keyed folders (named as :func:`cache_key` names them, nothing else) in
+    ``root`` beyond the newest :data:`KEEP` that are older than a day; errors (a folder
+    in use, removed by another process) are ignored."""
     try:
-        dirs = sorted((d for d in root.iterdir() if d.is_dir() and d != current),
+        dirs = sorted((d for d in root.iterdir() if d.is_dir() and d != current
+                       and _KEYED.fullmatch(d.name)),
                       key=lambda d: d.stat().st_mtime, reverse=True)
     except OSError:
         return
@@ -150,10 +154,39 @@ def njit(*args, **kwargs):
         before = config.CACHE_DIR
         config.CACHE_DIR = str(where)
         try:
-            return decorate(func)
-        except RuntimeError:  # "cannot cache function ...: no locator available"
-            return numba.njit(*args, **{**kwargs, "cache": False})(func)
+            kernel = decorate(func)
+        except (RuntimeError, OSError):  # "cannot cache function ...: no locator available"
+            kernel = None
         finally:
             config.CACHE_DIR = before
+        cache = getattr(kernel, "_cache", None)
+        path = getattr(getattr(getattr(cache, "_impl", None), "locator", None),
+                       "get_cache_path", lambda: "")()
+        # numba falls back to its own folders (beside the sources, keyed on the file
+        # alone) when the keyed one's subfolder cannot be made: no cache rather than that
+        if kernel is None or not Path(path).is_relative_to(where):
+            return numba.njit(*args, **{**kwargs, "cache": False})(func)
+        _guard(cache)
+        return kernel
 
     return wrap
+
+
+def _guard(cache) -> None:
+    """A cache file that cannot be written (a full disk) or read (removed meanwhile) makes
+    numba raise at a kernel's first call; here the kernel then runs compiled afresh."""
+    save, load = cache.save_overload, cache.load_overload
+
+    def save_overload(sig, data):
+        try:
+            save(sig, data)
+        except OSError:
+            pass
+
+    def load_overload(sig, target_context):
+        try:
+            return load(sig, target_context)
+        except OSError:
+            return None
+
+    cache.save_overload, cache.load_overload = save_overload, load_overload
