@@ -271,3 +271,34 @@ def test_numbas_fallback_beside_the_sources_is_not_used(tmp_path, fresh_dir):
 
     assert quadruple(0.5) == 2.0
     assert quadruple._cache.__class__.__name__ == "NullCache"
+
+
+def test_the_same_sources_installed_elsewhere_are_keyed_apart(tmp_path):
+    """numba keeps a subfolder per source folder in the keyed one: a fresh venv per run
+    (CI, tox) must get a folder of its own, which pruning can remove, not a subfolder
+    added to one that is never pruned."""
+    keys = []
+    for where in ("one", "two"):
+        dst = tmp_path / where / "dctvib"
+        shutil.copytree(PKG, dst, ignore=shutil.ignore_patterns("__pycache__", "*.nb?"))
+        done = subprocess.run(
+            [sys.executable, "-c", "from dctvib.compiled import cache_key; print(cache_key())"],
+            env={**os.environ, "PYTHONPATH": str(tmp_path / where)}, capture_output=True,
+            text=True, check=True)
+        keys.append(done.stdout.strip())
+    assert keys[0] != keys[1]
+
+
+def test_a_relative_xdg_cache_home_is_not_where_one_runs(tmp_path, fresh_dir):
+    """The XDG spec: a relative XDG_CACHE_HOME is ignored (the home's .cache is used)."""
+    for name in ("DCTVIB_CACHE_DIR", "NUMBA_CACHE_DIR"):
+        fresh_dir.delenv(name, raising=False)
+    fresh_dir.setenv("XDG_CACHE_HOME", "rel")
+    fresh_dir.setenv("HOME", str(tmp_path / "home"))
+    fresh_dir.setenv("TMPDIR", str(tmp_path / "tmp"))
+    (tmp_path / "tmp").mkdir()
+    import tempfile
+    fresh_dir.setattr(tempfile, "tempdir", None)
+    fresh_dir.chdir(tmp_path / "tmp")
+    assert compiled.cache_dir() == (tmp_path / "home" / ".cache" / "dctvib" / "numba"
+                                    / compiled.cache_key())

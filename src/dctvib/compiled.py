@@ -56,12 +56,16 @@ _MIN_AGE_S = 86400.0  # a folder younger than a day may belong to a running proc
 
 @functools.cache
 def cache_key() -> str:
-    """``<version>-<16 hex digits>``: dctvib's version and a SHA-256 of the files in
-    :data:`COMPILED_SOURCES`, each hashed as its path and bytes (under 1 ms)."""
+    """``<version>-<16 hex digits>``: dctvib's version and a SHA-256 of the package's
+    folder and the files in :data:`COMPILED_SOURCES`, each hashed as its path and bytes
+    (about 1 ms)."""
     from . import __version__
 
     root = Path(__file__).resolve().parent
-    h = hashlib.sha256()
+    # and where it is installed: numba keeps a subfolder per source folder, so a fresh
+    # venv per run (CI, tox) would otherwise add one to the same keyed folder each time,
+    # never pruned; keyed apart, each install's folder is pruned like an old version's
+    h = hashlib.sha256(str(root).encode() + b"\0")
     for rel in COMPILED_SOURCES:
         h.update(rel.encode() + b"\0")
         try:
@@ -81,7 +85,10 @@ def _user_cache_root() -> Path:
     elif sys.platform == "darwin":
         base = str(Path.home() / "Library" / "Caches")
     else:
-        base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+        xdg = os.environ.get("XDG_CACHE_HOME", "")  # a relative one is ignored (XDG spec)
+        base = xdg if os.path.isabs(xdg) else str(Path.home() / ".cache")
+    if not os.path.isabs(base):  # never a folder relative to wherever one runs
+        raise RuntimeError("no home directory")
     return Path(base) / "dctvib" / "numba"
 
 
