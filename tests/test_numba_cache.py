@@ -71,64 +71,144 @@ def test_a_cached_caller_runs_the_edited_callee_of_another_file(tmp_path):
     assert _run_caller(tmp_path) == (-3.0, 1)
 
 
+_JIT = {"njit", "jit", "generated_jit", "vectorize", "guvectorize", "cfunc", "stencil"}
+
+
+def _decorator_name(d: ast.expr) -> str:
+    d = d.func if isinstance(d, ast.Call) else d
+    return d.attr if isinstance(d, ast.Attribute) else getattr(d, "id", "")
+
+
 def _jit_decorated(fn: ast.FunctionDef) -> bool:
-    for d in fn.decorator_list:
-        d = d.func if isinstance(d, ast.Call) else d
-        if isinstance(d, ast.Name) and d.id == "njit":
-            return True
-    return False
+    """``@njit``, ``@compiled.njit``, ``@numba.jit``, ... with or without arguments."""
+    return any(_decorator_name(d) in _JIT for d in fn.decorator_list)
 
 
-def _module_file(path: Path, node: ast.ImportFrom) -> Path | None:
-    """The dctvib file a ``from X import ...`` in ``path`` reads from (None: another
-    package)."""
-    if node.level == 0:
-        if not (node.module or "").startswith("dctvib"):
+def _module_file(pkg: Path, path: Path, module: str | None, level: int) -> Path | None:
+    """The file of package ``pkg`` a ``from module import ...`` (``level`` dots) in
+    ``path`` reads from (None: another package)."""
+    if level == 0:
+        if not (module or "").split(".")[0] == pkg.name:
             return None
-        base, parts = PKG.parent, node.module.split(".")
+        base, parts = pkg.parent, module.split(".")
     else:
-        base, parts = path.parent, (node.module or "").split(".") if node.module else []
-        for _ in range(node.level - 1):
+        base, parts = path.parent, module.split(".") if module else []
+        for _ in range(level - 1):
             base = base.parent
     target = base.joinpath(*parts)
     return target.with_suffix(".py") if target.with_suffix(".py").is_file() \
         else target / "__init__.py"
 
 
-def test_the_key_covers_every_module_the_kernels_compile():
-    """Every file with an @njit function is hashed, and so is every dctvib module from
-    which a jitted function uses a name (a constant or a function numba compiles in)."""
-    listed = {(PKG / rel).resolve() for rel in compiled.COMPILED_SOURCES}
-    assert all(p.is_file() for p in listed)
-    needed = set()
-    for path in PKG.rglob("*.py"):
+def _names(node: ast.AST) -> set[str]:
+    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
+
+
+def _compiled_sources(pkg: Path) -> set[Path]:
+    """Every file of ``pkg`` with a jitted function, and every file from which a jitted
+    function, or a module-level name of its file (``TOL = 10 * EPS``), takes a name,
+    followed through the constants modules it names in turn."""
+    needed, todo = set(), []
+    for path in pkg.rglob("*.py"):
         tree = ast.parse(path.read_text(encoding="utf-8"))
         jitted = [n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)
                   and _jit_decorated(n)]
         if not jitted:
             continue
         needed.add(path.resolve())
-        used = {n.id for fn in jitted for n in ast.walk(fn) if isinstance(n, ast.Name)}
+        # the jitted functions' names, and every module-level one (another file's kernel
+        # may import it: TABLEAU), with the names those are computed from
+        used = set().union(*(_names(fn) for fn in jitted))
+        for a in tree.body:
+            if isinstance(a, (ast.Assign, ast.AnnAssign)) and a.value is not None:
+                used |= _names(a.value)
+        todo += [(path, tree, used)]
+    while todo:
+        path, tree, used = todo.pop()
         for node in tree.body:
-            if isinstance(node, ast.ImportFrom):
-                target = _module_file(path, node)
-                if target is None:
+            if isinstance(node, ast.Import):
+                aliases = [(a.name, 0, None, a.asname or a.name.split(".")[0])
+                           for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                aliases = [(node.module, node.level, a.name, a.asname or a.name)
+                           for a in node.names]
+            else:
+                continue
+            for module, level, member, bound in aliases:
+                target = _module_file(pkg, path, module, level)
+                if target is None or used is not None and bound not in used:
                     continue
-                names = {a.asname or a.name for a in node.names}
-                if names & used:
-                    needed.add(target.resolve())
-                for a in node.names:  # a module imported whole: its constants may be used
-                    sub = target.parent / f"{a.name}.py"
-                    if target.name == "__init__.py" and sub.is_file():
-                        needed.add(sub.resolve())
-    needed.add((PKG / "compiled.py").resolve())
+                sub = target.parent / f"{member}.py"
+                if target.name == "__init__.py" and member and sub.is_file():
+                    target = sub          # a module imported whole: its constants
+                if not target.is_file():
+                    continue
+                target = target.resolve()
+                if target not in needed:  # a constants module: all it imports (None)
+                    needed.add(target)
+                    todo.append((target, ast.parse(target.read_text(encoding="utf-8")), None))
+    return needed
+
+
+def _numbas_own_decorators(pkg: Path) -> list[str]:
+    """Jitted functions of ``pkg`` not decorated with dctvib.compiled's njit."""
+    found = []
+    for path in pkg.rglob("*.py"):
+        if path.name == "compiled.py":
+            continue
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        ours = {a.asname or a.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)
+                and (n.module or "").endswith("compiled") for a in n.names if a.name == "njit"}
+        for fn in (n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)):
+            for d in fn.decorator_list:
+                if _decorator_name(d) not in _JIT:
+                    continue
+                d = d.func if isinstance(d, ast.Call) else d
+                if not (isinstance(d, ast.Name) and d.id in ours or isinstance(
+                        d, ast.Attribute) and getattr(d.value, "id", "") == "compiled"
+                        and d.attr == "njit"):
+                    found.append(f"{path.name}:{fn.name}")
+    return found
+
+
+def test_the_key_covers_every_module_the_kernels_compile():
+    """Every file with a jitted function is hashed, and so is every dctvib module from
+    which a jitted function uses a name (a constant or a function numba compiles in)."""
+    listed = {(PKG / rel).resolve() for rel in compiled.COMPILED_SOURCES}
+    assert all(p.is_file() for p in listed)
+    needed = _compiled_sources(PKG) | {(PKG / "compiled.py").resolve()}
     assert needed - listed == set(), "compiled sources missing from COMPILED_SOURCES"
     assert listed - needed == set(), "COMPILED_SOURCES lists a file no kernel compiles"
     # and no kernel is compiled by numba's own decorator, whose cache ignores the key
-    for path in PKG.rglob("*.py"):
-        text = path.read_text(encoding="utf-8")
-        assert "from numba import njit" not in text and "numba.njit(" not in text or \
-            path.name == "compiled.py", path
+    assert _numbas_own_decorators(PKG) == []
+
+
+def test_the_scan_finds_every_way_a_kernel_takes_code_from_another_file(tmp_path):
+    """The check above on a planted package: a kernel decorated ``@compiled.njit``, a
+    constant reached through a module-level name, one re-exported by a constants module,
+    one of a module imported whole, and numba's own decorator without arguments."""
+    pkg = tmp_path / "pkg"
+    (pkg / "sub").mkdir(parents=True)
+    files = {
+        "__init__.py": "", "sub/__init__.py": "",
+        "compiled.py": "def njit(*a, **k): ...\n",
+        "base.py": "EPS = 1e-9\n",
+        "layout.py": "from .base import EPS\nN = 3\n",
+        "sub/tableau.py": "A = 1.0\n",
+        "unused.py": "Z = 0\n",
+        "kernel.py": ("from . import compiled\nfrom .layout import N\nfrom .unused import Z\n"
+                      "TOL = 10 * N\n\n@compiled.njit(cache=True)\ndef f(x):\n"
+                      "    return x * TOL\n"),
+        "sub/other.py": ("import numba\nfrom . import tableau as tab\n\n@numba.njit\n"
+                         "def g(x):\n    return tab.A * x\n"),
+    }
+    for rel, text in files.items():
+        (pkg / rel).write_text(text)
+    got = {p.relative_to(pkg.resolve()).as_posix() for p in _compiled_sources(pkg)}
+    assert got == {"kernel.py", "compiled.py", "layout.py", "base.py", "sub/other.py",
+                   "sub/tableau.py"}
+    assert _numbas_own_decorators(pkg) == ["other.py:g"]
+
 
 
 def test_the_key_changes_with_the_version_and_any_compiled_source(tmp_path, monkeypatch):
