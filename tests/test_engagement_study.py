@@ -57,16 +57,19 @@ def test_shipped_study_has_every_case_with_and_without_harmonics(shipped):
 
 
 def test_random_shipped_engagements_recomputed(shipped, current):
-    """Three engagements drawn at random from the shipped file, run again one by one
-    through the kernel: continuous outcomes agree to 1e-6 (event-located integration at
-    rtol 1e-9; last-bit differences between platforms move event times by far less),
-    discrete ones exactly."""
+    """One engagement drawn at random from each case of the shipped file, with and
+    without harmonics (32: a wrong change that touches one engine, model or gear alone
+    is caught), run again one by one through the kernel: continuous outcomes agree to
+    1e-6 (event-located integration at rtol 1e-9; last-bit differences between
+    platforms move event times by far less), discrete ones exactly."""
     _, setups = current
     cs = S.cases()
     rng = np.random.default_rng(20261217)
     s = shipped.samples
-    for row_index in rng.choice(len(s), size=3, replace=False):
-        row = s.iloc[int(row_index)]
+    groups = s.groupby(["study", "model", "engine", "gear", "harmonics"]).indices
+    assert len(groups) == 2 * len(cs)
+    for members in groups.values():
+        row = s.iloc[int(rng.choice(members))]
         k = next(i for i, c in enumerate(cs) if (c.study, c.model, c.engine, c.gear) ==
                  (row.study, row.model, row.engine, int(row.gear)))
         setup = setups[k]
