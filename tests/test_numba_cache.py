@@ -382,3 +382,19 @@ def test_a_relative_xdg_cache_home_is_not_where_one_runs(tmp_path, fresh_dir):
     fresh_dir.chdir(tmp_path / "tmp")
     assert compiled.cache_dir() == (tmp_path / "home" / ".cache" / "dctvib" / "numba"
                                     / compiled.cache_key())
+
+
+def test_no_usable_temporary_folder_either_is_no_error(tmp_path, fresh_dir):
+    """A read-only system: tempfile.gettempdir raises FileNotFoundError when no candidate
+    folder can be written; the kernels are then compiled without a cache."""
+    import tempfile
+
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    fresh_dir.setenv("DCTVIB_CACHE_DIR", str(blocker / "cache"))
+
+    def no_tempdir():
+        raise FileNotFoundError(2, "No usable temporary directory found in ['/tmp']")
+
+    fresh_dir.setattr(tempfile, "gettempdir", no_tempdir)
+    assert compiled.cache_dir() is None

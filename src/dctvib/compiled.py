@@ -129,7 +129,7 @@ def cache_dir() -> Path | None:
     for root in (_user_cache_root, lambda: Path(tempfile.gettempdir()) / f"dctvib-{uid}"):
         try:
             base = root()
-        except RuntimeError:  # no home directory
+        except (RuntimeError, OSError):  # no home; no usable temporary folder at all
             continue
         path = base / key
         new = not path.is_dir()
