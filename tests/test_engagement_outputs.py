@@ -100,7 +100,7 @@ def test_static_friction_holds_the_drag_exactly_up_to_its_capacity(plain, frac, 
         assert s["min_lock_ratio"] == pytest.approx(s["lock_ratio"], rel=1e-12)
 
 
-def test_static_friction_below_dynamic_capacity_never_sticks_under_that_drag():
+def test_a_drag_above_the_dynamic_capacity_sticks_under_the_static_one():
     """The same drag with mu_s raised 10 % above what holds it: it sticks (the capacity
     is mu_s, not mu_d: with mu_d's capacity it could not)."""
     base = _run()
