@@ -23,6 +23,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
+import re
 import shutil
 import sys
 import tempfile
@@ -50,17 +51,22 @@ COMPILED_SOURCES = (
 
 #: Keyed cache folders kept (the current one included) before older ones are removed.
 KEEP = 4
+_KEYED = re.compile(r".+-[0-9a-f]{16}")  # a folder cache_key() names: the only ones pruned
 _MIN_AGE_S = 86400.0  # a folder younger than a day may belong to a running process
 
 
 @functools.cache
 def cache_key() -> str:
-    """``<version>-<16 hex digits>``: dctvib's version and a SHA-256 of the files in
-    :data:`COMPILED_SOURCES`, each hashed as its path and bytes (under 1 ms)."""
+    """``<version>-<16 hex digits>``: dctvib's version and a SHA-256 of the package's
+    folder and the files in :data:`COMPILED_SOURCES`, each hashed as its path and bytes
+    (about 1 ms)."""
     from . import __version__
 
     root = Path(__file__).resolve().parent
-    h = hashlib.sha256()
+    # and where it is installed: numba keeps a subfolder per source folder, so a fresh
+    # venv per run (CI, tox) would otherwise add one to the same keyed folder each time,
+    # never pruned; keyed apart, each install's folder is pruned like an old version's
+    h = hashlib.sha256(str(root).encode() + b"\0")
     for rel in COMPILED_SOURCES:
         h.update(rel.encode() + b"\0")
         try:
@@ -80,7 +86,10 @@ def _user_cache_root() -> Path:
     elif sys.platform == "darwin":
         base = str(Path.home() / "Library" / "Caches")
     else:
-        base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+        xdg = os.environ.get("XDG_CACHE_HOME", "")  # a relative one is ignored (XDG spec)
+        base = xdg if os.path.isabs(xdg) else str(Path.home() / ".cache")
+    if not os.path.isabs(base):  # never a folder relative to wherever one runs
+        raise RuntimeError("no home directory")
     return Path(base) / "dctvib" / "numba"
 
 
@@ -94,10 +103,12 @@ def _writable(path: Path) -> bool:
 
 
 def _prune(root: Path, current: Path) -> None:
-    """Remove keyed folders in ``root`` beyond the newest :data:`KEEP` that are older than
-    a day; errors (a folder in use, removed by another process) are ignored."""
+    """Remove keyed folders (named as :func:`cache_key` names them, nothing else) in
+    ``root`` beyond the newest :data:`KEEP` that are older than a day; errors (a folder
+    in use, removed by another process) are ignored."""
     try:
-        dirs = sorted((d for d in root.iterdir() if d.is_dir() and d != current),
+        dirs = sorted((d for d in root.iterdir() if d.is_dir() and d != current
+                       and _KEYED.fullmatch(d.name)),
                       key=lambda d: d.stat().st_mtime, reverse=True)
     except OSError:
         return
@@ -119,7 +130,7 @@ def cache_dir() -> Path | None:
     for root in (_user_cache_root, lambda: Path(tempfile.gettempdir()) / f"dctvib-{uid}"):
         try:
             base = root()
-        except RuntimeError:  # no home directory
+        except (RuntimeError, OSError):  # no home; no usable temporary folder at all
             continue
         path = base / key
         new = not path.is_dir()
@@ -151,10 +162,39 @@ def njit(*args, **kwargs):
         before = config.CACHE_DIR
         config.CACHE_DIR = str(where)
         try:
-            return decorate(func)
-        except RuntimeError:  # "cannot cache function ...: no locator available"
-            return numba.njit(*args, **{**kwargs, "cache": False})(func)
+            kernel = decorate(func)
+        except (RuntimeError, OSError):  # "cannot cache function ...: no locator available"
+            kernel = None
         finally:
             config.CACHE_DIR = before
+        cache = getattr(kernel, "_cache", None)
+        path = getattr(getattr(getattr(cache, "_impl", None), "locator", None),
+                       "get_cache_path", lambda: "")()
+        # numba falls back to its own folders (beside the sources, keyed on the file
+        # alone) when the keyed one's subfolder cannot be made: no cache rather than that
+        if kernel is None or not Path(path).is_relative_to(where):
+            return numba.njit(*args, **{**kwargs, "cache": False})(func)
+        _guard(cache)
+        return kernel
 
     return wrap
+
+
+def _guard(cache) -> None:
+    """A cache file that cannot be written (a full disk) or read (removed meanwhile) makes
+    numba raise at a kernel's first call; here the kernel then runs compiled afresh."""
+    save, load = cache.save_overload, cache.load_overload
+
+    def save_overload(sig, data):
+        try:
+            save(sig, data)
+        except OSError:
+            pass
+
+    def load_overload(sig, target_context):
+        try:
+            return load(sig, target_context)
+        except OSError:
+            return None
+
+    cache.save_overload, cache.load_overload = save_overload, load_overload
