@@ -52,6 +52,18 @@ def test_actuator_table_header_names_the_units(tmp_path, header, rows, t_s, f_n)
     np.testing.assert_allclose(act.force_n, f_n, rtol=1e-15, atol=0)
 
 
+def test_actuator_table_from_a_spreadsheet_reads_its_header(tmp_path):
+    """A spreadsheet's "CSV UTF-8" starts with a byte-order mark and ends lines with CRLF:
+    the documented header is still read (its first name was '\ufefftime_ms', refused)."""
+    from dctvib.synchronizer import from_csv
+
+    f = tmp_path / "force.csv"
+    f.write_bytes(b"\xef\xbb\xbftime_ms,force_kn\r\n0,0\r\n20,0.4\r\n")
+    act = from_csv(f)
+    np.testing.assert_allclose(act.time_s, [0.0, 0.02], rtol=1e-15, atol=0)
+    np.testing.assert_allclose(act.force_n, [0.0, 400.0], rtol=1e-15, atol=0)
+
+
 def test_actuator_table_in_kn_gives_the_closed_form_cone_torque(run_cli, tmp_path):
     """0.5 kN from t = 0 is the step of 500 N: T_c = F mu r / sin(alpha) (as
     test_cli_engage's closed form for --actuator-force 500)."""

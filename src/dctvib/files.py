@@ -209,7 +209,8 @@ def atomic_write(path: str | Path, write: Callable[[str], object],
 def read_text_limited(path: str | Path, field: str, limit: int | None = None) -> str:
     """Read a small UTF-8 text input file: only a regular file (never a FIFO, device or
     directory, which could block or never end), at most ``limit`` bytes
-    (:data:`MAX_INPUT_BYTES`).
+    (:data:`MAX_INPUT_BYTES`); a leading byte-order mark (a spreadsheet's "CSV UTF-8")
+    is dropped, so that the first header name reads as written.
 
     Raises
     ------
@@ -245,7 +246,7 @@ def read_text_limited(path: str | Path, field: str, limit: int | None = None) ->
     if len(data) > limit:
         raise InputError(f"larger than {limit} bytes", field=field, value=str(path))
     try:
-        return data.decode("utf-8")
+        return data.decode("utf-8-sig")
     except UnicodeDecodeError:
         raise InputError("not UTF-8 text", field=field, value=str(path)) from None
 
