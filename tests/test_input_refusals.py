@@ -110,6 +110,7 @@ def test_python_table_must_start_at_zero():
     (["speed=100", "torque=50", "speed=150"], "varied twice"),
     (["speed=-5,100"], "speed = '-5,100'"),
     (["speed=1000:6000rpm"], "LOW is in rad/s and HIGH in rpm"),
+    (["speed=1000rpm,2000"], "speed = '1000rpm,2000': the speeds mix rpm and rad/s"),
 ])
 def test_engage_map_vary_refused(run_cli, tmp_path, vary, needle):
     out = tmp_path / "map.csv"
@@ -126,6 +127,9 @@ def test_engage_map_vary_values():
     np.testing.assert_allclose(g["speed"], np.array([1000, 1500, 2000]) * math.pi / 30,
                                rtol=1e-15)
     assert g["K1"] == [1e3, 2e3]
+    g = parse_vary(["speed=1000rpm, 2000RPM", "torque=50"])
+    np.testing.assert_allclose(g["speed"], np.array([1000, 2000]) * math.pi / 30,
+                               rtol=1e-15)
 
 
 def test_negative_constant_drag_refused(run_cli):

@@ -247,9 +247,16 @@ def _vary_values(key: str, val: str) -> list:
         if ":" in val:
             speeds = parse_range(val, field=key, default_n=5)
         else:
+            from ...units import parse_speed_text
             from ..units import parse_speed
 
-            speeds = [parse_speed(v, key) for v in val.split(",")]
+            parts = val.split(",")
+            units = {parse_speed_text(v, key)[1] for v in parts}
+            if len(units) > 1:  # 1000rpm,2000 is 2000 rad/s (19 099 rpm): a typo
+                raise InputError("the speeds mix rpm and rad/s: give every value the same "
+                                 "unit (1000rpm,2000rpm, or rad/s without a suffix)",
+                                 field=key, value=val)
+            speeds = [parse_speed(v, key) for v in parts]
         if min(speeds) <= 0:
             raise InputError("engine speeds must be > 0 rad/s", field=key, value=val)
         return [float(v) for v in speeds]
