@@ -156,3 +156,22 @@ def test_torque_reversal_and_design_sweep_take_rpm():
     b = design_sweep("single", space, 4, speed=dctvib.rpm(2000),
                      speed_range=dctvib.rpm(np.array([1000.0, 3000.0]))).to_dataframe()
     assert a.equals(b)  # the same floats reach the same batched solve
+
+
+def test_speed_sweep_takes_rpm():
+    """continue_speed (the harmonic-balance sweep behind sweep-speed) reads its range
+    ends with their unit: the same floats reach the same sweep."""
+    import dctvib
+    from dctvib.analysis.harmonic_balance import continue_speed
+    from dctvib.presets import powertrain
+
+    pt = powertrain("dual", grounded=True)
+    a = continue_speed(pt.system, "inline4", 100.0, "900rpm", "1100rpm", n_points=3)
+    b = continue_speed(pt.system, "inline4", 100.0, dctvib.rpm(900), dctvib.rpm(1100),
+                       n_points=3)
+    np.testing.assert_array_equal(a.speed_rad_s, b.speed_rad_s)
+    np.testing.assert_array_equal(a.angle_p2p_rad, b.angle_p2p_rad)
+    assert a.speed_rad_s[0] == pytest.approx(30 * math.pi, rel=2.3e-16)
+    with pytest.raises(DctvibError) as exc:
+        continue_speed(pt.system, "inline4", 100.0, "900rmp", "1100rpm")
+    assert exc.value.field == "speed_low" and exc.value.value == "900rmp"

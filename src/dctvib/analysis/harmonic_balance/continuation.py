@@ -178,8 +178,9 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
     include_mean : bool or None
         Apply T_E0 statically too (Eq. 15); None (default): True for a damper with stages
         (:func:`.mean_torque.resolve_include_mean`).
-    speed_low, speed_high : float
-        Engine speed range, rad/s (0 < low < high).
+    speed_low, speed_high : float or str
+        Engine speed range, rad/s (0 < low < high), or strings with their unit
+        (``"1000rpm"``, :func:`dctvib.units.speed_rad_s`).
     n_points : int
         Nominal number of points: the largest step is ``(high - low) / (n_points - 1)``
         in speed (shorter near folds).
@@ -203,8 +204,10 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
     from ... import validate as va
 
     system = va.system_of(system)  # a Powertrain gives its .system
-    lo = va.number(speed_low, "speed_low", unit="rad/s")
-    hi = va.number(speed_high, "speed_high", unit="rad/s")
+    from ...units import speed_rad_s
+
+    lo = va.number(speed_rad_s(speed_low, "speed_low"), "speed_low", unit="rad/s")
+    hi = va.number(speed_rad_s(speed_high, "speed_high"), "speed_high", unit="rad/s")
     n_points = va.integer(n_points, "n_points", low=2, high=1_000_000)
     subharmonic = va.integer(subharmonic, "subharmonic", low=1, high=64)
     harmonics = va.integer(harmonics, "harmonics", low=1, high=4096, optional=True)
