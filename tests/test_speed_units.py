@@ -175,3 +175,19 @@ def test_speed_sweep_takes_rpm():
     with pytest.raises(DctvibError) as exc:
         continue_speed(pt.system, "inline4", 100.0, "900rmp", "1100rpm")
     assert exc.value.field == "speed_low" and exc.value.value == "900rmp"
+
+
+def test_rattle_study_grid_takes_rpm_and_refuses_what_is_not_a_speed():
+    """The grid's speeds in rpm are stored in rad/s; a text, NaN or a bare number was a
+    TypeError or accepted (min() of a NaN is not <= 0)."""
+    from dctvib.analysis.rattle.study import RattleStudyGrid
+
+    g = RattleStudyGrid(speeds_rad_s=("1000rpm", "2000rpm"))
+    assert type(g.speeds_rad_s) is tuple
+    np.testing.assert_allclose(g.speeds_rad_s, [1000 * math.pi / 30, 2000 * math.pi / 30],
+                               rtol=2.3e-16)  # one rounding of the product
+    assert RattleStudyGrid(speeds_rad_s=np.array([60.0, 80.0])).speeds_rad_s == (60.0, 80.0)
+    for bad in (("fast",), (float("nan"),), (100.0, float("nan")), 100.0, (), "100"):
+        with pytest.raises(DctvibError) as exc:
+            RattleStudyGrid(speeds_rad_s=bad)
+        assert exc.value.field == "speeds_rad_s"

@@ -52,7 +52,8 @@ class RattleStudyGrid:
     models, engines, dampers : tuple of str
     gears : tuple of int
     speeds_rad_s : tuple of float
-        Engine speeds, rad/s.
+        Engine speeds, rad/s (> 0); given as strings they carry their unit
+        (``("1000rpm", "2000rpm")``), stored converted to rad/s.
     backlash_rad : float
         Total clearance of each mesh, rad (ASSUMED).
     mean_torque_nm : float
@@ -81,9 +82,20 @@ class RattleStudyGrid:
         if not 0 <= self.settle_s < self.duration_s:
             raise InputError("must be in [0, duration_s)", field="settle_s",
                              value=self.settle_s)
-        if not self.speeds_rad_s or min(self.speeds_rad_s) <= 0:
+        from ...excitation import check_speed
+
+        try:
+            speeds = () if isinstance(self.speeds_rad_s, str) else tuple(self.speeds_rad_s)
+        except TypeError:
+            speeds = ()
+        if not speeds:
+            raise InputError("must be a non-empty sequence of speeds", field="speeds_rad_s",
+                             value=self.speeds_rad_s)
+        speeds = tuple(check_speed(w, "speeds_rad_s") for w in speeds)  # "1000rpm" too
+        if min(speeds) <= 0:
             raise InputError("speeds must be > 0 rad/s", field="speeds_rad_s",
                              value=self.speeds_rad_s)
+        object.__setattr__(self, "speeds_rad_s", speeds)
 
     def cases(self) -> list[tuple]:
         """Every (model, engine, gear, damper, speed) simulated."""
