@@ -279,3 +279,23 @@ def test_mixed_units_in_a_speed_range_named(run_cli):
 def test_unknown_set_key_of_engage_lists_the_synchronizer_keys(run_cli):
     line = refused(run_cli("engage", "--set", "cone_mu=0.1"), "--set = 'cone_mu'")
     assert "cone_mu_dynamic" in line and "ring_inertia" in line and "K1" in line
+
+
+def test_rattle_study_window_shorter_than_one_engine_period_refused(run_cli, tmp_path):
+    """As rattle: 5 ms is a sixth of the inline4's order-2 period at 100 rad/s (31.4 ms);
+    the study reported a contact-loss fraction of 0.58 from it."""
+    out = tmp_path / "study.csv"
+    line = refused(run_cli("rattle-study", "--models", "single", "--engines", "inline4",
+                           "--gears", "4", "--dampers", "linear", "--speed-range",
+                           "100:110:2", "--duration", "0.005", "--settle", "0",
+                           "--out", out), "--duration = 0.005", "0.03142 s at 100 rad/s")
+    assert "--settle" in line
+    assert not out.exists()
+    from dctvib.analysis.rattle.study import RattleStudyGrid
+
+    with pytest.raises(DctvibError) as exc:  # v8: order 4, 15.7 ms at 100 rad/s
+        RattleStudyGrid(engines=("v8",), speeds_rad_s=(100.0, 200.0), duration_s=0.215,
+                        settle_s=0.2)
+    assert exc.value.field == "duration_s" and "0.01571 s" in str(exc.value)
+    RattleStudyGrid(engines=("v8",), speeds_rad_s=(100.0, 200.0), duration_s=0.216,
+                    settle_s=0.2)

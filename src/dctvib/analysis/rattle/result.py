@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -10,7 +11,30 @@ import pandas as pd
 from ...errors import InputError
 from ..result_repr import result_repr, result_repr_html
 
-__all__ = ["RattleResult"]
+__all__ = ["RattleResult", "check_metrics_window"]
+
+
+def check_metrics_window(orders, speed: float, duration: float, settle: float,
+                         names: tuple[str, str] = ("duration", "settle")) -> None:
+    """Refuse a metrics window ``duration - settle`` (s) shorter than one period of the
+    engine's lowest order, 2 pi / (q_min Omega) at ``speed`` Omega (rad/s): the
+    contact-loss fraction and the impact rate are averages over the excitation's cycle
+    and mean nothing over less. ``names``: the two fields as the user wrote them.
+
+    Raises
+    ------
+    InputError
+        Naming ``names[0]`` and the duration.
+    """
+    orders = np.asarray(orders, float)
+    if speed <= 0 or orders.size == 0 or orders.min() <= 0:
+        return
+    period = 2 * math.pi / (float(orders.min()) * speed)
+    if duration - settle < period:
+        raise InputError(f"the metrics window {names[0]} - {names[1]} = "
+                         f"{duration - settle:.4g} s is shorter than one period of the lowest "
+                         f"engine order, {period:.4g} s at {speed:g} rad/s", field=names[0],
+                         value=duration)
 
 
 @dataclass(frozen=True)

@@ -59,7 +59,9 @@ class RattleStudyGrid:
     mean_torque_nm : float
         Mean engine torque T_E0, N m.
     duration_s, settle_s : float
-        Simulated time and the start of the metrics window, s.
+        Simulated time and the start of the metrics window, s; the window holds at least
+        one period of each engine's lowest order at the lowest speed
+        (:func:`.result.check_metrics_window`).
     """
 
     models: tuple[str, ...] = ("single", "dual")
@@ -96,6 +98,13 @@ class RattleStudyGrid:
             raise InputError("speeds must be > 0 rad/s", field="speeds_rad_s",
                              value=self.speeds_rad_s)
         object.__setattr__(self, "speeds_rad_s", speeds)
+        from ...excitation import engine
+        from .result import check_metrics_window
+
+        for name in self.engines:  # the longest period: the lowest order at the lowest speed
+            orders = engine(name, speed=min(speeds), mean_torque=self.mean_torque_nm).orders
+            check_metrics_window(orders, min(speeds), self.duration_s, self.settle_s,
+                                 ("duration_s", "settle_s"))
 
     def cases(self) -> list[tuple]:
         """Every (model, engine, gear, damper, speed) simulated."""

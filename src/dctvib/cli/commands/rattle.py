@@ -91,19 +91,13 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
             ", ".join(rev) if rev else "no coupling or mesh"))
 
 
+
 def _check_window(engine_name, speed: float, torque: float, duration: float,
                   settle: float) -> None:
-    """Refuse a metrics window ``duration - settle`` (s) shorter than one period of the
-    engine's lowest order, 2 pi / (q_min Omega): the contact-loss fraction and the impact
-    rate are averages over the excitation's cycle and mean nothing over less."""
+    """:func:`dctvib.analysis.rattle.result.check_metrics_window` of the engine's orders
+    at ``speed`` (rad/s) and ``torque`` (N m)."""
+    from ...analysis.rattle.result import check_metrics_window
     from ...excitation import engine
 
     orders = engine(engine_name, speed=speed, mean_torque=torque).orders
-    if speed <= 0 or orders.size == 0:
-        return
-    period = 2 * math.pi / (float(orders.min()) * speed)
-    if duration - settle < period:
-        raise InputError(f"the metrics window --duration - --settle = {duration - settle:.4g}"
-                         f" s is shorter than one period of the lowest engine order, "
-                         f"{period:.4g} s at {speed:g} rad/s", field="--duration",
-                         value=duration)
+    check_metrics_window(orders, speed, duration, settle, ("--duration", "--settle"))

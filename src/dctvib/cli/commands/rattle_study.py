@@ -86,9 +86,12 @@ def rattle_study_cmd(params, models, engines, gears, dampers, speed_range, backl
                                backlash_rad=backlash, mean_torque_nm=torque,
                                duration_s=duration, settle_s=settle, **kw)
     except InputError as e:
-        field = {"backlash_rad": "--backlash", "mean_torque_nm": "--torque",
-                 "duration_s": "--duration", "settle_s": "--settle"}.get(e.field, e.field)
-        raise InputError(e.message, field=field, value=e.value) from None
+        options = {"backlash_rad": "--backlash", "mean_torque_nm": "--torque",
+                   "duration_s": "--duration", "settle_s": "--settle"}
+        message = e.message
+        for name, option in options.items():  # the metrics window names both
+            message = message.replace(f" {name} ", f" {option} ")
+        raise InputError(message, field=options.get(e.field, e.field), value=e.value) from None
     check_output_path(out, "--out", (".csv",))
     n = len(grid.cases())
     with Progress("rattle-study", float(n), "points", quiet=quiet) as bar:
