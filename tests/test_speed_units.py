@@ -191,3 +191,10 @@ def test_rattle_study_grid_takes_rpm_and_refuses_what_is_not_a_speed():
         with pytest.raises(DctvibError) as exc:
             RattleStudyGrid(speeds_rad_s=bad)
         assert exc.value.field == "speeds_rad_s"
+
+
+def test_negative_engine_speed_named_as_typed(run_cli):
+    """-100rpm was reported as '--speed = -10.471975511965976' (converted, unit lost)."""
+    r = run_cli("engine", "--speed", "-100rpm")
+    assert r.code == 2 and r.err_lines == [
+        "dctvib: error: --speed = '-100rpm': must be a finite speed >= 0 rad/s"], r.err

@@ -47,8 +47,11 @@ class SpeedType(click.ParamType):
     def convert(self, value, param, ctx):  # noqa: D102 - click protocol
         if isinstance(value, float):
             return value
-        return parse_speed(value, field=f"--{param.name.replace('_', '-')}" if param
-                           else "--speed")
+        field = f"--{param.name.replace('_', '-')}" if param else "--speed"
+        v = parse_speed(value, field=field)
+        if v < 0 and field == "--speed":  # an engine speed; named as typed (-100rpm)
+            raise InputError("must be a finite speed >= 0 rad/s", field=field, value=value)
+        return v
 
 
 SPEED = SpeedType()
