@@ -52,6 +52,18 @@ def test_actuator_table_header_names_the_units(tmp_path, header, rows, t_s, f_n)
     np.testing.assert_allclose(act.force_n, f_n, rtol=1e-15, atol=0)
 
 
+def test_actuator_table_from_a_spreadsheet_reads_its_header(tmp_path):
+    """A spreadsheet's "CSV UTF-8" starts with a byte-order mark and ends lines with CRLF:
+    the documented header is still read (its first name was '\ufefftime_ms', refused)."""
+    from dctvib.synchronizer import from_csv
+
+    f = tmp_path / "force.csv"
+    f.write_bytes(b"\xef\xbb\xbftime_ms,force_kn\r\n0,0\r\n20,0.4\r\n")
+    act = from_csv(f)
+    np.testing.assert_allclose(act.time_s, [0.0, 0.02], rtol=1e-15, atol=0)
+    np.testing.assert_allclose(act.force_n, [0.0, 400.0], rtol=1e-15, atol=0)
+
+
 def test_actuator_table_in_kn_gives_the_closed_form_cone_torque(run_cli, tmp_path):
     """0.5 kN from t = 0 is the step of 500 N: T_c = F n mu r / sin(alpha) (as
     test_cli_engage's closed form for --actuator-force 500)."""
@@ -102,6 +114,7 @@ def test_python_table_must_start_at_zero():
     (["speed=100", "torque=50", "speed=150"], "varied twice"),
     (["speed=-5,100"], "speed = '-5,100'"),
     (["speed=1000:6000rpm"], "LOW is in rad/s and HIGH in rpm"),
+    (["speed=1000rpm,2000"], "speed = '1000rpm,2000': the speeds mix rpm and rad/s"),
 ])
 def test_engage_map_vary_refused(run_cli, tmp_path, vary, needle):
     out = tmp_path / "map.csv"
@@ -118,6 +131,9 @@ def test_engage_map_vary_values():
     np.testing.assert_allclose(g["speed"], np.array([1000, 1500, 2000]) * math.pi / 30,
                                rtol=1e-15)
     assert g["K1"] == [1e3, 2e3]
+    g = parse_vary(["speed=1000rpm, 2000RPM", "torque=50"])
+    np.testing.assert_allclose(g["speed"], np.array([1000, 2000]) * math.pi / 30,
+                               rtol=1e-15)
 
 
 def test_negative_constant_drag_refused(run_cli):
@@ -267,3 +283,23 @@ def test_mixed_units_in_a_speed_range_named(run_cli):
 def test_unknown_set_key_of_engage_lists_the_synchronizer_keys(run_cli):
     line = refused(run_cli("engage", "--set", "cone_mu=0.1"), "--set = 'cone_mu'")
     assert "cone_mu_dynamic" in line and "ring_inertia" in line and "K1" in line
+
+
+def test_rattle_study_window_shorter_than_one_engine_period_refused(run_cli, tmp_path):
+    """As rattle: 5 ms is a sixth of the inline4's order-2 period at 100 rad/s (31.4 ms);
+    the study reported a contact-loss fraction of 0.58 from it."""
+    out = tmp_path / "study.csv"
+    line = refused(run_cli("rattle-study", "--models", "single", "--engines", "inline4",
+                           "--gears", "4", "--dampers", "linear", "--speed-range",
+                           "100:110:2", "--duration", "0.005", "--settle", "0",
+                           "--out", out), "--duration = 0.005", "0.03142 s at 100 rad/s")
+    assert "--settle" in line
+    assert not out.exists()
+    from dctvib.analysis.rattle.study import RattleStudyGrid
+
+    with pytest.raises(DctvibError) as exc:  # v8: order 4, 15.7 ms at 100 rad/s
+        RattleStudyGrid(engines=("v8",), speeds_rad_s=(100.0, 200.0), duration_s=0.215,
+                        settle_s=0.2)
+    assert exc.value.field == "duration_s" and "0.01571 s" in str(exc.value)
+    RattleStudyGrid(engines=("v8",), speeds_rad_s=(100.0, 200.0), duration_s=0.216,
+                    settle_s=0.2)

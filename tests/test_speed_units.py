@@ -156,3 +156,45 @@ def test_torque_reversal_and_design_sweep_take_rpm():
     b = design_sweep("single", space, 4, speed=dctvib.rpm(2000),
                      speed_range=dctvib.rpm(np.array([1000.0, 3000.0]))).to_dataframe()
     assert a.equals(b)  # the same floats reach the same batched solve
+
+
+def test_speed_sweep_takes_rpm():
+    """continue_speed (the harmonic-balance sweep behind sweep-speed) reads its range
+    ends with their unit: the same floats reach the same sweep."""
+    import dctvib
+    from dctvib.analysis.harmonic_balance import continue_speed
+    from dctvib.presets import powertrain
+
+    pt = powertrain("dual", grounded=True)
+    a = continue_speed(pt.system, "inline4", 100.0, "900rpm", "1100rpm", n_points=3)
+    b = continue_speed(pt.system, "inline4", 100.0, dctvib.rpm(900), dctvib.rpm(1100),
+                       n_points=3)
+    np.testing.assert_array_equal(a.speed_rad_s, b.speed_rad_s)
+    np.testing.assert_array_equal(a.angle_p2p_rad, b.angle_p2p_rad)
+    assert a.speed_rad_s[0] == pytest.approx(30 * math.pi, rel=2.3e-16)
+    with pytest.raises(DctvibError) as exc:
+        continue_speed(pt.system, "inline4", 100.0, "900rmp", "1100rpm")
+    assert exc.value.field == "speed_low" and exc.value.value == "900rmp"
+
+
+def test_rattle_study_grid_takes_rpm_and_refuses_what_is_not_a_speed():
+    """The grid's speeds in rpm are stored in rad/s; a text, NaN or a bare number was a
+    TypeError or accepted (min() of a NaN is not <= 0)."""
+    from dctvib.analysis.rattle.study import RattleStudyGrid
+
+    g = RattleStudyGrid(speeds_rad_s=("1000rpm", "2000rpm"))
+    assert type(g.speeds_rad_s) is tuple
+    np.testing.assert_allclose(g.speeds_rad_s, [1000 * math.pi / 30, 2000 * math.pi / 30],
+                               rtol=2.3e-16)  # one rounding of the product
+    assert RattleStudyGrid(speeds_rad_s=np.array([60.0, 80.0])).speeds_rad_s == (60.0, 80.0)
+    for bad in (("fast",), (float("nan"),), (100.0, float("nan")), 100.0, (), "100"):
+        with pytest.raises(DctvibError) as exc:
+            RattleStudyGrid(speeds_rad_s=bad)
+        assert exc.value.field == "speeds_rad_s"
+
+
+def test_negative_engine_speed_named_as_typed(run_cli):
+    """-100rpm was reported as '--speed = -10.471975511965976' (converted, unit lost)."""
+    r = run_cli("engine", "--speed", "-100rpm")
+    assert r.code == 2 and r.err_lines == [
+        "dctvib: error: --speed = '-100rpm': must be a finite speed >= 0 rad/s"], r.err

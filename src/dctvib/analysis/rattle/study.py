@@ -53,13 +53,16 @@ class RattleStudyGrid:
     models, engines, dampers : tuple of str
     gears : tuple of int
     speeds_rad_s : tuple of float
-        Engine speeds, rad/s.
+        Engine speeds, rad/s (> 0); given as strings they carry their unit
+        (``("1000rpm", "2000rpm")``), stored converted to rad/s.
     backlash_rad : float
         Total clearance of each mesh, rad (ASSUMED).
     mean_torque_nm : float
         Mean engine torque T_E0, N m.
     duration_s, settle_s : float
-        Simulated time and the start of the metrics window, s.
+        Simulated time and the start of the metrics window, s; the window holds at least
+        one period of each engine's lowest order at the lowest speed
+        (:func:`.result.check_metrics_window`).
     """
 
     models: tuple[str, ...] = ("single", "dual")
@@ -82,9 +85,27 @@ class RattleStudyGrid:
         if not 0 <= self.settle_s < self.duration_s:
             raise InputError("must be in [0, duration_s)", field="settle_s",
                              value=self.settle_s)
-        if not self.speeds_rad_s or min(self.speeds_rad_s) <= 0:
+        from ...excitation import check_speed
+
+        try:
+            speeds = () if isinstance(self.speeds_rad_s, str) else tuple(self.speeds_rad_s)
+        except TypeError:
+            speeds = ()
+        if not speeds:
+            raise InputError("must be a non-empty sequence of speeds", field="speeds_rad_s",
+                             value=self.speeds_rad_s)
+        speeds = tuple(check_speed(w, "speeds_rad_s") for w in speeds)  # "1000rpm" too
+        if min(speeds) <= 0:
             raise InputError("speeds must be > 0 rad/s", field="speeds_rad_s",
                              value=self.speeds_rad_s)
+        object.__setattr__(self, "speeds_rad_s", speeds)
+        from ...excitation import engine
+        from .result import check_metrics_window
+
+        for name in self.engines:  # the longest period: the lowest order at the lowest speed
+            orders = engine(name, speed=min(speeds), mean_torque=self.mean_torque_nm).orders
+            check_metrics_window(orders, min(speeds), self.duration_s, self.settle_s,
+                                 ("duration_s", "settle_s"))
 
     def cases(self) -> list[tuple]:
         """Every (model, engine, gear, damper, speed) simulated."""
