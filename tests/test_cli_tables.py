@@ -26,6 +26,24 @@ def test_round_off_beside_large_values_is_zero_and_none_is_a_dash():
     assert format_cell_column([True, "kg", np.int64(3)]) == ["True", "kg", "3"]
 
 
+def test_a_fixed_format_the_command_asks_for_is_kept_for_whole_numbers_and_zero():
+    """``sweep`` prints rank correlations with ``{:+.3f}``: a perfect correlation is
+    +1.000 (not ``1``, which reads as a count), round-off +0.000."""
+    assert format_cell_column([1.0, -1.0], "{:+.3f}") == ["+1.000", "-1.000"]
+    assert format_cell_column([1e-20, 1.0], "{:+.3f}") == ["+0.000", "+1.000"]
+    assert format_cell_column([2.0, 3.0], "{:.2e}") == ["2.00e+00", "3.00e+00"]
+    # a significant-digit format still shows a whole-number column in full
+    assert format_cell_column([1234567.0, 2.0], "{:.4g}") == ["1234567", "2"]
+
+
+def test_sweep_prints_a_perfect_rank_correlation_with_its_sign_and_decimals(run_cli):
+    r = run_cli("sweep", "--vary", "K1=500:50000:log", "--samples", "8", "--metric",
+                "mode1_frequency_hz", "--quiet")
+    assert r.code == 0, r.err
+    lines = r.out.split("Rank correlation with mode1_frequency_hz:")[1].splitlines()
+    assert lines[2].split() == ["K1", "+1.000"], r.out  # mode 1 rises with K1
+
+
 def _wide(rows):
     cols = {f"quantity_{k:02d}_rad_s": np.linspace(1, 2, rows) * 10.0 ** (k % 7)
             for k in range(28)}

@@ -33,12 +33,17 @@ def _is_float(v) -> bool:
 
 def format_cell_column(values, floatfmt: str = "{:.6g}") -> list[str]:
     """One column as text: floats by ``floatfmt`` with round-off of the column shown as
-    0, whole-number float columns as integers, None and NaN as ``-``, infinities as
-    ``inf`` / ``-inf``, booleans and text as they are."""
+    0 (in ``floatfmt`` when it is a fixed format such as ``{:+.3f}``), whole-number float
+    columns as integers when ``floatfmt`` counts significant digits (``g``), None and NaN
+    as ``-``, infinities as ``inf`` / ``-inf``, booleans and text as they are."""
     arr = list(values)
     finite = [float(v) for v in arr if _is_float(v) and math.isfinite(float(v))]
     scale = max((abs(v) for v in finite), default=0.0)
-    whole = bool(finite) and all(v == round(v) and abs(v) < 1e15 for v in finite)
+    # a fixed format the command asked for ("{:+.3f}") is kept for whole numbers and zero;
+    # only a significant-digit format shows a whole-number column without decimals
+    sig = floatfmt.rstrip("}").endswith("g")
+    whole = sig and bool(finite) and all(v == round(v) and abs(v) < 1e15 for v in finite)
+    zero = "0" if sig else floatfmt.format(0.0)
     out = []
     for v in arr:
         if v is None or (_is_float(v) and math.isnan(float(v))):
@@ -48,7 +53,7 @@ def format_cell_column(values, floatfmt: str = "{:.6g}") -> list[str]:
             if math.isinf(x):
                 out.append("inf" if x > 0 else "-inf")
             elif x == 0 or abs(x) < ROUND_OFF * scale:
-                out.append("0")
+                out.append(zero)
             elif whole:
                 out.append(str(int(round(x))))
             else:
