@@ -1,7 +1,8 @@
 """Issue 24 item 13: ``plot()`` returns one documented type across results, the
 :class:`matplotlib.figure.Figure` it drew on (it returned an Axes here, an array of
-Axes there, a tuple elsewhere). Every result class with a ``plot`` method is listed below
-and checked; a new one that is not fails the inventory test."""
+Axes there, a tuple elsewhere). Every result class with a ``plot`` method (in
+``dctvib.analysis`` and ``dctvib.excitation``: the slider-crank spectra and crank torques)
+is listed below and checked; a new one that is not fails the inventory test."""
 
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 import dctvib.analysis  # noqa: E402
+import dctvib.excitation  # noqa: E402
 from dctvib import modal_analysis, powertrain  # noqa: E402
 
 
@@ -144,7 +146,21 @@ def _periodic():
                              100.0)
 
 
-CASES = {"ModalResult": _modal, "UndampedModalResult": _undamped,
+def _order_spectrum():
+    from dctvib.excitation.slider_crank.presets import physical_engine
+
+    return physical_engine("si-inline4").spectrum(150.0, 100.0)
+
+
+def _crank_torque():
+    from dctvib.excitation.slider_crank.presets import physical_engine
+
+    return physical_engine("si-inline4").torque(np.linspace(0.0, 4 * np.pi, 181), 150.0,
+                                                100.0)
+
+
+CASES = {"OrderSpectrum": _order_spectrum, "CrankTorque": _crank_torque,
+         "ModalResult": _modal, "UndampedModalResult": _undamped,
          "SteadyStateResult": _steady, "CampbellResult": _campbell,
          "TransientResult": _transient, "SimplificationCheck": _simplification,
          "SweepResult": _sweep, "TorqueReversal": _reversal,
@@ -161,7 +177,8 @@ ARGS = {"SweepResult": ("synchronizer_angle_p2p_rad",)}
 
 def _classes_with_plot() -> set[str]:
     names = set()
-    for mod in pkgutil.walk_packages(dctvib.analysis.__path__, "dctvib.analysis."):
+    for mod in [*pkgutil.walk_packages(dctvib.analysis.__path__, "dctvib.analysis."),
+                *pkgutil.walk_packages(dctvib.excitation.__path__, "dctvib.excitation.")]:
         m = importlib.import_module(mod.name)
         for name, cls in inspect.getmembers(m, inspect.isclass):
             if cls.__module__ == m.__name__ and callable(getattr(cls, "plot", None)):

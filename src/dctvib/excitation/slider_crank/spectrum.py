@@ -124,10 +124,12 @@ class OrderSpectrum:
             "inertia_amplitude_nm": amplitude_phase(self.inertia_coefficient_nm)[0]})
 
     def plot(self, axes=None, **kwargs):
-        """Bar chart of a_q / C_0 against order (:mod:`dctvib.plotting.engine_model`)."""
+        """Bar chart of a_q / C_0 against order (:mod:`dctvib.plotting.engine_model`).
+        Returns the :class:`matplotlib.figure.Figure` drawn on, as every result's
+        ``plot()`` does (its axes: ``fig.axes``)."""
         from ...plotting.engine_model import plot_spectrum
 
-        return plot_spectrum(self, axes=axes, **kwargs)
+        return plot_spectrum(self, axes=axes, **kwargs).figure
 
 
 @dataclass(frozen=True)
@@ -237,7 +239,8 @@ class CrankTorque:
         return pd.DataFrame(cols)
 
     def plot(self, axes=None, **kwargs):
-        """Torque against crank angle (:mod:`dctvib.plotting.engine_model`)."""
+        """Torque against crank angle (:mod:`dctvib.plotting.engine_model`). Returns the
+        :class:`matplotlib.figure.Figure` drawn on, as every result's ``plot()`` does."""
         from ...plotting.engine_model import plot_crank_torque
 
-        return plot_crank_torque(self, axes=axes, **kwargs)
+        return plot_crank_torque(self, axes=axes, **kwargs).figure
