@@ -60,6 +60,24 @@ def test_a_wide_short_table_is_transposed_to_fit():
     assert 5 <= TRANSPOSE_MAX_ROWS
 
 
+def test_a_transposed_table_still_too_wide_is_folded_by_rows():
+    """Six rows of long names and 12-character values transposed are 117 characters
+    wide: the rows are folded into blocks keyed by the column name."""
+    df = pd.DataFrame({f"synchronizer_acceleration_p2p_rad_s2_{k}":
+                       -np.linspace(1.234567e-6, 9.87654e-6, 6) * (k + 1) for k in range(12)})
+    text = render_table(df, width=100)
+    assert max(map(len, text.splitlines())) <= 100
+    blocks = text.split("\n\n")
+    assert len(blocks) == 2
+    heads = [b.splitlines()[0].split() for b in blocks]
+    assert all(h[0] == "column" and len(b.splitlines()) == 1 + 12
+               for h, b in zip(heads, blocks, strict=True))
+    # every row shown once, in order
+    assert [" ".join(h[1:]) for h in heads] == ["row 1 row 2 row 3 row 4", "row 5 row 6"]
+    assert blocks[-1].splitlines()[1].split() == [
+        "synchronizer_acceleration_p2p_rad_s2_0", "-8.14815e-06", "-9.87654e-06"]
+
+
 def test_a_wide_long_table_is_folded_into_blocks_that_fit():
     df = _wide(30)
     text = render_table(df, width=100)

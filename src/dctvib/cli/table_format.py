@@ -6,7 +6,8 @@ column's largest magnitude shown as 0 (``-2.3e-11`` beside ``1e5`` is round-off,
 value), None and NaN as ``-``, whole-number columns without decimals. A table wider than
 the terminal (``COLUMNS``, else the terminal's width, else 100 characters) is shown
 transposed when it has at most :data:`TRANSPOSE_MAX_ROWS` rows (one line per column), or
-else folded into blocks of columns that fit, each block repeating the first column. The
+else folded into blocks of columns that fit, each block repeating the first column (a
+transposed table still too wide is folded the same way, its rows in blocks). The
 full precision and every column stay in ``--format csv`` and ``--format json``.
 """
 
@@ -83,18 +84,26 @@ def render_table(df, floatfmt: str = "{:.6g}", width: int | None = None) -> str:
     width = width or _width()
     text = human_frame(df, floatfmt)
     plain = text.to_string(index=False)
-    if max((len(line) for line in plain.splitlines()), default=0) <= width or df.shape[1] < 2:
+    if _widest(plain) <= width or df.shape[1] < 2:
         return plain
     if len(df) <= TRANSPOSE_MAX_ROWS:
         shown = text.T.reset_index()
         shown.columns = ["column"] + [f"row {i + 1}" for i in range(len(df))]
-        return shown.to_string(index=False)
-    # folded: blocks of columns that fit, each with the first column as its key
+        return _fold(shown, width)  # its rows folded too if still wider than the terminal
+    return _fold(text, width)
+
+
+def _widest(block: str) -> int:
+    return max((len(line) for line in block.splitlines()), default=0)
+
+
+def _fold(text, width: int) -> str:
+    """Blocks of columns that fit ``width``, each with the first column as its key (one
+    block when the whole table fits)."""
     key, rest = text.columns[0], list(text.columns[1:])
     blocks, block = [], []
     for c in rest:
-        trial = text[[key, *block, c]].to_string(index=False)
-        if block and max(len(line) for line in trial.splitlines()) > width:
+        if block and _widest(text[[key, *block, c]].to_string(index=False)) > width:
             blocks.append(block)
             block = [c]
         else:
