@@ -100,7 +100,10 @@ def test_reproduce_estimate_within_a_factor_on_a_scripted_run(monkeypatch, capsy
         checked += 1
         assert true / FACTOR <= left <= true * FACTOR, (line, true)
     assert checked >= 5
-    assert re.match(rf"dctvib: reproduce: \d+/{len(finish)} sections \(", lines[0])
+    # a line at once, before any section has ended (it may take a minute under load)
+    assert lines[0] == (f"dctvib: reproduce: 0 sections, 0.0 s elapsed (starting on "
+                        f"{workers} process{'es' if workers > 1 else ''})")
+    assert re.match(rf"dctvib: reproduce: \d+/{len(finish)} sections \(", lines[1])
 
 
 def test_count_of_sections_was_not_honest():

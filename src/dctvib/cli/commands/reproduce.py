@@ -65,12 +65,16 @@ def _build(out, params, force, quiet, workers, pool):
     finish: dict[str, float] = {}
 
     def show(done, total):
-        return f"{len(started)}/{len(finish) or '?'} sections"
+        return f"{len(started)}/{len(finish)} sections" if finish else "0 sections"
 
     # the schedule is read once the report has imported its sections (importing them
     # here would delay this process's share of the work)
     with Progress("reproduce", None, "s of work", quiet=quiet, interval=0.0,
                   show=show) as bar:
+        # a line at once: the first section may end only after a minute on a loaded
+        # machine (cold kernels, several processes), and nothing else says it runs
+        bar.update(0.0, note=f"starting on {workers} process{'es' if workers > 1 else ''}")
+
         def progress(title):  # as each section starts (one process) or ends (several)
             if not finish:
                 from ...reporting.parallel import predicted_finish
