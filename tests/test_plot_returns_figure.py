@@ -146,6 +146,22 @@ def _periodic():
                              100.0)
 
 
+CASES = {"ModalResult": _modal, "UndampedModalResult": _undamped,
+         "SteadyStateResult": _steady, "CampbellResult": _campbell,
+         "TransientResult": _transient, "SimplificationCheck": _simplification,
+         "SweepResult": _sweep, "TorqueReversal": _reversal,
+         "EngagementResult": _engagement, "MonteCarloResult": _monte_carlo,
+         "EngagementMap": _map, "EngagementStudy": _study, "RattleResult": _rattle,
+         "RattleStudyResult": _rattle_study, "CalibrationResult": _calibration,
+         "Ensemble": _ensemble, "Identifiability": _identifiability,
+         "SpeedSweepResult": _continuation, "PeriodicResponse": _periodic}
+
+
+#: Arguments ``plot`` needs (it has no default for them).
+ARGS = {"SweepResult": ("synchronizer_angle_p2p_rad",)}
+
+
+# the excitation layer's results (slider-crank engines)
 def _order_spectrum():
     from dctvib.excitation.slider_crank.presets import physical_engine
 
@@ -159,20 +175,7 @@ def _crank_torque():
                                                 100.0)
 
 
-CASES = {"OrderSpectrum": _order_spectrum, "CrankTorque": _crank_torque,
-         "ModalResult": _modal, "UndampedModalResult": _undamped,
-         "SteadyStateResult": _steady, "CampbellResult": _campbell,
-         "TransientResult": _transient, "SimplificationCheck": _simplification,
-         "SweepResult": _sweep, "TorqueReversal": _reversal,
-         "EngagementResult": _engagement, "MonteCarloResult": _monte_carlo,
-         "EngagementMap": _map, "EngagementStudy": _study, "RattleResult": _rattle,
-         "RattleStudyResult": _rattle_study, "CalibrationResult": _calibration,
-         "Ensemble": _ensemble, "Identifiability": _identifiability,
-         "SpeedSweepResult": _continuation, "PeriodicResponse": _periodic}
-
-
-#: Arguments ``plot`` needs (it has no default for them).
-ARGS = {"SweepResult": ("synchronizer_angle_p2p_rad",)}
+CASES.update({"OrderSpectrum": _order_spectrum, "CrankTorque": _crank_torque})
 
 
 def _classes_with_plot() -> set[str]:
