@@ -5,8 +5,9 @@ sections one each, and the first to end is one of the longest. The estimate now 
 the sections' measured costs (``reporting.parallel.predicted_finish``); these tests replay
 a run on a scripted clock: the same schedule with every section's cost off by up to
 +-30 % (its own noise) and all slower by a uniform factor (a loaded machine), and require
-every estimate to be within a factor 2 of the true time left (a last section 30 % slow
-while the others were 30 % fast is off by 1.86). The old count gave 5x on the same sequence.
+every estimate made while more than 5 % of the run is left to be within a factor 2 of the
+true time left (a last section 30 % slow while the others were 30 % fast is off by 1.86);
+a recorded real run is replayed the same way. The old count gave 5x on the same sequence.
 The commands that can run past 2 s (engage --samples, engage-map) report through the same
 class, take --quiet and never write a carriage return to a non-terminal.
 """
@@ -95,7 +96,7 @@ def test_reproduce_estimate_within_a_factor_on_a_scripted_run(monkeypatch, capsy
             continue
         elapsed, left = float(m.group(1)), float(m.group(2))
         true = end - elapsed
-        if true < 1.0:  # the last second: rounding of the printed figures
+        if true < max(1.0, 0.05 * end):  # the last seconds: a few short sections
             continue
         checked += 1
         assert true / FACTOR <= left <= true * FACTOR, (line, true)
@@ -104,6 +105,45 @@ def test_reproduce_estimate_within_a_factor_on_a_scripted_run(monkeypatch, capsy
     assert lines[0] == (f"dctvib: reproduce: 0 sections, 0.0 s elapsed (starting on "
                         f"{workers} process{'es' if workers > 1 else ''})")
     assert re.match(rf"dctvib: reproduce: \d+/{len(finish)} sections \(", lines[1])
+
+
+#: A real run of ``dctvib reproduce`` (2 processes, the 2-core machine loaded by other
+#: jobs, 2026-12-24 20:55 UTC): when each section ended, s, in the order they did. The
+#: worker's first task was one that needs the shared results (robustness), not the
+#: engagement section the schedule had it start with.
+RECORDED_ENDS_S = (20.4, 20.4, 24.0, 26.9, 29.2, 31.8, 37.7, 39.1, 41.9, 42.8, 42.9, 43.7,
+                   44.2, 44.5, 44.5, 44.9)
+
+
+def test_reproduce_estimate_within_a_factor_on_a_recorded_run(monkeypatch, capsys):
+    """The recorded section ends replayed on a scripted clock: every estimate made while
+    more than 5 % of the run is left (the last seconds are a few short sections) is within
+    the factor of the true time left (the first was 2.9 times it: the schedule had the
+    worker start before the shared results were ready)."""
+    from dctvib.cli.commands import reproduce as cmd
+    from dctvib.reporting.sections import SECTIONS
+
+    clock = _Clock()
+    monkeypatch.setattr(progress_module, "time", clock)
+    titles = [b.title for b in SECTIONS]
+    assert len(titles) == len(RECORDED_ENDS_S)
+    end = RECORDED_ENDS_S[-1]
+
+    def fake(out, params=None, progress=None, **kw):
+        for t, title in zip(RECORDED_ENDS_S, titles, strict=True):
+            clock.now = t
+            progress(title)  # with 2 processes only the count of ended sections counts
+
+    monkeypatch.setattr("dctvib.reporting.build_report", fake)
+    capsys.readouterr()
+    cmd._build("unused", "walker2014-table1-fit", False, False, 2, None)
+    ratios = []
+    for line in capsys.readouterr().err.splitlines():
+        m = re.search(r", ([\d.]+) s elapsed, about ([\d.]+) s left", line)
+        if m and end - float(m.group(1)) > 0.05 * end:
+            ratios.append(float(m.group(2)) / (end - float(m.group(1))))
+    assert len(ratios) >= 8
+    assert all(1 / FACTOR <= r <= FACTOR for r in ratios), ratios
 
 
 def test_count_of_sections_was_not_honest():

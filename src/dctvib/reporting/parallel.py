@@ -66,9 +66,12 @@ def _module(build: SectionBuilder) -> str:
 #: builds a section (measured with the entries of :data:`COST_S`, 2026-12-24, on a
 #: loaded machine, scaled to them: 1.3 s against their sum of 14.4 s).
 SHARED_COST_S = 2.3
-#: Seconds before a started worker takes its first task (spawn and the sections' imports,
-#: on the scale of :data:`COST_S`; about 1.5 s measured on a loaded machine, 2026-12-24).
-WORKER_START_S = 1.5
+#: Seconds before a started worker takes its first task (spawn and the sections' imports):
+#: about 1.5 s measured on a loaded machine, 2026-12-24, scaled to :data:`COST_S` as
+#: :data:`SHARED_COST_S` is (2.3 / 1.3). Later than the shared results, as the runs show:
+#: the worker's first task is one that needs them (1.5 s unscaled made the first
+#: estimate of a 45 s run 2.9 times the time left).
+WORKER_START_S = 1.5 * 2.3 / 1.3
 
 
 def predicted_finish(builders: Sequence[SectionBuilder], workers: int) -> dict[str, float]:
