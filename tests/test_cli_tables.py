@@ -26,6 +26,24 @@ def test_round_off_beside_large_values_is_zero_and_none_is_a_dash():
     assert format_cell_column([True, "kg", np.int64(3)]) == ["True", "kg", "3"]
 
 
+def test_a_fixed_format_the_command_asks_for_is_kept_for_whole_numbers_and_zero():
+    """``sweep`` prints rank correlations with ``{:+.3f}``: a perfect correlation is
+    +1.000 (not ``1``, which reads as a count), round-off +0.000."""
+    assert format_cell_column([1.0, -1.0], "{:+.3f}") == ["+1.000", "-1.000"]
+    assert format_cell_column([1e-20, 1.0], "{:+.3f}") == ["+0.000", "+1.000"]
+    assert format_cell_column([2.0, 3.0], "{:.2e}") == ["2.00e+00", "3.00e+00"]
+    # a significant-digit format still shows a whole-number column in full
+    assert format_cell_column([1234567.0, 2.0], "{:.4g}") == ["1234567", "2"]
+
+
+def test_sweep_prints_a_perfect_rank_correlation_with_its_sign_and_decimals(run_cli):
+    r = run_cli("sweep", "--vary", "K1=500:50000:log", "--samples", "8", "--metric",
+                "mode1_frequency_hz", "--quiet")
+    assert r.code == 0, r.err
+    lines = r.out.split("Rank correlation with mode1_frequency_hz:")[1].splitlines()
+    assert lines[2].split() == ["K1", "+1.000"], r.out  # mode 1 rises with K1
+
+
 def _wide(rows):
     cols = {f"quantity_{k:02d}_rad_s": np.linspace(1, 2, rows) * 10.0 ** (k % 7)
             for k in range(28)}
@@ -40,6 +58,24 @@ def test_a_wide_short_table_is_transposed_to_fit():
                                 "row", "5"]
     assert len(lines) == 1 + 29  # one line per column
     assert 5 <= TRANSPOSE_MAX_ROWS
+
+
+def test_a_transposed_table_still_too_wide_is_folded_by_rows():
+    """Six rows of long names and 12-character values transposed are 117 characters
+    wide: the rows are folded into blocks keyed by the column name."""
+    df = pd.DataFrame({f"synchronizer_acceleration_p2p_rad_s2_{k}":
+                       -np.linspace(1.234567e-6, 9.87654e-6, 6) * (k + 1) for k in range(12)})
+    text = render_table(df, width=100)
+    assert max(map(len, text.splitlines())) <= 100
+    blocks = text.split("\n\n")
+    assert len(blocks) == 2
+    heads = [b.splitlines()[0].split() for b in blocks]
+    assert all(h[0] == "column" and len(b.splitlines()) == 1 + 12
+               for h, b in zip(heads, blocks, strict=True))
+    # every row shown once, in order
+    assert [" ".join(h[1:]) for h in heads] == ["row 1 row 2 row 3 row 4", "row 5 row 6"]
+    assert blocks[-1].splitlines()[1].split() == [
+        "synchronizer_acceleration_p2p_rad_s2_0", "-8.14815e-06", "-9.87654e-06"]
 
 
 def test_a_wide_long_table_is_folded_into_blocks_that_fit():

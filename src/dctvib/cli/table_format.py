@@ -6,7 +6,8 @@ column's largest magnitude shown as 0 (``-2.3e-11`` beside ``1e5`` is round-off,
 value), None and NaN as ``-``, whole-number columns without decimals. A table wider than
 the terminal (``COLUMNS``, else the terminal's width, else 100 characters) is shown
 transposed when it has at most :data:`TRANSPOSE_MAX_ROWS` rows (one line per column), or
-else folded into blocks of columns that fit, each block repeating the first column. The
+else folded into blocks of columns that fit, each block repeating the first column (a
+transposed table still too wide is folded the same way, its rows in blocks). The
 full precision and every column stay in ``--format csv`` and ``--format json``.
 """
 
@@ -33,12 +34,17 @@ def _is_float(v) -> bool:
 
 def format_cell_column(values, floatfmt: str = "{:.6g}") -> list[str]:
     """One column as text: floats by ``floatfmt`` with round-off of the column shown as
-    0, whole-number float columns as integers, None and NaN as ``-``, infinities as
-    ``inf`` / ``-inf``, booleans and text as they are."""
+    0 (in ``floatfmt`` when it is a fixed format such as ``{:+.3f}``), whole-number float
+    columns as integers when ``floatfmt`` counts significant digits (``g``), None and NaN
+    as ``-``, infinities as ``inf`` / ``-inf``, booleans and text as they are."""
     arr = list(values)
     finite = [float(v) for v in arr if _is_float(v) and math.isfinite(float(v))]
     scale = max((abs(v) for v in finite), default=0.0)
-    whole = bool(finite) and all(v == round(v) and abs(v) < 1e15 for v in finite)
+    # a fixed format the command asked for ("{:+.3f}") is kept for whole numbers and zero;
+    # only a significant-digit format shows a whole-number column without decimals
+    sig = floatfmt.rstrip("}").endswith("g")
+    whole = sig and bool(finite) and all(v == round(v) and abs(v) < 1e15 for v in finite)
+    zero = "0" if sig else floatfmt.format(0.0)
     out = []
     for v in arr:
         if v is None or (_is_float(v) and math.isnan(float(v))):
@@ -48,7 +54,7 @@ def format_cell_column(values, floatfmt: str = "{:.6g}") -> list[str]:
             if math.isinf(x):
                 out.append("inf" if x > 0 else "-inf")
             elif x == 0 or abs(x) < ROUND_OFF * scale:
-                out.append("0")
+                out.append(zero)
             elif whole:
                 out.append(str(int(round(x))))
             else:
@@ -78,18 +84,26 @@ def render_table(df, floatfmt: str = "{:.6g}", width: int | None = None) -> str:
     width = width or _width()
     text = human_frame(df, floatfmt)
     plain = text.to_string(index=False)
-    if max((len(line) for line in plain.splitlines()), default=0) <= width or df.shape[1] < 2:
+    if _widest(plain) <= width or df.shape[1] < 2:
         return plain
     if len(df) <= TRANSPOSE_MAX_ROWS:
         shown = text.T.reset_index()
         shown.columns = ["column"] + [f"row {i + 1}" for i in range(len(df))]
-        return shown.to_string(index=False)
-    # folded: blocks of columns that fit, each with the first column as its key
+        return _fold(shown, width)  # its rows folded too if still wider than the terminal
+    return _fold(text, width)
+
+
+def _widest(block: str) -> int:
+    return max((len(line) for line in block.splitlines()), default=0)
+
+
+def _fold(text, width: int) -> str:
+    """Blocks of columns that fit ``width``, each with the first column as its key (one
+    block when the whole table fits)."""
     key, rest = text.columns[0], list(text.columns[1:])
     blocks, block = [], []
     for c in rest:
-        trial = text[[key, *block, c]].to_string(index=False)
-        if block and max(len(line) for line in trial.splitlines()) > width:
+        if block and _widest(text[[key, *block, c]].to_string(index=False)) > width:
             blocks.append(block)
             block = [c]
         else:
