@@ -33,6 +33,35 @@ def test_sobol_indices_of_ishigami_match_the_closed_form():
     assert (t.S1_conf > 0).all() and (t.S1_conf < 0.1).all()
 
 
+def test_members_that_did_not_complete_drop_their_saltelli_blocks_only():
+    """A failed member (NaN) removes its block of D + 2 rows: on Ishigami with 3 % of the
+    blocks dropped the indices stay within the estimators' error of the closed form, the
+    note counts them and they equal SALib on the complete blocks alone; with more
+    than half the blocks gone no index is given."""
+    from SALib.sample import sobol
+
+    names = ["x1", "x2", "x3"]
+    bounds = [[-np.pi, np.pi]] * 3
+    X = sobol.sample({"num_vars": 3, "names": names, "bounds": bounds}, 4096,
+                     calc_second_order=False, scramble=True, seed=1)
+    y = np.sin(X[:, 0]) + 7 * np.sin(X[:, 1]) ** 2 + 0.1 * X[:, 2] ** 4 * np.sin(X[:, 0])
+    rng = np.random.default_rng(0)
+    bad = rng.choice(4096, 123, replace=False)
+    y_nan = y.copy()
+    y_nan[bad * 5 + rng.integers(0, 5, bad.size)] = np.nan  # one member in each block
+    t = se.sobol_indices({"y": y_nan}, names, bounds, seed=1).set_index("parameter")
+    assert t.S1.to_numpy() == pytest.approx([0.3139, 0.4424, 0.0], abs=0.04)
+    assert t.ST.to_numpy() == pytest.approx([0.5576, 0.4424, 0.2437], abs=0.04)
+    assert t.note.iloc[0].startswith("123 of 4096 Saltelli blocks left out (123 members")
+    # the same as SALib on the complete blocks alone
+    keep = np.setdiff1d(np.arange(4096), bad)
+    ref = se.sobol_indices({"y": y.reshape(-1, 5)[keep].ravel()}, names, bounds, seed=1)
+    np.testing.assert_allclose(t.ST.to_numpy(), ref.ST.to_numpy(), rtol=1e-12)
+    y_nan[: 5 * 2100] = np.nan
+    t = se.sobol_indices({"y": y_nan}, names, bounds, seed=1)
+    assert t.S1.isna().all() and "too few left" in t.note.iloc[0]
+
+
 def test_a_constant_output_has_no_indices_and_says_so():
     t = se.sobol_indices({"p": np.zeros(40)}, ["a", "b"], [[0, 1], [0, 1]])
     assert t.S1.isna().all() and (t.note == "constant over the members").all()

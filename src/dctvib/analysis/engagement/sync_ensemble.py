@@ -324,28 +324,45 @@ def evaluate_findings(tabs: dict, vibration: dict) -> tuple[dict, dict]:
     return holds, metric
 
 
-def sobol_indices(outputs: dict, names: list[str], bounds: list, seed: int = SEED
-                  ) -> pd.DataFrame:
+def sobol_indices(outputs: dict, names: list[str], bounds: list, seed: int = SEED,
+                  min_blocks: float = 0.5) -> pd.DataFrame:
     """SALib's Sobol' S1 and ST (with 95 % confidence half-widths) of each output
-    array (evaluated on :func:`design`'s rows, in order) to each of ``names``."""
+    array (evaluated on :func:`design`'s rows, in order) to each of ``names``.
+
+    The design's rows come in Saltelli blocks of ``D + 2`` per base sample (A, the D
+    AB rows, B; ``calc_second_order=False``). A member that failed to complete (a
+    non-finite output) removes its whole block: the estimator over the remaining
+    blocks is the same estimator with a smaller base sample, over the part of the
+    ranges where every member of a block completes, and the ``note`` says how many
+    blocks were dropped. With fewer than ``min_blocks`` of the blocks left, no index
+    is given.
+    """
     from SALib.analyze import sobol
 
-    prob = {"num_vars": len(names), "names": list(names), "bounds": bounds}
+    d = len(names)
+    prob = {"num_vars": d, "names": list(names), "bounds": bounds}
     rows = []
     for out, y in outputs.items():
         y = np.asarray(y, dtype=float)
-        const = np.all(np.isfinite(y)) and np.ptp(y) == 0
-        if not np.all(np.isfinite(y)) or const:
+        blocks = y.reshape(-1, d + 2)
+        keep = np.all(np.isfinite(blocks), axis=1)
+        kept = blocks[keep].ravel()
+        dropped = int(np.sum(~keep))
+        const = kept.size > 0 and np.ptp(kept) == 0
+        if keep.sum() < max(2, min_blocks * len(keep)) or const:
             note = ("constant over the members" if const else
-                    f"{int(np.sum(~np.isfinite(y)))} members failed")
+                    f"{int(np.sum(~np.isfinite(y)))} members failed in {dropped} of "
+                    f"{len(keep)} Saltelli blocks: too few left for the indices")
             rows += [{"output": out, "parameter": n, "S1": np.nan, "S1_conf": np.nan,
                       "ST": np.nan, "ST_conf": np.nan, "note": note} for n in names]
             continue
-        r = sobol.analyze(prob, y, calc_second_order=False, conf_level=0.95, seed=seed,
+        r = sobol.analyze(prob, kept, calc_second_order=False, conf_level=0.95, seed=seed,
                           print_to_console=False)
+        note = (f"{dropped} of {len(keep)} Saltelli blocks left out ({int(np.sum(~np.isfinite(y)))}"
+                " members did not complete): indices over the rest" if dropped else "")
         rows += [{"output": out, "parameter": n, "S1": float(r["S1"][i]),
                   "S1_conf": float(r["S1_conf"][i]), "ST": float(r["ST"][i]),
-                  "ST_conf": float(r["ST_conf"][i]), "note": ""}
+                  "ST_conf": float(r["ST_conf"][i]), "note": note}
                  for i, n in enumerate(names)]
     return pd.DataFrame(rows)
 
