@@ -145,7 +145,10 @@ def test_out_and_csv_format_write_the_series_and_the_samples(run_cli, tmp_path):
     np.testing.assert_allclose(mc["dog_offset_rad"], want["dog_offset_rad"], rtol=1e-15)
 
 
-def test_the_table_shows_the_numbers_of_the_json(run_cli, base_summary):
+def test_the_table_shows_the_numbers_of_the_json(run_cli, base_summary, monkeypatch):
+    # a terminal wide enough for the table unfolded (a narrower one folds it into blocks:
+    # tests/test_cli_tables.py; a pipe counts as 100 columns)
+    monkeypatch.setenv("COLUMNS", "200")
     r = run_cli("engage", "--harmonics", "off")
     assert r.code == 0, r.err
     rows = {line.split()[0]: line.split() for line in r.out.splitlines() if line.strip()}

@@ -65,18 +65,24 @@ def _commands(block: str) -> list[str]:
     return cmds
 
 
-# commands not run here: the report (CI smoke-tests it) and a scheduler address that is a
-# placeholder
+# commands not run here: the report (CI smoke-tests it), a scheduler address that is a
+# placeholder, and the regeneration of the shipped ensembles (35 min; its sampler is tested
+# in tests/test_ensemble.py)
 SKIP = ("dctvib reproduce", "tcp://HOST")
+SKIP_PARTS = ("tcp://HOST", "--ensemble 200")
 
 
 def _cli_params():
+    """Each command of each bash block, with the block's earlier commands: a ``--resume``
+    continues what they started, so they run first in the same folder."""
     out = []
     for param in _blocks("bash"):
         page, block = param.values
-        for k, cmd in enumerate(_commands(block)):
-            if not cmd.startswith(SKIP) and "tcp://HOST" not in cmd:
-                out.append(pytest.param(page, cmd, id=f"{param.id}:{k + 1}"))
+        cmds = _commands(block)
+        for k, cmd in enumerate(cmds):
+            if not cmd.startswith(SKIP) and not any(p in cmd for p in SKIP_PARTS):
+                before = tuple(cmds[:k]) if "--resume" in cmd else ()
+                out.append(pytest.param(page, cmd, before, id=f"{param.id}:{k + 1}"))
     return out
 
 
@@ -119,12 +125,15 @@ def test_python_block_runs(page, block, tmp_path, monkeypatch, capsys):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("page,command", _cli_params())
-def test_cli_command_runs(page, command, tmp_path, monkeypatch, run_cli):
+@pytest.mark.parametrize("page,command,before", _cli_params())
+def test_cli_command_runs(page, command, before, tmp_path, monkeypatch, run_cli):
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("MPLBACKEND", "Agg")
     for name, text in _toml_files(page).items():
         (tmp_path / name).write_text(text, encoding="utf-8")
+    for earlier in before:
+        r = run_cli(*shlex.split(earlier)[1:])
+        assert r.code == 0, f"{earlier}\n{r.out}\n{r.err}"
     argv = shlex.split(command)[1:]
     r = run_cli(*argv)
     assert r.code == 0, f"{command}\n{r.out}\n{r.err}"

@@ -95,10 +95,17 @@ def test_metrics_from_the_start_take_the_first_samples_state():
     assert b["contact_loss_fraction"] == pytest.approx(0.05, rel=1e-15)
 
 
-def test_metrics_of_no_time_left_are_zero_not_nan():
-    m = _result().metrics(t_from=10.0)
-    for col in ("contact_loss_fraction", "impacts_per_s", "rattle_index_w"):
-        assert (m[col] == 0.0).all(), col
+def test_metrics_of_no_time_left_are_refused_not_nan_nor_zero():
+    """A window with less than two samples is no measurement (issue 24 item 2): refused
+    naming t_from, never a NaN or a fraction of an empty window."""
+    from dctvib.errors import InputError
+
+    r = _result()
+    with pytest.raises(InputError) as e:
+        r.metrics(t_from=10.0)
+    assert e.value.field == "t_from" and e.value.value == 10.0
+    m = r.metrics(t_from=float(r.time_s[-2]))  # the last two samples: a window
+    assert np.isfinite(m[["contact_loss_fraction", "impacts_per_s"]].to_numpy()).all()
 
 
 def test_impacts_and_time_series_tables_pass_the_values_through():

@@ -126,7 +126,7 @@ def test_ensemble_verdicts_attach_with_their_fraction(monkeypatch):
     assert "2 members of the design's first matrix (one in every D + 2 rows" in \
         sec.paragraphs[0]
     v = tiny.verdicts()[0]
-    f = E.attach(Finding("s", "e.", True), v, len(tiny.members), 2)
+    f = E.attach_sync_verdict(Finding("s", "e.", True), v, len(tiny.members), 2)
     assert f"holds in {v.count} of {v.holds.size}" in f.evidence
     assert f.verdict == v.label or f.verdict == (
         f"parameter-dependent (holds in {v.count} of {v.holds.size} synchronizers)")

@@ -163,14 +163,62 @@ def test_the_ensemble_file_reads_back_bit_for_bit(tiny, tmp_path):
     assert e.value.field == "path"
 
 
-def test_the_shipped_ensemble_of_the_default_set_is_current():
-    """Fails after an edit of the engagement code or of the default set's ranges until
-    the lead regenerates it (se.ENSEMBLE_COMMAND); the report then says 'not available'."""
-    if not load_synchronizer().ranges:
+def test_the_shipped_ensemble_of_the_default_set_holds_this_codes_numbers():
+    """The shipped ensemble's members recomputed with this code: members 1, 700 and 1471
+    (the Sobol' case) and member 0's verdict cases with and without harmonics, on the
+    same random inputs (crank angles and dog offsets as fractions of the pitch, drawn
+    from member 0's first case), every output to 1e-6 relative, the peak power to 1e-4
+    (the round-off of another numpy / numba moves the post-sync chatter and the
+    step-grid maxima; a wrong change of the physics moves them by 1e-3 and more).
+    Engagements that do not complete are few (the force floor with a heavy open shaft,
+    where the ring chatters to the event limit) and the Sobol' table says how many
+    blocks it left out."""
+    from dctvib.analysis.engagement import prepare
+    from dctvib.analysis.engagement.run import _samples, _without_harmonics
+
+    sync = load_synchronizer()
+    if not sync.ranges:
         pytest.skip("the default synchronizer set gives no value a range yet")
-    ens = se.sync_ensemble(None, use_shipped=True, compute=False)
-    assert ens.info["source"] == "shipped"
-    assert int(ens.cases.failed.sum()) == 0
+    f = se.shipped_path(sync.name)
+    ens = se.read_ensemble(f)
+    info = ens.info
+    members = se.design(sync, info["base"], info["seed"])
+    names = [c for c in members.columns if c not in ("member", "verdict_member")]
+    assert len(members) == len(ens.members)
+    np.testing.assert_allclose(ens.members[names].to_numpy(float),
+                               members[names].to_numpy(float), rtol=1e-15)
+
+    def setup_of(k, model="single", engine="inline4"):
+        over = {n: float(members.loc[k, n]) for n in names}
+        return prepare(model, 4, engine, 100.0, 100.0, params=info["params"],
+                       synchronizer=sync, sync_overrides=over)
+
+    s0 = setup_of(0)
+    th, ps = _samples(s0, info["engagements"], info["seed"])
+    frac = ps / s0.synchronizer.dog_pitch
+    cases = ens.cases.set_index(["member", "model", "engine", "harmonics"])
+    checked = 0
+    for k, h in ((1, True), (700, True), (1471, True), (0, True), (0, False)):
+        s = setup_of(k)
+        s = s if h else _without_harmonics(s)
+        got = se._case_stats(s, th, frac * s.synchronizer.dog_pitch)
+        row = cases.loc[(k, "single", "inline4", h)]
+        assert got["failed"] == row.failed
+        for q in (*se.OUTPUTS, "sync_time_p95_s", "friction_work_p95_j"):
+            # the peak power is a maximum over the step ends, whose grid moves with the
+            # round-off of another numpy / numba (3.6e-6 relative with the lower bounds);
+            # the cone's total work includes the chatter after synchronization (1.8e-9);
+            # a change of the physics (1 % of a friction coefficient) moves them by 1e-3
+            rel = 1e-4 if q.startswith("peak_") else 1e-6
+            assert got[q] == pytest.approx(float(row[q]), rel=rel, abs=1e-15, nan_ok=True), q
+        checked += 1
+    assert checked == 5
+    failed = ens.cases.groupby("member").failed.sum()
+    assert (failed > 0).mean() < 0.01
+    sob = ens.sobol()
+    if (failed > 0).any():
+        blocks = sob[sob.output == "sync_time_mean_s"].note.iloc[0]
+        assert "Saltelli blocks left out" in blocks
 
 
 def test_an_effect_is_sized_by_its_magnitude_when_the_harmonics_lower_a_statistic():

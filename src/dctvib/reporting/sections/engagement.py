@@ -468,7 +468,8 @@ def build(ctx: ReportContext) -> Section:
     if ens is not None:
         verdicts = {v.key: v for v in ens.verdicts()}
         for f, key in zip(findings, se.FINDINGS, strict=True):
-            attach(f, verdicts[key], len(ens.members), ens.info["engagements"])
+            attach_sync_verdict(f, verdicts[key], len(ens.members),
+                                ens.info["engagements"])
     else:
         for f in findings:
             f.evidence += " Shipped synchronizer set only (no ensemble verdict)."
@@ -516,7 +517,8 @@ SWEEP_COLUMNS = ("gear", "model", "harmonics", "sync_time_mean_s", "sync_time_p9
                  "clash_probability")
 
 
-def attach(finding: Finding, verdict, members: int, engagements: int) -> Finding:
+def attach_sync_verdict(finding: Finding, verdict, members: int, engagements: int
+                        ) -> Finding:
     """Give ``finding`` (on the shipped set) its verdict over the synchronizer ensemble:
     the robustness label with the fraction, ``holds`` consistent with it."""
     from .robustness import holds_of_label
@@ -598,7 +600,7 @@ def _sobol_figure(sob):
     from ...plotting.engagement import plot_sobol
 
     plot_sobol(sob, axes[:, 0], outs, se.OUTPUTS)
-    fixed_margins(fig, left=0.9, right=0.3, bottom=1.6, top=0.35, hspace=0.35)
+    fixed_margins(fig, left=0.9, right=0.3, bottom=1.6, top=0.35, hspace=0.40)
     return fig
 
 
@@ -626,5 +628,5 @@ def _summary_figure(mc, sweep):
             for (_, _), g in sweep.table.sort_values("gear").groupby(["model", "harmonics"]):
                 ax.fill_between(g.gear, g[low], g[high], color="0.5", alpha=0.2, lw=0)
     axes[1, 0].get_legend().remove()
-    fixed_margins(fig, left=0.85, right=2.30, bottom=0.65, top=0.40, wspace=0.70, hspace=0.70)
+    fixed_margins(fig, left=0.85, right=2.30, bottom=0.65, top=0.40, wspace=0.90, hspace=0.70)
     return fig
