@@ -142,7 +142,9 @@ def test_out_and_csv_format_write_the_series_and_the_samples(run_cli, tmp_path):
     want = monte_carlo(prepare(**BASE_API), 4, 0).to_dataframe()
     assert len(mc) == 4
     np.testing.assert_allclose(mc["sync_time_s"], want["sync_time_s"], rtol=1e-12)
-    np.testing.assert_allclose(mc["dog_offset_rad"], want["dog_offset_rad"], rtol=1e-15)
+    # a CSV round trip: pandas 2.1's float parser (the lower bound) is not correctly
+    # rounded and reads repr digits back 1 ulp off (1.1e-15 relative seen)
+    np.testing.assert_allclose(mc["dog_offset_rad"], want["dog_offset_rad"], rtol=1e-14)
 
 
 def test_the_table_shows_the_numbers_of_the_json(run_cli, base_summary, monkeypatch):
