@@ -45,8 +45,9 @@ def no_exact():
             np.zeros((0, 1, 1)))
 
 
-def _tables(setup: EngagementSetup, method):
-    """Exponentials for the kernel (empty: integrator only) and the step, s."""
+def batch_tables(setup: EngagementSetup, method):
+    """Exponentials for the kernel (empty: integrator only) and the step, s: computed
+    once for a batch (about 20 ms), passed to :func:`run_batch` for each of its chunks."""
     if method_used(setup, method)[0] == Method.EXACT:
         x = exact_tables(setup)
         return x.E, x.cfg, x.h, x.t_const, x.F
@@ -79,7 +80,7 @@ def run_one(setup: EngagementSetup, sample_interval: float | None = None,
     energy accumulators in ``y`` other than the cone's are NaN after an exact phase.
     """
     rtol, atol = tolerances(setup, rtol)
-    xE, xcfg, xh, xt, xF = _tables(setup, method)
+    xE, xcfg, xh, xt, xF = batch_tables(setup, method)
     y = setup.y0.copy()
     tlim = float(setup.pr[25])
     if sample_interval:
@@ -120,13 +121,14 @@ def _batch(Y0, PR, PH, Minv, J, K, C, ge, gv, orders, amps, at, af, i4, rtol, at
 
 
 def run_batch(setups: list[EngagementSetup], rtol: float | None = None,
-              method: str | Method = Method.EXACT) -> np.ndarray:
+              method: str | Method = Method.EXACT, tables=None) -> np.ndarray:
     """Summaries (shape ``(len(setups), N_SUM)``) of engagements that share one powertrain
     and mechanism and differ in start state, phases and dog offset (a Monte Carlo), by
-    ``method`` (see :func:`method_used`)."""
+    ``method`` (see :func:`method_used`); ``tables``: :func:`batch_tables` of the first
+    setup and ``method``, when the caller runs the batch in chunks."""
     base = setups[0]
     rtol, atol = tolerances(base, rtol)
-    xE, xcfg, xh, xt, xF = _tables(base, method)
+    xE, xcfg, xh, xt, xF = batch_tables(base, method) if tables is None else tables
     Y0 = np.stack([s.y0 for s in setups])
     PR = np.stack([s.pr for s in setups])
     PH = np.stack([s.phases for s in setups]) if base.phases.size else np.zeros(

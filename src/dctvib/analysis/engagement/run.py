@@ -13,7 +13,7 @@ import pandas as pd
 
 from ...errors import InputError, SolverError
 from .inputs import EngagementSetup, prepare
-from .integrate import Method, method_used, run_batch, run_one
+from .integrate import Method, batch_tables, method_used, run_batch, run_one
 from .kernel import STATUS_TEXT, S
 from .phases import STEP_NAMES, Phase
 from .result import EngagementMap, EngagementResult, MonteCarloResult
@@ -332,9 +332,10 @@ def _mc_stats(setup, theta, psi, progress=None, method=Method.EXACT):
         SM = run_batch(setups, method=method)
     else:  # in batches of at least 64 (each keeps the cores busy), about 50 of them
         step = max(64, -(-len(setups) // 50))
+        tables = batch_tables(setups[0], method)  # once, not once a chunk
         parts = []
         for k in range(0, len(setups), step):
-            parts.append(run_batch(setups[k:k + step], method=method))
+            parts.append(run_batch(setups[k:k + step], method=method, tables=tables))
             progress(min(k + step, len(setups)))
         SM = np.concatenate(parts)
     d = summarize(SM, setup)
