@@ -187,15 +187,18 @@ def test_engage_map_progress_is_plain_lines_on_a_non_terminal(run_cli, monkeypat
     assert q.code == 0 and q.err == "" and q.out == r.out
 
 
-def test_monte_carlo_batches_give_the_same_samples():
+@pytest.mark.parametrize("vehicle", ["free", "grounded"])  # integrator / exact path
+def test_monte_carlo_batches_give_the_same_samples(vehicle):
     from dctvib.analysis.engagement import monte_carlo, prepare
 
-    setup = prepare("single", 4, "inline4", 100.0, 100.0)
+    setup = prepare("single", 4, "inline4", 100.0, 100.0, vehicle=vehicle)
     calls = []
     a = monte_carlo(setup, 150, 3, compare=False)
     b = monte_carlo(setup, 150, 3, compare=False, progress=lambda d, t: calls.append((d, t)))
     # each engagement is integrated alone; batching only changes which call runs it
     assert a.to_dataframe().equals(b.to_dataframe())
+    assert a.info["method"] == b.info["method"] == ("exact" if vehicle == "grounded"
+                                                    else "integrator")
     assert calls[-1] == (150, 150) and [d for d, _ in calls] == sorted(d for d, _ in calls)
 
 
