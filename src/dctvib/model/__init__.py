@@ -4,6 +4,8 @@ from .assembly import AssembledSystem, assemble
 from .backlash import Backlash
 from .components import Coupling, GearMesh, Inertia, TorqueInput, mesh_torsional_stiffness
 from .network import TorsionalNetwork
+from .roles import Roles, SynchronizerRole
 
 __all__ = ["AssembledSystem", "assemble", "Backlash", "Coupling", "GearMesh", "Inertia",
-           "TorqueInput", "TorsionalNetwork", "mesh_torsional_stiffness"]
+           "TorqueInput", "TorsionalNetwork", "mesh_torsional_stiffness", "Roles",
+           "SynchronizerRole"]

@@ -2,8 +2,9 @@
 
 from .dual_layshaft import dual_layshaft_network
 from .names import DOF_LABELS, ENGINE_INPUT, ROAD_LOAD_INPUT, Transmission
-from .powertrain import PRESETS, Powertrain, powertrain
+from .powertrain import PAPER_ROLES, PRESETS, Powertrain, powertrain
 from .single_layshaft import single_layshaft_network
 
 __all__ = ["dual_layshaft_network", "single_layshaft_network", "DOF_LABELS", "ENGINE_INPUT",
-           "ROAD_LOAD_INPUT", "Transmission", "PRESETS", "Powertrain", "powertrain"]
+           "ROAD_LOAD_INPUT", "Transmission", "PRESETS", "PAPER_ROLES", "Powertrain",
+           "powertrain"]

@@ -10,19 +10,31 @@ from typing import Any
 
 import numpy as np
 
-from ..model import AssembledSystem, TorsionalNetwork, assemble
+from ..model import AssembledSystem, Roles, SynchronizerRole, TorsionalNetwork, assemble
 from ..parameters import DEFAULT_SET, Parameters, ParameterSet, load_parameter_set
 from .dual_layshaft import dual_layshaft_network
-from .names import VEHICLE, Transmission
+from .names import ENGINE, ENGINE_INPUT, ROAD_LOAD_INPUT, SYNCHRONIZER, VEHICLE, Transmission
 from .single_layshaft import single_layshaft_network
 
-__all__ = ["Powertrain", "powertrain", "PRESETS"]
+__all__ = ["Powertrain", "powertrain", "PRESETS", "PAPER_ROLES"]
 
 PRESETS = {
     Transmission.SINGLE: (single_layshaft_network,
                           "single lay-shaft DCT (Walker & Zhang 2014, Fig. 4, Eqs. 1-6)"),
     Transmission.DUAL: (dual_layshaft_network,
                         "dual lay-shaft DCT (Walker & Zhang 2014, Fig. 5, Eqs. 7-12)"),
+}
+
+#: The roles of the paper's two drivelines (:class:`~dctvib.model.Roles`): the engine on
+#: element 1, the vehicle on element 6, the torsional damper K1, the engaged gear setting
+#: i1, and the open synchronizer on element 4 engaging the next gear (Figs. 4-5).
+PAPER_ROLES = {
+    kind: Roles(engine=ENGINE, engine_input=ENGINE_INPUT, vehicle=VEHICLE,
+                road_load_input=ROAD_LOAD_INPUT, damper="K1", gear_ratio="i1",
+                synchronizers=(SynchronizerRole(
+                    "S", hub=SYNCHRONIZER,
+                    open_shaft="open input shaft (its clutch open)"),))
+    for kind in Transmission
 }
 
 
@@ -57,6 +69,13 @@ class Powertrain:
         if self.meshes:
             net = apply_meshes(net, dict(self.meshes), self.parameters.values)
         return net.grounded(VEHICLE) if self.grounded else net
+
+    @property
+    def roles(self) -> Roles:
+        """Which nodes, inputs and couplings are the engine, vehicle, damper and
+        synchronizers (no vehicle when it is grounded)."""
+        roles = PAPER_ROLES[self.transmission]
+        return roles.without_vehicle() if self.grounded else roles
 
     @cached_property
     def system(self) -> AssembledSystem:
