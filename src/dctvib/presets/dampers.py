@@ -45,8 +45,8 @@ from ..model import AssembledSystem, assemble
 from ..model.laws import CombinedLaw, Hysteresis, LinearStiffness, MultiStageStiffness
 
 __all__ = ["DamperKind", "Damper", "damper", "load_damper", "damper_system",
-           "DAMPER_COUPLING", "STIFFNESS_SMOOTHING_RAD", "VELOCITY_SMOOTHING_RAD_S",
-           "DISPLACEMENT_SMOOTHING_RAD", "DEFAULTS"]
+           "damper_coupling", "DAMPER_COUPLING", "STIFFNESS_SMOOTHING_RAD",
+           "VELOCITY_SMOOTHING_RAD_S", "DISPLACEMENT_SMOOTHING_RAD", "DEFAULTS"]
 
 #: The coupling of the torsional damper in the presets (engine -> clutch).
 DAMPER_COUPLING = "K1"
@@ -237,19 +237,41 @@ def load_damper(path: str | Path, K1: float) -> Damper:
                   str(raw.get("description", law_summary(law))))
 
 
+def damper_coupling(pt, damper_: Damper | None = None) -> str:
+    """The coupling of ``pt`` a damper acts on: ``damper_.coupling`` when a damper file
+    names another than the paper's :data:`DAMPER_COUPLING`, else the driveline's damper
+    role (``pt.roles.damper``; the paper's K1).
+
+    Raises
+    ------
+    ModelError
+        If the driveline names no damper.
+    """
+    if damper_ is not None and damper_.coupling != DAMPER_COUPLING:
+        return damper_.coupling
+    name = pt.roles.damper
+    if name is None:
+        from ..errors import ModelError
+
+        raise ModelError("the driveline names no torsional damper", field="roles.damper",
+                         value=None)
+    return name
+
+
 def damper_system(pt, damper_: Damper) -> AssembledSystem:
-    """The assembled system of powertrain ``pt`` with ``damper_``'s law on its coupling.
+    """The assembled system of powertrain ``pt`` with ``damper_``'s law on its coupling
+    (:func:`damper_coupling`).
 
     Parameters
     ----------
     pt : dctvib.presets.Powertrain
-        A preset powertrain (usually ``grounded=True``).
+        A powertrain (usually ``grounded=True``) with its roles.
     damper_ : Damper
         From :func:`damper`; a linear one returns ``pt.system`` unchanged.
     """
     if damper_.is_linear:
         return pt.system
-    net = pt.network.with_coupling(damper_.coupling, law=damper_.law)
+    net = pt.network.with_coupling(damper_coupling(pt, damper_), law=damper_.law)
     sys0 = pt.system
     meta = dict(sys0.meta, damper=damper_.name)
     return assemble(net, coords=sys0.coords, meta=meta)

@@ -27,8 +27,9 @@ from ...errors import InputError
 from ...excitation import check_speed, check_torque
 from ...excitation import engine as engine_preset
 from ...parameters import DEFAULT_SET
-from ...presets import ENGINE_INPUT, powertrain
+from ...presets import powertrain as preset_powertrain
 from ...synchronizer import (
+    DEFAULT_SYNCHRONIZER,
     ActuatorForce,
     SynchronizerParameters,
     cone_area,
@@ -199,12 +200,88 @@ def _check_inertia_spread(inertias: dict[str, float]) -> None:
                      "cannot resolve the locked ring", field=worst, value=vals[worst])
 
 
-def _speed_ratio(model, params, gear, overrides) -> float:
-    """Synchronizer speed / engine speed with ``gear`` engaged (rigid-body mode)."""
-    pt = powertrain(model, params, gear, grounded=False, overrides=overrides)
+def _speed_ratio(pt, hub: str) -> float:
+    """Hub speed / engine speed of the free powertrain ``pt`` (its rigid-body mode driven
+    by the engine input, ``pt.roles.engine_input``), rad/rad."""
     s = pt.system
-    r = rigid_mode(s, s.B[:, s.inputs.index(ENGINE_INPUT)])
-    return float(r[s.dof_index("synchronizer")])
+    r = rigid_mode(s, s.B[:, s.inputs.index(pt.roles.engine_input)])
+    if r is None:
+        from ...errors import ModelError
+
+        raise ModelError("the free driveline has no rigid-body mode: the hub's speed ratio "
+                         "to the engine is undefined (give the synchronizer's "
+                         "target_speed_ratio)", field="hub", value=hub)
+    return float(r[s.dof_index(hub)])
+
+
+def _freed(pt, values=None):
+    """``pt`` with its vehicle free and, optionally, other parameter values (a rebuilt
+    copy: ``pt`` is a dataclass with ``parameters`` and ``grounded`` fields, as
+    :class:`dctvib.presets.Powertrain`)."""
+    changes = {"grounded": False}
+    if values is not None:
+        changes["parameters"] = replace(pt.parameters,
+                                        values=dict(pt.parameters.values, **values))
+    return replace(pt, **changes)
+
+
+def _gears(pt) -> list[int]:
+    """The gears of ``pt``'s gear table (parameters ``gear1``, ``gear2``, ...)."""
+    out = []
+    for key in pt.parameters.values:
+        if key.startswith("gear") and key[4:].isdigit():
+            out.append(int(key[4:]))
+    return sorted(out)
+
+
+def _driveline_name(pt) -> str:
+    """What ``info["model"]`` says: the paper's ``single``/``dual``, or the driveline's
+    name."""
+    kind = getattr(pt, "transmission", None)
+    if kind is not None:
+        return str(getattr(kind, "value", kind))
+    return str(getattr(pt, "name", None) or pt.parameters.model)
+
+
+def _check_gear(value, gears, field, other=None):
+    ok = isinstance(value, int | np.integer) and int(value) in gears and value != other
+    if not ok:
+        span = f"{gears[0]}-{gears[-1]}" if gears == list(range(gears[0], gears[-1] + 1)) \
+            else ", ".join(map(str, gears))
+        rest = f" other than the engaged gear {other}" if other is not None else ""
+        raise InputError(f"must be a gear {span}{rest}", field=field, value=value)
+    return int(value)
+
+
+def _hub_dof(pt, role) -> str:
+    """The synchronizer's hub, checked to be a degree of freedom of ``pt.system``."""
+    from ...errors import ModelError
+
+    if role.hub not in pt.system.dofs:
+        raise ModelError(f"synchronizer {role.name!r}: hub is no degree of freedom of the "
+                         f"driveline (DOFs: {', '.join(pt.system.dofs)})",
+                         field=f"synchronizers.{role.name}.hub", value=role.hub)
+    return role.hub
+
+
+def _target_ratio(pt, role, gear: int, target_gear: int, hub: str) -> float:
+    """r_t: target gear speed / open input shaft speed, rad/rad (the role's
+    ``target_speed_ratio``, else the hub's rigid-mode speed ratio to the engine with the
+    target gear engaged: the gear-ratio parameter set to ``gear<target>``)."""
+    if role.target_speed_ratio is not None:
+        r = role.target_speed_ratio
+        if not (isinstance(r, float | int) and math.isfinite(r) and r != 0):
+            raise InputError("must be a finite, non-zero speed ratio (rad/rad)",
+                             field=f"synchronizers.{role.name}.target_speed_ratio", value=r)
+        return float(r)
+    gr = pt.roles.gear_ratio
+    if gr is None:
+        from ...errors import ModelError
+
+        raise ModelError(f"synchronizer {role.name!r}: the driveline has no gear-ratio role "
+                         "to engage its target gear with; give its target_speed_ratio",
+                         field="roles.gear_ratio", value=None)
+    return _speed_ratio(_freed(pt, {gr: pt.parameters.values[f"gear{target_gear}"]}), hub)
 
 
 def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
@@ -212,19 +289,21 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             params=DEFAULT_SET, overrides: dict | None = None, synchronizer=None,
             sync_overrides: dict | None = None, actuator: ActuatorForce | None = None,
             harmonics: bool = True, drag: bool = True, hub: str | Hub = Hub.COUPLED,
-            vehicle: str | Vehicle = Vehicle.FREE,
+            vehicle: str | Vehicle | None = None,
             drag_reference: str | DragReference = DragReference.HOUSING,
             open_shaft_speed: float | None = None, crank_angle: float = 0.0,
             dog_offset: float | None = None, rtol: float = 1e-9,
-            damper: str = "linear") -> EngagementSetup:
+            damper: str = "linear", powertrain=None,
+            synchronizer_role: str | None = None) -> EngagementSetup:
     """Build one engagement of the synchronizer of ``model`` in ``gear`` toward
     ``target_gear`` (default the next gear up; from sixth, fifth).
 
     Parameters
     ----------
     model : {"single", "dual"}
+        The paper's driveline (ignored with ``powertrain``).
     gear : int
-        Engaged (driving) gear 1-6.
+        Engaged (driving) gear 1-6 (ignored with ``powertrain``: its gear).
     engine : str or EngineModel
         Engine (Table 2 presets ``inline4``, ``inline6``, ``v8`` or a TOML file).
     speed : float or str
@@ -233,12 +312,15 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     torque : float
         Mean engine torque T_E0, N m.
     target_gear : int, optional
-        Gear being selected by this synchronizer (1-6, not ``gear``).
+        Gear being selected by this synchronizer (1-6, not ``gear``); default the
+        synchronizer role's ``target_gear``, else the next gear up.
     params, overrides
-        Powertrain parameter set and scalar overrides (as :func:`dctvib.powertrain`).
+        Powertrain parameter set and scalar overrides (as :func:`dctvib.powertrain`;
+        with ``powertrain`` only ``overrides``, applied to its parameters).
     synchronizer, sync_overrides
         Synchronizer set (name, TOML path or :class:`SynchronizerParameters`) and
-        overrides by flat name (``cone_mu_dynamic``, ...).
+        overrides by flat name (``cone_mu_dynamic``, ...); default the synchronizer
+        role's ``mechanism``.
     actuator : ActuatorForce, optional
         Sleeve force; default the set's ``actuator_force`` with ``actuator_ramp_time``.
     harmonics : bool
@@ -247,7 +329,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         False: no drag torque on the target (verification switch).
     hub : {"coupled", "fixed"}
         ``fixed``: the hub turns at its mean speed and the powertrain is not simulated.
-    vehicle : {"free", "grounded"}
+    vehicle : {"free", "grounded"}, optional
+        Default ``free``, or the ``powertrain``'s (which it must match when given).
     drag_reference : {"housing", "slip"}
     open_shaft_speed : float, optional
         Speed of the open input shaft at the start, rad/s (default the engine speed).
@@ -264,32 +347,35 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         damper TOML file. With a nonlinear damper the powertrain's periodic state at the
         start comes from a warm-up simulation (:mod:`.warmup`) without the
         engagement, fitted with the engine's harmonics (its residual is in ``info``).
+        It acts on the driveline's damper role (``roles.damper``, the paper's K1), its
+        K the stiffness of that coupling, N m/rad.
+    powertrain : Powertrain, optional
+        A ready powertrain of any driveline (:func:`dctvib.powertrain` or a driveline
+        file's); its roles (``.roles``, :class:`dctvib.model.Roles`) name the engine
+        input, the damper, the gear-ratio parameter and the synchronizers. Default the
+        paper's ``model`` in ``gear``.
+    synchronizer_role : str, optional
+        Which of the driveline's synchronizers (``roles.synchronizers``) engages:
+        the hub it turns with, its target gear, mechanism and target speed ratio.
+        Default the only, or the first.
 
     Raises
     ------
     InputError
         Bad speed, torque, gear, switch or synchronizer value (naming it).
+    ModelError
+        A role pointing at nothing of the driveline (naming it).
     """
     from ...parameters import check_model
 
-    model = check_model(model)
-    vehicle = _enum(Vehicle, vehicle, "vehicle")
+    if vehicle is not None:
+        vehicle = _enum(Vehicle, vehicle, "vehicle")
     hub = _enum(Hub, hub, "hub")
     drag_reference = _enum(DragReference, drag_reference, "drag_reference")
     speed = check_speed(speed, "speed")
     if speed <= 0:
         raise InputError("must be > 0 rad/s", field="speed", value=speed)
     T0 = check_torque(torque, "torque")
-    if not isinstance(gear, int | np.integer) or not 1 <= int(gear) <= 6:
-        raise InputError("must be a gear 1-6", field="gear", value=gear)
-    gear = int(gear)
-    if target_gear is None:
-        target_gear = gear + 1 if gear < 6 else gear - 1
-    if not isinstance(target_gear, int | np.integer) or not 1 <= int(target_gear) <= 6 \
-            or int(target_gear) == gear:
-        raise InputError(f"must be a gear 1-6 other than the engaged gear {gear}",
-                         field="target_gear", value=target_gear)
-    target_gear = int(target_gear)
     if not (isinstance(rtol, float | int) and 1e-13 <= rtol <= 1e-3):
         raise InputError("must be in [1e-13, 1e-3]", field="rtol", value=rtol)
     overrides = dict(overrides or {})
@@ -297,16 +383,44 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         if np.ndim(v) != 0:
             raise InputError("an engagement takes scalar overrides (use engagement_map "
                              "for many designs)", field=k, value=v)
+    if powertrain is None:
+        model = check_model(model)
+        gears = list(range(1, 7))
+        gear = _check_gear(gear, gears, "gear")
+        grounded = vehicle == Vehicle.GROUNDED
+        pt = preset_powertrain(model, params, gear, grounded=grounded, overrides=overrides)
+    else:
+        pt = powertrain
+        if overrides:
+            pt = replace(pt, parameters=pt.parameters.with_values(overrides))
+        grounded = bool(pt.grounded)
+        if vehicle is not None and (vehicle == Vehicle.GROUNDED) != grounded:
+            raise InputError(f"the powertrain's vehicle is "
+                             f"{'grounded' if grounded else 'free'}", field="vehicle",
+                             value=vehicle.value)
+        model = _driveline_name(pt)
+        gears = _gears(pt)
+        gear = int(pt.parameters.gear)
+    vehicle = Vehicle.GROUNDED if grounded else Vehicle.FREE
+    roles = pt.roles
+    roles.check(pt.network)
+    role = roles.synchronizer(synchronizer_role)
+    hub_dof = _hub_dof(pt, role)
+    if target_gear is None:
+        target_gear = role.target_gear
+    if target_gear is None and role.target_speed_ratio is None:
+        target_gear = gear + 1 if gear < max(gears, default=gear) else gear - 1
+    if target_gear is not None:
+        target_gear = _check_gear(target_gear, gears, "target_gear", other=gear)
+    if synchronizer is None and role.mechanism != DEFAULT_SYNCHRONIZER:
+        synchronizer = role.mechanism
     sync = load_synchronizer(synchronizer, sync_overrides)
     sv = sync.values
     if actuator is None:
         actuator = ramp(sv["actuator_force"], sv["actuator_ramp_time"])
     eng = engine_preset(engine, speed=speed, mean_torque=T0)
-    grounded = vehicle == Vehicle.GROUNDED
-    pt = powertrain(model, params, gear, grounded=grounded, overrides=overrides)
-    tov = {k: v for k, v in overrides.items() if k != "i1"}
-    r_now = _speed_ratio(model, params, gear, overrides)
-    r_t = _speed_ratio(model, params, target_gear, tov)
+    r_now = _speed_ratio(_freed(pt), hub_dof)
+    r_t = _target_ratio(pt, role, gear, target_gear, hub_dof)
     w_in = speed if open_shaft_speed is None else check_speed(open_shaft_speed,
                                                                "open_shaft_speed")
     Jt = sv["target_gear_inertia"] + sv["target_open_input_inertia"] / r_t**2
@@ -319,7 +433,7 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     amps = amps_full if harmonics else np.zeros_like(amps_full)
 
     if hub == Hub.FIXED:
-        dofs = ("synchronizer",)
+        dofs = (hub_dof,)
         n, i4 = 1, 0
         Jp = np.zeros((1, 1))
         Kp = np.zeros((1, 1))
@@ -339,28 +453,30 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             raise InputError("a damper needs the powertrain: not with hub = fixed",
                              field="damper", value=damper)
     else:
-        from ...presets.dampers import DAMPER_COUPLING, damper_system
         from ...presets.dampers import damper as make_damper
+        from ...presets.dampers import damper_coupling, damper_system
 
         try:
-            dmp = make_damper(damper, float(pt.parameters["K1"]))
+            k_damper = (float(pt.network.coupling(roles.damper).stiffness)
+                        if roles.damper is not None else 0.0)
+            dmp = make_damper(damper, k_damper)
         except InputError as exc:  # name this function's argument, not the CLI option
             raise InputError(exc.message, field="damper", value=damper) from None
         s = damper_system(pt, dmp)
-        law = None if dmp.is_linear else s.laws[s.coupling_index(DAMPER_COUPLING)]
+        law = None if dmp.is_linear else s.laws[s.coupling_index(damper_coupling(pt, dmp))]
         dofs = s.dofs
         n = s.n
-        i4 = s.dof_index("synchronizer")
+        i4 = s.dof_index(hub_dof)
         Jp = np.asarray(s.J, float)
         Kp = np.asarray(s.stiffness_matrix(exclude_laws=True), float)
         Cp = np.asarray(s.C, float)
         Minv_p = np.linalg.inv(Jp)
         if law is not None:
             lw = pack_law(law)
-            dl = np.asarray(s.D[s.coupling_index(DAMPER_COUPLING)], float)
+            dl = np.asarray(s.D[s.coupling_index(damper_coupling(pt, dmp))], float)
         else:
             lw, dl = np.zeros(LAW_SIZE), np.zeros(n)
-        ge = np.asarray(s.B[:, s.inputs.index(ENGINE_INPUT)], float)
+        ge = np.asarray(s.B[:, s.inputs.index(roles.engine_input)], float)
         if grounded:
             gv = np.zeros(n)
             road_static = road_drag = 0.0
@@ -439,7 +555,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
                 target_inertia_kg_m2=Jt, hub_mean_speed_rad_s=w_hub_mean,
                 target_initial_speed_rad_s=w_t0, frame_speed_rad_s=frame,
                 cycle_angle_rad=2 * math.pi / fund if fund > 0 else 4 * math.pi,
-                rtol=float(rtol), parameter_set=pt.parameters.set_name)
+                rtol=float(rtol), parameter_set=pt.parameters.set_name,
+                synchronizer_role=role.name, hub_node=hub_dof)
     info["damper"] = str(damper)
     setup = EngagementSetup(dofs=tuple(dofs), y0=y0, pr=pr, Minv=Minv, J=Jp, K=Kp, C=Cp,
                             ge=ge, gv=gv, orders=orders, amps=amps, phases=phases0.copy(),

@@ -13,8 +13,7 @@ from dataclasses import dataclass
 
 from ...excitation import EngineModel, RoadLoad, check_incline, check_speed, check_torque
 from ...excitation import engine as engine_preset
-from ...presets import ENGINE_INPUT, ROAD_LOAD_INPUT, Powertrain
-from ...presets.names import VEHICLE
+from ...presets import Powertrain
 from .initial import rigid_mode
 from .inputs import EngineTorque, ExcitationForm, RoadLoadTorque
 
@@ -55,14 +54,17 @@ class OperatingPoint:
 
 
 def _ratio(pt: Powertrain) -> float:
-    s = pt.system
-    r = rigid_mode(s, s.B[:, s.inputs.index(ENGINE_INPUT)])
-    if r is None:
-        from ...errors import ModelError
+    """Wheel speed / engine speed of the rigid-body mode (the road-load input's speed
+    per unit speed of the engine input, ``pt.roles``)."""
+    from ...errors import ModelError
 
+    s = pt.system
+    roles = pt.roles
+    r = rigid_mode(s, s.B[:, s.inputs.index(roles.engine_input)])
+    if r is None or roles.road_load_input is None:
         raise ModelError("a grounded powertrain has no operating speed", field="grounded",
                          value=True)
-    return float(s.B[:, s.inputs.index(ROAD_LOAD_INPUT)] @ r)
+    return float(s.B[:, s.inputs.index(roles.road_load_input)] @ r)
 
 
 def operating_point(pt: Powertrain, mean_torque: float, engine_speed: float | None = None,
@@ -109,10 +111,14 @@ def powertrain_loads(pt: Powertrain, engine: str | EngineModel, mean_torque: flo
                      road: RoadLoad | None = None) -> list:
     """Engine torque (Eq. 15 at ``speed`` rad/s, mean ``mean_torque`` N m; a slider-crank
     engine's spectrum taken at that operating point) and, on a free powertrain, the road
-    load (Eq. 13 at incline ``incline`` rad) on the vehicle."""
+    load (Eq. 13 at incline ``incline`` rad) on the vehicle: on the inputs
+    ``pt.roles.engine_input`` and ``pt.roles.road_load_input``."""
+    roles = pt.roles
     eng = engine_preset(engine, speed=speed, mean_torque=mean_torque)
-    loads = [EngineTorque(eng, mean_torque, speed, ExcitationForm(form), oscillating_only)]
-    if VEHICLE in pt.system.dofs:
+    loads = [EngineTorque(eng, mean_torque, speed, ExcitationForm(form), oscillating_only,
+                          target=roles.engine_input)]
+    if (roles.vehicle is not None and roles.road_load_input is not None
+            and roles.vehicle in pt.system.dofs):
         road = road or RoadLoad.from_parameters(pt.parameters)
-        loads.append(RoadLoadTorque(road, incline))
+        loads.append(RoadLoadTorque(road, incline, target=roles.road_load_input))
     return loads

@@ -32,8 +32,7 @@ from ...errors import InputError
 from ...excitation import RoadLoad
 from ...excitation import engine as engine_preset
 from ...parameters import DEFAULT_SET
-from ...presets import ENGINE_INPUT, powertrain
-from ...presets.names import SYNCHRONIZER
+from ...presets import powertrain
 from ..figure import returns_figure
 from .integrate import simulate
 from .scenario import operating_point, powertrain_loads
@@ -231,20 +230,23 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
     t_from = duration - n_per * period
     # the samples of the window; one period's end sample would be counted twice
     mask = (res.time_s >= t_from - 1e-12) & (res.time_s < duration - 1e-12 * duration)
-    i4 = res.dof(SYNCHRONIZER)
+    roles = pt.roles
+    hub = roles.synchronizer().hub
+    i4 = res.dof(hub)
     w = eng.orders * op.engine_speed
     Z, resid = fit_orders(res.time_s[mask], res.angle_rad[mask, i4], w)
 
     F = eng.complex_amplitudes(mean_torque)
     s = pt.system
-    iv = s.dofs.index("vehicle")
+    iv = s.dofs.index(roles.vehicle)
     extra = np.zeros((s.n, s.n))
     extra[iv, iv] = road.dtorque_dspeed(op.wheel_speed)
-    b = s.B[:, s.input_index(ENGINE_INPUT)]
+    b = s.B[:, s.input_index(roles.engine_input)]
     X_full = direct_response(s, b, F, w, extra)
-    full = X_full[:, s.dofs.index(SYNCHRONIZER)]
-    ratio = X_full[:, iv] / X_full[:, s.dofs.index("final_drive")]
-    grounded = _grounded_reference(grd.system, eng, op.engine_speed, mean_torque)
+    full = X_full[:, s.dofs.index(hub)]
+    ratio = X_full[:, iv] / X_full[:, s.dofs.index(_vehicle_neighbour(pt.network,
+                                                                        roles.vehicle))]
+    grounded = _grounded_reference(grd.system, eng, op.engine_speed, mean_torque, hub)
     return SimplificationCheck(
         model=pt.transmission.value, gear=int(gear), mean_torque_nm=float(mean_torque),
         engine_speed_rad_s=op.engine_speed, wheel_speed_rad_s=op.wheel_speed,
@@ -255,9 +257,20 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
         result=res)
 
 
-def _grounded_reference(system, eng, speed, mean_torque) -> np.ndarray:
-    """Element 4's phasors (rad) of the grounded model's linear steady state (Eq. 19)."""
+def _vehicle_neighbour(network, vehicle: str) -> str:
+    """The node the vehicle's shaft connects to (the paper's final drive, element 5B)."""
+    for c in network.couplings:
+        if vehicle in (c.a, c.b) and c.b is not None:
+            return c.b if c.a == vehicle else c.a
+    from ...errors import ModelError
+
+    raise ModelError("no shaft connects the vehicle", field="roles.vehicle", value=vehicle)
+
+
+def _grounded_reference(system, eng, speed, mean_torque, hub: str) -> np.ndarray:
+    """The synchronizer hub's phasors (rad; the paper's element 4) of the grounded
+    model's linear steady state (Eq. 19)."""
     from ..steady_state import steady_state
 
     r = steady_state(system, eng, speed, mean_torque)
-    return np.asarray(r.angle_rad)[:, system.dofs.index(SYNCHRONIZER)]
+    return np.asarray(r.angle_rad)[:, system.dofs.index(hub)]
