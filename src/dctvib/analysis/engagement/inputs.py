@@ -43,7 +43,8 @@ from ..transient.inputs import compile_loads
 from ..transient.scenario import operating_point, powertrain_loads
 from .kernel import N_ACC, N_PAR, P
 
-__all__ = ["Vehicle", "Hub", "DragReference", "EngagementSetup", "prepare"]
+__all__ = ["Vehicle", "Hub", "DragReference", "EngagementSetup", "prepare",
+           "engaging_synchronizer"]
 
 
 class Vehicle(StrEnum):
@@ -253,6 +254,23 @@ def _check_gear(value, gears, field, other=None):
     return int(value)
 
 
+def engaging_synchronizer(pt, name: str | None = None, field: str = "synchronizer_role"):
+    """The :class:`~dctvib.model.SynchronizerRole` of ``pt`` called ``name`` (None: the
+    only, or the first).
+
+    Raises
+    ------
+    ModelError
+        If the driveline names no synchronizer, or none of that name (``field`` named).
+    """
+    from ...errors import ModelError
+
+    try:
+        return pt.roles.synchronizer(name)
+    except ModelError as exc:
+        raise ModelError(exc.message, field=field, value=name) from None
+
+
 def _hub_dof(pt, role) -> str:
     """The synchronizer's hub, checked to be a degree of freedom of ``pt.system``."""
     from ...errors import ModelError
@@ -404,7 +422,7 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     vehicle = Vehicle.GROUNDED if grounded else Vehicle.FREE
     roles = pt.roles
     roles.check(pt.network)
-    role = roles.synchronizer(synchronizer_role)
+    role = engaging_synchronizer(pt, synchronizer_role)
     hub_dof = _hub_dof(pt, role)
     if target_gear is None:
         target_gear = role.target_gear

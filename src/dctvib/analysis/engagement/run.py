@@ -103,7 +103,8 @@ def engagement(model: str = "single", gear: int = 4, engine: Any = "inline4",
                speed: float = 100.0, torque: float = 100.0, *, compare: bool = True,
                sample_interval: float | None = DEFAULT_SAMPLE, setup: EngagementSetup |
                None = None, **options) -> EngagementResult:
-    """Simulate one synchronizer engagement (paper steps 1-6) on a preset powertrain.
+    """Simulate one synchronizer engagement (paper steps 1-6) on a preset powertrain, or
+    on any driveline's (``powertrain=``, ``synchronizer_role=``).
 
     Parameters
     ----------
@@ -119,7 +120,9 @@ def engagement(model: str = "single", gear: int = 4, engine: Any = "inline4",
     **options
         Passed to :func:`.inputs.prepare` (``target_gear``, ``synchronizer``,
         ``sync_overrides``, ``actuator``, ``harmonics``, ``drag``, ``hub``, ``vehicle``,
-        ``crank_angle``, ``dog_offset``, ``overrides``, ``params``, ...).
+        ``crank_angle``, ``dog_offset``, ``overrides``, ``params``, ``powertrain`` (a
+        ready powertrain of any driveline), ``synchronizer_role`` (which of its
+        synchronizers), ...).
 
     Returns
     -------
@@ -214,8 +217,9 @@ def _check_engagement_args(gear, compare, sample_interval, setup, options) -> No
         if name not in known:
             raise InputError(f"unknown option (known: {', '.join(sorted(known))})",
                              field=name, value=options[name])
-    va.integer(gear, "gear", low=1, high=6)
-    va.integer(options.get("target_gear"), "target_gear", low=1, high=6, optional=True)
+    if options.get("powertrain") is None:  # else prepare checks them on its gear table
+        va.integer(gear, "gear", low=1, high=6)
+        va.integer(options.get("target_gear"), "target_gear", low=1, high=6, optional=True)
     for name in ("harmonics", "drag"):
         if name in options:
             va.flag(options[name], name)
@@ -404,7 +408,8 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
         Coordinate -> values. Coordinates: ``model``, ``gear``, ``engine``, ``speed``
         (rad/s), ``torque`` (N m), ``actuator_force`` (N), ``damper`` (``linear``,
         ``alt1``-``alt4``), ``K1`` (N m/rad), ``C1`` (N m s/rad), ``harmonics`` (bool),
-        and any synchronizer value name.
+        ``synchronizer_role`` (a synchronizer of the driveline), and any synchronizer
+        value name.
     samples, seed
         Monte Carlo per cell (the same seed in every cell: common random numbers).
     scheduler : str, optional
@@ -414,7 +419,8 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
         ``progress(done, total)`` (cells) as each cell finishes; True: a
         :class:`dctvib.progress.Progress` line on standard error.
     **fixed
-        Values held fixed (same names as ``grid``).
+        Values held fixed (same names as ``grid``, and ``powertrain``: a ready powertrain
+        of any driveline, :func:`.inputs.prepare`).
 
     Returns
     -------
@@ -489,7 +495,8 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
                                  "fixed": fixed})
 
 
-_PREP = {"model", "gear", "engine", "speed", "torque", "target_gear", "vehicle", "damper"}
+_PREP = {"model", "gear", "engine", "speed", "torque", "target_gear", "vehicle", "damper",
+         "powertrain", "synchronizer_role"}
 _SWITCH = {"harmonics", "drag"}
 
 
@@ -500,8 +507,9 @@ def _check_coord(k):
             k in SYNCHRONIZER_KEYS:
         return
     raise InputError("unknown map coordinate (model, gear, engine, speed, torque, "
-                     "target_gear, vehicle, damper, harmonics, drag, actuator_force, K1, C1, "
-                     "or a synchronizer value)", field="grid", value=k)
+                     "target_gear, vehicle, damper, synchronizer_role, powertrain, harmonics, "
+                     "drag, actuator_force, K1, C1, or a synchronizer value)", field="grid",
+                     value=k)
 
 
 def _cell(job) -> dict:

@@ -170,8 +170,9 @@ def _case_stats(setup, theta, psi) -> dict:
 
 
 def _vibration(params, speed, torque, gear) -> dict:
-    """Element 4's steady-state velocity peak-to-peak (rad/s) per (model, engine),
-    grounded model (Eqs. 16-19): it does not depend on the synchronizer."""
+    """The synchronizer hub's (element 4's, ``pt.roles``) steady-state velocity
+    peak-to-peak (rad/s) per (model, engine), grounded model (Eqs. 16-19): it does not
+    depend on the synchronizer's mechanism."""
     from ...presets import powertrain
     from ..steady_state import steady_state
 
@@ -179,7 +180,7 @@ def _vibration(params, speed, torque, gear) -> dict:
     for m in MODELS:
         pt = powertrain(m, params, gear, grounded=True)
         res = steady_state(pt.system, list(ENGINES), speed, torque)
-        j = res.dof_index("synchronizer")
+        j = res.dof_index(pt.roles.synchronizer().hub)
         for i, e in enumerate(ENGINES):
             out[m, e] = float(np.asarray(res.velocity_p2p_rad_s)[i, j])
     return out

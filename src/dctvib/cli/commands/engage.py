@@ -74,8 +74,15 @@ def common_options(f):
                           "model, the synchronizer hub's side held by the vehicle (Eqs. "
                           "16-19); free: the full model, road load at the incline that "
                           "balances T_E0 (Eq. 13)."),
-        click.option("--synchronizer", "synchronizer", default=DEFAULT_SYNCHRONIZER,
-                     show_default=True, help="Synchronizer set name or TOML file."),
+        click.option("--synchronizer", "synchronizer", default=None,
+                     metavar="NAME|FILE.toml",
+                     help="Synchronizer set name or TOML file (default: the engaging "
+                          "synchronizer's own set, the paper's "
+                          f"{DEFAULT_SYNCHRONIZER})."),
+        click.option("--synchronizer-role", "synchronizer_role", default=None,
+                     metavar="NAME",
+                     help="Which of the driveline's synchronizers engages (its hub, target "
+                          "gear and set; default: the only or the first)."),
         click.option("--harmonics", "harmonics", type=_ON_OFF, default="on",
                      show_default=True, help="off: the mean engine torque only."),
         click.option("--drag", "drag", type=_ON_OFF, default="on", show_default=True,
@@ -108,20 +115,36 @@ def common_options(f):
     return f
 
 
+def _powertrain(model, params, gear, vehicle, overrides):
+    """The engaging powertrain, built as the other commands build theirs."""
+    from ...presets import powertrain
+
+    return powertrain(model, params, gear, grounded=vehicle == "grounded",
+                      overrides=overrides)
+
+
 def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
-                    vehicle, synchronizer, harmonics, drag, hub, drag_reference,
-                    open_shaft_speed, actuator_force, actuator_ramp, actuator_table, rtol,
-                    damper):
+                    vehicle, synchronizer, synchronizer_role, harmonics, drag, hub,
+                    drag_reference, open_shaft_speed, actuator_force, actuator_ramp,
+                    actuator_table, rtol, damper):
+    """:func:`~dctvib.analysis.engagement.prepare`'s arguments of the command line: the
+    powertrain built, its synchronizer ``synchronizer_role`` with its own set unless
+    ``--synchronizer`` names one."""
+    from ...analysis.engagement.inputs import engaging_synchronizer
     from ...synchronizer import load_synchronizer
 
     pt_sets, sync_sets = _split_sets(sets, model)
+    pt = _powertrain(model, params, gear, vehicle, pt_sets)
+    role = engaging_synchronizer(pt, synchronizer_role, "--synchronizer-role")
+    if synchronizer is None:
+        synchronizer = role.mechanism
     sync = load_synchronizer(synchronizer, sync_sets)
     act = _actuator(actuator_force, actuator_ramp, actuator_table, sync.values)
-    return dict(model=model, gear=gear, engine=engine_name, speed=speed, torque=torque,
-                target_gear=target_gear, params=params, overrides=pt_sets,
-                synchronizer=sync, actuator=act, harmonics=harmonics == "on",
-                drag=drag == "on", hub=hub, vehicle=vehicle, drag_reference=drag_reference,
-                open_shaft_speed=open_shaft_speed, rtol=rtol, damper=damper)
+    return dict(powertrain=pt, synchronizer_role=synchronizer_role, engine=engine_name,
+                speed=speed, torque=torque, target_gear=target_gear, synchronizer=sync,
+                actuator=act, harmonics=harmonics == "on", drag=drag == "on", hub=hub,
+                drag_reference=drag_reference, open_shaft_speed=open_shaft_speed,
+                rtol=rtol, damper=damper)
 
 
 @click.command("engage")
@@ -144,9 +167,9 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
 @format_option(choices=("table", "json", "csv"))
 @quiet_option
 def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, vehicle,
-           synchronizer, harmonics, drag, hub, drag_reference, open_shaft_speed,
-           actuator_force, actuator_ramp, actuator_table, rtol, damper, crank_angle,
-           dog_offset, samples, seed, out, plot, fmt, quiet):
+           synchronizer, synchronizer_role, harmonics, drag, hub, drag_reference,
+           open_shaft_speed, actuator_force, actuator_ramp, actuator_table, rtol, damper,
+           crank_angle, dog_offset, samples, seed, out, plot, fmt, quiet):
     """One synchronizer engagement under the engine's harmonics (or a Monte Carlo).
 
     Synchronizer values are set like parameters: --set cone_mu_dynamic=0.08.
@@ -158,9 +181,9 @@ def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, v
     if not math.isfinite(crank_angle):
         raise InputError("must be finite, rad", field="--crank-angle", value=crank_angle)
     kw = _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
-                         vehicle, synchronizer, harmonics, drag, hub, drag_reference,
-                         open_shaft_speed, actuator_force, actuator_ramp, actuator_table,
-                         rtol, damper)
+                         vehicle, synchronizer, synchronizer_role, harmonics, drag, hub,
+                         drag_reference, open_shaft_speed, actuator_force, actuator_ramp,
+                         actuator_table, rtol, damper)
     setup = prepare(**kw, crank_angle=crank_angle, dog_offset=dog_offset)
     result = engagement(setup=setup, sample_interval=1e-4 if (out_path or plot_path or
                                                                 fmt == "csv") else None)
@@ -187,10 +210,13 @@ def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, v
 
 def _print_table(p, result):
     info = result.info
-    click.echo(f"{info['model']} lay-shaft, gear {info['gear']} -> {info['target_gear']}, "
+    model = info["model"] + (" lay-shaft" if info["model"] in ("single", "dual") else "")
+    target = info["target_gear"] if info["target_gear"] is not None else "its target"
+    click.echo(f"{model}, gear {info['gear']} -> {target}, "
                f"{info['engine']}, {info['engine_speed_rad_s']:g} rad/s, "
                f"{info['mean_torque_nm']:g} N m, harmonics {'on' if p['harmonics'] else 'off'}"
-               f", hub {info['hub']}, vehicle {info['vehicle']}")
+               f", hub {info['hub']}, vehicle {info['vehicle']}, synchronizer "
+               f"{info['synchronizer_role']} on {info['hub_node']}")
     keys = [("target_inertia_kg_m2", "kg m^2"), ("initial_slip_rad_s", "rad/s"),
             ("slip_at_sync_start_rad_s", "rad/s"), ("cone_torque_nm", "N m"),
             ("lock_ratio", "1"), ("sync_time_s", "s"), ("sync_friction_work_j", "J"),
@@ -219,7 +245,7 @@ def _print_table(p, result):
                    f"{m['friction_work_j']['p95']:.4g} J")
 
 
-_TEXT_COORDS = {"model", "engine", "vehicle", "damper"}
+_TEXT_COORDS = {"model", "engine", "vehicle", "damper", "synchronizer_role"}
 _INT_COORDS = {"gear", "target_gear"}
 _BOOL_COORDS = {"harmonics", "drag"}
 
@@ -292,7 +318,11 @@ def _vary_values(key: str, val: str) -> list:
 @click.option("--vary", "vary", multiple=True, required=True, metavar="KEY=V1,V2|LOW:HIGH:N",
               help="A grid coordinate: model, gear, engine, speed (rad/s), torque (N m), "
                    "actuator_force (N), damper (linear,alt1,...,alt4), K1, C1, harmonics "
-                   "(on,off), or a synchronizer value.")
+                   "(on,off), synchronizer_role (the driveline's synchronizers), or a "
+                   "synchronizer value.")
+@click.option("--synchronizer-role", "synchronizer_role", default=None, metavar="NAME",
+              help="Which of the driveline's synchronizers engages in every cell "
+                   "(default: the only or the first).")
 @click.option("--samples", "samples", type=int, default=200, show_default=True,
               help="Monte Carlo engagements per grid cell.")
 @click.option("--seed", "seed", type=int, default=0, show_default=True)
@@ -306,7 +336,8 @@ def _vary_values(key: str, val: str) -> list:
               help="Plot clash probability against the first numeric coordinate.")
 @format_option(choices=("table", "json", "csv"))
 @quiet_option
-def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt, quiet):
+def engage_map(vary, synchronizer_role, samples, seed, scheduler, max_clash, out, plot, fmt,
+               quiet):
     """Engagement statistics over a grid of designs and operating points."""
     from ...analysis.engagement import engagement_map
 
@@ -319,8 +350,13 @@ def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt, quiet)
 
         check_address(scheduler)
     grid = parse_vary(vary)
+    fixed = {} if synchronizer_role is None else {"synchronizer_role": synchronizer_role}
+    if "synchronizer_role" in grid and fixed:
+        raise InputError("give either --synchronizer-role or --vary synchronizer_role=...",
+                         field="--synchronizer-role", value=synchronizer_role)
     with Progress("engage-map", None, "cells", quiet=quiet) as bar:
-        res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=bar)
+        res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=bar,
+                             **fixed)
     df = res.to_dataframe()
     if max_clash is not None:
         df["meets_max_clash"] = df["clash_probability"] <= max_clash
