@@ -2,8 +2,9 @@
 
 main's :class:`dctvib.presets.Powertrain` builds only the paper's two networks; until the
 driveline files land, :class:`CustomPowertrain` is the smallest object the analyses take
-as a ``powertrain``: ``parameters``, ``grounded``, ``network``, ``system`` and ``roles``,
-a frozen dataclass (the engagement rebuilds it with ``dataclasses.replace`` to free the
+as a ``powertrain``: ``parameters``, ``grounded``, ``network``, ``system`` (its meta
+naming the synchronizer hubs, :data:`dctvib.analysis.hubs.HUBS_META`) and ``roles``, a
+frozen dataclass (the engagement rebuilds it with ``dataclasses.replace`` to free the
 vehicle or engage another gear).
 """
 
@@ -14,6 +15,7 @@ from dataclasses import dataclass, replace
 from functools import cached_property
 
 from dctvib import powertrain
+from dctvib.analysis.hubs import HUBS_META
 from dctvib.model import (
     Coupling,
     GearMesh,
@@ -52,7 +54,8 @@ class CustomPowertrain:
     def system(self):
         return assemble(self.network, coords=self.parameters.varying(),
                         meta={"model": self.name, "gear": self.parameters.gear,
-                              "grounded": self.grounded})
+                              "grounded": self.grounded,
+                              HUBS_META: [s.hub for s in self.roles.synchronizers]})
 
 
 def renamed(net: TorsionalNetwork, names: Mapping[str, str],

@@ -14,6 +14,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+
 from custom_drivelines import (
     INPUT_SHAFT_RATIO,
     TWO_SYNC_ROLES,
@@ -21,7 +22,6 @@ from custom_drivelines import (
     renamed_single,
     two_synchronizers,
 )
-
 from dctvib import powertrain
 from dctvib.analysis.engagement import engagement, engagement_map, monte_carlo, prepare
 from dctvib.analysis.steady_state import steady_state

@@ -188,7 +188,7 @@ SPEED_BLOCK = 20_000
 
 
 def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
-             dof: str = "synchronizer", input: str = "engine",
+             dof: str | None = None, input: str = "engine",
              progress=None) -> CampbellResult:
     """Sweep the engine speed: amplitudes per order at ``dof`` and resonances crossed.
 
@@ -204,8 +204,9 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
         carries its unit (``["1000rpm", "2000rpm"]``; or ``dctvib.rpm(array)``).
     mean_torque : float
         Mean engine torque T_E0, N m.
-    dof : str
-        Degree of freedom whose response is swept (default the synchronizer, element 4).
+    dof : str, optional
+        Degree of freedom whose response is swept (default the synchronizer hub, the
+        paper's element 4, :func:`dctvib.analysis.hubs.synchronizer_hub`).
     input : str
         Input on which the engine torque acts.
     progress : callable, optional
@@ -236,6 +237,9 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
                               field="speed_range", value=spd[:4].tolist())
     se = engine_for_speeds(engine, spd, mean_torque)
     eng = se.at(0)
+    from .hubs import synchronizer_hub
+
+    dof = synchronizer_hub(system, dof)
     j = system.dof_index(dof)
     modes = modal_analysis(system)
     osc = modes.kind == OSCILLATORY

@@ -153,8 +153,11 @@ class SteadyStateResult:
 
     @property
     def synchronizer_inertia_torque_nm(self) -> np.ndarray:
-        """Inertia torque of the synchronizer ``J4 * t4''`` per order, N m, (..., K)."""
-        return self.inertia_torque_nm[..., self.dof_index("synchronizer")]
+        """Inertia torque of the synchronizer hub ``J4 * t4''`` per order, N m, (..., K)
+        (the first hub, :func:`dctvib.analysis.hubs.synchronizer_hub`)."""
+        from .hubs import synchronizer_hub
+
+        return self.inertia_torque_nm[..., self.dof_index(synchronizer_hub(self))]
 
     @property
     def period_s(self) -> np.ndarray:
@@ -455,11 +458,13 @@ class SteadyStateResult:
         return ds
 
     @returns_figure
-    def plot(self, dof: str = "synchronizer", revolutions: float = 2.0, points: int = 721,
+    def plot(self, dof: str | None = None, revolutions: float = 2.0, points: int = 721,
              axes=None, labels=None, title=None):
-        """Angle, velocity and acceleration of ``dof`` over ``revolutions`` revolutions,
-        one line per variant (see :func:`dctvib.plotting.steady_state.plot_response`)."""
+        """Angle, velocity and acceleration of ``dof`` (default the synchronizer hub) over
+        ``revolutions`` revolutions, one line per variant (see
+        :func:`dctvib.plotting.steady_state.plot_response`)."""
         from ..plotting.steady_state import plot_response
+        from .hubs import synchronizer_hub
 
-        return plot_response(self, dof=dof, revolutions=revolutions, points=points,
-                             axes=axes, labels=labels, title=title)
+        return plot_response(self, dof=synchronizer_hub(self, dof), revolutions=revolutions,
+                             points=points, axes=axes, labels=labels, title=title)

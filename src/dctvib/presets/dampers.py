@@ -45,7 +45,7 @@ from ..model import AssembledSystem, assemble
 from ..model.laws import CombinedLaw, Hysteresis, LinearStiffness, MultiStageStiffness
 
 __all__ = ["DamperKind", "Damper", "damper", "load_damper", "damper_system",
-           "damper_coupling", "DAMPER_COUPLING", "STIFFNESS_SMOOTHING_RAD",
+           "damper_coupling", "damper_stiffness", "DAMPER_COUPLING", "STIFFNESS_SMOOTHING_RAD",
            "VELOCITY_SMOOTHING_RAD_S", "DISPLACEMENT_SMOOTHING_RAD", "DEFAULTS"]
 
 #: The coupling of the torsional damper in the presets (engine -> clutch).
@@ -256,6 +256,12 @@ def damper_coupling(pt, damper_: Damper | None = None) -> str:
         raise ModelError("the driveline names no torsional damper", field="roles.damper",
                          value=None)
     return name
+
+
+def damper_stiffness(pt) -> float:
+    """Stiffness of ``pt``'s torsional damper (its damper role's coupling), N m/rad: the
+    K1 (k1a of Eq. 20) the nonlinear alternatives are built from."""
+    return float(pt.network.coupling(damper_coupling(pt)).stiffness)
 
 
 def damper_system(pt, damper_: Damper) -> AssembledSystem:

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...presets import powertrain
+from ..hubs import synchronizer_hub
 from ..modal import modal_analysis
 from ..steady_state import steady_state
 
@@ -60,7 +61,7 @@ def evaluate_chunk(spec: ChunkSpec, values: dict[str, np.ndarray]) -> dict[str, 
     overrides = {**dict(spec.fixed), **{k: np.asarray(v, float) for k, v in values.items()}}
     pt = powertrain(spec.model, spec.params, spec.gear, True, overrides)
     system = pt.system
-    j = system.dof_index("synchronizer" if spec.dof == ALL_DOFS else spec.dof)
+    j = system.dof_index(synchronizer_hub(system) if spec.dof == ALL_DOFS else spec.dof)
     out: dict[str, np.ndarray] = {}
     modes = modal_analysis(system)
     for m in range(modes.n_modes):

@@ -472,12 +472,10 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
                              field="damper", value=damper)
     else:
         from ...presets.dampers import damper as make_damper
-        from ...presets.dampers import damper_coupling, damper_system
+        from ...presets.dampers import damper_coupling, damper_stiffness, damper_system
 
         try:
-            k_damper = (float(pt.network.coupling(roles.damper).stiffness)
-                        if roles.damper is not None else 0.0)
-            dmp = make_damper(damper, k_damper)
+            dmp = make_damper(damper, damper_stiffness(pt) if roles.damper else 0.0)
         except InputError as exc:  # name this function's argument, not the CLI option
             raise InputError(exc.message, field="damper", value=damper) from None
         s = damper_system(pt, dmp)

@@ -137,11 +137,15 @@ def _setup(case: StudyCase, params: str, speed: float, torque: float) -> Engagem
     return prepare(case.model, case.gear, case.engine, speed, torque, params=params)
 
 
+#: ``info`` keys left out of :func:`inputs_fingerprint`: names, not inputs.
+_LABELS = ("synchronizer_role", "hub_node")
+
+
 def inputs_fingerprint(setups: list[EngagementSetup], study_cases: list[StudyCase]) -> str:
     """SHA-256 of the cases and of every array, number and description (``info``) the
-    kernel receives for each: each value to :data:`FINGERPRINT_DIGITS` significant
-    digits, values below 1e-12 of their array's largest as zero (so round-off differences
-    between platforms give the same value)."""
+    kernel receives for each (but the :data:`_LABELS`): each value to
+    :data:`FINGERPRINT_DIGITS` significant digits, values below 1e-12 of their array's
+    largest as zero (so round-off differences between platforms give the same value)."""
     h = hashlib.sha256(json.dumps([c.__dict__ for c in study_cases]).encode())
     h.update(f"seed={SEED}".encode())
     for s in setups:
@@ -160,7 +164,10 @@ def inputs_fingerprint(setups: list[EngagementSetup], study_cases: list[StudyCas
                 q = np.where(np.abs(p) > 1e-12 * scale, p, 0.0) + 0.0  # no -0
                 h.update(f"{p.shape}:".encode() + ",".join(
                     f"{v:.{FINGERPRINT_DIGITS}g}" for v in q.ravel()).encode() + b";")
-        h.update(json.dumps(s.info, sort_keys=True, default=str).encode())
+        # the engaging synchronizer's and its hub's names only label what the arrays
+        # (and the hub's index i4) already hold
+        info = {k: v for k, v in s.info.items() if k not in _LABELS}
+        h.update(json.dumps(info, sort_keys=True, default=str).encode())
     return h.hexdigest()
 
 

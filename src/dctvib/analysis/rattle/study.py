@@ -201,7 +201,7 @@ def _case(args) -> list[dict]:
 
     from ...model import Backlash
     from ...presets import powertrain
-    from ...presets.dampers import damper, damper_system
+    from ...presets.dampers import damper, damper_stiffness, damper_system
     from ..torque_reversal import torque_reversal
     from ..transient import operating_point as balance_point
     from ..transient import powertrain_loads
@@ -212,7 +212,7 @@ def _case(args) -> list[dict]:
     pt = powertrain(model, params, gear, False, None, meshes)
     bal = balance_point(pt, T0, w, balance="incline")
     loads = powertrain_loads(pt, eng, T0, w, incline=bal.incline)
-    s0 = damper_system(pt, damper(dname, float(pt.parameters["K1"])))
+    s0 = damper_system(pt, damper(dname, damper_stiffness(pt)))
     laws = list(s0.laws)
     for nm in MESHES[model]:  # the same meshes permanently closed: linear contacts
         c = s0.couplings.index(nm)
@@ -222,7 +222,8 @@ def _case(args) -> list[dict]:
     for s in (s0, closed):
         r = rattle(s, loads, grid.duration_s, initial="periodic", sample_interval=2e-4)
         keep = r.time_s >= grid.settle_s
-        p2p.append(float(np.ptp(r.speed_rad_s[keep, r.dofs.index("synchronizer")])))
+        p2p.append(float(np.ptp(r.speed_rad_s[keep, r.dofs.index(
+            pt.roles.synchronizer().hub)])))
         res = res or r
     lin = torque_reversal(powertrain(model, params, gear, grounded=True), eng, w, T0).as_dict()
     rows = []
