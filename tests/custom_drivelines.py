@@ -101,27 +101,39 @@ def paper_values(gear: int = 4, **extra) -> Parameters:
                    provenance=dict(p.provenance, **{k: "assumed" for k in extra}))
 
 
+def _layshaft_driveline(name: str, p: Mapping, inertias: Mapping, shafts: Mapping
+                        ) -> TorsionalNetwork:
+    """The paper's engine, gear pairs, final drive and vehicle around ``inertias`` (node
+    -> kg m^2) and ``shafts`` (name -> (a, b, N m/rad)) of one's own::
+
+        engine -K1,C1- clutch ... input_gear = i1 * gear ... pinion = i2 * final_drive
+        final_drive -K5,C5- vehicle
+    """
+    net = (TorsionalNetwork(name=name)
+           .add_inertia("engine", p["J1"]).add_inertia("clutch", p["J2"]))
+    for node, J in inertias.items():
+        net = net.add_inertia(node, J)
+    net = (net.add_inertia("pinion", p["J5A"]).add_inertia("final_drive", p["J5B"])
+           .add_inertia("vehicle", p["J6"])
+           .gear("i1", "input_gear", "gear", p["i1"])
+           .gear("i2", "pinion", "final_drive", p["i2"])
+           .couple("K1", "engine", "clutch", p["K1"], p["C1"]))
+    for shaft, (a, b, k) in shafts.items():
+        net = net.couple(shaft, a, b, k)
+    return (net.couple("K5", "final_drive", "vehicle", p["K5"], p["C5"])
+            .add_input("engine", "engine").add_input("road_load", "vehicle"))
+
+
 def two_synchronizer_network(p: Mapping) -> TorsionalNetwork:
     """A lay-shaft carrying two synchronizer hubs at different nodes::
 
-        engine -K1,C1- clutch -K2- input_gear = i1 * gear
-        gear -K3- hub_S1 -K3b- hub_S2 -K4- pinion = i2 * final_drive -K5,C5- vehicle
+        clutch -K2- input_gear = i1 * gear -K3- hub_S1 -K3b- hub_S2 -K4- pinion
     """
-    return (TorsionalNetwork(name="two synchronizers on one lay-shaft")
-            .add_inertia("engine", p["J1"]).add_inertia("clutch", p["J2"])
-            .add_inertia("input_gear", p["J3A"]).add_inertia("gear", p["J3B"])
-            .add_inertia("hub_S1", p["J4"]).add_inertia("hub_S2", p["J4b"])
-            .add_inertia("pinion", p["J5A"]).add_inertia("final_drive", p["J5B"])
-            .add_inertia("vehicle", p["J6"])
-            .gear("i1", "input_gear", "gear", p["i1"])
-            .gear("i2", "pinion", "final_drive", p["i2"])
-            .couple("K1", "engine", "clutch", p["K1"], p["C1"])
-            .couple("K2", "clutch", "input_gear", p["K2"])
-            .couple("K3", "gear", "hub_S1", p["K3"])
-            .couple("K3b", "hub_S1", "hub_S2", p["K3b"])
-            .couple("K4", "hub_S2", "pinion", p["K4"])
-            .couple("K5", "final_drive", "vehicle", p["K5"], p["C5"])
-            .add_input("engine", "engine").add_input("road_load", "vehicle"))
+    return _layshaft_driveline(
+        "two synchronizers on one lay-shaft", p,
+        {"input_gear": p["J3A"], "gear": p["J3B"], "hub_S1": p["J4"], "hub_S2": p["J4b"]},
+        {"K2": ("clutch", "input_gear", p["K2"]), "K3": ("gear", "hub_S1", p["K3"]),
+         "K3b": ("hub_S1", "hub_S2", p["K3b"]), "K4": ("hub_S2", "pinion", p["K4"])})
 
 
 TWO_SYNC_ROLES = Roles(engine="engine", engine_input="engine", vehicle="vehicle",
@@ -143,24 +155,13 @@ def two_synchronizers(gear: int = 2, grounded: bool = False) -> CustomPowertrain
 def input_shaft_network(p: Mapping) -> TorsionalNetwork:
     """A synchronizer hub on the input shaft, between the clutch and the input gear::
 
-        engine -K1,C1- clutch -K2a- hub_in -K2b- input_gear = i1 * gear
-        gear -K3- layshaft -K4- pinion = i2 * final_drive -K5,C5- vehicle
+        clutch -K2a- hub_in -K2b- input_gear = i1 * gear -K3- layshaft -K4- pinion
     """
-    return (TorsionalNetwork(name="synchronizer on the input shaft")
-            .add_inertia("engine", p["J1"]).add_inertia("clutch", p["J2"])
-            .add_inertia("hub_in", p["J4"]).add_inertia("input_gear", p["J3A"])
-            .add_inertia("gear", p["J3B"]).add_inertia("layshaft", p["J4"])
-            .add_inertia("pinion", p["J5A"]).add_inertia("final_drive", p["J5B"])
-            .add_inertia("vehicle", p["J6"])
-            .gear("i1", "input_gear", "gear", p["i1"])
-            .gear("i2", "pinion", "final_drive", p["i2"])
-            .couple("K1", "engine", "clutch", p["K1"], p["C1"])
-            .couple("K2a", "clutch", "hub_in", 2 * p["K2"])
-            .couple("K2b", "hub_in", "input_gear", 2 * p["K2"])
-            .couple("K3", "gear", "layshaft", p["K3"])
-            .couple("K4", "layshaft", "pinion", p["K4"])
-            .couple("K5", "final_drive", "vehicle", p["K5"], p["C5"])
-            .add_input("engine", "engine").add_input("road_load", "vehicle"))
+    return _layshaft_driveline(
+        "synchronizer on the input shaft", p,
+        {"hub_in": p["J4"], "input_gear": p["J3A"], "gear": p["J3B"], "layshaft": p["J4"]},
+        {"K2a": ("clutch", "hub_in", 2 * p["K2"]), "K2b": ("hub_in", "input_gear", 2 * p["K2"]),
+         "K3": ("gear", "layshaft", p["K3"]), "K4": ("layshaft", "pinion", p["K4"])})
 
 
 #: The input-shaft synchronizer's target: an idler gear driven from the lay-shaft,
