@@ -61,6 +61,12 @@ def test_preset_passed_as_powertrain_equals_the_model_arguments():
     b = prepare(powertrain=pt)
     for k in ("y0", "pr", "Minv", "K", "C", "ge", "X"):
         np.testing.assert_array_equal(getattr(a, k), getattr(b, k), err_msg=k)
+    c = prepare("dual", 3, vehicle="grounded", overrides={"K3": 5e4, "gear4": 0.9})
+    d = prepare(powertrain=pt, overrides={"K3": 5e4, "gear4": 0.9})
+    for k in ("y0", "pr", "Minv", "K", "X"):
+        np.testing.assert_array_equal(getattr(c, k), getattr(d, k), err_msg=k)
+    assert not np.array_equal(c.K, a.K) and c.info["target_speed_ratio"] != \
+        a.info["target_speed_ratio"]
     m1 = monte_carlo(a, 6, 3, compare=False).statistics
     m2 = monte_carlo(samples=6, seed=3, compare=False, powertrain=pt).statistics
     assert m1["sync_time_s"] == m2["sync_time_s"]
@@ -209,3 +215,18 @@ def test_roles_of_other_names_reach_the_paper_roles_check():
     paper = Roles(engine="engine")
     with pytest.raises(ModelError):
         paper.check(pt.network)
+
+
+def test_a_driveline_without_gear_table_needs_the_target_speed_ratio():
+    """No gear1, gear2, ... parameters: a target gear cannot be engaged (one line naming
+    it); with the role's target_speed_ratio the engagement needs none."""
+    pt = renamed_single(grounded=True)
+    values = {k: v for k, v in pt.parameters.values.items() if not k.startswith("gear")}
+    bare = replace(pt, parameters=replace(pt.parameters, values=values))
+    with pytest.raises(ModelError, match="gear table") as exc:
+        prepare(powertrain=bare)
+    assert exc.value.field == "target_gear"
+    ratio = _with_roles(bare, synchronizers=(SynchronizerRole(
+        "S5", hub="hub_S5", target_speed_ratio=0.9),))
+    setup = prepare(powertrain=ratio)
+    assert setup.info["target_speed_ratio"] == 0.9 and setup.info["target_gear"] is None

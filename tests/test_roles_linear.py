@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from custom_drivelines import renamed_single, two_synchronizers
 
+from custom_drivelines import renamed_single, two_synchronizers
 from dctvib import powertrain
 from dctvib.analysis.campbell import campbell
 from dctvib.analysis.hubs import synchronizer_hub, synchronizer_hubs

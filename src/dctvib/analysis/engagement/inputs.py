@@ -245,6 +245,12 @@ def _driveline_name(pt) -> str:
 
 
 def _check_gear(value, gears, field, other=None):
+    if not gears:
+        from ...errors import ModelError
+
+        raise ModelError("the driveline has no gear table (parameters gear1, gear2, ...) "
+                         "to engage a gear from; give the synchronizer's target_speed_ratio",
+                         field=field, value=value)
     ok = isinstance(value, int | np.integer) and int(value) in gears and value != other
     if not ok:
         span = f"{gears[0]}-{gears[-1]}" if gears == list(range(gears[0], gears[-1] + 1)) \
