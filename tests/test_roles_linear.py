@@ -84,3 +84,14 @@ def test_no_hub_named_is_one_line():
     with pytest.raises(ModelError) as exc:
         campbell(bare, "inline4", [150.0, 160.0], input="T_crank")
     assert exc.value.field == "dof" and "\n" not in str(exc.value)
+
+
+def test_campbell_of_a_powertrain_reports_at_its_roles_hub():
+    """Given the powertrain (not its system), the hub comes from its roles, whatever
+    the system's meta says."""
+    pt = two_synchronizers(grounded=True)
+    assert synchronizer_hubs(pt) == ("hub_S1", "hub_S2")
+    c = campbell(pt, "inline4", [150.0, 160.0])
+    assert c.dof == "hub_S1"
+    ref = campbell(pt.system, "inline4", [150.0, 160.0], dof="hub_S1")
+    np.testing.assert_array_equal(c.angle_p2p_rad, ref.angle_p2p_rad)

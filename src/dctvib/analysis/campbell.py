@@ -194,8 +194,9 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
 
     Parameters
     ----------
-    system : AssembledSystem
-        One system (no parameter batch), normally the grounded preset (Eqs. 16-18).
+    system : AssembledSystem or Powertrain
+        One system (no parameter batch), normally the grounded preset (Eqs. 16-18); a
+        powertrain's roles name its synchronizer hub.
     engine : EngineModel or str
         Engine (Table 2 preset name, TOML file or model); a slider-crank engine
         (``si-inline4``, ...) has its order spectrum evaluated at every speed.
@@ -223,8 +224,9 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
         exactly on an undamped resonance.
     """
     from ..validate import system_of
+    from .hubs import synchronizer_hub
 
-    system = system_of(system)  # a Powertrain gives its .system
+    given, system = system, system_of(system)  # a Powertrain gives its .system
     if system.batch_shape:
         raise ExcitationError("a Campbell sweep needs a single system, not a batch",
                               field="batch_shape", value=system.batch_shape)
@@ -237,9 +239,7 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
                               field="speed_range", value=spd[:4].tolist())
     se = engine_for_speeds(engine, spd, mean_torque)
     eng = se.at(0)
-    from .hubs import synchronizer_hub
-
-    dof = synchronizer_hub(system, dof)
+    dof = synchronizer_hub(given, dof)
     j = system.dof_index(dof)
     modes = modal_analysis(system)
     osc = modes.kind == OSCILLATORY

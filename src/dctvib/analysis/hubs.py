@@ -2,8 +2,8 @@
 
 The paper's forced response is "at the synchronizer", its element 4. A driveline names
 its synchronizers in its roles (:class:`dctvib.model.SynchronizerRole`, each with its
-``hub`` node); an assembled system carries their hubs in ``meta["synchronizer_hubs"]``
-(a powertrain of any driveline puts them there), else the paper's hub node.
+``hub`` node): a powertrain gives them from its roles; an assembled system carries them
+in ``meta["synchronizer_hubs"]``, else the paper's hub node is taken.
 """
 
 from __future__ import annotations
@@ -18,9 +18,14 @@ HUBS_META = "synchronizer_hubs"
 
 
 def synchronizer_hubs(system) -> tuple[str, ...]:
-    """The synchronizer hub DOFs of ``system`` (an AssembledSystem or a result with its
-    ``meta`` and ``dofs``): ``meta["synchronizer_hubs"]``, else the paper's
+    """The synchronizer hub DOFs of ``system``: a powertrain's (``.roles`` and
+    ``.system``) synchronizer roles' hubs; of an AssembledSystem or a result with its
+    ``meta`` and ``dofs``, ``meta["synchronizer_hubs"]``, else the paper's
     ``synchronizer`` when it is a DOF, else none."""
+    roles = getattr(system, "roles", None)
+    if roles is not None and hasattr(system, "system"):
+        dofs = system.system.dofs
+        return tuple(s.hub for s in roles.synchronizers if s.hub in dofs)
     hubs = system.meta.get(HUBS_META)
     if hubs:
         return tuple(h for h in hubs if h in system.dofs)
@@ -39,7 +44,8 @@ def synchronizer_hub(system, dof: str | None = None) -> str:
         return dof
     hubs = synchronizer_hubs(system)
     if not hubs:
+        dofs = getattr(system, "dofs", None) or system.system.dofs
         raise ModelError("the driveline names no synchronizer hub: give the degree of "
-                         f"freedom ({', '.join(system.dofs)})", field="dof", value=None)
+                         f"freedom ({', '.join(dofs)})", field="dof", value=None)
     return hubs[0]
 
