@@ -288,7 +288,7 @@ def _hub_dof(pt, role) -> str:
     return role.hub
 
 
-def _target_ratio(pt, role, gear: int, target_gear: int, hub: str) -> float:
+def _target_ratio(pt, role, target_gear: int | None, hub: str) -> float:
     """r_t: target gear speed / open input shaft speed, rad/rad (the role's
     ``target_speed_ratio``, else the hub's rigid-mode speed ratio to the engine with the
     target gear engaged: the gear-ratio parameter set to ``gear<target>``)."""
@@ -443,8 +443,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     if actuator is None:
         actuator = ramp(sv["actuator_force"], sv["actuator_ramp_time"])
     eng = engine_preset(engine, speed=speed, mean_torque=T0)
-    r_now = _speed_ratio(_freed(pt), hub_dof)
-    r_t = _target_ratio(pt, role, gear, target_gear, hub_dof)
+    r_now = _speed_ratio(_freed(pt) if grounded else pt, hub_dof)
+    r_t = _target_ratio(pt, role, target_gear, hub_dof)
     w_in = speed if open_shaft_speed is None else check_speed(open_shaft_speed,
                                                                "open_shaft_speed")
     Jt = sv["target_gear_inertia"] + sv["target_open_input_inertia"] / r_t**2
