@@ -43,7 +43,7 @@ def emit_csv(df) -> None:
 
 
 def emit_table(df, floatfmt: str = "{:.6g}") -> None:
-    """Print a DataFrame as an aligned text table for a reader: significant digits,
+    """Print a DataFrame (or a list of row mappings, without pandas) as an aligned text table for a reader: significant digits,
     round-off as 0, None as ``-``, transposed or folded when wider than the terminal
     (:mod:`.table_format`)."""
     from .table_format import render_table

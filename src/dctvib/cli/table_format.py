@@ -67,7 +67,8 @@ def format_cell_column(values, floatfmt: str = "{:.6g}") -> list[str]:
 
 
 def human_frame(df, floatfmt: str = "{:.6g}"):
-    """A copy of ``df`` as strings (:func:`format_cell_column` for each column)."""
+    """A copy of the DataFrame ``df`` as strings (:func:`format_cell_column` for each
+    column)."""
     import pandas as pd
 
     return pd.DataFrame({c: format_cell_column(df[c].tolist(), floatfmt) for c in df.columns},
@@ -78,17 +79,50 @@ def _width() -> int:
     return shutil.get_terminal_size((FALLBACK_WIDTH, 24)).columns
 
 
+def _columns(table) -> dict[str, list]:
+    """``table`` (a DataFrame, a mapping of column name to values, or a list of row
+    mappings, a key missing in a row as None) as column name -> list of values."""
+    if isinstance(table, list):
+        names: dict[str, None] = {}
+        for row in table:
+            names.update(dict.fromkeys(row))
+        return {str(c): [row.get(c) for row in table] for c in names}
+    if isinstance(table, dict):
+        return {str(c): list(v) for c, v in table.items()}
+    return {str(c): table[c].tolist() for c in table.columns}
+
+
+def _layout(columns: dict[str, list[str]], names: list[str]) -> str:
+    """Columns of text as ``DataFrame.to_string(index=False)`` lays them out: each column
+    as wide as its widest cell or name, everything right-aligned, one space between
+    columns (tests/test_cli_tables.py compares the two)."""
+    widths = [max(len(n), *(len(v) for v in columns[n])) for n in names]
+    rows = zip(*(columns[n] for n in names), strict=True)
+    lines = [" ".join(n.rjust(w) for n, w in zip(names, widths, strict=True))]
+    lines += [" ".join(v.rjust(w) for v, w in zip(row, widths, strict=True)) for row in rows]
+    return "\n".join(lines)
+
+
 def render_table(df, floatfmt: str = "{:.6g}", width: int | None = None) -> str:
-    """The text of ``df`` as :func:`dctvib.cli.output.emit_table` prints it (see the
-    module docstring); ``width`` in characters (default: the terminal's)."""
+    """The text of ``df`` (a DataFrame, a mapping of column name to values, or a list of
+    row mappings) as :func:`dctvib.cli.output.emit_table` prints it (see the module
+    docstring); ``width`` in characters (default: the terminal's). No pandas is needed
+    (it costs a command 0.3-0.9 s of start-up)."""
     width = width or _width()
-    text = human_frame(df, floatfmt)
-    plain = text.to_string(index=False)
-    if _widest(plain) <= width or df.shape[1] < 2:
+    values = _columns(df)
+    names = list(values)
+    n_rows = len(next(iter(values.values()), []))
+    if not n_rows:  # pandas' own wording of an empty table
+        import pandas as pd
+
+        return pd.DataFrame(values).to_string(index=False)
+    text = {c: format_cell_column(v, floatfmt) for c, v in values.items()}
+    plain = _layout(text, names)
+    if _widest(plain) <= width or len(names) < 2:
         return plain
-    if len(df) <= TRANSPOSE_MAX_ROWS:
-        shown = text.T.reset_index()
-        shown.columns = ["column"] + [f"row {i + 1}" for i in range(len(df))]
+    if n_rows <= TRANSPOSE_MAX_ROWS:
+        shown = {"column": names}
+        shown.update({f"row {i + 1}": [text[c][i] for c in names] for i in range(n_rows)})
         return _fold(shown, width)  # its rows folded too if still wider than the terminal
     return _fold(text, width)
 
@@ -97,16 +131,16 @@ def _widest(block: str) -> int:
     return max((len(line) for line in block.splitlines()), default=0)
 
 
-def _fold(text, width: int) -> str:
+def _fold(text: dict[str, list[str]], width: int) -> str:
     """Blocks of columns that fit ``width``, each with the first column as its key (one
     block when the whole table fits)."""
-    key, rest = text.columns[0], list(text.columns[1:])
+    key, *rest = list(text)
     blocks, block = [], []
     for c in rest:
-        if block and _widest(text[[key, *block, c]].to_string(index=False)) > width:
+        if block and _widest(_layout(text, [key, *block, c])) > width:
             blocks.append(block)
             block = [c]
         else:
             block.append(c)
     blocks.append(block)
-    return "\n\n".join(text[[key, *b]].to_string(index=False) for b in blocks)
+    return "\n\n".join(_layout(text, [key, *b]) for b in blocks)

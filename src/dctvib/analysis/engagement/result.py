@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from ..figure import returns_figure
 from ..result_repr import result_repr, result_repr_html
 from .phases import STEP_NAMES, STEP_OF_PHASE
+
+if TYPE_CHECKING:  # pandas is imported when a table is asked for (start-up time)
+    import pandas as pd
 
 __all__ = ["EngagementResult", "MonteCarloResult", "EngagementMap"]
 
@@ -61,6 +63,8 @@ class EngagementResult:
 
     def to_dataframe(self) -> pd.DataFrame:
         """Time series, one row per sample; columns carry their unit."""
+        import pandas as pd
+
         df = pd.DataFrame({"time_s": self.time_s, **self.series})
         names = {int(k): STEP_NAMES[v] for k, v in _STEP_CODE.items()}
         df["step"] = [names.get(int(p), "") for p in df["phase"]]
@@ -176,6 +180,8 @@ class MonteCarloResult:
                 rows.append({"event": ev, "harmonics": h, "events": k, "samples": n,
                              "probability": k / n, "probability_low": lo,
                              "probability_high": hi})
+        import pandas as pd
+
         return pd.DataFrame(rows)
 
     def comparison(self, metrics: tuple[str, ...] = COMPARED_METRICS, *,
@@ -221,6 +227,8 @@ class MonteCarloResult:
             a, b = a_tab[ev].to_numpy(float), b_tab[ev].to_numpy(float)
             r = paired_statistics(a, b, ("mean",), **kw)["mean"]
             rows.append(_comparison_row(f"{ev}_probability", "mean", {**r, "relative": None}))
+        import pandas as pd
+
         return pd.DataFrame(rows)
 
     @returns_figure

@@ -6,10 +6,9 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from ...errors import InputError, SolverError
 from .inputs import EngagementSetup, prepare
@@ -17,6 +16,9 @@ from .integrate import Method, batch_tables, method_used, run_batch, run_one
 from .kernel import STATUS_TEXT, S
 from .phases import STEP_NAMES, Phase
 from .result import EngagementMap, EngagementResult, MonteCarloResult
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["engagement", "monte_carlo", "engagement_map", "summarize", "DEFAULT_SAMPLE"]
 
@@ -345,6 +347,8 @@ def _mc_stats(setup, theta, psi, progress=None, method=Method.EXACT):
                           f"({STATUS_TEXT.get(int(d['status'][bad[0]]), 'failed')}), the "
                           f"first at crank angle {theta[bad[0]]:.4g} rad",
                           field="criteria_time_limit", value=float(setup.pr[25]))
+    import pandas as pd  # here, not at start-up (dctvib engage without samples)
+
     table = pd.DataFrame({"crank_angle_rad": theta, "dog_offset_rad": psi,
                           **{k: d[k] for k in ("sync_time_s", "sync_friction_work_j",
                                                "premature_unblock", "clash",
@@ -484,6 +488,8 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
                 rows.append(_cell(j))
                 if report:
                     report(len(rows), len(jobs))
+    import pandas as pd
+
     table = pd.DataFrame([{**c, **r} for c, r in zip(cells, rows, strict=True)])
     return EngagementMap(table, {"coords": keys, "samples": samples, "seed": seed,
                                  "fixed": fixed})

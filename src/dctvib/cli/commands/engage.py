@@ -7,7 +7,6 @@ from __future__ import annotations
 import math
 
 import click
-import pandas as pd
 
 from ...errors import InputError
 from ...files import atomic_write
@@ -204,7 +203,7 @@ def _print_table(p, result):
     for k, unit in keys:
         rows.append({"quantity": k, "value": p.get(k), "unit": unit,
                      "without_harmonics": p.get("without_harmonics", {}).get(k, "")})
-    emit_table(pd.DataFrame(rows))
+    emit_table(rows)
     click.echo("phases: " + ", ".join(f"{ph['name']} {ph['start_s']:.4g}-{ph['end_s']:.4g} s"
                                       for ph in p["phases"]))
     if "monte_carlo" in p:
