@@ -43,9 +43,9 @@ def emit_csv(df) -> None:
 
 
 def emit_table(df, floatfmt: str = "{:.6g}") -> None:
-    """Print a DataFrame (or a list of row mappings, without pandas) as an aligned text table for a reader: significant digits,
-    round-off as 0, None as ``-``, transposed or folded when wider than the terminal
-    (:mod:`.table_format`)."""
+    """Print a DataFrame (or a list of row mappings, without pandas) as an aligned text
+    table for a reader: significant digits, round-off as 0, None as ``-``, transposed or
+    folded when wider than the terminal (:mod:`.table_format`)."""
     from .table_format import render_table
 
     click.echo(render_table(df, floatfmt))
