@@ -36,13 +36,23 @@ def summarize(SM: np.ndarray, setup: EngagementSetup) -> dict[str, np.ndarray]:
     cone torque itself has reversed (the slip passed through zero, e.g. driven by the
     hub's vibration at the end of synchronization) and turns the ring toward unblocking
     with the index torque. NaN when the ring never blocked. ``premature_unblock_time_s``
-    is NaN (JSON null) when the ring did not unblock before synchronization.
+    is NaN (JSON null) when the ring did not unblock before synchronization. Every time
+    of an event (contact, synchronization, ring pass, dog contact, engaged, complete) is
+    NaN (JSON null) when the engagement did not reach it, and so are the values taken
+    there (the sync time, the slip at the ring pass, the dog-contact slip, sleeve speed
+    and clash index): NaN means "not reached", never a number standing for it (the
+    kernel's -1 is only a flag).
     """
     g = {k: SM[..., v] for k, v in S.items()}
+    for k in ("t_contact", "t_sync", "t_pass", "t_dog", "t_engaged", "t_done"):
+        g[k] = np.where(g[k] >= 0.0, g[k], np.nan)  # -1: not reached
+    for k, at in (("slip_contact", "t_contact"), ("slip_pass", "t_pass"),
+                  ("slip_dog", "t_dog"), ("v_dog", "t_dog")):
+        g[k] = np.where(np.isnan(g[at]), np.nan, g[k])
     sv = setup.synchronizer.values
     area_mm2 = setup.pr[27] * 1e6
     Ld = setup.synchronizer.dog_chamfer_lead
-    v = np.maximum(g["v_dog"], 1e-300)
+    v = np.maximum(g["v_dog"], 1e-300)  # NaN stays NaN (no dog contact)
     clash_threshold = 2.0 * v / Ld
     clash_index = np.abs(g["slip_dog"]) / clash_threshold
     min_lr = np.where(g["min_lr"] > 1e299, np.nan, g["min_lr"])

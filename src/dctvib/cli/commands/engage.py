@@ -204,6 +204,9 @@ def _print_table(p, result):
         rows.append({"quantity": k, "value": p.get(k), "unit": unit,
                      "without_harmonics": p.get("without_harmonics", {}).get(k, "")})
     emit_table(rows)
+    if any(_missing(r["value"]) or _missing(r["without_harmonics"]) for r in rows):
+        click.echo("-: not reached, or not defined for this engagement (NaN in --format "
+                   "csv, null in --format json)")
     click.echo("phases: " + ", ".join(f"{ph['name']} {ph['start_s']:.4g}-{ph['end_s']:.4g} s"
                                       for ph in p["phases"]))
     if "monte_carlo" in p:
@@ -216,6 +219,10 @@ def _print_table(p, result):
                    f"{m['sync_time_s']['mean']:.4g} s p95 {m['sync_time_s']['p95']:.4g} s, "
                    f"friction work mean {m['friction_work_j']['mean']:.4g} J p95 "
                    f"{m['friction_work_j']['p95']:.4g} J")
+
+
+def _missing(value) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value))
 
 
 _TEXT_COORDS = {"model", "engine", "vehicle", "damper"}
