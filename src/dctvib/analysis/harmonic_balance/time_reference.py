@@ -31,7 +31,13 @@ from .fourier import peak_to_peak
 from .result import PeriodicResponse
 from .stability import floquet_multipliers, is_stable
 
-__all__ = ["periodic_by_time_integration", "equation_of_motion"]
+__all__ = ["periodic_by_time_integration", "equation_of_motion", "MAX_STEPS_PER_PERIOD"]
+
+#: The most steps a period the explicit integrator is allowed: beyond it a run takes
+#: hours (``stages = [1e-30, 1e30]`` needed about 1e13) and is refused before it starts.
+MAX_STEPS_PER_PERIOD = 200_000
+#: DOP853's stability limit, |h lambda| (its region reaches about 6 on the real axis).
+_STABILITY_LIMIT = 6.0
 
 
 def equation_of_motion(ns: NonlinearSystem, forcing: dict[int, complex], omega: float):
@@ -81,6 +87,47 @@ def _integrate(fun, y0, t0, T, rtol, atol, t_eval=None):
     return sol
 
 
+def _stiffest_tangent(ns: NonlinearSystem, twist_scale, rate_scale):
+    """The largest tangent stiffness (N m/rad) and damping (N m s/rad) of each law over
+    twists from 1e-6 to 1 rad and up to 4 times the linear response (``twist_scale``,
+    rad), either sign, at rates up to 4 times ``rate_scale`` (rad/s)."""
+    grid = np.concatenate([[0.0], np.geomspace(1e-6, 1.0, 25), [0.5, 1.0, 2.0, 4.0]])
+    k_max, c_max = np.zeros(ns.m), np.zeros(ns.m)
+    for sign in (-1.0, 1.0):
+        s = sign * np.concatenate([grid[:26], grid[26:] * twist_scale])
+        for rate in (0.0, rate_scale, -rate_scale, 4.0 * rate_scale, -4.0 * rate_scale):
+            k, c = ns.law_derivatives(np.tile(s, (ns.m, 1)), np.full((ns.m, s.size), rate))
+            k_max = np.maximum(k_max, np.nanmax(np.abs(k), axis=1))
+            c_max = np.maximum(c_max, np.nanmax(np.abs(c), axis=1))
+    return k_max, c_max
+
+
+def _check_step_count(ns: NonlinearSystem, T: float, twist_scale, rate_scale) -> None:
+    """Refuse a system whose stiffest mode would make the explicit integration take more
+    than :data:`MAX_STEPS_PER_PERIOD` steps a period (period ``T``, s): the number of
+    steps is at least ``|lambda|_max T / 6``, lambda the eigenvalues of the first-order
+    system with each law at its stiffest tangent (:func:`_stiffest_tangent`)."""
+    if not ns.m:
+        return
+    k_max, c_max = _stiffest_tangent(ns, twist_scale, rate_scale)
+    n = ns.n
+    K = ns.K_linear + ns.D_nl.T @ (k_max[:, None] * ns.D_nl)
+    C = ns.C + ns.D_nl.T @ (c_max[:, None] * ns.D_nl)
+    with np.errstate(all="ignore"):
+        Jinv = np.linalg.inv(ns.J)
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Jinv @ K, -Jinv @ C]])
+        lam = np.abs(np.linalg.eigvals(A)).max() if np.all(np.isfinite(A)) else np.inf
+    steps = lam * T / _STABILITY_LIMIT
+    if not steps <= MAX_STEPS_PER_PERIOD:
+        i = int(np.argmax(k_max))
+        raise SolverError(
+            f"the law's stiffest tangent (N m/rad) would make the time integration take "
+            f"about {steps:.3g} steps a period (stiffest mode |lambda| = {lam:.3g} 1/s; at "
+            f"most {MAX_STEPS_PER_PERIOD:g} are allowed, hours beyond): give stiffnesses "
+            "closer to the powertrain's", field=f"{ns.couplings[i]} stiffness",
+            value=float(k_max[i]))
+
+
 def _norm(y, n, scale):
     return float(max(np.abs(y[:n]).max() / scale[0], np.abs(y[n:]).max() / scale[1]))
 
@@ -127,6 +174,7 @@ def periodic_by_time_integration(ns: NonlinearSystem, forcing: dict[int, complex
     scale = (max(np.abs(lp.X0).sum(axis=0).max(), 1e-12),
              max(np.abs(1j * h[:, None] * omega * lp.X0).sum(axis=0).max(), 1e-12))
     atol = np.concatenate([np.full(n, scale[0]), np.full(n, scale[1])]) * rtol
+    _check_step_count(ns, T, scale[0], scale[1])
     rhs, jac = equation_of_motion(ns, forcing, omega)
     y = np.concatenate([q0, v0])
     periods = 0
