@@ -42,7 +42,7 @@ from ..transient.inputs import compile_loads
 from ..transient.scenario import operating_point, powertrain_loads
 from .kernel import N_ACC, N_PAR, P
 
-__all__ = ["Vehicle", "Hub", "DragReference", "EngagementSetup", "prepare"]
+__all__ = ["Vehicle", "Hub", "DragReference", "OpenShaft", "EngagementSetup", "prepare"]
 
 
 class Vehicle(StrEnum):
@@ -67,6 +67,22 @@ class DragReference(StrEnum):
 
     HOUSING = "housing"
     SLIP = "slip"
+
+
+class OpenShaft(StrEnum):
+    """Speed of the open input shaft (the target gear's) when the engagement starts.
+
+    ``dragged`` (the default): dragged to engine speed by its open wet clutch (a shaft
+    left in neutral long enough). ``coasting``: still at the speed it had when it last
+    carried a gear, the one two below the target on an upshift's pre-selection (gear 3
+    when gear 4 drives and 5 is selected), two above on a downshift's, the vehicle's
+    speed unchanged since: ``w_in = Omega r_gear / r_previous``, ``r`` the synchronizer's
+    speed over the engine's in each gear. After an upshift this is the usual case
+    (docs/how-to/engagement.md, "The default synchronizer and its scenario").
+    """
+
+    DRAGGED = "dragged"
+    COASTING = "coasting"
 
 
 @dataclass(frozen=True)
@@ -207,6 +223,17 @@ def _speed_ratio(model, params, gear, overrides) -> float:
     return float(r[s.dof_index("synchronizer")])
 
 
+def _previous_gear(gear: int, target_gear: int) -> int:
+    """The gear the open shaft last carried (:class:`OpenShaft` ``coasting``): two below
+    the target on an upshift's pre-selection, two above on a downshift's."""
+    prev = target_gear - 2 if target_gear > gear else target_gear + 2
+    if not 1 <= prev <= 6 or prev == gear:
+        raise InputError(f"the open shaft has no gear it last carried before gear {gear} "
+                         f"drove toward {target_gear} (gears 1-6, on the target's shaft); "
+                         "give open_shaft_speed", field="open_shaft", value="coasting")
+    return prev
+
+
 def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             speed: float = 100.0, torque: float = 100.0, *, target_gear: int | None = None,
             params=DEFAULT_SET, overrides: dict | None = None, synchronizer=None,
@@ -216,7 +243,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             drag_reference: str | DragReference = DragReference.HOUSING,
             open_shaft_speed: float | None = None, crank_angle: float = 0.0,
             dog_offset: float | None = None, rtol: float = 1e-9,
-            damper: str = "linear") -> EngagementSetup:
+            damper: str = "linear",
+            open_shaft: str | OpenShaft = OpenShaft.DRAGGED) -> EngagementSetup:
     """Build one engagement of the synchronizer of ``model`` in ``gear`` toward
     ``target_gear`` (default the next gear up; from sixth, fifth).
 
@@ -250,7 +278,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     vehicle : {"free", "grounded"}
     drag_reference : {"housing", "slip"}
     open_shaft_speed : float, optional
-        Speed of the open input shaft at the start, rad/s (default the engine speed).
+        Speed of the open input shaft at the start, rad/s (default: as ``open_shaft``
+        says).
     crank_angle : float
         Crank angle at which the engagement starts, rad.
     dog_offset : float, optional
@@ -264,6 +293,10 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         damper TOML file. With a nonlinear damper the powertrain's periodic state at the
         start comes from a warm-up simulation (:mod:`.warmup`) without the
         engagement, fitted with the engine's harmonics (its residual is in ``info``).
+    open_shaft : {"dragged", "coasting"}
+        The open input shaft's scenario (:class:`OpenShaft`): ``dragged`` to engine
+        speed, or ``coasting`` at the speed of the gear it last carried (then no
+        ``open_shaft_speed``).
 
     Raises
     ------
@@ -307,8 +340,17 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     tov = {k: v for k, v in overrides.items() if k != "i1"}
     r_now = _speed_ratio(model, params, gear, overrides)
     r_t = _speed_ratio(model, params, target_gear, tov)
-    w_in = speed if open_shaft_speed is None else check_speed(open_shaft_speed,
-                                                               "open_shaft_speed")
+    open_shaft = _enum(OpenShaft, open_shaft, "open_shaft")
+    if open_shaft_speed is not None:
+        if open_shaft == OpenShaft.COASTING:
+            raise InputError("give either open_shaft='coasting' or an open_shaft_speed",
+                             field="open_shaft_speed", value=open_shaft_speed)
+        w_in = check_speed(open_shaft_speed, "open_shaft_speed")
+    elif open_shaft == OpenShaft.COASTING:
+        w_in = speed * r_now / _speed_ratio(model, params, _previous_gear(gear, target_gear),
+                                            tov)
+    else:
+        w_in = speed
     Jt = sv["target_gear_inertia"] + sv["target_open_input_inertia"] / r_t**2
     w_hub_mean = r_now * speed
     w_t0 = r_t * w_in
@@ -434,7 +476,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
                 engine=eng.name, engine_speed_rad_s=speed, mean_torque_nm=T0,
                 harmonics=bool(harmonics), drag=bool(drag), hub=hub.value,
                 vehicle=vehicle.value, drag_reference=drag_reference.value,
-                incline_rad=incline, open_shaft_speed_rad_s=w_in,
+                incline_rad=incline, open_shaft=open_shaft.value,
+                open_shaft_speed_rad_s=w_in,
                 hub_speed_ratio=r_now, target_speed_ratio=r_t,
                 target_inertia_kg_m2=Jt, hub_mean_speed_rad_s=w_hub_mean,
                 target_initial_speed_rad_s=w_t0, frame_speed_rad_s=frame,

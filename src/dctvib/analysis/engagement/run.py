@@ -505,7 +505,8 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
                                  "fixed": fixed})
 
 
-_PREP = {"model", "gear", "engine", "speed", "torque", "target_gear", "vehicle", "damper"}
+_PREP = {"model", "gear", "engine", "speed", "torque", "target_gear", "vehicle", "damper",
+         "open_shaft"}
 _SWITCH = {"harmonics", "drag"}
 
 
@@ -516,7 +517,8 @@ def _check_coord(k):
             k in SYNCHRONIZER_KEYS:
         return
     raise InputError("unknown map coordinate (model, gear, engine, speed, torque, "
-                     "target_gear, vehicle, damper, harmonics, drag, actuator_force, K1, C1, "
+                     "target_gear, vehicle, damper, open_shaft, harmonics, drag, "
+                     "actuator_force, K1, C1, "
                      "or a synchronizer value)", field="grid", value=k)
 
 

@@ -55,6 +55,14 @@ def _actuator(force, ramp_time, table, sync_values):
     return ramp(f, r)
 
 
+_OPEN_SHAFT_OPTION = click.option(
+    "--open-shaft", "open_shaft", type=click.Choice(["dragged", "coasting"]),
+    default="dragged", show_default=True,
+    help="The open input shaft at the start: dragged to engine speed by its open clutch, "
+         "or coasting at the speed of the gear it last carried (gear 3 when 4 drives and 5 "
+         "is selected; 0.1-0.14 s synchronizations with target_open_input_inertia=0.020).")
+
+
 def common_options(f):
     """Options of one engagement (shared by engage and engage-map)."""
     opts = [
@@ -85,9 +93,10 @@ def common_options(f):
         click.option("--drag-reference", "drag_reference",
                      type=click.Choice(["housing", "slip"]), default="housing",
                      show_default=True, help="Speed the drag law depends on."),
+        _OPEN_SHAFT_OPTION,
         click.option("--open-shaft-speed", "open_shaft_speed", type=SPEED, default=None,
                      metavar="RAD_S", help="Open input shaft speed at the start, rad/s "
-                                           "(default: the engine speed)."),
+                                           "(default: as --open-shaft says)."),
         click.option("--actuator-force", "actuator_force", type=float, default=None,
                      metavar="N", help="Constant sleeve force, N (default: the set's)."),
         click.option("--actuator-ramp", "actuator_ramp", type=float, default=None,
@@ -110,7 +119,7 @@ def common_options(f):
 def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
                     vehicle, synchronizer, harmonics, drag, hub, drag_reference,
                     open_shaft_speed, actuator_force, actuator_ramp, actuator_table, rtol,
-                    damper):
+                    damper, open_shaft="dragged"):
     from ...synchronizer import load_synchronizer
 
     pt_sets, sync_sets = _split_sets(sets, model)
@@ -120,7 +129,8 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
                 target_gear=target_gear, params=params, overrides=pt_sets,
                 synchronizer=sync, actuator=act, harmonics=harmonics == "on",
                 drag=drag == "on", hub=hub, vehicle=vehicle, drag_reference=drag_reference,
-                open_shaft_speed=open_shaft_speed, rtol=rtol, damper=damper)
+                open_shaft_speed=open_shaft_speed, rtol=rtol, damper=damper,
+                open_shaft=open_shaft)
 
 
 @click.command("engage")
@@ -143,7 +153,7 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
 @format_option(choices=("table", "json", "csv"))
 @quiet_option
 def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, vehicle,
-           synchronizer, harmonics, drag, hub, drag_reference, open_shaft_speed,
+           synchronizer, harmonics, drag, hub, drag_reference, open_shaft, open_shaft_speed,
            actuator_force, actuator_ramp, actuator_table, rtol, damper, crank_angle,
            dog_offset, samples, seed, out, plot, fmt, quiet):
     """One synchronizer engagement under the engine's harmonics (or a Monte Carlo).
@@ -159,7 +169,7 @@ def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, v
     kw = _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
                          vehicle, synchronizer, harmonics, drag, hub, drag_reference,
                          open_shaft_speed, actuator_force, actuator_ramp, actuator_table,
-                         rtol, damper)
+                         rtol, damper, open_shaft)
     setup = prepare(**kw, crank_angle=crank_angle, dog_offset=dog_offset)
     result = engagement(setup=setup, sample_interval=1e-4 if (out_path or plot_path or
                                                                 fmt == "csv") else None)
@@ -225,7 +235,7 @@ def _missing(value) -> bool:
     return value is None or (isinstance(value, float) and math.isnan(value))
 
 
-_TEXT_COORDS = {"model", "engine", "vehicle", "damper"}
+_TEXT_COORDS = {"model", "engine", "vehicle", "damper", "open_shaft"}
 _INT_COORDS = {"gear", "target_gear"}
 _BOOL_COORDS = {"harmonics", "drag"}
 
@@ -310,9 +320,10 @@ def _vary_values(key: str, val: str) -> list:
 @click.option("--out", "out", default=None, metavar="FILE.csv", help="Write the grid.")
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
               help="Plot clash probability against the first numeric coordinate.")
+@_OPEN_SHAFT_OPTION
 @format_option(choices=("table", "json", "csv"))
 @quiet_option
-def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt, quiet):
+def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, open_shaft, fmt, quiet):
     """Engagement statistics over a grid of designs and operating points."""
     from ...analysis.engagement import engagement_map
 
@@ -326,7 +337,8 @@ def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt, quiet)
         check_address(scheduler)
     grid = parse_vary(vary)
     with Progress("engage-map", None, "cells", quiet=quiet) as bar:
-        res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=bar)
+        fixed = {} if "open_shaft" in grid else {"open_shaft": open_shaft}
+        res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=bar, **fixed)
     df = res.to_dataframe()
     if max_clash is not None:
         df["meets_max_clash"] = df["clash_probability"] <= max_clash
