@@ -58,11 +58,15 @@ def build_damped(model, params, gear, sets, damper_name, meshes=None):
     return pt, d, damper_system(pt, d)
 
 
-def solve_nonlinear(system, eng, speed, torque, method="auto", include_mean=None):
+def solve_nonlinear(system, eng, speed, torque, method="auto", include_mean=None,
+                    progress=None):
     """The periodic steady state (HBM or time integration), PeriodicResponse;
-    ``include_mean`` None: the library's default (on for a damper with stages)."""
+    ``include_mean`` None: the library's default (on for a damper with stages);
+    ``progress`` reports the time integration's periods (``--method time``, or auto's
+    fallback on it)."""
+    extra = {} if progress is None else {"progress": progress}
     return periodic_response(system, eng, torque, speed, method=method,
-                             include_mean=include_mean)
+                             include_mean=include_mean, **extra)
 
 
 def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int = 721
@@ -131,7 +135,8 @@ def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int =
 
 def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque,
                            revolutions, points, fmt, plot, damper_name, method,
-                           vehicle: str = "grounded", meshes=None, include_mean=None):
+                           vehicle: str = "grounded", meshes=None, include_mean=None,
+                           quiet: bool = False):
     """``dctvib response --damper ... [--method ...]``: the periodic steady state with the
     damper's law, written as JSON (the linear response's keys plus method, harmonics,
     residual, stable), CSV or a table, and optionally the figure of element 4.
@@ -153,7 +158,10 @@ def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque
     torque = check_torque(torque, "--torque")
     eng = engine(engine_name, speed=speed, mean_torque=torque)
     pt, dmp, system = build_damped(model, params, gear, sets, damper_name, meshes)
-    res = solve_nonlinear(system, eng, speed, torque, method, include_mean)
+    from ..progress import Progress
+
+    with Progress("response", None, "periods", quiet=quiet) as bar:
+        res = solve_nonlinear(system, eng, speed, torque, method, include_mean, bar)
     if plot:
         plot_to_file(lambda: res.plot(dof="synchronizer"), plot)
     if fmt == "json":

@@ -137,7 +137,8 @@ def periodic_by_time_integration(ns: NonlinearSystem, forcing: dict[int, complex
                                  shooting: bool = True, rtol: float = 1e-11,
                                  tol: float = 1e-9, transient_periods: int = 5,
                                  max_periods: int = 5000, n_samples: int = 2048,
-                                 meta: dict | None = None) -> PeriodicResponse:
+                                 meta: dict | None = None, progress=None
+                                 ) -> PeriodicResponse:
     """Periodic steady state by time integration (module docstring).
 
     Parameters
@@ -158,6 +159,11 @@ def periodic_by_time_integration(ns: NonlinearSystem, forcing: dict[int, complex
         Acceptance of periodicity: relative state mismatch over one period.
     n_samples : int
         Samples of the final period (its harmonics up to ``n_samples/2 - 1``).
+    progress : callable, optional
+        ``progress(done, None, note)`` after each period integrated (``done`` periods; a
+        shooting period with its variational equations counts as one): no total, since
+        the number of Newton iterations or periods is not known beforehand; ``note``
+        says the stage and the last period mismatch.
 
     Raises
     ------
@@ -178,9 +184,17 @@ def periodic_by_time_integration(ns: NonlinearSystem, forcing: dict[int, complex
     rhs, jac = equation_of_motion(ns, forcing, omega)
     y = np.concatenate([q0, v0])
     periods = 0
+    done = [0]  # periods integrated, shooting's included (``periods`` counts plain ones)
+
+    def report(note: str) -> None:
+        done[0] += 1
+        if progress is not None:
+            progress(done[0], None, note)
+
     for _ in range(transient_periods):
         y = _integrate(rhs, y, 0.0, T, rtol, atol).y[:, -1]
         periods += 1
+        report(f"transient, {transient_periods} periods")
     monod = None
     if shooting:
         def var_rhs(t, z):
@@ -194,6 +208,8 @@ def periodic_by_time_integration(ns: NonlinearSystem, forcing: dict[int, complex
                            rtol, atol_v).y[:, -1]
             yT, monod = z[:2 * n], z[2 * n:].reshape(2 * n, 2 * n)
             mismatch = _norm(yT - y, n, scale)
+            report(f"Newton iteration {it + 1}, period mismatch {mismatch:.2g}, "
+                   f"tolerance {tol:.2g}")
             if mismatch <= tol:
                 y = yT
                 break
@@ -209,6 +225,7 @@ def periodic_by_time_integration(ns: NonlinearSystem, forcing: dict[int, complex
             yT = _integrate(rhs, y, 0.0, T, rtol, atol).y[:, -1]
             periods += 1
             hist.append(_norm(yT - y, n, scale))
+            report(f"period mismatch {hist[-1]:.2g}, tolerance {tol:.2g}")
             y = yT
             if len(hist) >= 20:
                 # contraction per period over a window (robust to complex multipliers)

@@ -66,10 +66,15 @@ def _linearised(system):
                                       for law in system.laws))
 
 
+#: Steps of the integration between two progress reports (and restarts of the kernel).
+CHUNK_STEPS = 20_000
+
+
 def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
            initial: str | InitialState = "steady", speed: float | None = None,
            rtol: float = 1e-10, atol: float = 1e-12, sample_interval: float | None = None,
-           max_steps: int = 5_000_000, max_impacts: int = 200_000) -> RattleResult:
+           max_steps: int = 5_000_000, max_impacts: int = 200_000,
+           progress=None) -> RattleResult:
     """Event-located simulation of a powertrain with backlash (see module docstring).
 
     Parameters
@@ -95,6 +100,11 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
         DOP853 tolerances (atol in rad and rad/s of the integrator's coordinates).
     sample_interval : float, optional
         Sampling of the time series, s (default: 2000 samples).
+    progress : callable, optional
+        ``progress(done, total)`` in simulated seconds after every :data:`CHUNK_STEPS`
+        steps (the integration runs in chunks of that many steps whether or not it is
+        given, so the result never depends on it; a run of up to that many steps, about
+        1.2 s of the default rattle, is one chunk).
     """
     from ... import validate as va
     from ...limits import check_steps
@@ -187,10 +197,21 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
     import time
 
     t0 = time.perf_counter()
-    status, t_end, n_out = integrate_rattle(0.0, float(duration), z, 1e-6, t_out, Y, Sg,
-                                            float(rtol), atol_v, P, Dz, MD, kb, cb, hb, sig,
-                                            n, L, ev_t, ev_j, ev_s, ev_v, max_steps, stats,
-                                            lw, dlz, mdl)
+    t_end, n_out, h0 = 0.0, 0, 1e-6
+    while True:  # chunks of CHUNK_STEPS steps (progress between them)
+        steps0, t_start = int(stats[0]), t_end
+        budget = min(max_steps, steps0 + CHUNK_STEPS)
+        status, t_end, k = integrate_rattle(t_end, float(duration), z, h0, t_out[n_out:],
+                                            Y[n_out:], Sg[n_out:], float(rtol), atol_v, P,
+                                            Dz, MD, kb, cb, hb, sig, n, L, ev_t, ev_j, ev_s,
+                                            ev_v, budget, stats, lw, dlz, mdl)
+        n_out += k
+        if progress is not None:
+            progress(min(t_end, duration), duration)
+        if status != 3 or stats[0] >= max_steps:
+            break
+        # continue from where the chunk stopped, at the chunk's mean step
+        h0 = (t_end - t_start) / max(int(stats[0]) - steps0, 1)
     wall = time.perf_counter() - t0
     if status != 0:
         raise SolverError(f"rattle integration failed at t = {t_end:.6g} s: "

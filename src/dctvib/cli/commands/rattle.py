@@ -9,9 +9,10 @@ import click
 
 from ...errors import InputError
 from ...files import atomic_write
+from ...progress import Progress
 from ..engine_names import ENGINE_METAVAR, engine_help
 from ..mesh_option import mesh_option, parse_meshes
-from ..options import format_option, model_options, parse_sets
+from ..options import format_option, model_options, parse_sets, quiet_option
 from ..output import check_output_path, emit_csv, emit_json, emit_table, plot_to_file
 from ..units import SPEED
 
@@ -39,8 +40,9 @@ __all__ = ["rattle_cmd"]
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
               help="Plot the relative mesh displacement against the clearance.")
 @format_option(choices=("table", "json", "csv"))
+@quiet_option
 def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, duration,
-               settle, out, plot, fmt):
+               settle, out, plot, fmt, quiet):
     """Rattle of the meshes given --mesh NAME:backlash=RAD (vehicle free, road load at
     the incline that balances the mean torque)."""
 
@@ -63,8 +65,9 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
     op = operating_point(pt, torque, speed, balance="incline")
     loads = powertrain_loads(pt, engine_name, torque, speed, incline=op.incline)
     _check_window(engine_name, speed, torque, duration, settle)
-    res = rattle(pt.system, loads, duration, initial="periodic",
-                 sample_interval=min(2e-4, duration / 2000))
+    with Progress("rattle", duration, "s simulated", quiet=quiet) as bar:
+        res = rattle(pt.system, loads, duration, initial="periodic",
+                     sample_interval=min(2e-4, duration / 2000), progress=bar)
     metrics = res.metrics(t_from=settle)
     lin = torque_reversal(powertrain(model, params, gear, True, parse_sets(sets)),
                           engine_name, speed, torque)

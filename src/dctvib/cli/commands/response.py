@@ -23,7 +23,7 @@ from ..nonlinear import (
     method_option,
     run_nonlinear_response,
 )
-from ..options import format_option, model_options, parse_sets
+from ..options import format_option, model_options, parse_sets, quiet_option
 from ..output import emit_csv, emit_json, emit_table, plot_to_file
 from ..units import SPEED
 from ..vehicle_option import vehicle_option
@@ -247,8 +247,10 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
 @damper_option()
 @method_option
 @mean_torque_option
+@quiet_option
 def response(model, params, gear, sets, meshes, vehicle, engine_name, speed, torque,
-             revolutions, points, fmt, plot, damper_name, method, include_mean=None):
+             revolutions, points, fmt, plot, damper_name, method, include_mean=None,
+             quiet=False):
     """Steady-state response to the engine harmonics (Eqs. 15, 19).
 
     By default uses the paper's simplified model: the vehicle is grounded (Eqs. 16-18)
@@ -258,7 +260,8 @@ def response(model, params, gear, sets, meshes, vehicle, engine_name, speed, tor
     if damper_name != "linear" or method == "time":  # nonlinear damper: periodic state
         run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque,
                                revolutions, points, fmt, plot, damper_name, method, vehicle,
-                               meshes=parse_meshes(meshes), include_mean=include_mean)
+                               meshes=parse_meshes(meshes), include_mean=include_mean,
+                               quiet=quiet)
         return
     pt, eng, result = build_linear(model, params, gear, sets, engine_name, speed, torque,
                                    vehicle, meshes)
