@@ -41,6 +41,7 @@ def test_the_coasting_shaft_keeps_the_gear_it_last_carried_synchronized():
     assert dragged.info["open_shaft"] == "dragged"
     assert dragged.info["open_shaft_speed_rad_s"] == 100.0
     # the target's speed scales with the open shaft's: slip = hub - r_5 w_in
+    assert at3.info["open_shaft"] == "given"  # an open_shaft_speed, not a scenario
     r5 = dragged.info["target_initial_speed_rad_s"] / 100.0
     assert s.info["target_initial_speed_rad_s"] == pytest.approx(r5 * w_in, rel=1e-12)
 

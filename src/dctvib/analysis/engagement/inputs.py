@@ -296,7 +296,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     open_shaft : {"dragged", "coasting"}
         The open input shaft's scenario (:class:`OpenShaft`): ``dragged`` to engine
         speed, or ``coasting`` at the speed of the gear it last carried (then no
-        ``open_shaft_speed``).
+        ``open_shaft_speed``). ``info["open_shaft"]`` is the scenario, or ``"given"``
+        with an ``open_shaft_speed``.
 
     Raises
     ------
@@ -476,7 +477,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
                 engine=eng.name, engine_speed_rad_s=speed, mean_torque_nm=T0,
                 harmonics=bool(harmonics), drag=bool(drag), hub=hub.value,
                 vehicle=vehicle.value, drag_reference=drag_reference.value,
-                incline_rad=incline, open_shaft=open_shaft.value,
+                incline_rad=incline,
+                open_shaft="given" if open_shaft_speed is not None else open_shaft.value,
                 open_shaft_speed_rad_s=w_in,
                 hub_speed_ratio=r_now, target_speed_ratio=r_t,
                 target_inertia_kg_m2=Jt, hub_mean_speed_rad_s=w_hub_mean,

@@ -60,7 +60,8 @@ _OPEN_SHAFT_OPTION = click.option(
     default="dragged", show_default=True,
     help="The open input shaft at the start: dragged to engine speed by its open clutch, "
          "or coasting at the speed of the gear it last carried (gear 3 when 4 drives and 5 "
-         "is selected; 0.1-0.14 s synchronizations with target_open_input_inertia=0.020).")
+         "is selected; with --set target_open_input_inertia=0.020 and --actuator-force 120 "
+         "it synchronizes in 0.12-0.14 s).")
 
 
 def common_options(f):
