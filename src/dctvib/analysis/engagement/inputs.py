@@ -43,7 +43,7 @@ from ..transient.inputs import compile_loads
 from ..transient.scenario import operating_point, powertrain_loads
 from .kernel import N_ACC, N_PAR, P
 
-__all__ = ["Vehicle", "Hub", "DragReference", "EngagementSetup", "prepare",
+__all__ = ["Vehicle", "Hub", "DragReference", "OpenShaft", "EngagementSetup", "prepare",
            "engaging_synchronizer"]
 
 
@@ -69,6 +69,22 @@ class DragReference(StrEnum):
 
     HOUSING = "housing"
     SLIP = "slip"
+
+
+class OpenShaft(StrEnum):
+    """Speed of the open input shaft (the target gear's) when the engagement starts.
+
+    ``dragged`` (the default): dragged to engine speed by its open wet clutch (a shaft
+    left in neutral long enough). ``coasting``: still at the speed it had when it last
+    carried a gear, the one two below the target on an upshift's pre-selection (gear 3
+    when gear 4 drives and 5 is selected), two above on a downshift's, the vehicle's
+    speed unchanged since: ``w_in = Omega r_gear / r_previous``, ``r`` the synchronizer's
+    speed over the engine's in each gear. After an upshift this is the usual case
+    (docs/how-to/engagement.md, "The default synchronizer and its scenario").
+    """
+
+    DRAGGED = "dragged"
+    COASTING = "coasting"
 
 
 @dataclass(frozen=True)
@@ -308,6 +324,17 @@ def _target_ratio(pt, role, target_gear: int | None, hub: str) -> float:
     return _speed_ratio(_freed(pt, {gr: pt.parameters.values[f"gear{target_gear}"]}), hub)
 
 
+def _previous_gear(gear: int, target_gear: int, gears=range(1, 7)) -> int:
+    """The gear the open shaft last carried (:class:`OpenShaft` ``coasting``): two below
+    the target on an upshift's pre-selection, two above on a downshift's."""
+    prev = target_gear - 2 if target_gear > gear else target_gear + 2
+    if prev not in gears or prev == gear:
+        raise InputError(f"the open shaft has no gear it last carried before gear {gear} "
+                         f"drove toward {target_gear} (gears 1-6, on the target's shaft); "
+                         "give open_shaft_speed", field="open_shaft", value="coasting")
+    return prev
+
+
 def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             speed: float = 100.0, torque: float = 100.0, *, target_gear: int | None = None,
             params=DEFAULT_SET, overrides: dict | None = None, synchronizer=None,
@@ -318,7 +345,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             open_shaft_speed: float | None = None, crank_angle: float = 0.0,
             dog_offset: float | None = None, rtol: float = 1e-9,
             damper: str = "linear", powertrain=None,
-            synchronizer_role: str | None = None) -> EngagementSetup:
+            synchronizer_role: str | None = None,
+            open_shaft: str | OpenShaft = OpenShaft.DRAGGED) -> EngagementSetup:
     """Build one engagement of the synchronizer of ``model`` in ``gear`` toward
     ``target_gear`` (default the next gear up; from sixth, fifth).
 
@@ -357,7 +385,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         Default ``free``, or the ``powertrain``'s (which it must match when given).
     drag_reference : {"housing", "slip"}
     open_shaft_speed : float, optional
-        Speed of the open input shaft at the start, rad/s (default the engine speed).
+        Speed of the open input shaft at the start, rad/s (default: as ``open_shaft``
+        says).
     crank_angle : float
         Crank angle at which the engagement starts, rad.
     dog_offset : float, optional
@@ -382,6 +411,11 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         Which of the driveline's synchronizers (``roles.synchronizers``) engages:
         the hub it turns with, its target gear, mechanism and target speed ratio.
         Default the only, or the first.
+    open_shaft : {"dragged", "coasting"}
+        The open input shaft's scenario (:class:`OpenShaft`): ``dragged`` to engine
+        speed, or ``coasting`` at the speed of the gear it last carried (then no
+        ``open_shaft_speed``). ``info["open_shaft"]`` is the scenario, or ``"given"``
+        with an ``open_shaft_speed``.
 
     Raises
     ------
@@ -445,8 +479,23 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     eng = engine_preset(engine, speed=speed, mean_torque=T0)
     r_now = _speed_ratio(_freed(pt) if grounded else pt, hub_dof)
     r_t = _target_ratio(pt, role, target_gear, hub_dof)
-    w_in = speed if open_shaft_speed is None else check_speed(open_shaft_speed,
-                                                               "open_shaft_speed")
+    open_shaft = _enum(OpenShaft, open_shaft, "open_shaft")
+    if open_shaft_speed is not None:
+        if open_shaft == OpenShaft.COASTING:
+            raise InputError("give either open_shaft='coasting' or an open_shaft_speed",
+                             field="open_shaft_speed", value=open_shaft_speed)
+        w_in = check_speed(open_shaft_speed, "open_shaft_speed")
+    elif open_shaft == OpenShaft.COASTING:
+        if target_gear is None or pt.roles.gear_ratio is None:
+            raise InputError("the coasting scenario needs a gear table and a target gear "
+                             "(the gear the open shaft last carried); give "
+                             "open_shaft_speed", field="open_shaft", value="coasting")
+        prev = _previous_gear(gear, target_gear, gears)
+        r_prev = _speed_ratio(_freed(pt, {pt.roles.gear_ratio:
+                                          pt.parameters.values[f"gear{prev}"]}), hub_dof)
+        w_in = speed * r_now / r_prev
+    else:
+        w_in = speed
     Jt = sv["target_gear_inertia"] + sv["target_open_input_inertia"] / r_t**2
     w_hub_mean = r_now * speed
     w_t0 = r_t * w_in
@@ -572,7 +621,9 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
                 engine=eng.name, engine_speed_rad_s=speed, mean_torque_nm=T0,
                 harmonics=bool(harmonics), drag=bool(drag), hub=hub.value,
                 vehicle=vehicle.value, drag_reference=drag_reference.value,
-                incline_rad=incline, open_shaft_speed_rad_s=w_in,
+                incline_rad=incline,
+                open_shaft="given" if open_shaft_speed is not None else open_shaft.value,
+                open_shaft_speed_rad_s=w_in,
                 hub_speed_ratio=r_now, target_speed_ratio=r_t,
                 target_inertia_kg_m2=Jt, hub_mean_speed_rad_s=w_hub_mean,
                 target_initial_speed_rad_s=w_t0, frame_speed_rad_s=frame,

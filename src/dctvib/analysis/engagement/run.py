@@ -6,10 +6,9 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from ...errors import InputError, SolverError
 from .inputs import EngagementSetup, prepare
@@ -17,6 +16,9 @@ from .integrate import Method, batch_tables, method_used, run_batch, run_one
 from .kernel import STATUS_TEXT, S
 from .phases import STEP_NAMES, Phase
 from .result import EngagementMap, EngagementResult, MonteCarloResult
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["engagement", "monte_carlo", "engagement_map", "summarize", "DEFAULT_SAMPLE"]
 
@@ -34,13 +36,23 @@ def summarize(SM: np.ndarray, setup: EngagementSetup) -> dict[str, np.ndarray]:
     cone torque itself has reversed (the slip passed through zero, e.g. driven by the
     hub's vibration at the end of synchronization) and turns the ring toward unblocking
     with the index torque. NaN when the ring never blocked. ``premature_unblock_time_s``
-    is NaN (JSON null) when the ring did not unblock before synchronization.
+    is NaN (JSON null) when the ring did not unblock before synchronization. Every time
+    of an event (contact, synchronization, ring pass, dog contact, engaged, complete) is
+    NaN (JSON null) when the engagement did not reach it, and so are the values taken
+    there (the sync time, the slip at the ring pass, the dog-contact slip, sleeve speed
+    and clash index): NaN means "not reached", never a number standing for it (the
+    kernel's -1 is only a flag).
     """
     g = {k: SM[..., v] for k, v in S.items()}
+    for k in ("t_contact", "t_sync", "t_pass", "t_dog", "t_engaged", "t_done"):
+        g[k] = np.where(g[k] >= 0.0, g[k], np.nan)  # -1: not reached
+    for k, at in (("slip_contact", "t_contact"), ("slip_pass", "t_pass"),
+                  ("slip_dog", "t_dog"), ("v_dog", "t_dog")):
+        g[k] = np.where(np.isnan(g[at]), np.nan, g[k])
     sv = setup.synchronizer.values
     area_mm2 = setup.pr[27] * 1e6
     Ld = setup.synchronizer.dog_chamfer_lead
-    v = np.maximum(g["v_dog"], 1e-300)
+    v = np.maximum(g["v_dog"], 1e-300)  # NaN stays NaN (no dog contact)
     clash_threshold = 2.0 * v / Ld
     clash_index = np.abs(g["slip_dog"]) / clash_threshold
     min_lr = np.where(g["min_lr"] > 1e299, np.nan, g["min_lr"])
@@ -349,6 +361,8 @@ def _mc_stats(setup, theta, psi, progress=None, method=Method.EXACT):
                           f"({STATUS_TEXT.get(int(d['status'][bad[0]]), 'failed')}), the "
                           f"first at crank angle {theta[bad[0]]:.4g} rad",
                           field="criteria_time_limit", value=float(setup.pr[25]))
+    import pandas as pd  # here, not at start-up (dctvib engage without samples)
+
     table = pd.DataFrame({"crank_angle_rad": theta, "dog_offset_rad": psi,
                           **{k: d[k] for k in ("sync_time_s", "sync_friction_work_j",
                                                "premature_unblock", "clash",
@@ -490,13 +504,15 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
                 rows.append(_cell(j))
                 if report:
                     report(len(rows), len(jobs))
+    import pandas as pd
+
     table = pd.DataFrame([{**c, **r} for c, r in zip(cells, rows, strict=True)])
     return EngagementMap(table, {"coords": keys, "samples": samples, "seed": seed,
                                  "fixed": fixed})
 
 
 _PREP = {"model", "gear", "engine", "speed", "torque", "target_gear", "vehicle", "damper",
-         "powertrain", "synchronizer_role"}
+         "powertrain", "synchronizer_role", "open_shaft"}
 _SWITCH = {"harmonics", "drag"}
 
 
@@ -507,9 +523,9 @@ def _check_coord(k):
             k in SYNCHRONIZER_KEYS:
         return
     raise InputError("unknown map coordinate (model, gear, engine, speed, torque, "
-                     "target_gear, vehicle, damper, synchronizer_role, powertrain, harmonics, "
-                     "drag, actuator_force, K1, C1, or a synchronizer value)", field="grid",
-                     value=k)
+                     "target_gear, vehicle, damper, synchronizer_role, powertrain, open_shaft, "
+                     "harmonics, drag, actuator_force, K1, C1, or a synchronizer value)",
+                     field="grid", value=k)
 
 
 def _cell(job) -> dict:

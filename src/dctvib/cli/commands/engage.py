@@ -7,7 +7,6 @@ from __future__ import annotations
 import math
 
 import click
-import pandas as pd
 
 from ...errors import InputError
 from ...files import atomic_write
@@ -56,6 +55,15 @@ def _actuator(force, ramp_time, table, sync_values):
     return ramp(f, r)
 
 
+_OPEN_SHAFT_OPTION = click.option(
+    "--open-shaft", "open_shaft", type=click.Choice(["dragged", "coasting"]),
+    default="dragged", show_default=True,
+    help="The open input shaft at the start: dragged to engine speed by its open clutch, "
+         "or coasting at the speed of the gear it last carried (gear 3 when 4 drives and 5 "
+         "is selected; with --set target_open_input_inertia=0.020 and --actuator-force 120 "
+         "it synchronizes in 0.12-0.14 s).")
+
+
 def common_options(f):
     """Options of one engagement (shared by engage and engage-map)."""
     opts = [
@@ -93,9 +101,10 @@ def common_options(f):
         click.option("--drag-reference", "drag_reference",
                      type=click.Choice(["housing", "slip"]), default="housing",
                      show_default=True, help="Speed the drag law depends on."),
+        _OPEN_SHAFT_OPTION,
         click.option("--open-shaft-speed", "open_shaft_speed", type=SPEED, default=None,
                      metavar="RAD_S", help="Open input shaft speed at the start, rad/s "
-                                           "(default: the engine speed)."),
+                                           "(default: as --open-shaft says)."),
         click.option("--actuator-force", "actuator_force", type=float, default=None,
                      metavar="N", help="Constant sleeve force, N (default: the set's)."),
         click.option("--actuator-ramp", "actuator_ramp", type=float, default=None,
@@ -126,7 +135,7 @@ def _powertrain(model, params, gear, vehicle, overrides):
 def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
                     vehicle, synchronizer, synchronizer_role, harmonics, drag, hub,
                     drag_reference, open_shaft_speed, actuator_force, actuator_ramp,
-                    actuator_table, rtol, damper):
+                    actuator_table, rtol, damper, open_shaft="dragged"):
     """:func:`~dctvib.analysis.engagement.prepare`'s arguments of the command line: the
     powertrain built, its synchronizer ``synchronizer_role`` with its own set unless
     ``--synchronizer`` names one."""
@@ -144,7 +153,7 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
                 speed=speed, torque=torque, target_gear=target_gear, synchronizer=sync,
                 actuator=act, harmonics=harmonics == "on", drag=drag == "on", hub=hub,
                 drag_reference=drag_reference, open_shaft_speed=open_shaft_speed,
-                rtol=rtol, damper=damper)
+                rtol=rtol, damper=damper, open_shaft=open_shaft)
 
 
 @click.command("engage")
@@ -168,8 +177,8 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
 @quiet_option
 def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, vehicle,
            synchronizer, synchronizer_role, harmonics, drag, hub, drag_reference,
-           open_shaft_speed, actuator_force, actuator_ramp, actuator_table, rtol, damper,
-           crank_angle, dog_offset, samples, seed, out, plot, fmt, quiet):
+           open_shaft, open_shaft_speed, actuator_force, actuator_ramp, actuator_table,
+           rtol, damper, crank_angle, dog_offset, samples, seed, out, plot, fmt, quiet):
     """One synchronizer engagement under the engine's harmonics (or a Monte Carlo).
 
     Synchronizer values are set like parameters: --set cone_mu_dynamic=0.08.
@@ -183,7 +192,7 @@ def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, v
     kw = _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
                          vehicle, synchronizer, synchronizer_role, harmonics, drag, hub,
                          drag_reference, open_shaft_speed, actuator_force, actuator_ramp,
-                         actuator_table, rtol, damper)
+                         actuator_table, rtol, damper, open_shaft)
     setup = prepare(**kw, crank_angle=crank_angle, dog_offset=dog_offset)
     result = engagement(setup=setup, sample_interval=1e-4 if (out_path or plot_path or
                                                                 fmt == "csv") else None)
@@ -230,7 +239,10 @@ def _print_table(p, result):
     for k, unit in keys:
         rows.append({"quantity": k, "value": p.get(k), "unit": unit,
                      "without_harmonics": p.get("without_harmonics", {}).get(k, "")})
-    emit_table(pd.DataFrame(rows))
+    emit_table(rows)
+    if any(_missing(r["value"]) or _missing(r["without_harmonics"]) for r in rows):
+        click.echo("-: not reached, or not defined for this engagement (NaN in --format "
+                   "csv, null in --format json)")
     click.echo("phases: " + ", ".join(f"{ph['name']} {ph['start_s']:.4g}-{ph['end_s']:.4g} s"
                                       for ph in p["phases"]))
     if "monte_carlo" in p:
@@ -245,7 +257,11 @@ def _print_table(p, result):
                    f"{m['friction_work_j']['p95']:.4g} J")
 
 
-_TEXT_COORDS = {"model", "engine", "vehicle", "damper", "synchronizer_role"}
+def _missing(value) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value))
+
+
+_TEXT_COORDS = {"model", "engine", "vehicle", "damper", "synchronizer_role", "open_shaft"}
 _INT_COORDS = {"gear", "target_gear"}
 _BOOL_COORDS = {"harmonics", "drag"}
 
@@ -334,10 +350,11 @@ def _vary_values(key: str, val: str) -> list:
 @click.option("--out", "out", default=None, metavar="FILE.csv", help="Write the grid.")
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
               help="Plot clash probability against the first numeric coordinate.")
+@_OPEN_SHAFT_OPTION
 @format_option(choices=("table", "json", "csv"))
 @quiet_option
-def engage_map(vary, synchronizer_role, samples, seed, scheduler, max_clash, out, plot, fmt,
-               quiet):
+def engage_map(vary, synchronizer_role, samples, seed, scheduler, max_clash, out, plot,
+               open_shaft, fmt, quiet):
     """Engagement statistics over a grid of designs and operating points."""
     from ...analysis.engagement import engagement_map
 
@@ -355,6 +372,8 @@ def engage_map(vary, synchronizer_role, samples, seed, scheduler, max_clash, out
         raise InputError("give either --synchronizer-role or --vary synchronizer_role=...",
                          field="--synchronizer-role", value=synchronizer_role)
     with Progress("engage-map", None, "cells", quiet=quiet) as bar:
+        if "open_shaft" not in grid:
+            fixed["open_shaft"] = open_shaft
         res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=bar,
                              **fixed)
     df = res.to_dataframe()
