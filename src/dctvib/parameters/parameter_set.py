@@ -25,7 +25,7 @@ from .schema import Entry, ParameterFile
 from .symbols import GEAR_KEYS, GEARS, MODEL_SYMBOLS, SYMBOLS, VEHICLE_SYMBOLS
 
 __all__ = ["ParameterSet", "Parameters", "shipped_sets", "load_parameter_set", "MODELS",
-           "DEFAULT_SET"]
+           "DEFAULT_SET", "check_number"]
 
 MODELS = ("single", "dual")
 
@@ -79,6 +79,14 @@ def check_value(symbol: str, value: Any) -> float | np.ndarray:
     if symbol not in SYMBOLS:
         raise ParameterError(f"unknown parameter (known: {', '.join(SYMBOLS)})",
                              field="parameter", value=symbol)
+    return check_number(symbol, value, SYMBOLS[symbol].bound, SYMBOLS[symbol].unit)
+
+
+def check_number(field: str, value: Any, bound, unit: str) -> float | np.ndarray:
+    """Check a value (scalar or array) of ``field``: a finite number within the
+    magnitudes double precision handles and admitted by ``bound`` (a
+    :class:`~dctvib.parameters.symbols.Bound`; ``unit`` for the message)."""
+    symbol = field
     try:
         if np.asarray(value).dtype == bool:
             raise TypeError  # True is not 1.0
@@ -95,11 +103,10 @@ def check_value(symbol: str, value: Any) -> float | np.ndarray:
         raise ParameterError(f"magnitude outside {MIN_MAGNITUDE:g} .. {MAX_MAGNITUDE:g} (SI "
                              "units): products of such values over- or underflow in double "
                              "precision", field=symbol, value=float(flat[bad][0]))
-    bound = SYMBOLS[symbol].bound
     for x in flat:
         if not bound.admits(float(x)):
-            raise ParameterError(f"must be {bound.value} ({SYMBOLS[symbol].unit})",
-                                 field=symbol, value=float(x))
+            raise ParameterError(f"must be {bound.value} ({unit})", field=symbol,
+                                 value=float(x))
     return float(arr) if arr.ndim == 0 else arr
 
 

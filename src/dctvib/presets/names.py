@@ -2,17 +2,10 @@
 
 from __future__ import annotations
 
-from enum import StrEnum
+from ..driveline.powertrain import Transmission
 
 __all__ = ["Transmission", "DOF_LABELS", "ENGINE", "CLUTCH", "GEAR", "SYNCHRONIZER",
            "FINAL_DRIVE", "VEHICLE", "ENGINE_INPUT", "ROAD_LOAD_INPUT"]
-
-
-class Transmission(StrEnum):
-    """The two DCT layouts of the paper."""
-
-    SINGLE = "single"  # single lay-shaft, paper Fig. 4, Eqs. 1-6
-    DUAL = "dual"  # dual lay-shaft, paper Fig. 5, Eqs. 7-12
 
 
 ENGINE, CLUTCH, GEAR, SYNCHRONIZER, FINAL_DRIVE, VEHICLE = (

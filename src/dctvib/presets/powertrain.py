@@ -1,23 +1,28 @@
-"""The paper's powertrains as ready-made presets: parameters + network + assembly."""
+"""The paper's powertrains as ready-made presets, built from the shipped driveline files
+``walker2014-single`` and ``walker2014-dual`` (:mod:`dctvib.driveline`), and
+``powertrain(driveline=FILE)`` for any driveline."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
-from functools import cached_property
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from ..model import AssembledSystem, Roles, SynchronizerRole, TorsionalNetwork, assemble
-from ..parameters import DEFAULT_SET, Parameters, ParameterSet, load_parameter_set
+from ..driveline import Driveline, Powertrain, load_driveline
+from ..model import Roles, SynchronizerRole
+from ..parameters import DEFAULT_SET, ParameterSet
 from .dual_layshaft import dual_layshaft_network
 from .names import ENGINE, ENGINE_INPUT, ROAD_LOAD_INPUT, SYNCHRONIZER, VEHICLE, Transmission
 from .single_layshaft import single_layshaft_network
 
-__all__ = ["Powertrain", "powertrain", "PRESETS", "PAPER_ROLES"]
+__all__ = ["Powertrain", "powertrain", "PRESETS", "PAPER_ROLES", "PAPER_DRIVELINES"]
 
+#: The shipped driveline file of each of the paper's models.
+PAPER_DRIVELINES = {Transmission.SINGLE: "walker2014-single",
+                    Transmission.DUAL: "walker2014-dual"}
+
+#: The paper's models: their Python builders (kept as the independent reference the driveline
+#: files are tested against) and descriptions.
 PRESETS = {
     Transmission.SINGLE: (single_layshaft_network,
                           "single lay-shaft DCT (Walker & Zhang 2014, Fig. 4, Eqs. 1-6)"),
@@ -38,92 +43,23 @@ PAPER_ROLES = {
 }
 
 
-@dataclass(frozen=True)
-class Powertrain:
-    """A preset powertrain with its resolved parameters.
-
-    Attributes
-    ----------
-    transmission : Transmission
-        Single or dual lay-shaft.
-    parameters : Parameters
-        Resolved values (may hold arrays: a batch of variants).
-    grounded : bool
-        True for the simplified model with the vehicle grounded (Eqs. 16-18).
-    meshes : tuple
-        ``(name, MeshSpec)`` pairs of the meshes made flexible (empty: all rigid).
-    """
-
-    transmission: Transmission
-    parameters: Parameters
-    grounded: bool = False
-    meshes: tuple = ()
-
-    @cached_property
-    def network(self) -> TorsionalNetwork:
-        """The torsional network (vehicle removed if grounded; chosen meshes flexible)."""
-        from .meshes import apply_meshes
-
-        build, _ = PRESETS[self.transmission]
-        net = build(self.parameters.values)
-        if self.meshes:
-            net = apply_meshes(net, dict(self.meshes), self.parameters.values)
-        return net.grounded(VEHICLE) if self.grounded else net
-
-    @property
-    def roles(self) -> Roles:
-        """Which nodes, inputs and couplings are the engine, vehicle, damper and
-        synchronizers (no vehicle when it is grounded)."""
-        roles = PAPER_ROLES[self.transmission]
-        return roles.without_vehicle() if self.grounded else roles
-
-    @cached_property
-    def system(self) -> AssembledSystem:
-        """The assembled matrices (Eq. 14), batch coordinates and description."""
-        meta = {
-            "model": self.transmission.value,
-            "gear": self.parameters.gear,
-            "grounded": self.grounded,
-            "parameter_set": self.parameters.set_name,
-            "flexible_meshes": [m for m, _ in self.meshes],
-        }
-        return assemble(self.network, coords=self.parameters.varying(), meta=meta)
-
-    def __repr__(self) -> str:
-        p = self.parameters
-        shape = p.batch_shape
-        batch = f", batch {shape}" if shape else ""
-        i1 = p.values.get("i1")
-        i1_txt = f" (i1 = {float(i1):g})" if i1 is not None and np.ndim(i1) == 0 else ""
-        gear = f"gear {p.gear}{i1_txt}"
-        if p.provenance.get("i1") == "override":  # --set i1=2: the gear no longer says it
-            gear = f"i1 = {float(i1):g} (custom)" if np.ndim(i1) == 0 else "i1 varied"
-        mesh = f", flexible meshes {[m for m, _ in self.meshes]}" if self.meshes else ""
-        return (f"Powertrain({self.transmission.value} lay-shaft, {gear}, "
-                f"vehicle {'grounded' if self.grounded else 'free'}, set "
-                f"{p.set_name!r}{mesh}{batch})")
-
-    @property
-    def description(self) -> str:
-        """One-line description."""
-        text = PRESETS[self.transmission][1]
-        return text + (", vehicle grounded (Eqs. 16-18)" if self.grounded else "")
-
-
-def powertrain(model: str | Transmission = "single", params: str | Path | ParameterSet =
-               DEFAULT_SET, gear: int = 4, grounded: bool = False,
-               overrides: Mapping[str, Any] | None = None,
-               meshes: Mapping[str, Any] | None = None) -> Powertrain:
-    """Build a preset powertrain.
+def powertrain(model: str | Transmission | Driveline = "single",
+               params: str | Path | ParameterSet = DEFAULT_SET, gear: int = 4,
+               grounded: bool = False, overrides: Mapping[str, Any] | None = None,
+               meshes: Mapping[str, Any] | None = None, *,
+               driveline: str | Path | Driveline | None = None) -> Powertrain:
+    """Build a preset powertrain, or the powertrain of any driveline file.
 
     Parameters
     ----------
-    model : {"single", "dual"}
-        Transmission layout.
+    model : {"single", "dual"} or Driveline
+        Transmission layout (the shipped drivelines ``walker2014-single`` and
+        ``walker2014-dual``), or a loaded :class:`~dctvib.driveline.Driveline`.
     params : str, Path or ParameterSet
-        A shipped set name, a TOML file, or a loaded set.
+        A shipped set name, a TOML file, or a loaded set (for a driveline with its own
+        values: only the default, which then means its own).
     gear : int
-        Engaged gear 1-6 (sets i1 from the set's gear ratios).
+        Engaged gear (sets i1, or the driveline's gear parameter, from the gear table).
     grounded : bool
         Vehicle held fixed: the simplified model of Eqs. 16-18.
     overrides : mapping, optional
@@ -132,6 +68,8 @@ def powertrain(model: str | Transmission = "single", params: str | Path | Parame
         Gear meshes to make flexible, ``{"i1": "default" | {"stiffness": N m/rad,
         "damping": N m s/rad, "backlash": rad, ...}}`` (:mod:`dctvib.presets.meshes`);
         rigid (the paper's) by default.
+    driveline : str, Path or Driveline, optional
+        A driveline file or shipped name (``dctvib driveline list``) instead of ``model``.
 
     Examples
     --------
@@ -141,12 +79,14 @@ def powertrain(model: str | Transmission = "single", params: str | Path | Parame
     """
     from ..parameters import check_model
 
+    if driveline is not None or isinstance(model, Driveline):
+        d = load_driveline(driveline if driveline is not None else model)
+        own = d.parameter_set is None and isinstance(params, str | Path) and \
+            str(params) == DEFAULT_SET
+        return d.powertrain(gear, grounded, overrides, meshes, None if own else params)
     kind = Transmission(check_model(model))
-    pset = params if isinstance(params, ParameterSet) else load_parameter_set(params)
     from .meshes import parse_mesh_specs
 
-    specs = tuple(sorted(parse_mesh_specs(meshes).items()))
-    from ..validate import flag
-
-    return Powertrain(kind, pset.resolve(kind.value, gear, overrides),
-                      flag(grounded, "grounded"), specs)
+    parse_mesh_specs(meshes)  # the paper's mesh names (i1, i2, i3) checked first
+    return load_driveline(PAPER_DRIVELINES[kind]).powertrain(gear, grounded, overrides,
+                                                             meshes, params)

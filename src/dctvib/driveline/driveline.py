@@ -1,0 +1,341 @@
+"""A driveline: named parameters (value, unit, provenance), elements, gear table and roles,
+as read from a driveline file (:mod:`dctvib.driveline.load`); it builds its
+:class:`~dctvib.model.TorsionalNetwork` and its :class:`Powertrain`.
+
+Element values are numbers (SI units) or names of parameters; the engaged gear sets the
+gear table's ``parameter`` (the paper's ``i1``) from the gear's ratio. A driveline whose
+``[driveline] parameter_set`` names a parameter set (the paper's two) takes its values
+from that set resolved for the set's model, so ``params=`` (``--params``) replaces them
+exactly as the presets always did.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import ModelError, ParameterError
+from ..model import Backlash, Roles, TorsionalNetwork
+from ..parameters import Parameters, ParameterSet, load_parameter_set
+from ..parameters.parameter_set import check_number
+from ..parameters.symbols import Bound
+from .mesh_spec import MeshSpec, parse_specs
+from .quantities import BOUNDS, SI_UNIT, Quantity
+from .schema import (
+    GearTable,
+    InertiaElement,
+    InputElement,
+    MeshElement,
+    ParameterSetRef,
+    ShaftElement,
+)
+
+__all__ = ["Parameter", "Driveline", "DrivelineParameters", "GROUND", "VEHICLE_QUANTITY",
+           "ELEMENT_FIELDS"]
+
+#: The node name a shaft's ``to`` gives for ground.
+GROUND = "ground"
+
+#: [vehicle] symbol -> quantity (the road load of Eq. 13).
+VEHICLE_QUANTITY = {"mV": Quantity.MASS, "rT": Quantity.LENGTH, "CR": Quantity.COEFFICIENT,
+                    "CD": Quantity.COEFFICIENT, "AV": Quantity.AREA,
+                    "rho": Quantity.DENSITY, "g": Quantity.ACCELERATION,
+                    "phi": Quantity.ANGLE}
+
+#: Element kind (the file's array of tables) -> {value field: quantity}. A new element
+#: kind (issue 26: clutch, dual-mass flywheel, pendulum absorber) adds its entry here, its
+#: model in :mod:`dctvib.driveline.schema` and its step in :meth:`Driveline.network`.
+ELEMENT_FIELDS: dict[str, dict[str, Quantity]] = {
+    "inertia": {"inertia": Quantity.INERTIA},
+    "shaft": {"stiffness": Quantity.STIFFNESS, "damping": Quantity.DAMPING},
+    "mesh": {"ratio": Quantity.RATIO, "stiffness": Quantity.STIFFNESS,
+             "damping": Quantity.DAMPING, "backlash": Quantity.ANGLE,
+             "contact_damping": Quantity.DAMPING, "smoothing": Quantity.ANGLE,
+             "base_radius": Quantity.LENGTH},
+}
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One named value of a driveline, in SI units.
+
+    Attributes
+    ----------
+    name : str
+    value : float
+        In :attr:`unit` (converted from the file's unit).
+    quantity : Quantity
+        What it is (inertia, stiffness, ...), from the elements that use it.
+    provenance : str
+        ``published``, ``fitted``, ``assumed``, ``derived``, ``measured`` or ``estimated``.
+    note, source : str
+    range : tuple of float, optional
+        Plausible [lo, hi], SI units.
+    """
+
+    name: str
+    value: float
+    quantity: Quantity
+    provenance: str = "assumed"
+    note: str = ""
+    source: str = ""
+    range: tuple[float, float] | None = None
+
+    @property
+    def unit(self) -> str:
+        """The SI unit of :attr:`value`."""
+        return SI_UNIT[self.quantity]
+
+    @property
+    def bound(self) -> Bound:
+        """Admissible range of the value."""
+        return Bound.INCLINE if self.name == "phi" else BOUNDS[self.quantity]
+
+
+@dataclass(frozen=True)
+class DrivelineParameters(Parameters):
+    """:class:`~dctvib.parameters.Parameters` of a driveline with its own values: the
+    same attributes (``values``, ``provenance``, ``gear``, ...), overrides checked
+    against the driveline's parameter names and each one's quantity."""
+
+    driveline: Any = field(default=None, repr=False, compare=False)
+    overrides: Mapping[str, Any] = field(default_factory=dict, repr=False)
+
+    def with_values(self, overrides: Mapping[str, Any]) -> DrivelineParameters:
+        """Return a copy with ``overrides`` applied and checked (SI units)."""
+        return self.driveline.resolve(self.gear, {**self.overrides, **overrides})
+
+
+@dataclass(frozen=True)
+class Driveline:
+    """A driveline as described by a driveline file (:func:`~dctvib.driveline.load_driveline`).
+
+    Attributes
+    ----------
+    name, title, label, source, description : str
+        Identification; ``label`` is the short name in outputs (``"single lay-shaft"``).
+    parameters : dict of str to Parameter
+        Its named values (for a driveline on a parameter set: that set's, resolved).
+    inertias, shafts, meshes, inputs : tuple
+        The elements, in file order (:mod:`dctvib.driveline.schema`); values are numbers
+        (SI) or parameter names.
+    gears : GearTable, optional
+        Gear ratios 1..N and the parameter the engaged gear sets.
+    engine : str
+        Default engine preset.
+    vehicle : dict, optional
+        Road-load symbol (mV, rT, CR, CD, AV, rho, g, phi) -> number or parameter name.
+    roles : Roles
+        Engine, vehicle, damper, gear-ratio parameter, synchronizers.
+    parameter_set : ParameterSetRef, optional
+        The parameter set (and its model) the values come from; not compared.
+    """
+
+    name: str
+    title: str
+    label: str
+    source: str
+    description: str
+    parameters: Mapping[str, Parameter]
+    inertias: tuple[InertiaElement, ...]
+    shafts: tuple[ShaftElement, ...]
+    meshes: tuple[MeshElement, ...]
+    inputs: tuple[InputElement, ...]
+    gears: GearTable | None
+    engine: str
+    vehicle: Mapping[str, float | str] | None
+    roles: Roles
+    parameter_set: ParameterSetRef | None = field(default=None, compare=False)
+    origin: str = field(default="", compare=False, repr=False)
+
+    # -- values -----------------------------------------------------------------------------
+    @property
+    def n_gears(self) -> int:
+        """Number of gears in the gear table (0: none)."""
+        return len(self.gears.ratios) if self.gears else 0
+
+    @property
+    def default_gear(self) -> int:
+        """The gear engaged when none is given."""
+        return self.gears.default if self.gears else 1
+
+    @property
+    def settable(self) -> tuple[str, ...]:
+        """Names an override may set: the parameters, the gear parameter and the
+        road-load symbols given as numbers."""
+        names = list(self.parameters)
+        if self.gears and self.gears.parameter not in names:
+            names.append(self.gears.parameter)
+        for sym, v in (self.vehicle or {}).items():
+            if not isinstance(v, str) and sym not in names:
+                names.append(sym)
+        return tuple(names)
+
+    def check_gear(self, gear: Any) -> int:
+        """``gear`` as an int of the gear table (1..N), else ParameterError."""
+        n = self.n_gears
+        ok = not isinstance(gear, bool)
+        try:
+            g = int(gear)
+            ok = ok and (g == gear or (isinstance(gear, str) and str(g) == gear.strip()))
+        except (TypeError, ValueError):
+            ok = False
+        if not ok or not 1 <= g <= max(n, 1):
+            raise ParameterError(f"gear must be an integer from 1 to {max(n, 1)} (the gear "
+                                 f"table of {self.name!r})", field="gear", value=gear)
+        return g
+
+    def _quantity_of(self, name: str) -> Quantity:
+        p = self.parameters.get(name)
+        if p is not None:
+            return p.quantity
+        if self.gears and name == self.gears.parameter:
+            return Quantity.RATIO
+        return VEHICLE_QUANTITY.get(name, Quantity.COEFFICIENT)
+
+    def resolve(self, gear: int | None = None,
+                overrides: Mapping[str, Any] | None = None) -> DrivelineParameters:
+        """The values of this driveline in ``gear`` (None: the default) with
+        ``overrides`` (name -> scalar or array, SI units).
+
+        Raises
+        ------
+        ParameterError
+            A name the driveline does not know (the message lists its names), a value out
+            of its quantity's range, or arrays that do not broadcast.
+        """
+        gear = self.default_gear if gear is None else self.check_gear(gear)
+        overrides = dict(overrides or {})
+        settable = set(self.settable)
+        values = {n: p.value for n, p in self.parameters.items()}
+        prov = {n: p.provenance for n, p in self.parameters.items()}
+        notes = {n: p.note for n, p in self.parameters.items() if p.note}
+        for key, val in overrides.items():
+            if key not in settable:
+                raise ParameterError(f"unknown parameter of driveline {self.name!r} (known: "
+                                     f"{', '.join(sorted(settable))})", field="parameter",
+                                     value=key)
+            q = self._quantity_of(key)
+            bound = Bound.INCLINE if key == "phi" else BOUNDS[q]
+            values[key] = check_number(key, val, bound, SI_UNIT[q])
+            prov[key] = "override"
+        if self.gears:
+            gp = self.gears.parameter
+            ratio = self.gears.ratios[gear - 1]
+            if gp not in overrides:
+                values[gp] = values[ratio] if isinstance(ratio, str) else float(ratio)
+                prov[gp] = prov.get(ratio, "assumed") if isinstance(ratio, str) else "assumed"
+        for sym, v in (self.vehicle or {}).items():
+            if sym not in overrides:
+                values[sym] = values[v] if isinstance(v, str) else float(v)
+                prov[sym] = prov.get(v, "assumed") if isinstance(v, str) else "assumed"
+        try:
+            np.broadcast_shapes(*(np.shape(v) for v in values.values()))
+        except ValueError:
+            raise ParameterError("parameter arrays do not broadcast together",
+                                 field="parameters",
+                                 value={k: np.shape(v) for k, v in values.items()
+                                        if np.ndim(v)}) from None
+        return DrivelineParameters(self.name, gear, values, prov, self.name, self.source,
+                                   notes, driveline=self, overrides=overrides)
+
+    def parameters_for(self, gear: int | None = None,
+                       overrides: Mapping[str, Any] | None = None,
+                       params: str | ParameterSet | None = None) -> Parameters:
+        """Resolved values: from the parameter set (``params`` or the file's
+        ``parameter_set``) for a driveline on one, else from its own parameters."""
+        if self.parameter_set is not None:
+            pset = params if isinstance(params, ParameterSet) else load_parameter_set(
+                self.parameter_set.name if params is None else params)
+            return pset.resolve(self.parameter_set.model,
+                                self.default_gear if gear is None else gear, overrides)
+        if params is not None:
+            raise ParameterError(f"driveline {self.name!r} carries its own values "
+                                 "([parameters]); change them with overrides (--set)",
+                                 field="params", value=str(params))
+        return self.resolve(gear, overrides)
+
+    # -- the network ------------------------------------------------------------------------
+    def network(self, values: Mapping[str, Any],
+                meshes: Mapping[str, MeshSpec] | None = None) -> TorsionalNetwork:
+        """The torsional network with ``values`` (name -> SI value) and the meshes named
+        in ``meshes`` made flexible (:class:`~dctvib.driveline.mesh_spec.MeshSpec`)."""
+
+        def val(v):
+            return values[v] if isinstance(v, str) else v
+
+        net = TorsionalNetwork(name=self.label or self.name)
+        for i in self.inertias:
+            net = net.add_inertia(i.name, val(i.inertia), i.label)
+        for m in self.meshes:
+            k = None if m.stiffness is None else val(m.stiffness)
+            c = 0.0 if m.damping is None else val(m.damping)
+            law = None
+            gap = 0.0 if m.backlash is None else val(m.backlash)
+            if k is not None and np.any(np.asarray(gap) > 0):
+                cc = c if m.contact_damping is None else val(m.contact_damping)
+                smooth = 0.0 if m.smoothing is None else val(m.smoothing)
+                law, c = Backlash(gap, k, cc, smooth), 0.0
+            net = net.gear(m.name, m.gear, m.follows, val(m.ratio), k, c, law)
+        for s in self.shafts:
+            net = net.couple(s.name, s.from_, None if s.to == GROUND else s.to,
+                             val(s.stiffness), val(s.damping))
+        for inp in self.inputs:
+            net = net.add_input(inp.name, inp.node)
+        for name, spec in (meshes or {}).items():
+            m = self.mesh(name)
+            if spec.stiffness is None and m.base_radius is None:
+                raise ParameterError("the mesh has no base_radius in the driveline to take a "
+                                     "default stiffness from: give stiffness",
+                                     field=f"{name}.stiffness", value=None)
+            node = next(i for i in self.inertias if i.name == m.gear)
+            k, c, law = spec.resolve(
+                name, values, node_inertia=float(val(node.inertia)),
+                base_radius=None if m.base_radius is None else float(val(m.base_radius)))
+            net = net.with_gear(name, stiffness=k, damping=c, law=law)
+        return net
+
+    def mesh(self, name: str) -> MeshElement:
+        """The mesh called ``name``, else ParameterError listing the meshes."""
+        for m in self.meshes:
+            if m.name == name:
+                return m
+        raise ParameterError("this model has no such gear mesh (" + ", ".join(
+            sorted(m.name for m in self.meshes)) + ")", field="mesh", value=name)
+
+    # -- the powertrain ---------------------------------------------------------------------
+    def powertrain(self, gear: int | None = None, grounded: bool = False,
+                   overrides: Mapping[str, Any] | None = None,
+                   meshes: Mapping[str, Any] | None = None,
+                   params: str | ParameterSet | None = None):
+        """The :class:`~dctvib.driveline.powertrain.Powertrain` of this driveline.
+
+        Parameters
+        ----------
+        gear : int, optional
+            Engaged gear of the gear table (None: the file's default).
+        grounded : bool
+            Vehicle node held fixed (Eq. 16); refused when the driveline has no vehicle.
+        overrides : mapping, optional
+            Parameter name -> value (scalar or array, SI units).
+        meshes : mapping, optional
+            Meshes to make flexible, ``{"i1": "default" | {"stiffness": N m/rad, ...}}``.
+        params : str, Path or ParameterSet, optional
+            A parameter set replacing the file's ``parameter_set`` (only for a driveline
+            on one).
+        """
+        from ..validate import flag
+        from .powertrain import Powertrain
+
+        grounded = flag(grounded, "grounded")
+        if grounded and self.roles.vehicle is None:
+            raise ModelError(f"driveline {self.name!r} names no vehicle to ground",
+                             field="grounded", value=True)
+        specs = parse_specs(meshes)
+        for name in specs:
+            self.mesh(name)
+        parameters = self.parameters_for(gear, overrides, params)
+        return Powertrain(self, parameters, grounded, tuple(sorted(specs.items())))

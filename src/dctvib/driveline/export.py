@@ -1,0 +1,134 @@
+"""Writing a driveline back as a commented TOML file a user edits.
+
+Every parameter is written in SI units with its unit, provenance, note, source and range,
+and a comment saying what it is and which elements use it; a driveline on a parameter set
+is written with that set's values (the file then stands alone). ``load(export(d)) == d``
+(:class:`~dctvib.driveline.Driveline` equality; floats written with ``repr``, exact).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+from .driveline import ELEMENT_FIELDS, Driveline
+
+__all__ = ["export_driveline"]
+
+
+def _s(text: str) -> str:
+    """A TOML basic string (JSON's escapes are TOML's)."""
+    return json.dumps(str(text), ensure_ascii=False)
+
+
+def _n(x) -> str:
+    x = float(x)
+    if not math.isfinite(x):
+        raise ValueError(f"cannot write {x!r} to TOML")
+    return repr(x)
+
+
+def _v(x) -> str:
+    return _s(x) if isinstance(x, str) else _n(x)
+
+
+def _users(d: Driveline) -> dict[str, list[str]]:
+    out: dict[str, list[str]] = {}
+    for kind, fields in ELEMENT_FIELDS.items():
+        for el in getattr(d, kind + ("s" if kind != "inertia" else "")):
+            for key in fields:
+                v = getattr(el, key)
+                if isinstance(v, str):
+                    out.setdefault(v, []).append(f"{kind} {el.name}.{key}")
+    if d.gears:
+        for k, v in enumerate(d.gears.ratios):
+            if isinstance(v, str):
+                out.setdefault(v, []).append(f"gear {k + 1}")
+    for sym, v in (d.vehicle or {}).items():
+        if isinstance(v, str):
+            out.setdefault(v, []).append(f"vehicle {sym}")
+    return out
+
+
+def export_driveline(d: Driveline) -> str:
+    """The TOML text of driveline ``d``, commented for editing (SI units throughout)."""
+    L: list[str] = [f"# Driveline {d.name!r}: {d.title}".rstrip(": "),
+                    "# Written by dctvib (dctvib driveline export); every value in SI units "
+                    "with its unit and provenance.",
+                    "# Field by field: docs/driveline-files.md. Check an edit with "
+                    "`dctvib driveline check FILE`."]
+    if d.parameter_set is not None:
+        L.append(f"# Values from parameter set {d.parameter_set.name!r} (model "
+                 f"{d.parameter_set.model!r}); this file stands alone. To follow the set "
+                 "instead, delete [parameters]")
+        L.append(f"# and put back under [driveline]: parameter_set = {{ name = "
+                 f"{_s(d.parameter_set.name)}, model = {_s(d.parameter_set.model)} }}")
+    L += ["", "[driveline]", f"name = {_s(d.name)}", f"title = {_s(d.title)}",
+          f"label = {_s(d.label)}", f"source = {_s(d.source)}",
+          f"description = {_s(d.description)}", ""]
+    users = _users(d)
+    L += ["# NAME = { value, unit, provenance (published|fitted|assumed|derived|measured|"
+          "estimated), note, source, range = [lo, hi] }", "[parameters]"]
+    for p in d.parameters.values():
+        parts = [f"value = {_n(p.value)}", f"unit = {_s(p.unit)}",
+                 f"provenance = {_s(p.provenance)}"]
+        if p.note:
+            parts.append(f"note = {_s(p.note)}")
+        if p.source:
+            parts.append(f"source = {_s(p.source)}")
+        if p.range is not None:
+            parts.append(f"range = [{_n(p.range[0])}, {_n(p.range[1])}]")
+        used = ", ".join(users.get(p.name, [])) or "no element"
+        L.append(f"# {p.name}: {p.quantity.value}, {p.unit}, {p.provenance}"
+                 + (f" ({p.note})" if p.note else "") + f"; used by {used}")
+        L.append(f"{p.name} = {{ {', '.join(parts)} }}")
+    L += ["", "# Inertias (nodes): inertia kg m^2 (a number or a parameter name)"]
+    for i in d.inertias:
+        L += ["[[inertia]]", f"name = {_s(i.name)}", f"inertia = {_v(i.inertia)}"]
+        if i.label:
+            L.append(f"label = {_s(i.label)}")
+    L += ["", "# Gear meshes: theta[gear] = ratio * theta[follows]; rigid unless stiffness "
+          "(N m/rad, referred to gear) is given"]
+    for m in d.meshes:
+        L += ["[[mesh]]", f"name = {_s(m.name)}", f"gear = {_s(m.gear)}",
+              f"follows = {_s(m.follows)}", f"ratio = {_v(m.ratio)}"]
+        for key in ("stiffness", "damping", "backlash", "contact_damping", "smoothing",
+                    "base_radius"):
+            v = getattr(m, key)
+            if v is not None:
+                L.append(f"{key} = {_v(v)}")
+    L += ["", "# Shafts: from a node to a node or \"ground\"; stiffness N m/rad, damping "
+          "N m s/rad"]
+    for s in d.shafts:
+        L += ["[[shaft]]", f"name = {_s(s.name)}", f"from = {_s(s.from_)}",
+              f"to = {_s(s.to)}", f"stiffness = {_v(s.stiffness)}",
+              f"damping = {_v(s.damping)}"]
+    L += ["", "# External torques (N m) on nodes"]
+    for inp in d.inputs:
+        L += ["[[input]]", f"name = {_s(inp.name)}", f"node = {_s(inp.node)}"]
+    if d.gears:
+        L += ["", "# Gear table: ratios of gears 1..N; the engaged gear sets `parameter`",
+              "[gears]", f"parameter = {_s(d.gears.parameter)}",
+              "ratios = [" + ", ".join(_v(r) for r in d.gears.ratios) + "]",
+              f"default = {int(d.gears.default)}"]
+    L += ["", "[engine]", f"preset = {_s(d.engine)}"]
+    if d.vehicle is not None:
+        L += ["", "# Road load (Eq. 13): mV kg, rT m, CR, CD, AV m^2, rho kg/m^3, g m/s^2, "
+              "phi rad", "[vehicle]"]
+        L += [f"{k} = {_v(v)}" for k, v in d.vehicle.items()]
+    r = d.roles
+    L += ["", "# Roles: the engine node and its input, the vehicle and its road load, the "
+          "torsional damper (a shaft)", "[roles]", f"engine = {_s(r.engine)}",
+          f"engine_input = {_s(r.engine_input)}"]
+    for key in ("vehicle", "road_load_input", "damper"):
+        if getattr(r, key) is not None:
+            L.append(f"{key} = {_s(getattr(r, key))}")
+    for s in r.synchronizers:
+        L += ["", "[[synchronizer]]", f"name = {_s(s.name)}", f"hub = {_s(s.hub)}"]
+        if s.target_gear is not None:
+            L.append(f"target_gear = {int(s.target_gear)}")
+        L.append(f"mechanism = {_s(s.mechanism)}")
+        if s.target_speed_ratio is not None:
+            L.append(f"target_speed_ratio = {_n(s.target_speed_ratio)}")
+        L.append(f"open_shaft = {_s(s.open_shaft)}")
+    return "\n".join(L) + "\n"

@@ -1,0 +1,428 @@
+"""Loading driveline files: shipped names (``src/dctvib/data/drivelines/*.toml``) or paths.
+
+Every refusal is one :class:`~dctvib.errors.ModelError` or
+:class:`~dctvib.errors.ParameterError` naming the key, its value, the file and the line:
+``shaft.K9.to = 'nowhere': unknown node (in my.toml, line 31)``.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+from pydantic import ValidationError
+
+from ..errors import DctvibError, ModelError, ParameterError
+from ..model import Roles, SynchronizerRole
+from ..parameters.parameter_set import _line_of
+from ..parameters.symbols import SYMBOLS
+from .driveline import ELEMENT_FIELDS, GROUND, VEHICLE_QUANTITY, Driveline, Parameter
+from .quantities import BOUNDS, SI_UNIT, UNITS, Quantity, quantity_of, to_si
+from .schema import DrivelineFile
+
+__all__ = ["load_driveline", "shipped_drivelines", "driveline_path"]
+
+
+def _data_dir():
+    return resources.files("dctvib").joinpath("data", "drivelines")
+
+
+@functools.cache
+def _shipped_names() -> tuple[str, ...]:
+    return tuple(sorted(p.name[:-5] for p in _data_dir().iterdir()
+                        if p.name.endswith(".toml")))
+
+
+def shipped_drivelines() -> list[str]:
+    """Names of the drivelines shipped with dctvib."""
+    return list(_shipped_names())
+
+
+def driveline_path(name_or_path: str | Path) -> Path:
+    """The file of a shipped name, or the path itself."""
+    label = str(name_or_path)
+    if label in _shipped_names():
+        return Path(str(_data_dir().joinpath(label + ".toml")))
+    return Path(label)
+
+
+def load_driveline(name_or_path: str | Path) -> Driveline:
+    """Load a driveline: a shipped name (:func:`shipped_drivelines`) or a TOML path.
+
+    A shipped driveline is read once per process and shared; a file is read at every call
+    (its parsed text cached).
+
+    Raises
+    ------
+    ModelError, ParameterError
+        One line naming the key, its value, the file and the line: an unknown key, a
+        unit that is not one of the quantity's, a negative inertia, a duplicate name, a
+        dangling node, a gear loop, a role pointing nowhere, an unknown parameter.
+    """
+    if isinstance(name_or_path, Driveline):
+        return name_or_path
+    label = str(name_or_path)
+    if label in _shipped_names():
+        return _shipped(label)
+    return _read(label)
+
+
+@functools.cache
+def _shipped(label: str) -> Driveline:
+    return _read(label)
+
+
+@functools.lru_cache(maxsize=16)
+def _parse(text: str) -> dict:
+    return tomllib.loads(text)
+
+
+class _File:
+    """A file being read: its label and path, and where a key stands in it."""
+
+    def __init__(self, label: str, path: Path, text: str):
+        self.label, self.path, self.lines = label, path, text.splitlines()
+
+    def where(self, loc: tuple) -> str:
+        """``in FILE, line N`` for a location (table, key) or (kind, index, key)."""
+        n = None
+        if len(loc) >= 2 and isinstance(loc[1], int):
+            n = self._element_line(str(loc[0]), loc[1], str(loc[2]) if len(loc) > 2 else None)
+        elif len(loc) >= 2:
+            n = _line_of(self.path, str(loc[0]), str(loc[1]))
+        elif loc:
+            n = _line_of(self.path, "", str(loc[0])) or self._table_line(str(loc[0]))
+        return f"in {self.label}, line {n}" if n else f"in {self.label}"
+
+    def _table_line(self, table: str) -> int | None:
+        for n, line in enumerate(self.lines, 1):
+            if re.match(rf"^\s*\[\[?\s*{re.escape(table)}\s*\]\]?", line):
+                return n
+        return None
+
+    def _element_line(self, kind: str, index: int, key: str | None) -> int | None:
+        count, start = -1, None
+        for n, line in enumerate(self.lines, 1):
+            text = line.strip()
+            if re.match(r"^\[", text):
+                if start is not None:
+                    break
+                if re.match(rf"^\[\[\s*{re.escape(kind)}\s*\]\]", text):
+                    count += 1
+                    if count == index:
+                        start = n
+                continue
+            if start is not None and key and re.match(rf"^{re.escape(key)}\s*=", text):
+                return n
+        return start
+
+    def error(self, cls, reason: str, field: str, value, loc: tuple):
+        return cls(f"{reason} ({self.where(loc)})", field=field, value=value)
+
+
+def _read(label: str) -> Driveline:
+    from ..files import MAX_NESTING, nesting_depth, read_text_limited
+
+    path = driveline_path(label)
+    try:
+        text = read_text_limited(path, "driveline")
+    except FileNotFoundError:
+        raise ModelError("no such driveline or file (shipped: "
+                         f"{', '.join(shipped_drivelines())})", field="driveline",
+                         value=label) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ModelError(f"cannot read file: {exc}", field="driveline", value=label) from None
+    try:
+        raw = _parse(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError(f"malformed TOML: {exc}", field="driveline", value=label) from None
+    except RecursionError:
+        raw = None
+    if raw is None or nesting_depth(raw) > MAX_NESTING:
+        raise ModelError(f"nested too deeply to read (more than {MAX_NESTING} arrays or "
+                         "tables within each other)", field="driveline", value=label)
+    f = _File(label, path, text)
+    try:
+        df = DrivelineFile.model_validate(raw)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        loc = tuple(err["loc"])
+        field = ".".join(str(x) for x in _named(raw, loc))
+        raise f.error(ModelError, err["msg"], field or "driveline", err.get("input"),
+                      loc) from None
+    return _build(df, raw, f)
+
+
+def _named(raw: dict, loc: tuple) -> tuple:
+    """``("shaft", 2, "to")`` -> ``("shaft", "K3", "to")`` (the element's name)."""
+    if len(loc) >= 2 and isinstance(loc[1], int):
+        try:
+            name = raw[loc[0]][loc[1]].get("name")
+        except (KeyError, IndexError, TypeError, AttributeError):
+            name = None
+        if isinstance(name, str):
+            return (loc[0], name) + tuple(loc[2:])
+    return loc
+
+
+def _build(df: DrivelineFile, raw: dict, f: _File) -> Driveline:
+    meta = df.driveline
+    # -- parameters: from a parameter set, or the file's own ---------------------------------
+    uses = _uses(df)
+    params: dict[str, Parameter] = {}
+    if meta.parameter_set is not None:
+        if df.parameters:
+            raise f.error(ModelError, "a driveline on a parameter set takes its values from "
+                          "the set: give the others inline", "parameters",
+                          sorted(df.parameters)[0], ("parameters",))
+        params = _set_parameters(meta.parameter_set, uses, f)
+    else:
+        for name, entry in df.parameters.items():
+            params[name] = _parameter(name, entry, uses.get(name), f)
+    gp = df.gears.parameter if df.gears else None
+    if gp is not None and gp in params:
+        raise f.error(ModelError, "the gear table's parameter is set by the engaged gear, not "
+                      "in [parameters]", "gears.parameter", gp, ("gears", "parameter"))
+    # -- references to parameters ------------------------------------------------------------
+    for name, (q, loc, field) in _refs(df):
+        if name in uses and uses[name][0] is not q:
+            raise f.error(ModelError, f"the parameter is a {uses[name][0].value} for "
+                          f"{uses[name][2]} and a {q.value} here", field, name, loc)
+        if name == gp and q is Quantity.RATIO and loc[0] == "mesh":
+            continue
+        if name not in params:
+            raise f.error(ModelError, "no such parameter (known: " + ", ".join(
+                sorted(params)) + ")", field, name, loc)
+    for sym, v in (df.vehicle.model_dump() if df.vehicle else {}).items():
+        if isinstance(v, str) and v != sym and sym in params:
+            raise f.error(ModelError, f"[vehicle] {sym} names another parameter while "
+                          f"[parameters] has {sym!r}", f"vehicle.{sym}", v, ("vehicle", sym))
+    # -- elements ------------------------------------------------------------------------------
+    _check_names(df, f)
+    _check_nodes(df, f)
+    _check_numbers(df, f)
+    _check_gears(df, params, f)
+    roles = _roles(df, f)
+    d = Driveline(
+        name=meta.name, title=meta.title, label=meta.label, source=meta.source,
+        description=meta.description, parameters=params, inertias=tuple(df.inertia),
+        shafts=tuple(df.shaft), meshes=tuple(df.mesh), inputs=tuple(df.input),
+        gears=df.gears, engine=df.engine.preset,
+        vehicle=df.vehicle.model_dump() if df.vehicle else None, roles=roles,
+        parameter_set=meta.parameter_set, origin=f.label)
+    # -- assembled once: connectivity and the roles against the network ---------------------
+    try:
+        pt = d.powertrain()
+        net = pt.network
+        net.validate()
+        roles.check(net)
+    except DctvibError as exc:
+        raise _locate_model_error(exc, df, f) from None
+    return d
+
+
+def _uses(df: DrivelineFile) -> dict[str, tuple[Quantity, tuple, str]]:
+    out: dict[str, tuple[Quantity, tuple, str]] = {}
+    for name, use in _refs(df):
+        out.setdefault(name, use)
+    return out
+
+
+def _refs(df: DrivelineFile):
+    """Every (parameter name, (quantity, location, field)) an element value names."""
+    for kind, fields in ELEMENT_FIELDS.items():
+        for k, el in enumerate(getattr(df, kind)):
+            for key, q in fields.items():
+                v = getattr(el, key)
+                if isinstance(v, str):
+                    yield v, (q, (kind, k, key), f"{kind}.{el.name}.{key}")
+    if df.gears:
+        for k, v in enumerate(df.gears.ratios):
+            if isinstance(v, str):
+                yield v, (Quantity.RATIO, ("gears", "ratios"), f"gears.ratios[{k}]")
+    if df.vehicle:
+        for sym, v in df.vehicle.model_dump().items():
+            if isinstance(v, str):
+                yield v, (VEHICLE_QUANTITY[sym], ("vehicle", sym), f"vehicle.{sym}")
+
+
+def _parameter(name, entry, use, f: _File) -> Parameter:
+    loc = ("parameters", name)
+    if use is None:  # used by nothing: its quantity from its unit (a note, a range)
+        qs = quantity_of(entry.unit) if entry.unit else [Quantity.COEFFICIENT]
+        if not qs:
+            raise f.error(ParameterError, "unknown unit (known: " + "; ".join(
+                ", ".join(u) for u in UNITS.values()) + ")", f"parameters.{name}.unit",
+                entry.unit, loc)
+        q = qs[0]
+    else:
+        q, where, field = use
+        if to_si(q, entry.unit) is None:
+            raise f.error(ParameterError, f"{field} needs a {q.value} ("
+                          f"{', '.join(UNITS[q])}); this unit is not one",
+                          f"parameters.{name}.unit", entry.unit, loc)
+    factor = to_si(q, entry.unit)
+    value = entry.value * factor
+    bound = BOUNDS[q] if name != "phi" else SYMBOLS["phi"].bound
+    if not bound.admits(value):
+        raise f.error(ParameterError, f"a {q.value} must be {bound.value} ({SI_UNIT[q]})",
+                      f"parameters.{name}", entry.value, loc)
+    rng = None
+    if entry.range is not None:
+        rng = (entry.range[0] * factor, entry.range[1] * factor)
+        if not rng[0] <= value <= rng[1]:
+            raise f.error(ParameterError, f"value outside its range {list(entry.range)}",
+                          f"parameters.{name}", entry.value, loc)
+    return Parameter(name, value, q, entry.provenance.value, entry.note, entry.source, rng)
+
+
+def _set_parameters(ref, uses, f: _File) -> dict[str, Parameter]:
+    from ..parameters import load_parameter_set
+
+    loc = ("driveline", "parameter_set")
+    try:
+        pset = load_parameter_set(ref.name)
+        entries = pset.entries(ref.model)
+    except DctvibError as exc:
+        raise f.error(ModelError, f"the parameter set cannot be used: {exc.message}",
+                      "driveline.parameter_set", ref.model_dump(), loc) from None
+    out = {}
+    for name, e in entries.items():
+        unit = SYMBOLS[name].unit
+        q = uses[name][0] if name in uses else quantity_of(unit)[0]
+        out[name] = Parameter(name, float(e.value), q, e.provenance.value, e.note, e.source)
+    return out
+
+
+def _check_names(df: DrivelineFile, f: _File) -> None:
+    seen: dict[str, str] = {}
+    for kind in ("inertia", "mesh", "shaft"):
+        for k, el in enumerate(getattr(df, kind)):
+            if el.name in seen or el.name == GROUND:
+                raise f.error(ModelError, "duplicate name" + (
+                    f" (also a {seen[el.name]})" if el.name in seen else
+                    " (ground is the shafts' ground)"), f"{kind}.name", el.name,
+                    (kind, k, "name"))
+            seen[el.name] = kind
+    for kind in ("input", "synchronizer"):
+        names: set[str] = set()
+        for k, el in enumerate(getattr(df, kind)):
+            if el.name in names:
+                raise f.error(ModelError, "duplicate name", f"{kind}.name", el.name,
+                              (kind, k, "name"))
+            names.add(el.name)
+
+
+def _check_nodes(df: DrivelineFile, f: _File) -> None:
+    nodes = {i.name for i in df.inertia}
+
+    def node(kind, k, el, key, value, ground=False):
+        if value == GROUND and ground:
+            return
+        if value not in nodes:
+            raise f.error(ModelError, "unknown node (inertias: " + ", ".join(
+                i.name for i in df.inertia) + ")", f"{kind}.{el.name}.{key}", value,
+                (kind, k, key))
+
+    for k, s in enumerate(df.shaft):
+        node("shaft", k, s, "from", s.from_)
+        node("shaft", k, s, "to", s.to, ground=True)
+        if s.from_ == s.to:
+            raise f.error(ModelError, "a shaft joins two different nodes",
+                          f"shaft.{s.name}.to", s.to, ("shaft", k, "to"))
+    for k, m in enumerate(df.mesh):
+        node("mesh", k, m, "gear", m.gear)
+        node("mesh", k, m, "follows", m.follows)
+    for k, i in enumerate(df.input):
+        node("input", k, i, "node", i.node)
+    for k, s in enumerate(df.synchronizer):
+        node("synchronizer", k, s, "hub", s.hub)
+    # gear loops and gears driven twice (rigid meshes)
+    follows: dict[str, tuple[int, str]] = {}
+    for k, m in enumerate(df.mesh):
+        if m.stiffness is not None:
+            continue
+        if m.gear in follows:
+            raise f.error(ModelError, "node is already driven by another rigid gear mesh "
+                          f"({follows[m.gear][1]})", f"mesh.{m.name}.gear", m.gear,
+                          ("mesh", k, "gear"))
+        follows[m.gear] = (k, m.follows)
+    for start, (k, _) in follows.items():
+        seen, n = {start}, start
+        while n in follows:
+            n = follows[n][1]
+            if n in seen:
+                m = df.mesh[k]
+                raise f.error(ModelError, "gear meshes form a closed loop",
+                              f"mesh.{m.name}.follows", m.follows, ("mesh", k, "follows"))
+            seen.add(n)
+
+
+def _check_numbers(df: DrivelineFile, f: _File) -> None:
+    """Inline numbers: SI units, checked against their quantity's range."""
+    for kind, fields in ELEMENT_FIELDS.items():
+        for k, el in enumerate(getattr(df, kind)):
+            for key, q in fields.items():
+                v = getattr(el, key)
+                if isinstance(v, float) and not BOUNDS[q].admits(v):
+                    raise f.error(ParameterError, f"a {q.value} must be "
+                                  f"{BOUNDS[q].value} ({SI_UNIT[q]})", f"{kind}.{el.name}.{key}",
+                                  v, (kind, k, key))
+
+
+def _check_gears(df: DrivelineFile, params, f: _File) -> None:
+    g = df.gears
+    if g is None:
+        return
+    if not g.ratios:
+        raise f.error(ModelError, "the gear table needs at least one ratio", "gears.ratios",
+                      [], ("gears", "ratios"))
+    if not any(m.ratio == g.parameter for m in df.mesh):
+        raise f.error(ModelError, "no mesh takes its ratio from this parameter",
+                      "gears.parameter", g.parameter, ("gears", "parameter"))
+    if not 1 <= g.default <= len(g.ratios):
+        raise f.error(ModelError, f"default gear must be from 1 to {len(g.ratios)}",
+                      "gears.default", g.default, ("gears", "default"))
+    for k, r in enumerate(g.ratios):
+        if not isinstance(r, str) and r == 0:
+            raise f.error(ParameterError, "a gear ratio must be != 0", f"gears.ratios[{k}]",
+                          r, ("gears", "ratios"))
+
+
+def _roles(df: DrivelineFile, f: _File) -> Roles:
+    r = df.roles
+    n_gears = len(df.gears.ratios) if df.gears else 0
+    syncs = []
+    for k, s in enumerate(df.synchronizer):
+        if s.target_gear is not None and not 1 <= s.target_gear <= n_gears:
+            raise f.error(ModelError, f"target gear must be a gear of the gear table (1 to "
+                          f"{n_gears})", f"synchronizer.{s.name}.target_gear", s.target_gear,
+                          ("synchronizer", k, "target_gear"))
+        syncs.append(SynchronizerRole(s.name, s.hub, s.target_gear, s.mechanism,
+                                      s.target_speed_ratio, s.open_shaft))
+    return Roles(engine=r.engine, engine_input=r.engine_input, vehicle=r.vehicle,
+                 road_load_input=r.road_load_input, damper=r.damper,
+                 gear_ratio=df.gears.parameter if df.gears else None,
+                 synchronizers=tuple(syncs))
+
+
+def _locate_model_error(exc: DctvibError, df: DrivelineFile, f: _File) -> DctvibError:
+    """The error of assembling or of a role check, with its place in the file."""
+    field, value = exc.field or "driveline", exc.value
+    loc: tuple = ()
+    if field.startswith("roles."):
+        loc = ("roles", field.split(".", 1)[1])
+    elif field.startswith("synchronizers."):
+        name = field.split(".")[1]
+        k = next((k for k, s in enumerate(df.synchronizer) if s.name == name), 0)
+        loc, field = ("synchronizer", k, "hub"), f"synchronizer.{name}.hub"
+    elif field == "inertia":
+        k = next((k for k, i in enumerate(df.inertia) if i.name == value), 0)
+        loc, field = ("inertia", k, "name"), f"inertia.{value}"
+    elif field == "grounded":
+        loc, field = ("roles", "vehicle"), "roles.vehicle"
+    return type(exc)(f"{exc.message} ({f.where(loc)})" if loc else
+                     f"{exc.message} (in {f.label})", field=field, value=value)

@@ -1,0 +1,229 @@
+"""Validation of driveline TOML files (pydantic models of the file layout).
+
+Layout (documented field by field in ``docs/driveline-files.md``)::
+
+    [driveline]        name, title, label, source, description, parameter_set
+    [parameters]       NAME = { value, unit, provenance, note, source, range } or a number
+    [[inertia]]        name, inertia, label
+    [[shaft]]          name, from, to ("ground" for a shaft to ground), stiffness, damping
+    [[mesh]]           name, gear, follows, ratio, stiffness, damping, backlash,
+                       contact_damping, smoothing, base_radius
+    [[input]]          name, node
+    [gears]            parameter, ratios, default
+    [engine]           preset
+    [vehicle]          mV rT CR CD AV rho g phi
+    [roles]            engine, engine_input, vehicle, road_load_input, damper
+    [[synchronizer]]   name, hub, target_gear, mechanism, target_speed_ratio, open_shaft
+
+A value field (``inertia``, ``stiffness``, ``ratio``, ...) is a number in SI units or the
+name of a ``[parameters]`` entry (which may carry another unit, converted). New element
+kinds (issue 26: clutch, dual-mass flywheel, pendulum absorber) are new arrays of tables
+with a model here and a builder in :data:`dctvib.driveline.driveline.ELEMENT_KINDS`.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+__all__ = ["Provenance", "ParameterEntry", "DrivelineMeta", "InertiaElement", "ShaftElement",
+           "MeshElement", "InputElement", "GearTable", "EngineTable", "VehicleTable",
+           "RolesTable", "SynchronizerElement", "ParameterSetRef", "DrivelineFile"]
+
+Value = float | str  #: a number (SI units) or the name of a [parameters] entry
+
+
+class Provenance(StrEnum):
+    """Where a value comes from."""
+
+    PUBLISHED = "published"
+    FITTED = "fitted"
+    ASSUMED = "assumed"
+    DERIVED = "derived"
+    MEASURED = "measured"
+    ESTIMATED = "estimated"
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+def _no_bool(cls, v):
+    if isinstance(v, bool):
+        raise ValueError("must be a number or a parameter name, not true/false")
+    return v
+
+
+class ParameterEntry(_Strict):
+    """One named value: ``value`` in ``unit`` (None: the SI unit of the quantity it is
+    used as), its provenance, a note, a source and a plausible ``range`` [lo, hi] (same
+    unit)."""
+
+    value: float
+    unit: str | None = None
+    provenance: Provenance = Provenance.ASSUMED
+    note: str = ""
+    source: str = ""
+    range: tuple[float, float] | None = None
+
+    not_bool = field_validator("value", mode="before")(_no_bool)
+
+    @field_validator("value")
+    @classmethod
+    def _finite(cls, v: float) -> float:
+        if v != v or v in (float("inf"), float("-inf")):
+            raise ValueError("must be finite")
+        return v
+
+    @field_validator("range")
+    @classmethod
+    def _ordered(cls, r):
+        if r is not None and not r[0] <= r[1]:
+            raise ValueError("range must be [lo, hi] with lo <= hi")
+        return r
+
+
+class ParameterSetRef(_Strict):
+    """Values taken from a parameter set (:mod:`dctvib.parameters`) resolved for one of
+    its models; the ``[parameters]`` table may add values."""
+
+    name: str
+    model: str
+
+
+class DrivelineMeta(_Strict):
+    """Identification of a driveline."""
+
+    name: str
+    title: str = ""
+    label: str = ""
+    source: str = ""
+    description: str = ""
+    parameter_set: ParameterSetRef | None = None
+
+
+class InertiaElement(_Strict):
+    """A rotating body (a node): ``inertia`` in kg m^2."""
+
+    name: str
+    inertia: Value
+    label: str = ""
+    not_bool = field_validator("inertia", mode="before")(_no_bool)
+
+
+class ShaftElement(_Strict):
+    """A shaft (spring and viscous damper in parallel) from node ``from`` to node ``to``
+    (``"ground"``: to ground); stiffness N m/rad, damping N m s/rad."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    name: str
+    from_: str = Field(alias="from")
+    to: str
+    stiffness: Value = 0.0
+    damping: Value = 0.0
+    not_bool = field_validator("stiffness", "damping", mode="before")(_no_bool)
+
+
+class MeshElement(_Strict):
+    """A gear mesh ``theta[gear] = ratio * theta[follows]``: rigid, or flexible when
+    ``stiffness`` (N m/rad, referred to ``gear``) is given, with ``damping`` (N m s/rad),
+    ``backlash`` (total clearance, rad), ``contact_damping`` and ``smoothing``.
+    ``base_radius`` (m) sets the default stiffness when the mesh is made flexible by
+    ``powertrain(meshes=...)`` (ISO 6336-1, :mod:`dctvib.driveline.mesh_spec`)."""
+
+    name: str
+    gear: str
+    follows: str
+    ratio: Value
+    stiffness: Value | None = None
+    damping: Value | None = None
+    backlash: Value | None = None
+    contact_damping: Value | None = None
+    smoothing: Value | None = None
+    base_radius: Value | None = None
+    not_bool = field_validator("ratio", "stiffness", "damping", "backlash", "contact_damping",
+                         "smoothing", "base_radius", mode="before")(_no_bool)
+
+
+class InputElement(_Strict):
+    """A named external torque (N m) acting on ``node``."""
+
+    name: str
+    node: str
+
+
+class GearTable(_Strict):
+    """The gear table: ``ratios`` of gears 1..N (numbers or parameter names), the
+    ``parameter`` the engaged gear sets (a ratio used by a mesh) and the ``default``
+    gear."""
+
+    parameter: str
+    ratios: list[Value]
+    default: int = 1
+
+
+class EngineTable(_Strict):
+    """The default engine preset (``dctvib engine`` lists them)."""
+
+    preset: str = "inline4"
+
+
+class VehicleTable(_Strict):
+    """Vehicle and road load (Eq. 13): mass mV kg, tyre radius rT m, rolling resistance
+    CR, drag coefficient CD, frontal area AV m^2, air density rho kg/m^3, gravity g m/s^2,
+    incline phi rad."""
+
+    mV: Value
+    rT: Value
+    CR: Value = 0.0
+    CD: Value = 0.0
+    AV: Value = 0.0
+    rho: Value = 1.2
+    g: Value = 9.81
+    phi: Value = 0.0
+
+
+class RolesTable(_Strict):
+    """Which node, input and shaft the analyses use (:class:`dctvib.model.Roles`)."""
+
+    engine: str
+    engine_input: str = "engine"
+    vehicle: str | None = None
+    road_load_input: str | None = None
+    damper: str | None = None
+
+
+class SynchronizerElement(_Strict):
+    """A synchronizer (:class:`dctvib.model.SynchronizerRole`)."""
+
+    name: str
+    hub: str
+    target_gear: int | None = None
+    mechanism: str = "walker2014-dct-synchronizer"
+    target_speed_ratio: float | None = None
+    open_shaft: str = "open input shaft"
+
+
+class DrivelineFile(_Strict):
+    """The whole file."""
+
+    driveline: DrivelineMeta
+    parameters: dict[str, ParameterEntry] = {}
+    inertia: list[InertiaElement] = []
+    shaft: list[ShaftElement] = []
+    mesh: list[MeshElement] = []
+    input: list[InputElement] = []
+    gears: GearTable | None = None
+    engine: EngineTable = EngineTable()
+    vehicle: VehicleTable | None = None
+    roles: RolesTable
+    synchronizer: list[SynchronizerElement] = []
+
+    @field_validator("parameters", mode="before")
+    @classmethod
+    def _bare_numbers(cls, table):
+        if isinstance(table, dict):
+            return {k: ({"value": v} if isinstance(v, int | float) and not isinstance(v, bool)
+                        else v) for k, v in table.items()}
+        return table
