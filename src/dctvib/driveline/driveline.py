@@ -151,6 +151,11 @@ class Driveline:
     parameter_set: ParameterSetRef | None = field(default=None, compare=False)
     origin: str = field(default="", compare=False, repr=False)
 
+    def elements(self, kind: str) -> tuple:
+        """The elements of one kind (``"inertia"``, ``"shaft"``, ``"mesh"``, ``"input"``)."""
+        return {"inertia": self.inertias, "shaft": self.shafts, "mesh": self.meshes,
+                "input": self.inputs}[kind]
+
     # -- values -----------------------------------------------------------------------------
     @property
     def n_gears(self) -> int:

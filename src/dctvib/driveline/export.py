@@ -11,7 +11,8 @@ from __future__ import annotations
 import json
 import math
 
-from .driveline import ELEMENT_FIELDS, Driveline
+from .driveline import ELEMENT_FIELDS, VEHICLE_QUANTITY, Driveline
+from .quantities import SI_UNIT, Quantity
 
 __all__ = ["export_driveline"]
 
@@ -32,10 +33,17 @@ def _v(x) -> str:
     return _s(x) if isinstance(x, str) else _n(x)
 
 
+def _kv(key: str, v, quantity: Quantity) -> str:
+    """``key = value``; a number given inline carries its SI unit in a comment."""
+    if isinstance(v, str):
+        return f"{key} = {_s(v)}"
+    return f"{key} = {_n(v)}  # {SI_UNIT[quantity]}, inline"
+
+
 def _users(d: Driveline) -> dict[str, list[str]]:
     out: dict[str, list[str]] = {}
     for kind, fields in ELEMENT_FIELDS.items():
-        for el in getattr(d, kind + ("s" if kind != "inertia" else "")):
+        for el in d.elements(kind):
             for key in fields:
                 v = getattr(el, key)
                 if isinstance(v, str):
@@ -84,25 +92,25 @@ def export_driveline(d: Driveline) -> str:
         L.append(f"{p.name} = {{ {', '.join(parts)} }}")
     L += ["", "# Inertias (nodes): inertia kg m^2 (a number or a parameter name)"]
     for i in d.inertias:
-        L += ["[[inertia]]", f"name = {_s(i.name)}", f"inertia = {_v(i.inertia)}"]
+        L += ["[[inertia]]", f"name = {_s(i.name)}", _kv("inertia", i.inertia,
+                                                         Quantity.INERTIA)]
         if i.label:
             L.append(f"label = {_s(i.label)}")
     L += ["", "# Gear meshes: theta[gear] = ratio * theta[follows]; rigid unless stiffness "
           "(N m/rad, referred to gear) is given"]
     for m in d.meshes:
         L += ["[[mesh]]", f"name = {_s(m.name)}", f"gear = {_s(m.gear)}",
-              f"follows = {_s(m.follows)}", f"ratio = {_v(m.ratio)}"]
-        for key in ("stiffness", "damping", "backlash", "contact_damping", "smoothing",
-                    "base_radius"):
+              f"follows = {_s(m.follows)}"]
+        for key, q in ELEMENT_FIELDS["mesh"].items():
             v = getattr(m, key)
             if v is not None:
-                L.append(f"{key} = {_v(v)}")
+                L.append(_kv(key, v, q))
     L += ["", "# Shafts: from a node to a node or \"ground\"; stiffness N m/rad, damping "
           "N m s/rad"]
     for s in d.shafts:
         L += ["[[shaft]]", f"name = {_s(s.name)}", f"from = {_s(s.from_)}",
-              f"to = {_s(s.to)}", f"stiffness = {_v(s.stiffness)}",
-              f"damping = {_v(s.damping)}"]
+              f"to = {_s(s.to)}"]
+        L += [_kv(key, getattr(s, key), q) for key, q in ELEMENT_FIELDS["shaft"].items()]
     L += ["", "# External torques (N m) on nodes"]
     for inp in d.inputs:
         L += ["[[input]]", f"name = {_s(inp.name)}", f"node = {_s(inp.node)}"]
@@ -115,7 +123,7 @@ def export_driveline(d: Driveline) -> str:
     if d.vehicle is not None:
         L += ["", "# Road load (Eq. 13): mV kg, rT m, CR, CD, AV m^2, rho kg/m^3, g m/s^2, "
               "phi rad", "[vehicle]"]
-        L += [f"{k} = {_v(v)}" for k, v in d.vehicle.items()]
+        L += [_kv(k, v, VEHICLE_QUANTITY[k]) for k, v in d.vehicle.items()]
     r = d.roles
     L += ["", "# Roles: the engine node and its input, the vehicle and its road load, the "
           "torsional damper (a shaft)", "[roles]", f"engine = {_s(r.engine)}",

@@ -13,7 +13,7 @@ import tomllib
 from importlib import resources
 from pathlib import Path
 
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
 from ..errors import DctvibError, ModelError, ParameterError
 from ..model import Roles, SynchronizerRole
@@ -151,9 +151,33 @@ def _read(label: str) -> Driveline:
         err = exc.errors()[0]
         loc = tuple(err["loc"])
         field = ".".join(str(x) for x in _named(raw, loc))
-        raise f.error(ModelError, err["msg"], field or "driveline", err.get("input"),
+        msg = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key (allowed: " + ", ".join(_allowed(loc)) + ")"
+        raise f.error(ModelError, msg, field or "driveline", err.get("input"),
                       loc) from None
     return _build(df, raw, f)
+
+
+def _allowed(loc: tuple) -> list[str]:
+    """The keys the table holding ``loc`` allows."""
+    model = DrivelineFile
+    for part in loc[:-1]:
+        if isinstance(part, int):
+            continue
+        info = model.model_fields.get(str(part))
+        if info is None:
+            break
+        ann = info.annotation
+        for arg in (*getattr(ann, "__args__", ()), ann):
+            if isinstance(arg, type) and issubclass(arg, BaseModel):
+                model = arg
+                break
+            inner = getattr(arg, "__args__", ())
+            if inner and isinstance(inner[0], type) and issubclass(inner[0], BaseModel):
+                model = inner[0]
+                break
+    return [i.alias or n for n, i in model.model_fields.items()]
 
 
 def _named(raw: dict, loc: tuple) -> tuple:
@@ -189,8 +213,8 @@ def _build(df: DrivelineFile, raw: dict, f: _File) -> Driveline:
     # -- references to parameters ------------------------------------------------------------
     for name, (q, loc, field) in _refs(df):
         if name in uses and uses[name][0] is not q:
-            raise f.error(ModelError, f"the parameter is a {uses[name][0].value} for "
-                          f"{uses[name][2]} and a {q.value} here", field, name, loc)
+            raise f.error(ModelError, f"the parameter is {_a(uses[name][0])} for "
+                          f"{uses[name][2]} and {_a(q)} here", field, name, loc)
         if name == gp and q is Quantity.RATIO and loc[0] == "mesh":
             continue
         if name not in params:
@@ -222,6 +246,10 @@ def _build(df: DrivelineFile, raw: dict, f: _File) -> Driveline:
     except DctvibError as exc:
         raise _locate_model_error(exc, df, f) from None
     return d
+
+
+def _a(q: Quantity) -> str:
+    return ("an " if q.value[0] in "aeiou" else "a ") + q.value
 
 
 def _uses(df: DrivelineFile) -> dict[str, tuple[Quantity, tuple, str]]:
@@ -261,14 +289,14 @@ def _parameter(name, entry, use, f: _File) -> Parameter:
     else:
         q, where, field = use
         if to_si(q, entry.unit) is None:
-            raise f.error(ParameterError, f"{field} needs a {q.value} ("
+            raise f.error(ParameterError, f"{field} needs {_a(q)} ("
                           f"{', '.join(UNITS[q])}); this unit is not one",
                           f"parameters.{name}.unit", entry.unit, loc)
     factor = to_si(q, entry.unit)
     value = entry.value * factor
     bound = BOUNDS[q] if name != "phi" else SYMBOLS["phi"].bound
     if not bound.admits(value):
-        raise f.error(ParameterError, f"a {q.value} must be {bound.value} ({SI_UNIT[q]})",
+        raise f.error(ParameterError, f"{_a(q)} must be {bound.value} ({SI_UNIT[q]})",
                       f"parameters.{name}", entry.value, loc)
     rng = None
     if entry.range is not None:
@@ -368,7 +396,7 @@ def _check_numbers(df: DrivelineFile, f: _File) -> None:
             for key, q in fields.items():
                 v = getattr(el, key)
                 if isinstance(v, float) and not BOUNDS[q].admits(v):
-                    raise f.error(ParameterError, f"a {q.value} must be "
+                    raise f.error(ParameterError, f"{_a(q)} must be "
                                   f"{BOUNDS[q].value} ({SI_UNIT[q]})", f"{kind}.{el.name}.{key}",
                                   v, (kind, k, key))
 

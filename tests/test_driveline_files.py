@@ -1,0 +1,200 @@
+"""Driveline files: loading, units, refusals (one line naming key, value, file and line),
+export round trip, and a 40-inertia chain against its closed-form modes."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dctvib import modal_analysis, powertrain
+from dctvib.driveline import export_driveline, load_driveline, shipped_drivelines
+from dctvib.errors import ModelError, ParameterError
+
+THREE = Path(__file__).parent / "data" / "three-mass-driveline.toml"
+BASE = THREE.read_text()
+
+
+def chain_text(n: int, J: float = 0.1, k: float = 1.0e4) -> str:
+    """A free-free chain of ``n`` equal inertias (kg m^2) and ``n - 1`` equal shafts
+    (N m/rad), no damping."""
+    out = ['[driveline]\nname = "chain"\n', "[parameters]",
+           f'J = {{ value = {J!r}, unit = "kg m^2" }}', f'k = {{ value = {k!r} }}', ""]
+    out += [f'[[inertia]]\nname = "n{i}"\ninertia = "J"' for i in range(n)]
+    out += [f'[[shaft]]\nname = "s{i}"\nfrom = "n{i}"\nto = "n{i + 1}"\nstiffness = "k"'
+            for i in range(n - 1)]
+    out += ['[[input]]\nname = "engine"\nnode = "n0"', '[roles]\nengine = "n0"']
+    return "\n".join(out) + "\n"
+
+
+def bad(tmp_path, old, new):
+    assert old in BASE
+    p = tmp_path / "bad.toml"
+    p.write_text(BASE.replace(old, new, 1))
+    return p
+
+
+def test_forty_inertia_chain_modes_match_the_closed_form(tmp_path):
+    """omega_k = 2 sqrt(k/J) sin(k pi / (2N)), k = 0..N-1, for the free-free chain."""
+    n, J, k = 40, 0.1, 1.0e4
+    p = tmp_path / "chain.toml"
+    p.write_text(chain_text(n, J, k))
+    pt = load_driveline(p).powertrain()
+    assert len(pt.system.dofs) == n and pt.system.n_rigid == 1
+    omega = 2 * np.pi * np.sort(modal_analysis(pt.system).undamped_frequency_hz)
+    exact = 2 * math.sqrt(k / J) * np.sin(np.arange(n) * np.pi / (2 * n))
+    # eigenvalues of a well-conditioned 40x40 symmetric pencil: ~1e-13 relative of the
+    # largest; 1e-9 of the largest is ample and still far below any modelling change
+    np.testing.assert_allclose(omega, exact, rtol=0, atol=1e-9 * exact.max())
+
+
+def test_units_are_converted_to_si_with_provenance_kept():
+    d = load_driveline(THREE)
+    je = d.parameters["J_e"]
+    assert je.value == pytest.approx(0.2, rel=1e-15) and je.unit == "kg m^2"
+    assert je.range == pytest.approx((0.15, 0.25), rel=1e-15)
+    assert (je.provenance, je.note) == ("measured", "engine")
+    assert d.parameters["J_g"].value == pytest.approx(0.02, rel=1e-15)
+    assert d.parameters["k_d"].value == 5000.0 and d.parameters["k_d"].source == "data sheet"
+
+
+def test_a_driveline_of_ones_own_builds_its_powertrain():
+    d = load_driveline(THREE)
+    pt = d.powertrain()
+    assert pt.system.dofs == ("engine", "gear", "wheel")  # input follows gear (rigid mesh)
+    # reflected inertia of the gear DOF: J_g + i^2 J_input
+    assert pt.system.J[1, 1] == pytest.approx(0.02 + 3.5 ** 2 * 0.05, rel=1e-14)
+    assert pt.parameters["i"] == 3.5 and pt.model == "three-mass"
+    assert pt.roles.synchronizer("S2").target_gear == 2
+    assert d.powertrain(gear=2).parameters["i"] == 2.0
+    g = d.powertrain(grounded=True)
+    assert g.system.dofs == ("engine", "gear") and g.roles.vehicle is None
+    assert "vehicle grounded" in g.description
+    with pytest.raises(ModelError, match="not one of the paper's"):
+        pt.transmission  # noqa: B018
+
+
+def test_overrides_are_checked_against_the_drivelines_names():
+    d = load_driveline(THREE)
+    pt = d.powertrain(overrides={"k_d": np.array([4000.0, 6000.0]), "ratio1": 3.0})
+    assert pt.parameters["i"] == 3.0 and pt.system.batch_shape == (2,)
+    assert pt.parameters.provenance["k_d"] == "override"
+    assert pt.parameters.with_values({"mV": 1200.0})["mV"] == 1200.0
+    with pytest.raises(ParameterError) as e:
+        d.powertrain(overrides={"K1": 1.0})
+    assert (e.value.field, e.value.value) == ("parameter", "K1")
+    assert "known: AV, CD, CR, J_e, J_g, g, i, k_d, mV, phi, rT, ratio1, ratio2, rho" in \
+        e.value.message
+    with pytest.raises(ParameterError, match="must be > 0"):
+        d.powertrain(overrides={"J_e": -1.0})
+    with pytest.raises(ParameterError, match="own values"):
+        d.powertrain(params="walker2014-table1-fit")
+
+
+def test_powertrain_takes_a_driveline():
+    a = powertrain(driveline=THREE, gear=2)
+    b = load_driveline(THREE).powertrain(gear=2)
+    np.testing.assert_array_equal(a.system.K, b.system.K)
+    assert powertrain(driveline="walker2014-dual").model == "dual"
+
+
+@pytest.mark.parametrize("name", ["walker2014-single", "walker2014-dual"])
+def test_export_round_trip_of_the_shipped_drivelines(tmp_path, name):
+    d = load_driveline(name)
+    p = tmp_path / "x.toml"
+    p.write_text(export_driveline(d))
+    e = load_driveline(p)
+    assert e == d and e.parameter_set is None
+    a, b = d.powertrain(gear=3, grounded=True), e.powertrain(gear=3, grounded=True)
+    np.testing.assert_array_equal(a.system.K, b.system.K)
+    np.testing.assert_array_equal(a.system.J, b.system.J)
+
+
+def test_export_round_trip_and_comments(tmp_path):
+    d = load_driveline(THREE)
+    text = export_driveline(d)
+    assert "# J_e: inertia, kg m^2, measured (engine); used by inertia engine.inertia" in text
+    assert "stiffness = 2000.0  # N m/rad, inline" in text
+    p = tmp_path / "x.toml"
+    p.write_text(text)
+    assert load_driveline(p) == d
+
+
+def test_shipped_names():
+    assert shipped_drivelines() == ["walker2014-dual", "walker2014-single"]
+
+
+REFUSALS = [  # (old, new, error, field, value, reason, text on the line named)
+    ('[[shaft]]\nname = "axle"', '[[mesh]]\nname = "back"\ngear = "gear"\nfollows = "input"\n'
+     'ratio = 2.0\n[[shaft]]\nname = "axle"', ModelError, "mesh.g.follows", "gear",
+     "gear meshes form a closed loop", 'follows = "gear"'),
+    ('to = "wheel"', 'to = "whee1"', ModelError, "shaft.axle.to", "whee1", "unknown node",
+     'to = "whee1"'),
+    ('engine = "engine"\nvehicle', 'engine = "crank"\nvehicle', ModelError, "roles.engine",
+     "crank", "role points at no node", 'engine = "crank"'),
+    ('hub = "gear"', 'hub = "nohub"', ModelError, "synchronizer.S2.hub", "nohub",
+     "unknown node", 'hub = "nohub"'),
+    ('damper = "damper"', 'damper = "nodamper"', ModelError, "roles.damper", "nodamper",
+     "role points at no coupling", 'damper = "nodamper"'),
+    ('target_gear = 2', 'target_gear = 3', ModelError, "synchronizer.S2.target_gear", 3,
+     "target gear must be a gear of the gear table", "target_gear = 3"),
+    ('damping = 10.0', 'dampin = 10.0', ModelError, "shaft.axle.dampin", 10.0,
+     "unknown key (allowed: name, from, to, stiffness, damping)", "dampin = 10.0"),
+    ('unit = "kN m/rad"', 'unit = "kg m^2"', ParameterError, "parameters.k_d.unit", "kg m^2",
+     "shaft.damper.stiffness needs a stiffness", "k_d = "),
+    ('inertia = 0.05', 'inertia = -0.05', ParameterError, "inertia.input.inertia", -0.05,
+     "an inertia must be > 0 (kg m^2)", "inertia = -0.05"),
+    ('value = 20.0, unit = "g m^2"', 'value = -20.0, unit = "g m^2"', ParameterError,
+     "parameters.J_g", -20.0, "an inertia must be > 0", "J_g = "),
+    ('name = "axle"', 'name = "damper"', ModelError, "shaft.name", "damper",
+     "duplicate name (also a shaft)", 'name = "damper"\nfrom = "gear"'),
+    ('inertia = "J_g"', 'inertia = "J_x"', ModelError, "inertia.gear.inertia", "J_x",
+     "no such parameter (known: J_e, J_g, k_d, ratio1, ratio2)", 'inertia = "J_x"'),
+    ('stiffness = 2000.0', 'stiffness = "J_g"', ModelError, "shaft.axle.stiffness", "J_g",
+     "the parameter is an inertia for inertia.gear.inertia and a stiffness here",
+     'stiffness = "J_g"'),
+    ('[[input]]\nname = "engine"', '[[inertia]]\nname = "lone"\ninertia = 1.0\n[[shaft]]\n'
+     'name = "l"\nfrom = "lone"\nto = "ground"\nstiffness = 1.0\n[[input]]\nname = "engine"',
+     ModelError, "inertia.lone", "lone", "inertia is disconnected", 'name = "lone"'),
+    ('unit = "g m^2"', 'unit = "lb ft^2"', ParameterError, "parameters.J_g.unit", "lb ft^2",
+     "inertia.gear.inertia needs an inertia (kg m^2, g m^2, kg cm^2, kg mm^2)", "J_g = "),
+    ('range = [1500.0, 2500.0]', 'range = [2100.0, 2500.0]', ParameterError,
+     "parameters.J_e", 2000.0, "value outside its range", "J_e = "),
+]
+
+
+@pytest.mark.parametrize("old,new,error,field,value,reason,where", REFUSALS,
+                         ids=[r[5][:30] for r in REFUSALS])
+def test_refusals_name_key_value_file_and_line(tmp_path, old, new, error, field, value,
+                                               reason, where):
+    p = bad(tmp_path, old, new)
+    with pytest.raises(error) as e:
+        load_driveline(p)
+    lines = p.read_text().splitlines()
+    n = next(k for k in range(1, len(lines) + 1)
+             if "\n".join(lines[k - 1:k - 1 + where.count("\n") + 1]).startswith(where))
+    assert (e.value.field, e.value.value) == (field, value)
+    assert e.value.message.startswith(reason)
+    assert e.value.message.endswith(f"(in {p}, line {n})")
+    assert "\n" not in str(e.value)
+
+
+def test_grounding_a_driveline_without_vehicle_is_refused(tmp_path):
+    p = tmp_path / "chain.toml"
+    p.write_text(chain_text(3))
+    with pytest.raises(ModelError) as e:
+        load_driveline(p).powertrain(grounded=True)
+    assert (e.value.field, e.value.message) == ("grounded",
+                                                "driveline 'chain' names no vehicle to ground")
+
+
+def test_missing_file_and_malformed_toml(tmp_path):
+    with pytest.raises(ModelError) as e:
+        load_driveline(tmp_path / "none.toml")
+    assert e.value.field == "driveline" and "walker2014-single" in e.value.message
+    p = tmp_path / "m.toml"
+    p.write_text("[driveline\n")
+    with pytest.raises(ModelError, match="malformed TOML"):
+        load_driveline(p)
