@@ -3,13 +3,15 @@ system, and the JSON of a nonlinear periodic response (``dctvib response --dampe
 
 from __future__ import annotations
 
+import dataclasses
+
 import click
 import numpy as np
 
 from ..analysis.harmonic_balance import periodic_response
 from ..analysis.harmonic_balance.fourier import evaluate, samples
 from ..presets import powertrain
-from ..presets.dampers import DamperKind, damper, damper_system
+from ..presets.dampers import DAMPER_COUPLING, DamperKind, damper, damper_system
 from .options import parse_sets
 
 __all__ = ["damper_option", "method_option", "mean_torque_option", "build_damped",
@@ -53,8 +55,15 @@ def build_damped(model, params, gear, sets, damper_name, meshes=None):
     as :func:`dctvib.powertrain` takes them."""
     pt = powertrain(model, params, gear, grounded=True, overrides=parse_sets(sets),
                     meshes=meshes)
-    K1 = float(pt.parameters.values["K1"])
-    d = damper(damper_name, K1)
+    role = pt.roles.damper
+    if role is None:
+        from ..errors import ModelError
+
+        raise ModelError("the driveline names no torsional damper ([roles] damper)",
+                         field="--damper", value=str(damper_name))
+    d = damper(damper_name, float(pt.network.coupling(role).stiffness))
+    if d.coupling != role and d.coupling == DAMPER_COUPLING:
+        d = dataclasses.replace(d, coupling=role)  # the driveline's damper shaft
     return pt, d, damper_system(pt, d)
 
 
@@ -115,7 +124,7 @@ def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int =
         sync = [float(J4 * dofs["synchronizer"]["orders"][i]["acceleration_amplitude_rad_s2"])
                 for i in range(len(hs))]
     return {
-        "model": pt.transmission.value, "gear": pt.parameters.gear, "grounded": pt.grounded,
+        "model": pt.model, "gear": pt.parameters.gear, "grounded": pt.grounded,
         "parameter_set": pt.parameters.set_name, "method": res.method,
         "engine": eng.name, "speed_rad_s": float(res.speed_rad_s),
         "mean_torque_nm": float(res.meta.get("mean_torque_nm", 0.0)),

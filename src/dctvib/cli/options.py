@@ -86,10 +86,14 @@ def _same_units(low: str, high: str, field: str, text: str) -> None:
                          field=field, value=text)
 
 
-def model_options(func=None, *, grounded_flag: bool = True):
-    """--model, --params, --gear, [--grounded], --set."""
+def model_options(func=None, *, grounded_flag: bool = True, driveline: bool = False):
+    """--model, --params, --gear, [--grounded], --set, and with ``driveline`` --driveline
+    FILE (the command then receives the loaded :class:`~dctvib.driveline.Driveline` as
+    ``model``, and the file's default gear unless --gear is given)."""
 
     def wrap(f):
+        if driveline:
+            f = _driveline_into_model(f)
         opts = [
             click.option("--model", "model", type=click.Choice(["single", "dual"]),
                          default="single", show_default=True,
@@ -101,6 +105,11 @@ def model_options(func=None, *, grounded_flag: bool = True):
             click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
                          help="Override one parameter (SI units), e.g. --set K1=10000."),
         ]
+        if driveline:
+            opts.insert(1, click.option(
+                "--driveline", "driveline", default=None, metavar="FILE",
+                help="A driveline file or shipped name (dctvib driveline list) instead of "
+                     "--model; --set then takes its parameter names."))
         if grounded_flag:
             opts.append(click.option("--grounded", is_flag=True,
                                      help="Vehicle grounded: the simplified model "
@@ -110,6 +119,30 @@ def model_options(func=None, *, grounded_flag: bool = True):
         return f
 
     return wrap(func) if func is not None else wrap
+
+
+def _driveline_into_model(f):
+    """Wrap command ``f``: ``--driveline FILE`` loaded and passed on as ``model``;
+    refused together with an explicit ``--model``."""
+    import functools
+
+    @functools.wraps(f)
+    def run(*args, driveline=None, **kwargs):
+        if driveline is not None:
+            ctx = click.get_current_context()
+            source = ctx.get_parameter_source
+            if source("model") is click.core.ParameterSource.COMMANDLINE:
+                raise InputError("give --model or --driveline, not both",
+                                 field="--driveline", value=driveline)
+            from ..driveline import load_driveline
+
+            d = load_driveline(driveline)
+            kwargs["model"] = d
+            if source("gear") is not click.core.ParameterSource.COMMANDLINE:
+                kwargs["gear"] = d.default_gear
+        return f(*args, **kwargs)
+
+    return run
 
 
 def format_option(choices=FORMATS, default="table"):

@@ -57,6 +57,14 @@ class Powertrain:
             self.driveline.name
 
     @property
+    def label(self) -> str:
+        """Short name for outputs: ``"single lay-shaft"`` for the paper's, else the
+        driveline's label or name."""
+        if self.model in PAPER_MODELS:
+            return f"{self.model} lay-shaft"
+        return self.driveline.label or self.driveline.name
+
+    @property
     def transmission(self):
         """The paper's layout (:class:`~dctvib.presets.names.Transmission`); only for the
         paper's drivelines (use :attr:`model` for any)."""
@@ -103,9 +111,7 @@ class Powertrain:
         mesh = f", flexible meshes {[m for m, _ in self.meshes]}" if self.meshes else ""
         vehicle = ("grounded" if self.grounded else "free") if \
             self.driveline.roles.vehicle else "none"
-        what = f"{self.model} lay-shaft" if self.model in PAPER_MODELS else \
-            self.driveline.label or self.driveline.name
-        return (f"Powertrain({what}, {gear}, "
+        return (f"Powertrain({self.label}, {gear}, "
                 f"vehicle {vehicle}, set {p.set_name!r}{mesh}{batch})")
 
     @property

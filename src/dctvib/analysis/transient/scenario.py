@@ -14,7 +14,6 @@ from dataclasses import dataclass
 from ...excitation import EngineModel, RoadLoad, check_incline, check_speed, check_torque
 from ...excitation import engine as engine_preset
 from ...presets import ENGINE_INPUT, ROAD_LOAD_INPUT, Powertrain
-from ...presets.names import VEHICLE
 from .initial import rigid_mode
 from .inputs import EngineTorque, ExcitationForm, RoadLoadTorque
 
@@ -56,13 +55,14 @@ class OperatingPoint:
 
 def _ratio(pt: Powertrain) -> float:
     s = pt.system
-    r = rigid_mode(s, s.B[:, s.inputs.index(ENGINE_INPUT)])
+    roles = pt.roles
+    r = rigid_mode(s, s.B[:, s.inputs.index(roles.engine_input or ENGINE_INPUT)])
     if r is None:
         from ...errors import ModelError
 
         raise ModelError("a grounded powertrain has no operating speed", field="grounded",
                          value=True)
-    return float(s.B[:, s.inputs.index(ROAD_LOAD_INPUT)] @ r)
+    return float(s.B[:, s.inputs.index(roles.road_load_input or ROAD_LOAD_INPUT)] @ r)
 
 
 def operating_point(pt: Powertrain, mean_torque: float, engine_speed: float | None = None,
@@ -111,8 +111,10 @@ def powertrain_loads(pt: Powertrain, engine: str | EngineModel, mean_torque: flo
     engine's spectrum taken at that operating point) and, on a free powertrain, the road
     load (Eq. 13 at incline ``incline`` rad) on the vehicle."""
     eng = engine_preset(engine, speed=speed, mean_torque=mean_torque)
-    loads = [EngineTorque(eng, mean_torque, speed, ExcitationForm(form), oscillating_only)]
-    if VEHICLE in pt.system.dofs:
+    roles = pt.roles
+    loads = [EngineTorque(eng, mean_torque, speed, ExcitationForm(form), oscillating_only,
+                          target=roles.engine_input)]
+    if roles.vehicle in pt.system.dofs and roles.road_load_input:
         road = road or RoadLoad.from_parameters(pt.parameters)
-        loads.append(RoadLoadTorque(road, incline))
+        loads.append(RoadLoadTorque(road, incline, target=roles.road_load_input))
     return loads

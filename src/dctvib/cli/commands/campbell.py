@@ -21,7 +21,7 @@ def campbell_payload(pt, result) -> dict:
     """The JSON object of ``dctvib campbell --format json``."""
     res = result.resonances()
     return {
-        "model": pt.transmission.value,
+        "model": pt.model,
         "gear": pt.parameters.gear,
         "grounded": pt.grounded,
         "parameter_set": pt.parameters.set_name,
@@ -60,18 +60,18 @@ def _reversal_payload(result) -> dict:
 
 
 @click.command()
-@model_options(grounded_flag=False)
+@model_options(grounded_flag=False, driveline=True)
 @mesh_option
 @vehicle_option
 @engine_option
 @click.option("--speed-range", "speed_range", required=True, metavar="LOW:HIGH[:N]",
               help="Engine speeds, rad/s (or rpm: 1000rpm:6000rpm): N (default 200) evenly "
                    "spaced from LOW to HIGH.")
-@click.option("--dof", "dof", default="synchronizer", show_default=True,
-              type=click.Choice(["engine", "clutch", "gear", "synchronizer", "final_drive",
-                                 "vehicle"]),
-              help="Degree of freedom whose response is swept (synchronizer = element 4; "
-                   "vehicle only with --vehicle free).")
+@click.option("--dof", "dof", default=None,
+              help="Degree of freedom whose response is swept (the paper's: engine, clutch, "
+                   "gear, synchronizer = element 4, final_drive, vehicle only with --vehicle "
+                   "free; a driveline's: its DOF names). Default: the synchronizer's hub "
+                   "([[synchronizer]] of a driveline; synchronizer for the paper's).")
 @torque_option
 @format_option()
 @plot_option
@@ -90,6 +90,9 @@ def campbell(model, params, gear, sets, meshes, vehicle, engine_name, speed_rang
         eng = engine_name  # a slider-crank engine: its spectrum at every speed
     pt = powertrain(model, params, gear, grounded=(vehicle == "grounded"),
                     overrides=parse_sets(sets), meshes=parse_meshes(meshes))
+    if dof is None:
+        syncs = pt.roles.synchronizers
+        dof = syncs[0].hub if syncs else pt.system.dofs[-1]
     with Progress("campbell", float(len(speeds)), "speed", quiet=quiet) as bar:
         result = campbell_sweep(pt.system, eng, speeds, torque, dof=dof, progress=bar)
     if plot:

@@ -13,14 +13,17 @@ from ..output import emit_csv, emit_json, emit_table, plot_to_file
 from ..vehicle_option import grounded_alias_option, resolve_vehicle, vehicle_option
 
 
-def gear_label(parameters) -> str:
+def gear_label(parameters, ratio: str | None = "i1") -> str:
     """``gear 3 (i1 = 1.44)``, or ``i1 = 2 (custom)`` when i1 (or the gear's ratio) was set
-    by the user: the engaged gear then no longer says which ratio was used."""
-    i1 = parameters["i1"]
+    by the user: the engaged gear then no longer says which ratio was used. ``ratio``: the
+    parameter the engaged gear sets (a driveline's ``roles.gear_ratio``; None: none)."""
+    if ratio is None or ratio not in parameters:
+        return f"gear {parameters.gear}"
+    i1 = parameters[ratio]
     text = f"{float(i1):g}" if np.ndim(i1) == 0 else "varied"
-    if parameters.provenance.get("i1") == "override":
-        return f"i1 = {text} (custom)"
-    return f"gear {parameters.gear} (i1 = {text})"
+    if parameters.provenance.get(ratio) == "override":
+        return f"{ratio} = {text} (custom)"
+    return f"gear {parameters.gear} ({ratio} = {text})"
 
 
 def modal_payload(pt, result) -> dict:
@@ -38,10 +41,10 @@ def modal_payload(pt, result) -> dict:
             "shape": shape,
         })
     return {
-        "model": pt.transmission.value,
+        "model": pt.model,
         "gear": pt.parameters.gear,
-        "i1": float(pt.parameters["i1"]),
-        "gear_label": gear_label(pt.parameters),
+        **({gp: float(pt.parameters[gp])} if (gp := pt.roles.gear_ratio) else {}),
+        "gear_label": gear_label(pt.parameters, pt.roles.gear_ratio),
         "grounded": pt.grounded,
         "parameter_set": pt.parameters.set_name,
         "parameters": pt.parameters.scalars(),
@@ -51,7 +54,7 @@ def modal_payload(pt, result) -> dict:
 
 
 @click.command()
-@model_options(grounded_flag=False)
+@model_options(grounded_flag=False, driveline=True)
 @vehicle_option
 @grounded_alias_option
 @mesh_option
@@ -71,7 +74,7 @@ def modal(model, params, gear, sets, vehicle, grounded_alias, meshes, plot, fmt)
         from ...plotting.modal import plot_mode_shapes
 
         plot_to_file(lambda: plot_mode_shapes(result), plot,
-                     title=f"{pt.description}, {gear_label(pt.parameters)}")
+                     title=f"{pt.description}, {gear_label(pt.parameters, pt.roles.gear_ratio)}")
     if fmt == "json":
         emit_json(modal_payload(pt, result))
         return
@@ -84,7 +87,7 @@ def modal(model, params, gear, sets, vehicle, grounded_alias, meshes, plot, fmt)
     if fmt == "csv":
         emit_csv(df)
         return
-    click.echo(f"{pt.description}, {gear_label(pt.parameters)}, parameters "
+    click.echo(f"{pt.description}, {gear_label(pt.parameters, pt.roles.gear_ratio)}, parameters "
                f"{pt.parameters.set_name}")
     table = df[["mode", "frequency_hz", "undamped_frequency_hz", "damping_ratio", "kind"]].copy()
     table["damping_ratio_percent"] = 100 * table.pop("damping_ratio")

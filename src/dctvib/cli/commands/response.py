@@ -148,9 +148,9 @@ def response_payload(pt, eng, result, history, method: str = "linear") -> dict:
             if d["kind"] != "coupling":
                 meshes[name] = dict(extra, kind=d["kind"])
     return {
-        "model": pt.transmission.value,
+        "model": pt.model,
         "gear": pt.parameters.gear,
-        "gear_label": gear_label(pt.parameters),
+        "gear_label": gear_label(pt.parameters, pt.roles.gear_ratio),
         "grounded": pt.grounded,
         "parameter_set": pt.parameters.set_name,
         "method": method,
@@ -204,7 +204,7 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
     if plot:
         dof = "synchronizer" if "synchronizer" in result.dofs else result.dofs[-1]
         plot_to_file(lambda: result.plot(dof=dof, revolutions=revolutions, points=points),
-                     plot, title=f"{pt.transmission.value} lay-shaft, {eng.name}, "
+                     plot, title=f"{pt.label}, {eng.name}, "
                                  f"{float(result.speed_rad_s):g} rad/s, "
                                  f"{float(result.mean_torque_nm):g} N m: element "
                                  f"{result.labels[result.dof_index(dof)]}")
@@ -216,7 +216,7 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
         emit_csv(df)
         return
     w = float(result.speed_rad_s)
-    click.echo(f"{pt.description}, {gear_label(pt.parameters)}, parameters "
+    click.echo(f"{pt.description}, {gear_label(pt.parameters, pt.roles.gear_ratio)}, parameters "
                f"{pt.parameters.set_name}; {method} steady state, engine {eng.name}, "
                f"{w:g} rad/s ({w * 30 / math.pi:.0f} rpm), mean torque "
                f"{float(result.mean_torque_nm):g} N m")
@@ -237,7 +237,7 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
 
 
 @click.command()
-@model_options(grounded_flag=False)
+@model_options(grounded_flag=False, driveline=True)
 @mesh_option
 @vehicle_option
 @excitation_options

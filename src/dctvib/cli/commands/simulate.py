@@ -33,17 +33,26 @@ def last_cycle_p2p(result, dof: str, cycle_s: float, omegas=None) -> tuple[float
     return float(np.ptp(x)), float(np.ptp(v))
 
 
+def hub_dof(pt, dofs) -> str:
+    """The DOF of the powertrain's (first) synchronizer hub; the last DOF when it has none
+    among ``dofs``."""
+    syncs = pt.roles.synchronizers
+    return syncs[0].hub if syncs and syncs[0].hub in dofs else dofs[-1]
+
+
 def simulate_payload(pt, result, eng, speed, incline) -> dict:
     """The JSON summary of ``dctvib simulate --format json``."""
     cycle = eng.cycle_revolutions * 2 * math.pi / speed if speed > 0 else result.time_s[-1]
-    p2p, vp2p = last_cycle_p2p(result, "synchronizer", cycle, eng.orders * speed)
+    dof = hub_dof(pt, result.dofs)
+    p2p, vp2p = last_cycle_p2p(result, dof, cycle, eng.orders * speed)
     return {
-        "model": pt.transmission.value, "gear": pt.parameters.gear,
+        "model": pt.model, "gear": pt.parameters.gear,
         "parameter_set": pt.parameters.set_name, "engine": eng.name,
         "duration_s": float(result.time_s[-1] - result.time_s[0]),
         "incline_rad": incline, "initial": result.initial,
         "final_speed_rad_s": {d: float(result.speed_rad_s[-1, i])
                               for i, d in enumerate(result.dofs)},
+        "synchronizer_dof": dof,
         "synchronizer_angle_p2p_rad": p2p,
         "synchronizer_speed_p2p_rad_s": vp2p,
         "last_engine_cycle_s": float(min(cycle, result.time_s[-1] - result.time_s[0])),
@@ -54,7 +63,7 @@ def simulate_payload(pt, result, eng, speed, incline) -> dict:
 
 
 @click.command("simulate")
-@model_options(grounded_flag=False)
+@model_options(grounded_flag=False, driveline=True)
 @mesh_option
 @click.option("--engine", "engine_name", default="inline4", show_default=True,
               metavar=ENGINE_METAVAR,
@@ -103,7 +112,7 @@ def simulate_cmd(model, params, gear, sets, meshes, engine_name, torque, speed, 
     if balance:
         incline = operating_point(pt, torque, speed, balance="incline").incline
     loads = powertrain_loads(pt, eng, torque, speed, form=form, incline=incline)
-    incline_used = float(loads[1].incline)
+    incline_used = float(loads[1].incline) if len(loads) > 1 else 0.0  # no vehicle: none
 
     with Progress("simulate", float(duration), "s", quiet=quiet) as bar:
         result = simulate(pt.system, loads, duration,
@@ -129,7 +138,7 @@ def simulate_cmd(model, params, gear, sets, meshes, engine_name, torque, speed, 
                              "final_speed_rad_s": result.speed_rad_s[-1],
                              "final_angle_rad": result.angle_rad[-1]}))
     s = result.stats
-    click.echo(f"synchronizer angle p2p over the last engine cycle: "
+    click.echo(f"{payload['synchronizer_dof']} angle p2p over the last engine cycle: "
                f"{payload['synchronizer_angle_p2p_rad']:.6g} rad; road load at the end "
                f"{payload['final_road_load_nm']:.6g} N m")
     click.echo(f"solver {s.method}, rtol {s.rtol:g}, atol {s.atol:g}: {s.n_steps} steps, "

@@ -41,7 +41,7 @@ def sweep_payload(pt, eng, dmp, res, dof: str, torque: float) -> dict:
             "acceleration_p2p_rad_s2": float(res.linear_acceleration_p2p_rad_s2[j, k])}
            for j in range(len(res.linear_speed_rad_s))]
     return {
-        "model": pt.transmission.value, "gear": pt.parameters.gear, "grounded": True,
+        "model": pt.model, "gear": pt.parameters.gear, "grounded": True,
         "parameter_set": pt.parameters.set_name, "engine": eng.name,
         "mean_torque_nm": float(torque), "damper": dmp.name,
         "damper_description": dmp.description,
@@ -55,7 +55,7 @@ def sweep_payload(pt, eng, dmp, res, dof: str, torque: float) -> dict:
 
 
 @click.command("sweep-speed")
-@model_options(grounded_flag=False)
+@model_options(grounded_flag=False, driveline=True)
 @grounded_only_vehicle_option
 @mesh_option
 @click.option("--engine", "engine_name", default="inline4", show_default=True,
@@ -68,8 +68,9 @@ def sweep_payload(pt, eng, dmp, res, dof: str, torque: float) -> dict:
               metavar="LOW:HIGH[:N]", help="Engine speed range, rad/s (or rpm: "
                                            "1000rpm:6000rpm); N sets the largest "
                                            "speed step (HIGH-LOW)/(N-1).")
-@click.option("--dof", "dof", default="synchronizer", show_default=True,
-              help="Degree of freedom reported (name or element number).")
+@click.option("--dof", "dof", default=None,
+              help="Degree of freedom reported (name or element number). Default: the "
+                   "synchronizer's hub (synchronizer for the paper's models).")
 @mean_torque_option
 @click.option("--subharmonic", "subharmonic", type=click.IntRange(min=1), default=1,
               show_default=True, help="Look for solutions of N times the excitation's "
@@ -96,6 +97,10 @@ def sweep_speed(model, params, gear, sets, meshes, engine_name, torque, damper_n
     eng = engine(engine_name, speed=0.5 * float(speeds[0] + speeds[-1]), mean_torque=torque)
     pt, dmp, system = build_damped(model, params, gear, sets, damper_name,
                                    parse_meshes(meshes))
+    if dof is None:
+        from .simulate import hub_dof
+
+        dof = hub_dof(pt, system.dofs)
     if dof not in system.dofs and dof not in system.labels:  # fail fast, before the work
         from ...errors import InputError
 
@@ -115,7 +120,7 @@ def sweep_speed(model, params, gear, sets, meshes, engine_name, torque, damper_n
                                res.linear_speed_rad_s, torque)
     if plot:
         plot_to_file(lambda: res.plot(dof=dof), plot,
-                     title=f"{pt.transmission.value} lay-shaft, {eng.name}, {torque:g} N m, "
+                     title=f"{pt.label}, {eng.name}, {torque:g} N m, "
                            f"damper {dmp.name}")
     if fmt == "json":
         payload = sweep_payload(pt, eng, dmp, res, dof, torque)
