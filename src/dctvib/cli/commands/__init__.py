@@ -27,6 +27,7 @@ REGISTRY = {
     "engine": ("engine", "engine_cmd"),  # issue 13
     "params": ("params", "params_cmd"),  # issue 12
     "rattle-study": ("rattle_study", "rattle_study_cmd"),  # issue 10
+    "driveline": ("driveline", "driveline_cmd"),  # issue 25
 }
 
 

@@ -6,6 +6,7 @@ import click
 
 from ...analysis.campbell import campbell as campbell_sweep
 from ...analysis.engine_speeds import is_speed_dependent
+from ...errors import InputError
 from ...excitation import check_torque
 from ...presets import powertrain
 from ...progress import Progress
@@ -93,6 +94,9 @@ def campbell(model, params, gear, sets, meshes, vehicle, engine_name, speed_rang
     if dof is None:
         syncs = pt.roles.synchronizers
         dof = syncs[0].hub if syncs else pt.system.dofs[-1]
+    elif dof not in pt.system.dofs:
+        raise InputError(f"unknown degree of freedom (known: {', '.join(pt.system.dofs)})",
+                         field="--dof", value=dof)
     with Progress("campbell", float(len(speeds)), "speed", quiet=quiet) as bar:
         result = campbell_sweep(pt.system, eng, speeds, torque, dof=dof, progress=bar)
     if plot:
