@@ -84,6 +84,7 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - Units: units.md
+  - Driveline files: driveline-files.md
   - How-to guides:
       - Your own parameter file: how-to/own-parameters.md
       - Your own torsional network: how-to/own-network.md
@@ -100,6 +101,7 @@ nav:
   - API reference:
       - dctvib: api/dctvib.md
       - dctvib.model: api/model.md
+      - dctvib.driveline: api/driveline.md
       - dctvib.presets: api/presets.md
       - dctvib.parameters: api/parameters.md
       - dctvib.excitation: api/excitation.md
