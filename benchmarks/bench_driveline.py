@@ -3,11 +3,10 @@ from their files against the Python builders they replaced.
 
 1. ``load 40-DOF file``: a generated free-free chain of 40 inertias and 39 shafts, every
    value a named parameter with its unit and provenance; fast = ``load_driveline(path)
-   .powertrain().system`` from the file (the parsed-text cache cleared each time, so the
-   TOML is parsed and validated anew); baseline = the same network built in Python with
-   ``TorsionalNetwork`` and assembled. Goal of the issue: <= 50 ms (printed); the ratio
-   says what the file format costs over hand-written code (required >= 0.02: the file
-   may cost up to 50 times the bare builder).
+   .powertrain().system`` (the file read, parsed and validated anew each time); baseline =
+   the same network built in Python with ``TorsionalNetwork`` and assembled. Goal of the
+   issue: <= 50 ms (printed); the ratio says what the file format costs over hand-written
+   code (required >= 0.02: the file may cost up to 50 times the bare builder).
 2. ``powertrain("single") + modal``: fast = ``modal_analysis(powertrain("single",
    gear=g).system)`` for gears 1-6 (built from ``walker2014-single.toml``); baseline = the
    same from ``presets/single_layshaft.py`` (the old path: parameter set resolved, network
@@ -24,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from dctvib import modal_analysis, powertrain
-from dctvib.driveline import load, load_driveline
+from dctvib.driveline import load_driveline
 from dctvib.model import TorsionalNetwork, assemble
 from dctvib.parameters import load_parameter_set
 from dctvib.presets import single_layshaft_network
@@ -83,7 +82,6 @@ def run() -> list[dict]:
         path.write_text(chain_text(N))
 
         def from_file():
-            load._parse.cache_clear()
             return load_driveline(path).powertrain().system
 
         fast, base = _best(from_file, lambda: chain_builder(N))

@@ -20,7 +20,7 @@ import numpy as np
 from ..errors import ModelError, ParameterError
 from ..model import Backlash, Roles, TorsionalNetwork
 from ..parameters import Parameters, ParameterSet, load_parameter_set
-from ..parameters.parameter_set import check_number
+from ..parameters.parameter_set import check_broadcast, check_number
 from ..parameters.symbols import Bound
 from .mesh_spec import MeshSpec, parse_specs
 from .quantities import BOUNDS, SI_UNIT, Quantity
@@ -237,13 +237,7 @@ class Driveline:
             if sym not in overrides:
                 values[sym] = values[v] if isinstance(v, str) else float(v)
                 prov[sym] = prov.get(v, "assumed") if isinstance(v, str) else "assumed"
-        try:
-            np.broadcast_shapes(*(np.shape(v) for v in values.values()))
-        except ValueError:
-            raise ParameterError("parameter arrays do not broadcast together",
-                                 field="parameters",
-                                 value={k: np.shape(v) for k, v in values.items()
-                                        if np.ndim(v)}) from None
+        check_broadcast(values)
         return DrivelineParameters(self.name, gear, values, prov, self.name, self.source,
                                    notes, driveline=self, overrides=overrides)
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import functools
 import re
-import tomllib
 from importlib import resources
 from pathlib import Path
 
@@ -75,16 +74,16 @@ def _shipped(label: str) -> Driveline:
     return _read(label)
 
 
-@functools.lru_cache(maxsize=16)
-def _parse(text: str) -> dict:
-    return tomllib.loads(text)
-
-
 class _File:
     """A file being read: its label and path, and where a key stands in it."""
 
-    def __init__(self, label: str, path: Path, text: str):
-        self.label, self.path, self.lines = label, path, text.splitlines()
+    def __init__(self, label: str, path: Path):
+        self.label, self.path = label, path
+
+    @functools.cached_property
+    def lines(self) -> list[str]:
+        """The file's lines (read again only when an error is located)."""
+        return self.path.read_text(encoding="utf-8").splitlines()
 
     def where(self, loc: tuple) -> str:
         """``in FILE, line N`` for a location (table, key) or (kind, index, key)."""
@@ -124,27 +123,16 @@ class _File:
 
 
 def _read(label: str) -> Driveline:
-    from ..files import MAX_NESTING, nesting_depth, read_text_limited
+    from ..files import load_toml
 
     path = driveline_path(label)
     try:
-        text = read_text_limited(path, "driveline")
+        raw = load_toml(path, "driveline", ModelError)
     except FileNotFoundError:
         raise ModelError("no such driveline or file (shipped: "
                          f"{', '.join(shipped_drivelines())})", field="driveline",
                          value=label) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ModelError(f"cannot read file: {exc}", field="driveline", value=label) from None
-    try:
-        raw = _parse(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"malformed TOML: {exc}", field="driveline", value=label) from None
-    except RecursionError:
-        raw = None
-    if raw is None or nesting_depth(raw) > MAX_NESTING:
-        raise ModelError(f"nested too deeply to read (more than {MAX_NESTING} arrays or "
-                         "tables within each other)", field="driveline", value=label)
-    f = _File(label, path, text)
+    f = _File(label, path)
     try:
         df = DrivelineFile.model_validate(raw)
     except ValidationError as exc:

@@ -23,26 +23,15 @@ with a model here and a builder in :data:`dctvib.driveline.driveline.ELEMENT_KIN
 
 from __future__ import annotations
 
-from enum import StrEnum
-
 from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+from ..parameters.schema import Provenance
 
 __all__ = ["Provenance", "ParameterEntry", "DrivelineMeta", "InertiaElement", "ShaftElement",
            "MeshElement", "InputElement", "GearTable", "EngineTable", "VehicleTable",
            "RolesTable", "SynchronizerElement", "ParameterSetRef", "DrivelineFile"]
 
 Value = float | str  #: a number (SI units) or the name of a [parameters] entry
-
-
-class Provenance(StrEnum):
-    """Where a value comes from."""
-
-    PUBLISHED = "published"
-    FITTED = "fitted"
-    ASSUMED = "assumed"
-    DERIVED = "derived"
-    MEASURED = "measured"
-    ESTIMATED = "estimated"
 
 
 class _Strict(BaseModel):

@@ -25,7 +25,7 @@ from .schema import Entry, ParameterFile
 from .symbols import GEAR_KEYS, GEARS, MODEL_SYMBOLS, SYMBOLS, VEHICLE_SYMBOLS
 
 __all__ = ["ParameterSet", "Parameters", "shipped_sets", "load_parameter_set", "MODELS",
-           "DEFAULT_SET", "check_number"]
+           "DEFAULT_SET", "check_number", "check_broadcast"]
 
 MODELS = ("single", "dual")
 
@@ -110,6 +110,17 @@ def check_number(field: str, value: Any, bound, unit: str) -> float | np.ndarray
     return float(arr) if arr.ndim == 0 else arr
 
 
+def check_broadcast(values: Mapping[str, Any]) -> None:
+    """Raise ParameterError if the array-valued ``values`` do not broadcast together."""
+    try:
+        np.broadcast_shapes(*(np.shape(v) for v in values.values()))
+    except ValueError:
+        raise ParameterError("parameter arrays do not broadcast together",
+                             field="parameters",
+                             value={k: np.shape(v) for k, v in values.items()
+                                    if np.ndim(v)}) from None
+
+
 @dataclass(frozen=True)
 class Parameters:
     """Parameter values resolved for one model and gear.
@@ -182,13 +193,7 @@ class Parameters:
         if gkey in overrides and "i1" not in overrides:
             values["i1"] = values[gkey]
             prov["i1"] = "override"
-        try:
-            np.broadcast_shapes(*(np.shape(v) for v in values.values()))
-        except ValueError:
-            raise ParameterError("parameter arrays do not broadcast together",
-                                 field="parameters",
-                                 value={k: np.shape(v) for k, v in values.items()
-                                        if np.ndim(v)}) from None
+        check_broadcast(values)
         return Parameters(self.model, self.gear, values, prov, self.set_name, self.citation,
                           self.notes)
 

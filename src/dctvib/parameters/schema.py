@@ -10,8 +10,8 @@ Layout::
     [vehicle]       mV rT CR CD AV rho g phi
 
 Every entry is ``SYMBOL = { value = ..., provenance = "published"|"fitted"|"assumed"|
-"measured"|"estimated", note = "...", unit = "...", source = "..." }`` or a bare number
-(provenance then "assumed").
+"measured"|"estimated"|"derived", note = "...", unit = "...", source = "..." }`` or a
+bare number (provenance then "assumed").
 ``unit``, when given, must be the symbol's SI unit (no conversion is made). A file may
 start with ``extends = "NAME-or-path"``: it then takes every value it does not set from
 that set (``[meta]`` becomes optional).
@@ -34,6 +34,7 @@ class Provenance(StrEnum):
     ASSUMED = "assumed"
     MEASURED = "measured"
     ESTIMATED = "estimated"
+    DERIVED = "derived"  # computed from other values (driveline files)
 
 
 class Entry(BaseModel):
