@@ -25,7 +25,7 @@ from __future__ import annotations
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from ..parameters.schema import Provenance
+from ..parameters.schema import Entry, Provenance, bare_numbers
 
 __all__ = ["Provenance", "ParameterEntry", "DrivelineMeta", "InertiaElement", "ShaftElement",
            "MeshElement", "InputElement", "GearTable", "EngineTable", "VehicleTable",
@@ -44,26 +44,12 @@ def _no_bool(cls, v):
     return v
 
 
-class ParameterEntry(_Strict):
+class ParameterEntry(Entry):
     """One named value: ``value`` in ``unit`` (None: the SI unit of the quantity it is
     used as), its provenance, a note, a source and a plausible ``range`` [lo, hi] (same
-    unit)."""
+    unit); as a parameter set's :class:`~dctvib.parameters.schema.Entry`, plus the range."""
 
-    value: float
-    unit: str | None = None
-    provenance: Provenance = Provenance.ASSUMED
-    note: str = ""
-    source: str = ""
     range: tuple[float, float] | None = None
-
-    not_bool = field_validator("value", mode="before")(_no_bool)
-
-    @field_validator("value")
-    @classmethod
-    def _finite(cls, v: float) -> float:
-        if v != v or v in (float("inf"), float("-inf")):
-            raise ValueError("must be finite")
-        return v
 
     @field_validator("range")
     @classmethod
@@ -209,10 +195,4 @@ class DrivelineFile(_Strict):
     roles: RolesTable
     synchronizer: list[SynchronizerElement] = []
 
-    @field_validator("parameters", mode="before")
-    @classmethod
-    def _bare_numbers(cls, table):
-        if isinstance(table, dict):
-            return {k: ({"value": v} if isinstance(v, int | float) and not isinstance(v, bool)
-                        else v) for k, v in table.items()}
-        return table
+    bare = field_validator("parameters", mode="before")(bare_numbers)

@@ -62,6 +62,15 @@ class Entry(BaseModel):
         return v
 
 
+def bare_numbers(cls, table):
+    """A table's bare numbers as entries (``K1 = 4500.0`` -> ``{value = 4500.0}``): a
+    pydantic ``mode="before"`` validator."""
+    if isinstance(table, dict):
+        return {k: ({"value": v} if isinstance(v, int | float) and not isinstance(v, bool)
+                    else v) for k, v in table.items()}
+    return table
+
+
 class Meta(BaseModel):
     """Identification of a parameter set."""
 
@@ -84,10 +93,5 @@ class ParameterFile(BaseModel):
     gear_ratios: dict[str, Entry] = {}
     vehicle: dict[str, Entry] = {}
 
-    @field_validator("common", "single", "dual", "gear_ratios", "vehicle", mode="before")
-    @classmethod
-    def _bare_numbers(cls, table):
-        if isinstance(table, dict):
-            return {k: ({"value": v} if isinstance(v, int | float) and not isinstance(v, bool)
-                        else v) for k, v in table.items()}
-        return table
+    bare = field_validator("common", "single", "dual", "gear_ratios", "vehicle",
+                           mode="before")(bare_numbers)
