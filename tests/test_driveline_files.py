@@ -198,3 +198,26 @@ def test_missing_file_and_malformed_toml(tmp_path):
     p.write_text("[driveline\n")
     with pytest.raises(ModelError, match="malformed TOML"):
         load_driveline(p)
+
+
+def test_flexible_meshes_of_a_driveline(tmp_path):
+    d = load_driveline(THREE)
+    pt = d.powertrain(meshes={"g": {"stiffness": 1e5}})
+    assert pt.system.dofs == ("engine", "input", "gear", "wheel")  # the mesh a coupling now
+    with pytest.raises(ParameterError) as e:
+        d.powertrain(meshes={"g": "default"})
+    assert (e.value.field, e.value.value) == ("g.stiffness", None)
+    assert "no base_radius" in e.value.message
+    with pytest.raises(ParameterError) as e:
+        d.powertrain(meshes={"x": "default"})
+    assert (e.value.field, e.value.value, e.value.message) == (
+        "mesh", "x", "this model has no such gear mesh (g)")
+    # the file's own flexible mesh with backlash: the contact law carries the damping
+    text = BASE.replace('ratio = "i"', 'ratio = "i"\nstiffness = 1e5\ndamping = 2.0\n'
+                                 'backlash = 0.001')
+    q = tmp_path / "b.toml"
+    q.write_text(text)
+    g = {m.name: m for m in load_driveline(q).powertrain().network.gears}["g"]
+    assert (g.stiffness, g.damping) == (1e5, 0.0)
+    assert (g.law.clearance, g.law.contact_stiffness, g.law.contact_damping) == (0.001, 1e5,
+                                                                                 2.0)

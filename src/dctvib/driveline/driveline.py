@@ -285,17 +285,22 @@ class Driveline:
         for inp in self.inputs:
             net = net.add_input(inp.name, inp.node)
         for name, spec in (meshes or {}).items():
-            m = self.mesh(name)
-            if spec.stiffness is None and m.base_radius is None:
-                raise ParameterError("the mesh has no base_radius in the driveline to take a "
-                                     "default stiffness from: give stiffness",
-                                     field=f"{name}.stiffness", value=None)
+            m = self._flexible(name, spec)
             node = next(i for i in self.inertias if i.name == m.gear)
             k, c, law = spec.resolve(
                 name, values, node_inertia=float(val(node.inertia)),
                 base_radius=None if m.base_radius is None else float(val(m.base_radius)))
             net = net.with_gear(name, stiffness=k, damping=c, law=law)
         return net
+
+    def _flexible(self, name: str, spec: MeshSpec) -> MeshElement:
+        """Mesh ``name``, checked that ``spec`` can make it flexible."""
+        m = self.mesh(name)
+        if spec.stiffness is None and m.base_radius is None:
+            raise ParameterError("the mesh has no base_radius in the driveline to take a "
+                                 "default stiffness from: give stiffness",
+                                 field=f"{name}.stiffness", value=None)
+        return m
 
     def mesh(self, name: str) -> MeshElement:
         """The mesh called ``name``, else ParameterError listing the meshes."""
@@ -334,7 +339,7 @@ class Driveline:
             raise ModelError(f"driveline {self.name!r} names no vehicle to ground",
                              field="grounded", value=True)
         specs = parse_specs(meshes)
-        for name in specs:
-            self.mesh(name)
+        for name, spec in specs.items():
+            self._flexible(name, spec)
         parameters = self.parameters_for(gear, overrides, params)
         return Powertrain(self, parameters, grounded, tuple(sorted(specs.items())))

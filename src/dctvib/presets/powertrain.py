@@ -44,7 +44,7 @@ PAPER_ROLES = {
 
 
 def powertrain(model: str | Transmission | Driveline = "single",
-               params: str | Path | ParameterSet = DEFAULT_SET, gear: int = 4,
+               params: str | Path | ParameterSet = DEFAULT_SET, gear: int | None = None,
                grounded: bool = False, overrides: Mapping[str, Any] | None = None,
                meshes: Mapping[str, Any] | None = None, *,
                driveline: str | Path | Driveline | None = None) -> Powertrain:
@@ -58,8 +58,9 @@ def powertrain(model: str | Transmission | Driveline = "single",
     params : str, Path or ParameterSet
         A shipped set name, a TOML file, or a loaded set (for a driveline with its own
         values: only the default, which then means its own).
-    gear : int
-        Engaged gear (sets i1, or the driveline's gear parameter, from the gear table).
+    gear : int, optional
+        Engaged gear (sets i1, or the driveline's gear parameter, from the gear table);
+        None: the driveline's default gear (4 for the paper's).
     grounded : bool
         Vehicle held fixed: the simplified model of Eqs. 16-18.
     overrides : mapping, optional
