@@ -9,13 +9,15 @@ from .errors import DctvibError
 
 __version__ = "0.1.0"
 __all__ = ["ModalResult", "modal_analysis", "undamped_modes", "DctvibError",
-           "TorsionalNetwork", "assemble", "Powertrain", "powertrain", "rpm", "__version__"]
+           "TorsionalNetwork", "assemble", "Powertrain", "powertrain", "load_driveline", "rpm",
+           "__version__"]
 
 # imported on first use (PEP 562), so that ``import dctvib`` (and the command line's
 # start-up, which an early Ctrl-C may interrupt) does not load the numerical stack
 _LAZY = {"ModalResult": ".analysis", "modal_analysis": ".analysis",
          "undamped_modes": ".analysis", "TorsionalNetwork": ".model", "assemble": ".model",
-         "Powertrain": ".presets", "powertrain": ".presets", "rpm": ".units"}
+         "Powertrain": ".presets", "powertrain": ".presets", "load_driveline": ".driveline",
+         "rpm": ".units"}
 
 
 def __getattr__(name: str):
