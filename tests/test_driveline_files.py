@@ -221,3 +221,19 @@ def test_flexible_meshes_of_a_driveline(tmp_path):
     assert (g.stiffness, g.damping) == (1e5, 0.0)
     assert (g.law.clearance, g.law.contact_stiffness, g.law.contact_damping) == (0.001, 1e5,
                                                                                  2.0)
+
+
+def test_the_incline_may_be_negative_and_a_road_load_needs_the_vehicle(tmp_path):
+    p = bad(tmp_path, "rT = 0.3", 'rT = 0.3\nphi = "slope"')
+    p.write_text(p.read_text().replace("ratio1 = 3.5", 'ratio1 = 3.5\nslope = { value = -2.0, '
+                                       'unit = "deg" }'))
+    d = load_driveline(p)
+    assert d.powertrain().parameters["phi"] == pytest.approx(-2 * math.pi / 180, rel=1e-15)
+    assert d.powertrain(overrides={"slope": -0.1}).parameters["phi"] == -0.1
+    with pytest.raises(ParameterError, match=r"must be in \(-pi/2, pi/2\)"):
+        d.powertrain(overrides={"slope": -2.0})
+    q = bad(tmp_path, "[vehicle]\nmV = 1100.0\nrT = 0.3\n", "")
+    with pytest.raises(ModelError) as e:
+        load_driveline(q)
+    assert (e.value.field, e.value.value) == ("roles.road_load_input", "road")
+    assert e.value.message.startswith("a road load needs the [vehicle] table")

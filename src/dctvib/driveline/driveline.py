@@ -34,7 +34,7 @@ from .schema import (
 )
 
 __all__ = ["Parameter", "Driveline", "DrivelineParameters", "GROUND", "VEHICLE_QUANTITY",
-           "ELEMENT_FIELDS"]
+           "ELEMENT_FIELDS", "bound_of"]
 
 #: The node name a shaft's ``to`` gives for ground.
 GROUND = "ground"
@@ -56,6 +56,12 @@ ELEMENT_FIELDS: dict[str, dict[str, Quantity]] = {
              "contact_damping": Quantity.DAMPING, "smoothing": Quantity.ANGLE,
              "base_radius": Quantity.LENGTH},
 }
+
+
+def bound_of(quantity: Quantity, incline: bool = False) -> Bound:
+    """Admissible range of a value of ``quantity``; the road incline (an angle) may be
+    negative, within (-pi/2, pi/2)."""
+    return Bound.INCLINE if incline else BOUNDS[quantity]
 
 
 @dataclass(frozen=True)
@@ -89,10 +95,6 @@ class Parameter:
         """The SI unit of :attr:`value`."""
         return SI_UNIT[self.quantity]
 
-    @property
-    def bound(self) -> Bound:
-        """Admissible range of the value."""
-        return Bound.INCLINE if self.name == "phi" else BOUNDS[self.quantity]
 
 
 @dataclass(frozen=True)
@@ -224,8 +226,9 @@ class Driveline:
                                      f"{', '.join(sorted(settable))})", field="parameter",
                                      value=key)
             q = self._quantity_of(key)
-            bound = Bound.INCLINE if key == "phi" else BOUNDS[q]
-            values[key] = check_number(key, val, bound, SI_UNIT[q])
+            phi = (self.vehicle or {}).get("phi")  # the incline: a parameter or inline
+            incline = key == phi or (key == "phi" and not isinstance(phi, str))
+            values[key] = check_number(key, val, bound_of(q, incline), SI_UNIT[q])
             prov[key] = "override"
         if self.gears:
             gp = self.gears.parameter

@@ -18,7 +18,14 @@ from ..errors import DctvibError, ModelError, ParameterError
 from ..model import Roles, SynchronizerRole
 from ..parameters.parameter_set import _line_of
 from ..parameters.symbols import SYMBOLS
-from .driveline import ELEMENT_FIELDS, GROUND, VEHICLE_QUANTITY, Driveline, Parameter
+from .driveline import (
+    ELEMENT_FIELDS,
+    GROUND,
+    VEHICLE_QUANTITY,
+    Driveline,
+    Parameter,
+    bound_of,
+)
 from .quantities import BOUNDS, SI_UNIT, UNITS, Quantity, quantity_of, to_si
 from .schema import DrivelineFile
 
@@ -193,7 +200,8 @@ def _build(df: DrivelineFile, raw: dict, f: _File) -> Driveline:
         params = _set_parameters(meta.parameter_set, uses, f)
     else:
         for name, entry in df.parameters.items():
-            params[name] = _parameter(name, entry, uses.get(name), f)
+            incline = df.vehicle is not None and df.vehicle.phi == name
+            params[name] = _parameter(name, entry, uses.get(name), f, incline)
     gp = df.gears.parameter if df.gears else None
     if gp is not None and gp in params:
         raise f.error(ModelError, "the gear table's parameter is set by the engaged gear, not "
@@ -218,6 +226,10 @@ def _build(df: DrivelineFile, raw: dict, f: _File) -> Driveline:
     _check_numbers(df, f)
     _check_gears(df, params, f)
     roles = _roles(df, f)
+    if df.roles.road_load_input is not None and df.vehicle is None:
+        raise f.error(ModelError, "a road load needs the [vehicle] table (mV, rT, ...)",
+                      "roles.road_load_input", df.roles.road_load_input,
+                      ("roles", "road_load_input"))
     d = Driveline(
         name=meta.name, title=meta.title, label=meta.label, source=meta.source,
         description=meta.description, parameters=params, inertias=tuple(df.inertia),
@@ -265,7 +277,7 @@ def _refs(df: DrivelineFile):
                 yield v, (VEHICLE_QUANTITY[sym], ("vehicle", sym), f"vehicle.{sym}")
 
 
-def _parameter(name, entry, use, f: _File) -> Parameter:
+def _parameter(name, entry, use, f: _File, incline: bool = False) -> Parameter:
     loc = ("parameters", name)
     if use is None:  # used by nothing: its quantity from its unit (a note, a range)
         qs = quantity_of(entry.unit) if entry.unit else [Quantity.COEFFICIENT]
@@ -282,7 +294,7 @@ def _parameter(name, entry, use, f: _File) -> Parameter:
                           f"parameters.{name}.unit", entry.unit, loc)
     factor = to_si(q, entry.unit)
     value = entry.value * factor
-    bound = BOUNDS[q] if name != "phi" else SYMBOLS["phi"].bound
+    bound = bound_of(q, incline)
     if not bound.admits(value):
         raise f.error(ParameterError, f"{_a(q)} must be {bound.value} ({SI_UNIT[q]})",
                       f"parameters.{name}", entry.value, loc)
