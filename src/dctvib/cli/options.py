@@ -101,7 +101,8 @@ def model_options(func=None, *, grounded_flag: bool = True, driveline: bool = Fa
             click.option("--params", "params", default=DEFAULT_SET, show_default=True,
                          help="Shipped parameter set name or a TOML file."),
             click.option("--gear", "gear", type=int, default=4, show_default=True,
-                         help="Engaged gear, 1-6 (sets i1)."),
+                         help="Engaged gear, 1-6 (sets i1); with --driveline a gear of "
+                              "its table (default: its default gear)."),
             click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
                          help="Override one parameter (SI units), e.g. --set K1=10000."),
         ]
