@@ -124,3 +124,20 @@ def test_powertrain_repr_of_a_driveline():
     pt = powertrain(driveline=THREE, gear=2, grounded=True)
     assert repr(pt) == ("Powertrain(three-mass, gear 2 (i = 2), vehicle grounded, set "
                         "'three-mass')")
+
+
+def test_a_nonlinear_damper_replaces_the_drivelines_damper_shaft(run_cli, tmp_path):
+    from dctvib.cli.nonlinear import build_damped
+
+    pt, dmp, system = build_damped(load_driveline(THREE), "walker2014-table1-fit", 1, (),
+                                   "alt3")
+    assert dmp.coupling == "damper" and dmp.law is not None
+    assert system.laws[system.couplings.index("damper")] is dmp.law
+    r = run_cli("sweep-speed", "--driveline", THREE, "--damper", "alt3", "--speed-range",
+                "50:300:5", "--format", "json", "--quiet")
+    assert r.code == 0 and json.loads(r.out)["dof"] == "gear"
+    p = tmp_path / "no-damper.toml"
+    p.write_text(THREE.read_text().replace('damper = "damper"\n', ""))
+    r = run_cli("sweep-speed", "--driveline", p, "--damper", "alt3", "--quiet")
+    assert r.code == 2 and r.err == ("dctvib: error: --damper = 'alt3': the driveline names "
+                                     "no torsional damper ([roles] damper)\n")
