@@ -49,6 +49,8 @@ def test_check_prints_dofs_roles_and_modes(run_cli):
     assert p["roles"]["synchronizers"][0] == {"name": "S2", "hub": "gear", "hub_is_dof": True,
                                               "target_gear": 2,
                                               "mechanism": "walker2014-dct-synchronizer"}
+    assert p["gear_ratios"] == {"1": 3.5, "2": 2.0}
+    assert (p["vehicle"]["mV"], p["vehicle"]["rT"], p["vehicle"]["g"]) == (1100.0, 0.3, 9.81)
     assert p["models"]["free"]["rigid_body_modes"] == 1
     assert p["models"]["grounded"]["rigid_body_modes"] == 0
     ref = modal_analysis(load_driveline(THREE).powertrain(grounded=True).system)

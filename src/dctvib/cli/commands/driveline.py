@@ -79,13 +79,16 @@ def check_payload(d) -> dict:
 
     pt = d.powertrain()
     s = pt.system
+    r = d.roles
     nodes = {i.name: {"inertia_kg_m2": float(i.inertia), "label": i.label}
              for i in pt.network.inertias}
-    r = d.roles
     out = {
         "name": d.name, "title": d.title, "source": d.source,
         "parameter_set": d.parameter_set.model_dump() if d.parameter_set else None,
         "gear": pt.parameters.gear, "gears": d.n_gears,
+        "gear_ratios": {str(g): float(d.powertrain(gear=g).parameters[r.gear_ratio])
+                        for g in range(1, d.n_gears + 1)} if r.gear_ratio else {},
+        "vehicle": {k: float(pt.parameters[k]) for k in (d.vehicle or {})},
         "nodes": nodes,
         "dofs": {dof: {"label": lab, "reflected_inertia_kg_m2": float(s.J[i, i])}
                  for i, (dof, lab) in enumerate(zip(s.dofs, s.labels, strict=True))},
@@ -137,6 +140,12 @@ def check_cmd(file, fmt):
                               "reflected_inertia_kg_m2": p["dofs"].get(n, {}).get(
                                   "reflected_inertia_kg_m2")}
                              for n, v in p["nodes"].items()]))
+    if p["gear_ratios"]:
+        click.echo(f"\nGear ratios ({d.roles.gear_ratio}, rad/rad): " + ", ".join(
+            f"{g}: {v:g}" for g, v in p["gear_ratios"].items()))
+    if p["vehicle"]:
+        click.echo("Vehicle and road load (Eq. 13): " + ", ".join(
+            f"{k} = {v:g}" for k, v in p["vehicle"].items()) + " (SI units)")
     r = p["roles"]
     click.echo("\nRoles:")
     for key in ("engine", "engine_input", "vehicle", "road_load_input", "damper",
