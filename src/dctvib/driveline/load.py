@@ -151,7 +151,7 @@ def _read(label: str) -> Driveline:
             msg = "unknown key (allowed: " + ", ".join(_allowed(loc)) + ")"
         raise f.error(ModelError, msg, field or "driveline", err.get("input"),
                       loc) from None
-    return _build(df, raw, f)
+    return _build(df, f)
 
 
 def _allowed(loc: tuple) -> list[str]:
@@ -187,7 +187,7 @@ def _named(raw: dict, loc: tuple) -> tuple:
     return loc
 
 
-def _build(df: DrivelineFile, raw: dict, f: _File) -> Driveline:
+def _build(df: DrivelineFile, f: _File) -> Driveline:
     meta = df.driveline
     # -- parameters: from a parameter set, or the file's own ---------------------------------
     uses = _uses(df)
@@ -224,7 +224,7 @@ def _build(df: DrivelineFile, raw: dict, f: _File) -> Driveline:
     _check_names(df, f)
     _check_nodes(df, f)
     _check_numbers(df, f)
-    _check_gears(df, params, f)
+    _check_gears(df, f)
     roles = _roles(df, f)
     if df.roles.road_load_input is not None and df.vehicle is None:
         raise f.error(ModelError, "a road load needs the [vehicle] table (mV, rT, ...)",
@@ -401,7 +401,7 @@ def _check_numbers(df: DrivelineFile, f: _File) -> None:
                                   v, (kind, k, key))
 
 
-def _check_gears(df: DrivelineFile, params, f: _File) -> None:
+def _check_gears(df: DrivelineFile, f: _File) -> None:
     g = df.gears
     if g is None:
         return
