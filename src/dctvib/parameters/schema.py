@@ -10,8 +10,8 @@ Layout::
     [vehicle]       mV rT CR CD AV rho g phi
 
 Every entry is ``SYMBOL = { value = ..., provenance = "published"|"fitted"|"assumed"|
-"measured"|"estimated", note = "...", unit = "...", source = "..." }`` or a bare number
-(provenance then "assumed").
+"measured"|"estimated"|"derived", note = "...", unit = "...", source = "..." }`` or a
+bare number (provenance then "assumed").
 ``unit``, when given, must be the symbol's SI unit (no conversion is made). A file may
 start with ``extends = "NAME-or-path"``: it then takes every value it does not set from
 that set (``[meta]`` becomes optional).
@@ -34,6 +34,7 @@ class Provenance(StrEnum):
     ASSUMED = "assumed"
     MEASURED = "measured"
     ESTIMATED = "estimated"
+    DERIVED = "derived"  # computed from other values (driveline files)
 
 
 class Entry(BaseModel):
@@ -61,6 +62,15 @@ class Entry(BaseModel):
         return v
 
 
+def bare_numbers(cls, table):
+    """A table's bare numbers as entries (``K1 = 4500.0`` -> ``{value = 4500.0}``): a
+    pydantic ``mode="before"`` validator."""
+    if isinstance(table, dict):
+        return {k: ({"value": v} if isinstance(v, int | float) and not isinstance(v, bool)
+                    else v) for k, v in table.items()}
+    return table
+
+
 class Meta(BaseModel):
     """Identification of a parameter set."""
 
@@ -83,10 +93,5 @@ class ParameterFile(BaseModel):
     gear_ratios: dict[str, Entry] = {}
     vehicle: dict[str, Entry] = {}
 
-    @field_validator("common", "single", "dual", "gear_ratios", "vehicle", mode="before")
-    @classmethod
-    def _bare_numbers(cls, table):
-        if isinstance(table, dict):
-            return {k: ({"value": v} if isinstance(v, int | float) and not isinstance(v, bool)
-                        else v) for k, v in table.items()}
-        return table
+    bare = field_validator("common", "single", "dual", "gear_ratios", "vehicle",
+                           mode="before")(bare_numbers)
