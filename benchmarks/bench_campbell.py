@@ -40,7 +40,7 @@ def _loop(system, engine, dof):
 def run() -> list[dict]:
     out = []
     for model, engine in (("single", "inline4"), ("dual", "v8")):
-        system = powertrain(model, grounded=True).system
+        system = powertrain(model, vehicle="grounded").system
         campbell(system, engine, SPEEDS)  # warm-up (imports, caches)
         fast = base = np.inf
         for _ in range(REPEATS):  # interleaved: the machine is shared

@@ -1,7 +1,7 @@
 """Steady state (Eq. 19) of the powertrain with flexible gear meshes, 20 000 variants batched
 vs a Python loop of single-variant calls.
 
-Case: ``powertrain("single", grounded=True, meshes={"i1": "default", "i2": "default"},
+Case: ``powertrain("single", vehicle="grounded", meshes={"i1": "default", "i2": "default"},
 overrides={"K1": np.linspace(500, 5e4, 20000)})`` (the grounded single lay-shaft model of
 Eqs. 16-18 with meshes i1 and i2 flexible, ISO 6336 default stiffness and damping, so two
 more DOFs than the rigid-mesh model), inline-4 engine orders at 100 rad/s, T_E0 = 100 N m.
@@ -36,8 +36,8 @@ AGREE = 1e-12
 def run() -> list[dict]:
     over = {"K1": np.linspace(500.0, 5e4, N)}
     meshes = {"i1": "default", "i2": "default"}
-    system = powertrain("single", grounded=True, meshes=meshes, overrides=over).system
-    rigid_n = powertrain("single", grounded=True).system.n
+    system = powertrain("single", vehicle="grounded", meshes=meshes, overrides=over).system
+    rigid_n = powertrain("single", vehicle="grounded").system.n
 
     steady_state(system.variant(0), "inline4", SPEED, TORQUE)  # warm-up (imports, caches)
     fast = np.inf

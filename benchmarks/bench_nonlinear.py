@@ -46,7 +46,7 @@ BASELINE_SUBSET = (60.0, 180.0)
 
 
 def _system(name: str = "alt4"):
-    pt = powertrain("single", grounded=True)
+    pt = powertrain("single", vehicle="grounded")
     return pt, damper_system(pt, damper(name, float(pt.parameters.values["K1"])))
 
 
@@ -58,9 +58,9 @@ def _timed(f):
 
 def run() -> list[dict]:
     pt, system = _system()
-    periodic_response(system, "inline4", TORQUE, SPEED)  # warm caches
-    fast, hb = _timed(lambda: periodic_response(system, "inline4", TORQUE, SPEED))
-    base, td = _timed(lambda: periodic_response(system, "inline4", TORQUE, SPEED,
+    periodic_response(system, "inline4", speed=SPEED, torque=TORQUE)  # warm caches
+    fast, hb = _timed(lambda: periodic_response(system, "inline4", speed=SPEED, torque=TORQUE))
+    base, td = _timed(lambda: periodic_response(system, "inline4", speed=SPEED, torque=TORQUE,
                                                 method="time", shooting=False))
     k = hb.dof("synchronizer")
     dq = abs(hb.angle_p2p_rad[k] / td.angle_p2p_rad[k] - 1)
@@ -73,11 +73,11 @@ def run() -> list[dict]:
                  f"acceleration differ by {dq:.1e} / {da:.1e} (relative)",
     }]
     lo, hi, n = CURVE
-    fast_c, curve = _timed(lambda: continue_speed(system, "inline4", TORQUE, lo, hi,
+    fast_c, curve = _timed(lambda: continue_speed(system, "inline4", lo, hi, torque=TORQUE,
                                                   n_points=n, linear_system=pt.system))
     per = []
     for sp in BASELINE_SUBSET:
-        t, _ = _timed(lambda sp=sp: periodic_response(system, "inline4", TORQUE, sp,
+        t, _ = _timed(lambda sp=sp: periodic_response(system, "inline4", speed=sp, torque=TORQUE,
                                                       method="time", shooting=False))
         per.append(t)
     base_c = float(np.mean(per)) * n
@@ -94,10 +94,11 @@ def run() -> list[dict]:
         pt, system = _system(name)
         c0 = time.process_time()
         wall, curve = _timed(lambda pt=pt, system=system: continue_speed(
-            system, "inline4", TORQUE, lo, hi, n_points=n, linear_system=pt.system))
+            system, "inline4", lo, hi, torque=TORQUE, n_points=n, linear_system=pt.system))
         cpu = time.process_time() - c0
-        t1, _ = _timed(lambda system=system: periodic_response(system, "inline4", TORQUE,
-                                                 WIDE_BASELINE_SPEED, method="time",
+        t1, _ = _timed(lambda system=system: periodic_response(system, "inline4",
+                                                               speed=WIDE_BASELINE_SPEED,
+                                                 torque=TORQUE, method="time",
                                                  shooting=False))
         out.append({
             "name": f"sweep-speed {name} {lo:g}-{hi:g} rad/s ({n} points nominal): "

@@ -48,8 +48,8 @@ def _case():
     from dctvib.analysis.transient import operating_point, powertrain_loads
 
     pt = powertrain("single", meshes={"i1": {"backlash": 0.001}})
-    op = operating_point(pt, 100.0, 100.0, balance="incline")
-    loads = powertrain_loads(pt, "inline4", 100.0, 100.0, incline=op.incline)
+    op = operating_point(pt, speed=100.0, torque=100.0, balance="incline")
+    loads = powertrain_loads(pt, "inline4", speed=100.0, torque=100.0, incline=op.incline)
     return pt.system, loads
 
 

@@ -36,7 +36,7 @@ def run() -> list[dict]:
     rng = np.random.default_rng(3)
     over = {"K1": rng.uniform(500.0, 50_000.0, N), "C1": rng.uniform(0.5, 10.0, N),
             "i1": rng.uniform(0.69, 3.9, N)}
-    system = powertrain("single", grounded=True, overrides=over).system
+    system = powertrain("single", vehicle="grounded", overrides=over).system
     engines = EngineBatch.of(list(ENGINES.values()), rng.integers(0, 3, N))
     j = system.dof_index("synchronizer")
     col = system.input_index("engine")

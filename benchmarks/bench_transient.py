@@ -33,8 +33,8 @@ def _setup():
     from dctvib.presets import powertrain
 
     pt = powertrain("single")
-    op = operating_point(pt, 100.0, 100.0)
-    loads = powertrain_loads(pt, "inline4", 100.0, 100.0, incline=op.incline)
+    op = operating_point(pt, speed=100.0, torque=100.0)
+    loads = powertrain_loads(pt, "inline4", speed=100.0, torque=100.0, incline=op.incline)
     return pt, loads
 
 

@@ -14,7 +14,7 @@ from dctvib.errors import DctvibError, InputError
 
 @pytest.fixture(scope="module")
 def pt():
-    return powertrain("single", grounded=True)
+    return powertrain("single", vehicle="grounded")
 
 
 @pytest.fixture(scope="module")
@@ -126,7 +126,7 @@ def test_steady_state_refuses_booleans_and_accepts_a_powertrain(pt):
 def test_continue_speed_refuses_nonsense(dsys, kw, field):
     from dctvib.analysis.harmonic_balance import continue_speed
 
-    _refused(lambda: continue_speed(dsys, "inline4", 100.0, 50.0, 100.0, **kw), field)
+    _refused(lambda: continue_speed(dsys, "inline4", 50.0, 100.0, torque=100.0, **kw), field)
 
 
 @pytest.mark.parametrize("kw, field", [
@@ -135,7 +135,7 @@ def test_continue_speed_refuses_nonsense(dsys, kw, field):
 def test_periodic_response_refuses_nonsense(dsys, kw, field):
     from dctvib.analysis.harmonic_balance import periodic_response
 
-    _refused(lambda: periodic_response(dsys, "inline4", 100.0, 100.0, **kw), field)
+    _refused(lambda: periodic_response(dsys, "inline4", speed=100.0, torque=100.0, **kw), field)
 
 
 @pytest.mark.parametrize("kw, field", [
@@ -211,7 +211,7 @@ def _map(**kw):
 def _reversal(**kw):
     from dctvib.analysis.torque_reversal import torque_reversal
 
-    return lambda: torque_reversal(**{"pt": powertrain("single", grounded=True), **kw})
+    return lambda: torque_reversal(**{"pt": powertrain("single", vehicle="grounded"), **kw})
 
 
 #: (callable with one bad argument, the field the error must name). Each argument of each
@@ -298,16 +298,16 @@ BAD_CALLS = [
     (_map(bogus=1), "grid"),
     # torque_reversal(pt, engine, speed, mean_torque, *, system)
     (_reversal(pt="single"), "pt"),
-    (_reversal(pt=powertrain("single", grounded=True).system), "pt"),
+    (_reversal(pt=powertrain("single", vehicle="grounded").system), "pt"),
     (_reversal(engine=5), "engine"),
     (_reversal(engine="bogus"), "engine"),
     (_reversal(speed="abc"), "speed"),
     (_reversal(speed=True), "speed"),
     (_reversal(speed=math.nan), "speed"),
     (_reversal(speed=[100.0, -1.0]), "speed"),
-    (_reversal(mean_torque=math.nan), "mean_torque"),
-    (_reversal(mean_torque=True), "mean_torque"),
-    (_reversal(mean_torque="x"), "mean_torque"),
+    (_reversal(torque=math.nan), "mean_torque"),
+    (_reversal(torque=True), "mean_torque"),
+    (_reversal(torque="x"), "mean_torque"),
     (_reversal(system="x"), "system"),
 ]
 

@@ -95,7 +95,7 @@ def test_phase_ranges_contain_zero_phase_and_shift_invariance():
         assert r.max_rad >= r.zero_phase_rad * (1 - 1e-12)
         assert r.n_variants == 8 ** (len(ENGINES[r.engine].harmonics) - 1)
     # a common time shift (phase n_k * phi on order n_k) leaves the peak-to-peak unchanged
-    sys = powertrain("single", grounded=True).system
+    sys = powertrain("single", vehicle="grounded").system
     eng = ENGINES["inline6"]
     shifted = EngineModel("s", tuple(Harmonic(h.order, h.amplitude, h.order * 0.7)
                                      for h in eng.harmonics))

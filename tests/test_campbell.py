@@ -15,7 +15,7 @@ from dctvib.model import TorsionalNetwork, assemble
 
 @pytest.mark.parametrize("model", ["single", "dual"])
 def test_crossings_are_2pi_f_over_n(model):
-    sys = powertrain(model, grounded=True).system
+    sys = powertrain(model, vehicle="grounded").system
     speeds = np.linspace(10.0, 600.0, 50)
     r = campbell(sys, "inline6", speeds)
     modes = modal_analysis(sys)
@@ -61,13 +61,13 @@ def test_amplitudes_equal_steady_state_and_peak_at_crossing():
 def test_zero_speed_is_rejected():
     """At 0 rad/s the orders have no frequency: an amplitude there would be a static
     deflection with zero peak-to-peak, so the sweep refuses it."""
-    sys = powertrain("single", grounded=True).system
+    sys = powertrain("single", vehicle="grounded").system
     with pytest.raises(ExcitationError, match="> 0"):
         campbell(sys, "inline4", np.array([0.0, 50.0, 100.0]))
 
 
 def test_campbell_validation():
-    sys = powertrain("single", grounded=True).system
+    sys = powertrain("single", vehicle="grounded").system
     with pytest.raises(ExcitationError):
         campbell(sys, "inline4", np.array([100.0, 50.0]))
     with pytest.raises(ExcitationError):
@@ -76,7 +76,7 @@ def test_campbell_validation():
         campbell(sys, "inline4", np.array([-1.0, 50.0]))
     with pytest.raises(ModelError):
         campbell(sys, "inline4", np.array([10.0, 50.0]), dof="wheel")
-    batch = powertrain("single", grounded=True, overrides={"K1": [1e3, 2e3]}).system
+    batch = powertrain("single", vehicle="grounded", overrides={"K1": [1e3, 2e3]}).system
     with pytest.raises(ExcitationError):
         campbell(batch, "inline4", np.array([10.0, 50.0]))
 
@@ -87,7 +87,7 @@ def test_plot_smoke():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    sys = powertrain("dual", grounded=True).system
+    sys = powertrain("dual", vehicle="grounded").system
     r = campbell(sys, ENGINES["v8"], np.linspace(10, 300, 30))
     axes = r.plot().axes
     assert len(axes[0].lines) >= 3

@@ -26,8 +26,8 @@ def _boxes(fig):
 
 @pytest.mark.parametrize("model", ["single", "dual"])
 def test_howto_figure_keeps_legend_and_mode_labels_inside_and_apart(model):
-    pt = powertrain(model, gear=4, grounded=True)
-    result = campbell(pt.system, "inline4", np.linspace(50.0, 600.0, 100), mean_torque=100.0)
+    pt = powertrain(model, gear=4, vehicle="grounded")
+    result = campbell(pt.system, "inline4", np.linspace(50.0, 600.0, 100), torque=100.0)
     fig = result.plot()
     try:
         r, ax, labels, legend = _boxes(fig)

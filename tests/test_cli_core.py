@@ -101,7 +101,7 @@ def test_modal_json(run_cli, model, grounded):
     assert data["model"] == model and data["gear"] == 3 and data["grounded"] is grounded
     assert data["parameters"]["K1"] == 6000.0
     assert data["parameters"]["i1"] == data["parameters"]["gear3"] == 1.44
-    ref = modal_analysis(powertrain(model, gear=3, grounded=grounded,
+    ref = modal_analysis(powertrain(model, gear=3, vehicle="grounded" if grounded else "free",
                                     overrides={"K1": 6000.0}).system)
     dofs = DOFS[:5] if grounded else DOFS
     assert len(data["modes"]) == len(dofs)

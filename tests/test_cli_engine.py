@@ -149,7 +149,7 @@ def test_response_with_physical_engine(run_cli):
                 "--torque", "150", "--format", "json")
     assert r.code == 0, r.err
     d = json.loads(r.out)
-    e = engine("si-v8", speed=120.0, mean_torque=150.0)
+    e = engine("si-v8", speed=120.0, torque=150.0)
     assert d["engine"] == "si-v8"
     np.testing.assert_allclose([o["torque_amplitude_nm"] for o in d["orders"]],
                                e.amplitudes * 150.0, rtol=1e-10)
@@ -163,7 +163,7 @@ def test_campbell_simulate_sweep_speed_take_physical_engines(run_cli):
     assert d["speed_dependent_engine"] is True
     # the slider-crank spectrum is taken at every speed of the sweep, not at one speed
     for k in (0, 17, 39):
-        e = engine("si-inline4", speed=d["speed_rad_s"][k], mean_torque=100.0)
+        e = engine("si-inline4", speed=d["speed_rad_s"][k], torque=100.0)
         got = {o["order"]: o["torque_amplitude_nm"][k] for o in d["orders"]}
         np.testing.assert_allclose([got[q] for q in e.orders], e.amplitudes * 100.0,
                                    rtol=1e-10)

@@ -29,8 +29,8 @@ def _library(model="single", gear=4, engine="inline4", speed=100.0, torque=100.0
     started on the periodic response, metrics from ``settle``."""
     pt = powertrain(model, "walker2014-table1-fit", gear, False, {},
                     {"i1": {"backlash": backlash}})
-    op = operating_point(pt, torque, speed, balance="incline")
-    loads = powertrain_loads(pt, engine, torque, speed, incline=op.incline)
+    op = operating_point(pt, speed=speed, torque=torque, balance="incline")
+    loads = powertrain_loads(pt, engine, speed=speed, torque=torque, incline=op.incline)
     res = rattle(pt.system, loads, duration, initial="periodic",
                  sample_interval=min(2e-4, duration / 2000))
     return res.metrics(t_from=settle).set_index("coupling"), op.incline

@@ -49,7 +49,7 @@ def test_response_json(capsys):
     for key in ("order", "angle_amplitude_rad", "velocity_amplitude_rad_s",
                 "acceleration_amplitude_rad_s2", "angle_phase_rad"):
         assert key in o0
-    ref = steady_state(powertrain("dual", grounded=True).system, "inline6", 120.0, 80.0)
+    ref = steady_state(powertrain("dual", vehicle="grounded").system, "inline6", 120.0, 80.0)
     j = ref.dof_index("synchronizer")
     assert sync["angle_p2p_rad"] == pytest.approx(ref.angle_p2p_rad[j], rel=1e-12)
     assert o0["angle_amplitude_rad"] == pytest.approx(abs(ref.angle_rad[0, j]), rel=1e-12)
@@ -135,7 +135,7 @@ def test_bad_engine_file(capsys, tmp_path, text, words):
 
 @pytest.mark.parametrize("model", ["single", "dual"])
 def test_exactly_on_resonance_without_damping(capsys, model):
-    sys = powertrain(model, grounded=True, overrides={"C1": 0.0, "C5": 0.0}).system
+    sys = powertrain(model, vehicle="grounded", overrides={"C1": 0.0, "C5": 0.0}).system
     f = undamped_modes(sys).frequency_hz
     speed = 2 * np.pi * f[1] / 2.0  # inline-four order 2 on mode 2
     code, out, err = run(capsys, "response", "--model", model, "--set", "C1=0",

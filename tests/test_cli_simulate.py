@@ -130,8 +130,8 @@ def test_simulate_balance(run_cli):
                   "--format", "json")
     assert res.code == 0, res.err
     d = json.loads(res.out)
-    assert d["incline_rad"] == pytest.approx(operating_point(powertrain("single"), 100.0,
-                                                             100.0).incline, rel=1e-12)
+    assert d["incline_rad"] == pytest.approx(operating_point(powertrain("single"), speed=100.0,
+                                                             torque=100.0).incline, rel=1e-12)
     assert "unbalanced" not in d["initial"]
     one_line_error(run_cli("simulate", "--speed", "100", "--balance", "--incline", "0.1"),
                    "--balance")

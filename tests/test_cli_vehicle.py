@@ -42,7 +42,7 @@ def test_modal_vehicle_choices_are_the_two_models(run_cli):
     assert grounded["grounded"] is True and free["grounded"] is False
     # independent reference: the presets' two models (grounded has one DOF fewer)
     for data, g in ((grounded, True), (free, False)):
-        ref = modal_analysis(powertrain("single", grounded=g).system)
+        ref = modal_analysis(powertrain("single", vehicle="grounded" if g else "free").system)
         got = [m["frequency_hz"] for m in data["modes"]]
         assert got == pytest.approx(list(ref.frequency_hz), rel=1e-12, abs=1e-12)
     assert len(free["modes"]) == len(grounded["modes"]) + 1

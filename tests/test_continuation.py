@@ -33,7 +33,7 @@ def duffing():
 
 @pytest.fixture(scope="module")
 def duffing_curve(duffing):
-    return continue_speed(duffing, ENG, F, 0.5, 2.5, n_points=60)
+    return continue_speed(duffing, ENG, 0.5, 2.5, torque=F, n_points=60)
 
 
 def test_hardening_duffing_folds_and_stability(duffing_curve):
@@ -51,7 +51,7 @@ def test_hardening_duffing_folds_and_stability(duffing_curve):
 def test_duffing_peak_matches_first_harmonic_closed_form(duffing):
     """With one harmonic, the peak of the response lies on the backbone
     w^2 = 1 + 3/4 gamma a^2 where c w a = F (Nayfeh & Mook 1979, Sec. 4.1)."""
-    r = continue_speed(duffing, ENG, F, 0.5, 2.5, n_points=200, harmonics=1, stability=False)
+    r = continue_speed(duffing, ENG, 0.5, 2.5, torque=F, n_points=200, harmonics=1, stability=False)
     a_peak = brentq(lambda a: C * a * np.sqrt(1 + 0.75 * GAMMA * a ** 2) - F, 1e-6, 10)
     assert r.angle_p2p_rad[:, 0].max() / 2 == pytest.approx(a_peak, rel=1e-3)
     j = int(np.argmax(r.angle_p2p_rad[:, 0]))
@@ -103,37 +103,37 @@ def test_stability_agrees_with_time_integration(duffing, duffing_curve):
 
 
 def test_powertrain_curve_ends_match_single_solutions():
-    pt = powertrain("single", grounded=True)
+    pt = powertrain("single", vehicle="grounded")
     system = damper_system(pt, damper("alt1", 4500.0))
-    r = continue_speed(system, "inline4", 100.0, 90.0, 110.0, n_points=5, harmonics=64,
+    r = continue_speed(system, "inline4", 90.0, 110.0, torque=100.0, n_points=5, harmonics=64,
                        linear_system=pt.system)
     assert r.speed_rad_s[0] == 90.0 and r.speed_rad_s[-1] == pytest.approx(110.0)
     for j in (0, -1):
-        p = periodic_response(system, "inline4", 100.0, r.speed_rad_s[j], harmonics=64)
+        p = periodic_response(system, "inline4", speed=r.speed_rad_s[j], torque=100.0, harmonics=64)
         np.testing.assert_allclose(r.angle_p2p_rad[j], p.angle_p2p_rad, rtol=1e-7)
         assert bool(r.stable[j]) == p.stable
     df = r.to_dataframe()
     assert {"speed_rad_s", "angle_p2p_rad", "acceleration_p2p_rad_s2", "stable"} <= set(
         df.columns)
     # linear comparison curve equals the linear periodic response
-    lin = periodic_response(pt.system, "inline4", 100.0, 100.0)
+    lin = periodic_response(pt.system, "inline4", speed=100.0, torque=100.0)
     jl = int(np.argmin(np.abs(r.linear_speed_rad_s - 100.0)))
     assert r.linear_speed_rad_s[jl] == pytest.approx(100.0)
     assert r.linear_angle_p2p_rad[jl, 3] == pytest.approx(lin.angle_p2p_rad[3], rel=1e-10)
 
 
 def test_linear_damper_curve_is_the_linear_response():
-    pt = powertrain("dual", grounded=True)
-    r = continue_speed(pt.system, "inline4", 100.0, 80.0, 120.0, n_points=5)
+    pt = powertrain("dual", vehicle="grounded")
+    r = continue_speed(pt.system, "inline4", 80.0, 120.0, torque=100.0, n_points=5)
     assert r.method == "linear" and not r.coexisting
-    p = periodic_response(pt.system, "inline4", 100.0, 90.0)
+    p = periodic_response(pt.system, "inline4", speed=90.0, torque=100.0)
     assert r.angle_p2p_rad[1, 3] == pytest.approx(p.angle_p2p_rad[3], rel=1e-10)
 
 
 def test_bad_range():
-    pt = powertrain("single", grounded=True)
+    pt = powertrain("single", vehicle="grounded")
     with pytest.raises(InputError):
-        continue_speed(pt.system, "inline4", 100.0, 120.0, 80.0)
+        continue_speed(pt.system, "inline4", 120.0, 80.0, torque=100.0)
 
 
 def test_bilinear_oscillator_resonance_at_exact_free_frequency():
@@ -148,7 +148,7 @@ def test_bilinear_oscillator_resonance_at_exact_free_frequency():
            .couple("k", "x", None, stiffness=w1 ** 2, damping=0.004,
                    law=MultiStageStiffness((w1 ** 2, w2 ** 2), (0.0,), 0.002))
            .add_input("engine", "x"))
-    r = continue_speed(assemble(net), ENG, 0.01, 1.2, 1.5, n_points=60, harmonics=64,
+    r = continue_speed(assemble(net), ENG, 1.2, 1.5, torque=0.01, n_points=60, harmonics=64,
                        stability=False)
     j = int(np.argmax(r.angle_p2p_rad[:, 0]))
     assert r.speed_rad_s[j] == pytest.approx(2 * w1 * w2 / (w1 + w2), rel=2e-3)

@@ -17,7 +17,7 @@ from dctvib.presets import powertrain
 def test_synchronizer_equilibrium_through_k3_k4(model):
     """Eq. 4 (single): J4 t4'' = -T_K3 + T_K4; Eq. 10 (dual): J4 t4'' = T_K4, with the
     coupling torque T = k (theta_b - theta_a) + c (rate_b - rate_a)."""
-    system = powertrain(model, grounded=True).system
+    system = powertrain(model, vehicle="grounded").system
     r = steady_state(system, "inline6", 130.0, 90.0)
     j = system.dof_index("synchronizer")
     k3, k4 = system.coupling_index("K3"), system.coupling_index("K4")
@@ -29,7 +29,7 @@ def test_synchronizer_equilibrium_through_k3_k4(model):
 
 
 def test_history_and_peak_to_peak_of_coupling_torques():
-    r = steady_state(powertrain("dual", grounded=True).system, "inline4", 100.0, 100.0)
+    r = steady_state(powertrain("dual", vehicle="grounded").system, "inline4", 100.0, 100.0)
     h = r.time_history(revolutions=2.0, points=40_001)  # two fundamental periods
     brute = h.coupling_torque_nm.max(axis=0) - h.coupling_torque_nm.min(axis=0)
     np.testing.assert_allclose(r.coupling_torque_p2p_nm, brute, rtol=1e-6)

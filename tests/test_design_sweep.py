@@ -56,10 +56,10 @@ def test_grid_and_sobol_counts():
 
 
 def test_metrics_equal_direct_solves():
-    res = design_sweep("dual", SPACE, 12, speed=120.0, mean_torque=80.0, engine_name="inline6")
-    j = powertrain("dual", grounded=True).system.dof_index("synchronizer")
+    res = design_sweep("dual", SPACE, 12, speed=120.0, torque=80.0, engine="inline6")
+    j = powertrain("dual", vehicle="grounded").system.dof_index("synchronizer")
     for i in (0, 5, 11):
-        pt = powertrain("dual", grounded=True,
+        pt = powertrain("dual", vehicle="grounded",
                         overrides={"K1": res.samples["K1"][i], "C1": res.samples["C1"][i]})
         ss = steady_state(pt.system, "inline6", 120.0, 80.0)
         assert np.isclose(res.metrics["synchronizer_angle_p2p_rad"][i], ss.angle_p2p_rad[j],

@@ -24,12 +24,12 @@ from dctvib.presets import powertrain
 def test_table2_names_unchanged():
     for name, e in ENGINES.items():
         assert engine(name) is e
-        assert engine(name, speed=300.0, mean_torque=50.0) is e
+        assert engine(name, speed=300.0, torque=50.0) is e
 
 
 @pytest.mark.parametrize("name", PHYSICAL_ENGINES)
 def test_preset_resolves_to_engine_model_at_the_operating_point(name):
-    e = engine(name, speed=250.0, mean_torque=120.0)
+    e = engine(name, speed=250.0, torque=120.0)
     assert isinstance(e, EngineModel) and e.name == name
     s = physical_engine(name).spectrum(250.0, 120.0)
     keep = s.amplitude_nm > 1e-9 * s.amplitude_nm.max()
@@ -38,7 +38,7 @@ def test_preset_resolves_to_engine_model_at_the_operating_point(name):
     np.testing.assert_allclose(e.phases, s.phase_rad[keep], rtol=0, atol=1e-12)
     # default: the paper's operating point
     d = engine(name)
-    r = engine(name, speed=REFERENCE_SPEED_RAD_S, mean_torque=REFERENCE_TORQUE_NM)
+    r = engine(name, speed=REFERENCE_SPEED_RAD_S, torque=REFERENCE_TORQUE_NM)
     np.testing.assert_array_equal(d.amplitudes, r.amplitudes)
 
 
@@ -46,7 +46,7 @@ def test_speed_changes_the_inline4_orders():
     """The inertia order 2 opposes the gas order 2: the ratio falls, then rises past the
     cancellation (notes: minimum near 376 rad/s at full load)."""
     T = 185.0
-    a = [engine("si-inline4", speed=w, mean_torque=T).amplitudes[0] for w in (100, 370, 600)]
+    a = [engine("si-inline4", speed=w, torque=T).amplitudes[0] for w in (100, 370, 600)]
     assert a[1] < a[0] and a[1] < a[2] and a[1] < 0.2
 
 
@@ -72,7 +72,7 @@ def test_user_slider_crank_file(tmp_path):
         encoding="utf-8")
     f = tmp_path / "mine.toml"
     f.write_text(src.replace('name = "si-inline4"', 'name = "mine"'), encoding="utf-8")
-    e = engine(f, speed=100.0, mean_torque=100.0)
+    e = engine(f, speed=100.0, torque=100.0)
     assert e.name == "mine"
     np.testing.assert_allclose(e.amplitudes, engine("si-inline4").amplitudes, rtol=1e-12)
     for old, new, field in (("bore_m = { value = 0.086", "bore_m = { value = -0.086", "bore_m"),
@@ -90,8 +90,8 @@ def test_steady_state_with_physical_engine_uses_its_phases():
     """The response to a physical engine is the superposition of its orders with their
     phases: zero phases (Table 2 style) keep every order's amplitude but change the
     peak-to-peak."""
-    pt = powertrain("single", grounded=True)
-    e = engine("si-inline4", speed=100.0, mean_torque=100.0)
+    pt = powertrain("single", vehicle="grounded")
+    e = engine("si-inline4", speed=100.0, torque=100.0)
     ss = steady_state(pt.system, e, 100.0, 100.0)
     j = pt.system.dof_index("engine")
     zero = EngineModel("zero-phase", tuple(type(h)(h.order, h.amplitude, 0.0)
@@ -137,7 +137,7 @@ def test_report_section_states_table2_inconsistency():
 def test_engine_name_modifiers():
     """``NAME:misfire=C``, ``:scale=...``, ``:shift_rad=...`` reach every analysis
     through the engine name."""
-    e = engine("si-inline4:misfire=3", speed=120.0, mean_torque=80.0)
+    e = engine("si-inline4:misfire=3", speed=120.0, torque=80.0)
     ref = physical_engine("si-inline4").with_misfire(3).engine_model(120.0, 80.0)
     assert e.name == "si-inline4:misfire=3"
     np.testing.assert_allclose(e.amplitudes, ref.amplitudes, rtol=1e-12)

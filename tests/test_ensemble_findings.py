@@ -40,7 +40,7 @@ def test_campbell_verdict_equals_campbell_resonances_per_member(members_and_file
     for k, f in enumerate(files):
         ok, worst = True, 0.0
         for m in MODELS:
-            pt = powertrain(m, f, op["gear"], grounded=True)
+            pt = powertrain(m, f, op["gear"], vehicle="grounded")
             res = campbell(pt.system, op["engine"], np.linspace(*ef.CAMPBELL_RANGE_RAD_S, 5),
                            op["mean_torque_nm"]).resonances()
             rel = np.abs(res.speed_rad_s - w0) / w0
@@ -81,7 +81,7 @@ def test_simplification_verdict_equals_scalar_linear_theory(members_and_files):
             X = direct_response(s, s.B[:, s.input_index("engine")],
                                 eng.complex_amplitudes(100.0), eng.orders * op.engine_speed,
                                 extra)[:, s.dofs.index("synchronizer")]
-            G = _grounded_reference(powertrain(m, f, 4, grounded=True).system, eng,
+            G = _grounded_reference(powertrain(m, f, 4, vehicle="grounded").system, eng,
                                     op.engine_speed, 100.0)
             worst = max(worst, float(np.max(np.abs(X - G) / np.abs(G))))
         # a relative difference of two responses (3e-5 to 1e-4): its round-off is

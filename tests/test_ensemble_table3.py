@@ -82,7 +82,7 @@ def test_gear_scan_sentence_follows_the_scan(monkeypatch):
 
     f = fv._gear_scan_finding("walker2014-table1-fit")
     assert "With the shipped set no gear ratio in the scan reproduces" in f.evidence
-    own = {m: modal_analysis(powertrain(m, "walker2014-table1-fit", grounded=True,
+    own = {m: modal_analysis(powertrain(m, "walker2014-table1-fit", vehicle="grounded",
                                         overrides={"i1": np.array([1.5])}).system
                              ).frequency_hz[0] for m in ("single", "dual")}
     monkeypatch.setattr(fv, "paper_table",

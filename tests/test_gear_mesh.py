@@ -135,17 +135,17 @@ def test_signal_extremes_equal_a_dense_grid(coefs):
 def test_torque_reversal_flags_the_paper_operating_point():
     """Single lay-shaft, 100 N m, 100 rad/s, inline 4: the engaged mesh's torque swings
     below zero (issue 10); the dual model's second lay-shaft path has a zero mean."""
-    r = torque_reversal(powertrain("single", grounded=True), "inline4", 100.0, 100.0)
+    r = torque_reversal(powertrain("single", vehicle="grounded"), "inline4", 100.0, 100.0)
     d = r.as_dict()
     assert d["i1"]["mean_torque_nm"] == pytest.approx(100.0, rel=1e-9)
     assert d["i1"]["torque_reversal"] and d["i1"]["min_torque_nm"] < 0
     assert d["K5"]["mean_torque_nm"] == pytest.approx(440.0, rel=1e-9)  # i1 i2 = 4.4
     assert not d["K5"]["torque_reversal"]
-    dual = torque_reversal(powertrain("dual", grounded=True), "inline4", 100.0, 100.0)
+    dual = torque_reversal(powertrain("dual", vehicle="grounded"), "inline4", 100.0, 100.0)
     assert abs(dual.as_dict()["i3"]["mean_torque_nm"]) < 1e-9
     assert dual.as_dict()["i3"]["torque_reversal"]
     # a quiet engine does not reverse anything but the damper
-    calm = torque_reversal(powertrain("single", grounded=True), "v8", 300.0, 100.0)
+    calm = torque_reversal(powertrain("single", vehicle="grounded"), "v8", 300.0, 100.0)
     assert not calm.as_dict()["i1"]["torque_reversal"]
 
 
@@ -154,7 +154,7 @@ def test_torque_reversal_minimum_equals_dense_time_grid():
     motion: sum of coupling torques into the node minus J theta''."""
     from dctvib.analysis.steady_state import steady_state
 
-    pt = powertrain("single", grounded=True)
+    pt = powertrain("single", vehicle="grounded")
     r = torque_reversal(pt, "inline4", 100.0, 100.0)
     ss = steady_state(pt.system, "inline4", 100.0, 100.0)
     t = np.linspace(0, 2 * np.pi / (2 * 100.0), 200_001)

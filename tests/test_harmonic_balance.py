@@ -25,7 +25,7 @@ SPEED, TORQUE = OP["engine_speed_rad_s"], OP["mean_torque_nm"]
 
 
 def _system(model, kind, **kw):
-    pt = powertrain(model, grounded=True)
+    pt = powertrain(model, vehicle="grounded")
     return pt, damper_system(pt, damper(kind, float(pt.parameters.values["K1"]), **kw))
 
 
@@ -44,12 +44,12 @@ def _direct_linear(system, eng, torque, speed):
 def test_nonlinearities_off_equal_linear_solution(model):
     """A law with every nonlinearity switched off (equal stages, zero hysteresis) gives the
     linear frequency-domain solution to 1e-10."""
-    pt = powertrain(model, grounded=True)
+    pt = powertrain(model, vehicle="grounded")
     K1 = float(pt.parameters.values["K1"])
     law = CombinedLaw((MultiStageStiffness((K1, K1), (0.0,), 0.002), Hysteresis(0.0, 0.0)))
     system = assemble(pt.network.with_coupling("K1", law=law), meta=pt.system.meta)
     eng = engine("inline4")
-    res = periodic_response(system, eng, TORQUE, SPEED, method="hbm")
+    res = periodic_response(system, eng, speed=SPEED, torque=TORQUE, method="hbm")
     ref = _direct_linear(pt.system, eng, TORQUE, SPEED)
     g = eng.fundamental_order()
     for k, n in enumerate(eng.orders):
@@ -58,7 +58,7 @@ def test_nonlinearities_off_equal_linear_solution(model):
                                    atol=1e-10 * np.abs(ref).max())
     others = np.delete(res.angle_harmonics, [int(round(n / g)) for n in eng.orders], axis=1)
     assert np.abs(others).max() <= 1e-10 * np.abs(ref).max()
-    lin = periodic_response(pt.system, eng, TORQUE, SPEED)
+    lin = periodic_response(pt.system, eng, speed=SPEED, torque=TORQUE)
     np.testing.assert_allclose(res.angle_p2p_rad, lin.angle_p2p_rad, rtol=1e-10)
     assert res.method == "hbm" and res.residual <= 1e-10 and res.stable
 
@@ -105,7 +105,7 @@ def test_duffing_first_harmonic_frequency_amplitude_relation(w):
     backbone w^2 = w0^2 + 3/4 gamma a^2."""
     gamma, c, F = 0.5, 0.05, 0.1
     system, eng = _duffing(gamma, c)
-    res = periodic_response(system, eng, F, w, harmonics=1)
+    res = periodic_response(system, eng, speed=w, torque=F, harmonics=1)
     a = abs(res.angle_harmonics[0, 1])
     lhs = ((1.0 - w ** 2 + 0.75 * gamma * a ** 2) ** 2 + (c * w) ** 2) * a ** 2
     assert lhs == pytest.approx(F ** 2, rel=1e-8)
@@ -114,8 +114,8 @@ def test_duffing_first_harmonic_frequency_amplitude_relation(w):
 
 def test_duffing_converged_harmonics_against_time_integration():
     system, eng = _duffing(1.0, 0.1)
-    hb = periodic_response(system, eng, 0.5, 1.4)
-    td = periodic_response(system, eng, 0.5, 1.4, method="time")
+    hb = periodic_response(system, eng, speed=1.4, torque=0.5)
+    td = periodic_response(system, eng, speed=1.4, torque=0.5, method="time")
     assert hb.harmonics >= 4 and hb.harmonic_change <= 1e-5
     assert hb.angle_p2p_rad[0] == pytest.approx(td.angle_p2p_rad[0], rel=1e-6)
     assert hb.acceleration_p2p_rad_s2[0] == pytest.approx(td.acceleration_p2p_rad_s2[0],
@@ -130,8 +130,8 @@ def test_hbm_equals_time_integration_at_operating_point(model, kind):
     state by time integration (DOP853, shooting, successive periods agreeing) to 1e-4 in
     element 4's peak-to-peak angle and acceleration."""
     _, system = _system(model, kind)
-    hb = periodic_response(system, "inline4", TORQUE, SPEED, method="hbm")
-    td = periodic_response(system, "inline4", TORQUE, SPEED, method="time")
+    hb = periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, method="hbm")
+    td = periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, method="time")
     k = hb.dof("synchronizer")
     assert td.method == "time" and td.residual <= 1e-8
     assert hb.angle_p2p_rad[k] == pytest.approx(td.angle_p2p_rad[k], rel=1e-4)
@@ -142,7 +142,7 @@ def test_hbm_equals_time_integration_at_operating_point(model, kind):
 
 def test_result_fields_units_and_dataframe():
     _, system = _system("dual", "alt3")
-    res = periodic_response(system, "inline4", TORQUE, SPEED)
+    res = periodic_response(system, "inline4", speed=SPEED, torque=TORQUE)
     df = res.to_dataframe()
     assert {"angle_p2p_rad", "velocity_p2p_rad_s", "acceleration_p2p_rad_s2", "method",
             "harmonics", "residual", "stable"} <= set(df.columns)
@@ -161,19 +161,20 @@ def test_result_fields_units_and_dataframe():
 def test_mean_torque_winds_up_the_damper():
     """With include_mean the static part of Eq. 15 deflects the damper: theta_1 - theta_2
     = T0 / K1 for the linear spring."""
-    pt = powertrain("single", grounded=True)
+    pt = powertrain("single", vehicle="grounded")
     K1 = float(pt.parameters.values["K1"])
     law = CombinedLaw((MultiStageStiffness((K1, K1), (0.0,)), Hysteresis(0.0, 0.0)))
     system = assemble(pt.network.with_coupling("K1", law=law))
-    res = periodic_response(system, "inline4", TORQUE, SPEED, include_mean=True)
+    res = periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, include_mean=True)
     K1 = float(pt.parameters.values["K1"])
     assert -res.twist_harmonics[0, 0].real == pytest.approx(TORQUE / K1, rel=1e-6)
 
 
 def test_subharmonic_request_returns_same_orbit_when_none_exists():
     _, system = _system("single", "alt1")
-    r1 = periodic_response(system, "inline4", TORQUE, SPEED, stability=False)
-    r2 = periodic_response(system, "inline4", TORQUE, SPEED, subharmonic=2, stability=False)
+    r1 = periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, stability=False)
+    r2 = periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, subharmonic=2,
+                           stability=False)
     assert r2.base_frequency_rad_s == pytest.approx(r1.base_frequency_rad_s / 2)
     assert r2.angle_p2p_rad[3] == pytest.approx(r1.angle_p2p_rad[3], rel=1e-6)
 
@@ -181,7 +182,8 @@ def test_subharmonic_request_returns_same_orbit_when_none_exists():
 def test_unconverged_raises_convergence_error_naming_speed_and_residual():
     _, system = _system("single", "alt2", velocity_smoothing=1e-3)
     with pytest.raises(ConvergenceError) as exc:
-        periodic_response(system, "inline4", TORQUE, SPEED, method="hbm", max_harmonics=16)
+        periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, method="hbm",
+                          max_harmonics=16)
     assert "100 rad/s" in str(exc.value) and exc.value.residual is not None
     assert np.isfinite(exc.value.residual)
 
@@ -189,15 +191,15 @@ def test_unconverged_raises_convergence_error_naming_speed_and_residual():
 def test_bad_inputs():
     _, system = _system("single", "alt1")
     with pytest.raises(InputError):
-        periodic_response(system, "inline4", TORQUE, 0.0)
+        periodic_response(system, "inline4", speed=0.0, torque=TORQUE)
     with pytest.raises(InputError):
-        periodic_response(system, "inline4", TORQUE, SPEED, method="magic")
+        periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, method="magic")
     with pytest.raises(InputError):
-        periodic_response(system, "inline4", TORQUE, SPEED, subharmonic=0)
-    free = powertrain("single", grounded=False)
+        periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, subharmonic=0)
+    free = powertrain("single", vehicle="free")
     with pytest.raises(SolverError):
-        periodic_response(damper_system(free, damper("alt1", 4500.0)), "inline4", TORQUE,
-                          SPEED)
+        periodic_response(damper_system(free, damper("alt1", 4500.0)), "inline4", speed=SPEED,
+                          torque=TORQUE)
 
 
 def test_plots_return_axes():
@@ -209,7 +211,7 @@ def test_plots_return_axes():
     from dctvib.plotting.nonlinear import plot_damper_law
 
     _, system = _system("single", "alt4")
-    res = periodic_response(system, "inline4", TORQUE, SPEED, harmonics=32, htol=1.0)
+    res = periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, harmonics=32, htol=1.0)
     axes = res.plot().axes
     assert len(axes) == 3 and len(axes[0].lines) == 1
     ax = plot_damper_law(damper("alt3", 4500.0).law, 0.05, label="alt3")
@@ -221,8 +223,9 @@ def test_plain_time_integration_until_periods_agree():
     """The plain (non-shooting) reference: integrate period after period until successive
     periods agree; same periodic state as HBM."""
     system, eng = _duffing(1.0, 0.2)
-    hb = periodic_response(system, eng, 0.3, 1.2)
-    td = periodic_response(system, eng, 0.3, 1.2, method="time", shooting=False, tol=1e-9)
+    hb = periodic_response(system, eng, speed=1.2, torque=0.3)
+    td = periodic_response(system, eng, speed=1.2, torque=0.3, method="time", shooting=False,
+                           tol=1e-9)
     assert td.meta["periods_integrated"] > 20
     assert td.residual <= 1e-8
     assert hb.angle_p2p_rad[0] == pytest.approx(td.angle_p2p_rad[0], rel=1e-6)
@@ -241,10 +244,10 @@ def test_default_applies_mean_torque_only_for_dampers_with_stages():
         _, system = _system("single", kind)
         assert has_stages(system) is stages
     _, system = _system("single", "alt1")
-    res = periodic_response(system, "inline4", TORQUE, SPEED, stability=False)
+    res = periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, stability=False)
     assert res.meta["include_mean"] is True
     # equal stages are no stages
-    pt = powertrain("single", grounded=True)
+    pt = powertrain("single", vehicle="grounded")
     K1 = float(pt.parameters.values["K1"])
     flat = assemble(pt.network.with_coupling("K1", law=MultiStageStiffness((K1, K1), (0.0,))))
     assert not has_stages(flat)
@@ -256,16 +259,16 @@ def test_default_static_wind_up_is_mean_torque_over_stage_stiffness():
     where a positive engine torque winds it). Exact for the exact-corner law (no
     smoothing) as long as the oscillation stays within the stage; 1e-8 covers the Newton
     tolerance."""
-    pt = powertrain("single", grounded=True)
+    pt = powertrain("single", vehicle="grounded")
     K1 = float(pt.parameters.values["K1"])
     law = MultiStageStiffness.eq20(K1, K1 / 2, smoothing=0.0)
     system = assemble(pt.network.with_coupling("K1", law=law))
     small = EngineModel("small", (Harmonic(2.0, 0.01),))  # 1 N m at order 2
-    res = periodic_response(system, small, TORQUE, SPEED, stability=False)
+    res = periodic_response(system, small, speed=SPEED, torque=TORQUE, stability=False)
     s, _, _ = res.coupling_history("K1", 512)
     assert s.max() < 0  # theta_1 - theta_2 = -twist > 0 over the whole cycle: stage k1a
     assert -res.twist_harmonics[0, 0].real == pytest.approx(TORQUE / K1, rel=1e-8)
-    old = periodic_response(system, small, TORQUE, SPEED, include_mean=False,
+    old = periodic_response(system, small, speed=SPEED, torque=TORQUE, include_mean=False,
                             stability=False)
     # Eq. 19 alone: about neutral, only the asymmetric stages' small rectified drift
     assert abs(old.twist_harmonics[0, 0]) < 1e-2 * TORQUE / K1
@@ -277,11 +280,11 @@ def test_default_mean_damper_torque_equals_mean_engine_torque():
     J q'' and of every viscous torque is zero over a period); 1e-6 relative: the period
     mean from 4096 samples of a converged harmonic-balance solution."""
     _, system = _system("single", "alt1")
-    res = periodic_response(system, "inline4", TORQUE, SPEED, stability=False)
+    res = periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, stability=False)
     s, _, T = res.coupling_history("K1", 4096)
     assert s.min() < 0 < s.max()  # the cycle runs through both stages
     assert -T.mean() == pytest.approx(TORQUE, rel=1e-6)
-    old = periodic_response(system, "inline4", TORQUE, SPEED, include_mean=False,
+    old = periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, include_mean=False,
                             stability=False)
     _, _, T0 = old.coupling_history("K1", 4096)
     assert abs(T0.mean()) < 1e-6 * TORQUE
@@ -290,4 +293,4 @@ def test_default_mean_damper_torque_equals_mean_engine_torque():
 def test_bad_include_mean_is_refused():
     _, system = _system("single", "alt1")
     with pytest.raises(InputError, match="include_mean"):
-        periodic_response(system, "inline4", TORQUE, SPEED, include_mean="yes")
+        periodic_response(system, "inline4", speed=SPEED, torque=TORQUE, include_mean="yes")

@@ -228,9 +228,9 @@ def test_rattle_metrics_need_two_samples():
     from dctvib.analysis.transient import operating_point, powertrain_loads
     from dctvib.presets import powertrain
 
-    pt = powertrain("single", grounded=False, meshes={"i1": {"backlash": 0.001}})
-    op = operating_point(pt, 100.0, 100.0, balance="incline")
-    res = rattle(pt.system, powertrain_loads(pt, "inline4", 100.0, 100.0,
+    pt = powertrain("single", vehicle="free", meshes={"i1": {"backlash": 0.001}})
+    op = operating_point(pt, speed=100.0, torque=100.0, balance="incline")
+    res = rattle(pt.system, powertrain_loads(pt, "inline4", speed=100.0, torque=100.0,
                                              incline=op.incline), 0.02,
                  initial="periodic", sample_interval=1e-3)
     assert res.metrics(t_from=0.0)["contact_loss_fraction"].between(0, 1).all()

@@ -16,7 +16,7 @@ from dctvib.parameters import load_parameter_set
 
 @pytest.mark.parametrize("model,grounded", [("single", False), ("dual", True)])
 def test_statespace_eigenvalues_and_frequency_response(model, grounded):
-    s = powertrain(model, grounded=grounded).system
+    s = powertrain(model, vehicle="grounded" if grounded else "free").system
     ss = s.to_statespace()
     assert ss.A.shape == (2 * s.n, 2 * s.n) and ss.B.shape == (2 * s.n, len(s.inputs))
     ev = np.sort_complex(np.linalg.eigvals(ss.A))
@@ -40,7 +40,7 @@ def test_statespace_eigenvalues_and_frequency_response(model, grounded):
 
 def test_statespace_outputs_and_python_control():
     pytest.importorskip("control")
-    s = powertrain("single", grounded=True).system
+    s = powertrain("single", vehicle="grounded").system
     ss = s.to_statespace(["synchronizer"], speeds=True)
     assert ss.outputs == ("synchronizer_angle_rad", "synchronizer_speed_rad_s")
     sys = ss.to_control()
@@ -102,7 +102,7 @@ def test_bad_parameter_files(tmp_path, files, field):
 
 
 def test_modal_signed_shapes_and_plot(run_cli, tmp_path):
-    res = modal_analysis(powertrain("single", grounded=True).system)
+    res = modal_analysis(powertrain("single", vehicle="grounded").system)
     sh = res.signed_shapes()
     assert np.allclose(np.max(sh, axis=0), 1.0)
     # the 33 Hz mode: engine against the rest of the driveline

@@ -18,7 +18,7 @@ def test_undamped_to_xarray_is_mass_normalised():
 
 def test_damped_xarray_and_dataframe_carry_batch_coordinates():
     ratios = np.array([3.9, 1.0, 0.69])
-    res = modal_analysis(powertrain("single", grounded=True,
+    res = modal_analysis(powertrain("single", vehicle="grounded",
                                     overrides={"i1": ratios}).system)
     df = res.to_dataframe()
     assert list(df.columns[:3]) == ["variant", "i1", "mode"]
@@ -27,7 +27,7 @@ def test_damped_xarray_and_dataframe_carry_batch_coordinates():
     ds = res.to_xarray()
     np.testing.assert_array_equal(ds.i1.values, ratios)
     one = res.variant(1)
-    single = modal_analysis(powertrain("single", grounded=True).system)
+    single = modal_analysis(powertrain("single", vehicle="grounded").system)
     # one variant of a batch against the system alone: a last-bit difference of an
     # assembled entry moves the 2 Hz mode by up to 2.5e-12 relative (eigenvalue round-off
     # scales with the 557 Hz one)

@@ -23,7 +23,7 @@ def test_extreme_values_keep_the_mode_count(model, grounded, overrides):
     """A grounded model has no rigid mode and a free one exactly one, whatever J or C;
     each undamped natural frequency (generalized symmetric problem, an independent
     path) appears among the damped modes' undamped frequencies."""
-    s = powertrain(model, grounded=grounded, overrides=overrides).system
+    s = powertrain(model, vehicle="grounded" if grounded else "free", overrides=overrides).system
     res = modal_analysis(s)
     assert int(np.sum(res.kind == RIGID)) == (0 if grounded else 1)
     assert np.all(res.frequency_hz[res.kind == RIGID] == 0.0)
@@ -39,12 +39,12 @@ def test_tiny_inertia_adds_a_fast_mode_and_leaves_the_rest():
     """J4 -> 0: the synchronizer becomes a massless node; the other frequencies tend to
     those of the model with K3 and K4 in series, and one mode runs away as
     sqrt((K3 + K4) / J4)."""
-    base = powertrain("single", grounded=True)
-    tiny = powertrain("single", grounded=True, overrides={"J4": 1e-12})
+    base = powertrain("single", vehicle="grounded")
+    tiny = powertrain("single", vehicle="grounded", overrides={"J4": 1e-12})
     f = modal_analysis(tiny.system).undamped_frequency_hz
     K3, K4 = base.parameters["K3"], base.parameters["K4"]
     assert f[-1] == pytest.approx(np.sqrt((K3 + K4) / 1e-12) / (2 * np.pi), rel=1e-3)
-    series = powertrain("single", grounded=True,
+    series = powertrain("single", vehicle="grounded",
                         overrides={"J4": 1e-12, "K3": K3, "K4": K4})
     assert np.all(modal_analysis(series.system).kind[:-1] == OSCILLATORY)
 

@@ -69,7 +69,7 @@ def test_undamped_modes_keep_the_batch_coordinates():
     from dctvib.analysis import undamped_modes
     from dctvib.presets import powertrain
 
-    s = powertrain("single", grounded=True, overrides={"K2": [1e4, 2e4]}).system
+    s = powertrain("single", vehicle="grounded", overrides={"K2": [1e4, 2e4]}).system
     u = undamped_modes(s)
     assert list(u.coords) == ["K2"]
     np.testing.assert_array_equal(u.coords["K2"], [1e4, 2e4])
@@ -86,7 +86,7 @@ def test_state_matrix_of_one_oscillator_and_of_a_preset():
     net = TorsionalNetwork(name="one").add_inertia("m", 2.0).couple("s", "m", None, 50.0, 3.0)
     np.testing.assert_allclose(state_matrix(assemble(net)),
                                [[0.0, 1.0], [-25.0, -1.5]], rtol=1e-15, atol=0)
-    s = powertrain("single", grounded=True, overrides={"K2": [1e4, 2e4]}).system
+    s = powertrain("single", vehicle="grounded", overrides={"K2": [1e4, 2e4]}).system
     A = state_matrix(s)
     assert A.shape == (2, 10, 10)
     m = modal_analysis(s)
@@ -110,7 +110,7 @@ def test_steady_state_size_refusal_names_the_speeds(monkeypatch):
     from dctvib.limits import GIB, estimate_steady_state
     from dctvib.presets import powertrain
 
-    s = powertrain("single", grounded=True).system
+    s = powertrain("single", vehicle="grounded").system
     n = 400
     while estimate_steady_state(1, 2, 5, 2) >= 0.5 * estimate_steady_state(n, 2, 5, 2):
         n *= 4  # enough speeds that they, not the engine, make it large
@@ -134,7 +134,7 @@ def test_steady_state_size_refusal_names_the_engine():
 
     e = EngineModel("odd", (Harmonic(0.001, 0.1), Harmonic(9999.0, 0.1)))
     with pytest.raises(InputError) as exc:
-        steady_state(powertrain("single", grounded=True).system, e, 100.0)
+        steady_state(powertrain("single", vehicle="grounded").system, e, 100.0)
     assert (exc.value.field, exc.value.value) == ("engine", "odd")
     assert "an engine with 2 orders spanning 9999000 harmonics" in exc.value.message
 
@@ -149,12 +149,12 @@ def test_steady_state_mean_torque_arrays_and_their_checks():
     from dctvib.excitation import ENGINES
     from dctvib.presets import powertrain
 
-    s = powertrain("single", grounded=True).system
+    s = powertrain("single", vehicle="grounded").system
     e = ENGINES["inline4"]
     speeds = np.array([100.0, 200.0])
-    both = steady_state(s, e, speeds, mean_torque=np.array([50.0, 100.0]))
+    both = steady_state(s, e, speeds, torque=np.array([50.0, 100.0]))
     for i, (w, t) in enumerate(((100.0, 50.0), (200.0, 100.0))):
-        one = steady_state(s, e, w, mean_torque=t)
+        one = steady_state(s, e, w, torque=t)
         # the same solve per point, batched or not: 1e-12 relative
         np.testing.assert_allclose(np.asarray(both.angle_p2p_rad)[i],
                                    np.asarray(one.angle_p2p_rad).reshape(-1), rtol=1e-12)
@@ -164,7 +164,7 @@ def test_steady_state_mean_torque_arrays_and_their_checks():
                        (np.array([[100.0], [np.nan]]), "must be a finite torque"),
                        (2e9, "must not exceed")):
         with pytest.raises(ExcitationError) as exc:
-            steady_state(s, e, speeds, mean_torque=bad)
+            steady_state(s, e, speeds, torque=bad)
         assert exc.value.field == "mean_torque" and words in exc.value.message
         if words == "must be a finite torque":
             assert np.isnan(exc.value.value)  # the first bad entry

@@ -199,8 +199,8 @@ def test_powertrain_takes_a_loaded_parameter_set():
     from dctvib.presets import powertrain
 
     pset = load_parameter_set(DEFAULT_SET)
-    a = powertrain("single", params=pset, grounded=True).system
-    b = powertrain("single", params=DEFAULT_SET, grounded=True).system
+    a = powertrain("single", params=pset, vehicle="grounded").system
+    b = powertrain("single", params=DEFAULT_SET, vehicle="grounded").system
     np.testing.assert_array_equal(a.K, b.K)
     np.testing.assert_array_equal(a.J, b.J)
 

@@ -27,7 +27,7 @@ def test_mesh_torsional_stiffness_by_hand_and_its_checks():
 def test_assembled_system_repr():
     from dctvib.presets import powertrain
 
-    assert repr(powertrain("single", grounded=True).system) == (
+    assert repr(powertrain("single", vehicle="grounded").system) == (
         "AssembledSystem('single lay-shaft DCT (vehicle grounded)': 5 DOFs (engine, clutch, "
         "gear, synchronizer, final_drive), 5 couplings, 0 rigid modes, inputs ['engine'])")
     assert repr(powertrain("single", overrides={"K1": [1.0, 2.0]}).system) == (
@@ -42,7 +42,7 @@ def test_assembled_system_repr():
 def test_unknown_name_is_named_with_the_known_ones(method, field, what, known):
     from dctvib.presets import powertrain
 
-    s = powertrain("single", grounded=True).system
+    s = powertrain("single", vehicle="grounded").system
     with pytest.raises(ModelError) as exc:
         getattr(s, method)("nope")
     assert (exc.value.field, exc.value.value) == (field, "nope")
@@ -71,7 +71,7 @@ def test_stiffness_matrix_keeps_law_springs_by_default():
     from dctvib.presets import powertrain
     from dctvib.presets.dampers import damper, damper_system
 
-    pt = powertrain("single", grounded=True)
+    pt = powertrain("single", vehicle="grounded")
     s = damper_system(pt, damper("alt2", 4500.0))
     np.testing.assert_array_equal(s.stiffness_matrix(), s.K)
     diff = s.K - s.stiffness_matrix(exclude_laws=True)
@@ -87,7 +87,7 @@ def test_repr_and_variant_of_a_system_without_meta_or_mesh_operator():
 
     from dctvib.presets import powertrain
 
-    s = powertrain("single", grounded=True, overrides={"K2": [1e4, 2e4]}).system
+    s = powertrain("single", vehicle="grounded", overrides={"K2": [1e4, 2e4]}).system
     bare = dataclasses.replace(s, meta={}, mesh_torque=None)
     assert repr(bare).startswith("AssembledSystem('network': 5 DOFs")
     assert bare.variant(1).mesh_torque is None

@@ -63,7 +63,7 @@ def test_unit_stiffness_and_damping_are_accepted():
 
 
 def test_apply_meshes_puts_k_c_and_law_on_the_gear():
-    pt = powertrain("single", grounded=True)
+    pt = powertrain("single", vehicle="grounded")
     spec = MeshSpec(stiffness=2e5, damping=1.5, backlash=1e-3)
     net = apply_meshes(pt.network, {"i1": spec}, pt.parameters.values)
     g = {m.name: m for m in net.gears}["i1"]
@@ -187,7 +187,7 @@ def test_damper_file_by_name_and_alternative_names_first(tmp_path, monkeypatch):
 def test_damper_system_keeps_coords_and_names_the_damper():
     from dctvib.presets.dampers import damper, damper_system
 
-    pt = powertrain("single", grounded=True, overrides={"K2": [1e4, 2e4]})
+    pt = powertrain("single", vehicle="grounded", overrides={"K2": [1e4, 2e4]})
     s = damper_system(pt, damper("alt2", K1))
     assert s.meta == {**pt.system.meta, "damper": "alt2"}
     assert list(s.coords) == ["K2"]

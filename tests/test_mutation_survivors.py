@@ -88,7 +88,7 @@ def _batch():
     from dctvib import powertrain
 
     ratios = np.array([0.8, 1.3, 2.4])
-    return ratios, powertrain("single", grounded=True, overrides={"i1": ratios}).system
+    return ratios, powertrain("single", vehicle="grounded", overrides={"i1": ratios}).system
 
 
 def test_modal_dataframe_of_a_batch_is_the_arrays_row_by_row():

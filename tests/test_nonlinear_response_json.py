@@ -83,7 +83,7 @@ def test_hbm_json_per_order_amplitudes_and_phases(run_cli, model, eng, kind, spe
     assert r.code == 0, r.err
     d = json.loads(r.out)
     assert d["method"] == "hbm" and d["damper"] == kind
-    pt = powertrain(model, grounded=True)
+    pt = powertrain(model, vehicle="grounded")
     system = damper_system(pt, damper(kind, float(pt.parameters.values["K1"])))
     dofs = list(system.dofs)
     assert list(d["dofs"]) == dofs

@@ -100,7 +100,7 @@ def test_steady_state_signals_match_dense_grid():
     rng = np.random.default_rng(7)
     n = 40
     over = {"K1": rng.uniform(500.0, 50_000.0, n), "C1": rng.uniform(0.5, 10.0, n)}
-    system = powertrain("single", grounded=True, overrides=over).system
+    system = powertrain("single", vehicle="grounded", overrides=over).system
     eb = EngineBatch.of(list(ENGINES.values()), rng.integers(0, 3, n))
     r = steady_state(system, eb, rng.uniform(30.0, 600.0, n), 100.0)
     got = r.acceleration_p2p_rad_s2
@@ -116,7 +116,7 @@ def test_steady_state_signals_match_dense_grid():
 
 def test_only_the_dofs_and_couplings_asked_for():
     rng = np.random.default_rng(1)
-    system = powertrain("dual", grounded=True,
+    system = powertrain("dual", vehicle="grounded",
                         overrides={"K1": rng.uniform(500, 5e4, 50)}).system
     r = steady_state(system, "v8", 150.0, 80.0)
     j = system.dof_index("synchronizer")
@@ -145,7 +145,7 @@ def test_same_numbers_as_the_grid_search_or_closer_to_the_truth():
     to 1e-12 wherever that one found the global extremes; where they differ, the new
     value is the larger one and equals a dense-grid reference (the old one had polished
     a lower local extreme)."""
-    pt = powertrain("single", gear=6, grounded=True)
+    pt = powertrain("single", gear=6, vehicle="grounded")
     for eng in ("inline4", "inline6", "v8"):
         r = steady_state(pt.system, eng, np.linspace(20.0, 700.0, 600), 100.0)
         for q in ("angle", "acceleration"):
@@ -185,7 +185,7 @@ def test_design_sweep_computes_the_dof_asked_for_or_all():
     space = DesignSpace((Dimension.parse("K1=500:50000:log"),))
     one = design_sweep("single", space, 64, chunk_size=16)
     every = design_sweep("single", space, 64, chunk_size=16, dof="all")
-    dofs = powertrain("single", grounded=True).system.dofs
+    dofs = powertrain("single", vehicle="grounded").system.dofs
     assert not any(k.startswith("clutch_") for k in one.metrics)
     for d in dofs:
         assert f"{d}_acceleration_p2p_rad_s2" in every.metrics

@@ -25,7 +25,7 @@ def test_shipped_set_is_the_default():
 @pytest.mark.parametrize("model", ["single", "dual"])
 def test_table1_reproduced(model):
     paper = paper_table("table1", model)
-    res = modal_analysis(powertrain(model, SET, gear=4, grounded=False).system)
+    res = modal_analysis(powertrain(model, SET, gear=4, vehicle="free").system)
     f, zeta = res.frequency_hz, res.damping_ratio
     assert len(f) == len(paper.frequency_hz) == 6
     # mode 1: the rigid-body mode, 0 Hz and no damping, as printed
@@ -72,7 +72,8 @@ def test_modal_regression(model, grounded):
     data = _stored()
     assert data["parameter_set"] == SET and data["gear"] == 4
     ref = data["cases"][f"{model}-{'grounded' if grounded else 'free'}"]
-    res = modal_analysis(powertrain(model, SET, gear=4, grounded=grounded).system)
+    res = modal_analysis(powertrain(model, SET, gear=4,
+                                    vehicle="grounded" if grounded else "free").system)
     assert list(res.dofs) == ref["dofs"]
     assert [int(k) for k in res.kind] == ref["kind"]
     for key in ("frequency_hz", "undamped_frequency_hz", "damping_ratio"):

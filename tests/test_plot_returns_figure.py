@@ -36,7 +36,7 @@ def _undamped():
 def _steady():
     from dctvib.analysis.steady_state import steady_state
 
-    return steady_state(powertrain("single").system, "inline4", speed=100.0, mean_torque=100.0)
+    return steady_state(powertrain("single").system, "inline4", speed=100.0, torque=100.0)
 
 
 def _campbell():
@@ -48,8 +48,9 @@ def _campbell():
 def _transient():
     from dctvib.analysis.transient import powertrain_loads, simulate
 
-    pt = powertrain("single", grounded=False)
-    return simulate(pt.system, powertrain_loads(pt, "inline4", 100.0, 100.0, incline=0.02),
+    pt = powertrain("single", vehicle="free")
+    return simulate(pt.system, powertrain_loads(pt, "inline4", speed=100.0, torque=100.0,
+                                                incline=0.02),
                     0.05, sample_interval=1e-3)
 
 
@@ -135,15 +136,16 @@ def _identifiability():
 def _continuation():
     from dctvib.analysis.harmonic_balance import continue_speed
 
-    return continue_speed(powertrain("single", grounded=True).system, "inline4", 100.0, 90.0,
-                          110.0, n_points=5, stability=False)
+    return continue_speed(powertrain("single", vehicle="grounded").system, "inline4", 90.0, 110.0,
+                          torque=100.0, n_points=5, stability=False)
 
 
 def _periodic():
     from dctvib.analysis.harmonic_balance.periodic import periodic_response
 
-    return periodic_response(powertrain("single", grounded=True).system, "inline4", 100.0,
-                             100.0)
+    return periodic_response(powertrain("single", vehicle="grounded").system, "inline4",
+                             speed=100.0,
+                             torque=100.0)
 
 
 def _sync_ensemble():

@@ -103,7 +103,7 @@ BY_HAND = {"single": single_by_hand, "dual": dual_by_hand}
 @pytest.mark.parametrize("model", ["single", "dual"])
 def test_preset_matrices_equal_the_paper_equations(model, grounded, seed):
     p = random_values(model, seed)
-    pt = powertrain(model, gear=2, grounded=grounded, overrides=p)
+    pt = powertrain(model, gear=2, vehicle="grounded" if grounded else "free", overrides=p)
     sys_ = pt.system
     J, K, C, B = BY_HAND[model](p, grounded)
     n = 5 if grounded else 6
@@ -122,7 +122,7 @@ def test_preset_matrices_equal_the_paper_equations(model, grounded, seed):
 def test_preset_with_the_shipped_set_in_each_gear(model, grounded):
     """The shipped set in gear g uses i1 = gear g's ratio (Eq. 3's i1^2 J3A and i1 K2 terms)."""
     for gear in (1, 3, 6):
-        pt = powertrain(model, gear=gear, grounded=grounded)
+        pt = powertrain(model, gear=gear, vehicle="grounded" if grounded else "free")
         p = dict(pt.parameters.values)
         assert p["i1"] == p[f"gear{gear}"] != 1.0
         J, K, C, B = BY_HAND[model](p, grounded)

@@ -88,11 +88,11 @@ def test_powertrain_rattle_agrees_with_the_linear_reversal_check():
     loses contact; with a V8 at 300 rad/s it does neither."""
     for eng, speed, expect in (("inline4", 100.0, True), ("v8", 300.0, False)):
         pt = powertrain("single", meshes={"i1": {"backlash": 0.001}})
-        op = operating_point(pt, 100.0, speed, balance="incline")
-        loads = powertrain_loads(pt, eng, 100.0, speed, incline=op.incline)
+        op = operating_point(pt, speed=speed, torque=100.0, balance="incline")
+        loads = powertrain_loads(pt, eng, speed=speed, torque=100.0, incline=op.incline)
         r = rattle(pt.system, loads, 0.6, sample_interval=5e-4)
         m = r.metrics(t_from=0.3).iloc[0]
-        lin = torque_reversal(powertrain("single", grounded=True), eng, speed, 100.0)
+        lin = torque_reversal(powertrain("single", vehicle="grounded"), eng, speed, 100.0)
         assert lin.as_dict()["i1"]["torque_reversal"] is expect
         assert bool(m["contact_loss_fraction"] > 0.01) is expect
         assert bool(m["impacts_per_s"] > 0) is expect
@@ -114,7 +114,8 @@ def test_loose_idle_gear_rattles():
     from dctvib.excitation import EngineModel, Harmonic
 
     eng = EngineModel("shaker", (Harmonic(1.0, 1.0, 0.0),))
-    r = rattle(s, [EngineTorque(eng, 20.0, 300.0, target="u")], 0.5, initial="rest")
+    r = rattle(s, [EngineTorque(eng, mean_torque=20.0, speed=300.0, target="u")], 0.5,
+               initial="rest")
     shaken = r.metrics(t_from=0.2).iloc[0]
     assert shaken["impacts_per_s"] > 100 and shaken["contact_loss_fraction"] > 0.1
     quiet = rattle(s, [ConstantTorque(20.0, "u")], 0.5, initial="rest")

@@ -66,9 +66,9 @@ def _shaker(amplitude):
 ])
 def test_smooth_backlash_hbm_equals_time_integration(amplitude):
     system, eng = _rattler(), _shaker(amplitude)
-    hb = periodic_response(system, eng, T0, SPEED, method="hbm", include_mean=True,
+    hb = periodic_response(system, eng, speed=SPEED, torque=T0, method="hbm", include_mean=True,
                            htol=1e-3)
-    td = periodic_response(system, eng, T0, SPEED, method="time", include_mean=True)
+    td = periodic_response(system, eng, speed=SPEED, torque=T0, method="time", include_mean=True)
     assert hb.method == "hbm" and td.method == "time"
     assert td.residual <= 1e-8 and hb.residual <= 1e-9
     s_h, _, T_h = hb.coupling_history("mesh", N_POINTS)
@@ -83,7 +83,7 @@ def test_smooth_backlash_hbm_equals_time_integration(amplitude):
     assert s_t.max() > h + 10 * SMOOTHING and s_t.min() < -h - 3 * SMOOTHING
     assert np.max(np.abs(T_t[gap & (np.abs(s_t) < h - 10 * SMOOTHING)]), initial=0.0) \
         <= 1e-3 * np.ptp(T_t)  # torque-free in the gap (up to the smoothing's tail)
-    lin = periodic_response(_rattler(smoothing=None), eng, T0, SPEED, method="hbm",
+    lin = periodic_response(_rattler(smoothing=None), eng, speed=SPEED, torque=T0, method="hbm",
                             include_mean=True)
     s_lin = _twist(lin, N_POINTS) + h  # closed mesh: contact torque k (s - h) = k s_lin
     assert np.max(np.abs(s_lin - s_t)) > 0.1 * np.ptp(s_t)
@@ -107,7 +107,7 @@ def test_exact_law_loses_contact_too():
 
     exact = _rattler(smoothing=0.0)
     for amplitude, low, high in ((0.9, 0.0, 0.0), (1.05, 0.1, 0.2), (1.3, 0.1, 0.2)):
-        load = EngineTorque(_shaker(amplitude), T0, SPEED, target="engine")
+        load = EngineTorque(_shaker(amplitude), mean_torque=T0, speed=SPEED, target="engine")
         r = rattle(exact, [load], 3.0, initial="rest")
         loss = r.metrics(t_from=2.0).iloc[0]["contact_loss_fraction"]
         assert low <= loss <= high

@@ -490,7 +490,7 @@ def test_exact_undamped_resonance_is_reported_as_a_resonance():
     from dctvib.analysis.steady_state import steady_state
     from dctvib.errors import ResonanceError
 
-    s = powertrain("single", grounded=True).system
+    s = powertrain("single", vehicle="grounded").system
     s0 = dataclasses.replace(s, C=np.zeros_like(s.C))
     f = undamped_modes(s0).frequency_hz
     for fn in f[f > 0][:3]:
@@ -509,15 +509,15 @@ def test_overflow_is_reported_as_overflow_not_resonance():
     from dctvib.analysis.steady_state import steady_state
     from dctvib.errors import InputError, ResonanceError
 
-    s = powertrain("single", grounded=True).system
+    s = powertrain("single", vehicle="grounded").system
     tiny = dataclasses.replace(s, K=s.K * 1e-306, J=s.J * 1e-306, C=s.C * 1e-306)
     with pytest.raises(InputError) as e:
-        steady_state(tiny, "inline4", 100.0, mean_torque=1e9)
+        steady_state(tiny, "inline4", 100.0, torque=1e9)
     assert not isinstance(e.value, ResonanceError)
     assert e.value.field == "system" and "overflow: values too large to represent" in str(
         e.value) and "resonance)" in str(e.value)  # "... not a resonance)"
     # the same system at a normal torque is fine: the scaling itself is not the problem
-    r = steady_state(tiny, "inline4", 100.0, mean_torque=1e-9)
+    r = steady_state(tiny, "inline4", 100.0, torque=1e-9)
     assert np.isfinite(r.angle_rad).all()
 
 
@@ -532,7 +532,7 @@ def test_non_finite_inputs_reported_as_overflow(monkeypatch, where, field):
     from dctvib.analysis import steady_state as mod
     from dctvib.errors import InputError, ResonanceError
 
-    s = powertrain("single", grounded=True).system
+    s = powertrain("single", vehicle="grounded").system
     if where == "K":
         K = s.K.copy()
         K[0, 0] = np.inf

@@ -51,13 +51,13 @@ def test_every_result_class_uses_the_concise_repr():
 
 @pytest.fixture(scope="module")
 def results():
-    pt = powertrain("single", grounded=True, overrides={"K1": np.array([500.0, 4500.0])})
+    pt = powertrain("single", vehicle="grounded", overrides={"K1": np.array([500.0, 4500.0])})
     ss = steady_state(pt.system, "inline4", 100.0, 100.0)
     out = {
         "ModalResult": modal_analysis(pt.system),
         "UndampedModalResult": undamped_modes(powertrain("dual").system),
         "SteadyStateResult": ss,
-        "CampbellResult": campbell(powertrain("single", grounded=True).system, "inline4",
+        "CampbellResult": campbell(powertrain("single", vehicle="grounded").system, "inline4",
                                    np.linspace(20.0, 400.0, 50), 100.0),
         "WaveformShapeResult": waveform_shape(ss, labels=["soft", "stiff"]),
     }

@@ -13,7 +13,7 @@ from dctvib.presets import PAPER_ROLES, powertrain
 @pytest.mark.parametrize("model", ["single", "dual"])
 @pytest.mark.parametrize("grounded", [False, True])
 def test_paper_roles_point_at_elements_of_the_network(model, grounded):
-    pt = powertrain(model, grounded=grounded)
+    pt = powertrain(model, vehicle="grounded" if grounded else "free")
     roles = pt.roles
     roles.check(pt.network)
     assert roles.engine == "engine" and roles.damper == "K1" and roles.gear_ratio == "i1"

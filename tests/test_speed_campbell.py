@@ -17,7 +17,7 @@ from dctvib.analysis.steady_state import steady_state
                                               ("dual", "v8", "clutch"),
                                               ("single", "inline6", "gear")])
 def test_campbell_equals_per_speed_loop(model, engine, dof):
-    system = powertrain(model, grounded=True).system
+    system = powertrain(model, vehicle="grounded").system
     speeds = np.linspace(50.0, 600.0, 200)
     res = campbell(system, engine, speeds, 80.0, dof=dof)
     j = system.dof_index(dof)

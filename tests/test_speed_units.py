@@ -84,8 +84,8 @@ def test_transient_steady_start_takes_rpm():
     from dctvib.analysis.transient.scenario import powertrain_loads
     from dctvib.presets import powertrain
 
-    pt = powertrain("single", grounded=True)
-    plan = compile_loads(pt.system, powertrain_loads(pt, "inline4", 100.0, W3000))
+    pt = powertrain("single", vehicle="grounded")
+    plan = compile_loads(pt.system, powertrain_loads(pt, "inline4", speed=W3000, torque=100.0))
     a = steady(pt.system, plan, "3000rpm")
     b = steady(pt.system, plan, W3000)
     np.testing.assert_array_equal(a.speeds, b.speeds)
@@ -147,7 +147,7 @@ def test_torque_reversal_and_design_sweep_take_rpm():
     from dctvib.analysis.torque_reversal import torque_reversal
     from dctvib.presets import powertrain
 
-    pt = powertrain("single", grounded=True)
+    pt = powertrain("single", vehicle="grounded")
     assert torque_reversal(pt, "inline4", speed="3000rpm").as_dict() == \
         torque_reversal(pt, "inline4", speed=dctvib.rpm(3000)).as_dict()
     space = DesignSpace((Dimension.parse("K1=500:50000"),))
@@ -165,15 +165,15 @@ def test_speed_sweep_takes_rpm():
     from dctvib.analysis.harmonic_balance import continue_speed
     from dctvib.presets import powertrain
 
-    pt = powertrain("dual", grounded=True)
-    a = continue_speed(pt.system, "inline4", 100.0, "900rpm", "1100rpm", n_points=3)
-    b = continue_speed(pt.system, "inline4", 100.0, dctvib.rpm(900), dctvib.rpm(1100),
+    pt = powertrain("dual", vehicle="grounded")
+    a = continue_speed(pt.system, "inline4", "900rpm", "1100rpm", torque=100.0, n_points=3)
+    b = continue_speed(pt.system, "inline4", dctvib.rpm(900), dctvib.rpm(1100), torque=100.0,
                        n_points=3)
     np.testing.assert_array_equal(a.speed_rad_s, b.speed_rad_s)
     np.testing.assert_array_equal(a.angle_p2p_rad, b.angle_p2p_rad)
     assert a.speed_rad_s[0] == pytest.approx(30 * math.pi, rel=2.3e-16)
     with pytest.raises(DctvibError) as exc:
-        continue_speed(pt.system, "inline4", 100.0, "900rmp", "1100rpm")
+        continue_speed(pt.system, "inline4", "900rmp", "1100rpm", torque=100.0)
     assert exc.value.field == "speed_low" and exc.value.value == "900rmp"
 
 

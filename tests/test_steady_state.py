@@ -86,7 +86,7 @@ def test_single_harmonic_p2p_with_phase_convention():
 @pytest.mark.parametrize("name", list(ENGINES))
 def test_energy_balance(model, name):
     """Mean engine power over a period equals mean damper dissipation."""
-    sys = powertrain(model, grounded=True).system
+    sys = powertrain(model, vehicle="grounded").system
     r = steady_state(sys, name, 100.0, 100.0)
     p_in, p_out = r.mean_input_power_w(), r.mean_dissipated_power_w()
     assert p_in > 0
@@ -96,7 +96,7 @@ def test_energy_balance(model, name):
 @pytest.mark.parametrize("model", ["single", "dual"])
 def test_element_equilibrium(model):
     """Coupling and inertia torques balance on elements 1 and 4 (Eqs. 1/7 and 4/10)."""
-    sys = powertrain(model, grounded=True).system
+    sys = powertrain(model, vehicle="grounded").system
     r = steady_state(sys, "inline6", 100.0, 100.0)
     ct = {c: r.coupling_torque_nm[..., i] for i, c in enumerate(r.couplings)}
     # element 1: J1 t1'' = T_E + K1 torque on it (twist t2 - t1)
@@ -111,13 +111,13 @@ def test_element_equilibrium(model):
 
 def test_batched_equals_individual_calls():
     K1 = np.array([500.0, 4500.0, 20000.0])
-    sys = powertrain("single", grounded=True, overrides={"K1": K1}).system
+    sys = powertrain("single", vehicle="grounded", overrides={"K1": K1}).system
     speeds = np.array([[60.0], [100.0]])  # (2, 1) x K1 (3,) -> (2, 3)
     r = steady_state(sys, "inline6", speeds, 90.0)
     assert r.batch_shape == (2, 3)
     for a in range(2):
         for b in range(3):
-            one = steady_state(powertrain("single", grounded=True,
+            one = steady_state(powertrain("single", vehicle="grounded",
                                           overrides={"K1": K1[b]}).system,
                                "inline6", speeds[a, 0], 90.0)
             np.testing.assert_allclose(r.angle_rad[a, b], one.angle_rad, rtol=1e-12)
@@ -128,7 +128,7 @@ def test_batched_equals_individual_calls():
 
 
 def test_engine_batch_padding():
-    sys = powertrain("dual", grounded=True).system
+    sys = powertrain("dual", vehicle="grounded").system
     r = steady_state(sys, list(ENGINES), 100.0, 100.0)
     assert r.batch_shape == (3,) and r.n_orders == 3
     assert not r.order_mask[0, 2] and np.all(r.angle_rad[0, 2] == 0)
@@ -167,7 +167,7 @@ def test_resonance_raises_not_inf():
 @pytest.mark.parametrize("model", ["single", "dual"])
 def test_powertrain_resonance_without_damping(model):
     over = {"C1": 0.0, "C5": 0.0}
-    sys = powertrain(model, grounded=True, overrides=over).system
+    sys = powertrain(model, vehicle="grounded", overrides=over).system
     f = undamped_modes(sys).frequency_hz
     speed = 2 * np.pi * f[2] / 4.0  # order 4 of the inline four on mode 3
     with pytest.raises(ResonanceError) as exc:
@@ -188,7 +188,7 @@ def test_powertrain_resonance_without_damping(model):
     ({"mean_torque": np.array([1.0, np.nan])}, "mean_torque"),
 ])
 def test_bad_input(kwargs, field):
-    sys = powertrain("single", grounded=True).system
+    sys = powertrain("single", vehicle="grounded").system
     args = {"speed": 100.0, "mean_torque": 100.0} | kwargs
     with pytest.raises(ExcitationError) as exc:
         steady_state(sys, "inline4", args["speed"], args["mean_torque"])
@@ -196,7 +196,7 @@ def test_bad_input(kwargs, field):
 
 
 def test_other_bad_input():
-    sys = powertrain("single", grounded=True).system
+    sys = powertrain("single", vehicle="grounded").system
     with pytest.raises(ModelError):
         steady_state(sys, "inline4", 100.0, 100.0, input="nowhere")
     with pytest.raises(ExcitationError):
@@ -214,7 +214,7 @@ def test_other_bad_input():
         r.peak_to_peak("jerk")
 
 
-_SYS0 = powertrain("single", grounded=True).system
+_SYS0 = powertrain("single", vehicle="grounded").system
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -229,7 +229,7 @@ def test_property_torque_scaling_is_linear(speed, T0, scale):
                                atol=1e-300)
 
 
-_UNDAMPED = {m: powertrain(m, grounded=True, overrides={"C1": 0.0, "C5": 0.0}).system
+_UNDAMPED = {m: powertrain(m, vehicle="grounded", overrides={"C1": 0.0, "C5": 0.0}).system
              for m in ("single", "dual")}
 _WN = {m: 2 * np.pi * undamped_modes(s).frequency_hz for m, s in _UNDAMPED.items()}
 
@@ -277,7 +277,7 @@ def _integrate(sys, eng, speed, T0, t_settle=15.0):
 @pytest.mark.parametrize("name", list(ENGINES))
 def test_matches_time_integration(model, name):
     """15 s of DOP853 from rest (slowest mode decays as exp(-t / 0.7 s)); last period."""
-    sys = powertrain(model, grounded=True).system
+    sys = powertrain(model, vehicle="grounded").system
     eng = ENGINES[name]
     speed, T0 = 100.0, 100.0
     r = steady_state(sys, eng, speed, T0)
@@ -312,7 +312,7 @@ def test_batched_solver_matches_lapack_with_pivoting():
 
 def test_free_vehicle_model_is_finite_and_balanced():
     """The full model (rigid-body mode) has a bounded response for w > 0."""
-    sys = powertrain("dual", grounded=False).system
+    sys = powertrain("dual", vehicle="free").system
     r = steady_state(sys, "v8", 150.0, 100.0)
     assert np.all(np.isfinite(r.angle_rad))
     assert r.mean_input_power_w() == pytest.approx(r.mean_dissipated_power_w(), rel=1e-9)
@@ -321,7 +321,7 @@ def test_free_vehicle_model_is_finite_and_balanced():
 @pytest.mark.parametrize("model", ["single", "dual"])
 def test_lapack_and_vectorized_solvers_agree(model):
     K1 = np.geomspace(300.0, 60_000.0, 7)
-    sys = powertrain(model, grounded=True, overrides={"K1": K1}).system
+    sys = powertrain(model, vehicle="grounded", overrides={"K1": K1}).system
     speeds = np.linspace(20.0, 500.0, 11)[:, None]
     a = steady_state(sys, "inline6", speeds, 100.0)
     b = steady_state(sys, "inline6", speeds, 100.0, solver="lapack")

@@ -124,7 +124,7 @@ def test_a_chunk_carries_the_sweeps_id_not_its_whole_fingerprint(tmp_path):
     carries the sweep's SHA-256 and a summary instead, and a foreign one is still named."""
     import pyarrow.parquet as pq
 
-    kw = dict(chunk_size=8, engine_name="si-inline4")
+    kw = dict(chunk_size=8, engine="si-inline4")
     a, b = tmp_path / "A", tmp_path / "B"
     for st, seed in ((a, 4), (b, 5)):
         design_sweep("single", SPACE, 16, store=st, seed=seed,

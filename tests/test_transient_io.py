@@ -29,7 +29,7 @@ def pt():
 
 @pytest.fixture(scope="module")
 def short(pt):
-    loads = powertrain_loads(pt, "inline4", 100.0, 100.0, incline=0.05)
+    loads = powertrain_loads(pt, "inline4", speed=100.0, torque=100.0, incline=0.05)
     return simulate(pt.system, loads, 0.05)
 
 
@@ -72,7 +72,7 @@ def test_torque_function_nan_names_function_and_time(pt):
 
 
 def test_integration_failure_is_raised_with_time(pt):
-    loads = powertrain_loads(pt, "inline4", 100.0, 100.0)
+    loads = powertrain_loads(pt, "inline4", speed=100.0, torque=100.0)
     for method in ("numba-dop853", "scipy-dop853"):
         with pytest.raises(SolverError, match=r"integration failed at t = [0-9.e-]+ s: "
                                               "the maximum number of steps") as exc:
@@ -82,7 +82,7 @@ def test_integration_failure_is_raised_with_time(pt):
 
 def test_blow_up_is_raised_not_returned():
     """Negative damping through a user torque: the state overflows; SolverError."""
-    s = powertrain("single", grounded=True).system
+    s = powertrain("single", vehicle="grounded").system
 
     def anti_damper(t, q, v):
         return 1e6 * v[..., 0] * (1 + v[..., 0] ** 2)
@@ -95,11 +95,13 @@ def test_blow_up_is_raised_not_returned():
 
 
 def test_loads_validation(pt):
-    e = EngineTorque(engine("inline4"), 100.0, 100.0)
+    e = EngineTorque(engine("inline4"), mean_torque=100.0, speed=100.0)
     with pytest.raises(InputError, match="at most one engine"):
-        simulate(pt.system, [e, EngineTorque(engine("v8"), 1.0, 1.0, target="vehicle")], 0.1)
+        simulate(pt.system, [e, EngineTorque(engine("v8"), mean_torque=1.0, speed=1.0,
+                                             target="vehicle")], 0.1)
     with pytest.raises(InputError, match="unknown load target"):
-        simulate(pt.system, [EngineTorque(engine("inline4"), 1.0, 1.0, target="nowhere")],
+        simulate(pt.system, [EngineTorque(engine("inline4"), mean_torque=1.0, speed=1.0,
+                                          target="nowhere")],
                  0.1)
     with pytest.raises(InputError, match="numba-dop853 needs"):
         simulate(pt.system, [TorqueFunction(lambda t, q, v: 0 * t, "engine")], 0.1,

@@ -50,7 +50,7 @@ def test_linear_law_equals_linear_spring():
     the compiled kernel), also from the steady pre-wound state."""
     pt, s_law = with_law(Cubic(4500.0))
     assert s_law.law_mask.tolist() == [True, False, False, False, False]
-    loads = powertrain_loads(pt, "inline4", 100.0, 100.0, incline=0.05)
+    loads = powertrain_loads(pt, "inline4", speed=100.0, torque=100.0, incline=0.05)
     a = simulate(pt.system, loads, 0.2, sample_interval=1e-3, rtol=1e-11, atol=1e-11)
     b = simulate(s_law, loads, 0.2, sample_interval=1e-3, rtol=1e-11, atol=1e-11)
     assert a.method == "numba-dop853" and b.method == "scipy-dop853"
@@ -86,9 +86,9 @@ def test_steady_pre_wind_with_nonlinear_law():
 
     law = Cubic(4500.0, 4.0e8)
     pt, s = with_law(law)
-    inc = operating_point(pt, 100.0, 100.0).incline
+    inc = operating_point(pt, speed=100.0, torque=100.0).incline
     quiet = EngineModel("quiet", (Harmonic(2.0, 0.0),))
-    r = simulate(s, powertrain_loads(pt, quiet, 100.0, 100.0, incline=inc), 0.5,
+    r = simulate(s, powertrain_loads(pt, quiet, speed=100.0, torque=100.0, incline=inc), 0.5,
                  sample_interval=1e-3)
     assert r.coupling_torque_nm[0, 0] == pytest.approx(-100.0, rel=1e-9)
     twist = float(r.angle_rad[0] @ s.D[0])

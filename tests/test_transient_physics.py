@@ -31,7 +31,7 @@ def single():
 @pytest.fixture(scope="module")
 def balanced(single):
     """Incline (rad) at which 100 N m at 100 rad/s balances the road load in 4th gear."""
-    return operating_point(single, 100.0, 100.0).incline
+    return operating_point(single, speed=100.0, torque=100.0).incline
 
 
 def total_energy(r):
@@ -62,7 +62,7 @@ def test_energy_conserved_undamped_unloaded(single):
 @pytest.mark.parametrize("method, duration", [("numba-dop853", 5.0), ("scipy-dop853", 0.3)])
 def test_energy_balance_damped_loaded(single, method, duration):
     """Engine work = change of energy + dissipated energy + work against the road load."""
-    loads = powertrain_loads(single, "inline4", 100.0, 100.0, incline=0.02)
+    loads = powertrain_loads(single, "inline4", speed=100.0, torque=100.0, incline=0.02)
     r = simulate(single.system, loads, duration, method=method, sample_interval=1e-3)
     i_e, i_r = r.loads.index("engine"), r.loads.index("road_load")
     w_engine = r.load_work_j[:, i_e]
@@ -115,7 +115,8 @@ def test_grounded_oscillator_forced_exact():
            .add_input("engine", "engine"))
     s = assemble(net)
     eng = EngineModel("one", (Harmonic(3.0, 0.4, 0.3),))
-    r = simulate(s, [EngineTorque(eng, T0, W)], 0.5, initial="rest", sample_interval=5e-4)
+    r = simulate(s, [EngineTorque(eng, mean_torque=T0, speed=W)], 0.5, initial="rest",
+                 sample_interval=5e-4)
     w = 3 * W
     F = 0.4 * T0 * np.exp(0.3j)
     X = F / (k - w**2 * J + 1j * w * c)
@@ -133,7 +134,7 @@ def test_grounded_oscillator_forced_exact():
 def test_pre_wound_steady_state_stays_steady(single, balanced):
     """Balanced loads, no harmonics: the pre-wound steady state is an exact equilibrium in
     rotation: speeds and coupling torques stay constant."""
-    loads = powertrain_loads(single, QUIET, 100.0, 100.0, incline=balanced)
+    loads = powertrain_loads(single, QUIET, speed=100.0, torque=100.0, incline=balanced)
     r = simulate(single.system, loads, 2.0, sample_interval=1e-3)
     # the start speed is the operating speed passed through the rigid-mode coordinate
     # transform (a few floating-point operations), so it equals 100 rad/s to a few ulps,
@@ -151,7 +152,7 @@ def test_pre_wind_accounts_for_acceleration(single):
     """Unbalanced loads, no harmonics: the inertia-corrected pre-wind (plus the slow twist
     rate of the speed-dependent road load) leaves the shafts without vibration. Ignoring
     the acceleration would leave each shaft a few N m (J a) off and ring at that level."""
-    loads = powertrain_loads(single, QUIET, 100.0, 100.0, incline=0.0)
+    loads = powertrain_loads(single, QUIET, speed=100.0, torque=100.0, incline=0.0)
     r = simulate(single.system, loads, 2.0, sample_interval=1e-3)
     t = r.time_s
     for c in range(len(r.couplings)):
@@ -176,9 +177,10 @@ def test_launch_reaches_balance_speed(single):
     gear train equals the road load (Eq. 13), within 0.1 %. A high-drag vehicle (C_D = 30)
     makes the approach fast (time constant J / (a w*) about 7 s)."""
     road = RoadLoad(mV=1500.0, rT=0.3, CR=0.015, CD=30.0, AV=2.2)
-    loads = [EngineTorque(engine("inline4"), 100.0, 100.0), RoadLoadTorque(road, 0.0)]
+    loads = [EngineTorque(engine("inline4"), mean_torque=100.0, speed=100.0), RoadLoadTorque(road,
+                                                                                             0.0)]
     r = simulate(single.system, loads, 45.0, initial="rest", sample_interval=2e-3)
-    op = operating_point(single, 100.0, road=road, incline=0.0, balance="speed")
+    op = operating_point(single, torque=100.0, road=road, incline=0.0, balance="speed")
     period = 2 * math.pi / (2 * 100.0)
     last = r.time_s >= r.time_s[-1] - 20 * period
     w_vehicle = np.mean(r.speed_rad_s[last, -1])
@@ -192,9 +194,9 @@ def test_launch_reaches_balance_speed(single):
 def test_launch_shipped_vehicle_reaches_balance_speed(single):
     """The same with the parameter set's vehicle (C_D = 0.3): the approach is slow
     (w = w* tanh(t / tau), tau = J / (a w*) = 72 s), so 450 s are simulated (about 3 s)."""
-    loads = powertrain_loads(single, "inline4", 100.0, 100.0, incline=0.0)
+    loads = powertrain_loads(single, "inline4", speed=100.0, torque=100.0, incline=0.0)
     r = simulate(single.system, loads, 450.0, initial="rest", sample_interval=0.01)
-    op = operating_point(single, 100.0, incline=0.0, balance="speed")
+    op = operating_point(single, torque=100.0, incline=0.0, balance="speed")
     last = r.time_s >= r.time_s[-1] - 1.0
     assert np.mean(r.speed_rad_s[last, -1]) == pytest.approx(op.wheel_speed, rel=1e-3)
     assert op.wheel_speed > 150.0  # 187 rad/s at the wheel: far from the start
@@ -203,7 +205,8 @@ def test_launch_shipped_vehicle_reaches_balance_speed(single):
 def test_numba_and_scipy_paths_agree(single, balanced):
     """Compiled kernel vs SciPy's DOP853 on the numpy right-hand side, both excitation forms."""
     for form in ("time", "angle"):
-        loads = powertrain_loads(single, "inline4", 100.0, 100.0, incline=balanced, form=form)
+        loads = powertrain_loads(single, "inline4", speed=100.0, torque=100.0, incline=balanced,
+                                 form=form)
         a = simulate(single.system, loads, 0.2, method="numba-dop853", rtol=1e-12,
                      atol=1e-12, sample_interval=1e-3)
         b = simulate(single.system, loads, 0.2, method="scipy-dop853", rtol=1e-12,
@@ -217,7 +220,7 @@ def test_numba_and_scipy_paths_agree(single, balanced):
 
 
 def test_constant_torque_on_dof_and_result_stats(single):
-    s = powertrain("single", grounded=True).system
+    s = powertrain("single", vehicle="grounded").system
     r = simulate(s, [ConstantTorque(10.0, "synchronizer", "push")], 0.05, initial="rest")
     assert r.stats.method == "numba-dop853" and r.stats.n_steps > 0 and r.stats.nfev > 0
     assert r.rtol == 1e-10 and r.atol == 1e-10

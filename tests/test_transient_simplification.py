@@ -32,7 +32,7 @@ def test_grounded_reference_matches_direct_solve():
     """The other engineer's steady_state and a direct solve agree on the grounded model."""
     from dctvib.analysis.steady_state import steady_state
 
-    s = powertrain("single", grounded=True).system
+    s = powertrain("single", vehicle="grounded").system
     e = engine("inline4")
     X = direct_response(s, s.B[:, 0], e.complex_amplitudes(100.0), e.orders * 100.0)
     r = steady_state(s, e, 100.0, 100.0)

@@ -60,7 +60,7 @@ def _dense_reference(pt, engine, speed, T0, points=40001):
 @pytest.mark.parametrize("gear,speed,eng", [(4, 100.0, "inline4"), (2, 230.0, "v8"),
                                             (6, 80.0, "inline6")])
 def test_extremes_equal_a_dense_time_grid(model, gear, speed, eng):
-    pt = powertrain(model, PARAMS, gear, grounded=True)
+    pt = powertrain(model, PARAMS, gear, vehicle="grounded")
     tr = torque_reversal(pt, eng, speed, 100.0)
     ref = _dense_reference(pt, eng, speed, 100.0)
     assert set(tr.names) == set(ref)
@@ -80,7 +80,7 @@ def test_statics_the_torque_path_carries_the_mean_torque_times_the_ratio():
     # pinion), T0 i1 i2 in the half-shaft; the free model balanced by the road load gives
     # the same statics as the grounded one
     for grounded in (True, False):
-        pt = powertrain("single", PARAMS, 3, grounded=grounded)
+        pt = powertrain("single", PARAMS, 3, vehicle="grounded" if grounded else "free")
         d = torque_reversal(pt, "inline4", 150.0, 80.0).as_dict()
         i1, i2 = float(pt.parameters["i1"]), float(pt.parameters["i2"])
         assert i1 > 1.2
@@ -91,14 +91,14 @@ def test_statics_the_torque_path_carries_the_mean_torque_times_the_ratio():
 
 
 def test_dual_second_layshaft_carries_no_mean_torque_and_reverses():
-    pt = powertrain("dual", PARAMS, 4, grounded=True)
+    pt = powertrain("dual", PARAMS, 4, vehicle="grounded")
     d = torque_reversal(pt, "inline4", 100.0, 100.0).as_dict()
     assert abs(d["i3"]["mean_torque_nm"]) < 1e-9
     assert d["i3"]["torque_reversal"] and d["i3"]["max_torque_nm"] > 0
 
 
 def test_built_to_reverse_and_built_not_to():
-    pt = powertrain("single", PARAMS, 4, grounded=True)
+    pt = powertrain("single", PARAMS, 4, vehicle="grounded")
     calm = EngineModel("calm", (Harmonic(2.0, 0.01),))
     rough = EngineModel("rough", (Harmonic(2.0, 3.0),))
     a = torque_reversal(pt, calm, 100.0, 100.0)
@@ -109,7 +109,7 @@ def test_built_to_reverse_and_built_not_to():
 
 
 def test_batched_over_speeds_equals_a_loop():
-    pt = powertrain("dual", PARAMS, 3, grounded=True)
+    pt = powertrain("dual", PARAMS, 3, vehicle="grounded")
     w = np.linspace(60.0, 400.0, 17)
     batch = torque_reversal(pt, "v8", w, 100.0)
     assert batch.batch_shape == (17,)
@@ -133,7 +133,7 @@ def test_parameter_batch_equals_single_variants():
 
 
 def test_flexible_mesh_torque_converges_to_the_rigid_mesh():
-    rigid = torque_reversal(powertrain("single", PARAMS, 4, grounded=True), "inline4", 100.0,
+    rigid = torque_reversal(powertrain("single", PARAMS, 4, vehicle="grounded"), "inline4", 100.0,
                             100.0).as_dict()["i1"]
     errs = []
     for k in (1e7, 1e8, 1e9):
@@ -147,7 +147,7 @@ def test_flexible_mesh_torque_converges_to_the_rigid_mesh():
 
 
 def test_campbell_carries_the_reversal_of_every_speed():
-    pt = powertrain("single", PARAMS, 4, grounded=True)
+    pt = powertrain("single", PARAMS, 4, vehicle="grounded")
     w = np.linspace(60.0, 300.0, 25)
     r = campbell(pt.system, "inline4", w, 100.0)
     ref = torque_reversal(pt, "inline4", w, 100.0)
@@ -167,12 +167,12 @@ def test_physical_engine_steady_state_over_speeds_equals_per_speed_models():
     from dctvib.analysis.engine_speeds import engine_for_speeds
     from dctvib.excitation import engine
 
-    pt = powertrain("single", PARAMS, 4, grounded=True)
+    pt = powertrain("single", PARAMS, 4, vehicle="grounded")
     w = np.array([80.0, 200.0, 450.0])
     se = engine_for_speeds("si-inline4", w, 120.0)
     batch = steady_state(pt.system, list(se.engine), w, 120.0, engine_index=se.engine_index)
     for k, wk in enumerate(w):
-        one = steady_state(pt.system, engine("si-inline4", speed=wk, mean_torque=120.0),
+        one = steady_state(pt.system, engine("si-inline4", speed=wk, torque=120.0),
                            wk, 120.0)
         np.testing.assert_allclose(batch.peak_to_peak("angle", "synchronizer")[k],
                                    one.peak_to_peak("angle", "synchronizer"), rtol=1e-12)

@@ -70,7 +70,7 @@ def test_inverted_waveform_correlates_minus_one():
 @pytest.fixture(scope="module")
 def gears():
     ratios = np.array([3.5, 2.0, 1.3, 1.0, 0.8, 0.65])
-    pt = powertrain("single", grounded=True, overrides={"i1": ratios})
+    pt = powertrain("single", vehicle="grounded", overrides={"i1": ratios})
     return steady_state(pt.system, "inline4", 100.0, 100.0)
 
 

@@ -13,8 +13,8 @@ import numpy as np
 from dctvib import powertrain
 from dctvib.analysis.campbell import campbell
 
-pt = powertrain("single", gear=4, grounded=True)
-result = campbell(pt.system, "inline4", np.linspace(50.0, 600.0, 300), mean_torque=100.0)
+pt = powertrain("single", gear=4, vehicle="grounded")
+result = campbell(pt.system, "inline4", np.linspace(50.0, 600.0, 300), torque=100.0)
 crossings = result.resonances()
 crossings.to_csv("campbell_crossings.csv", index=False)
 print(crossings.to_string(index=False))

@@ -16,7 +16,7 @@ from dctvib.analysis.design_sweep import DesignSpace, Dimension, Scale, design_s
 space = DesignSpace((Dimension("K1", 500.0, 5e4, Scale.LOG),
                      Dimension("C1", 0.0, 10.0),
                      Dimension("i1", 0.69, 3.9)))
-result = design_sweep("single", space, 2000, speed=100.0, mean_torque=100.0, seed=0)
+result = design_sweep("single", space, 2000, speed=100.0, torque=100.0, seed=0)
 metric = "synchronizer_acceleration_p2p_rad_s2"
 print(result.sensitivity(metric))
 best = result.best(metric, n=5)

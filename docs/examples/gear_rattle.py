@@ -17,8 +17,8 @@ from dctvib.analysis.transient import operating_point, powertrain_loads
 
 speed, torque = 100.0, 20.0
 pt = powertrain("single", gear=4, meshes={"i1": {"backlash": 0.001}})
-op = operating_point(pt, torque, speed, balance="incline")
-loads = powertrain_loads(pt, "inline4", torque, speed, incline=op.incline)
+op = operating_point(pt, speed=speed, torque=torque, balance="incline")
+loads = powertrain_loads(pt, "inline4", speed=speed, torque=torque, incline=op.incline)
 res = rattle(pt.system, loads, 0.6, initial="periodic", sample_interval=2e-4)
 metrics = res.metrics(t_from=0.3)
 metrics.to_csv("rattle_metrics.csv", index=False)

@@ -14,10 +14,10 @@ from dctvib import powertrain
 from dctvib.analysis.harmonic_balance import continue_speed
 from dctvib.presets.dampers import damper, damper_system
 
-pt = powertrain("single", gear=4, grounded=True)
+pt = powertrain("single", gear=4, vehicle="grounded")
 alt3 = damper("alt3", K1=float(pt.parameters.values["K1"]))
 system = damper_system(pt, alt3)
-curve = continue_speed(system, "inline4", 100.0, 50.0, 300.0, n_points=60)
+curve = continue_speed(system, "inline4", 50.0, 300.0, torque=100.0, n_points=60)
 df = curve.to_dataframe("synchronizer")
 df.to_csv("nonlinear_damper.csv", index=False)
 print(f"harmonics H = {curve.harmonics}, largest residual {curve.max_residual:.1e}, "

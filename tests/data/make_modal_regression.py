@@ -30,7 +30,7 @@ def case_key(model: str, grounded: bool) -> str:
 
 
 def compute(model: str, grounded: bool) -> dict:
-    pt = powertrain(model, DEFAULT_SET, gear=4, grounded=grounded)
+    pt = powertrain(model, DEFAULT_SET, gear=4, vehicle="grounded" if grounded else "free")
     res = modal_analysis(pt.system)
     return {
         "dofs": list(res.dofs),

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..deprecation import renamed
 from ..errors import ExcitationError
 from ..model import AssembledSystem
 from .engine_speeds import engine_for_speeds
@@ -187,7 +188,8 @@ class CampbellResult:
 SPEED_BLOCK = 20_000
 
 
-def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
+@renamed(mean_torque="torque")
+def campbell(system: AssembledSystem, engine, speeds, torque=100.0,
              dof: str = "synchronizer", input: str = "engine",
              progress=None) -> CampbellResult:
     """Sweep the engine speed: amplitudes per order at ``dof`` and resonances crossed.
@@ -202,7 +204,7 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
     speeds : array_like
         Engine speeds, rad/s (>= 0, at least two, strictly increasing); a list of strings
         carries its unit (``["1000rpm", "2000rpm"]``; or ``dctvib.rpm(array)``).
-    mean_torque : float
+    torque : float
         Mean engine torque T_E0, N m.
     dof : str
         Degree of freedom whose response is swept (default the synchronizer, element 4).
@@ -234,7 +236,7 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
     if spd.size < 2 or np.any(np.diff(spd) <= 0):
         raise ExcitationError("needs at least two strictly increasing speeds (rad/s)",
                               field="speed_range", value=spd[:4].tolist())
-    se = engine_for_speeds(engine, spd, mean_torque)
+    se = engine_for_speeds(engine, spd, torque)
     eng = se.at(0)
     j = system.dof_index(dof)
     modes = modal_analysis(system)
@@ -248,10 +250,10 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
         sl = slice(s, s + SPEED_BLOCK)
         if se.speed_dependent:
             block = se.engine[sl]
-            res = steady_state(system, block, spd[sl], mean_torque, input=input,
+            res = steady_state(system, block, spd[sl], torque, input=input,
                                engine_index=np.arange(len(block)))
         else:
-            res = steady_state(system, se.engine, spd[sl], mean_torque, input=input)
+            res = steady_state(system, se.engine, spd[sl], torque, input=input)
         X[sl] = res.angle_rad[..., j]
         amp_t[sl] = np.broadcast_to(res.torque_amplitude_nm, X[sl].shape)
         # peak-to-peak over one period of the one DOF swept (speeds are > 0, checked above)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..deprecation import renamed
 from ..errors import ExcitationError
 from ..excitation import EngineModel, Harmonic, check_torque
 from ..excitation import engine as get_engine
@@ -72,9 +73,10 @@ def is_speed_dependent(spec) -> bool:
     return _physical(spec) is not None
 
 
-def engine_for_speeds(spec, speeds, mean_torque: float,
+@renamed(mean_torque="torque")
+def engine_for_speeds(spec, speeds, torque: float,
                       max_order: float = 16.0) -> SpeedEngines:
-    """Engine arguments for a steady state over ``speeds`` (rad/s, > 0) at ``mean_torque``
+    """Engine arguments for a steady state over ``speeds`` (rad/s, > 0) at ``torque``
     (N m): one engine for a Table 2 / order-list engine, one per speed for a
     slider-crank engine (module docstring).
 
@@ -89,7 +91,7 @@ def engine_for_speeds(spec, speeds, mean_torque: float,
         return SpeedEngines(eng, None, eng.name, False)
     spd = np.asarray(speeds, dtype=float)
     flat = spd.reshape(-1)
-    T0 = check_torque(mean_torque, "mean_torque")
+    T0 = check_torque(torque, "torque")
     if flat.size == 0 or not np.all(np.isfinite(flat)) or np.any(flat <= 0):
         raise ExcitationError("speeds must be finite and > 0 rad/s", field="speed",
                               value=flat[:4].tolist())

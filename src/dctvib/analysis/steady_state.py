@@ -15,7 +15,7 @@ solved for every order and every variant in one batched call: vectorised Gaussia
 elimination over the stacked matrices (:mod:`dctvib.analysis.linsolve`), or
 ``numpy.linalg.solve`` on them with ``solver="lapack"``.
 This is the paper's simplified (vehicle grounded) model of Eqs. 16-19 when
-``system`` is ``powertrain(..., grounded=True).system``. Units: rad, rad/s,
+``system`` is ``powertrain(..., vehicle="grounded").system``. Units: rad, rad/s,
 rad/s^2, N m, s, Hz.
 """
 
@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..deprecation import renamed
 from ..errors import ExcitationError, InputError, ResonanceError
 from ..excitation import check_torque
 from ..model import AssembledSystem
@@ -124,7 +125,8 @@ def _overflow_value(cause: str, system: AssembledSystem, speed: float, T0):
     return f"stiffness matrix norm {float(np.abs(system.K).sum(axis=-2).max()):.3g} N m/rad"
 
 
-def steady_state(system: AssembledSystem, engine, speed, mean_torque=100.0, *,
+@renamed(mean_torque="torque")
+def steady_state(system: AssembledSystem, engine, speed, torque=100.0, *,
                  input: str = "engine", engine_index=None,
                  solver: str = "vectorized") -> SteadyStateResult:
     """Linear steady-state response to the engine orders (Eqs. 14, 19), batched.
@@ -132,7 +134,7 @@ def steady_state(system: AssembledSystem, engine, speed, mean_torque=100.0, *,
     Parameters
     ----------
     system : AssembledSystem
-        Normally ``powertrain(model, params, gear, grounded=True, overrides).system``,
+        Normally ``powertrain(model, params, gear, vehicle="grounded", overrides).system``,
         the paper's simplified model (Eqs. 16-18); may carry a parameter batch.
     engine : EngineModel, str, sequence of them, or EngineBatch
         Engine (``inline4``, ``inline6``, ``v8``, a TOML file, an EngineModel); a
@@ -140,7 +142,7 @@ def steady_state(system: AssembledSystem, engine, speed, mean_torque=100.0, *,
     speed : float, str or array_like
         Engine speed Omega, rad/s (>= 0); an array adds batch axes; strings carry their
         unit (``"3000rpm"``, ``["1000rpm", "2000rpm"]``).
-    mean_torque : float or array_like
+    torque : float or array_like
         Mean engine torque T_E0, N m (finite); sets the harmonic amplitudes A_k T_E0.
     input : str
         Input of ``system`` on which the engine torque acts.
@@ -156,7 +158,7 @@ def steady_state(system: AssembledSystem, engine, speed, mean_torque=100.0, *,
     -------
     SteadyStateResult
         Batch shape: broadcast of the system batch, ``speed``, the engine batch and
-        ``mean_torque``.
+        ``torque``.
 
     Raises
     ------
@@ -178,7 +180,7 @@ def steady_state(system: AssembledSystem, engine, speed, mean_torque=100.0, *,
                              value=f"{name} not finite")
     eb = EngineBatch.of(engine, engine_index)
     speeds = check_speeds(speed)
-    T0 = _check_torques(mean_torque)
+    T0 = _check_torques(torque)
     col = system.input_index(input)
     S = system.batch_shape
     try:
@@ -187,7 +189,7 @@ def steady_state(system: AssembledSystem, engine, speed, mean_torque=100.0, *,
         raise ExcitationError("system batch, speed, engine and torque arrays do not "
                               "broadcast together", field="shapes",
                               value={"system": S, "speed": speeds.shape,
-                                     "engine": eb.shape, "mean_torque": T0.shape}) from None
+                                     "engine": eb.shape, "torque": T0.shape}) from None
     n, K = system.n, eb.n_orders
     _check_size(eb, shape, n, speed)
     orders = np.broadcast_to(eb.orders(), shape + (K,))

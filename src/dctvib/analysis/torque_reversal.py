@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from ..deprecation import renamed
 from .figure import returns_figure
 
 __all__ = ["TorqueReversal", "torque_reversal", "signal_extremes"]
@@ -152,7 +153,8 @@ def signal_extremes(Y: np.ndarray, harmonics: np.ndarray) -> tuple[np.ndarray, n
     return lo[..., 0], hi[..., 0]
 
 
-def torque_reversal(pt, engine="inline4", speed=100.0, mean_torque: float = 100.0,
+@renamed(mean_torque="torque")
+def torque_reversal(pt, engine="inline4", speed=100.0, torque: float = 100.0,
                     *, system=None) -> TorqueReversal:
     """Torque reversal of every coupling and gear mesh of preset ``pt``.
 
@@ -169,7 +171,7 @@ def torque_reversal(pt, engine="inline4", speed=100.0, mean_torque: float = 100.
     speed : float, str or array_like
         Engine speed Omega, rad/s (> 0); an array adds batch axes (batched, one call);
         strings carry their unit (``"3000rpm"``).
-    mean_torque : float
+    torque : float
         T_E0, N m.
     system : AssembledSystem, optional
         The system whose oscillation is used (default ``pt.system``).
@@ -185,7 +187,7 @@ def torque_reversal(pt, engine="inline4", speed=100.0, mean_torque: float = 100.
         raise InputError("must be a Powertrain (dctvib.presets.powertrain(...))", field="pt",
                          value=type(pt).__name__)
     system = None if system is None else va.system_of(system, "system")
-    mean_torque = check_torque(mean_torque, "mean_torque")
+    torque = check_torque(torque, "torque")
     from ..units import speeds_rad_s
 
     speed = speeds_rad_s(speed, "speed")  # "3000rpm" -> rad/s
@@ -200,14 +202,14 @@ def torque_reversal(pt, engine="inline4", speed=100.0, mean_torque: float = 100.
         raise InputError("must be > 0 rad/s", field="speed",
                          value=float(np.min(spd)) if spd.size else speed)
     sys_osc = system if system is not None else pt.system
-    se = engine_for_speeds(engine, spd, mean_torque)  # slider-crank: a spectrum per speed
+    se = engine_for_speeds(engine, spd, torque)  # slider-crank: a spectrum per speed
     if se.speed_dependent:
-        ss = steady_state(sys_osc, list(se.engine), spd, mean_torque,
+        ss = steady_state(sys_osc, list(se.engine), spd, torque,
                           engine_index=se.engine_index)
     else:
-        ss = steady_state(sys_osc, se.engine, spd, mean_torque)
+        ss = steady_state(sys_osc, se.engine, spd, torque)
     res = ss.transmitted_torque()
     return TorqueReversal(res.names, res.kinds, res.mean_torque_nm, res.min_torque_nm,
                           res.max_torque_nm, res.torque_reversal,
                           {"engine": se.name, "speed_rad_s": spd if spd.ndim else float(spd),
-                           "mean_torque_nm": float(mean_torque)})
+                           "mean_torque_nm": float(torque)})

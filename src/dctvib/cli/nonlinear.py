@@ -51,7 +51,7 @@ def mean_torque_option(f):
 def build_damped(model, params, gear, sets, damper_name, meshes=None):
     """(grounded powertrain, Damper, assembled system with the damper's law); ``meshes``
     as :func:`dctvib.powertrain` takes them."""
-    pt = powertrain(model, params, gear, grounded=True, overrides=parse_sets(sets),
+    pt = powertrain(model, params, gear, vehicle="grounded", overrides=parse_sets(sets),
                     meshes=meshes)
     K1 = float(pt.parameters.values["K1"])
     d = damper(damper_name, K1)
@@ -61,7 +61,7 @@ def build_damped(model, params, gear, sets, damper_name, meshes=None):
 def solve_nonlinear(system, eng, speed, torque, method="auto", include_mean=None):
     """The periodic steady state (HBM or time integration), PeriodicResponse;
     ``include_mean`` None: the library's default (on for a damper with stages)."""
-    return periodic_response(system, eng, torque, speed, method=method,
+    return periodic_response(system, eng, speed=speed, torque=torque, method=method,
                              include_mean=include_mean)
 
 
@@ -151,7 +151,7 @@ def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque
         raise ExcitationError("must be > 0 rad/s for a steady-state response",
                               field="--speed", value=speed)
     torque = check_torque(torque, "--torque")
-    eng = engine(engine_name, speed=speed, mean_torque=torque)
+    eng = engine(engine_name, speed=speed, torque=torque)
     pt, dmp, system = build_damped(model, params, gear, sets, damper_name, meshes)
     res = solve_nonlinear(system, eng, speed, torque, method, include_mean)
     if plot:

@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..deprecation import renamed
 from ..errors import ExcitationError, InputError
 
 __all__ = ["Harmonic", "EngineModel", "EngineKind", "ENGINES", "engine",
@@ -345,8 +346,9 @@ REFERENCE_SPEED_RAD_S = 100.0
 REFERENCE_TORQUE_NM = 100.0
 
 
+@renamed(mean_torque="torque")
 def engine(name_or_path, speed: float | None = None,
-           mean_torque: float | None = None) -> EngineModel:
+           torque: float | None = None) -> EngineModel:
     """An engine as an :class:`EngineModel`.
 
     Parameters
@@ -361,7 +363,7 @@ def engine(name_or_path, speed: float | None = None,
         Crank speed Omega, rad/s, at which a slider-crank engine's spectrum is taken
         (its inertia orders grow as Omega^2); default :data:`REFERENCE_SPEED_RAD_S`.
         Ignored for Table 2 and order-list engines.
-    mean_torque : float, optional
+    torque : float, optional
         Mean torque T_E0, N m (> 0), that sets a slider-crank engine's load (its order
         ratios A_k = a_k / T_E0 depend on it); default :data:`REFERENCE_TORQUE_NM`.
         Ignored for Table 2 and order-list engines.
@@ -370,7 +372,7 @@ def engine(name_or_path, speed: float | None = None,
     -------
     EngineModel
         For a slider-crank engine: orders 0.5 .. 16 in half-order steps (those not
-        cancelled), amplitudes as fractions of ``mean_torque``, phases referred to
+        cancelled), amplitudes as fractions of ``torque``, phases referred to
         cylinder 1's firing TDC.
     """
     if isinstance(name_or_path, EngineModel):
@@ -382,7 +384,7 @@ def engine(name_or_path, speed: float | None = None,
         phys = (name_or_path if isinstance(name_or_path, PhysicalEngine)
                 else physical_engine(name_or_path))
         return phys.engine_model(REFERENCE_SPEED_RAD_S if speed is None else speed,
-                                 REFERENCE_TORQUE_NM if mean_torque is None else mean_torque)
+                                 REFERENCE_TORQUE_NM if torque is None else torque)
     key = str(name_or_path)
     if key in ENGINES:
         return ENGINES[key]

@@ -10,8 +10,10 @@ from typing import Any
 
 import numpy as np
 
+from ..deprecation import renamed, warn_renamed
 from ..model import AssembledSystem, Roles, SynchronizerRole, TorsionalNetwork, assemble
 from ..parameters import DEFAULT_SET, Parameters, ParameterSet, load_parameter_set
+from ..vocabulary import DEFAULT_VEHICLE, Vehicle, grounded_to_vehicle, vehicle_of
 from .dual_layshaft import dual_layshaft_network
 from .names import ENGINE, ENGINE_INPUT, ROAD_LOAD_INPUT, SYNCHRONIZER, VEHICLE, Transmission
 from .single_layshaft import single_layshaft_network
@@ -110,8 +112,9 @@ class Powertrain:
         return text + (", vehicle grounded (Eqs. 16-18)" if self.grounded else "")
 
 
+@renamed(grounded=("vehicle", grounded_to_vehicle))
 def powertrain(model: str | Transmission = "single", params: str | Path | ParameterSet =
-               DEFAULT_SET, gear: int = 4, grounded: bool = False,
+               DEFAULT_SET, gear: int = 4, vehicle: str | Vehicle = DEFAULT_VEHICLE,
                overrides: Mapping[str, Any] | None = None,
                meshes: Mapping[str, Any] | None = None) -> Powertrain:
     """Build a preset powertrain.
@@ -124,8 +127,10 @@ def powertrain(model: str | Transmission = "single", params: str | Path | Parame
         A shipped set name, a TOML file, or a loaded set.
     gear : int
         Engaged gear 1-6 (sets i1 from the set's gear ratios).
-    grounded : bool
-        Vehicle held fixed: the simplified model of Eqs. 16-18.
+    vehicle : {"free", "grounded"} or Vehicle
+        ``free`` (default): the full driveline, the vehicle a finite inertia (Eqs. 1-12,
+        Table 1); ``grounded``: the vehicle held fixed, the simplified model of Eqs. 16-18.
+        (``grounded=True``/``False`` is its deprecated spelling.)
     overrides : mapping, optional
         Symbol -> value (scalar or array, SI units), e.g. ``{"K1": [500, 1000]}``.
     meshes : mapping, optional
@@ -135,7 +140,7 @@ def powertrain(model: str | Transmission = "single", params: str | Path | Parame
 
     Examples
     --------
-    >>> pt = powertrain("dual", gear=4, grounded=True)
+    >>> pt = powertrain("dual", gear=4, vehicle="grounded")
     >>> pt.system.dofs
     ('engine', 'clutch', 'gear', 'synchronizer', 'final_drive')
     """
@@ -146,7 +151,9 @@ def powertrain(model: str | Transmission = "single", params: str | Path | Parame
     from .meshes import parse_mesh_specs
 
     specs = tuple(sorted(parse_mesh_specs(meshes).items()))
-    from ..validate import flag
-
-    return Powertrain(kind, pset.resolve(kind.value, gear, overrides),
-                      flag(grounded, "grounded"), specs)
+    if isinstance(vehicle, bool):  # the old positional ``grounded``
+        warn_renamed("powertrain()", "a bool (grounded) in place of vehicle",
+                     "vehicle='grounded' or 'free'")
+        vehicle = grounded_to_vehicle(vehicle)
+    grounded = vehicle_of(vehicle) is Vehicle.GROUNDED
+    return Powertrain(kind, pset.resolve(kind.value, gear, overrides), grounded, specs)

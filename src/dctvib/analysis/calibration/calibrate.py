@@ -12,7 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...deprecation import renamed
 from ...errors import ConvergenceError, InputError
+from ...vocabulary import DEFAULT_VEHICLE, grounded_to_vehicle
 from ..figure import returns_figure
 from ..result_repr import result_repr, result_repr_html
 from .identifiability import Identifiability, identifiability
@@ -151,9 +153,10 @@ def fit_starts(problem: ModalProblem, z0: np.ndarray, centers: np.ndarray | None
     return z, problem.residual(z)
 
 
+@renamed(grounded=("vehicle", grounded_to_vehicle))
 def calibrate(model="single", targets: str | TargetSet = "table1",
               vary: Iterable[Variable | str] | Mapping = (), *, params=None, gear: int = 4,
-              grounded: bool = False, fixed: Mapping[str, float] | None = None,
+              vehicle: str = DEFAULT_VEHICLE, fixed: Mapping[str, float] | None = None,
               base: Mapping[str, float] | None = None, starts: int = 20,
               seed: int | None = 0, loss: str = "linear",
               rank_tol: float = 1e-6, scheduler=None, progress=None) -> CalibrationResult:
@@ -170,7 +173,11 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
         The fitted parameters with bounds (SI units); log-scaled by default.
     params : str or ParameterSet, optional
         Base set for a preset (default ``walker2014-table1-fit``).
-    gear, grounded : preset options.
+    gear : int
+        Engaged gear 1-6 of a preset.
+    vehicle : {"free", "grounded"}
+        Vehicle side of a preset (:class:`dctvib.vocabulary.Vehicle`; ``grounded=`` is
+        its deprecated spelling).
     fixed : mapping, optional
         Parameters held at given values (SI units) instead of the base set's.
     starts : int
@@ -211,7 +218,7 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
 
     check_work("starts", starts, estimate_calibration_work(starts, len(space.names)),
                "give fewer starts")
-    problem = make_problem(model, space, tset, params=params, gear=gear, grounded=grounded,
+    problem = make_problem(model, space, tset, params=params, gear=gear, vehicle=vehicle,
                            fixed=fixed, base=base)
     z0 = space.starts(int(starts), problem.base, seed)
     if loss not in LOSSES:

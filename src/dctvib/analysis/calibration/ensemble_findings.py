@@ -99,7 +99,7 @@ def _grounded(model, members, params, extra=None):
     if extra:
         o = {k: v[:, None] for k, v in o.items() if k not in extra}
         o.update({k: np.asarray(v, float)[None, :] for k, v in extra.items()})
-    return powertrain(model, params, op["gear"], grounded=True, overrides=o or None)
+    return powertrain(model, params, op["gear"], vehicle="grounded", overrides=o or None)
 
 
 def _n(members) -> int:

@@ -83,7 +83,7 @@ def phase_ranges(params="walker2014-table1-fit", steps: int = 36,
     op = operating_point()
     out = []
     for model in models:
-        pt = powertrain(model, params, op["gear"], grounded=True)
+        pt = powertrain(model, params, op["gear"], vehicle="grounded")
         j = pt.system.dof_index("synchronizer")
         for name, eng in ENGINES.items():
             grid = _phase_grid(len(eng.harmonics), steps)
@@ -149,13 +149,13 @@ def hysteresis_readings(params="walker2014-table1-fit", readings=None, kinds=NON
     eng = engine(op["engine"])
     rows = []
     for model in ("single", "dual"):
-        pt = powertrain(model, params, gear=int(op["gear"]), grounded=True)
+        pt = powertrain(model, params, gear=int(op["gear"]), vehicle="grounded")
         K1 = float(pt.parameters.values["K1"])
         for reading in readings or READINGS:
             for kind in kinds:
                 d = _with_reading(damper(kind, K1), reading)
-                r = periodic_response(damper_system(pt, d), eng, op["mean_torque_nm"],
-                                      op["engine_speed_rad_s"])
+                r = periodic_response(damper_system(pt, d), eng, speed=op["engine_speed_rad_s"],
+                                      torque=op["mean_torque_nm"])
                 k = r.dof("synchronizer")
                 rows.append({"reading": reading, "model": model, "damper": kind,
                              "angle_p2p_rad": float(r.angle_p2p_rad[k]),

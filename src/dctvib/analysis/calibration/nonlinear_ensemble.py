@@ -99,7 +99,7 @@ def solve_member(model: str, overrides: dict[str, float],
 
     op = operating_point()
     eng = engine(op["engine"])
-    pt = powertrain(model, params, gear=int(op["gear"]), grounded=True,
+    pt = powertrain(model, params, gear=int(op["gear"]), vehicle="grounded",
                     overrides={k: float(v) for k, v in overrides.items()})
     K1 = float(pt.parameters.values["K1"])
     out = {}
@@ -107,8 +107,8 @@ def solve_member(model: str, overrides: dict[str, float],
         d = damper(kind, K1)
         if reading:
             d = _with_reading(d, reading[0])
-        r = periodic_response(damper_system(pt, d), eng, op["mean_torque_nm"],
-                              op["engine_speed_rad_s"], include_mean=mean)
+        r = periodic_response(damper_system(pt, d), eng, speed=op["engine_speed_rad_s"],
+                              torque=op["mean_torque_nm"], include_mean=mean)
         k = r.dof("synchronizer")
         out[key] = {"angle_p2p_rad": float(r.angle_p2p_rad[k]),
                     "acceleration_p2p_rad_s2": float(r.acceleration_p2p_rad_s2[k]),

@@ -13,8 +13,10 @@ from typing import Any
 
 import numpy as np
 
+from ...deprecation import renamed
 from ...errors import DctvibError, InputError, ParameterError
 from ...model import AssembledSystem, TorsionalNetwork, assemble
+from ...vocabulary import DEFAULT_VEHICLE, grounded_to_vehicle, vehicle_of
 from ..modal import modal_analysis
 from .space import ParameterSpace
 from .targets import TargetSet
@@ -40,7 +42,7 @@ class ModalProblem:
         Target modes (elastic modes, ascending).
     base : dict
         Values of every parameter not varied (base set plus fixed values), SI units.
-    gear, grounded, params : preset options (ignored for a user network).
+    gear, vehicle, params : preset options (ignored for a user network).
     """
 
     model: Any
@@ -48,7 +50,7 @@ class ModalProblem:
     targets: TargetSet
     base: Mapping[str, float]
     gear: int = 4
-    grounded: bool = False
+    vehicle: str = DEFAULT_VEHICLE
     params: Any = None
     _vec: tuple = field(default=(), repr=False, compare=False)
     _shape: tuple = field(default=(), repr=False, compare=False)
@@ -97,7 +99,7 @@ class ModalProblem:
 
         over = dict(self.base)
         over.update(values)
-        return powertrain(self.model, self.params, self.gear, self.grounded, over).system
+        return powertrain(self.model, self.params, self.gear, self.vehicle, over).system
 
     def n_elastic(self) -> int:
         """Number of elastic (non rigid-body) modes of the model."""
@@ -195,8 +197,9 @@ class ModalProblem:
         return np.swapaxes((rp - r[:, None, :]) / h[:, :, None], 1, 2)
 
 
+@renamed(grounded=("vehicle", grounded_to_vehicle))
 def make_problem(model, space: ParameterSpace, targets: TargetSet, *, params=None,
-                 gear: int = 4, grounded: bool = False,
+                 gear: int = 4, vehicle: str = DEFAULT_VEHICLE,
                  fixed: Mapping[str, float] | None = None,
                  base: Mapping[str, float] | None = None) -> ModalProblem:
     """Check names and build a :class:`ModalProblem` (preset or user network).
@@ -238,5 +241,5 @@ def make_problem(model, space: ParameterSpace, targets: TargetSet, *, params=Non
     resolved = pset.resolve(model, gear).scalars()
     vals = {k: resolved[k] for k in known}
     vals.update(fixed)
-    return ModalProblem(model, space, targets, vals, gear, grounded, pset)
+    return ModalProblem(model, space, targets, vals, gear, vehicle_of(vehicle), pset)
 

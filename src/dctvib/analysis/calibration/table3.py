@@ -49,7 +49,7 @@ class JointProblem:
         self.space = ParameterSpace(base_space.variables + (Variable("i1", *I1_RANGE),))
         self.full = ensemble_problem(model, base_space)
         self.grounded = make_problem(model, self.space, table3_targets(model), params=BASE_SET,
-                                     grounded=True)
+                                     vehicle="grounded")
         self.values = np.concatenate([self.full.values, self.grounded.values])
         self.tolerances = np.concatenate([self.full.tolerances, self.grounded.tolerances])
         self.is_damping = np.concatenate([self.full.is_damping, self.grounded.is_damping])

@@ -140,7 +140,7 @@ def _p2p(model, base, members, over, engines, op):
 
     o = {k: np.asarray(v, float)[:, None] for k, v in members.items()}
     o.update({k: np.asarray(v, float)[None, :] for k, v in over.items()})
-    pt = powertrain(model, base, op["gear"], grounded=True, overrides=o)
+    pt = powertrain(model, base, op["gear"], vehicle="grounded", overrides=o)
     res = steady_state(pt.system, engines or op["engine"], op["engine_speed_rad_s"],
                        op["mean_torque_nm"])
     n = len(next(iter(members.values())))

@@ -58,7 +58,7 @@ class ChunkSpec:
 def evaluate_chunk(spec: ChunkSpec, values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """Metrics of the designs ``values`` (symbol -> array of equal length)."""
     overrides = {**dict(spec.fixed), **{k: np.asarray(v, float) for k, v in values.items()}}
-    pt = powertrain(spec.model, spec.params, spec.gear, True, overrides)
+    pt = powertrain(spec.model, spec.params, spec.gear, "grounded", overrides)
     system = pt.system
     j = system.dof_index("synchronizer" if spec.dof == ALL_DOFS else spec.dof)
     out: dict[str, np.ndarray] = {}
@@ -80,7 +80,7 @@ def evaluate_chunk(spec: ChunkSpec, values: dict[str, np.ndarray]) -> dict[str, 
     out["torque_reversals"] = tr.torque_reversal.sum(axis=-1)
     if spec.speed_range_rad_s:
         speeds = np.asarray(spec.speed_range_rad_s, float)
-        batched = powertrain(spec.model, spec.params, spec.gear, True,
+        batched = powertrain(spec.model, spec.params, spec.gear, "grounded",
                              {k: (v[:, None] if np.ndim(v) else v)
                               for k, v in overrides.items()}).system
         if spec.range_engines:  # one spectrum per speed

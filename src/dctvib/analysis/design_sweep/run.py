@@ -6,8 +6,10 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ...deprecation import renamed
 from ...errors import InputError
-from ...excitation import check_speed, check_torque, engine
+from ...excitation import check_speed, check_torque
+from ...excitation import engine as engine_preset
 from ...parameters import DEFAULT_SET, check_gear, check_model
 from ..engine_speeds import engine_for_speeds, is_speed_dependent
 from .evaluate import ChunkSpec, evaluate_chunk
@@ -17,9 +19,10 @@ from .space import DesignSpace, Sampling
 __all__ = ["design_sweep"]
 
 
+@renamed(engine_name="engine", mean_torque="torque")
 def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
-                 params: str = DEFAULT_SET, gear: int = 4, engine_name="inline4",
-                 speed: float = 100.0, mean_torque: float = 100.0, dof: str = "synchronizer",
+                 params: str = DEFAULT_SET, gear: int = 4, engine="inline4",
+                 speed: float = 100.0, torque: float = 100.0, dof: str = "synchronizer",
                  speed_range=None, sampling: Sampling = Sampling.LHS, seed: int = 0,
                  chunk_size: int = 2048, client=None,
                  progress: Callable[[int, int], None] | None = None,
@@ -37,11 +40,11 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
         Number of designs (points per dimension for ``Sampling.GRID``).
     params, gear : str, int
         Parameter set and gear for the parameters not varied.
-    engine_name : str or EngineModel
+    engine : str or EngineModel
         Engine (Table 2 preset, TOML file or model).
     speed : float or str
         Operating engine speed, rad/s, or a string with its unit (``"2000rpm"``).
-    mean_torque : float
+    torque : float
         Mean engine torque T_E0, N m.
     dof : str
         Degree of freedom whose motion is the metric (default the synchronizer); its
@@ -82,8 +85,8 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
     seed = validate.seed(seed, "seed", optional=False)
     chunk_size = validate.integer(chunk_size, "chunk_size", low=1)
     # a slider-crank engine's spectrum at the operating point (Table 2: fixed ratios)
-    eng = engine(engine_name, speed=check_speed(speed),
-                 mean_torque=check_torque(mean_torque, "mean_torque"))
+    eng = engine_preset(engine, speed=check_speed(speed),
+                         torque=check_torque(torque, "torque"))
     speeds = ()
     if speed_range is not None:
         from ...units import speeds_rad_s
@@ -99,10 +102,10 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
     if not (isinstance(chunk_size, int) and chunk_size >= 1):
         raise InputError("must be a positive integer", field="chunk_size", value=chunk_size)
     range_engines = ()
-    if speeds and is_speed_dependent(engine_name):
-        range_engines = engine_for_speeds(engine_name, np.asarray(speeds), mean_torque).engine
+    if speeds and is_speed_dependent(engine):
+        range_engines = engine_for_speeds(engine, np.asarray(speeds), torque).engine
     spec = ChunkSpec(model, str(params), gear, eng, check_speed(speed),
-                     check_torque(mean_torque, "mean_torque"), dof, speeds,
+                     check_torque(torque, "torque"), dof, speeds,
                      tuple(sorted((fixed or {}).items())), tuple(range_engines))
     chunk_size = _bounded_chunk(space, n_samples, sampling, chunk_size, spec)
     values = space.sample(n_samples, sampling, seed)
@@ -191,7 +194,7 @@ def _bounded_chunk(space: DesignSpace, n_samples, sampling, chunk_size: int,
     from ...limits import check_work, estimate_design_sweep_work
     from ..engine_batch import EngineBatch
 
-    n = powertrain(spec.model, spec.params, spec.gear, True).system.n
+    n = powertrain(spec.model, spec.params, spec.gear, "grounded").system.n
     S = len(spec.speed_range_rad_s)
     eb = EngineBatch.of(spec.engine, None)
     M = max(int(round(max(e.orders) / e.fundamental_order())) for e in eb.engines)
@@ -227,7 +230,7 @@ def _fingerprint(spec: ChunkSpec, space: DesignSpace, n_samples, sampling, seed,
     from ...presets import powertrain
 
     eng = spec.engine
-    values = powertrain(spec.model, spec.params, spec.gear, True).parameters.values
+    values = powertrain(spec.model, spec.params, spec.gear, "grounded").parameters.values
     return {
         "dctvib_version": __version__,
         "code": source_fingerprint(_CODE, skip=("store.py",)),

@@ -36,6 +36,7 @@ from ...synchronizer import (
     load_synchronizer,
     ramp,
 )
+from ...vocabulary import Vehicle  # free: road load at the balancing incline (Eq. 13)
 from ..law_kernel import LAW_SIZE, pack_law
 from ..transient.initial import rigid_mode, steady
 from ..transient.inputs import compile_loads
@@ -43,14 +44,6 @@ from ..transient.scenario import operating_point, powertrain_loads
 from .kernel import N_ACC, N_PAR, P
 
 __all__ = ["Vehicle", "Hub", "DragReference", "EngagementSetup", "prepare"]
-
-
-class Vehicle(StrEnum):
-    """Vehicle side of the powertrain: ``free`` (with road load, Eq. 13, at the incline
-    that balances the mean torque) or ``grounded`` (Eqs. 16-19)."""
-
-    FREE = "free"
-    GROUNDED = "grounded"
 
 
 class Hub(StrEnum):
@@ -201,7 +194,7 @@ def _check_inertia_spread(inertias: dict[str, float]) -> None:
 
 def _speed_ratio(model, params, gear, overrides) -> float:
     """Synchronizer speed / engine speed with ``gear`` engaged (rigid-body mode)."""
-    pt = powertrain(model, params, gear, grounded=False, overrides=overrides)
+    pt = powertrain(model, params, gear, vehicle="free", overrides=overrides)
     s = pt.system
     r = rigid_mode(s, s.B[:, s.inputs.index(ENGINE_INPUT)])
     return float(r[s.dof_index("synchronizer")])
@@ -301,9 +294,9 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     sv = sync.values
     if actuator is None:
         actuator = ramp(sv["actuator_force"], sv["actuator_ramp_time"])
-    eng = engine_preset(engine, speed=speed, mean_torque=T0)
+    eng = engine_preset(engine, speed=speed, torque=T0)
     grounded = vehicle == Vehicle.GROUNDED
-    pt = powertrain(model, params, gear, grounded=grounded, overrides=overrides)
+    pt = powertrain(model, params, gear, vehicle=vehicle, overrides=overrides)
     tov = {k: v for k, v in overrides.items() if k != "i1"}
     r_now = _speed_ratio(model, params, gear, overrides)
     r_t = _speed_ratio(model, params, target_gear, tov)
@@ -370,9 +363,9 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             mean_on = 0.0
             incline = None
         else:
-            op = operating_point(pt, T0, speed, balance="incline")
+            op = operating_point(pt, speed=speed, torque=T0, balance="incline")
             incline = op.incline
-            loads = powertrain_loads(pt, eng, T0, speed, incline=incline)
+            loads = powertrain_loads(pt, eng, speed=speed, torque=T0, incline=incline)
             plan = compile_loads(s, loads)
             road = plan.loads[1]
             gv = np.asarray(plan.G[:, 1], float)

@@ -177,7 +177,7 @@ def _vibration(params, speed, torque, gear) -> dict:
 
     out = {}
     for m in MODELS:
-        pt = powertrain(m, params, gear, grounded=True)
+        pt = powertrain(m, params, gear, vehicle="grounded")
         res = steady_state(pt.system, list(ENGINES), speed, torque)
         j = res.dof_index("synchronizer")
         for i, e in enumerate(ENGINES):

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ...deprecation import renamed
 from ...errors import ConvergenceError, InputError
 from ...excitation import engine as get_engine
 from ..result_repr import result_repr, result_repr_html
@@ -161,8 +162,9 @@ def linear_speed_curve(system, engine, mean_torque: float, speeds: np.ndarray,
 
 
 @with_single_blas_thread
-def continue_speed(system, engine, mean_torque: float, speed_low: float,
-                   speed_high: float, *, n_points: int = 200, subharmonic: int = 1,
+@renamed(mean_torque="torque")
+def continue_speed(system, engine, speed_low: float | str, speed_high: float | str, *,
+                   torque: float, n_points: int = 200, subharmonic: int = 1,
                    include_mean: bool | None = None, harmonics: int | None = None,
                    htol: float = 1e-4, rtol: float = 1e-10, max_points: int | None = None,
                    stability: bool = True, linear_system=None, input_name: str = "engine",
@@ -173,8 +175,9 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
     ----------
     system : AssembledSystem
         A single grounded system with coupling laws.
-    engine, mean_torque
-        As :func:`.periodic.periodic_response` (N m).
+    engine, torque
+        As :func:`.periodic.periodic_response` (N m); ``torque`` is keyword-only (it came
+        before the speeds in dctvib 0.1; ``mean_torque=`` is deprecated).
     include_mean : bool or None
         Apply T_E0 statically too (Eq. 15); None (default): True for a damper with stages
         (:func:`.mean_torque.resolve_include_mean`).
@@ -225,7 +228,7 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
     ns = nonlinear_system(system, input_name)
     g = eng.fundamental_order() / int(subharmonic)
     # a slider-crank engine's orders change with speed: its forcing is followed too
-    sf = speed_forcing(engine, eng, mean_torque, g, include_mean)
+    sf = speed_forcing(engine, eng, torque, g, include_mean)
     forcing = sf.at(lo)
     from ...limits import check_work, estimate_extremes_work, estimate_hbm_work
 
@@ -241,11 +244,11 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
                    "speeds: give fewer speeds or commensurate engine orders")
     lin_sys = linear_system if linear_system is not None else system
     grid = np.linspace(lo, hi, max(int(n_points), 2))
-    lin_q, lin_a = linear_speed_curve(lin_sys, eng, mean_torque, grid, input_name,
+    lin_q, lin_a = linear_speed_curve(lin_sys, eng, torque, grid, input_name,
                                       forcing=sf if sf.speed_dependent else None, g=g)
     # harmonics: converge at the ends and at the linear peak of the response
     if ns.m == 0:  # no law: the linear curve itself, on the grid
-        return _linear_result(ns, eng, mean_torque, grid, g, sf, lin_q, lin_a, system,
+        return _linear_result(ns, eng, torque, grid, g, sf, lin_q, lin_a, system,
                               include_mean, subharmonic)
     peak = grid[int(np.argmax(lin_q.max(axis=1)))]
     u_s = 1e-12
@@ -387,7 +390,7 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
             for w_ in (1.0, (hh * g * sp_c) ** 2))
         if check > htol and 2 * H <= 512:
             report(lo, f"raising the harmonics to H = {2 * H}")
-            return continue_speed(system, engine, mean_torque, speed_low, speed_high,
+            return continue_speed(system, engine, speed_low, speed_high, torque=torque,
                                   n_points=n_points, subharmonic=subharmonic,
                                   include_mean=include_mean, harmonics=2 * H, htol=htol,
                                   rtol=rtol, max_points=max_points, stability=stability,
@@ -418,7 +421,7 @@ def continue_speed(system, engine, mean_torque: float, speed_low: float,
         max_residual=float(max(s.residual for _, s in points)),
         linear_speed_rad_s=grid, linear_angle_p2p_rad=lin_q,
         linear_acceleration_p2p_rad_s2=lin_a, twist_harmonics=SS, angle_harmonics=XS,
-        meta=dict(system.meta, engine=eng.name, mean_torque_nm=float(mean_torque),
+        meta=dict(system.meta, engine=eng.name, mean_torque_nm=float(torque),
                   include_mean=include_mean, subharmonic=int(subharmonic),
                   harmonic_check_change=check))
 

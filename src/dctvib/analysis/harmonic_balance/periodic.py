@@ -1,6 +1,6 @@
 """Public entry point: the periodic steady state of a system with coupling laws.
 
-    periodic_response(system, engine, mean_torque, speed, method="auto")
+    periodic_response(system, engine, speed=speed, torque=torque, method="auto")
 
 ``method="hbm"``: harmonic balance (:mod:`.solver`), the number of harmonics raised
 until converged; ``"time"``: time integration (:mod:`.time_reference`); ``"auto"``:
@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from enum import StrEnum
 
+from ...deprecation import renamed
 from ...errors import ConvergenceError, InputError
 from ...excitation import engine as get_engine
 from .condensation import nonlinear_system
@@ -46,7 +47,8 @@ def _check_int(name, value, low):
 
 
 @with_single_blas_thread
-def periodic_response(system, engine, mean_torque: float, speed: float, *,
+@renamed(mean_torque="torque")
+def periodic_response(system, engine, *, speed: float | str, torque: float,
                       method: str | Method = Method.AUTO, subharmonic: int = 1,
                       include_mean: bool | None = None, harmonics: int | None = None,
                       htol: float = 1e-5, rtol: float = 1e-10, max_harmonics: int = 512,
@@ -60,10 +62,13 @@ def periodic_response(system, engine, mean_torque: float, speed: float, *,
         (e.g. :func:`dctvib.presets.dampers.damper_system`).
     engine : EngineModel or str
         Engine (orders, amplitudes; Eq. 19).
-    mean_torque : float
+    speed : float or str
+        Engine speed Omega, rad/s (> 0), or with its unit (``"3000rpm"``).
+    torque : float
         T_E0, N m (scales the harmonic amplitudes ``A_k T_E0``).
-    speed : float
-        Engine speed Omega, rad/s (> 0).
+
+    ``speed`` and ``torque`` are keyword-only: torque came first in dctvib 0.1, and a
+    positional swap of the two would go unnoticed (``mean_torque=`` is deprecated).
     method : {"auto", "hbm", "time"}
     subharmonic : int
         Period as a multiple of the fundamental excitation period (1: no sub-harmonics).
@@ -113,13 +118,13 @@ def periodic_response(system, engine, mean_torque: float, speed: float, *,
     speed = check_speed(speed)
     if speed <= 0:
         raise InputError("engine speed must be > 0 rad/s", field="speed", value=speed)
-    mean_torque = check_torque(mean_torque, "torque")
+    torque = check_torque(torque, "torque")
     subharmonic = _check_int("subharmonic", subharmonic, 1)
     # a slider-crank engine's spectrum at this operating point (Table 2: fixed ratios)
-    eng = get_engine(engine, speed=speed, mean_torque=mean_torque)
+    eng = get_engine(engine, speed=speed, torque=torque)
     include_mean = resolve_include_mean(system, include_mean)
     ns = nonlinear_system(system, input_name)
-    omega, forcing = forcing_for(eng, mean_torque, speed, subharmonic, include_mean)
+    omega, forcing = forcing_for(eng, torque, speed, subharmonic, include_mean)
     if ns.m and method is not Method.TIME:  # the work, before it starts (dctvib.limits)
         from ...limits import check_work, estimate_hbm_work
 
@@ -128,7 +133,7 @@ def periodic_response(system, engine, mean_torque: float, speed: float, *,
                                                          ns.m),
                    "the harmonic balance needs at least the engine's highest harmonic: "
                    "give fewer or commensurate orders (or method='time')")
-    meta = dict(system.meta, engine=eng.name, mean_torque_nm=mean_torque,
+    meta = dict(system.meta, engine=eng.name, mean_torque_nm=torque,
                 include_mean=include_mean)
     if method is Method.TIME:
         return periodic_by_time_integration(ns, forcing, omega, speed,

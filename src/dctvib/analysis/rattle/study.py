@@ -103,7 +103,7 @@ class RattleStudyGrid:
         from .result import check_metrics_window
 
         for name in self.engines:  # the longest period: the lowest order at the lowest speed
-            orders = engine(name, speed=min(speeds), mean_torque=self.mean_torque_nm).orders
+            orders = engine(name, speed=min(speeds), torque=self.mean_torque_nm).orders
             check_metrics_window(orders, min(speeds), self.duration_s, self.settle_s,
                                  ("duration_s", "settle_s"))
 
@@ -209,9 +209,9 @@ def _case(args) -> list[dict]:
 
     T0 = grid.mean_torque_nm
     meshes = {m: {"backlash": grid.backlash_rad} for m in MESHES[model]}
-    pt = powertrain(model, params, gear, False, None, meshes)
+    pt = powertrain(model, params, gear, "free", None, meshes)
     bal = balance_point(pt, T0, w, balance="incline")
-    loads = powertrain_loads(pt, eng, T0, w, incline=bal.incline)
+    loads = powertrain_loads(pt, eng, speed=w, torque=T0, incline=bal.incline)
     s0 = damper_system(pt, damper(dname, float(pt.parameters["K1"])))
     laws = list(s0.laws)
     for nm in MESHES[model]:  # the same meshes permanently closed: linear contacts
@@ -224,7 +224,7 @@ def _case(args) -> list[dict]:
         keep = r.time_s >= grid.settle_s
         p2p.append(float(np.ptp(r.speed_rad_s[keep, r.dofs.index("synchronizer")])))
         res = res or r
-    lin = torque_reversal(powertrain(model, params, gear, grounded=True), eng, w, T0).as_dict()
+    lin = torque_reversal(powertrain(model, params, gear, vehicle="grounded"), eng, w, T0).as_dict()
     rows = []
     for _, row in res.metrics(t_from=grid.settle_s).iterrows():
         mesh = row["coupling"]
@@ -287,7 +287,7 @@ def study_fingerprint(params: str, grid: RattleStudyGrid) -> str:
 
     h = hashlib.sha256(json.dumps(grid.as_dict(), sort_keys=True).encode())
     for model in grid.models:
-        vals = powertrain(model, params, 4, False).parameters.values
+        vals = powertrain(model, params, 4, "free").parameters.values
         h.update(",".join(f"{k}={float(v):.12g}" for k, v in sorted(vals.items())).encode())
     h.update(repr((meshes.C_GAMMA_N_M2, meshes.FACE_WIDTH_M, sorted(meshes.BASE_RADIUS_M.items()),
                    meshes.MESH_DAMPING_RATIO)).encode())

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
 
@@ -64,8 +64,10 @@ class EngineTorque:
     """
 
     engine: EngineModel
-    mean_torque: float
-    speed: float
+    # keyword-only (``EngineTorque(eng, speed=..., mean_torque=...)``): the one order of
+    # dctvib is speed before torque, and a positional swap of the two would be silent
+    mean_torque: float = field(kw_only=True)
+    speed: float = field(kw_only=True)
     form: ExcitationForm = ExcitationForm.TIME
     oscillating_only: bool = False
     target: str = "engine"

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ...deprecation import renamed
 from ...excitation import EngineModel, RoadLoad, check_incline, check_speed, check_torque
 from ...excitation import engine as engine_preset
 from ...presets import ENGINE_INPUT, ROAD_LOAD_INPUT, Powertrain
@@ -65,7 +66,8 @@ def _ratio(pt: Powertrain) -> float:
     return float(s.B[:, s.inputs.index(ROAD_LOAD_INPUT)] @ r)
 
 
-def operating_point(pt: Powertrain, mean_torque: float, engine_speed: float | None = None,
+@renamed(mean_torque="torque", engine_speed="speed")
+def operating_point(pt: Powertrain, *, speed: float | str | None = None, torque: float,
                     incline: float | None = None, road: RoadLoad | None = None,
                     balance: str = "incline") -> OperatingPoint:
     """The steady operating point of a free preset powertrain.
@@ -74,22 +76,25 @@ def operating_point(pt: Powertrain, mean_torque: float, engine_speed: float | No
     ----------
     pt : Powertrain
         A free (not grounded) preset.
-    mean_torque : float
+    speed : float or str, optional
+        Omega, rad/s (or ``"3000rpm"``); required with ``balance="incline"`` or ``"none"``.
+    torque : float
         T_E0, N m.
-    engine_speed : float, optional
-        Omega, rad/s; required with ``balance="incline"`` or ``"none"``.
+
+    ``speed`` and ``torque`` are keyword-only (their order was torque, speed before
+    dctvib 0.2; ``mean_torque=`` and ``engine_speed=`` are deprecated spellings).
     incline : float, optional
         phi, rad; required with ``balance="speed"`` or ``"none"`` (default the set's phi).
     balance : {"incline", "speed", "none"}
         Solve the incline at the given speed (RoadLoad.balance_incline), the speed at the
         given incline (RoadLoad.balance_speed), or neither.
     """
-    T0 = check_torque(mean_torque, "torque")
+    T0 = check_torque(torque, "torque")
     road = road or RoadLoad.from_parameters(pt.parameters)
     rho = _ratio(pt)
     wheel_torque = T0 / rho
     if balance == "incline":
-        w_e = check_speed(engine_speed, "speed")
+        w_e = check_speed(speed, "speed")
         w_v = rho * w_e
         phi = road.balance_incline(wheel_torque, w_v)
     elif balance == "speed":
@@ -97,21 +102,24 @@ def operating_point(pt: Powertrain, mean_torque: float, engine_speed: float | No
         w_v = road.balance_speed(wheel_torque, phi)
         w_e = w_v / rho
     else:
-        w_e = check_speed(engine_speed, "speed")
+        w_e = check_speed(speed, "speed")
         w_v = rho * w_e
         phi = check_incline(road.phi if incline is None else incline)
     return OperatingPoint(w_e, w_v, rho, wheel_torque, phi, road.torque(w_v, phi))
 
 
-def powertrain_loads(pt: Powertrain, engine: str | EngineModel, mean_torque: float,
-                     speed: float, *, form: str | ExcitationForm = ExcitationForm.TIME,
+@renamed(mean_torque="torque")
+def powertrain_loads(pt: Powertrain, engine: str | EngineModel, *, speed: float | str,
+                     torque: float, form: str | ExcitationForm = ExcitationForm.TIME,
                      incline: float | None = None, oscillating_only: bool = False,
                      road: RoadLoad | None = None) -> list:
-    """Engine torque (Eq. 15 at ``speed`` rad/s, mean ``mean_torque`` N m; a slider-crank
+    """Engine torque (Eq. 15 at ``speed`` rad/s, mean ``torque`` N m; a slider-crank
     engine's spectrum taken at that operating point) and, on a free powertrain, the road
-    load (Eq. 13 at incline ``incline`` rad) on the vehicle."""
-    eng = engine_preset(engine, speed=speed, mean_torque=mean_torque)
-    loads = [EngineTorque(eng, mean_torque, speed, ExcitationForm(form), oscillating_only)]
+    load (Eq. 13 at incline ``incline`` rad) on the vehicle. ``speed`` and ``torque`` are
+    keyword-only (torque came first in dctvib 0.1)."""
+    eng = engine_preset(engine, speed=speed, torque=torque)
+    loads = [EngineTorque(eng, mean_torque=torque, speed=speed, form=ExcitationForm(form),
+                          oscillating_only=oscillating_only)]
     if VEHICLE in pt.system.dofs:
         road = road or RoadLoad.from_parameters(pt.parameters)
         loads.append(RoadLoadTorque(road, incline))

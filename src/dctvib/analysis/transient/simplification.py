@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from ...deprecation import renamed
 from ...errors import InputError
 from ...excitation import RoadLoad
 from ...excitation import engine as engine_preset
@@ -186,9 +187,10 @@ def direct_response(system, b, F, omegas, extra_damping=None) -> np.ndarray:
     return np.linalg.solve(Z, rhs[..., None])[..., 0]
 
 
+@renamed(mean_torque="torque")
 def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 4,
-                         engine="inline4", mean_torque: float = 100.0,
-                         speed: float = 100.0, duration: float = 10.0,
+                         engine="inline4", *, speed: float | str = 100.0,
+                         torque: float = 100.0, duration: float = 10.0,
                          fit_time: float = 1.0, rtol: float = 1e-10,
                          atol: float = 1e-10) -> SimplificationCheck:
     """Run the check at the balanced operating point (see module docstring).
@@ -202,10 +204,14 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
         Engaged gear.
     engine : str or EngineModel
         Engine (default the inline 4 of Table 2).
-    mean_torque : float
+    speed : float or str
+        Engine speed Omega, rad/s (or ``"3000rpm"``); the incline is solved so that the
+        load balances.
+    torque : float
         T_E0, N m.
-    speed : float
-        Engine speed Omega, rad/s; the incline is solved so that the load balances.
+
+    ``speed``, ``torque`` and what follows are keyword-only (torque came before speed in
+    dctvib 0.1; ``mean_torque=`` is the deprecated spelling).
     duration : float
         Simulated time, s (long enough for the transients to die).
     fit_time : float
@@ -215,10 +221,11 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
     """
     eng = engine_preset(engine)
     pt = powertrain(model, params, gear)
-    grd = powertrain(model, params, gear, grounded=True)
+    grd = powertrain(model, params, gear, vehicle="grounded")
     road = RoadLoad.from_parameters(pt.parameters)
-    op = operating_point(pt, mean_torque, speed, road=road, balance="incline")
-    loads = powertrain_loads(pt, eng, mean_torque, speed, incline=op.incline, road=road)
+    op = operating_point(pt, speed=speed, torque=torque, road=road, balance="incline")
+    loads = powertrain_loads(pt, eng, speed=speed, torque=torque, incline=op.incline,
+                             road=road)
     period = 2 * math.pi / (eng.fundamental_order() * op.engine_speed)
     n_per = int(math.floor(fit_time / period + 1e-9))
     if n_per < 1 or n_per * period >= duration:
@@ -235,7 +242,7 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
     w = eng.orders * op.engine_speed
     Z, resid = fit_orders(res.time_s[mask], res.angle_rad[mask, i4], w)
 
-    F = eng.complex_amplitudes(mean_torque)
+    F = eng.complex_amplitudes(torque)
     s = pt.system
     iv = s.dofs.index("vehicle")
     extra = np.zeros((s.n, s.n))
@@ -244,9 +251,9 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
     X_full = direct_response(s, b, F, w, extra)
     full = X_full[:, s.dofs.index(SYNCHRONIZER)]
     ratio = X_full[:, iv] / X_full[:, s.dofs.index("final_drive")]
-    grounded = _grounded_reference(grd.system, eng, op.engine_speed, mean_torque)
+    grounded = _grounded_reference(grd.system, eng, op.engine_speed, torque)
     return SimplificationCheck(
-        model=pt.transmission.value, gear=int(gear), mean_torque_nm=float(mean_torque),
+        model=pt.transmission.value, gear=int(gear), mean_torque_nm=float(torque),
         engine_speed_rad_s=op.engine_speed, wheel_speed_rad_s=op.wheel_speed,
         incline_rad=op.incline, orders=eng.orders.astype(float), omega_rad_s=w,
         simulated=Z, full_linear=full, grounded=grounded,
@@ -255,9 +262,9 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
         result=res)
 
 
-def _grounded_reference(system, eng, speed, mean_torque) -> np.ndarray:
+def _grounded_reference(system, eng, speed, torque) -> np.ndarray:
     """Element 4's phasors (rad) of the grounded model's linear steady state (Eq. 19)."""
     from ..steady_state import steady_state
 
-    r = steady_state(system, eng, speed, mean_torque)
+    r = steady_state(system, eng, speed, torque)
     return np.asarray(r.angle_rad)[:, system.dofs.index(SYNCHRONIZER)]

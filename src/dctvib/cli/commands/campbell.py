@@ -88,7 +88,7 @@ def campbell(model, params, gear, sets, meshes, vehicle, engine_name, speed_rang
     eng = load_engine(engine_name, float(speeds[0]), torque)  # checks the name early
     if is_speed_dependent(engine_name):
         eng = engine_name  # a slider-crank engine: its spectrum at every speed
-    pt = powertrain(model, params, gear, grounded=(vehicle == "grounded"),
+    pt = powertrain(model, params, gear, vehicle=vehicle,
                     overrides=parse_sets(sets), meshes=parse_meshes(meshes))
     with Progress("campbell", float(len(speeds)), "speed", quiet=quiet) as bar:
         result = campbell_sweep(pt.system, eng, speeds, torque, dof=dof, progress=bar)

@@ -59,14 +59,14 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
     if not any(isinstance(s, dict) and s.get("backlash", 0) > 0 for s in specs.values()):
         raise InputError("give at least one mesh with backlash, e.g. --mesh i1:backlash=0.001",
                          field="--mesh", value=list(meshes))
-    pt = powertrain(model, params, gear, False, parse_sets(sets), specs)
-    op = operating_point(pt, torque, speed, balance="incline")
-    loads = powertrain_loads(pt, engine_name, torque, speed, incline=op.incline)
+    pt = powertrain(model, params, gear, "free", parse_sets(sets), specs)
+    op = operating_point(pt, speed=speed, torque=torque, balance="incline")
+    loads = powertrain_loads(pt, engine_name, speed=speed, torque=torque, incline=op.incline)
     _check_window(engine_name, speed, torque, duration, settle)
     res = rattle(pt.system, loads, duration, initial="periodic",
                  sample_interval=min(2e-4, duration / 2000))
     metrics = res.metrics(t_from=settle)
-    lin = torque_reversal(powertrain(model, params, gear, True, parse_sets(sets)),
+    lin = torque_reversal(powertrain(model, params, gear, "grounded", parse_sets(sets)),
                           engine_name, speed, torque)
     if out is not None:
         df = res.to_dataframe()
@@ -98,5 +98,5 @@ def _check_window(engine_name, speed: float, torque: float, duration: float,
     from ...analysis.rattle.result import check_metrics_window
     from ...excitation import engine
 
-    orders = engine(engine_name, speed=speed, mean_torque=torque).orders
+    orders = engine(engine_name, speed=speed, torque=torque).orders
     check_metrics_window(orders, speed, duration, settle, ("--duration", "--settle"))

@@ -37,7 +37,7 @@ __all__ = ["response", "excitation_options", "history_options", "engine_option",
 def load_engine(text: str, speed: float | None = None, torque: float | None = None):
     """An engine preset (Table 2 or slider-crank, the latter at ``speed`` rad/s and
     ``torque`` N m) or a TOML file; ExcitationError otherwise."""
-    return engine(text, speed=speed, mean_torque=torque)
+    return engine(text, speed=speed, torque=torque)
 
 
 def engine_option(f):
@@ -96,7 +96,7 @@ def build_linear(model, params, gear, sets, engine_name, speed, torque, vehicle=
     engine and the linear steady state (Eq. 19)."""
     speed, torque = check_excitation(speed, torque)
     eng = load_engine(engine_name, speed, torque)
-    pt = powertrain(model, params, gear, grounded=(vehicle == "grounded"),
+    pt = powertrain(model, params, gear, vehicle=vehicle,
                     overrides=parse_sets(sets), meshes=parse_meshes(meshes))
     return pt, eng, steady_state(pt.system, eng, speed, torque)
 

@@ -98,11 +98,11 @@ def simulate_cmd(model, params, gear, sets, meshes, engine_name, torque, speed, 
             raise InputError("give either --incline or --balance", field="--balance",
                              value=True)
         check_incline(incline)
-    eng = engine(engine_name, speed=speed, mean_torque=torque)
-    pt = powertrain(model, params, gear, False, parse_sets(sets), parse_meshes(meshes))
+    eng = engine(engine_name, speed=speed, torque=torque)
+    pt = powertrain(model, params, gear, "free", parse_sets(sets), parse_meshes(meshes))
     if balance:
-        incline = operating_point(pt, torque, speed, balance="incline").incline
-    loads = powertrain_loads(pt, eng, torque, speed, form=form, incline=incline)
+        incline = operating_point(pt, speed=speed, torque=torque, balance="incline").incline
+    loads = powertrain_loads(pt, eng, speed=speed, torque=torque, form=form, incline=incline)
     incline_used = float(loads[1].incline)
 
     with Progress("simulate", float(duration), "s", quiet=quiet) as bar:

@@ -110,7 +110,7 @@ def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name,
 
             client, cluster = connect(scheduler, local_workers=None)
         result = design_sweep(model, space, samples, params=params, gear=gear,
-                              engine_name=engine_name, speed=speed, mean_torque=torque,
+                              engine=engine_name, speed=speed, torque=torque,
                               dof=dof, speed_range=speeds, sampling=sampling, seed=seed,
                               chunk_size=chunk, client=client, progress=progress,
                               fixed=fixed, store=store, resume=resume)

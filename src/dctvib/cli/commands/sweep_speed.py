@@ -93,7 +93,7 @@ def sweep_speed(model, params, gear, sets, meshes, engine_name, torque, damper_n
         from ...errors import InputError
 
         raise InputError("speeds must be > 0 rad/s", field="--speed-range", value=speed_range)
-    eng = engine(engine_name, speed=0.5 * float(speeds[0] + speeds[-1]), mean_torque=torque)
+    eng = engine(engine_name, speed=0.5 * float(speeds[0] + speeds[-1]), torque=torque)
     pt, dmp, system = build_damped(model, params, gear, sets, damper_name,
                                    parse_meshes(meshes))
     if dof not in system.dofs and dof not in system.labels:  # fail fast, before the work
@@ -105,7 +105,7 @@ def sweep_speed(model, params, gear, sets, meshes, engine_name, torque, damper_n
                   quiet=quiet) as bar:
         # a slider-crank engine: its spectrum is followed along the speed range
         spec = engine_name if is_speed_dependent(engine_name) else eng
-        res = continue_speed(system, spec, torque, float(speeds[0]), float(speeds[-1]),
+        res = continue_speed(system, spec, float(speeds[0]), float(speeds[-1]), torque=torque,
                              n_points=len(speeds), linear_system=pt.system,
                              include_mean=include_mean, subharmonic=subharmonic,
                              progress=bar)

@@ -32,7 +32,7 @@ def build(ctx: ReportContext) -> Section:
     tables, near = [], []
     fig, axes = plt.subplots(2, 2, figsize=(12, 7.5), sharex=True)
     for col, model in enumerate(("single", "dual")):
-        pt = powertrain(model, ctx.params, op["gear"], grounded=True)
+        pt = powertrain(model, ctx.params, op["gear"], vehicle="grounded")
         res = campbell(pt.system, op["engine"], speeds, op["mean_torque_nm"])
         res.plot(axes=axes[:, col])
         axes[0, col].set_title(f"{model} lay-shaft, {op['engine']}, element 4")

@@ -49,8 +49,8 @@ def build(ctx: ReportContext) -> Section:
     fig, axes = plt.subplots(2, 3, figsize=(11, 6.2))
     for r, model in enumerate(("single", "dual")):
         res = design_sweep(model, space, N_DESIGNS, params=ctx.params, gear=op["gear"],
-                           engine_name=op["engine"], speed=op["engine_speed_rad_s"],
-                           mean_torque=op["mean_torque_nm"],
+                           engine=op["engine"], speed=op["engine_speed_rad_s"],
+                           torque=op["mean_torque_nm"],
                            speed_range=np.linspace(50.0, 400.0, 20), seed=0)
         for m in (metric, "synchronizer_acceleration_bound_max_rad_s2"):
             sens = res.sensitivity(m)

@@ -59,7 +59,7 @@ TITLE = "Synchronizer engagement under engine harmonics"
 def _vibration(params, gear, engines, speed, torque, model):
     """Element 4's steady-state p2p velocity (rad/s) and acceleration (rad/s^2) per
     engine, grounded model (Eqs. 16-19)."""
-    pt = powertrain(model, params, gear, grounded=True)
+    pt = powertrain(model, params, gear, vehicle="grounded")
     res = steady_state(pt.system, list(engines), speed, torque)
     j = res.dof_index(SYNC)
     return (np.asarray(res.velocity_p2p_rad_s)[:, j],

@@ -65,7 +65,7 @@ def _run(params, op, column, values, labels, key, figure, overrides=None,
          engines=None) -> Study:
     results = {}
     for model in MODELS:
-        pt = powertrain(model, params, op["gear"], grounded=True, overrides=overrides)
+        pt = powertrain(model, params, op["gear"], vehicle="grounded", overrides=overrides)
         results[model] = steady_state(pt.system, engines or op["engine"],
                                       op["engine_speed_rad_s"], op["mean_torque_nm"])
     return Study(key, figure, column, tuple(labels), tuple(values), results)

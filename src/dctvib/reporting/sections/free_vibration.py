@@ -27,7 +27,7 @@ FAILS_BY_CONSTRUCTION = "fails by construction"
 def compare_table(table: str, model: str, params: str) -> pd.DataFrame:
     """Paper ``table`` (table1 / table3) for ``model`` next to dctvib's values."""
     paper = paper_table(table, model)
-    pt = powertrain(model, params, gear=4, grounded=(table == "table3"))
+    pt = powertrain(model, params, gear=4, vehicle="grounded" if table == "table3" else "free")
     res = modal_analysis(pt.system)
     f = res.frequency_hz
     z = res.damping_ratio
@@ -114,8 +114,8 @@ def build(ctx: ReportContext) -> Section:
         "with f / sqrt(1 - zeta^2)).")
     checks = []
     for model in ("single", "dual"):
-        free = undamped_modes(powertrain(model, ctx.params, grounded=False).system)
-        grd = undamped_modes(powertrain(model, ctx.params, grounded=True).system)
+        free = undamped_modes(powertrain(model, ctx.params, vehicle="free").system)
+        grd = undamped_modes(powertrain(model, ctx.params, vehicle="grounded").system)
         d = interlacing_check(free.frequency_hz, grd.frequency_hz)
         d.insert(0, "source", "dctvib")
         d.insert(0, "model", model)
@@ -176,7 +176,7 @@ def _figure8(params: str):
     rows = []
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=False)
     for ax, model in zip(axes, ("single", "dual"), strict=True):
-        res = modal_analysis(powertrain(model, ps, grounded=True,
+        res = modal_analysis(powertrain(model, ps, vehicle="grounded",
                                         overrides={"i1": ratios}).system)
         for m in range(res.n_modes):
             ax.semilogy(ratios, res.frequency_hz[:, m], "o-", label=f"mode {m + 1}")
@@ -199,7 +199,7 @@ def _gear_scan_finding(params: str) -> Finding:
     parts, found = [], []
     for model in ("single", "dual"):
         target = paper_table("table3", model).frequency_hz
-        res = modal_analysis(powertrain(model, params, grounded=True,
+        res = modal_analysis(powertrain(model, params, vehicle="grounded",
                                         overrides={"i1": ratios}).system)
         err = np.abs(np.log(res.frequency_hz / target)).max(axis=1)
         k = int(np.argmin(err))

@@ -43,7 +43,7 @@ def reversal_map(params: str) -> pd.DataFrame:
     op = operating_point()
     for model in MODELS:
         for gear in GEARS:
-            pt = powertrain(model, params, gear, grounded=True)
+            pt = powertrain(model, params, gear, vehicle="grounded")
             for eng in ENGINES:
                 # every speed in one batched call
                 r = torque_reversal(pt, eng, np.asarray(SPEEDS), op["mean_torque_nm"])
@@ -77,9 +77,9 @@ def _example(params: str):
     engaged mesh with the clearance, at the operating point."""
     op = operating_point()
     T0, W = op["mean_torque_nm"], op["engine_speed_rad_s"]
-    pt = powertrain("single", params, 4, False, None, {"i1": {"backlash": BACKLASH_RAD}})
+    pt = powertrain("single", params, 4, "free", None, {"i1": {"backlash": BACKLASH_RAD}})
     bal = balance_point(pt, T0, W, balance="incline")
-    loads = powertrain_loads(pt, DAMPER_ENGINE, T0, W, incline=bal.incline)
+    loads = powertrain_loads(pt, DAMPER_ENGINE, speed=W, torque=T0, incline=bal.incline)
     return rattle(pt.system, loads, DURATION_S, initial="periodic", sample_interval=2e-4)
 
 
@@ -118,7 +118,7 @@ def build(ctx: ReportContext) -> Section:
         example.plot(a1)
         a1.set_xlim(SETTLE_S, SETTLE_S + 0.1)
         a1.set_title("single lay-shaft, inline 4: engaged mesh i1 with 1 mrad backlash")
-        tr = torque_reversal(powertrain("single", ctx.params, 4, grounded=True), "inline4",
+        tr = torque_reversal(powertrain("single", ctx.params, 4, vehicle="grounded"), "inline4",
                              100.0, 100.0)
         tr.plot(a2)
         a2.set_title("linear model: torque range of every element over the cycle")

@@ -39,12 +39,13 @@ def solve_all(params: str):
     eng = engine(op["engine"])
     out = {}
     for model in MODELS:
-        pt = powertrain(model, params, gear=int(op["gear"]), grounded=True)
+        pt = powertrain(model, params, gear=int(op["gear"]), vehicle="grounded")
         K1 = float(pt.parameters.values["K1"])
         for kind in KINDS:
             d = damper(kind, K1)
             out[model, kind] = (d, periodic_response(
-                damper_system(pt, d), eng, op["mean_torque_nm"], op["engine_speed_rad_s"]))
+                damper_system(pt,
+                              d), eng, speed=op["engine_speed_rad_s"], torque=op["mean_torque_nm"]))
     return out
 
 
@@ -56,12 +57,12 @@ def mean_torque_table(results, params: str) -> pd.DataFrame:
     eng = engine(op["engine"])
     rows = []
     for model in MODELS:
-        pt = powertrain(model, params, gear=int(op["gear"]), grounded=True)
+        pt = powertrain(model, params, gear=int(op["gear"]), vehicle="grounded")
         for kind in KINDS:
             d, r = results[model, kind]
             default = bool(r.meta.get("include_mean", False))
-            other = periodic_response(damper_system(pt, d), eng, op["mean_torque_nm"],
-                                      op["engine_speed_rad_s"], include_mean=not default)
+            other = periodic_response(damper_system(pt, d), eng, speed=op["engine_speed_rad_s"],
+                                      torque=op["mean_torque_nm"], include_mean=not default)
             by = {default: r, not default: other}
             k = r.dof("synchronizer")
             w, wo = by[True], by[False]
@@ -187,7 +188,7 @@ def build(ctx: ReportContext) -> Section:
                             "form is marked", mt))
     forms = _form_findings(mt)
     big = mt.loc[mt.change_percent.abs().idxmax()]
-    K1 = float(powertrain("single", ctx.params, grounded=True).parameters.values["K1"])
+    K1 = float(powertrain("single", ctx.params, vehicle="grounded").parameters.values["K1"])
     sec.paragraphs.append(
         "How much the mean torque changes Figs. 12-13: the largest change of element 4's "
         f"angle peak-to-peak is {big.change_percent:+.1f} % ({big.model}, {big.damper}); "
@@ -255,7 +256,7 @@ def _figure12(results, params: str):
     the hysteresis loops are visible."""
     import matplotlib.pyplot as plt
 
-    K1 = float(powertrain("single", params, grounded=True).parameters.values["K1"])
+    K1 = float(powertrain("single", params, vehicle="grounded").parameters.values["K1"])
     fig, axes = plt.subplots(2, 4, figsize=(14, 6.5))
     for j, kind in enumerate(KINDS[1:]):
         d, r = results["single", kind]
@@ -301,11 +302,11 @@ def _curves(params: str):
     rows = []
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
     for ax, model in zip(axes, MODELS, strict=True):
-        pt = powertrain(model, params, gear=int(op["gear"]), grounded=True)
+        pt = powertrain(model, params, gear=int(op["gear"]), vehicle="grounded")
         K1 = float(pt.parameters.values["K1"])
         for j, kind in enumerate(KINDS):
             res = continue_speed(damper_system(pt, damper(kind, K1)), eng,
-                                 op["mean_torque_nm"], *CURVE_RANGE_RAD_S,
+                                 *CURVE_RANGE_RAD_S, torque=op["mean_torque_nm"],
                                  n_points=CURVE_POINTS, harmonics=CURVE_HARMONICS,
                                  linear_system=pt.system)
             df = res.to_dataframe("synchronizer")

@@ -67,7 +67,7 @@ def _fig7(params: str, op: dict):
     ps = load_parameter_set(params)
     rows, results = [], {}
     for model in ("single", "dual"):
-        pt = powertrain(model, ps, op["gear"], grounded=True)
+        pt = powertrain(model, ps, op["gear"], vehicle="grounded")
         res = steady_state(pt.system, engines, speed, torque)
         results[model] = res
         j = res.dof_index("synchronizer")
@@ -84,7 +84,7 @@ def _speed_sweep(params: str, op: dict) -> pd.DataFrame:
     eng = physical_engine("si-inline4")
     resolved = [eng.engine_model(w, torque) for w in SPEEDS]
     frozen = eng.engine_model(float(SPEEDS.mean()), torque)
-    pt = powertrain("single", load_parameter_set(params), op["gear"], grounded=True)
+    pt = powertrain("single", load_parameter_set(params), op["gear"], vehicle="grounded")
     j = pt.system.dof_index("synchronizer")
     out = {"speed_rad_s": SPEEDS}
     for col, e in (("resolved_angle_p2p_rad", resolved), ("frozen_angle_p2p_rad", frozen),

@@ -119,7 +119,7 @@ def _explanation(ctx: ReportContext, checks) -> str:
     modes = []
     for c2 in checks:
         f_full = modal_analysis(powertrain(c2.model, ctx.params).system).frequency_hz
-        f_grd = modal_analysis(powertrain(c2.model, ctx.params, grounded=True).system
+        f_grd = modal_analysis(powertrain(c2.model, ctx.params, vehicle="grounded").system
                                ).frequency_hz
         modes.append(f"{c2.model}: {f_full[1]:.2f} Hz full, {f_grd[0]:.2f} Hz grounded")
     return (
