@@ -100,7 +100,7 @@ def test_modal_of_nonsense_is_refused():
 
 def test_boolean_parameter_values_refused():
     _refused(lambda: powertrain("single", overrides={"K1": True}), "K1")
-    _refused(lambda: powertrain("single", grounded=2), "grounded")
+    _refused(lambda: powertrain("single", vehicle=2), "vehicle")
 
 
 @pytest.mark.parametrize("value", [1e308, 1e-320, -1e31])
@@ -305,9 +305,9 @@ BAD_CALLS = [
     (_reversal(speed=True), "speed"),
     (_reversal(speed=math.nan), "speed"),
     (_reversal(speed=[100.0, -1.0]), "speed"),
-    (_reversal(torque=math.nan), "mean_torque"),
-    (_reversal(torque=True), "mean_torque"),
-    (_reversal(torque="x"), "mean_torque"),
+    (_reversal(torque=math.nan), "torque"),
+    (_reversal(torque=True), "torque"),
+    (_reversal(torque="x"), "torque"),
     (_reversal(system="x"), "system"),
 ]
 

@@ -27,7 +27,7 @@ def _library(model="single", gear=4, engine="inline4", speed=100.0, torque=100.0
              duration=0.3, settle=0.1, backlash=0.001):
     """What the command documents: vehicle free at the incline balancing the mean torque,
     started on the periodic response, metrics from ``settle``."""
-    pt = powertrain(model, "walker2014-table1-fit", gear, False, {},
+    pt = powertrain(model, "walker2014-table1-fit", gear, "free", {},
                     {"i1": {"backlash": backlash}})
     op = operating_point(pt, speed=speed, torque=torque, balance="incline")
     loads = powertrain_loads(pt, engine, speed=speed, torque=torque, incline=op.incline)

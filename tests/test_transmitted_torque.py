@@ -123,10 +123,10 @@ def test_batched_over_speeds_equals_a_loop():
 
 def test_parameter_batch_equals_single_variants():
     k1 = np.array([500.0, 5000.0, 50000.0])
-    pt = powertrain("single", PARAMS, 4, True, {"K1": k1})
+    pt = powertrain("single", PARAMS, 4, "grounded", {"K1": k1})
     res = steady_state(pt.system, "inline4", 100.0, 100.0).transmitted_torque()
     for j, kj in enumerate(k1):
-        one = torque_reversal(powertrain("single", PARAMS, 4, True, {"K1": kj}), "inline4",
+        one = torque_reversal(powertrain("single", PARAMS, 4, "grounded", {"K1": kj}), "inline4",
                               100.0, 100.0)
         np.testing.assert_allclose(res.min_torque_nm[j], one.min_torque_nm, rtol=1e-12,
                                    atol=1e-9)
@@ -137,7 +137,7 @@ def test_flexible_mesh_torque_converges_to_the_rigid_mesh():
                             100.0).as_dict()["i1"]
     errs = []
     for k in (1e7, 1e8, 1e9):
-        pt = powertrain("single", PARAMS, 4, True, None, {"i1": {"stiffness": k,
+        pt = powertrain("single", PARAMS, 4, "grounded", None, {"i1": {"stiffness": k,
                                                                  "damping": 0.0}})
         d = torque_reversal(pt, "inline4", 100.0, 100.0).as_dict()["i1"]
         assert d["kind"] == "flexible mesh"
@@ -186,7 +186,7 @@ def test_design_sweep_reports_min_torques():
     res = design_sweep("single", space, 8, seed=3)
     df = res.to_dataframe()
     for _, row in df.head(3).iterrows():
-        one = torque_reversal(powertrain("single", PARAMS, 4, True, {"K1": row.K1}),
+        one = torque_reversal(powertrain("single", PARAMS, 4, "grounded", {"K1": row.K1}),
                               "inline4", 100.0, 100.0).as_dict()
         for name in ("K2", "i1", "i2"):
             assert row[f"{name}_min_torque_nm"] == pytest.approx(one[name]["min_torque_nm"],

@@ -1,8 +1,9 @@
 """The one name, default and argument order of each concept the API and the CLI share.
 
-Documented in ``docs/api/vocabulary.md``; ``tests/test_vocabulary.py`` walks every public
-signature and every command's options against :data:`BANNED`, :data:`DEFAULTS` and
-:data:`ORDER`. This module sits below every layer (it imports only :mod:`dctvib.errors`).
+Documented in ``docs/api/vocabulary.md`` (the table of names, defaults and the order);
+``tests/test_vocabulary.py`` walks every public signature and every command's options
+against that table. This module sits below every layer (it imports only
+:mod:`dctvib.errors`).
 """
 
 from __future__ import annotations
@@ -11,8 +12,7 @@ from enum import StrEnum
 
 from .errors import InputError
 
-__all__ = ["Vehicle", "DEFAULT_VEHICLE", "vehicle_of", "grounded_to_vehicle", "BANNED",
-           "DEFAULTS", "ORDER"]
+__all__ = ["Vehicle", "DEFAULT_VEHICLE", "vehicle_of", "grounded_to_vehicle"]
 
 
 class Vehicle(StrEnum):
@@ -62,20 +62,3 @@ def grounded_to_vehicle(grounded) -> Vehicle:
         raise InputError("must be True or False (deprecated: use vehicle='free' or "
                          "'grounded')", field="grounded", value=grounded)
     return Vehicle.GROUNDED if grounded else Vehicle.FREE
-
-
-#: Spellings no public parameter or CLI option may use -> the one name of the concept.
-BANNED = {
-    "mean_torque": "torque", "engine_torque": "torque", "engine_speed": "speed",
-    "omega": "speed", "rpm_speed": "speed", "speed_rpm": "speed", "rpm": "speed",
-    "engine_name": "engine", "grounded": "vehicle", "param_set": "params",
-    "parameter_set": "params", "set_overrides": "overrides", "output_format": "format",
-    "fmt": "format",
-}
-
-#: The one default of a concept wherever it has a default (None: no default is shared).
-DEFAULTS = {"vehicle": DEFAULT_VEHICLE.value, "gear": 4, "model": "single",
-            "params": "walker2014-table1-fit"}
-
-#: The order of the concepts among a signature's positional parameters.
-ORDER = ("model", "system", "pt", "gear", "engine", "speed", "torque")

@@ -4,8 +4,11 @@
 shafts, the paper's Table 1); ``grounded`` the paper's simplified model (Eqs. 16-18: the
 vehicle inertia held fixed, Table 3 and the forced-response Figs. 7-13).
 
-The default is :data:`DEFAULT_VEHICLE` for every command. ``modal --grounded`` (the old
-flag) is kept as a hidden, deprecated alias of ``--vehicle grounded``.
+The default is :data:`DEFAULT_VEHICLE` (``free``, :data:`dctvib.vocabulary.DEFAULT_VEHICLE`,
+the same as ``vehicle=`` in Python) for every command that solves both models; a command
+that solves the grounded model only (``sweep``, ``sweep-speed``) offers ``--vehicle
+grounded`` as its one choice. ``--grounded`` (the old flag of ``modal`` and ``calibrate``)
+is kept as a hidden, deprecated alias of ``--vehicle grounded`` that warns on stderr.
 """
 
 from __future__ import annotations
@@ -15,13 +18,17 @@ import click
 __all__ = ["VEHICLES", "DEFAULT_VEHICLE", "vehicle_option", "resolve_vehicle",
            "grounded_alias_option", "grounded_only_vehicle_option"]
 
-VEHICLES = ("grounded", "free")
+from ..vocabulary import DEFAULT_VEHICLE as _DEFAULT
+from ..vocabulary import Vehicle
 
-#: The single default of ``--vehicle`` across the commands.
-DEFAULT_VEHICLE = "grounded"
+VEHICLES = tuple(v.value for v in Vehicle)
 
-HELP = ("grounded: the paper's simplified model, vehicle inertia held fixed (Eqs. 16-18, "
-        "Table 3, Figs. 7-13); free: the full model (Eqs. 1-12, Table 1).")
+#: The single default of ``--vehicle`` across the commands (that of Python's ``vehicle=``).
+DEFAULT_VEHICLE = _DEFAULT.value
+
+HELP = ("free: the full driveline, the vehicle a finite inertia (Eqs. 1-12, Table 1); "
+        "grounded: the paper's simplified model, vehicle inertia held fixed (Eqs. 16-18, "
+        "Table 3, Figs. 7-13).")
 
 
 def vehicle_option(f=None, *, default: str = DEFAULT_VEHICLE):
@@ -33,21 +40,29 @@ def vehicle_option(f=None, *, default: str = DEFAULT_VEHICLE):
     return wrap(f) if f is not None else wrap
 
 
-def _refuse_free(ctx, param, value):
-    from ..errors import InputError
+class GroundedOnly(click.Choice):
+    """The one choice ``grounded`` of a command that solves the simplified model only;
+    any other value (``free``) is refused with one line naming the command."""
 
-    if value == "free":
-        raise InputError(f"{ctx.info_name} solves the grounded model only (Eqs. 16-18)",
-                         field="--vehicle", value=value)
-    return value
+    def __init__(self):
+        super().__init__([Vehicle.GROUNDED.value])
+
+    def convert(self, value, param, ctx):  # noqa: D102 - click protocol
+        from ..errors import InputError
+
+        if value != Vehicle.GROUNDED.value:
+            name = ctx.info_name if ctx is not None else "this command"
+            raise InputError(f"{name} solves the grounded model only (Eqs. 16-18)",
+                             field="--vehicle", value=value)
+        return value
 
 
 def grounded_only_vehicle_option(f):
-    """``--vehicle`` on a command that solves the grounded model only: the same option
-    and default as elsewhere, ``free`` refused with one line (not passed to the command)."""
-    return click.option("--vehicle", "vehicle", type=click.Choice(list(VEHICLES)),
-                        default=DEFAULT_VEHICLE, show_default=True, expose_value=False,
-                        callback=_refuse_free, is_eager=False,
+    """``--vehicle grounded`` on a command that solves the grounded model only: its one
+    choice, so not a second default; ``free`` refused with one line (not passed on)."""
+    return click.option("--vehicle", "vehicle", type=GroundedOnly(),
+                        default=Vehicle.GROUNDED.value, show_default=True,
+                        expose_value=False,
                         help="grounded only: this command solves the paper's simplified "
                              "model (Eqs. 16-18).")(f)
 
@@ -58,8 +73,10 @@ def grounded_alias_option(f):
                         help="Deprecated: use --vehicle grounded.")(f)
 
 
-def resolve_vehicle(vehicle: str, grounded_alias: bool = False) -> bool:
-    """True for the grounded model; ``--grounded`` with ``--vehicle free`` is refused.
+def resolve_vehicle(vehicle: str | None, grounded_alias: bool = False) -> str | None:
+    """``vehicle`` (``"free"``/``"grounded"``, None if not given), or ``"grounded"`` for the
+    deprecated ``--grounded``, which prints one warning line on stderr; ``--grounded``
+    with ``--vehicle free`` given on the command line is refused.
 
     Raises
     ------
@@ -68,9 +85,14 @@ def resolve_vehicle(vehicle: str, grounded_alias: bool = False) -> bool:
     """
     from ..errors import InputError
 
-    if grounded_alias:  # silent: scripts using the old flag keep a clean stderr
-        if vehicle == "free":
+    if grounded_alias:
+        ctx = click.get_current_context(silent=True)
+        given = ctx is None or ctx.get_parameter_source("vehicle") not in (
+            click.core.ParameterSource.DEFAULT, None)
+        if vehicle == Vehicle.FREE.value and given:
             raise InputError("conflicts with --grounded (deprecated alias of --vehicle "
                              "grounded)", field="--vehicle", value=vehicle)
-        return True
-    return vehicle == "grounded"
+        click.echo("dctvib: warning: --grounded is deprecated and will be removed in the "
+                   "next release; use --vehicle grounded", err=True)
+        return Vehicle.GROUNDED.value
+    return vehicle

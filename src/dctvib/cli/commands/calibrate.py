@@ -118,18 +118,18 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, v
         raise InputError("name at least one parameter to fit with --vary NAME=LOW:HIGH",
                          field="--vary", value=None)
     variables = _variables(vary, start)
+    vehicle = resolve_vehicle(vehicle, grounded_alias)
     if vehicle is None:  # the targets say which model they belong to
         from ...analysis.calibration.targets import load_targets
 
         vehicle = load_targets(targets, model).vehicle or DEFAULT_VEHICLE
-    grounded = resolve_vehicle(vehicle, grounded_alias)
     if scheduler is not None:
         from ...cluster import check_address
 
         check_address(scheduler)
     with Progress("calibrate", starts, "starts", quiet=quiet) as bar:
         res = calibrate(model, targets, variables, params=params, gear=gear,
-                        grounded=grounded, fixed=parse_sets(sets), starts=starts, seed=seed,
+                        vehicle=vehicle, fixed=parse_sets(sets), starts=starts, seed=seed,
                         loss=loss, scheduler=scheduler, progress=bar)
     payload = res.to_dict()
     if out is not None:

@@ -70,10 +70,10 @@ def common_options(f):
                      metavar="NM", help="Mean engine torque T_E0, N m."),
         click.option("--vehicle", "vehicle", type=click.Choice(list(VEHICLES)),
                      default=DEFAULT_VEHICLE, show_default=True,
-                     help="grounded (the default of every command): the paper's simplified "
-                          "model, the synchronizer hub's side held by the vehicle (Eqs. "
-                          "16-19); free: the full model, road load at the incline that "
-                          "balances T_E0 (Eq. 13)."),
+                     help="free (the default of every command): the full model, road "
+                          "load at the incline that balances T_E0 (Eq. 13); grounded: the "
+                          "paper's simplified model, the synchronizer hub's side held by "
+                          "the vehicle (Eqs. 16-19)."),
         click.option("--synchronizer", "synchronizer", default=DEFAULT_SYNCHRONIZER,
                      show_default=True, help="Synchronizer set name or TOML file."),
         click.option("--harmonics", "harmonics", type=_ON_OFF, default="on",

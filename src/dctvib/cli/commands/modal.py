@@ -62,10 +62,10 @@ def modal_payload(pt, result) -> dict:
 def modal(model, params, gear, sets, vehicle, grounded_alias, meshes, plot, fmt):
     """Free vibration: damped natural frequencies (Hz), damping ratios and mode shapes.
 
-    --vehicle free for the full model of the paper's Table 1 (--grounded is a deprecated
-    alias of --vehicle grounded)."""
-    grounded = resolve_vehicle(vehicle, grounded_alias)
-    pt = powertrain(model, params, gear, grounded, parse_sets(sets), parse_meshes(meshes))
+    --vehicle free (the default) is the full model of the paper's Table 1, --vehicle
+    grounded the simplified model of Table 3 (--grounded is a deprecated alias of it)."""
+    vehicle = resolve_vehicle(vehicle, grounded_alias)
+    pt = powertrain(model, params, gear, vehicle, parse_sets(sets), parse_meshes(meshes))
     result = modal_analysis(pt.system)
     if plot is not None:
         from ...plotting.modal import plot_mode_shapes
