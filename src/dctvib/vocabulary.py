@@ -12,7 +12,8 @@ from enum import StrEnum
 
 from .errors import InputError
 
-__all__ = ["Vehicle", "DEFAULT_VEHICLE", "vehicle_of", "grounded_to_vehicle"]
+# (grounded_to_vehicle: the deprecated spelling's converter, for dctvib's own use)
+__all__ = ["Vehicle", "DEFAULT_VEHICLE", "vehicle_of"]
 
 
 class Vehicle(StrEnum):
