@@ -159,7 +159,7 @@ def test_modal_table(run_cli):
 
 
 def test_modal_grounded_has_no_vehicle(run_cli):
-    r = run_cli("modal", "--grounded", "--format", "json")
+    r = run_cli("modal", "--vehicle", "grounded", "--format", "json")
     data = json.loads(r.out)
     assert all("vehicle" not in m["shape"] for m in data["modes"])
     assert data["modes"][0]["frequency_hz"] > 0.5  # no rigid-body mode
@@ -305,7 +305,7 @@ def test_reproduce_bad_params_fails_fast(run_cli, tmp_path, params):
 ])
 @pytest.mark.parametrize("grounded", [False, True])
 def test_modal_bad_input(run_cli, args, needles, grounded):
-    r = run_cli("modal", *args, *(["--grounded"] if grounded else []))
+    r = run_cli("modal", *args, *(["--vehicle", "grounded"] if grounded else []))
     assert_one_line_error(r, *needles)
 
 

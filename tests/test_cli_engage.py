@@ -20,7 +20,8 @@ def _run(run_cli):
 
 
 def test_json_contract_and_monte_carlo(_run):
-    r = _run("engage", "--model", "dual", "--gear", "3", "--engine", "v8", "--speed", "150",
+    r = _run("engage", "--vehicle", "grounded", "--model", "dual", "--gear", "3", "--engine", "v8",
+             "--speed", "150",
              "--torque", "120", "--format", "json", "--samples", "30", "--seed", "4")
     assert r.code == 0, r.out
     d = json.loads(r.out)
@@ -37,14 +38,16 @@ def test_json_contract_and_monte_carlo(_run):
     mc = d["monte_carlo"]
     assert mc["samples"] == 30 and 0 <= mc["clash_probability"] <= 1
     assert mc["sync_time_s"]["p95"] >= mc["sync_time_s"]["mean"] * 0.5
-    again = json.loads(_run("engage", "--model", "dual", "--gear", "3", "--engine", "v8",
+    again = json.loads(_run("engage", "--vehicle", "grounded", "--model", "dual", "--gear", "3",
+                            "--engine", "v8",
                             "--speed", "150", "--torque", "120", "--format", "json",
                             "--samples", "30", "--seed", "4").out)
     assert again["monte_carlo"] == mc
 
 
 def test_switches_reach_the_closed_form(_run):
-    r = _run("engage", "--harmonics", "off", "--drag", "off", "--hub", "fixed",
+    r = _run("engage", "--vehicle", "grounded", "--harmonics", "off", "--drag", "off", "--hub",
+             "fixed",
              "--actuator-force", "500", "--format", "json")
     d = json.loads(r.out)
     J, dw = d["target_inertia_kg_m2"], d["slip_at_sync_start_rad_s"]
@@ -69,7 +72,7 @@ def test_switches_reach_the_closed_form(_run):
 ])
 def test_bad_input_one_line_exit_2(_run, args, field, tmp_path):
     out = tmp_path / "series.csv"
-    r = _run("engage", *args, "--out", str(out))
+    r = _run("engage", "--vehicle", "grounded", *args, "--out", str(out))
     assert r.code == 2 and r.out == ""
     lines = r.err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"dctvib: error: {field} = ")
@@ -79,16 +82,16 @@ def test_bad_input_one_line_exit_2(_run, args, field, tmp_path):
 def test_actuator_table_must_increase(_run, tmp_path):
     table = tmp_path / "force.csv"
     table.write_text("time_s,force_n\n0,0\n0.01,300\n0.005,400\n")
-    r = _run("engage", "--actuator-table", str(table))
+    r = _run("engage", "--vehicle", "grounded", "--actuator-table", str(table))
     assert r.code == 2 and "actuator_time_s = 0.005" in r.err
     table.write_text("time_s,force_n\n0,0\n0.01,300\n0.02,400\n")
-    r = _run("engage", "--actuator-table", str(table), "--format", "json")
+    r = _run("engage", "--vehicle", "grounded", "--actuator-table", str(table), "--format", "json")
     assert r.code == 0 and json.loads(r.out)["cone_torque_nm"] is None
 
 
 def test_series_csv_and_map(_run, tmp_path):
     out = tmp_path / "s.csv"
-    r = _run("engage", "--out", str(out), "--format", "json")
+    r = _run("engage", "--vehicle", "grounded", "--out", str(out), "--format", "json")
     assert r.code == 0
     head = out.read_text().splitlines()[0].split(",")
     for col in ("time_s", "slip_rad_s", "sleeve_position_m", "cone_torque_nm",
@@ -108,19 +111,21 @@ def test_series_csv_and_map(_run, tmp_path):
 
 def test_plots_are_written(_run, tmp_path):
     one, mc = tmp_path / "one.png", tmp_path / "mc.png"
-    assert _run("engage", "--plot", str(one)).code == 0
-    assert _run("engage", "--samples", "20", "--plot", str(mc)).code == 0
+    assert _run("engage", "--vehicle", "grounded", "--plot", str(one)).code == 0
+    assert _run("engage", "--vehicle", "grounded", "--samples", "20", "--plot", str(mc)).code == 0
     for p in (one, mc):
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000
 
 
 def test_speeds_in_rpm(_run):
-    a = json.loads(_run("engage", "--speed", "1500rpm", "--format", "json").out)
-    b = json.loads(_run("engage", "--speed", str(1500 * 2 * math.pi / 60), "--format",
+    a = json.loads(_run("engage", "--vehicle", "grounded", "--speed", "1500rpm", "--format",
+                        "json").out)
+    b = json.loads(_run("engage", "--vehicle", "grounded", "--speed", str(1500 * 2 * math.pi / 60),
+                        "--format",
                         "json").out)
     assert a["engine_speed_rad_s"] == pytest.approx(1500 * 2 * math.pi / 60, rel=1e-15)
     assert a["sync_time_s"] == b["sync_time_s"]
-    r = _run("engage", "--speed", "1500rmp")
+    r = _run("engage", "--vehicle", "grounded", "--speed", "1500rmp")
     assert r.code == 2 and "--speed = '1500rmp': unknown unit" in r.err
     m = json.loads(_run("engage-map", "--vary", "speed=1000rpm:3000rpm:3", "--samples", "2",
                         "--format", "json").out)
@@ -131,13 +136,14 @@ def test_speeds_in_rpm(_run):
 def test_monte_carlo_output_carries_wilson_intervals_and_null_for_no_unblock(_run):
     from dctvib.analysis.intervals import wilson_interval
 
-    d = json.loads(_run("engage", "--format", "json", "--samples", "8", "--seed", "1").out)
+    d = json.loads(_run("engage", "--vehicle", "grounded", "--format", "json", "--samples", "8",
+                        "--seed", "1").out)
     assert d["premature_unblock"] is False and d["premature_unblock_time_s"] is None
     mc = d["monte_carlo"]
     k = round(mc["clash_probability"] * 8)
     assert mc["clash_probability_ci95"] == pytest.approx(list(wilson_interval(k, 8)),
                                                          abs=1e-15)
-    text = _run("engage", "--samples", "8", "--seed", "1").out
+    text = _run("engage", "--vehicle", "grounded", "--samples", "8", "--seed", "1").out
     lo, hi = mc["premature_unblock_probability_ci95"]
     assert f"premature unblock 0 [{lo:.3g}, {hi:.3g}]" in text and "95 % Wilson" in text
     assert "1 (< 0: cone torque reversed)" in text

@@ -22,7 +22,7 @@ from dctvib.synchronizer import load_synchronizer, ramp, table
 F_SET = load_synchronizer(None).values["actuator_force"]  # N, the shipped set's
 
 # the command's defaults, spelled out for the library (whose vehicle default differs)
-BASE_CLI = ("engage", "--harmonics", "off", "--format", "json")
+BASE_CLI = ("engage", "--vehicle", "grounded", "--harmonics", "off", "--format", "json")
 BASE_API = dict(harmonics=False, vehicle="grounded")
 COMPARED = ("sync_time_s", "sync_friction_work_j", "friction_work_j", "contact_time_s",
             "slip_at_sync_start_rad_s", "initial_slip_rad_s", "target_inertia_kg_m2",
@@ -137,7 +137,8 @@ def test_out_and_csv_format_write_the_series_and_the_samples(run_cli, tmp_path):
     # the CSV's text of the floats reads back to 1e-12 (pandas writes repr digits)
     np.testing.assert_allclose(series["slip_rad_s"], want["slip_rad_s"], rtol=1e-12,
                                atol=1e-12)
-    r = run_cli("engage", "--harmonics", "off", "--format", "csv", "--samples", "4")
+    r = run_cli("engage", "--vehicle", "grounded", "--harmonics", "off", "--format", "csv",
+                "--samples", "4")
     mc = pd.read_csv(io.StringIO(r.out))
     want = monte_carlo(prepare(**BASE_API), 4, 0).to_dataframe()
     assert len(mc) == 4
@@ -151,7 +152,7 @@ def test_the_table_shows_the_numbers_of_the_json(run_cli, base_summary, monkeypa
     # a terminal wide enough for the table unfolded (a narrower one folds it into blocks:
     # tests/test_cli_tables.py; a pipe counts as 100 columns)
     monkeypatch.setenv("COLUMNS", "200")
-    r = run_cli("engage", "--harmonics", "off")
+    r = run_cli("engage", "--vehicle", "grounded", "--harmonics", "off")
     assert r.code == 0, r.err
     rows = {line.split()[0]: line.split() for line in r.out.splitlines() if line.strip()}
     for k in ("sync_time_s", "min_lock_ratio", "second_bump_force_n", "complete_time_s"):

@@ -127,7 +127,8 @@ def test_engine_bad_file(run_cli, tmp_path, old, new, needle):
     f = tmp_path / "e.toml"
     f.write_text(src.replace(old, new, 1), encoding="utf-8")
     one_line_error(run_cli("engine", "--engine", f), needle)
-    one_line_error(run_cli("response", "--engine", f, "--speed", "100"), needle)
+    one_line_error(run_cli("response", "--vehicle", "grounded", "--engine", f, "--speed", "100"),
+                   needle)
 
 
 def test_engine_bad_trace_values(run_cli, tmp_path):
@@ -145,7 +146,8 @@ def test_engine_bad_trace_values(run_cli, tmp_path):
 
 
 def test_response_with_physical_engine(run_cli):
-    r = run_cli("response", "--model", "dual", "--engine", "si-v8", "--speed", "120",
+    r = run_cli("response", "--vehicle", "grounded", "--model", "dual", "--engine", "si-v8",
+                "--speed", "120",
                 "--torque", "150", "--format", "json")
     assert r.code == 0, r.err
     d = json.loads(r.out)
@@ -156,7 +158,8 @@ def test_response_with_physical_engine(run_cli):
 
 
 def test_campbell_simulate_sweep_speed_take_physical_engines(run_cli):
-    r = run_cli("campbell", "--model", "single", "--engine", "si-inline4", "--speed-range",
+    r = run_cli("campbell", "--vehicle", "grounded", "--model", "single", "--engine", "si-inline4",
+                "--speed-range",
                 "50:450:40", "--format", "json")
     assert r.code == 0, r.err
     d = json.loads(r.out)
@@ -178,5 +181,6 @@ def test_campbell_simulate_sweep_speed_take_physical_engines(run_cli):
                 "si-inline6", "--speed-range", "80:200:12", "--format", "json")
     assert r.code == 0, r.err
     assert json.loads(r.out)["engine"] == "si-inline6"
-    one_line_error(run_cli("response", "--engine", "si-inline4", "--speed", "100",
+    one_line_error(run_cli("response", "--vehicle", "grounded", "--engine", "si-inline4",
+                           "--speed", "100",
                            "--torque", "0"), "mean_torque")

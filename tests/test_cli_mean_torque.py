@@ -24,7 +24,8 @@ def _p2p(d):
 
 
 def test_response_default_applies_mean_torque_for_staged_damper(capsys):
-    base = ("response", "--damper", "alt1", "--speed", "100", "--points", "64",
+    base = ("response", "--vehicle", "grounded", "--damper", "alt1", "--speed", "100", "--points",
+            "64",
             "--format", "json")
     d = _json(capsys, *base)
     on = _json(capsys, *base, "--mean-torque")
@@ -37,7 +38,8 @@ def test_response_default_applies_mean_torque_for_staged_damper(capsys):
 
 
 def test_response_hysteresis_only_damper_keeps_eq19_by_default(capsys):
-    d = _json(capsys, "response", "--damper", "alt2", "--speed", "100", "--points", "32",
+    d = _json(capsys, "response", "--vehicle", "grounded", "--damper", "alt2", "--speed", "100",
+              "--points", "32",
               "--format", "json")
     assert d["include_mean"] is False
 

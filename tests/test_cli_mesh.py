@@ -52,7 +52,8 @@ def test_rattle_needs_backlash(run_cli):
 
 
 def test_response_json_torque_reversal_contract(run_cli):
-    d = json.loads(run_cli("response", "--speed", "100", "--format", "json").out)
+    d = json.loads(run_cli("response", "--vehicle", "grounded", "--speed", "100", "--format",
+                           "json").out)
     for name, c in d["couplings"].items():
         for k in ("mean_torque_nm", "min_torque_nm", "max_torque_nm", "torque_reversal"):
             assert k in c, (name, k)
@@ -62,7 +63,8 @@ def test_response_json_torque_reversal_contract(run_cli):
     assert d["meshes"]["i2"]["torque_reversal"] is False
     assert "i1" in d["torque_reversal_warning"]
     # a flexible i1 is a coupling and a mesh at once; its numbers follow the rigid one
-    f = json.loads(run_cli("response", "--speed", "100", "--mesh", "i1", "--format",
+    f = json.loads(run_cli("response", "--vehicle", "grounded", "--speed", "100", "--mesh", "i1",
+                           "--format",
                            "json").out)
     assert f["couplings"]["i1"]["min_torque_nm"] == pytest.approx(
         d["meshes"]["i1"]["min_torque_nm"], abs=2.0)
@@ -70,8 +72,8 @@ def test_response_json_torque_reversal_contract(run_cli):
 
 
 @pytest.mark.parametrize("cmd", [
-    ("response", "--speed", "100", "--format", "json"),
-    ("campbell", "--speed-range", "50:300:20", "--format", "json"),
+    ("response", "--vehicle", "grounded", "--speed", "100", "--format", "json"),
+    ("campbell", "--vehicle", "grounded", "--speed-range", "50:300:20", "--format", "json"),
     ("simulate", "--speed", "100", "--duration", "0.05", "--format", "json"),
     ("sweep-speed", "--damper", "alt4", "--speed-range", "90:110:4", "--format", "json"),
 ])
@@ -82,7 +84,7 @@ def test_mesh_option_on_every_analysis(run_cli, cmd):
 
 
 @pytest.mark.parametrize("cmd,rpm,rad", [
-    (("response", "--format", "json", "--speed"), "1500rpm",
+    (("response", "--vehicle", "grounded", "--format", "json", "--speed"), "1500rpm",
      str(1500 * 3.141592653589793 / 30)),
     (("simulate", "--duration", "0.02", "--format", "json", "--speed"), "955rpm",
      str(955 * 3.141592653589793 / 30)),
@@ -95,13 +97,14 @@ def test_rpm_equals_rad_s(run_cli, cmd, rpm, rad):
 
 
 def test_rpm_in_speed_ranges_and_bad_units(run_cli):
-    a = json.loads(run_cli("campbell", "--speed-range", "1000rpm:3000rpm:11", "--format",
+    a = json.loads(run_cli("campbell", "--vehicle", "grounded", "--speed-range",
+                           "1000rpm:3000rpm:11", "--format",
                            "json").out)
     import math
 
     assert a["speed_rad_s"][0] == pytest.approx(1000 * math.pi / 30, rel=1e-12)
     assert a["speed_rad_s"][-1] == pytest.approx(3000 * math.pi / 30, rel=1e-12)
-    r = run_cli("response", "--speed", "1500rmp")
+    r = run_cli("response", "--vehicle", "grounded", "--speed", "1500rmp")
     assert r.code == 2 and "--speed = '1500rmp': unknown unit" in r.err
-    r = run_cli("campbell", "--speed-range", "1000rpm:30x0rpm")
+    r = run_cli("campbell", "--vehicle", "grounded", "--speed-range", "1000rpm:30x0rpm")
     assert r.code == 2 and r.err.startswith("dctvib: error: --speed-range")

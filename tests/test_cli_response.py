@@ -31,7 +31,8 @@ def assert_one_line_error(code, out, err, *words):
 
 
 def test_response_json(capsys):
-    code, out, err = run(capsys, "response", "--model", "dual", "--engine", "inline6",
+    code, out, err = run(capsys, "response", "--vehicle", "grounded", "--model", "dual",
+                         "--engine", "inline6",
                          "--speed", "120", "--torque", "80", "--points", "50",
                          "--revolutions", "1", "--format", "json")
     assert code == 0, err
@@ -63,7 +64,8 @@ def test_response_json(capsys):
 
 
 def test_response_csv_table_and_plot(capsys, tmp_path):
-    code, out, err = run(capsys, "response", "--speed", "100", "--format", "csv",
+    code, out, err = run(capsys, "response", "--vehicle", "grounded", "--speed", "100", "--format",
+                         "csv",
                          "--set", "K1=10000")
     assert code == 0, err
     df = pd.read_csv(io.StringIO(out))
@@ -71,14 +73,16 @@ def test_response_csv_table_and_plot(capsys, tmp_path):
             "acceleration_p2p_rad_s2"} <= set(df.columns)
     assert len(df) == 5 * 2
     png = tmp_path / "r.png"
-    code, out, err = run(capsys, "response", "--speed", "100", "--gear", "2",
+    code, out, err = run(capsys, "response", "--vehicle", "grounded", "--speed", "100", "--gear",
+                         "2",
                          "--plot", str(png))
     assert code == 0, err
     assert "angle_p2p_rad" in out and png.stat().st_size > 1000
 
 
 def test_campbell_json_and_csv(capsys, tmp_path):
-    code, out, err = run(capsys, "campbell", "--model", "single", "--engine", "inline4",
+    code, out, err = run(capsys, "campbell", "--vehicle", "grounded", "--model", "single",
+                         "--engine", "inline4",
                          "--speed-range", "10:600:60", "--format", "json")
     assert code == 0, err
     d = json.loads(out)
@@ -90,11 +94,12 @@ def test_campbell_json_and_csv(capsys, tmp_path):
     assert r0["speed_rad_s"] == pytest.approx(2 * np.pi * r0["natural_frequency_hz"]
                                               / r0["order"])
     png = tmp_path / "c.png"
-    code, out, err = run(capsys, "campbell", "--speed-range", "10:300:20", "--format", "csv",
+    code, out, err = run(capsys, "campbell", "--vehicle", "grounded", "--speed-range", "10:300:20",
+                         "--format", "csv",
                          "--dof", "engine", "--plot", str(png))
     assert code == 0, err
     assert len(pd.read_csv(io.StringIO(out))) == 40 and png.exists()
-    code, out, err = run(capsys, "campbell", "--speed-range", "10:300:20")
+    code, out, err = run(capsys, "campbell", "--vehicle", "grounded", "--speed-range", "10:300:20")
     assert code == 0 and "Resonances crossed" in out
 
 
@@ -118,7 +123,7 @@ def _engine_file(tmp_path, text):
     (["--speed", "100", "--format", "xml"], ["--format"]),
 ])
 def test_response_bad_input(capsys, args, words):
-    assert_one_line_error(*run(capsys, "response", *args), *words)
+    assert_one_line_error(*run(capsys, "response", "--vehicle", "grounded", *args), *words)
 
 
 @pytest.mark.parametrize("text, words", [
@@ -129,7 +134,8 @@ def test_response_bad_input(capsys, args, words):
 ])
 def test_bad_engine_file(capsys, tmp_path, text, words):
     path = _engine_file(tmp_path, text)
-    for cmd in (["response", "--speed", "100"], ["campbell", "--speed-range", "10:100"]):
+    for cmd in (["response", "--vehicle", "grounded", "--speed", "100"],
+                ["campbell", "--vehicle", "grounded", "--speed-range", "10:100"]):
         assert_one_line_error(*run(capsys, *cmd, "--engine", path), *words)
 
 
@@ -138,7 +144,8 @@ def test_exactly_on_resonance_without_damping(capsys, model):
     sys = powertrain(model, vehicle="grounded", overrides={"C1": 0.0, "C5": 0.0}).system
     f = undamped_modes(sys).frequency_hz
     speed = 2 * np.pi * f[1] / 2.0  # inline-four order 2 on mode 2
-    code, out, err = run(capsys, "response", "--model", model, "--set", "C1=0",
+    code, out, err = run(capsys, "response", "--vehicle", "grounded", "--model", model, "--set",
+                         "C1=0",
                          "--set", "C5=0", "--speed", repr(float(speed)), "--format", "json")
     assert_one_line_error(code, out, err, "resonance", "order 2")
     assert out == ""
@@ -152,13 +159,16 @@ def test_exactly_on_resonance_without_damping(capsys, model):
     ("10:100:1", ["--speed-range"]),
 ])
 def test_campbell_bad_range(capsys, rng, words):
-    assert_one_line_error(*run(capsys, "campbell", "--speed-range", rng), *words)
+    assert_one_line_error(*run(capsys, "campbell", "--vehicle", "grounded", "--speed-range", rng),
+                          *words)
 
 
 def test_campbell_other_bad_input(capsys):
-    assert_one_line_error(*run(capsys, "campbell", "--speed-range", "10:100", "--dof",
+    assert_one_line_error(*run(capsys, "campbell", "--vehicle", "grounded", "--speed-range",
+                               "10:100", "--dof",
                                "wheel"), "--dof")
-    assert_one_line_error(*run(capsys, "campbell", "--speed-range", "10:100", "--torque",
+    assert_one_line_error(*run(capsys, "campbell", "--vehicle", "grounded", "--speed-range",
+                               "10:100", "--torque",
                                "nan"), "--torque")
 
 

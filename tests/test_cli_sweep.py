@@ -91,7 +91,8 @@ def test_non_convergence_exit_2_one_line(run_cli, tmp_path):
 
 
 def test_response_with_nonlinear_damper_json(run_cli):
-    r = run_cli("response", "--model", "single", "--speed", "100", "--damper", "alt4",
+    r = run_cli("response", "--vehicle", "grounded", "--model", "single", "--speed", "100",
+                "--damper", "alt4",
                 "--format", "json", "--points", "9")
     assert r.code == 0, r.err
     d = json.loads(r.out)
@@ -105,14 +106,16 @@ def test_response_with_nonlinear_damper_json(run_cli):
     # request gives the neutral-position value
     assert d["include_mean"] is True
     assert d["dofs"]["synchronizer"]["angle_p2p_rad"] == pytest.approx(0.0794709, rel=1e-4)
-    r = run_cli("response", "--model", "single", "--speed", "100", "--damper", "alt4",
+    r = run_cli("response", "--vehicle", "grounded", "--model", "single", "--speed", "100",
+                "--damper", "alt4",
                 "--format", "json", "--points", "9", "--no-mean-torque")
     assert json.loads(r.out)["dofs"]["synchronizer"]["angle_p2p_rad"] == pytest.approx(
         0.0563113, rel=1e-4)
 
 
 def test_response_linear_damper_keeps_linear_path(run_cli):
-    r = run_cli("response", "--speed", "100", "--damper", "linear", "--format", "json")
+    r = run_cli("response", "--vehicle", "grounded", "--speed", "100", "--damper", "linear",
+                "--format", "json")
     assert r.code == 0, r.err
     assert json.loads(r.out)["method"] == "linear"
 
@@ -120,7 +123,8 @@ def test_response_linear_damper_keeps_linear_path(run_cli):
 def test_response_method_time_matches_hbm(run_cli):
     out = {}
     for m in ("hbm", "time"):
-        r = run_cli("response", "--speed", "100", "--damper", "alt2", "--method", m,
+        r = run_cli("response", "--vehicle", "grounded", "--speed", "100", "--damper", "alt2",
+                    "--method", m,
                     "--format", "json", "--points", "3")
         assert r.code == 0, r.err
         out[m] = json.loads(r.out)
@@ -132,7 +136,7 @@ def test_response_method_time_matches_hbm(run_cli):
 def test_response_bad_damper_exit_2(run_cli, tmp_path):
     p = tmp_path / "bad.toml"
     p.write_text("stages = [1.0, 2.0]\nbreakpoints = [0.0]\nH2 = -1.0\n")
-    r = run_cli("response", "--speed", "100", "--damper", p)
+    r = run_cli("response", "--vehicle", "grounded", "--speed", "100", "--damper", p)
     assert r.code == 2 and len(r.err_lines) == 1 and "H2" in r.err_lines[0]
 
 

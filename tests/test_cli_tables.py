@@ -98,7 +98,7 @@ def test_a_table_that_fits_is_unchanged_in_layout():
 
 
 def test_engage_table_shows_a_missing_cone_torque_as_a_dash(run_cli):
-    r = run_cli("engage", "--actuator-ramp", "0.01")
+    r = run_cli("engage", "--vehicle", "grounded", "--actuator-ramp", "0.01")
     assert r.code == 0, r.err
     line = next(ln for ln in r.out.splitlines() if ln.split()[:1] == ["cone_torque_nm"])
     assert line.split()[1] == "-" and "None" not in r.out

@@ -12,17 +12,21 @@ from dctvib.analysis import modal_analysis
 from dctvib.cli.vehicle_option import DEFAULT_VEHICLE
 from dctvib.presets import powertrain
 
-COMMANDS = ("modal", "response", "campbell", "sweep", "sweep-speed", "engage")
+COMMANDS = ("modal", "response", "campbell", "engage")
+GROUNDED_ONLY = ("sweep", "sweep-speed")
 
 
-@pytest.mark.parametrize("cmd", COMMANDS)
+@pytest.mark.parametrize("cmd", COMMANDS + GROUNDED_ONLY)
 def test_every_command_has_the_same_vehicle_option_and_default(run_cli, cmd):
     r = run_cli(cmd, "--help")
     assert r.code == 0
     text = " ".join(r.out.split())
-    m = re.search(r"--vehicle \[grounded\|free\].*?\[default: (\w+)\]", text)
-    assert m, text
-    assert m.group(1) == DEFAULT_VEHICLE == "grounded"
+    if cmd in GROUNDED_ONLY:  # its one choice, not a default of its own
+        assert re.search(r"--vehicle \[grounded\] .*?\[default: grounded\]", text), text
+    else:
+        m = re.search(r"--vehicle \[free\|grounded\].*?\[default: (\w+)\]", text)
+        assert m, text
+        assert m.group(1) == DEFAULT_VEHICLE == "free"  # Python's vehicle= default too
     # the old flag is hidden (deprecated alias): no option line of its own
     assert not any(ln.lstrip().startswith("--grounded") for ln in r.out.splitlines())
 
@@ -38,11 +42,13 @@ def test_modal_vehicle_choices_are_the_two_models(run_cli):
     grounded = _modes(run_cli, "--vehicle", "grounded")
     alias = _modes(run_cli, "--grounded")
     free = _modes(run_cli, "--vehicle", "free")
-    assert default == grounded == alias
+    assert default == free
+    assert grounded == alias
     assert grounded["grounded"] is True and free["grounded"] is False
     # independent reference: the presets' two models (grounded has one DOF fewer)
     for data, g in ((grounded, True), (free, False)):
-        ref = modal_analysis(powertrain("single", vehicle="grounded" if g else "free").system)
+        ref = modal_analysis(powertrain("single", vehicle="grounded" if g else
+                                        "free").system)
         got = [m["frequency_hz"] for m in data["modes"]]
         assert got == pytest.approx(list(ref.frequency_hz), rel=1e-12, abs=1e-12)
     assert len(free["modes"]) == len(grounded["modes"]) + 1
@@ -81,7 +87,7 @@ def test_modal_labels_a_custom_i1_honestly(run_cli):
 
 
 def test_response_header_labels_custom_i1(run_cli):
-    r = run_cli("response", "--set", "i1=2", "--speed", "100")
+    r = run_cli("response", "--vehicle", "grounded", "--set", "i1=2", "--speed", "100")
     assert r.code == 0, r.err
     assert "i1 = 2 (custom)" in r.out.splitlines()[0]
     assert "(955 rpm)" in r.out.splitlines()[0]  # 100 rad/s in rpm
@@ -109,7 +115,7 @@ def test_powertrain_repr_labels_a_custom_i1():
 def test_calibrate_takes_the_targets_model_unless_told(run_cli, tmp_path):
     # Table 1 is the full model: its target file says so, and calibrate follows it
     r = run_cli("calibrate", "--help")
-    assert "--vehicle [grounded|free]" in " ".join(r.out.split())
+    assert "--vehicle [free|grounded]" in " ".join(r.out.split())
     from dctvib.analysis.calibration.targets import load_targets
 
     assert load_targets("table1", "single").vehicle == "free"

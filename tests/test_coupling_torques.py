@@ -47,7 +47,8 @@ def _json(args, capsys):
 
 
 def test_linear_and_harmonic_balance_report_the_same_coupling_torques(capsys):
-    base = ["response", "--model", "single", "--speed", "100", "--format", "json"]
+    base = ["response", "--vehicle", "grounded", "--model", "single", "--speed", "100", "--format",
+            "json"]
     lin = _json(base, capsys)["couplings"]
     hbm = _json(base + ["--damper", "linear", "--method", "hbm"], capsys)["couplings"]
     assert set(lin) == set(hbm) == {"K1", "K2", "K3", "K4", "K5"}
@@ -61,7 +62,8 @@ def test_linear_and_harmonic_balance_report_the_same_coupling_torques(capsys):
 
 
 def test_nonlinear_damper_changes_the_damper_torque(capsys):
-    base = ["response", "--model", "single", "--speed", "100", "--format", "json"]
+    base = ["response", "--vehicle", "grounded", "--model", "single", "--speed", "100", "--format",
+            "json"]
     lin = _json(base, capsys)["couplings"]["K1"]["torque_p2p_nm"]
     alt1 = _json(base + ["--damper", "alt1", "--method", "hbm"], capsys)["couplings"]
     assert alt1["K1"]["torque_p2p_nm"] < 0.8 * lin  # the softer branch carries less

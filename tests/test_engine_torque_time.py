@@ -91,7 +91,8 @@ def test_response_json_engine_torque_series(run_cli, args, name):
     """``dctvib response ... --format json``: ``series.engine_torque_nm`` at ``time_s`` is
     Eq. 19 (oscillating part; the response is about the mean) with Table 2's numbers."""
     speed, torque = 113.0, 70.0
-    r = run_cli("response", "--model", "single", "--speed", speed, "--torque", torque,
+    r = run_cli("response", "--vehicle", "grounded", "--model", "single", "--speed", speed,
+                "--torque", torque,
                 "--revolutions", "3", "--points", "901", "--format", "json", *args)
     assert r.code == 0, r.err
     d = json.loads(r.out)

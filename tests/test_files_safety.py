@@ -64,9 +64,9 @@ def test_cli_plot_to_device_is_one_line(run_cli):
 @pytest.mark.parametrize("args", [
     ("modal", "--params", "{fifo}"),
     ("modal", "--params", "/dev/zero"),
-    ("engage", "--synchronizer", "{fifo}"),
-    ("engage", "--actuator-table", "{fifo}"),
-    ("response", "--speed", "100", "--damper", "{fifo}"),
+    ("engage", "--vehicle", "grounded", "--synchronizer", "{fifo}"),
+    ("engage", "--vehicle", "grounded", "--actuator-table", "{fifo}"),
+    ("response", "--vehicle", "grounded", "--speed", "100", "--damper", "{fifo}"),
 ])
 def test_inputs_never_read_from_fifos_or_devices(run_cli, tmp_path, args):
     """A FIFO would block forever and /dev/zero never ends: both are refused up front."""

@@ -70,7 +70,7 @@ COMMON = {"--model": either("single", "dual", "triple"),
 
 COMMANDS = {
     "models": {"--format": either("table", "json")},
-    "modal": {**COMMON, "--grounded": st.just(None), "--format": either("json", "csv"),
+    "modal": {**COMMON, "--vehicle": either("free", "grounded"), "--format": either("json", "csv"),
               "--plot": either("modes.png", "modes.txt")},
     "response": {**COMMON, "--speed": either(speeds()), "--torque": either("50", "150"),
                  "--engine": either("inline4", "inline6", "v8"),

@@ -68,7 +68,8 @@ def test_actuator_table_in_kn_gives_the_closed_form_cone_torque(run_cli, tmp_pat
     """0.5 kN from t = 0 is the step of 500 N: T_c = F n mu r / sin(alpha) (as
     test_cli_engage's closed form for --actuator-force 500)."""
     f = _table(tmp_path, "time_s,force_kn\n0,0.5\n")
-    r = run_cli("engage", "--harmonics", "off", "--drag", "off", "--hub", "fixed",
+    r = run_cli("engage", "--vehicle", "grounded", "--harmonics", "off", "--drag", "off", "--hub",
+                "fixed",
                 "--actuator-table", f, "--format", "json")
     assert r.code == 0, r.err
     from dctvib.synchronizer.parameters import load_synchronizer
@@ -90,7 +91,8 @@ def test_actuator_table_in_kn_gives_the_closed_form_cone_torque(run_cli, tmp_pat
 def test_actuator_table_refused(run_cli, tmp_path, text, needles):
     f = _table(tmp_path, text)
     out = tmp_path / "series.csv"
-    refused(run_cli("engage", "--actuator-table", f, "--out", out), *needles)
+    refused(run_cli("engage", "--vehicle", "grounded", "--actuator-table", f, "--out", out),
+            *needles)
     assert not out.exists()
 
 
@@ -140,7 +142,8 @@ def test_negative_constant_drag_refused(run_cli):
     """T_d = d0 sign(w) + d1 w + d2 w|w| dissipates (T_d w >= 0) only with d0 >= 0."""
     from dctvib.synchronizer import load_synchronizer
 
-    refused(run_cli("engage", "--set", "drag_constant=-5"), "drag_constant = -5.0",
+    refused(run_cli("engage", "--vehicle", "grounded", "--set", "drag_constant=-5"),
+            "drag_constant = -5.0",
             "supplies energy")
     with pytest.raises(DctvibError) as exc:
         load_synchronizer(None, {"drag_constant": -1e-3})
@@ -200,9 +203,11 @@ def test_subnormal_simulation_time_refused(run_cli):
 def test_damper_stage_beyond_double_precision_refused(run_cli, tmp_path):
     f = tmp_path / "damper.toml"
     f.write_text("stages = [1e308, 1.0]\nbreakpoints = [0.0]\n")
-    refused(run_cli("response", "--speed", "100", "--damper", f), "stages[0] = 1e+308")
+    refused(run_cli("response", "--vehicle", "grounded", "--speed", "100", "--damper", f),
+            "stages[0] = 1e+308")
     f.write_text("stages = [4500.0, 2250.0]\nbreakpoints = [1e31]\n")
-    refused(run_cli("response", "--speed", "100", "--damper", f), "breakpoints[0] = 1e+31")
+    refused(run_cli("response", "--vehicle", "grounded", "--speed", "100", "--damper", f),
+            "breakpoints[0] = 1e+31")
 
 
 def test_damper_override_beyond_double_precision_refused():
@@ -219,7 +224,7 @@ def test_ring_inertia_far_below_the_others_refused(run_cli, hub):
     """1e-30 kg m^2 against the 0.009 kg m^2 target: the locked ring's constraint
     matrix is singular to machine precision (was a LinAlgError traceback)."""
     # (a range on ring_inertia in the synchronizer set may refuse it first: same field)
-    refused(run_cli("engage", "--format", "json", "--hub", hub, "--set",
+    refused(run_cli("engage", "--vehicle", "grounded", "--format", "json", "--hub", hub, "--set",
                     "ring_inertia=1e-30"), "ring_inertia = 1e-30")
 
 
@@ -265,7 +270,7 @@ def test_error_after_a_progress_bar_starts_its_own_line(run_cli):
 
 @pytest.mark.parametrize("argv", [
     ["engage-map", "--vary", "speed=100", "--samples", "1", "--out", "{d}/dir.csv/"],
-    ["response", "--speed", "100", "--plot", "{d}/fig.png/"],
+    ["response", "--vehicle", "grounded", "--speed", "100", "--plot", "{d}/fig.png/"],
     ["rattle", "--mesh", "i1:backlash=0.001", "--duration", "0.1", "--settle", "0",
      "--out", "{d}/dir.csv/"],
 ])
@@ -275,13 +280,15 @@ def test_output_name_ending_in_a_slash_refused(run_cli, tmp_path, argv):
 
 
 def test_mixed_units_in_a_speed_range_named(run_cli):
-    refused(run_cli("campbell", "--speed-range", "1000:6000rpm"),
+    refused(run_cli("campbell", "--vehicle", "grounded", "--speed-range", "1000:6000rpm"),
             "--speed-range = '1000:6000rpm'", "LOW is in rad/s and HIGH in rpm")
-    refused(run_cli("campbell", "--speed-range", "1000rpm:600"), "LOW is in rpm")
+    refused(run_cli("campbell", "--vehicle", "grounded", "--speed-range", "1000rpm:600"),
+            "LOW is in rpm")
 
 
 def test_unknown_set_key_of_engage_lists_the_synchronizer_keys(run_cli):
-    line = refused(run_cli("engage", "--set", "cone_mu=0.1"), "--set = 'cone_mu'")
+    line = refused(run_cli("engage", "--vehicle", "grounded", "--set", "cone_mu=0.1"),
+                   "--set = 'cone_mu'")
     assert "cone_mu_dynamic" in line and "ring_inertia" in line and "K1" in line
 
 

@@ -107,7 +107,7 @@ def test_modal_signed_shapes_and_plot(run_cli, tmp_path):
     assert np.allclose(np.max(sh, axis=0), 1.0)
     # the 33 Hz mode: engine against the rest of the driveline
     assert sh[0, 1] > 0 and sh[1, 1] < 0
-    r = run_cli("modal", "--grounded", "--plot", str(tmp_path / "m.png"))
+    r = run_cli("modal", "--vehicle", "grounded", "--plot", str(tmp_path / "m.png"))
     assert r.code == 0 and "-0.6433" in r.out
     assert (tmp_path / "m.png").read_bytes()[:4] == b"\x89PNG"
     d = json.loads(run_cli("modal", "--gear", "3", "--set", "i1=2", "--format", "json").out)

@@ -77,7 +77,8 @@ def _wrap(p):
     ("dual", "inline6", "alt1", 140.0, 80.0),
 ])
 def test_hbm_json_per_order_amplitudes_and_phases(run_cli, model, eng, kind, speed, torque):
-    r = run_cli("response", "--model", model, "--engine", eng, "--speed", speed, "--torque",
+    r = run_cli("response", "--vehicle", "grounded", "--model", model, "--engine", eng, "--speed",
+                speed, "--torque",
                 torque, "--damper", kind, "--method", "hbm", "--revolutions", "1",
                 "--points", "25", "--format", "json")
     assert r.code == 0, r.err

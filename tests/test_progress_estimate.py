@@ -165,7 +165,7 @@ def _err_without_lines(err: str) -> str:
 
 def test_engage_samples_reports_progress_and_takes_quiet(run_cli, monkeypatch):
     monkeypatch.setenv("DCTVIB_PROGRESS_INTERVAL", "0")
-    argv = ["engage", "--samples", "200", "--format", "json"]
+    argv = ["engage", "--vehicle", "grounded", "--samples", "200", "--format", "json"]
     r = run_cli(*argv)
     assert r.code == 0, r.err
     lines = [ln for ln in r.err_lines if ln.startswith("dctvib: engage: ")]

@@ -33,15 +33,15 @@ def refused(res, *needles):
 # --- extreme numbers -------------------------------------------------------------------
 
 @pytest.mark.parametrize("argv, needle", [
-    (["response", "--speed", "1e-320"], "--speed"),
-    (["campbell", "--speed-range", "1e-320:1e-319:3"], "--speed-range"),
+    (["response", "--vehicle", "grounded", "--speed", "1e-320"], "--speed"),
+    (["campbell", "--vehicle", "grounded", "--speed-range", "1e-320:1e-319:3"], "--speed-range"),
     (["sweep-speed", "--speed-range", "1:1e308:5"], "--speed-range"),
     (["simulate", "--speed", "100", "--duration", "1e308"], "duration"),
     (["simulate", "--speed", "100", "--duration", "1e6"], "integrator steps"),
     (["simulate", "--speed", "100", "--rtol", "1e308", "--duration", "0.01"], "rtol"),
     (["modal", "--set", "K1=1e308"], "K1"),
     (["modal", "--set", "J1=1e-320"], "J1"),
-    (["response", "--speed", "100", "--set", "J1=1e-320"], "J1"),
+    (["response", "--vehicle", "grounded", "--speed", "100", "--set", "J1=1e-320"], "J1"),
 ])
 def test_extreme_numbers_refused(run_cli, argv, needle):
     refused(run_cli(*argv), needle)
@@ -49,7 +49,7 @@ def test_extreme_numbers_refused(run_cli, argv, needle):
 
 @pytest.mark.parametrize("argv", [
     ["sweep", "--vary", "K1=500:50000", "--samples", "4", "--seed", "-1"],
-    ["engage", "--samples", "2", "--seed", "-1"],
+    ["engage", "--vehicle", "grounded", "--samples", "2", "--seed", "-1"],
     ["sweep", "--vary", "K1=500:50000", "--samples", "99999999999999999999999"],
 ])
 def test_negative_and_huge_integers_refused(run_cli, argv):
@@ -74,7 +74,8 @@ def test_nonsense_options_refused(run_cli, argv, needle):
 def test_engine_amplitude_1e200_refused(run_cli, tmp_path):
     f = tmp_path / "e.toml"
     f.write_text("orders = [2.0, 4.0]\namplitudes = [1e200, 0.7]\n")
-    refused(run_cli("response", "--speed", "100", "--engine", str(f)), "amplitudes[0]")
+    refused(run_cli("response", "--vehicle", "grounded", "--speed", "100", "--engine", str(f)),
+            "amplitudes[0]")
 
 
 @pytest.mark.parametrize("entry, needle", [
@@ -90,7 +91,8 @@ def test_parameter_file_values_refused(run_cli, tmp_path, entry, needle):
 
 def test_damping_ratios_are_never_negative_round_off(run_cli):
     # undamped couplings: every ratio is exactly 0 (eig gives -1e-15 .. -1e-9 round-off)
-    res = run_cli("modal", "--set", "C1=0", "--set", "C5=0", "--format", "json")
+    res = run_cli("modal", "--vehicle", "grounded", "--set", "C1=0", "--set", "C5=0",
+                  "--format", "json")
     assert res.code == 0, res.err
     zeta = [m["damping_ratio"] for m in json.loads(res.out)["modes"]]
     assert zeta and all(z == 0.0 for z in zeta), zeta
@@ -105,7 +107,8 @@ DEEP = "x = " + "[" * 3000 + "]" * 3000 + "\n"
 def test_deeply_nested_toml_refused(run_cli, tmp_path, option):
     f = tmp_path / "deep.toml"
     f.write_text(DEEP)
-    argv = ["response", "--speed", "100", option, str(f)] if option != "--params" else \
+    argv = ["response", "--vehicle", "grounded", "--speed", "100", option,
+            str(f)] if option != "--params" else \
         ["modal", "--params", str(f)]
     refused(run_cli(*argv), str(f))
 
@@ -117,9 +120,9 @@ def test_deeply_nested_tables_refused(run_cli, tmp_path):
 
 
 @pytest.mark.parametrize("argv", [
-    ["response", "--speed", "100", "--engine", "{f}"],
+    ["response", "--vehicle", "grounded", "--speed", "100", "--engine", "{f}"],
     ["engine", "--engine", "si-inline4", "--pressure-trace", "{f}"],
-    ["response", "--speed", "100", "--damper", "{f}"],
+    ["response", "--vehicle", "grounded", "--speed", "100", "--damper", "{f}"],
     ["modal", "--params", "{f}"],
 ])
 def test_fifo_and_device_inputs_are_not_read(run_cli, tmp_path, argv):
@@ -280,17 +283,19 @@ def test_memory_limit_refuses_with_the_input_and_the_estimate(run_cli, monkeypat
     f.write_text(f"orders = {[0.5 * (k + 1) for k in range(n)]}\n"
                  f"amplitudes = {[0.01] * n}\n")
     monkeypatch.setenv("DCTVIB_MEMORY_LIMIT_GIB", "2")
-    line = refused(run_cli("campbell", "--speed-range", "50:400:4000", "--engine", str(f),
+    line = refused(run_cli("campbell", "--vehicle", "grounded", "--speed-range", "50:400:4000",
+                           "--engine", str(f),
                            "-q"), "speed")
     # 4000 speeds x 5000 orders: the solve's amplitudes 4 N K (16 n + 24) bytes = 7.7 GiB
     # (n = 5 DOFs) and the trigonometric coefficients 16 N n (M + 1) = 1.5 GiB
     assert "needs about 9.3 GiB, above the 2 GiB memory limit" in line
     # one speed of the same engine is small (the exact peak-to-peak works in chunks of
     # its grid): it runs
-    r = run_cli("response", "--speed", "100", "--engine", str(f))
+    r = run_cli("response", "--vehicle", "grounded", "--speed", "100", "--engine", str(f))
     assert r.code == 0, r.err
     monkeypatch.setenv("DCTVIB_MEMORY_LIMIT_GIB", "nonsense")
-    refused(run_cli("response", "--speed", "100"), "DCTVIB_MEMORY_LIMIT_GIB")
+    refused(run_cli("response", "--vehicle", "grounded", "--speed", "100"),
+            "DCTVIB_MEMORY_LIMIT_GIB")
 
 
 def test_limit_from_environment_setter_and_address_space(monkeypatch):
@@ -342,10 +347,11 @@ def test_design_sweep_chunks_to_stay_within_the_limit():
 
 
 LARGE_CASES = [
-    ["response", "--speed", "1e-3", "--damper", "alt3"],
+    ["response", "--vehicle", "grounded", "--speed", "1e-3", "--damper", "alt3"],
     ["sweep", "--vary", "K1=500:50000", "--vary", "K2=1000:9000", "--samples", "100000",
      "--sampling", "grid", "-q"],
-    ["campbell", "--engine", "{engine}", "--speed-range", "50:400:4000", "-q"],
+    ["campbell", "--vehicle", "grounded", "--engine", "{engine}", "--speed-range", "50:400:4000",
+     "-q"],
     ["sweep-speed", "--engine", "{engine}", "--speed-range", "50:400:4000", "-q"],
     ["rattle", "--mesh", "i1:backlash=1e-4", "--speed", "100", "--duration", "1e6"],
 ]
@@ -392,7 +398,8 @@ def test_work_limit_refuses_with_the_input_and_the_estimate(run_cli, monkeypatch
                  f"amplitudes = {[0.01] * n}\n")
     monkeypatch.setenv("DCTVIB_MEMORY_LIMIT_GIB", "1000")
     t0 = time.perf_counter()
-    line = refused(run_cli("campbell", "--engine", str(f), "--speed-range", "50:400:1000",
+    line = refused(run_cli("campbell", "--vehicle", "grounded", "--engine", str(f),
+                           "--speed-range", "50:400:1000",
                            "-q"), "speed", "1000 operating points (5000 orders, 5 DOFs)")
     assert time.perf_counter() - t0 < 10.0  # refused up front, not after minutes of work
     m = re.search(r"needs about ([0-9.e+]+) operations \(about 7 minutes\), above the "
@@ -409,7 +416,8 @@ def test_work_limit_refuses_with_the_input_and_the_estimate(run_cli, monkeypatch
      "n_points"),
     (["sweep-speed", "--speed-range", "50:400:100000", "-q"], "n_points"),  # linear
     (["calibrate", "--vary", "K1=1000:10000", "--starts", "10000"], "starts"),
-    (["response", "--speed", "100", "--damper", "alt1", "--engine", "{e5000}"],
+    (["response", "--vehicle", "grounded", "--speed", "100", "--damper", "alt1", "--engine",
+      "{e5000}"],
      "engine"),                                 # one HBM solve with >= 5000 harmonics
 ])
 def test_abusive_work_refused(run_cli, tmp_path, argv, needle):
@@ -423,7 +431,8 @@ def test_abusive_work_refused(run_cli, tmp_path, argv, needle):
 
 
 @pytest.mark.parametrize("argv, needle", [
-    (["engage", "--samples", "1000000"], "samples"),             # 2e6 engagements: 1e12
+    (["engage", "--vehicle", "grounded", "--samples", "1000000"],
+     "samples"),             # 2e6 engagements: 1e12
     (["engage-map", "--vary", "speed=100:200:100", "--samples", "1000"], "cells"),
 ])
 def test_monte_carlo_work_refused_before_any_engagement(run_cli, argv, needle):
@@ -446,10 +455,11 @@ def test_work_limit_from_environment_and_setter(run_cli, monkeypatch):
     # a default response (one speed: the engine dominates): 2 orders x (5^3 + 10 5^2)
     # + 5 x (5e4 + 5 x 300 x 3) = 2.7e5 > 1e3
     monkeypatch.setenv(limits.WORK_ENV_VAR, "1e3")
-    line = refused(run_cli("response", "--speed", "100"), "engine", "DCTVIB_MAX_WORK")
+    line = refused(run_cli("response", "--vehicle", "grounded", "--speed", "100"), "engine",
+                   "DCTVIB_MAX_WORK")
     assert "above the work limit of 1e+03" in line
     monkeypatch.setenv(limits.WORK_ENV_VAR, "-3")
-    refused(run_cli("response", "--speed", "100"), "DCTVIB_MAX_WORK")
+    refused(run_cli("response", "--vehicle", "grounded", "--speed", "100"), "DCTVIB_MAX_WORK")
     monkeypatch.delenv(limits.WORK_ENV_VAR)
     limits.set_work_limit(1e5)
     try:
@@ -471,8 +481,8 @@ def test_default_runs_are_far_below_the_work_limit(monkeypatch):
     from dctvib.cli.main import main
 
     monkeypatch.setenv("DCTVIB_MAX_WORK", "1e8")
-    for argv in (["response", "--speed", "100"], ["modal"],
-                 ["campbell", "--speed-range", "50:400:50", "-q"],
+    for argv in (["response", "--vehicle", "grounded", "--speed", "100"], ["modal"],
+                 ["campbell", "--vehicle", "grounded", "--speed-range", "50:400:50", "-q"],
                  ["sweep-speed", "--speed-range", "50:400:20", "-q"],
                  ["sweep", "--vary", "K1=500:50000", "--samples", "8", "-q"]):
         assert main(argv + ["--format", "json"] if argv[0] != "modal" else argv) == 0, argv

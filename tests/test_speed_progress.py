@@ -58,7 +58,7 @@ def test_terminal_gets_a_tqdm_bar():
 
 
 @pytest.mark.parametrize("argv,desc", [
-    (["campbell", "--speed-range", "50:600:300"], "campbell"),
+    (["campbell", "--vehicle", "grounded", "--speed-range", "50:600:300"], "campbell"),
     (["sweep", "--vary", "K1=500:50000:log", "--samples", "300", "--chunk", "100"], "sweep"),
     (["simulate", "--duration", "0.05", "--speed", "100"], "simulate"),
 ])

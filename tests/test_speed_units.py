@@ -131,7 +131,8 @@ def test_engine_command_takes_rpm(run_cli):
 
 
 def test_campbell_and_engage_map_take_rpm(run_cli):
-    r = run_cli("campbell", "--speed-range", "1000rpm:2000rpm:3", "--format", "json")
+    r = run_cli("campbell", "--vehicle", "grounded", "--speed-range", "1000rpm:2000rpm:3",
+                "--format", "json")
     assert r.code == 0, r.err
     np.testing.assert_allclose(json.loads(r.out)["speed_rpm"], [1000, 1500, 2000],
                                rtol=1e-15)

@@ -220,7 +220,8 @@ def test_a_killed_writers_temporary_is_removed_by_the_next_write(run_cli, tmp_pa
     proc.wait()
     assert tmp.exists()  # as kill -9 left it
     _as_next_process(monkeypatch)
-    r = run_cli("engage", "--harmonics", "off", "--drag", "off", "--hub", "fixed",
+    r = run_cli("engage", "--vehicle", "grounded", "--harmonics", "off", "--drag", "off", "--hub",
+                "fixed",
                 "--out", str(out))
     assert r.code == 0, r.err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["X.csv"]
@@ -395,7 +396,7 @@ LONG = "a" * 300 + ".csv"
 
 @pytest.mark.parametrize("args", [
     ISSUE_SWEEP,
-    ["engage", "--harmonics", "off", "--drag", "off", "--hub", "fixed"],
+    ["engage", "--vehicle", "grounded", "--harmonics", "off", "--drag", "off", "--hub", "fixed"],
     ["engage-map", "--vary", "speed=80:300:2", "--samples", "10"],
     ["rattle", "--mesh", "i1:backlash=0.001", "--duration", "0.1", "--settle", "0.05"],
 ])

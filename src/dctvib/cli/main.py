@@ -102,8 +102,13 @@ def _main(args: list[str]) -> int:
             warnings.simplefilter("default")
             code = _run(args)
         if code == 0:
+            from .vehicle_option import OptionDeprecationWarning
+
             for w in held:
-                warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+                if issubclass(w.category, OptionDeprecationWarning):  # one line, no source
+                    click.echo(f"dctvib: warning: {w.message}", err=True)
+                else:
+                    warnings.showwarning(w.message, w.category, w.filename, w.lineno)
         return code
     except KeyboardInterrupt:
         _fail("interrupt = 'Ctrl-C': stopped by the user before the command finished "

@@ -16,7 +16,8 @@ from __future__ import annotations
 import click
 
 __all__ = ["VEHICLES", "DEFAULT_VEHICLE", "vehicle_option", "resolve_vehicle",
-           "grounded_alias_option", "grounded_only_vehicle_option"]
+           "grounded_alias_option", "grounded_only_vehicle_option",
+           "OptionDeprecationWarning"]
 
 from ..vocabulary import DEFAULT_VEHICLE as _DEFAULT
 from ..vocabulary import Vehicle
@@ -73,9 +74,15 @@ def grounded_alias_option(f):
                         help="Deprecated: use --vehicle grounded.")(f)
 
 
+class OptionDeprecationWarning(DeprecationWarning):
+    """A deprecated command-line spelling: printed after a successful run as one line
+    ``dctvib: warning: ...`` on stderr (:func:`dctvib.cli.main.main`)."""
+
+
 def resolve_vehicle(vehicle: str | None, grounded_alias: bool = False) -> str | None:
     """``vehicle`` (``"free"``/``"grounded"``, None if not given), or ``"grounded"`` for the
-    deprecated ``--grounded``, which prints one warning line on stderr; ``--grounded``
+    deprecated ``--grounded``, which warns (:class:`OptionDeprecationWarning`, one line on
+    stderr after a successful run; none before an error line); ``--grounded``
     with ``--vehicle free`` given on the command line is refused.
 
     Raises
@@ -92,7 +99,9 @@ def resolve_vehicle(vehicle: str | None, grounded_alias: bool = False) -> str | 
         if vehicle == Vehicle.FREE.value and given:
             raise InputError("conflicts with --grounded (deprecated alias of --vehicle "
                              "grounded)", field="--vehicle", value=vehicle)
-        click.echo("dctvib: warning: --grounded is deprecated and will be removed in the "
-                   "next release; use --vehicle grounded", err=True)
+        import warnings
+
+        warnings.warn("--grounded is deprecated and will be removed in the next release; "
+                      "use --vehicle grounded", OptionDeprecationWarning, stacklevel=2)
         return Vehicle.GROUNDED.value
     return vehicle
