@@ -99,6 +99,7 @@ nav:
   - Example gallery: gallery/index.md
   - API reference:
       - dctvib: api/dctvib.md
+      - Vocabulary (names, defaults, order): api/vocabulary.md
       - dctvib.model: api/model.md
       - dctvib.presets: api/presets.md
       - dctvib.parameters: api/parameters.md

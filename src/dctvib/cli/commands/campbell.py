@@ -80,7 +80,8 @@ def campbell(model, params, gear, sets, meshes, vehicle, engine_name, speed_rang
              fmt, plot, quiet):
     """Engine speed sweep: order-resolved amplitude at a DOF and the Campbell chart.
 
-    Vehicle grounded by default (the paper's simplified model, Eqs. 16-19). Lists every
+    --vehicle grounded for the paper's simplified model (Eqs. 16-19; the default is the
+    full model, free, as everywhere). Lists every
     resonance crossed: engine order n meets a mode of f Hz at 2 pi f / n rad/s.
     """
     speeds = parse_range(speed_range, "--speed-range")

@@ -31,8 +31,8 @@ def models(fmt):
     click.echo("Model presets (--model):")
     for p in presets:
         click.echo(f"  {p['model']:<8} {p['description']}")
-        click.echo(f"  {'':<8} --vehicle grounded (default): the simplified model (Eqs. 16-18); "
-                   "--vehicle free: the full model (Eqs. 1-12)")
+        click.echo(f"  {'':<8} --vehicle free (default): the full model (Eqs. 1-12); "
+                   "--vehicle grounded: the simplified model (Eqs. 16-18)")
     click.echo("\nParameter sets (--params NAME, or a TOML file of the same layout):")
     for s in sets:
         click.echo(f"  {s['name']}: {s['title']}")

@@ -251,8 +251,9 @@ def response(model, params, gear, sets, meshes, vehicle, engine_name, speed, tor
              revolutions, points, fmt, plot, damper_name, method, include_mean=None):
     """Steady-state response to the engine harmonics (Eqs. 15, 19).
 
-    By default uses the paper's simplified model: the vehicle is grounded (Eqs. 16-18)
-    and only the oscillating engine torque drives it (Eq. 19). Linear superposition of
+    --vehicle grounded: the paper's simplified model (Eqs. 16-18), needed by --damper
+    and --method time; the default is the full model (free, as every command). Only the
+    oscillating engine torque drives it (Eq. 19). Linear superposition of
     one exact harmonic solution per engine order. SI units: rad, rad/s, rad/s^2, N m.
     """
     if damper_name != "linear" or method == "time":  # nonlinear damper: periodic state
