@@ -40,7 +40,8 @@ BANNED = {
 
 #: The one default of a concept wherever a default is given (None: given elsewhere).
 DEFAULTS = {"vehicle": "free", "gear": 4, "model": "single",
-            "params": "walker2014-table1-fit", "engine": "inline4"}
+            "params": "walker2014-table1-fit", "engine": "inline4", "speed": 100.0,
+            "torque": 100.0}
 
 #: The order of the concepts among a signature's positional parameters (a concept that
 #: is keyword-only has no place in it); ``speeds`` is a grid of the speed concept.
@@ -114,6 +115,12 @@ def _public_callables():
 CALLABLES = _public_callables()
 
 
+def _stale(exempt, used) -> list[str]:
+    """An exemption that nothing uses any more is a problem too (remove it)."""
+    return [f"{where}: exemption of {name!r} no longer needed (remove it)"
+            for where, name in sorted(set(exempt) - used)]
+
+
 def _default(p):
     d = p.default
     return getattr(d, "value", d)
@@ -149,9 +156,7 @@ def api_problems():
             if BANNED.get(old, new) != new:
                 problems.append(f"{qual}: deprecated {old}= points to {new}=, not "
                                 f"{BANNED[old]}=")
-    stale = sorted(set(EXEMPT) - used)
-    problems += [f"{q}: exemption of {n!r} no longer needed (remove it)" for q, n in stale]
-    return problems
+    return problems + _stale(EXEMPT, used)
 
 
 def _commands():
@@ -193,7 +198,8 @@ def cli_problems():
                 else:
                     problems.append(f"{name}: option {f} is spelled --{BANNED[c]}")
             main = _concept(p.opts[0]) if p.opts else ""
-            if main in DEFAULTS and p.default is not None:
+            no_default = p.default is None or type(p.default).__name__ == "Sentinel"
+            if main in DEFAULTS and not no_default:  # (click 8.3: UNSET, required)
                 choices = getattr(p.type, "choices", None)
                 if choices is not None and len(choices) == 1:
                     continue  # the command's only choice (grounded-only), not a default
@@ -202,9 +208,7 @@ def cli_problems():
                 elif p.default != DEFAULTS[main]:
                     problems.append(f"{name}: {p.opts[0]} defaults to {p.default!r}, the "
                                     f"one default is {DEFAULTS[main]!r}")
-    stale = sorted(set(CLI_EXEMPT) - used)
-    problems += [f"{c}: exemption of {f} no longer needed (remove it)" for c, f in stale]
-    return problems
+    return problems + _stale(CLI_EXEMPT, used)
 
 
 def test_the_walk_sees_the_entry_points():
