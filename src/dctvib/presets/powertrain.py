@@ -153,7 +153,7 @@ def powertrain(model: str | Transmission = "single", params: str | Path | Parame
     specs = tuple(sorted(parse_mesh_specs(meshes).items()))
     if isinstance(vehicle, bool):  # the old positional ``grounded``
         warn_renamed("powertrain()", "a bool (grounded) in place of vehicle",
-                     "vehicle='grounded' or 'free'")
+                     "vehicle='grounded' or 'free'", stacklevel=4)  # the caller's line
         vehicle = grounded_to_vehicle(vehicle)
     grounded = vehicle_of(vehicle) is Vehicle.GROUNDED
     return Powertrain(kind, pset.resolve(kind.value, gear, overrides), grounded, specs)
