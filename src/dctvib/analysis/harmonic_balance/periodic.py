@@ -55,6 +55,9 @@ def periodic_response(system, engine, *, speed: float | str, torque: float,
                       stability: bool = True, input_name: str = "engine", **time_options):
     """Periodic steady state at engine speed ``speed``.
 
+    ``speed`` and ``torque`` are keyword-only: torque came first in dctvib 0.1, and a
+    positional swap of the two would go unnoticed (``mean_torque=`` is deprecated).
+
     Parameters
     ----------
     system : AssembledSystem
@@ -66,9 +69,6 @@ def periodic_response(system, engine, *, speed: float | str, torque: float,
         Engine speed Omega, rad/s (> 0), or with its unit (``"3000rpm"``).
     torque : float
         T_E0, N m (scales the harmonic amplitudes ``A_k T_E0``).
-
-    ``speed`` and ``torque`` are keyword-only: torque came first in dctvib 0.1, and a
-    positional swap of the two would go unnoticed (``mean_torque=`` is deprecated).
     method : {"auto", "hbm", "time"}
     subharmonic : int
         Period as a multiple of the fundamental excitation period (1: no sub-harmonics).
