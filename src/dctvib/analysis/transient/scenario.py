@@ -72,6 +72,9 @@ def operating_point(pt: Powertrain, *, speed: float | str | None = None, torque:
                     balance: str = "incline") -> OperatingPoint:
     """The steady operating point of a free preset powertrain.
 
+    ``speed`` and ``torque`` are keyword-only (their order was torque, speed in
+    dctvib 0.1; ``mean_torque=`` and ``engine_speed=`` are deprecated spellings).
+
     Parameters
     ----------
     pt : Powertrain
@@ -80,9 +83,6 @@ def operating_point(pt: Powertrain, *, speed: float | str | None = None, torque:
         Omega, rad/s (or ``"3000rpm"``); required with ``balance="incline"`` or ``"none"``.
     torque : float
         T_E0, N m.
-
-    ``speed`` and ``torque`` are keyword-only (their order was torque, speed before
-    dctvib 0.2; ``mean_torque=`` and ``engine_speed=`` are deprecated spellings).
     incline : float, optional
         phi, rad; required with ``balance="speed"`` or ``"none"`` (default the set's phi).
     balance : {"incline", "speed", "none"}

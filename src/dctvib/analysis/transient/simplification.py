@@ -195,6 +195,9 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
                          atol: float = 1e-10) -> SimplificationCheck:
     """Run the check at the balanced operating point (see module docstring).
 
+    ``speed``, ``torque`` and what follows are keyword-only (torque came before speed in
+    dctvib 0.1; ``mean_torque=`` is the deprecated spelling).
+
     Parameters
     ----------
     model : {"single", "dual"}
@@ -209,9 +212,6 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
         load balances.
     torque : float
         T_E0, N m.
-
-    ``speed``, ``torque`` and what follows are keyword-only (torque came before speed in
-    dctvib 0.1; ``mean_torque=`` is the deprecated spelling).
     duration : float
         Simulated time, s (long enough for the transients to die).
     fit_time : float
