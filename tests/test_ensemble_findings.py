@@ -73,7 +73,7 @@ def test_simplification_verdict_equals_scalar_linear_theory(members_and_files):
         for m in MODELS:
             pt = powertrain(m, f, 4)
             road = RoadLoad.from_parameters(pt.parameters)
-            op = balanced(pt, 100.0, 100.0, road=road, balance="incline")
+            op = balanced(pt, speed=100.0, torque=100.0, road=road, balance="incline")
             s = pt.system
             iv = s.dofs.index("vehicle")
             extra = np.zeros((s.n, s.n))

@@ -96,7 +96,7 @@ def test_damper_file_errors(tmp_path):
 
 
 @pytest.mark.parametrize("kwargs, text", [
-    ({"model": "single", "grounded": True},
+    ({"model": "single", "vehicle": "grounded"},
      "Powertrain(single lay-shaft, gear 4 (i1 = 1), vehicle grounded, "
      "set 'walker2014-table1-fit')"),
     ({"model": "dual", "gear": 2, "overrides": {"K1": [1000.0, 2000.0]},

@@ -210,7 +210,7 @@ def _case(args) -> list[dict]:
     T0 = grid.mean_torque_nm
     meshes = {m: {"backlash": grid.backlash_rad} for m in MESHES[model]}
     pt = powertrain(model, params, gear, "free", None, meshes)
-    bal = balance_point(pt, T0, w, balance="incline")
+    bal = balance_point(pt, speed=w, torque=T0, balance="incline")
     loads = powertrain_loads(pt, eng, speed=w, torque=T0, incline=bal.incline)
     s0 = damper_system(pt, damper(dname, float(pt.parameters["K1"])))
     laws = list(s0.laws)

@@ -78,7 +78,7 @@ def _example(params: str):
     op = operating_point()
     T0, W = op["mean_torque_nm"], op["engine_speed_rad_s"]
     pt = powertrain("single", params, 4, "free", None, {"i1": {"backlash": BACKLASH_RAD}})
-    bal = balance_point(pt, T0, W, balance="incline")
+    bal = balance_point(pt, speed=W, torque=T0, balance="incline")
     loads = powertrain_loads(pt, DAMPER_ENGINE, speed=W, torque=T0, incline=bal.incline)
     return rattle(pt.system, loads, DURATION_S, initial="periodic", sample_interval=2e-4)
 
