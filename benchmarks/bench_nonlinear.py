@@ -96,10 +96,9 @@ def run() -> list[dict]:
         wall, curve = _timed(lambda pt=pt, system=system: continue_speed(
             system, "inline4", lo, hi, torque=TORQUE, n_points=n, linear_system=pt.system))
         cpu = time.process_time() - c0
-        t1, _ = _timed(lambda system=system: periodic_response(system, "inline4",
-                                                               speed=WIDE_BASELINE_SPEED,
-                                                 torque=TORQUE, method="time",
-                                                 shooting=False))
+        t1, _ = _timed(lambda system=system: periodic_response(
+            system, "inline4", speed=WIDE_BASELINE_SPEED, torque=TORQUE, method="time",
+            shooting=False))
         out.append({
             "name": f"sweep-speed {name} {lo:g}-{hi:g} rad/s ({n} points nominal): "
                     "continuation vs time integration per speed",
