@@ -100,6 +100,7 @@ nav:
   - Example gallery: gallery/index.md
   - API reference:
       - dctvib: api/dctvib.md
+      - Vocabulary (names, defaults, order): api/vocabulary.md
       - dctvib.model: api/model.md
       - dctvib.driveline: api/driveline.md
       - dctvib.presets: api/presets.md

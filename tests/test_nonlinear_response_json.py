@@ -77,13 +77,14 @@ def _wrap(p):
     ("dual", "inline6", "alt1", 140.0, 80.0),
 ])
 def test_hbm_json_per_order_amplitudes_and_phases(run_cli, model, eng, kind, speed, torque):
-    r = run_cli("response", "--model", model, "--engine", eng, "--speed", speed, "--torque",
+    r = run_cli("response", "--vehicle", "grounded", "--model", model, "--engine", eng, "--speed",
+                speed, "--torque",
                 torque, "--damper", kind, "--method", "hbm", "--revolutions", "1",
                 "--points", "25", "--format", "json")
     assert r.code == 0, r.err
     d = json.loads(r.out)
     assert d["method"] == "hbm" and d["damper"] == kind
-    pt = powertrain(model, grounded=True)
+    pt = powertrain(model, vehicle="grounded")
     system = damper_system(pt, damper(kind, float(pt.parameters.values["K1"])))
     dofs = list(system.dofs)
     assert list(d["dofs"]) == dofs

@@ -53,7 +53,7 @@ def mean_torque_option(f):
 def build_damped(model, params, gear, sets, damper_name, meshes=None):
     """(grounded powertrain, Damper, assembled system with the damper's law); ``meshes``
     as :func:`dctvib.powertrain` takes them."""
-    pt = powertrain(model, params, gear, grounded=True, overrides=parse_sets(sets),
+    pt = powertrain(model, params, gear, vehicle="grounded", overrides=parse_sets(sets),
                     meshes=meshes)
     role = pt.roles.damper
     if role is None:
@@ -74,7 +74,7 @@ def solve_nonlinear(system, eng, speed, torque, method="auto", include_mean=None
     ``progress`` reports the time integration's periods (``--method time``, or auto's
     fallback on it)."""
     extra = {} if progress is None else {"progress": progress}
-    return periodic_response(system, eng, torque, speed, method=method,
+    return periodic_response(system, eng, speed=speed, torque=torque, method=method,
                              include_mean=include_mean, **extra)
 
 
@@ -165,7 +165,7 @@ def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque
         raise ExcitationError("must be > 0 rad/s for a steady-state response",
                               field="--speed", value=speed)
     torque = check_torque(torque, "--torque")
-    eng = engine(engine_name, speed=speed, mean_torque=torque)
+    eng = engine(engine_name, speed=speed, torque=torque)
     pt, dmp, system = build_damped(model, params, gear, sets, damper_name, meshes)
     from ..progress import Progress
 

@@ -8,9 +8,11 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from ..deprecation import renamed, warn_renamed
 from ..driveline import Driveline, Powertrain, load_driveline
 from ..model import Roles, SynchronizerRole
 from ..parameters import DEFAULT_SET, ParameterSet
+from ..vocabulary import DEFAULT_VEHICLE, Vehicle, grounded_to_vehicle, vehicle_of
 from .dual_layshaft import dual_layshaft_network
 from .names import ENGINE, ENGINE_INPUT, ROAD_LOAD_INPUT, SYNCHRONIZER, VEHICLE, Transmission
 from .single_layshaft import single_layshaft_network
@@ -43,9 +45,11 @@ PAPER_ROLES = {
 }
 
 
+@renamed(grounded=("vehicle", grounded_to_vehicle))
 def powertrain(model: str | Transmission | Driveline = "single",
                params: str | Path | ParameterSet = DEFAULT_SET, gear: int | None = None,
-               grounded: bool = False, overrides: Mapping[str, Any] | None = None,
+               vehicle: str | Vehicle = DEFAULT_VEHICLE,
+               overrides: Mapping[str, Any] | None = None,
                meshes: Mapping[str, Any] | None = None, *,
                driveline: str | Path | Driveline | None = None) -> Powertrain:
     """Build a preset powertrain, or the powertrain of any driveline file.
@@ -61,8 +65,10 @@ def powertrain(model: str | Transmission | Driveline = "single",
     gear : int, optional
         Engaged gear (sets i1, or the driveline's gear parameter, from the gear table);
         None: the driveline's default gear (4 for the paper's).
-    grounded : bool
-        Vehicle held fixed: the simplified model of Eqs. 16-18.
+    vehicle : {"free", "grounded"} or Vehicle
+        ``free`` (default): the full driveline, the vehicle a finite inertia (Eqs. 1-12,
+        Table 1); ``grounded``: the vehicle held fixed, the simplified model of Eqs. 16-18.
+        (``grounded=True``/``False`` is its deprecated spelling.)
     overrides : mapping, optional
         Symbol -> value (scalar or array, SI units), e.g. ``{"K1": [500, 1000]}``.
     meshes : mapping, optional
@@ -74,12 +80,17 @@ def powertrain(model: str | Transmission | Driveline = "single",
 
     Examples
     --------
-    >>> pt = powertrain("dual", gear=4, grounded=True)
+    >>> pt = powertrain("dual", gear=4, vehicle="grounded")
     >>> pt.system.dofs
     ('engine', 'clutch', 'gear', 'synchronizer', 'final_drive')
     """
     from ..parameters import check_model
 
+    if isinstance(vehicle, bool):  # the old positional ``grounded``
+        warn_renamed("powertrain()", "a bool (grounded) in place of vehicle",
+                     "vehicle='grounded' or 'free'", stacklevel=4)  # the caller's line
+        vehicle = grounded_to_vehicle(vehicle)
+    grounded = vehicle_of(vehicle) is Vehicle.GROUNDED
     if driveline is not None or isinstance(model, Driveline):
         d = load_driveline(driveline if driveline is not None else model)
         own = d.parameter_set is None and isinstance(params, str | Path) and \

@@ -37,6 +37,7 @@ from ...synchronizer import (
     load_synchronizer,
     ramp,
 )
+from ...vocabulary import Vehicle  # free: road load at the balancing incline (Eq. 13)
 from ..law_kernel import LAW_SIZE, pack_law
 from ..transient.initial import rigid_mode, steady
 from ..transient.inputs import compile_loads
@@ -45,14 +46,6 @@ from .kernel import N_ACC, N_PAR, P
 
 __all__ = ["Vehicle", "Hub", "DragReference", "OpenShaft", "EngagementSetup", "prepare",
            "engaging_synchronizer"]
-
-
-class Vehicle(StrEnum):
-    """Vehicle side of the powertrain: ``free`` (with road load, Eq. 13, at the incline
-    that balances the mean torque) or ``grounded`` (Eqs. 16-19)."""
-
-    FREE = "free"
-    GROUNDED = "grounded"
 
 
 class Hub(StrEnum):
@@ -446,7 +439,8 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         gears = list(range(1, 7))
         gear = _check_gear(gear, gears, "gear")
         grounded = vehicle == Vehicle.GROUNDED
-        pt = preset_powertrain(model, params, gear, grounded=grounded, overrides=overrides)
+        pt = preset_powertrain(model, params, gear, vehicle=vehicle or Vehicle.FREE,
+                               overrides=overrides)
     else:
         pt = powertrain
         if overrides:
@@ -476,7 +470,7 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     sv = sync.values
     if actuator is None:
         actuator = ramp(sv["actuator_force"], sv["actuator_ramp_time"])
-    eng = engine_preset(engine, speed=speed, mean_torque=T0)
+    eng = engine_preset(engine, speed=speed, torque=T0)
     r_now = _speed_ratio(_freed(pt) if grounded else pt, hub_dof)
     r_t = _target_ratio(pt, role, target_gear, hub_dof)
     open_shaft = _enum(OpenShaft, open_shaft, "open_shaft")
@@ -557,9 +551,9 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             mean_on = 0.0
             incline = None
         else:
-            op = operating_point(pt, T0, speed, balance="incline")
+            op = operating_point(pt, speed=speed, torque=T0, balance="incline")
             incline = op.incline
-            loads = powertrain_loads(pt, eng, T0, speed, incline=incline)
+            loads = powertrain_loads(pt, eng, speed=speed, torque=T0, incline=incline)
             plan = compile_loads(s, loads)
             road = plan.loads[1]
             gv = np.asarray(plan.G[:, 1], float)

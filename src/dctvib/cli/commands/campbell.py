@@ -81,7 +81,8 @@ def campbell(model, params, gear, sets, meshes, vehicle, engine_name, speed_rang
              fmt, plot, quiet):
     """Engine speed sweep: order-resolved amplitude at a DOF and the Campbell chart.
 
-    Vehicle grounded by default (the paper's simplified model, Eqs. 16-19). Lists every
+    --vehicle grounded for the paper's simplified model (Eqs. 16-19; the default is the
+    full model, free, as everywhere). Lists every
     resonance crossed: engine order n meets a mode of f Hz at 2 pi f / n rad/s.
     """
     speeds = parse_range(speed_range, "--speed-range")
@@ -89,7 +90,7 @@ def campbell(model, params, gear, sets, meshes, vehicle, engine_name, speed_rang
     eng = load_engine(engine_name, float(speeds[0]), torque)  # checks the name early
     if is_speed_dependent(engine_name):
         eng = engine_name  # a slider-crank engine: its spectrum at every speed
-    pt = powertrain(model, params, gear, grounded=(vehicle == "grounded"),
+    pt = powertrain(model, params, gear, vehicle=vehicle,
                     overrides=parse_sets(sets), meshes=parse_meshes(meshes))
     if dof is None:
         syncs = pt.roles.synchronizers

@@ -23,12 +23,17 @@ __all__ = ["engage", "engage_map"]
 _ON_OFF = click.Choice(["on", "off"])
 
 
-def _split_sets(sets, model: str):
+def _split_sets(sets, model):
     """``--set`` items -> (powertrain overrides, synchronizer overrides); a key that is
-    neither is refused with both lists."""
+    neither is refused with both lists (with ``--driveline``, ``model`` a
+    :class:`~dctvib.driveline.Driveline`: the driveline refuses a key it does not know,
+    listing its parameters)."""
     from ...parameters.symbols import GEAR_KEYS, MODEL_SYMBOLS, VEHICLE_SYMBOLS
 
     values = parse_sets(sets)
+    if not isinstance(model, str):
+        return ({k: v for k, v in values.items() if k not in SYNCHRONIZER_KEYS},
+                {k: v for k, v in values.items() if k in SYNCHRONIZER_KEYS})
     powertrain = sorted({*MODEL_SYMBOLS[model], *VEHICLE_SYMBOLS, *GEAR_KEYS})
     for key in values:
         if key not in SYNCHRONIZER_KEYS and key not in powertrain:
@@ -78,10 +83,10 @@ def common_options(f):
                      metavar="NM", help="Mean engine torque T_E0, N m."),
         click.option("--vehicle", "vehicle", type=click.Choice(list(VEHICLES)),
                      default=DEFAULT_VEHICLE, show_default=True,
-                     help="grounded (the default of every command): the paper's simplified "
-                          "model, the synchronizer hub's side held by the vehicle (Eqs. "
-                          "16-19); free: the full model, road load at the incline that "
-                          "balances T_E0 (Eq. 13)."),
+                     help="free (the default of every command): the full model, road "
+                          "load at the incline that balances T_E0 (Eq. 13); grounded: the "
+                          "paper's simplified model, the synchronizer hub's side held by "
+                          "the vehicle (Eqs. 16-19)."),
         click.option("--synchronizer", "synchronizer", default=None,
                      metavar="NAME|FILE.toml",
                      help="Synchronizer set name or TOML file (default: the engaging "
@@ -128,8 +133,7 @@ def _powertrain(model, params, gear, vehicle, overrides):
     """The engaging powertrain, built as the other commands build theirs."""
     from ...presets import powertrain
 
-    return powertrain(model, params, gear, grounded=vehicle == "grounded",
-                      overrides=overrides)
+    return powertrain(model, params, gear, vehicle=vehicle, overrides=overrides)
 
 
 def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
@@ -157,7 +161,7 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
 
 
 @click.command("engage")
-@model_options(grounded_flag=False)
+@model_options(grounded_flag=False, driveline=True)
 @common_options
 @click.option("--crank-angle", "crank_angle", type=float, default=0.0, show_default=True,
               metavar="RAD", help="Crank angle at which the engagement starts, rad.")
