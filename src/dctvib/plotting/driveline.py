@@ -1,0 +1,594 @@
+"""The topology of a driveline drawn as a driveline engineer sketches it.
+
+A stick diagram in the style of the paper's Figs. 4-5 (Walker & Zhang 2014): every
+inertia an upright box whose width grows with log J (kg m^2), every shaft a horizontal
+line with a spring (and a dashpot beside it when damped), a shaft to ground ending in
+the ground hatch, every gear mesh two gear discs one above the other (solid: rigid,
+dashed: flexible, a gap: backlash), the engine with its torque arrow, the vehicle, the
+torsional damper highlighted and each synchronizer as a cone and sleeve on its hub.
+
+Shafts (chains of couplings) are horizontal rows; a gear mesh (or a second shaft leaving
+a node that already has two) starts a new row below, so lay shafts come below the input
+shaft and the output below them. :func:`driveline_layout` computes where every node goes
+(node -> (x, row)); :func:`draw_driveline` draws it. Both are pure functions of the
+network and its roles: no numerics, nothing assembled.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["driveline_layout", "draw_driveline"]
+
+#: Figure inches per layout column and per row.
+COLUMN_IN, ROW_IN = 1.45, 1.55
+#: Columns left free beside the drawing (for labels of the end columns).
+MARGIN = 0.3
+#: Box height (rows) and the range of box widths (columns), narrowest to widest J.
+BOX_H, BOX_W = 0.30, (0.08, 0.24)
+TEXT_PT = 7.0
+COLORS = {"box": "#dde4ee", "engine": "#f3d9b1", "vehicle": "#cfe3c8", "damper": "#c2410c",
+          "shaft": "0.15", "sync": "#1d4ed8", "mesh": "0.1"}
+
+
+# -- layout -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _Layout:
+    """Where everything goes: node -> (x, row), the chains (rows of shafts) and the
+    couplings drawn inside a chain (between neighbours)."""
+
+    place: dict[str, tuple[float, int]]
+    chains: tuple[tuple[str, ...], ...]
+    inline: frozenset[str]  # coupling names drawn between neighbours of one chain
+    columns: int  # columns the drawing takes, stubs to ground and input arrows included
+
+
+def _pair_couplings(network):
+    """Couplings between two nodes, as an adjacency map node -> [(other, coupling)]."""
+    adj: dict[str, list[tuple[str, str]]] = {n: [] for n in network.node_names}
+    for c in network.couplings:
+        if c.b is not None:
+            adj[c.a].append((c.b, c.name))
+            adj[c.b].append((c.a, c.name))
+    return adj
+
+
+def _chains(network, first: str):
+    """Split the shafts into chains: each connected group of shafts is cut into paths,
+    the longest first (a shaft network that branches puts each branch on a row of its
+    own). Deterministic: ties go to insertion order."""
+    adj = _pair_couplings(network)
+    order = {n: k for k, n in enumerate(network.node_names)}
+    left = set(network.node_names)
+    chains: list[tuple[str, ...]] = []
+    inline: set[str] = set()
+
+    def farthest(start, allowed):
+        dist, prev, queue = {start: 0}, {start: None}, deque([start])
+        while queue:
+            n = queue.popleft()
+            for m, _ in sorted(adj[n], key=lambda e: order[e[0]]):
+                if m in allowed and m not in dist:
+                    dist[m], prev[m] = dist[n] + 1, n
+                    queue.append(m)
+        end = max(dist, key=lambda n: (dist[n], -order[n]))
+        return end, prev
+
+    def group_of(start):
+        seen, queue = {start}, deque([start])
+        while queue:
+            n = queue.popleft()
+            for m, _ in adj[n]:
+                if m in left and m not in seen:
+                    seen.add(m)
+                    queue.append(m)
+        return seen
+
+    starts = [first] + [n for n in network.node_names if n != first]
+    while left:
+        start = next(n for n in starts if n in left)
+        group = group_of(start)
+        # the path through the group's start when it is an end, else the longest path
+        a = start if sum(m in group for m, _ in adj[start]) <= 1 else farthest(start,
+                                                                                group)[0]
+        b, prev = farthest(a, group)
+        path = [b]
+        while prev[path[-1]] is not None:
+            path.append(prev[path[-1]])
+        path = path[::-1]
+        for u, v in zip(path, path[1:], strict=False):
+            inline.update(name for m, name in adj[u] if m == v)
+        chains.append(tuple(path))
+        left -= set(path)
+    return chains, inline
+
+
+def _layout(network, first: str | None = None) -> _Layout:
+    names = network.node_names
+    if not names:
+        return _Layout({}, (), frozenset(), 0)
+    first = first if first in names else names[0]
+    chains, inline = _chains(network, first)
+    chain_of = {n: k for k, ch in enumerate(chains) for n in ch}
+    # links between chains: gear meshes, then shafts that left a chain (branches)
+    links: dict[int, list[tuple[str, str]]] = {k: [] for k in range(len(chains))}
+    for g in network.gears:
+        links[chain_of[g.reference]].append((g.reference, g.node))
+        links[chain_of[g.node]].append((g.node, g.reference))
+    for c in network.couplings:
+        if c.b is not None and c.name not in inline:
+            links[chain_of[c.a]].append((c.a, c.b))
+            links[chain_of[c.b]].append((c.b, c.a))
+    place: dict[str, tuple[float, int]] = {}
+    rows: dict[int, list[tuple[float, float]]] = {}  # row -> occupied x spans
+
+    def span(chain, x0):
+        left, right = _stubs(network, chain)  # a ground or an input takes a column
+        return x0 - left, x0 + len(chain) - 1 + right
+
+    def free(row, lo, hi):
+        return all(hi + 1 < a or lo - 1 > b for a, b in rows.get(row, ()))
+
+    def crosses(row, x):
+        return any(a - 0.5 <= x <= b + 0.5 for a, b in rows.get(row, ()))
+
+    def put(k, chain, x0, row):
+        rows.setdefault(row, []).append(span(chain, x0))
+        for i, n in enumerate(chain):
+            place[n] = (float(x0 + i), row)
+
+    placed: set[int] = set()
+    order = list(range(len(chains)))
+    while len(placed) < len(chains):
+        root = next(k for k in order if k not in placed)
+        chain = chains[root]
+        if chain[-1] == first and len(chain) > 1:
+            chain = chains[root] = chain[::-1]  # the engine at the left end
+        row = 1 + max(rows, default=-1)
+        lo, _ = span(chain, 0)
+        put(root, chain, -lo if row == 0 else 0, row)
+        placed.add(root)
+        queue = deque([root])
+        while queue:
+            k = queue.popleft()
+            for u, v in links[k]:
+                j = chain_of[v]
+                if j in placed:
+                    continue
+                chain = chains[j]
+                if chain.index(v) > (len(chain) - 1) / 2:  # the linked node nearer the left
+                    chain = chains[j] = chain[::-1]
+                xu, ru = place[u]
+                x0 = xu - chain.index(v)
+                row = ru + 1
+                lo, hi = span(chain, x0)
+                while not free(row, lo, hi) or any(crosses(r, xu) for r in range(ru + 1,
+                                                                                  row)):
+                    row += 1
+                put(j, chain, x0, row)
+                placed.add(j)
+                queue.append(j)
+    shift = min(a for spans in rows.values() for a, _ in spans)
+    place = {n: (x - shift, r) for n, (x, r) in place.items()}
+    columns = 1 + round(max(b for spans in rows.values() for _, b in spans) - shift)
+    return _Layout(place, tuple(chains), frozenset(inline), columns)
+
+
+def driveline_layout(network, first: str | None = None) -> dict[str, tuple[float, int]]:
+    """Where each inertia of a driveline's stick diagram goes: node -> (x, row).
+
+    Shafts (couplings between two nodes) are cut into chains, each drawn on one row with
+    neighbours in adjacent columns (``x`` differs by 1); a chain reached through a gear
+    mesh (or a shaft branching off a chain) goes on a row below, with the meshing node in
+    the column of its partner where that row is free, so lay shafts come below the input
+    shaft. A chain starts where no earlier chain of that row is within one column, and no
+    mesh passes through another row's chain. Deterministic: the same network gives the
+    same layout.
+
+    Parameters
+    ----------
+    network : dctvib.model.TorsionalNetwork
+        The driveline.
+    first : str, optional
+        Node whose chain is row 0, at its left end (the engine); default the first
+        inertia.
+
+    Returns
+    -------
+    dict
+        Node name -> (x in columns, >= 0; row, 0 at the top).
+    """
+    return dict(_layout(network, first).place)
+
+
+# -- drawing ------------------------------------------------------------------------------
+def _value(v) -> float:
+    a = np.asarray(v, dtype=float)
+    return float(a) if a.ndim == 0 else float(np.mean(a))
+
+
+def _num(v, unit: str) -> str:
+    """A value (or a batch's min-max) for a label, 3 significant digits."""
+    a = np.asarray(v, dtype=float)
+    if a.ndim == 0 or np.ptp(a) == 0:
+        return f"{float(a.flat[0]):.3g} {unit}"
+    return f"{a.min():.3g}-{a.max():.3g} {unit}"
+
+
+def _rate(coupling) -> str:
+    """A shaft's stiffness (N m/rad) for its label; a damper alone: its damping."""
+    if not np.any(np.asarray(coupling.stiffness) != 0):
+        return _num(coupling.damping, "N m s/rad")
+    return _num(coupling.stiffness, "N m/rad")
+
+
+def _zigzag(ax, x0, x1, y, color, lw, h=0.05, teeth=4, to=None, **kw):
+    """A spring from (x0, y) to (x1, y), or to the point ``to``: straight leads, a
+    zigzag of ``teeth`` teeth and half height ``h`` across the middle 40 %."""
+    p0 = np.array([x0, y])
+    p1 = np.array(to if to is not None else (x1, y), dtype=float)
+    d = p1 - p0
+    normal = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-12)
+    ts = [0.0, 0.3] + [0.3 + 0.4 * (k + 0.5) / (2 * teeth) for k in range(2 * teeth)] \
+        + [0.7, 1.0]
+    hs = [0.0, 0.0] + [h if k % 2 == 0 else -h for k in range(2 * teeth)] + [0.0, 0.0]
+    pts = np.array([p0 + t * d + s * normal for t, s in zip(ts, hs, strict=True)])
+    ax.plot(pts[:, 0], pts[:, 1], color=color, lw=lw, solid_joinstyle="miter", zorder=2,
+            **kw)
+
+
+def _dashpot(ax, x0, x1, y, color, lw, h=0.04):
+    """A dashpot (cup and piston) between x0 and x1 at height y."""
+    m = 0.5 * (x0 + x1)
+    w = 0.1 * (x1 - x0)
+    ax.plot([x0, m - w], [y, y], color=color, lw=lw, zorder=2)
+    ax.plot([m - w, m + w, m + w, m - w], [y + h, y + h, y - h, y - h], color=color, lw=lw,
+            zorder=2)  # the cup, open to the left
+    ax.plot([m - 0.6 * w, m - 0.6 * w], [y - 0.7 * h, y + 0.7 * h], color=color, lw=lw,
+            zorder=2)  # the piston
+    ax.plot([m - 0.6 * w, m - 1.6 * w], [y, y], color=color, lw=lw, zorder=2)
+    ax.plot([m + w, x1], [y, y], color=color, lw=lw, zorder=2)
+
+
+def _damped(coupling) -> bool:
+    return bool(np.any(np.asarray(coupling.damping) != 0))
+
+
+def _shaft(ax, x0, x1, y, coupling, color, lw) -> float:
+    """A shaft between x0 and x1: spring, and a dashpot in parallel when it is damped;
+    returns the symbol's half height (rows), for its labels."""
+    if not np.any(np.asarray(coupling.stiffness) != 0):  # a damper alone
+        _dashpot(ax, x0, x1, y, color, lw, h=0.035)
+        return 0.05
+    if _damped(coupling):
+        for xe in (x0, x1):
+            ax.plot([xe, xe], [y - 0.06, y + 0.06], color=color, lw=lw, zorder=2)
+        a, b = x0 + 0.12 * (x1 - x0), x1 - 0.12 * (x1 - x0)
+        ax.plot([x0, a], [y, y], color=color, lw=lw, zorder=2)
+        ax.plot([b, x1], [y, y], color=color, lw=lw, zorder=2)
+        ax.plot([a, a], [y - 0.06, y + 0.06], color=color, lw=lw, zorder=2)
+        ax.plot([b, b], [y - 0.06, y + 0.06], color=color, lw=lw, zorder=2)
+        _zigzag(ax, a, b, y + 0.06, color, lw, h=0.025)
+        _dashpot(ax, a, b, y - 0.06, color, lw, h=0.025)
+        return 0.09
+    _zigzag(ax, x0, x1, y, color, lw)
+    return 0.05
+
+
+def _stubs(network, chain) -> tuple[bool, bool]:
+    """Whether a chain's drawing reaches a column beyond its left and its right end: a
+    shaft to ground (:func:`_ground_side`) or a torque input arrow (:func:`_input_side`)
+    on its end node."""
+    left = right = False
+    for i, n in enumerate(chain):
+        for c in network.couplings:
+            if c.a == n and c.b is None:
+                side = _ground_side(chain, i)
+                left, right = left or side < 0, right or side > 0
+    for i, n in enumerate(chain):
+        for inp in network.inputs:
+            if inp.node == n:
+                side = _input_side(network, chain, i)
+                left, right = left or side < 0, right or side > 0
+    return left, right
+
+
+def _input_side(network, chain, i: int) -> int:
+    """Where the arrow of a torque input on ``chain[i]`` comes from: -1 left (a first
+    node), +1 right (a last one), 0 diagonally from below (a middle node, or an end
+    whose side a shaft to ground takes)."""
+    ground = {_ground_side(chain, i) for c in network.couplings
+              if c.a == chain[i] and c.b is None}
+    if i == 0 and -1 not in ground and (len(chain) > 1 or 1 in ground):
+        return -1
+    if i == len(chain) - 1 and 1 not in ground:
+        return 1
+    return 0
+
+
+def _ground_side(chain, i: int) -> int:
+    """Where a grounded shaft on node ``chain[i]`` goes: +1 right (the chain's last
+    node), -1 left (its first), 0 down (a middle node)."""
+    if i == len(chain) - 1:
+        return 1
+    return -1 if i == 0 else 0
+
+
+def _ground_hatch(ax, x, y, vertical: bool, side: int):
+    """The ground symbol: a line with short hatching on its far side (``side`` +-1)."""
+    if vertical:  # a vertical wall at x, hatched towards +side x
+        ax.plot([x, x], [y - 0.09, y + 0.09], color="k", lw=1.2, zorder=2)
+        for k in range(5):
+            yy = y - 0.09 + k * 0.045
+            ax.plot([x, x + side * 0.05], [yy, yy - 0.035], color="k", lw=0.7, zorder=2)
+    else:  # a horizontal floor at y, hatched towards -y
+        ax.plot([x - 0.1, x + 0.1], [y, y], color="k", lw=1.2, zorder=2)
+        for k in range(5):
+            xx = x - 0.1 + k * 0.05
+            ax.plot([xx, xx - 0.035], [y, y - 0.04], color="k", lw=0.7, zorder=2)
+
+
+def _text(ax, x, y, s, *, dy_pt=0.0, dx_pt=0.0, gid=None, **kw):
+    kw.setdefault("fontsize", TEXT_PT)
+    kw.setdefault("ha", "center")
+    return ax.annotate(s, (x, y), xytext=(dx_pt, dy_pt), textcoords="offset points",
+                       gid=gid, annotation_clip=False, **kw)
+
+
+def draw_driveline(network, roles=None, ax=None, title: str | None = None):
+    """Draw a driveline's topology as a stick diagram (the style of Walker & Zhang
+    2014, Figs. 4-5).
+
+    Inertias are upright boxes, width growing with log J, labelled with the name and J
+    (kg m^2); shafts are springs (with a dashpot when damped: N m s/rad > 0), labelled with
+    their name and stiffness (N m/rad); a shaft to ground ends in the ground hatch; a gear
+    mesh is two gear discs one above the other (solid: rigid; dashed: flexible, with its
+    stiffness; a gap and ``backlash``: a backlash law), labelled with its name and ratio.
+    With ``roles`` (:class:`dctvib.model.Roles`) the engine gets its torque arrow, the
+    vehicle and the torsional damper are highlighted and every synchronizer is drawn as a
+    cone and sleeve on its hub with its name and target gear. Layout:
+    :func:`driveline_layout`.
+
+    Parameters
+    ----------
+    network : dctvib.model.TorsionalNetwork
+        The driveline (any topology; a batch draws each value's range).
+    roles : dctvib.model.Roles, optional
+        Its roles; None: none marked, the first inertia's chain on top.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (their figure is returned); None: a new figure sized to the
+        layout (about 1.45 in per column, 1.55 in per row).
+    title : str, optional
+        Default the network's name.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on; text artists carry ``gid`` ``inertia:NAME``,
+        ``coupling:NAME``, ``mesh:NAME``, ``synchronizer:NAME`` and ``input:NAME``.
+    """
+    first = roles.engine if roles is not None else None
+    lay = _layout(network, first)
+    place = lay.place
+    ncols = max(lay.columns, 1)
+    nrows = 1 + max((r for _, r in place.values()), default=0)
+    if ax is None:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(COLUMN_IN * (ncols + 2 * MARGIN), ROW_IN * (nrows + 0.4)))
+        ax = fig.add_axes((0.0, 0.0, 1.0, 0.94 if nrows > 1 else 0.9))
+    fig = ax.figure
+    ax.set_axis_off()
+    ax.set_xlim(-0.5 - MARGIN, ncols - 0.5 + MARGIN)
+    ax.set_ylim(-(nrows - 1) - 0.62, 0.62)
+    ax.set_title(network.name if title is None else title, fontsize=9)
+
+    def xy(n):
+        x, r = place[n]
+        return x, -float(r)
+
+    logj = {i.name: math.log10(max(_value(i.inertia), 1e-300)) for i in network.inertias}
+    lo, hi = min(logj.values(), default=0.0), max(logj.values(), default=0.0)
+    width = {n: BOX_W[0] + (BOX_W[1] - BOX_W[0]) * ((v - lo) / (hi - lo) if hi > lo else 0.5)
+             for n, v in logj.items()}
+    damper = roles.damper if roles is not None else None
+    engine = roles.engine if roles is not None else None
+    vehicle = roles.vehicle if roles is not None else None
+
+    # which vertical sides of a box a gear disc (or a grounded shaft) takes: +1 up, -1 down
+    taken: dict[str, set[int]] = {n: set() for n in place}
+    meshes = []
+    for g in network.gears:
+        (xa, ya), (xb, yb) = xy(g.node), xy(g.reference)
+        if ya == yb:
+            taken[g.node].add(1)
+            taken[g.reference].add(1)
+            meshes.append((g, g.node, g.reference))
+            continue
+        upper, lower = (g.node, g.reference) if ya > yb else (g.reference, g.node)
+        meshes.append((g, upper, lower))
+        # the discs and, between columns, the line at mid-row pass every box in between
+        lo_x, hi_x = sorted((xa, xb))
+        for n, (x, r) in place.items():
+            if lo_x <= x <= hi_x and -r in (max(ya, yb), min(ya, yb)):
+                taken[n].add(-1 if -r == max(ya, yb) else 1)
+
+    # shafts
+    chain_pos = {n: (k, i) for k, ch in enumerate(lay.chains) for i, n in enumerate(ch)}
+    pair_count: dict[frozenset, int] = {}
+
+    def shaft_labels(c, tx, ty, half, color):
+        label = c.name + (" (damper)" if c.name == damper else "")
+        _text(ax, tx, ty + half, label, dy_pt=1.5, gid=f"coupling:{c.name}", color=color,
+              va="bottom", fontsize=TEXT_PT - 0.5)
+        _text(ax, tx, ty - half, _rate(c), dy_pt=-1.5, va="top",
+              fontsize=TEXT_PT - 1.5, color="0.3")
+
+    for c in network.couplings:
+        color = COLORS["damper"] if c.name == damper else COLORS["shaft"]
+        lw = 2.0 if c.name == damper else 1.0
+        if c.b is None:
+            x, y = xy(c.a)
+            k, i = chain_pos[c.a]
+            side = _ground_side(lay.chains[k], i)
+            if side:
+                x0 = x + side * width[c.a] / 2
+                x1 = x + side * 0.72
+                half = _shaft(ax, min(x0, x1), max(x0, x1), y, c, color, lw)
+                _ground_hatch(ax, x1, y, vertical=True, side=side)
+                shaft_labels(c, 0.5 * (x0 + x1), y, half, color)
+            else:  # a middle node: the shaft goes down to a floor
+                taken[c.a].add(-1)
+                y0, y1 = y - BOX_H / 2, y - 0.45
+                ax.plot([x, x], [y0, y1], color=color, lw=lw, zorder=2)
+                _ground_hatch(ax, x, y1, vertical=False, side=-1)
+                _text(ax, x, 0.5 * (y0 + y1), f"{c.name}  {_rate(c)}",
+                      dx_pt=3, gid=f"coupling:{c.name}", color=color, ha="left",
+                      va="center", fontsize=TEXT_PT - 1)
+            continue
+        (xa, ya), (xb, yb) = xy(c.a), xy(c.b)
+        key = frozenset((c.a, c.b))
+        nth = pair_count.get(key, 0)
+        pair_count[key] = nth + 1
+        if c.name in lay.inline and nth == 0:
+            (xa, na), (xb, nb) = sorted(((xa, c.a), (xb, c.b)))
+            x0, x1 = xa + width[na] / 2, xb - width[nb] / 2
+            half = _shaft(ax, x0, x1, ya, c, color, lw)
+            shaft_labels(c, 0.5 * (x0 + x1), ya, half, color)
+            continue
+        # a branch, or a shaft in parallel with another: a dashed line between the boxes
+        if ya == yb:
+            lift = BOX_H / 2 + 0.1 * (nth + 1)
+            ax.plot([xa, xa, xb, xb], [ya + BOX_H / 2, ya + lift, yb + lift, yb + BOX_H / 2],
+                    color=color, lw=lw, ls=(0, (4, 2)), zorder=1)
+            taken[c.a].add(1)
+            taken[c.b].add(1)
+            tx, ty = 0.5 * (xa + xb), ya + lift
+            _text(ax, tx, ty, f"{c.name}  {_rate(c)}", dy_pt=1.5,
+                  gid=f"coupling:{c.name}", color=color, va="bottom", fontsize=TEXT_PT - 1)
+        else:  # a shaft branching to a row below: a spring from box to box
+            down = np.sign(yb - ya)
+            p0, p1 = (xa, ya + down * BOX_H / 2), (xb, yb - down * BOX_H / 2)
+            _zigzag(ax, p0[0], None, p0[1], color, lw, to=p1)
+            taken[c.a].add(int(down))
+            taken[c.b].add(int(-down))
+            _text(ax, 0.5 * (p0[0] + p1[0]), 0.5 * (p0[1] + p1[1]),
+                  f"{c.name}\n{_rate(c)}", dx_pt=6,
+                  gid=f"coupling:{c.name}", color=color, ha="left", va="center",
+                  fontsize=TEXT_PT - 1)
+
+    # gear meshes
+    for g, upper, lower in meshes:
+        (xu, yu), (xl, yl) = xy(upper), xy(lower)
+        flexible = g.flexible
+        backlash = g.law is not None and hasattr(g.law, "clearance")
+        style = dict(edgecolor=COLORS["mesh"], lw=1.0, zorder=3)
+        if flexible:
+            style.update(facecolor="white", ls=(0, (2.5, 1.5)))
+        else:
+            style.update(facecolor="0.35")
+        from matplotlib.patches import Rectangle
+
+        gap = 0.035 if backlash else 0.0
+        ha, va = "left", "center"
+        if yu == yl:  # both on one row (a mesh closing a loop): an arc over the boxes
+            from matplotlib.patches import FancyArrowPatch
+
+            ax.add_patch(FancyArrowPatch((xu, yu + BOX_H / 2), (xl, yl + BOX_H / 2),
+                                         connectionstyle="arc3,rad=-0.3", arrowstyle="-",
+                                         ls=(0, (2.5, 1.5)), color=COLORS["mesh"]))
+            tx, ty = 0.5 * (xu + xl), yu + BOX_H / 2 + 0.22
+        else:
+            # each disc reaches half-way to the next row: adjacent rows' discs touch at
+            # the pitch point (a backlash leaves a gap); farther rows: a dotted line
+            reach = (1.0 - BOX_H) / 2 - gap / 2
+            top_end, low_end = yu - BOX_H / 2 - reach, yl + BOX_H / 2 + reach
+            for xg, y0, y1 in ((xu, yu - BOX_H / 2, top_end), (xl, low_end,
+                                                             yl + BOX_H / 2)):
+                ax.add_patch(Rectangle((xg - 0.035, min(y0, y1)), 0.07, abs(y1 - y0),
+                                       **style))
+            for xg, yp in ((xu, top_end), (xl, low_end)):  # the pitch line of each disc
+                ax.plot([xg - 0.06, xg + 0.06], [yp, yp], color=COLORS["mesh"], lw=1.0,
+                        zorder=3)
+            if top_end - low_end > gap + 1e-9 or xu != xl:  # apart: a dotted line
+                ax.plot([xu, xu, xl, xl], [top_end, top_end - gap / 2, top_end - gap / 2,
+                                           low_end], color=COLORS["mesh"], lw=0.8,
+                        ls=(0, (1, 1.5)), zorder=1)
+            tx, ty = max(xu, xl) + 0.09, top_end - gap / 2
+            if xu != xl:  # over the line between the columns
+                tx, ty, ha, va = 0.5 * (xu + xl), top_end - gap / 2, "center", "bottom"
+        text = f"{g.name}  ratio {_num(g.ratio, '').strip()}"
+        if flexible:
+            text += f"\nflexible {_num(g.stiffness, 'N m/rad')}"
+        if backlash:
+            text += f"\nbacklash {g.law.clearance:.3g} rad"
+        _text(ax, tx, ty, text, gid=f"mesh:{g.name}", ha=ha, va=va,
+              dy_pt=2.0 if va == "bottom" else 0.0, fontsize=TEXT_PT - 0.5)
+
+    # inertias
+    from matplotlib.patches import Polygon, Rectangle
+
+    syncs: dict[str, list] = {}
+    for s in (roles.synchronizers if roles is not None else ()):
+        if s.hub in place:
+            syncs.setdefault(s.hub, []).append(s)
+    labels = {i.name: i for i in network.inertias}
+    for n in network.node_names:
+        x, y = xy(n)
+        w = width[n]
+        face = COLORS["engine"] if n == engine else COLORS["vehicle"] if n == vehicle \
+            else COLORS["box"]
+        ax.add_patch(Rectangle((x - w / 2, y - BOX_H / 2), w, BOX_H, facecolor=face,
+                               edgecolor="k", lw=1.0, zorder=4))
+        side = next((s for s in (1, -1) if s not in taken[n]), 0)
+        inertia = labels[n]
+        role = "engine" if n == engine else "vehicle" if n == vehicle else ""
+        role = f" ({role})" if role and role not in n else ""
+        tag = f" [{inertia.label}]" if inertia.label else ""
+        lines = [f"{n}{tag}{role}", _num(inertia.inertia, "kg m$^2$")]
+        base_x, base_y = (x, y + side * BOX_H / 2) if side else (x + w / 2, y + BOX_H / 2)
+        ha, dx = ("center", 0.0) if side else ("left", 2.0)
+        sign = side if side else 1
+        offset = 2.0
+        for s in syncs.get(n, ()):  # the mark is 0.09 rows (ROW_IN * 0.09 * 72 = 10 pt)
+            # the cone (a trapezoid) and the sleeve (a bar) on the hub, on the label's side
+            yb = base_y + sign * 0.015
+            cone = [(x - 0.05, yb), (x + 0.05, yb), (x + 0.03, yb + sign * 0.06),
+                    (x - 0.03, yb + sign * 0.06)]
+            ax.add_patch(Polygon(cone, closed=True, facecolor=COLORS["sync"],
+                                 edgecolor=COLORS["sync"], zorder=4))
+            ax.add_patch(Rectangle((x - 0.07, yb + sign * 0.065 - (0.025 if sign < 0 else 0)),
+                                   0.14, 0.025, facecolor="white",
+                                   edgecolor=COLORS["sync"], lw=1.0, zorder=4))
+            offset += 11.0
+            target = f"gear {s.target_gear}" if s.target_gear is not None else "next gear up"
+            _text(ax, base_x, base_y, f"synchronizer {s.name}\n-> {target}",
+                  dx_pt=dx, dy_pt=sign * offset, gid=f"synchronizer:{s.name}", ha=ha,
+                  va="bottom" if sign > 0 else "top", color=COLORS["sync"])
+            offset += 19.0
+        _text(ax, base_x, base_y, "\n".join(lines), dx_pt=dx, dy_pt=sign * offset,
+              gid=f"inertia:{n}", ha=ha, va="bottom" if sign > 0 else "top",
+              linespacing=1.1)
+
+    # torque inputs: the engine's (and any other) as an arrow into its node
+    for inp in network.inputs:
+        x, y = xy(inp.node)
+        k, i = chain_pos[inp.node]
+        side = _input_side(network, lay.chains[k], i)
+        main = roles is not None and inp.name == roles.engine_input
+        color = COLORS["damper"] if main else "0.3"
+        w = width[inp.node]
+        if side:
+            start, end = (x + side * 0.62, y), (x + side * (w / 2 + 0.02), y)
+        else:  # from below-left, diagonally
+            start, end = (x - 0.3, y - 0.3), (x - w / 2 - 0.01, y - BOX_H / 4)
+        ax.annotate("", end, xytext=start, annotation_clip=False,
+                    arrowprops=dict(arrowstyle="-|>", color=color, lw=1.6 if main else 1.0))
+        _text(ax, start[0], start[1], f"{inp.name}\ntorque", dx_pt=2 if side > 0 else -2,
+              gid=f"input:{inp.name}", ha="left" if side > 0 else "right", va="center",
+              color=color, fontsize=TEXT_PT - 0.5)
+    return fig
