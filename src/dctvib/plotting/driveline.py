@@ -202,7 +202,8 @@ def driveline_layout(network, first: str | None = None) -> dict[str, tuple[float
     dict
         Node name -> (x in columns, >= 0; row, 0 at the top).
     """
-    return dict(_layout(network, first).place)
+    place = _layout(network, first).place
+    return {n: place[n] for n in network.node_names}
 
 
 # -- drawing ------------------------------------------------------------------------------
@@ -226,57 +227,66 @@ def _rate(coupling) -> str:
     return _num(coupling.stiffness, "N m/rad")
 
 
-def _zigzag(ax, x0, x1, y, color, lw, h=0.05, teeth=4, to=None, **kw):
-    """A spring from (x0, y) to (x1, y), or to the point ``to``: straight leads, a
-    zigzag of ``teeth`` teeth and half height ``h`` across the middle 40 %."""
-    p0 = np.array([x0, y])
-    p1 = np.array(to if to is not None else (x1, y), dtype=float)
-    d = p1 - p0
+def _frame(p0, p1):
+    """Local coordinates along the segment p0 -> p1: ``(t, s)`` -> point, ``t`` the
+    fraction along it, ``s`` the offset across it (rows and columns)."""
+    p0 = np.asarray(p0, dtype=float)
+    d = np.asarray(p1, dtype=float) - p0
     normal = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-12)
+
+    def at(ts, ss):
+        pts = np.array([p0 + t * d + s * normal for t, s in zip(ts, ss, strict=True)])
+        return pts[:, 0], pts[:, 1]
+
+    return at
+
+
+def _zigzag(ax, p0, p1, color, lw, h=0.05, teeth=4, gid=None):
+    """A spring from p0 to p1: straight leads, a zigzag of ``teeth`` teeth and half
+    height ``h`` across the middle 40 %."""
     ts = [0.0, 0.3] + [0.3 + 0.4 * (k + 0.5) / (2 * teeth) for k in range(2 * teeth)] \
         + [0.7, 1.0]
     hs = [0.0, 0.0] + [h if k % 2 == 0 else -h for k in range(2 * teeth)] + [0.0, 0.0]
-    pts = np.array([p0 + t * d + s * normal for t, s in zip(ts, hs, strict=True)])
-    ax.plot(pts[:, 0], pts[:, 1], color=color, lw=lw, solid_joinstyle="miter", zorder=2,
-            **kw)
+    ax.plot(*_frame(p0, p1)(ts, hs), color=color, lw=lw, solid_joinstyle="miter",
+            zorder=2, gid=gid)
 
 
-def _dashpot(ax, x0, x1, y, color, lw, h=0.04):
-    """A dashpot (cup and piston) between x0 and x1 at height y."""
-    m = 0.5 * (x0 + x1)
-    w = 0.1 * (x1 - x0)
-    ax.plot([x0, m - w], [y, y], color=color, lw=lw, zorder=2)
-    ax.plot([m - w, m + w, m + w, m - w], [y + h, y + h, y - h, y - h], color=color, lw=lw,
-            zorder=2)  # the cup, open to the left
-    ax.plot([m - 0.6 * w, m - 0.6 * w], [y - 0.7 * h, y + 0.7 * h], color=color, lw=lw,
-            zorder=2)  # the piston
-    ax.plot([m - 0.6 * w, m - 1.6 * w], [y, y], color=color, lw=lw, zorder=2)
-    ax.plot([m + w, x1], [y, y], color=color, lw=lw, zorder=2)
+def _dashpot(ax, p0, p1, color, lw, h=0.04, gid=None):
+    """A dashpot (cup and piston) from p0 to p1; ``h`` the cup's half width."""
+    at = _frame(p0, p1)
+    w = 0.1  # the cup's half length, a fraction of the segment
+    for ts, ss in (([0.0, 0.5 - w], [0, 0]),  # lead to the cup
+                   ([0.5 - w, 0.5 + w, 0.5 + w, 0.5 - w], [h, h, -h, -h]),  # the cup
+                   ([0.5 - 0.6 * w] * 2, [-0.7 * h, 0.7 * h]),  # the piston
+                   ([0.5 - 0.6 * w, 0.5 - 1.6 * w], [0, 0]),  # its rod
+                   ([0.5 + w, 1.0], [0, 0])):
+        ax.plot(*at(ts, ss), color=color, lw=lw, zorder=2, gid=gid)
 
 
 def _damped(coupling) -> bool:
     return bool(np.any(np.asarray(coupling.damping) != 0))
 
 
-def _shaft(ax, x0, x1, y, coupling, color, lw) -> float:
-    """A shaft between x0 and x1: spring, and a dashpot in parallel when it is damped;
-    returns the symbol's half height (rows), for its labels."""
+def _shaft(ax, p0, p1, coupling, color, lw) -> float:
+    """A shaft from p0 to p1: a spring, a dashpot alone (no stiffness) or a spring and a
+    dashpot in parallel; returns the symbol's half width (rows), for its labels."""
+    spring, dashpot = f"spring:{coupling.name}", f"dashpot:{coupling.name}"
     if not np.any(np.asarray(coupling.stiffness) != 0):  # a damper alone
-        _dashpot(ax, x0, x1, y, color, lw, h=0.035)
+        _dashpot(ax, p0, p1, color, lw, h=0.035, gid=dashpot)
         return 0.05
-    if _damped(coupling):
-        for xe in (x0, x1):
-            ax.plot([xe, xe], [y - 0.06, y + 0.06], color=color, lw=lw, zorder=2)
-        a, b = x0 + 0.12 * (x1 - x0), x1 - 0.12 * (x1 - x0)
-        ax.plot([x0, a], [y, y], color=color, lw=lw, zorder=2)
-        ax.plot([b, x1], [y, y], color=color, lw=lw, zorder=2)
-        ax.plot([a, a], [y - 0.06, y + 0.06], color=color, lw=lw, zorder=2)
-        ax.plot([b, b], [y - 0.06, y + 0.06], color=color, lw=lw, zorder=2)
-        _zigzag(ax, a, b, y + 0.06, color, lw, h=0.025)
-        _dashpot(ax, a, b, y - 0.06, color, lw, h=0.025)
-        return 0.09
-    _zigzag(ax, x0, x1, y, color, lw)
-    return 0.05
+    if not _damped(coupling):
+        _zigzag(ax, p0, p1, color, lw, gid=spring)
+        return 0.05
+    at, o = _frame(p0, p1), 0.06
+    for ts, ss in (([0, 0], [-o, o]), ([1, 1], [-o, o]),  # end plates
+                   ([0, 0.12], [0, 0]), ([0.88, 1], [0, 0]),  # leads
+                   ([0.12, 0.12], [-o, o]), ([0.88, 0.88], [-o, o])):  # yokes
+        ax.plot(*at(ts, ss), color=color, lw=lw, zorder=2)
+    (ax0, ay0), (ax1, ay1) = (np.array(at([0.12, 0.88], [o, o])).T)
+    _zigzag(ax, (ax0, ay0), (ax1, ay1), color, lw, h=0.025, gid=spring)
+    (bx0, by0), (bx1, by1) = (np.array(at([0.12, 0.88], [-o, -o])).T)
+    _dashpot(ax, (bx0, by0), (bx1, by1), color, lw, h=0.025, gid=dashpot)
+    return 0.09
 
 
 def _stubs(network, chain) -> tuple[bool, bool]:
@@ -318,18 +328,19 @@ def _ground_side(chain, i: int) -> int:
     return -1 if i == 0 else 0
 
 
-def _ground_hatch(ax, x, y, vertical: bool, side: int):
+def _ground_hatch(ax, x, y, vertical: bool, side: int, gid=None):
     """The ground symbol: a line with short hatching on its far side (``side`` +-1)."""
     if vertical:  # a vertical wall at x, hatched towards +side x
-        ax.plot([x, x], [y - 0.09, y + 0.09], color="k", lw=1.2, zorder=2)
+        ax.plot([x, x], [y - 0.09, y + 0.09], color="k", lw=1.2, zorder=2, gid=gid)
         for k in range(5):
             yy = y - 0.09 + k * 0.045
-            ax.plot([x, x + side * 0.05], [yy, yy - 0.035], color="k", lw=0.7, zorder=2)
-    else:  # a horizontal floor at y, hatched towards -y
-        ax.plot([x - 0.1, x + 0.1], [y, y], color="k", lw=1.2, zorder=2)
+            ax.plot([x, x + side * 0.05], [yy, yy - 0.035], color="k", lw=0.7, zorder=2, gid=gid)
+    else:  # a horizontal floor (or ceiling) at y, hatched towards +side y
+        ax.plot([x - 0.1, x + 0.1], [y, y], color="k", lw=1.2, zorder=2, gid=gid)
         for k in range(5):
             xx = x - 0.1 + k * 0.05
-            ax.plot([xx, xx - 0.035], [y, y - 0.04], color="k", lw=0.7, zorder=2)
+            ax.plot([xx, xx - 0.035], [y, y + side * 0.04], color="k", lw=0.7, zorder=2,
+                    gid=gid)
 
 
 def _text(ax, x, y, s, *, dy_pt=0.0, dx_pt=0.0, gid=None, **kw):
@@ -377,9 +388,11 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
     ncols = max(lay.columns, 1)
     nrows = 1 + max((r for _, r in place.values()), default=0)
     if ax is None:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
 
         fig = Figure(figsize=(COLUMN_IN * (ncols + 2 * MARGIN), ROW_IN * (nrows + 0.4)))
+        FigureCanvasAgg(fig)
         ax = fig.add_axes((0.0, 0.0, 1.0, 0.94 if nrows > 1 else 0.9))
     fig = ax.figure
     ax.set_axis_off()
@@ -438,17 +451,18 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
             if side:
                 x0 = x + side * width[c.a] / 2
                 x1 = x + side * 0.72
-                half = _shaft(ax, min(x0, x1), max(x0, x1), y, c, color, lw)
-                _ground_hatch(ax, x1, y, vertical=True, side=side)
+                half = _shaft(ax, (min(x0, x1), y), (max(x0, x1), y), c, color, lw)
+                _ground_hatch(ax, x1, y, vertical=True, side=side, gid=f"ground:{c.name}")
                 shaft_labels(c, 0.5 * (x0 + x1), y, half, color)
-            else:  # a middle node: the shaft goes down to a floor
-                taken[c.a].add(-1)
-                y0, y1 = y - BOX_H / 2, y - 0.45
-                ax.plot([x, x], [y0, y1], color=color, lw=lw, zorder=2)
-                _ground_hatch(ax, x, y1, vertical=False, side=-1)
-                _text(ax, x, 0.5 * (y0 + y1), f"{c.name}  {_rate(c)}",
-                      dx_pt=3, gid=f"coupling:{c.name}", color=color, ha="left",
-                      va="center", fontsize=TEXT_PT - 1)
+            else:  # a middle node: down to a floor, or up where a gear disc goes down
+                way = 1 if -1 in taken[c.a] else -1
+                taken[c.a].add(way)
+                y0, y1 = y + way * BOX_H / 2, y + way * 0.45
+                _shaft(ax, (x, y0), (x, y1), c, color, lw)
+                _ground_hatch(ax, x, y1, vertical=False, side=way, gid=f"ground:{c.name}")
+                _text(ax, x, 0.5 * (y0 + y1), f"{c.name}\n{_rate(c)}", dx_pt=-9 * way,
+                      gid=f"coupling:{c.name}", color=color, ha="left" if way < 0 else
+                      "right", va="center", fontsize=TEXT_PT - 1)
             continue
         (xa, ya), (xb, yb) = xy(c.a), xy(c.b)
         key = frozenset((c.a, c.b))
@@ -457,7 +471,7 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
         if c.name in lay.inline and nth == 0:
             (xa, na), (xb, nb) = sorted(((xa, c.a), (xb, c.b)))
             x0, x1 = xa + width[na] / 2, xb - width[nb] / 2
-            half = _shaft(ax, x0, x1, ya, c, color, lw)
+            half = _shaft(ax, (x0, ya), (x1, ya), c, color, lw)
             shaft_labels(c, 0.5 * (x0 + x1), ya, half, color)
             continue
         # a branch, or a shaft in parallel with another: a dashed line between the boxes
@@ -473,7 +487,7 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
         else:  # a shaft branching to a row below: a spring from box to box
             down = np.sign(yb - ya)
             p0, p1 = (xa, ya + down * BOX_H / 2), (xb, yb - down * BOX_H / 2)
-            _zigzag(ax, p0[0], None, p0[1], color, lw, to=p1)
+            _shaft(ax, p0, p1, c, color, lw)
             taken[c.a].add(int(down))
             taken[c.b].add(int(-down))
             _text(ax, 0.5 * (p0[0] + p1[0]), 0.5 * (p0[1] + p1[1]),
@@ -510,7 +524,7 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
             for xg, y0, y1 in ((xu, yu - BOX_H / 2, top_end), (xl, low_end,
                                                              yl + BOX_H / 2)):
                 ax.add_patch(Rectangle((xg - 0.035, min(y0, y1)), 0.07, abs(y1 - y0),
-                                       **style))
+                                       gid=f"disc:{g.name}", **style))
             for xg, yp in ((xu, top_end), (xl, low_end)):  # the pitch line of each disc
                 ax.plot([xg - 0.06, xg + 0.06], [yp, yp], color=COLORS["mesh"], lw=1.0,
                         zorder=3)
@@ -543,7 +557,7 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
         face = COLORS["engine"] if n == engine else COLORS["vehicle"] if n == vehicle \
             else COLORS["box"]
         ax.add_patch(Rectangle((x - w / 2, y - BOX_H / 2), w, BOX_H, facecolor=face,
-                               edgecolor="k", lw=1.0, zorder=4))
+                               edgecolor="k", lw=1.0, zorder=4, gid=f"box:{n}"))
         side = next((s for s in (1, -1) if s not in taken[n]), 0)
         inertia = labels[n]
         role = "engine" if n == engine else "vehicle" if n == vehicle else ""
@@ -551,17 +565,18 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
         tag = f" [{inertia.label}]" if inertia.label else ""
         lines = [f"{n}{tag}{role}", _num(inertia.inertia, "kg m$^2$")]
         base_x, base_y = (x, y + side * BOX_H / 2) if side else (x + w / 2, y + BOX_H / 2)
-        ha, dx = ("center", 0.0) if side else ("left", 2.0)
+        ha, dx = ("center", 0.0) if side else ("left", 6.0)
         sign = side if side else 1
-        offset = 2.0
+        offset = 2.0 if side else 12.0  # beside a disc or a ground: above shaft labels
+        mx = x if side else x + w / 2 + 0.08  # where the synchronizer mark goes
         for s in syncs.get(n, ()):  # the mark is 0.09 rows (ROW_IN * 0.09 * 72 = 10 pt)
             # the cone (a trapezoid) and the sleeve (a bar) on the hub, on the label's side
             yb = base_y + sign * 0.015
-            cone = [(x - 0.05, yb), (x + 0.05, yb), (x + 0.03, yb + sign * 0.06),
-                    (x - 0.03, yb + sign * 0.06)]
+            cone = [(mx - 0.05, yb), (mx + 0.05, yb), (mx + 0.03, yb + sign * 0.06),
+                    (mx - 0.03, yb + sign * 0.06)]
             ax.add_patch(Polygon(cone, closed=True, facecolor=COLORS["sync"],
                                  edgecolor=COLORS["sync"], zorder=4))
-            ax.add_patch(Rectangle((x - 0.07, yb + sign * 0.065 - (0.025 if sign < 0 else 0)),
+            ax.add_patch(Rectangle((mx - 0.07, yb + sign * 0.065 - (0.025 if sign < 0 else 0)),
                                    0.14, 0.025, facecolor="white",
                                    edgecolor=COLORS["sync"], lw=1.0, zorder=4))
             offset += 11.0
