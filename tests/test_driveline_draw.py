@@ -213,7 +213,15 @@ def test_boxes_widen_with_log_inertia_and_symbols_follow_the_elements():
     assert dashpots == {c.name for c in network.couplings if c.damping > 0} == {"K1", "K5"}
     assert set(_by_gid(fig, "spring:")) == {c.name for c in network.couplings}
     assert set(_by_gid(fig, "disc:")) == {"i1", "i2"}
-    assert all(len(d) == 2 for d in _by_gid(fig, "disc:").values())  # two discs a mesh
+    discs = _by_gid(fig, "disc:")
+    assert all(len(d) == 2 for d in discs.values())  # two discs a mesh
+    # lengths in the ratio of the pitch radii, within 25-75 % of the space between rows:
+    # i1 = 1 (equal), i2 = 4.4 (the final drive's 75 %, the pinion's 25 %)
+    up, low = (d.get_height() for d in discs["i1"])
+    assert up == pytest.approx(low, rel=1e-12)
+    pinion, wheel = (d.get_height() for d in discs["i2"])
+    assert wheel == pytest.approx(3 * pinion, rel=1e-12)
+    assert pinion + wheel == pytest.approx(1 - 0.30, rel=1e-12)  # the rows' pitch - a box
     texts = _texts(fig)
     assert "(damper)" in texts["coupling:K1"]
     assert "(damper)" not in texts["coupling:K2"]

@@ -517,10 +517,15 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
                                          ls=(0, (2.5, 1.5)), color=COLORS["mesh"]))
             tx, ty = 0.5 * (xu + xl), yu + BOX_H / 2 + 0.22
         else:
-            # each disc reaches half-way to the next row: adjacent rows' discs touch at
-            # the pitch point (a backlash leaves a gap); farther rows: a dotted line
-            reach = (1.0 - BOX_H) / 2 - gap / 2
-            top_end, low_end = yu - BOX_H / 2 - reach, yl + BOX_H / 2 + reach
+            # the discs share the space between two rows in the ratio of their pitch
+            # radii (r_reference / r_node = |ratio|, kept within 25-75 %): adjacent
+            # rows' discs touch at the pitch point (a backlash leaves a gap); farther
+            # rows: a dotted line
+            share = abs(_value(g.ratio)) / (1.0 + abs(_value(g.ratio)))  # the reference's
+            share = min(max(share if lower == g.reference else 1.0 - share, 0.25), 0.75)
+            room = 1.0 - BOX_H - gap
+            top_end = yu - BOX_H / 2 - room * (1.0 - share)
+            low_end = yl + BOX_H / 2 + room * share
             for xg, y0, y1 in ((xu, yu - BOX_H / 2, top_end), (xl, low_end,
                                                              yl + BOX_H / 2)):
                 ax.add_patch(Rectangle((xg - 0.035, min(y0, y1)), 0.07, abs(y1 - y0),
@@ -532,7 +537,7 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
                 ax.plot([xu, xu, xl, xl], [top_end, top_end - gap / 2, top_end - gap / 2,
                                            low_end], color=COLORS["mesh"], lw=0.8,
                         ls=(0, (1, 1.5)), zorder=1)
-            tx, ty = max(xu, xl) + 0.09, top_end - gap / 2
+            tx, ty = max(xu, xl) + 0.09, yu - 0.5  # half-way to the row below
             if xu != xl:  # over the line between the columns
                 tx, ty, ha, va = 0.5 * (xu + xl), top_end - gap / 2, "center", "bottom"
         text = f"{g.name}  ratio {_num(g.ratio, '').strip()}"
