@@ -79,3 +79,18 @@ def grounded_middle() -> TorsionalNetwork:
                  law=Backlash(clearance=2e-3, contact_stiffness=3e5))
            .couple("Kde", "d", "e", 5e3))
     return net.add_input("drive", "a")
+
+
+def fan() -> TorsionalNetwork:
+    """A shaft with three lay shafts meshing from it, the last of which cannot reach its
+    partner without passing another lay shaft (the layout must still end)."""
+    net = TorsionalNetwork(name="fan")
+    for n in ("a0", "a1", "a2", "b0", "b1", "b2", "b3", "c0", "c1", "c2", "c3", "d0", "d1"):
+        net = net.add_inertia(n, 0.01)
+    for ch in (("a0", "a1", "a2"), ("b0", "b1", "b2", "b3"), ("c0", "c1", "c2", "c3"),
+               ("d0", "d1")):
+        for u, v in zip(ch, ch[1:], strict=False):
+            net = net.couple(f"K{u}{v}", u, v, stiffness=1e4)
+    net = (net.gear("mb", "b0", "a2", 2.0).gear("mc", "c0", "a0", 2.0)
+           .gear("md", "d0", "a1", 2.0))
+    return net.add_input("engine", "a0")

@@ -18,7 +18,7 @@ from click.testing import CliRunner
 import dctvib
 from dctvib.cli.commands.driveline_draw import draw
 from dctvib.plotting.driveline import _layout, draw_driveline, driveline_layout
-from driveline_examples import chain, grounded_middle, twenty_dof
+from driveline_examples import chain, fan, grounded_middle, twenty_dof
 
 HERE = Path(__file__).resolve().parent
 
@@ -36,6 +36,7 @@ CASES = {
     "twenty-dof": twenty_dof,
     "rig": lambda: (grounded_middle(), None),
     "chain-40": lambda: (chain(40), None),
+    "fan": lambda: (fan(), None),
 }
 
 
@@ -86,6 +87,31 @@ def test_shafts_lie_on_one_row_between_neighbours_and_meshes_change_row(case):
         for m, (y, s) in place.items():
             if r == s and abs(x - y) == 1:
                 assert frozenset((n, m)) in joined, (n, m)
+
+
+@pytest.mark.parametrize("case", ["single", "dual", "twenty-dof", "rig"])
+def test_a_mesh_below_its_partner_passes_no_other_shaft(case):
+    """The vertical link of a mesh (or branch) in its partner's column crosses no chain
+    of a row in between (where one can be avoided, as in all of these)."""
+    network, roles = CASES[case]()
+    lay = _layout(network, roles.engine if roles else None)
+    spans = [(lay.place[ch[0]][1], min(lay.place[n][0] for n in ch),
+              max(lay.place[n][0] for n in ch)) for ch in lay.chains]
+    links = [(g.node, g.reference) for g in network.gears] + [
+        (c.a, c.b) for c in _shafts(network) if c.name not in lay.inline]
+    for a, b in links:
+        (xa, ra), (xb, rb) = lay.place[a], lay.place[b]
+        if xa != xb:
+            continue  # a link closing a loop: drawn between the columns
+        for row, lo, hi in spans:
+            assert not (min(ra, rb) < row < max(ra, rb) and lo <= xa <= hi), (a, b, row)
+
+
+def test_a_link_that_must_cross_a_shaft_still_gets_a_row():
+    place = driveline_layout(fan(), first="a0")
+    assert place["b0"] == (place["a2"][0], 1)  # directly below its partner
+    assert place["c0"][0] == place["a0"][0] and place["c0"][1] == 2
+    assert place["d0"][0] == place["a1"][0] and place["d0"][1] == 3  # through c's row
 
 
 def test_the_paper_models_lay_out_as_figs_4_and_5():

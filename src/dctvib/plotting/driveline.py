@@ -130,13 +130,17 @@ def _layout(network, first: str | None = None) -> _Layout:
         left, right = _stubs(network, chain)  # a ground or an input takes a column
         return x0 - left, x0 + len(chain) - 1 + right
 
+    corridors: list[tuple[float, int, int]] = []  # (x, top row, bottom row) of a link
+
     def free(row, lo, hi):
-        return all(hi + 1 < a or lo - 1 > b for a, b in rows.get(row, ()))
+        """No chain of that row within a column, no link passing through."""
+        return all(hi + 1 < a or lo - 1 > b for a, b in rows.get(row, ())) and not any(
+            top < row < bottom and lo - 0.5 <= x <= hi + 0.5 for x, top, bottom in corridors)
 
     def crosses(row, x):
         return any(a - 0.5 <= x <= b + 0.5 for a, b in rows.get(row, ()))
 
-    def put(k, chain, x0, row):
+    def put(chain, x0, row):
         rows.setdefault(row, []).append(span(chain, x0))
         for i, n in enumerate(chain):
             place[n] = (float(x0 + i), row)
@@ -148,9 +152,7 @@ def _layout(network, first: str | None = None) -> _Layout:
         chain = chains[root]
         if chain[-1] == first and len(chain) > 1:
             chain = chains[root] = chain[::-1]  # the engine at the left end
-        row = 1 + max(rows, default=-1)
-        lo, _ = span(chain, 0)
-        put(root, chain, -lo if row == 0 else 0, row)
+        put(chain, 0, 1 + max(rows, default=-1))
         placed.add(root)
         queue = deque([root])
         while queue:
@@ -164,12 +166,14 @@ def _layout(network, first: str | None = None) -> _Layout:
                     chain = chains[j] = chain[::-1]
                 xu, ru = place[u]
                 x0 = xu - chain.index(v)
-                row = ru + 1
                 lo, hi = span(chain, x0)
-                while not free(row, lo, hi) or any(crosses(r, xu) for r in range(ru + 1,
-                                                                                  row)):
-                    row += 1
-                put(j, chain, x0, row)
+                # the first row below that is free and that the link reaches crossing no
+                # chain; else (a chain in the way in every row) the first free row
+                rows_below = [r for r in range(ru + 1, max(rows) + 2) if free(r, lo, hi)]
+                row = next((r for r in rows_below if not any(
+                    crosses(m, xu) for m in range(ru + 1, r))), rows_below[0])
+                put(chain, x0, row)
+                corridors.append((xu, ru, row))
                 placed.add(j)
                 queue.append(j)
     shift = min(a for spans in rows.values() for a, _ in spans)
