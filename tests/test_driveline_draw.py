@@ -367,3 +367,13 @@ def test_refusals_are_one_line_exit_2_and_write_nothing(args, line, run_draw, tm
     assert len(r.err_lines) == 1 and r.err_lines[0].startswith(line), r.err
     assert (tmp_path / "d.png").read_bytes() == b"keep"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["d.png"]
+
+
+def test_a_batch_of_variants_is_drawn_with_each_value_range():
+    network, roles = _paper("single", overrides={"K1": [500.0, 4500.0], "J1": [0.1, 0.3]})
+    texts = _texts(draw_driveline(network, roles))
+    assert texts["rate:K1"] == "500-4.5e+03 N m/rad"
+    assert texts["rate:K2"] == "1.28e+04 N m/rad"  # one value for the whole batch
+    assert "0.1-0.3 kg m" in texts["inertia:engine"]
+    assert driveline_layout(network, "engine") == driveline_layout(_paper("single")[0],
+                                                                   "engine")

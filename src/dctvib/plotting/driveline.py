@@ -384,7 +384,9 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
     -------
     matplotlib.figure.Figure
         The figure drawn on; text artists carry ``gid`` ``inertia:NAME``,
-        ``coupling:NAME``, ``mesh:NAME``, ``synchronizer:NAME`` and ``input:NAME``.
+        ``coupling:NAME`` (and ``rate:NAME``, its stiffness, on a row), ``mesh:NAME``,
+        ``synchronizer:NAME`` and ``input:NAME``; boxes ``box:NAME``, gear discs
+        ``disc:NAME``, lines ``spring:NAME``, ``dashpot:NAME``, ``ground:NAME``.
     """
     first = roles.engine if roles is not None else None
     lay = _layout(network, first)
@@ -442,7 +444,7 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
         label = c.name + (" (damper)" if c.name == damper else "")
         _text(ax, tx, ty + half, label, dy_pt=1.5, gid=f"coupling:{c.name}", color=color,
               va="bottom", fontsize=TEXT_PT - 0.5)
-        _text(ax, tx, ty - half, _rate(c), dy_pt=-1.5, va="top",
+        _text(ax, tx, ty - half, _rate(c), dy_pt=-1.5, va="top", gid=f"rate:{c.name}",
               fontsize=TEXT_PT - 1.5, color="0.3")
 
     for c in network.couplings:
