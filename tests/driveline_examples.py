@@ -94,3 +94,46 @@ def fan() -> TorsionalNetwork:
     net = (net.gear("mb", "b0", "a2", 2.0).gear("mc", "c0", "a0", 2.0)
            .gear("md", "d0", "a1", 2.0))
     return net.add_input("engine", "a0")
+
+
+def _shafts_of(net: TorsionalNetwork, chains) -> TorsionalNetwork:
+    """``net`` with 0.01 kg m^2 inertias and 1e4 N m/rad shafts along each chain."""
+    for ch in chains:
+        for n in ch:
+            net = net.add_inertia(n, 0.01)
+    for ch in chains:
+        for u, v in zip(ch, ch[1:], strict=False):
+            net = net.couple(f"K{u}{v}", u, v, stiffness=1e4)
+    return net
+
+
+def two_lay_shafts() -> TorsionalNetwork:
+    """A 4-inertia shaft with two 2-inertia lay shafts meshing at a0 and a2: the lay
+    shafts fit on one row only with a free column between b1 and c0."""
+    net = _shafts_of(TorsionalNetwork(name="two lay shafts"),
+                     (("a0", "a1", "a2", "a3"), ("b0", "b1"), ("c0", "c1")))
+    net = net.gear("mb", "b0", "a0", 2.0).gear("mc", "c0", "a2", 2.0)
+    return net.add_input("engine", "a0")
+
+
+def corridor() -> TorsionalNetwork:
+    """A 6-inertia shaft a0-a5 with three lay shafts: b (at a5) on row 1; c (c1 at a2,
+    c0..c4 reaching b's column) pushed to row 2, its mesh passing row 1 in column a2;
+    d (d0 at a0, d0..d2 reaching column a2) would fit on row 1 but for c's mesh."""
+    net = _shafts_of(TorsionalNetwork(name="corridor"),
+                     (tuple(f"a{k}" for k in range(6)), ("b0", "b1"),
+                      tuple(f"c{k}" for k in range(5)), ("d0", "d1", "d2")))
+    net = (net.gear("mb", "b0", "a5", 2.0).gear("mc", "c1", "a2", 2.0)
+           .gear("md", "d0", "a0", 2.0))
+    return net.add_input("engine", "a0")
+
+
+def listed_out_of_order() -> TorsionalNetwork:
+    """One shaft e-c-g-p whose inertias are listed c, e, g, p: the first listed is not an
+    end of the shaft (the chain must still be the whole shaft)."""
+    net = TorsionalNetwork(name="listed out of order")
+    for n in ("c", "e", "g", "p"):
+        net = net.add_inertia(n, 0.01)
+    net = (net.couple("Kec", "e", "c", 1e4).couple("Kcg", "c", "g", 1e4)
+           .couple("Kgp", "g", "p", 1e4))
+    return net.add_input("engine", "e")

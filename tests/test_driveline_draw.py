@@ -18,7 +18,15 @@ from click.testing import CliRunner
 import dctvib
 from dctvib.cli.commands.driveline_draw import draw
 from dctvib.plotting.driveline import _layout, draw_driveline, driveline_layout
-from driveline_examples import chain, fan, grounded_middle, twenty_dof
+from driveline_examples import (
+    chain,
+    corridor,
+    fan,
+    grounded_middle,
+    listed_out_of_order,
+    twenty_dof,
+    two_lay_shafts,
+)
 
 HERE = Path(__file__).resolve().parent
 
@@ -37,6 +45,9 @@ CASES = {
     "rig": lambda: (grounded_middle(), None),
     "chain-40": lambda: (chain(40), None),
     "fan": lambda: (fan(), None),
+    "two-lay-shafts": lambda: (two_lay_shafts(), None),  # a free column between chains
+    "corridor": lambda: (corridor(), None),  # no chain across an earlier mesh
+    "listed-out-of-order": lambda: (listed_out_of_order(), None),  # where a chain starts
 }
 
 
@@ -89,7 +100,8 @@ def test_shafts_lie_on_one_row_between_neighbours_and_meshes_change_row(case):
                 assert frozenset((n, m)) in joined, (n, m)
 
 
-@pytest.mark.parametrize("case", ["single", "dual", "twenty-dof", "rig"])
+@pytest.mark.parametrize("case", ["single", "dual", "twenty-dof", "rig", "two-lay-shafts",
+                                  "corridor", "listed-out-of-order"])
 def test_a_mesh_below_its_partner_passes_no_other_shaft(case):
     """The vertical link of a mesh (or branch) in its partner's column crosses no chain
     of a row in between (where one can be avoided, as in all of these)."""
