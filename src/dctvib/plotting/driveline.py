@@ -137,9 +137,6 @@ def _layout(network, first: str | None = None) -> _Layout:
         return all(hi + 1 < a or lo - 1 > b for a, b in rows.get(row, ())) and not any(
             top < row < bottom and lo - 0.5 <= x <= hi + 0.5 for x, top, bottom in corridors)
 
-    def crosses(row, x):
-        return any(a - 0.5 <= x <= b + 0.5 for a, b in rows.get(row, ()))
-
     def put(chain, x0, row):
         rows.setdefault(row, []).append(span(chain, x0))
         for i, n in enumerate(chain):
@@ -167,11 +164,8 @@ def _layout(network, first: str | None = None) -> _Layout:
                 xu, ru = place[u]
                 x0 = xu - chain.index(v)
                 lo, hi = span(chain, x0)
-                # the first row below that is free and that the link reaches crossing no
-                # chain; else (a chain in the way in every row) the first free row
-                rows_below = [r for r in range(ru + 1, max(rows) + 2) if free(r, lo, hi)]
-                row = next((r for r in rows_below if not any(
-                    crosses(m, xu) for m in range(ru + 1, r))), rows_below[0])
+                # the first free row below (the row after the last is always free)
+                row = next(r for r in range(ru + 1, max(rows) + 2) if free(r, lo, hi))
                 put(chain, x0, row)
                 corridors.append((xu, ru, row))
                 placed.add(j)
@@ -190,8 +184,8 @@ def driveline_layout(network, first: str | None = None) -> dict[str, tuple[float
     mesh (or a shaft branching off a chain) goes on a row below, with the meshing node in
     the column of its partner where that row is free, so lay shafts come below the input
     shaft. A chain starts where no earlier chain of that row is within one column, and no
-    mesh passes through another row's chain. Deterministic: the same network gives the
-    same layout.
+    mesh passes through another row's chain where a free row allows. Deterministic: the
+    same network gives the same layout.
 
     Parameters
     ----------
