@@ -4,6 +4,7 @@ another, and the command's file and refusals. Structures and numbers, no image h
 
 from __future__ import annotations
 
+import io
 import os
 import struct
 import subprocess
@@ -17,6 +18,9 @@ from click.testing import CliRunner
 
 import dctvib
 from dctvib.cli.commands.driveline_draw import draw
+from dctvib.errors import ModelError
+from dctvib.model import Roles, TorsionalNetwork
+from dctvib.model.roles import SynchronizerRole
 from dctvib.plotting.driveline import _layout, draw_driveline, driveline_layout
 from driveline_examples import (
     chain,
@@ -182,7 +186,7 @@ def test_one_label_per_inertia_and_synchronizer(case):
     assert len(labels) == len(set(labels))  # one each
     for i in network.inertias:
         text = texts[f"inertia:{i.name}"]
-        assert text.startswith(i.name) and f"{i.inertia:.3g} kg m" in text
+        assert text.startswith(i.name) and f"{i.inertia:.3g} kg m²" in text
     for s in roles.synchronizers if roles else ():
         target = f"gear {s.target_gear}" if s.target_gear else "next gear up"
         assert s.name in texts[f"synchronizer:{s.name}"]
@@ -286,6 +290,36 @@ def test_flexible_mesh_with_backlash_and_grounded_shafts_are_marked():
     rig_texts = _texts(rig)
     assert "0.2 N m s/rad" in rig_texts["coupling:Gb"]  # a damper alone shows its damping
     assert set(_by_gid(rig, "dashpot:")) == {"Kbc", "Gb"}
+
+
+@pytest.mark.parametrize("roles,field", [
+    (Roles(engine="nowhere"), "roles.engine"),
+    (Roles(engine="engine", damper="K9"), "roles.damper"),
+    (Roles(engine="engine", synchronizers=(SynchronizerRole("S5", "no_hub"),)),
+     "synchronizers.S5.hub"),
+])
+def test_roles_pointing_nowhere_are_refused_naming_the_field(roles, field):
+    with pytest.raises(ModelError) as err:
+        draw_driveline(_paper("single")[0], roles)
+    assert err.value.field == field
+
+
+def test_names_are_drawn_as_typed_not_as_mathtext():
+    """"$x$" stays "$x$" (no italic x) and "$$" (an empty formula to mathtext) draws."""
+    net = (TorsionalNetwork(name="$$ rig").add_inertia("$x$", 0.01).add_inertia("$$", 0.5)
+           .couple("$k$", "$x$", "$$", stiffness=1e4).add_input("$T$", "$x$"))
+    fig = draw_driveline(net)
+    texts = _texts(fig)
+    assert texts["inertia:$x$"] == "$x$\n0.01 kg m²"
+    assert texts["inertia:$$"] == "$$\n0.5 kg m²"
+    assert texts["coupling:$k$"] == "$k$" and texts["input:$T$"] == "$T$\ntorque"
+    assert fig.axes[0].get_title() == "$$ rig"
+    for fmt in ("png", "svg"):
+        out = io.BytesIO()
+        fig.savefig(out, format=fmt)
+        assert out.getbuffer().nbytes > 1000
+    assert all(not t.get_parse_math() for t in fig.axes[0].texts + [fig.axes[0].title]
+               if t.get_text())  # (the input arrows' annotations have no text)
 
 
 def test_draws_on_given_axes_with_a_title():

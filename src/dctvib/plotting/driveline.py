@@ -344,8 +344,9 @@ def _ground_hatch(ax, x, y, vertical: bool, side: int, gid=None):
 def _text(ax, x, y, s, *, dy_pt=0.0, dx_pt=0.0, gid=None, **kw):
     kw.setdefault("fontsize", TEXT_PT)
     kw.setdefault("ha", "center")
+    # names are the user's: shown as typed, never parsed as mathtext ("$" is legal)
     return ax.annotate(s, (x, y), xytext=(dx_pt, dy_pt), textcoords="offset points",
-                       gid=gid, annotation_clip=False, **kw)
+                       gid=gid, annotation_clip=False, parse_math=False, **kw)
 
 
 def draw_driveline(network, roles=None, ax=None, title: str | None = None):
@@ -367,7 +368,8 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
     network : dctvib.model.TorsionalNetwork
         The driveline (any topology; a batch draws each value's range).
     roles : dctvib.model.Roles, optional
-        Its roles; None: none marked, the first inertia's chain on top.
+        Its roles (checked against ``network``: :meth:`dctvib.model.Roles.check`); None:
+        none marked, the first inertia's chain on top.
     ax : matplotlib.axes.Axes, optional
         Axes to draw on (their figure is returned); None: a new figure sized to the
         layout (about 1.45 in per column, 1.55 in per row).
@@ -382,6 +384,8 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
         ``synchronizer:NAME`` and ``input:NAME``; boxes ``box:NAME``, gear discs
         ``disc:NAME``, lines ``spring:NAME``, ``dashpot:NAME``, ``ground:NAME``.
     """
+    if roles is not None:
+        roles.check(network)  # a role pointing nowhere: ModelError naming the field
     first = roles.engine if roles is not None else None
     lay = _layout(network, first)
     place = lay.place
@@ -398,7 +402,7 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
     ax.set_axis_off()
     ax.set_xlim(-0.5 - MARGIN, ncols - 0.5 + MARGIN)
     ax.set_ylim(-(nrows - 1) - 0.62, 0.62)
-    ax.set_title(network.name if title is None else title, fontsize=9)
+    ax.set_title(network.name if title is None else title, fontsize=9, parse_math=False)
 
     def xy(n):
         x, r = place[n]
@@ -553,8 +557,7 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
 
     syncs: dict[str, list] = {}
     for s in (roles.synchronizers if roles is not None else ()):
-        if s.hub in place:
-            syncs.setdefault(s.hub, []).append(s)
+        syncs.setdefault(s.hub, []).append(s)
     labels = {i.name: i for i in network.inertias}
     for n in network.node_names:
         x, y = xy(n)
@@ -568,7 +571,7 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
         role = "engine" if n == engine else "vehicle" if n == vehicle else ""
         role = f" ({role})" if role and role not in n else ""
         tag = f" [{inertia.label}]" if inertia.label else ""
-        lines = [f"{n}{tag}{role}", _num(inertia.inertia, "kg m$^2$")]
+        lines = [f"{n}{tag}{role}", _num(inertia.inertia, "kg m²")]
         base_x, base_y = (x, y + side * BOX_H / 2) if side else (x + w / 2, y + BOX_H / 2)
         ha, dx = ("center", 0.0) if side else ("left", 6.0)
         sign = side if side else 1
