@@ -137,3 +137,23 @@ def listed_out_of_order() -> TorsionalNetwork:
     net = (net.couple("Kec", "e", "c", 1e4).couple("Kcg", "c", "g", 1e4)
            .couple("Kgp", "g", "p", 1e4))
     return net.add_input("engine", "e")
+
+
+def engine_last() -> tuple[TorsionalNetwork, Roles]:
+    """A single lay-shaft driveline whose inertias are listed from the vehicle to the
+    engine (the engine last), with a flexible backlash mesh i1 and a rigid one i2; the
+    damper K1 (engine to clutch) is damped."""
+    net = TorsionalNetwork(name="engine listed last")
+    for name, j in (("vehicle", 80.0), ("final", 0.3), ("pinion", 0.002), ("gear", 0.004),
+                    ("in_gear", 0.002), ("clutch", 0.02), ("engine", 0.15)):
+        net = net.add_inertia(name, j)
+    net = (net.couple("K1", "engine", "clutch", 4500.0, 4.7)
+           .couple("K2", "clutch", "in_gear", 1.3e4)
+           .couple("K3", "gear", "pinion", 3.4e4)
+           .couple("K5", "final", "vehicle", 1270.0, 25.7)
+           .gear("i1", "gear", "in_gear", 1.0, stiffness=5e5,
+                 law=Backlash(clearance=1e-3, contact_stiffness=5e5))
+           .gear("i2", "final", "pinion", 4.4)
+           .add_input("engine", "engine").add_input("road_load", "vehicle"))
+    return net, Roles(engine="engine", vehicle="vehicle", road_load_input="road_load",
+                      damper="K1")

@@ -15,16 +15,18 @@ import click
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from matplotlib.colors import same_color
 
 import dctvib
 from dctvib.cli.commands.driveline_draw import draw
 from dctvib.errors import ModelError
 from dctvib.model import Roles, TorsionalNetwork
 from dctvib.model.roles import SynchronizerRole
-from dctvib.plotting.driveline import _layout, draw_driveline, driveline_layout
+from dctvib.plotting.driveline import COLORS, _layout, draw_driveline, driveline_layout
 from driveline_examples import (
     chain,
     corridor,
+    engine_last,
     fan,
     grounded_middle,
     listed_out_of_order,
@@ -52,6 +54,7 @@ CASES = {
     "two-lay-shafts": lambda: (two_lay_shafts(), None),  # a free column between chains
     "corridor": lambda: (corridor(), None),  # no chain across an earlier mesh
     "listed-out-of-order": lambda: (listed_out_of_order(), None),  # where a chain starts
+    "engine-last": engine_last,  # roles.engine on top, not the first inertia
 }
 
 
@@ -201,7 +204,7 @@ def test_one_label_per_inertia_and_synchronizer(case):
 
 
 @pytest.mark.parametrize("case", ["single", "single-grounded", "dual", "dual-grounded",
-                                  "twenty-dof", "rig", "chain-40"])
+                                  "twenty-dof", "rig", "chain-40", "engine-last"])
 def test_no_label_overlaps_another_or_leaves_the_figure(case):
     network, roles = CASES[case]()
     fig = draw_driveline(network, roles)
@@ -320,6 +323,37 @@ def test_names_are_drawn_as_typed_not_as_mathtext():
         assert out.getbuffer().nbytes > 1000
     assert all(not t.get_parse_math() for t in fig.axes[0].texts + [fig.axes[0].title]
                if t.get_text())  # (the input arrows' annotations have no text)
+
+
+def test_the_engine_role_starts_the_drawing_and_damper_and_backlash_are_marked():
+    """With the engine listed last, roles.engine (not the first inertia) is row 0 at the
+    left; the backlash mesh's discs stand 0.035 rows apart (the rigid mesh's touch); the
+    damper is drawn in its colour and twice as thick."""
+    network, roles = engine_last()
+    assert network.node_names[0] == "vehicle" and network.node_names[-1] == "engine"
+    assert driveline_layout(network)["vehicle"][1] == 0  # no roles: the first inertia
+    place = driveline_layout(network, roles.engine)
+    assert place["engine"] == (1.0, 0) and place["clutch"] == (2.0, 0)
+    assert place["gear"][1] == 1 and place["vehicle"][1] == 2
+    fig = draw_driveline(network, roles)
+    boxes = {n: p[0] for n, p in _by_gid(fig, "box:").items()}
+    assert {n: -round(b.get_y() + b.get_height() / 2) for n, b in boxes.items()} == {
+        n: r for n, (_, r) in place.items()}  # drawn where driveline_layout puts it
+    for mesh, gap in (("i1", 0.035), ("i2", 0.0)):
+        upper, lower = sorted(_by_gid(fig, "disc:")[mesh], key=lambda d: -d.get_y())
+        assert upper.get_y() - (lower.get_y() + lower.get_height()) == pytest.approx(
+            gap, abs=1e-12), mesh
+    assert "backlash 0.001 rad" in _texts(fig)["mesh:i1"]
+    assert "backlash" not in _texts(fig)["mesh:i2"]
+    for name, color, lw in (("K1", COLORS["damper"], 2.0), ("K2", COLORS["shaft"], 1.0)):
+        lines = _by_gid(fig, "spring:")[name] + _by_gid(fig, "dashpot:").get(name, [])
+        assert all(same_color(ln.get_color(), color) and ln.get_linewidth() == lw
+                   for ln in lines), name
+    labels = {t.get_gid(): t for t in fig.axes[0].texts}
+    assert same_color(labels["coupling:K1"].get_color(), COLORS["damper"])
+    assert labels["coupling:K1"].get_text() == "K1 (damper)"
+    assert same_color(boxes["engine"].get_facecolor(), COLORS["engine"])
+    assert same_color(boxes["vehicle"].get_facecolor(), COLORS["vehicle"])
 
 
 def test_draws_on_given_axes_with_a_title():
