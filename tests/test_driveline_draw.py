@@ -22,7 +22,8 @@ from dctvib.cli.commands.driveline_draw import draw
 from dctvib.errors import ModelError
 from dctvib.model import Roles, TorsionalNetwork
 from dctvib.model.roles import SynchronizerRole
-from dctvib.plotting.driveline import COLORS, _layout, draw_driveline, driveline_layout
+from dctvib.plotting.driveline import COLORS, draw_driveline, driveline_layout
+from dctvib.plotting.driveline_layout import _layout
 from driveline_examples import (
     chain,
     corridor,

@@ -9,18 +9,19 @@ torsional damper highlighted and each synchronizer as a cone and sleeve on its h
 
 Shafts (chains of couplings) are horizontal rows; a gear mesh (or a second shaft leaving
 a node that already has two) starts a new row below, so lay shafts come below the input
-shaft and the output below them. :func:`driveline_layout` computes where every node goes
-(node -> (x, row)); :func:`draw_driveline` draws it. Both are pure functions of the
-network and its roles: no numerics, nothing assembled.
+shaft and the output below them. :func:`driveline_layout` (in
+:mod:`dctvib.plotting.driveline_layout`) computes where every node goes (node -> (x,
+row)); :func:`draw_driveline` draws it. Both are pure functions of the network and its
+roles: no numerics, nothing assembled.
 """
 
 from __future__ import annotations
 
 import math
-from collections import deque
-from dataclasses import dataclass
 
 import numpy as np
+
+from .driveline_layout import _ground_side, _input_side, _layout, driveline_layout
 
 __all__ = ["driveline_layout", "draw_driveline"]
 
@@ -35,176 +36,6 @@ COLORS = {"box": "#dde4ee", "engine": "#f3d9b1", "vehicle": "#cfe3c8", "damper":
           "shaft": "0.15", "sync": "#1d4ed8", "mesh": "0.1"}
 
 
-# -- layout -------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class _Layout:
-    """Where everything goes: node -> (x, row), the chains (rows of shafts) and the
-    couplings drawn inside a chain (between neighbours)."""
-
-    place: dict[str, tuple[float, int]]
-    chains: tuple[tuple[str, ...], ...]
-    inline: frozenset[str]  # coupling names drawn between neighbours of one chain
-    columns: int  # columns the drawing takes, stubs to ground and input arrows included
-
-
-def _pair_couplings(network):
-    """Couplings between two nodes, as an adjacency map node -> [(other, coupling)]."""
-    adj: dict[str, list[tuple[str, str]]] = {n: [] for n in network.node_names}
-    for c in network.couplings:
-        if c.b is not None:
-            adj[c.a].append((c.b, c.name))
-            adj[c.b].append((c.a, c.name))
-    return adj
-
-
-def _chains(network, first: str):
-    """Split the shafts into chains: each connected group of shafts is cut into paths,
-    the longest first (a shaft network that branches puts each branch on a row of its
-    own). Deterministic: ties go to insertion order."""
-    adj = _pair_couplings(network)
-    order = {n: k for k, n in enumerate(network.node_names)}
-    left = set(network.node_names)
-    chains: list[tuple[str, ...]] = []
-    inline: set[str] = set()
-
-    def farthest(start, allowed):
-        dist, prev, queue = {start: 0}, {start: None}, deque([start])
-        while queue:
-            n = queue.popleft()
-            for m, _ in sorted(adj[n], key=lambda e: order[e[0]]):
-                if m in allowed and m not in dist:
-                    dist[m], prev[m] = dist[n] + 1, n
-                    queue.append(m)
-        end = max(dist, key=lambda n: (dist[n], -order[n]))
-        return end, prev
-
-    def group_of(start):
-        seen, queue = {start}, deque([start])
-        while queue:
-            n = queue.popleft()
-            for m, _ in adj[n]:
-                if m in left and m not in seen:
-                    seen.add(m)
-                    queue.append(m)
-        return seen
-
-    starts = [first] + [n for n in network.node_names if n != first]
-    while left:
-        start = next(n for n in starts if n in left)
-        group = group_of(start)
-        # the path through the group's start when it is an end, else the longest path
-        a = start if sum(m in group for m, _ in adj[start]) <= 1 else farthest(start,
-                                                                                group)[0]
-        b, prev = farthest(a, group)
-        path = [b]
-        while prev[path[-1]] is not None:
-            path.append(prev[path[-1]])
-        path = path[::-1]
-        for u, v in zip(path, path[1:], strict=False):
-            inline.update(name for m, name in adj[u] if m == v)
-        chains.append(tuple(path))
-        left -= set(path)
-    return chains, inline
-
-
-def _layout(network, first: str | None = None) -> _Layout:
-    names = network.node_names
-    if not names:
-        return _Layout({}, (), frozenset(), 0)
-    first = first if first in names else names[0]
-    chains, inline = _chains(network, first)
-    chain_of = {n: k for k, ch in enumerate(chains) for n in ch}
-    # links between chains: gear meshes, then shafts that left a chain (branches)
-    links: dict[int, list[tuple[str, str]]] = {k: [] for k in range(len(chains))}
-    for g in network.gears:
-        links[chain_of[g.reference]].append((g.reference, g.node))
-        links[chain_of[g.node]].append((g.node, g.reference))
-    for c in network.couplings:
-        if c.b is not None and c.name not in inline:
-            links[chain_of[c.a]].append((c.a, c.b))
-            links[chain_of[c.b]].append((c.b, c.a))
-    place: dict[str, tuple[float, int]] = {}
-    rows: dict[int, list[tuple[float, float]]] = {}  # row -> occupied x spans
-
-    def span(chain, x0):
-        left, right = _stubs(network, chain)  # a ground or an input takes a column
-        return x0 - left, x0 + len(chain) - 1 + right
-
-    corridors: list[tuple[float, int, int]] = []  # (x, top row, bottom row) of a link
-
-    def free(row, lo, hi):
-        """No chain of that row within a column, no link passing through."""
-        return all(hi + 1 < a or lo - 1 > b for a, b in rows.get(row, ())) and not any(
-            top < row < bottom and lo - 0.5 <= x <= hi + 0.5 for x, top, bottom in corridors)
-
-    def put(chain, x0, row):
-        rows.setdefault(row, []).append(span(chain, x0))
-        for i, n in enumerate(chain):
-            place[n] = (float(x0 + i), row)
-
-    placed: set[int] = set()
-    order = list(range(len(chains)))
-    while len(placed) < len(chains):
-        root = next(k for k in order if k not in placed)
-        chain = chains[root]
-        if chain[-1] == first and len(chain) > 1:
-            chain = chains[root] = chain[::-1]  # the engine at the left end
-        put(chain, 0, 1 + max(rows, default=-1))
-        placed.add(root)
-        queue = deque([root])
-        while queue:
-            k = queue.popleft()
-            for u, v in links[k]:
-                j = chain_of[v]
-                if j in placed:
-                    continue
-                chain = chains[j]
-                if chain.index(v) > (len(chain) - 1) / 2:  # the linked node nearer the left
-                    chain = chains[j] = chain[::-1]
-                xu, ru = place[u]
-                x0 = xu - chain.index(v)
-                lo, hi = span(chain, x0)
-                # the first free row below (the row after the last is always free)
-                row = next(r for r in range(ru + 1, max(rows) + 2) if free(r, lo, hi))
-                put(chain, x0, row)
-                corridors.append((xu, ru, row))
-                placed.add(j)
-                queue.append(j)
-    shift = min(a for spans in rows.values() for a, _ in spans)
-    place = {n: (x - shift, r) for n, (x, r) in place.items()}
-    columns = 1 + round(max(b for spans in rows.values() for _, b in spans) - shift)
-    return _Layout(place, tuple(chains), frozenset(inline), columns)
-
-
-def driveline_layout(network, first: str | None = None) -> dict[str, tuple[float, int]]:
-    """Where each inertia of a driveline's stick diagram goes: node -> (x, row).
-
-    Shafts (couplings between two nodes) are cut into chains, each drawn on one row with
-    neighbours in adjacent columns (``x`` differs by 1); a chain reached through a gear
-    mesh (or a shaft branching off a chain) goes on a row below, with the meshing node in
-    the column of its partner where that row is free, so lay shafts come below the input
-    shaft. A chain starts where no earlier chain of that row is within one column, and no
-    mesh passes through another row's chain where a free row allows. Deterministic: the
-    same network gives the same layout.
-
-    Parameters
-    ----------
-    network : dctvib.model.TorsionalNetwork
-        The driveline.
-    first : str, optional
-        Node whose chain is row 0, at its left end (the engine); default the first
-        inertia.
-
-    Returns
-    -------
-    dict
-        Node name -> (x in columns, >= 0; row, 0 at the top).
-    """
-    place = _layout(network, first).place
-    return {n: place[n] for n in network.node_names}
-
-
-# -- drawing ------------------------------------------------------------------------------
 def _value(v) -> float:
     a = np.asarray(v, dtype=float)
     return float(a) if a.ndim == 0 else float(np.mean(a))
@@ -287,45 +118,6 @@ def _shaft(ax, p0, p1, coupling, color, lw) -> float:
     return 0.09
 
 
-def _stubs(network, chain) -> tuple[bool, bool]:
-    """Whether a chain's drawing reaches a column beyond its left and its right end: a
-    shaft to ground (:func:`_ground_side`) or a torque input arrow (:func:`_input_side`)
-    on its end node."""
-    left = right = False
-    for i, n in enumerate(chain):
-        for c in network.couplings:
-            if c.a == n and c.b is None:
-                side = _ground_side(chain, i)
-                left, right = left or side < 0, right or side > 0
-    for i, n in enumerate(chain):
-        for inp in network.inputs:
-            if inp.node == n:
-                side = _input_side(network, chain, i)
-                left, right = left or side < 0, right or side > 0
-    return left, right
-
-
-def _input_side(network, chain, i: int) -> int:
-    """Where the arrow of a torque input on ``chain[i]`` comes from: -1 left (a first
-    node), +1 right (a last one), 0 diagonally from below (a middle node, or an end
-    whose side a shaft to ground takes)."""
-    ground = {_ground_side(chain, i) for c in network.couplings
-              if c.a == chain[i] and c.b is None}
-    if i == 0 and -1 not in ground and (len(chain) > 1 or 1 in ground):
-        return -1
-    if i == len(chain) - 1 and 1 not in ground:
-        return 1
-    return 0
-
-
-def _ground_side(chain, i: int) -> int:
-    """Where a grounded shaft on node ``chain[i]`` goes: +1 right (the chain's last
-    node), -1 left (its first), 0 down (a middle node)."""
-    if i == len(chain) - 1:
-        return 1
-    return -1 if i == 0 else 0
-
-
 def _ground_hatch(ax, x, y, vertical: bool, side: int, gid=None):
     """The ground symbol: a line with short hatching on its far side (``side`` +-1)."""
     if vertical:  # a vertical wall at x, hatched towards +side x
@@ -386,11 +178,29 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
     """
     if roles is not None:
         roles.check(network)  # a role pointing nowhere: ModelError naming the field
-    first = roles.engine if roles is not None else None
-    lay = _layout(network, first)
-    place = lay.place
+    lay = _layout(network, roles.engine if roles is not None else None)
+    ax = _axes(ax, lay, network.name if title is None else title)
+    width = _box_widths(network)
+    damper = roles.damper if roles is not None else None
+    taken, meshes = _mesh_sides(network, lay)
+    _draw_shafts(ax, network, lay, width, taken, damper)
+    _draw_meshes(ax, lay, meshes)
+    _draw_inertias(ax, network, roles, lay, width, taken)
+    _draw_inputs(ax, network, roles, lay, width)
+    return ax.figure
+
+
+def _xy(lay, n) -> tuple[float, float]:
+    """Drawing coordinates of node ``n``: its column, minus its row (row 0 on top)."""
+    x, r = lay.place[n]
+    return x, -float(r)
+
+
+def _axes(ax, lay, title: str):
+    """The axes to draw on, limits set to the layout (a new Agg figure sized to it when
+    ``ax`` is None)."""
     ncols = max(lay.columns, 1)
-    nrows = 1 + max((r for _, r in place.values()), default=0)
+    nrows = 1 + max((r for _, r in lay.place.values()), default=0)
     if ax is None:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
@@ -398,29 +208,28 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
         fig = Figure(figsize=(COLUMN_IN * (ncols + 2 * MARGIN), ROW_IN * (nrows + 0.4)))
         FigureCanvasAgg(fig)
         ax = fig.add_axes((0.0, 0.0, 1.0, 0.94 if nrows > 1 else 0.9))
-    fig = ax.figure
     ax.set_axis_off()
     ax.set_xlim(-0.5 - MARGIN, ncols - 0.5 + MARGIN)
     ax.set_ylim(-(nrows - 1) - 0.62, 0.62)
-    ax.set_title(network.name if title is None else title, fontsize=9, parse_math=False)
+    ax.set_title(title, fontsize=9, parse_math=False)
+    return ax
 
-    def xy(n):
-        x, r = place[n]
-        return x, -float(r)
 
+def _box_widths(network) -> dict[str, float]:
+    """Box width (columns) of each inertia, linear in log J between :data:`BOX_W`."""
     logj = {i.name: math.log10(max(_value(i.inertia), 1e-300)) for i in network.inertias}
     lo, hi = min(logj.values(), default=0.0), max(logj.values(), default=0.0)
-    width = {n: BOX_W[0] + (BOX_W[1] - BOX_W[0]) * ((v - lo) / (hi - lo) if hi > lo else 0.5)
-             for n, v in logj.items()}
-    damper = roles.damper if roles is not None else None
-    engine = roles.engine if roles is not None else None
-    vehicle = roles.vehicle if roles is not None else None
+    return {n: BOX_W[0] + (BOX_W[1] - BOX_W[0]) * ((v - lo) / (hi - lo) if hi > lo else 0.5)
+            for n, v in logj.items()}
 
-    # which vertical sides of a box a gear disc (or a grounded shaft) takes: +1 up, -1 down
-    taken: dict[str, set[int]] = {n: set() for n in place}
+
+def _mesh_sides(network, lay):
+    """Which vertical sides of each box the gear discs take (node -> {+1 up, -1 down}),
+    and each mesh with its upper and lower node."""
+    taken: dict[str, set[int]] = {n: set() for n in lay.place}
     meshes = []
     for g in network.gears:
-        (xa, ya), (xb, yb) = xy(g.node), xy(g.reference)
+        (xa, ya), (xb, yb) = _xy(lay, g.node), _xy(lay, g.reference)
         if ya == yb:
             taken[g.node].add(1)
             taken[g.reference].add(1)
@@ -430,78 +239,113 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
         meshes.append((g, upper, lower))
         # the discs and, between columns, the line at mid-row pass every box in between
         lo_x, hi_x = sorted((xa, xb))
-        for n, (x, r) in place.items():
+        for n, (x, r) in lay.place.items():
             if lo_x <= x <= hi_x and -r in (max(ya, yb), min(ya, yb)):
                 taken[n].add(-1 if -r == max(ya, yb) else 1)
+    return taken, meshes
 
-    # shafts
-    chain_pos = {n: (k, i) for k, ch in enumerate(lay.chains) for i, n in enumerate(ch)}
+
+def _in_chain(lay, n) -> tuple[tuple[str, ...], int]:
+    """The chain node ``n`` lies on and its index there."""
+    chain = next(ch for ch in lay.chains if n in ch)
+    return chain, chain.index(n)
+
+
+def _shaft_labels(ax, c, tx, ty, half, color, damper):
+    """A shaft's name above its symbol (half width ``half`` rows), its rate below."""
+    label = c.name + (" (damper)" if c.name == damper else "")
+    _text(ax, tx, ty + half, label, dy_pt=1.5, gid=f"coupling:{c.name}", color=color,
+          va="bottom", fontsize=TEXT_PT - 0.5)
+    _text(ax, tx, ty - half, _rate(c), dy_pt=-1.5, va="top", gid=f"rate:{c.name}",
+          fontsize=TEXT_PT - 1.5, color="0.3")
+
+
+def _grounded_shaft(ax, lay, c, width, taken, color, lw, damper):
+    """A shaft to ground: beside an end node, or down (up where a disc goes down) from a
+    middle node, ending in the ground hatch."""
+    x, y = _xy(lay, c.a)
+    side = _ground_side(*_in_chain(lay, c.a))
+    if side:
+        x0 = x + side * width[c.a] / 2
+        x1 = x + side * 0.72
+        half = _shaft(ax, (min(x0, x1), y), (max(x0, x1), y), c, color, lw)
+        _ground_hatch(ax, x1, y, vertical=True, side=side, gid=f"ground:{c.name}")
+        _shaft_labels(ax, c, 0.5 * (x0 + x1), y, half, color, damper)
+        return
+    way = 1 if -1 in taken[c.a] else -1
+    taken[c.a].add(way)
+    y0, y1 = y + way * BOX_H / 2, y + way * 0.45
+    _shaft(ax, (x, y0), (x, y1), c, color, lw)
+    _ground_hatch(ax, x, y1, vertical=False, side=way, gid=f"ground:{c.name}")
+    _text(ax, x, 0.5 * (y0 + y1), f"{c.name}\n{_rate(c)}", dx_pt=-9 * way,
+          gid=f"coupling:{c.name}", color=color, ha="left" if way < 0 else "right",
+          va="center", fontsize=TEXT_PT - 1)
+
+
+def _branch_shaft(ax, lay, c, nth, taken, color, lw):
+    """A shaft off its chain: on one row (in parallel with another, the ``nth`` between
+    the two nodes) a dashed line over the boxes; to a row below a spring box to box."""
+    (xa, ya), (xb, yb) = _xy(lay, c.a), _xy(lay, c.b)
+    if ya == yb:
+        lift = BOX_H / 2 + 0.1 * (nth + 1)
+        ax.plot([xa, xa, xb, xb], [ya + BOX_H / 2, ya + lift, yb + lift, yb + BOX_H / 2],
+                color=color, lw=lw, ls=(0, (4, 2)), zorder=1)
+        taken[c.a].add(1)
+        taken[c.b].add(1)
+        _text(ax, 0.5 * (xa + xb), ya + lift, f"{c.name}  {_rate(c)}", dy_pt=1.5,
+              gid=f"coupling:{c.name}", color=color, va="bottom", fontsize=TEXT_PT - 1)
+        return
+    down = np.sign(yb - ya)
+    p0, p1 = (xa, ya + down * BOX_H / 2), (xb, yb - down * BOX_H / 2)
+    _shaft(ax, p0, p1, c, color, lw)
+    taken[c.a].add(int(down))
+    taken[c.b].add(int(-down))
+    _text(ax, 0.5 * (p0[0] + p1[0]), 0.5 * (p0[1] + p1[1]), f"{c.name}\n{_rate(c)}",
+          dx_pt=6, gid=f"coupling:{c.name}", color=color, ha="left", va="center",
+          fontsize=TEXT_PT - 1)
+
+
+def _draw_shafts(ax, network, lay, width, taken, damper):
+    """Every coupling: between neighbours of a chain, to ground, or off its chain (the
+    damper in its colour, twice as thick)."""
     pair_count: dict[frozenset, int] = {}
-
-    def shaft_labels(c, tx, ty, half, color):
-        label = c.name + (" (damper)" if c.name == damper else "")
-        _text(ax, tx, ty + half, label, dy_pt=1.5, gid=f"coupling:{c.name}", color=color,
-              va="bottom", fontsize=TEXT_PT - 0.5)
-        _text(ax, tx, ty - half, _rate(c), dy_pt=-1.5, va="top", gid=f"rate:{c.name}",
-              fontsize=TEXT_PT - 1.5, color="0.3")
-
     for c in network.couplings:
         color = COLORS["damper"] if c.name == damper else COLORS["shaft"]
         lw = 2.0 if c.name == damper else 1.0
         if c.b is None:
-            x, y = xy(c.a)
-            k, i = chain_pos[c.a]
-            side = _ground_side(lay.chains[k], i)
-            if side:
-                x0 = x + side * width[c.a] / 2
-                x1 = x + side * 0.72
-                half = _shaft(ax, (min(x0, x1), y), (max(x0, x1), y), c, color, lw)
-                _ground_hatch(ax, x1, y, vertical=True, side=side, gid=f"ground:{c.name}")
-                shaft_labels(c, 0.5 * (x0 + x1), y, half, color)
-            else:  # a middle node: down to a floor, or up where a gear disc goes down
-                way = 1 if -1 in taken[c.a] else -1
-                taken[c.a].add(way)
-                y0, y1 = y + way * BOX_H / 2, y + way * 0.45
-                _shaft(ax, (x, y0), (x, y1), c, color, lw)
-                _ground_hatch(ax, x, y1, vertical=False, side=way, gid=f"ground:{c.name}")
-                _text(ax, x, 0.5 * (y0 + y1), f"{c.name}\n{_rate(c)}", dx_pt=-9 * way,
-                      gid=f"coupling:{c.name}", color=color, ha="left" if way < 0 else
-                      "right", va="center", fontsize=TEXT_PT - 1)
+            _grounded_shaft(ax, lay, c, width, taken, color, lw, damper)
             continue
-        (xa, ya), (xb, yb) = xy(c.a), xy(c.b)
         key = frozenset((c.a, c.b))
         nth = pair_count.get(key, 0)
         pair_count[key] = nth + 1
-        if c.name in lay.inline and nth == 0:
-            (xa, na), (xb, nb) = sorted(((xa, c.a), (xb, c.b)))
-            x0, x1 = xa + width[na] / 2, xb - width[nb] / 2
-            half = _shaft(ax, (x0, ya), (x1, ya), c, color, lw)
-            shaft_labels(c, 0.5 * (x0 + x1), ya, half, color)
+        if c.name not in lay.inline or nth > 0:
+            _branch_shaft(ax, lay, c, nth, taken, color, lw)
             continue
-        # a branch, or a shaft in parallel with another: a dashed line between the boxes
-        if ya == yb:
-            lift = BOX_H / 2 + 0.1 * (nth + 1)
-            ax.plot([xa, xa, xb, xb], [ya + BOX_H / 2, ya + lift, yb + lift, yb + BOX_H / 2],
-                    color=color, lw=lw, ls=(0, (4, 2)), zorder=1)
-            taken[c.a].add(1)
-            taken[c.b].add(1)
-            tx, ty = 0.5 * (xa + xb), ya + lift
-            _text(ax, tx, ty, f"{c.name}  {_rate(c)}", dy_pt=1.5,
-                  gid=f"coupling:{c.name}", color=color, va="bottom", fontsize=TEXT_PT - 1)
-        else:  # a shaft branching to a row below: a spring from box to box
-            down = np.sign(yb - ya)
-            p0, p1 = (xa, ya + down * BOX_H / 2), (xb, yb - down * BOX_H / 2)
-            _shaft(ax, p0, p1, c, color, lw)
-            taken[c.a].add(int(down))
-            taken[c.b].add(int(-down))
-            _text(ax, 0.5 * (p0[0] + p1[0]), 0.5 * (p0[1] + p1[1]),
-                  f"{c.name}\n{_rate(c)}", dx_pt=6,
-                  gid=f"coupling:{c.name}", color=color, ha="left", va="center",
-                  fontsize=TEXT_PT - 1)
+        (xa, na), (xb, nb) = sorted(((_xy(lay, c.a)[0], c.a), (_xy(lay, c.b)[0], c.b)))
+        y = _xy(lay, c.a)[1]
+        x0, x1 = xa + width[na] / 2, xb - width[nb] / 2
+        half = _shaft(ax, (x0, y), (x1, y), c, color, lw)
+        _shaft_labels(ax, c, 0.5 * (x0 + x1), y, half, color, damper)
 
-    # gear meshes
+
+def _mesh_label(g, flexible: bool, backlash: bool) -> str:
+    """A mesh's name and ratio, its stiffness (N m/rad) when flexible, its backlash
+    (rad)."""
+    text = f"{g.name}  ratio {_num(g.ratio, '').strip()}"
+    if flexible:
+        text += f"\nflexible {_num(g.stiffness, 'N m/rad')}"
+    if backlash:
+        text += f"\nbacklash {g.law.clearance:.3g} rad"
+    return text
+
+
+def _draw_meshes(ax, lay, meshes):
+    """Every gear mesh: two discs one above the other (filled: rigid; open, dashed:
+    flexible; a gap: backlash), or an arc when both nodes share a row."""
+    from matplotlib.patches import FancyArrowPatch, Rectangle
+
     for g, upper, lower in meshes:
-        (xu, yu), (xl, yl) = xy(upper), xy(lower)
+        (xu, yu), (xl, yl) = _xy(lay, upper), _xy(lay, lower)
         flexible = g.flexible
         backlash = g.law is not None and hasattr(g.law, "clearance")
         style = dict(edgecolor=COLORS["mesh"], lw=1.0, zorder=3)
@@ -509,13 +353,9 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
             style.update(facecolor="white", ls=(0, (2.5, 1.5)))
         else:
             style.update(facecolor="0.35")
-        from matplotlib.patches import Rectangle
-
         gap = 0.035 if backlash else 0.0
         ha, va = "left", "center"
         if yu == yl:  # both on one row (a mesh closing a loop): an arc over the boxes
-            from matplotlib.patches import FancyArrowPatch
-
             ax.add_patch(FancyArrowPatch((xu, yu + BOX_H / 2), (xl, yl + BOX_H / 2),
                                          connectionstyle="arc3,rad=-0.3", arrowstyle="-",
                                          ls=(0, (2.5, 1.5)), color=COLORS["mesh"]))
@@ -544,30 +384,44 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
             tx, ty = max(xu, xl) + 0.09, yu - 0.5  # half-way to the row below
             if xu != xl:  # over the line between the columns
                 tx, ty, ha, va = 0.5 * (xu + xl), top_end - gap / 2, "center", "bottom"
-        text = f"{g.name}  ratio {_num(g.ratio, '').strip()}"
-        if flexible:
-            text += f"\nflexible {_num(g.stiffness, 'N m/rad')}"
-        if backlash:
-            text += f"\nbacklash {g.law.clearance:.3g} rad"
-        _text(ax, tx, ty, text, gid=f"mesh:{g.name}", ha=ha, va=va,
-              dy_pt=2.0 if va == "bottom" else 0.0, fontsize=TEXT_PT - 0.5)
+        _text(ax, tx, ty, _mesh_label(g, flexible, backlash), gid=f"mesh:{g.name}", ha=ha,
+              va=va, dy_pt=2.0 if va == "bottom" else 0.0, fontsize=TEXT_PT - 0.5)
 
-    # inertias
+
+def _draw_synchronizer(ax, mx, base_y, sign):
+    """The cone (a trapezoid) and the sleeve (a bar) of a synchronizer at column ``mx``,
+    on the side ``sign`` (+1 up, -1 down) of ``base_y``; 0.09 rows tall (10 pt)."""
     from matplotlib.patches import Polygon, Rectangle
 
+    yb = base_y + sign * 0.015
+    cone = [(mx - 0.05, yb), (mx + 0.05, yb), (mx + 0.03, yb + sign * 0.06),
+            (mx - 0.03, yb + sign * 0.06)]
+    ax.add_patch(Polygon(cone, closed=True, facecolor=COLORS["sync"],
+                         edgecolor=COLORS["sync"], zorder=4))
+    ax.add_patch(Rectangle((mx - 0.07, yb + sign * 0.065 - (0.025 if sign < 0 else 0)),
+                           0.14, 0.025, facecolor="white", edgecolor=COLORS["sync"],
+                           lw=1.0, zorder=4))
+
+
+def _draw_inertias(ax, network, roles, lay, width, taken):
+    """Every inertia: its box (the engine's and the vehicle's coloured), its label on a
+    free side and the synchronizers on it (a cone and sleeve, name and target gear)."""
+    from matplotlib.patches import Rectangle
+
+    engine = roles.engine if roles is not None else None
+    vehicle = roles.vehicle if roles is not None else None
     syncs: dict[str, list] = {}
     for s in (roles.synchronizers if roles is not None else ()):
         syncs.setdefault(s.hub, []).append(s)
-    labels = {i.name: i for i in network.inertias}
-    for n in network.node_names:
-        x, y = xy(n)
+    for inertia in network.inertias:
+        n = inertia.name
+        x, y = _xy(lay, n)
         w = width[n]
         face = COLORS["engine"] if n == engine else COLORS["vehicle"] if n == vehicle \
             else COLORS["box"]
         ax.add_patch(Rectangle((x - w / 2, y - BOX_H / 2), w, BOX_H, facecolor=face,
                                edgecolor="k", lw=1.0, zorder=4, gid=f"box:{n}"))
         side = next((s for s in (1, -1) if s not in taken[n]), 0)
-        inertia = labels[n]
         role = "engine" if n == engine else "vehicle" if n == vehicle else ""
         role = f" ({role})" if role and role not in n else ""
         tag = f" [{inertia.label}]" if inertia.label else ""
@@ -576,17 +430,8 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
         ha, dx = ("center", 0.0) if side else ("left", 6.0)
         sign = side if side else 1
         offset = 2.0 if side else 12.0  # beside a disc or a ground: above shaft labels
-        mx = x if side else x + w / 2 + 0.08  # where the synchronizer mark goes
-        for s in syncs.get(n, ()):  # the mark is 0.09 rows (ROW_IN * 0.09 * 72 = 10 pt)
-            # the cone (a trapezoid) and the sleeve (a bar) on the hub, on the label's side
-            yb = base_y + sign * 0.015
-            cone = [(mx - 0.05, yb), (mx + 0.05, yb), (mx + 0.03, yb + sign * 0.06),
-                    (mx - 0.03, yb + sign * 0.06)]
-            ax.add_patch(Polygon(cone, closed=True, facecolor=COLORS["sync"],
-                                 edgecolor=COLORS["sync"], zorder=4))
-            ax.add_patch(Rectangle((mx - 0.07, yb + sign * 0.065 - (0.025 if sign < 0 else 0)),
-                                   0.14, 0.025, facecolor="white",
-                                   edgecolor=COLORS["sync"], lw=1.0, zorder=4))
+        for s in syncs.get(n, ()):
+            _draw_synchronizer(ax, x if side else x + w / 2 + 0.08, base_y, sign)
             offset += 11.0
             target = f"gear {s.target_gear}" if s.target_gear is not None else "next gear up"
             _text(ax, base_x, base_y, f"synchronizer {s.name}\n-> {target}",
@@ -597,11 +442,12 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
               gid=f"inertia:{n}", ha=ha, va="bottom" if sign > 0 else "top",
               linespacing=1.1)
 
-    # torque inputs: the engine's (and any other) as an arrow into its node
+
+def _draw_inputs(ax, network, roles, lay, width):
+    """Every torque input as an arrow into its node (the engine's thick, in colour)."""
     for inp in network.inputs:
-        x, y = xy(inp.node)
-        k, i = chain_pos[inp.node]
-        side = _input_side(network, lay.chains[k], i)
+        x, y = _xy(lay, inp.node)
+        side = _input_side(network, *_in_chain(lay, inp.node))
         main = roles is not None and inp.name == roles.engine_input
         color = COLORS["damper"] if main else "0.3"
         w = width[inp.node]
@@ -614,4 +460,3 @@ def draw_driveline(network, roles=None, ax=None, title: str | None = None):
         _text(ax, start[0], start[1], f"{inp.name}\ntorque", dx_pt=2 if side > 0 else -2,
               gid=f"input:{inp.name}", ha="left" if side > 0 else "right", va="center",
               color=color, fontsize=TEXT_PT - 0.5)
-    return fig
