@@ -115,3 +115,4 @@ nav:
       - dctvib.analysis.torque_reversal: api/torque_reversal.md
       - dctvib.analysis.calibration: api/calibration.md
       - dctvib.analysis.waveform: api/waveform.md
+      - dctvib.plotting: api/plotting.md
