@@ -432,7 +432,8 @@ def run_draw(monkeypatch, run_cli):
     (["single", "--out", "d.jpg"],
      "dctvib: error: --out = 'd.jpg': file must end in .png or .svg or .pdf"),
     (["triple", "--out", "d.png"],
-     "dctvib: error: SOURCE = 'triple': no such driveline (known: single, dual)"),
+     "dctvib: error: SOURCE = 'triple': no such driveline (known: single, dual, "
+     "walker2014-dual, walker2014-single, or a driveline file)"),
     (["single"], "dctvib: error: --out = (not given): required by"),
     (["single", "--out", "d.png", "--vehicle", "free", "--grounded"],
      "dctvib: error: --vehicle = 'free': conflicts with --grounded"),
@@ -458,3 +459,26 @@ def test_a_batch_of_variants_is_drawn_with_each_value_range():
     assert "0.1-0.3 kg m" in texts["inertia:engine"]
     assert driveline_layout(network, "engine") == driveline_layout(_paper("single")[0],
                                                                    "engine")
+
+
+def test_draw_is_a_subcommand_of_driveline_and_takes_a_driveline_file(tmp_path):
+    """``dctvib driveline draw`` on a shipped name and on an exported file draws the same
+    topology (as many inertias, shafts, meshes and synchronizers) as the preset."""
+    from click.testing import CliRunner
+
+    from dctvib.cli.commands.driveline import driveline_cmd
+
+    runner = CliRunner()
+    f = tmp_path / "mine.toml"
+    r = runner.invoke(driveline_cmd, ["export", "walker2014-dual", "--out", str(f)])
+    assert r.exit_code == 0, r.output
+    lines = []
+    for src in ("dual", "walker2014-dual", str(f)):
+        out = tmp_path / "d.png"
+        r = runner.invoke(driveline_cmd, ["draw", src, "--out", str(out)])
+        assert r.exit_code == 0, r.output
+        assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        lines.append(r.output.split(": ", 1)[1])
+    assert lines[0].endswith("9 inertias, 5 shafts, 3 gear meshes, 1 synchronizers\n")
+    assert lines[1].split(", ", 1)[1] == lines[0].split(", ", 1)[1]
+    assert lines[2].split(", ", 1)[1] == lines[0].split(", ", 1)[1]

@@ -18,8 +18,7 @@ def driveline_cmd():
     A driveline file (TOML) names inertias, shafts, gear meshes, inputs, a gear table,
     the vehicle and the roles the analyses need; every command with --driveline FILE
     takes one. Field by field: docs/driveline-files.md."""
-    # `dctvib driveline draw FILE --out FILE.png` (plotting/driveline.py: draw_driveline)
-    # is added here by the lead when the draw branch lands.
+
 
 
 @driveline_cmd.command("list")
@@ -162,3 +161,12 @@ def check_cmd(file, fmt):
         click.echo(f"\nVehicle {label}: {len(m['dofs'])} DOFs, {m['rigid_body_modes']} "
                    f"rigid-body mode(s); lowest natural frequencies {f} Hz "
                    f"(damping {z} %)")
+
+
+def _add_draw() -> None:
+    from .driveline_draw import draw
+
+    driveline_cmd.add_command(draw)
+
+
+_add_draw()

@@ -1,6 +1,7 @@
 """``dctvib driveline draw``: the topology of a driveline as a stick diagram.
 
-SOURCE is one of the paper's presets (``single``, ``dual``: :func:`dctvib.powertrain`);
+SOURCE is one of the paper's presets (``single``, ``dual``: :func:`dctvib.powertrain`),
+a shipped driveline name or a driveline file (:func:`dctvib.load_driveline`);
 the drawing is :func:`dctvib.plotting.driveline.draw_driveline`. The command is not
 registered on its own: the ``driveline`` group adds it.
 """
@@ -20,21 +21,32 @@ SOURCES = ("single", "dual")
 SUFFIXES = (".png", ".svg", ".pdf")
 
 
-def resolve_source(source: str, grounded: bool):
-    """The network and roles SOURCE names (vehicle held fixed with ``grounded``).
+def resolve_source(source: str, vehicle: str | None):
+    """The network and roles of SOURCE: the paper's ``single`` / ``dual``, a shipped
+    driveline name (``dctvib driveline list``) or a driveline file (vehicle held fixed
+    with ``vehicle="grounded"``).
 
     Raises
     ------
     InputError
-        If SOURCE names no driveline.
+        If SOURCE names no driveline (one line naming it, with the shipped names).
     """
-    from ...errors import InputError
+    from ...driveline import load_driveline, shipped_drivelines
+    from ...errors import DctvibError, InputError
     from ...presets import powertrain
 
-    if source not in SOURCES:
-        raise InputError(f"no such driveline (known: {', '.join(SOURCES)})", field="SOURCE",
-                         value=source)
-    pt = powertrain(source, grounded=grounded)
+    if source in SOURCES:
+        pt = powertrain(source, vehicle=vehicle or "free")
+        return pt.network, pt.roles
+    try:
+        d = load_driveline(source)
+    except DctvibError as exc:
+        if "no such driveline" not in str(exc.message):
+            raise  # a file that exists but is wrong: its own line (key, file, line)
+        raise InputError("no such driveline (known: " + ", ".join(
+            (*SOURCES, *shipped_drivelines())) + ", or a driveline file)", field="SOURCE",
+            value=source) from None
+    pt = d.powertrain(grounded=vehicle == "grounded")
     return pt.network, pt.roles
 
 
@@ -46,7 +58,8 @@ def resolve_source(source: str, grounded: bool):
 @vehicle_option
 @grounded_alias_option
 def draw(source, out, vehicle, grounded_alias):
-    """Draw the topology of driveline SOURCE (single, dual) as a stick diagram.
+    """Draw the topology of driveline SOURCE (single, dual, a shipped driveline or a
+    driveline FILE) as a stick diagram.
 
     Inertias as boxes (width growing with log J, kg m^2), shafts as springs (N m/rad)
     with a dashpot when damped, gear meshes as two gear discs, the engine's torque arrow,
