@@ -99,7 +99,7 @@ class CampbellResult:
     def torque_reversal(self):
         """The transmitted torque of every coupling and mesh over the speeds, a
         :class:`~dctvib.analysis.torque_reversal.TorqueReversal` of batch shape (S,)."""
-        from .torque_reversal import TorqueReversal
+        from .torque_reversal_result import TorqueReversal
 
         S = self.speed_rad_s.size
         mean = np.broadcast_to(self.element_mean_torque_nm, (S, len(self.element_names)))

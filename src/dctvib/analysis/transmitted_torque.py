@@ -77,7 +77,7 @@ def transmitted_torque(res):
         At zero engine speed, or for a result built without mean torques.
     """
     from .periodic import extremes
-    from .torque_reversal import TorqueReversal
+    from .torque_reversal_result import TorqueReversal
 
     res._require_speed()
     units = res._static_units

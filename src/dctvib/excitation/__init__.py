@@ -7,8 +7,8 @@ from .engine import (
     Harmonic,
     check_speed,
     check_torque,
-    engine,
 )
+from .engine_lookup import engine
 from .road_load import RoadLoad, check_incline
 
 __all__ = ["ENGINES", "EngineKind", "EngineModel", "Harmonic", "check_speed", "check_torque",

@@ -12,7 +12,7 @@ time-domain work where the excitation follows the engine's actual angle theta_1:
 Orders n_k are counted per crankshaft revolution; A_k is a fraction of the mean
 torque. Units: N m, rad, rad/s, s.
 
-Besides the fixed Table 2 spectra, :func:`engine` resolves slider-crank engines
+Besides the fixed Table 2 spectra, :func:`.engine_lookup.engine` resolves slider-crank engines
 (:mod:`dctvib.excitation.slider_crank`: cylinder pressure, reciprocating inertia, firing
 order) into an EngineModel at a given speed and mean torque.
 """
@@ -31,7 +31,7 @@ import numpy as np
 
 from ..errors import ExcitationError, InputError
 
-__all__ = ["Harmonic", "EngineModel", "EngineKind", "ENGINES", "engine",
+__all__ = ["Harmonic", "EngineModel", "EngineKind", "ENGINES",
            "check_speed", "check_torque", "REFERENCE_SPEED_RAD_S", "REFERENCE_TORQUE_NM"]
 
 
@@ -340,53 +340,10 @@ ENGINES: dict[str, EngineModel] = {
 
 
 #: Operating point (rad/s, N m) at which a slider-crank engine is resolved by
-#: :func:`engine` when the caller gives none: the paper's 100 rad/s and 100 N m.
+#: :func:`dctvib.excitation.engine_lookup.engine` when the caller gives none: the paper's
+#: 100 rad/s and 100 N m.
 REFERENCE_SPEED_RAD_S = 100.0
 REFERENCE_TORQUE_NM = 100.0
-
-
-def engine(name_or_path, speed: float | None = None,
-           mean_torque: float | None = None) -> EngineModel:
-    """An engine as an :class:`EngineModel`.
-
-    Parameters
-    ----------
-    name_or_path : str, Path, EngineModel or PhysicalEngine
-        A Table 2 preset (``inline4``, ``inline6``, ``v8``), a slider-crank preset
-        (``si-inline4``, ``si-inline6``, ``si-v8``, ``diesel-inline6``), a TOML file
-        (orders and amplitudes, or a slider-crank engine with a ``[geometry]`` table),
-        an :class:`EngineModel` (returned as is) or a
-        :class:`~dctvib.excitation.slider_crank.PhysicalEngine`.
-    speed : float, optional
-        Crank speed Omega, rad/s, at which a slider-crank engine's spectrum is taken
-        (its inertia orders grow as Omega^2); default :data:`REFERENCE_SPEED_RAD_S`.
-        Ignored for Table 2 and order-list engines.
-    mean_torque : float, optional
-        Mean torque T_E0, N m (> 0), that sets a slider-crank engine's load (its order
-        ratios A_k = a_k / T_E0 depend on it); default :data:`REFERENCE_TORQUE_NM`.
-        Ignored for Table 2 and order-list engines.
-
-    Returns
-    -------
-    EngineModel
-        For a slider-crank engine: orders 0.5 .. 16 in half-order steps (those not
-        cancelled), amplitudes as fractions of ``mean_torque``, phases referred to
-        cylinder 1's firing TDC.
-    """
-    if isinstance(name_or_path, EngineModel):
-        return name_or_path
-    from .slider_crank import PhysicalEngine
-    from .slider_crank.presets import is_physical, physical_engine
-
-    if isinstance(name_or_path, PhysicalEngine) or is_physical(name_or_path):
-        phys = (name_or_path if isinstance(name_or_path, PhysicalEngine)
-                else physical_engine(name_or_path))
-        return phys.engine_model(REFERENCE_SPEED_RAD_S if speed is None else speed,
-                                 REFERENCE_TORQUE_NM if mean_torque is None else mean_torque)
-    key = str(name_or_path)
-    if key in ENGINES:
-        return ENGINES[key]
-    return EngineModel.from_toml(key)
 
 
 @functools.lru_cache(maxsize=1024)

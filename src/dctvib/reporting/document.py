@@ -46,7 +46,7 @@ class Table:
     frame: Any  # pandas.DataFrame
     #: Columns the page shows (None: all); the CSV always has every column of ``frame``
     shown: tuple[str, ...] | None = None
-    #: The page's view of it (``builder._table_html``), filled where the section is
+    #: The page's view of it (``table_html.table_html``), filled where the section is
     #: written (in the process that built it), so that the page is not formatted serially
     html: dict | None = None
 

@@ -141,14 +141,14 @@ def write_section(sec: Section, folder: Path) -> tuple[Section, list[str]]:
     ``tight_layout``'s."""
     import matplotlib.pyplot as plt
 
-    from .builder import _table_html
     from .figures import write_figure
+    from .table_html import table_html
 
     files = []
     for t in sec.tables:
         t.frame.to_csv(folder / f"{t.name}.csv", index=False)
         files.append(f"{t.name}.csv")
-        t.html = _table_html(t)  # formatted here, in parallel with the other sections
+        t.html = table_html(t)  # formatted here, in parallel with the other sections
     figures = []
     for f in sec.figures:
         write_figure(f.figure, folder / f"{f.name}.png")

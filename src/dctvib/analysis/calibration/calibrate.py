@@ -16,19 +16,15 @@ from ...errors import ConvergenceError, InputError
 from ..figure import returns_figure
 from ..result_repr import result_repr, result_repr_html
 from .identifiability import Identifiability, identifiability
-from .problem import ModalProblem, make_problem
-from .solver import batched_lm, polish
+from .problem import make_problem
+from .solver import LOSSES, fit_starts
 from .space import ParameterSpace, Variable
 from .targets import TargetSet, load_targets
 
 __all__ = ["CalibratedSet", "CalibrationResult", "calibrate", "fit_starts", "LOSSES"]
 
-#: Loss functions of ``scipy.optimize.least_squares`` offered (robust ones besides linear).
-LOSSES = ("linear", "soft_l1", "huber", "cauchy", "arctan")
 #: A set within this many tolerances is "within tolerance" (round-off margin).
 WITHIN = 1.0 + 1e-9
-#: A start whose batched fit reached this cost is exact to round-off: no polish needed.
-EXACT = 1e-20
 
 
 @dataclass(frozen=True)
@@ -129,26 +125,6 @@ class CalibrationResult:
         from ...plotting.calibration import plot_calibration
 
         return plot_calibration(self, axes=axes)
-
-
-def fit_starts(problem: ModalProblem, z0: np.ndarray, centers: np.ndarray | None = None,
-               loss: str = "linear", do_polish: bool = True) -> tuple[np.ndarray, np.ndarray]:
-    """Fit every start: batched Levenberg-Marquardt, then SciPy ``least_squares`` polish
-    (for every start with a robust loss; with the linear loss for those not yet exact).
-
-    Returns the end points (unit coordinates, (S, n_var)) and residuals against the
-    problem's own targets ((S, n_targets), in tolerances).
-    """
-    if loss not in LOSSES:
-        raise InputError(f"loss must be one of {', '.join(LOSSES)}", field="--loss", value=loss)
-    z0 = np.atleast_2d(z0)
-    c = None if centers is None else np.atleast_2d(centers)
-    z, cost = batched_lm(problem, z0, c)
-    if do_polish:
-        for s in range(len(z)):
-            if loss != "linear" or cost[s] > EXACT:
-                z[s], _, _ = polish(problem, z[s], None if c is None else c[s], loss=loss)
-    return z, problem.residual(z)
 
 
 def calibrate(model="single", targets: str | TargetSet = "table1",

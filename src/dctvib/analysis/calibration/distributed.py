@@ -1,6 +1,6 @@
 """Multi-start calibration in chunks, in-process or on a dask.distributed cluster.
 
-The starts are fitted in fixed chunks of :data:`START_CHUNK` (:func:`.calibrate.fit_starts`
+The starts are fitted in fixed chunks of :data:`START_CHUNK` (:func:`.solver.fit_starts`
 on each), in this process or one chunk per task on a cluster. The chunking is the same
 either way, so every start sees the same batched arithmetic and the cluster's result equals
 the in-process one (on the same numpy/BLAS, bit for bit).
@@ -11,6 +11,8 @@ from __future__ import annotations
 from contextlib import contextmanager
 
 import numpy as np
+
+from .solver import fit_starts
 
 __all__ = ["START_CHUNK", "fit_chunked", "client_context"]
 
@@ -54,14 +56,12 @@ def client_context(scheduler):
 
 
 def _fit(problem, z0, loss):
-    from .calibrate import fit_starts
-
     return fit_starts(problem, z0, loss=loss)
 
 
 def fit_chunked(problem, z0: np.ndarray, loss: str = "linear", scheduler=None,
                 progress=None) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`.calibrate.fit_starts` over ``z0`` (S, n_var) in chunks of
+    """:func:`.solver.fit_starts` over ``z0`` (S, n_var) in chunks of
     :data:`START_CHUNK`; ``scheduler`` None: in this process, else one task per chunk on
     the cluster (:func:`client_context`); ``progress(done, total)`` (starts) after each
     chunk. Returns end points and residuals, (S, ...)."""

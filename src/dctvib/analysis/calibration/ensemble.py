@@ -76,10 +76,10 @@ import numpy as np
 
 from ...errors import InputError
 from ..figure import returns_figure
-from .calibrate import EXACT, WITHIN
+from .calibrate import WITHIN
 from .paired_problem import JOINT_MODELS, SHARED, PairedProblem
 from .problem import ModalProblem, make_problem
-from .solver import batched_lm, nearest_solution, polish
+from .solver import EXACT, batched_lm, nearest_solution, polish
 from .space import ParameterSpace, Variable
 from .targets import load_targets
 

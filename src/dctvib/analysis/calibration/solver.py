@@ -12,9 +12,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...errors import InputError
 from .problem import ModalProblem
 
-__all__ = ["batched_lm", "polish", "solve_one_by_one"]
+__all__ = ["LOSSES", "EXACT", "fit_starts", "batched_lm", "polish", "solve_one_by_one"]
+
+#: Loss functions of ``scipy.optimize.least_squares`` offered (robust ones besides linear).
+LOSSES = ("linear", "soft_l1", "huber", "cauchy", "arctan")
+#: A start whose batched fit reached this cost is exact to round-off: no polish needed.
+EXACT = 1e-20
 
 
 def batched_lm(problem: ModalProblem, z0: np.ndarray, centers: np.ndarray | None = None,
@@ -179,3 +185,23 @@ def nearest_solution(problem: ModalProblem, z: np.ndarray, z0: np.ndarray,
     r = problem.residual(z, centers)
     ok = done & (np.max(np.abs(r), axis=1) < 1e-8) & np.all((z >= 0) & (z <= 1), axis=1)
     return z, ok
+
+
+def fit_starts(problem: ModalProblem, z0: np.ndarray, centers: np.ndarray | None = None,
+               loss: str = "linear", do_polish: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Fit every start: batched Levenberg-Marquardt, then SciPy ``least_squares`` polish
+    (for every start with a robust loss; with the linear loss for those not yet exact).
+
+    Returns the end points (unit coordinates, (S, n_var)) and residuals against the
+    problem's own targets ((S, n_targets), in tolerances).
+    """
+    if loss not in LOSSES:
+        raise InputError(f"loss must be one of {', '.join(LOSSES)}", field="--loss", value=loss)
+    z0 = np.atleast_2d(z0)
+    c = None if centers is None else np.atleast_2d(centers)
+    z, cost = batched_lm(problem, z0, c)
+    if do_polish:
+        for s in range(len(z)):
+            if loss != "linear" or cost[s] > EXACT:
+                z[s], _, _ = polish(problem, z[s], None if c is None else c[s], loss=loss)
+    return z, problem.residual(z)

@@ -29,13 +29,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .dynamics import _operator
-from .inputs import EngagementSetup
 from .layout import AT_STOP, ENGAGING, FREE_FLY, INDEXING, ON_CHAMFER, SWING, P
 from .phases import Phase
+
+if TYPE_CHECKING:  # an annotation only: inputs -> warmup -> integrate -> exact, no way back
+    from .inputs import EngagementSetup
 
 __all__ = ["ExactTables", "fast_path", "exact_tables", "augmented_operator",
            "no_configuration", "LEVELS"]

@@ -5,14 +5,17 @@ with the exact propagation of the linear phases (:mod:`.exact`)."""
 from __future__ import annotations
 
 from enum import StrEnum
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numba import prange
 
 from ...compiled import njit
 from .exact import LEVELS, exact_tables, fast_path, no_configuration
-from .inputs import EngagementSetup
 from .kernel import N_ACC, N_DIAG, N_SUM, run
+
+if TYPE_CHECKING:  # an annotation only: inputs -> warmup -> integrate -> exact, no way back
+    from .inputs import EngagementSetup
 
 __all__ = ["run_one", "run_batch", "tolerances", "Method", "method_used", "no_exact",
            "MAX_STEPS",

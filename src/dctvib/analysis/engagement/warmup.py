@@ -5,11 +5,14 @@ harmonics."""
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .inputs import EngagementSetup
 from .kernel import P, run
+
+if TYPE_CHECKING:  # an annotation only: inputs -> warmup -> integrate -> exact, no way back
+    from .inputs import EngagementSetup
 
 __all__ = ["warm_up", "WARMUP_S"]
 
