@@ -84,6 +84,7 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - Units: units.md
+  - Architecture: architecture.md
   - How-to guides:
       - Your own parameter file: how-to/own-parameters.md
       - Your own torsional network: how-to/own-network.md
