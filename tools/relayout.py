@@ -38,6 +38,7 @@ import re
 import shutil
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 # ---------------------------------------------------------------------------------------
@@ -383,9 +384,12 @@ def _replace_block(text: str, begin: str, end: str, body: str) -> str:
 
 def shim_source(names: dict[str, str], exported: dict[str, str]) -> str:
     """The deprecated ``dctvib/analysis/__init__.py``."""
-    rows = "\n".join(f"    {json.dumps(o)}: {json.dumps(n)}," for o, n in sorted(names.items())
-                     if o != "dctvib.analysis")
-    attrs = "\n".join(f"    {json.dumps(k)}: {json.dumps(v)}," for k, v in sorted(exported.items()))
+    def row(key: str, value: str) -> str:
+        line = f"    {json.dumps(key)}: {json.dumps(value)},"
+        return line if len(line) <= 100 else f"    {json.dumps(key)}:\n        {json.dumps(value)},"
+
+    rows = "\n".join(row(o, n) for o, n in sorted(names.items()) if o != "dctvib.analysis")
+    attrs = "\n".join(row(k, v) for k, v in sorted(exported.items()))
     return f'''"""Deprecated: the analyses moved into layers (docs/architecture.md).
 
 ``dctvib.analysis`` and its old module paths keep working for one release, each with a
@@ -441,7 +445,8 @@ if not any(isinstance(f, _Alias) for f in sys.meta_path):
 def __getattr__(name: str):
     if name in _NAMES:
         _warn(f"dctvib.analysis.{{name}}", f"{{_NAMES[name]}}.{{name}}")
-        return getattr(importlib.import_module(_NAMES[name]), name)
+        value = globals()[name] = getattr(importlib.import_module(_NAMES[name]), name)
+        return value
     if f"{{__name__}}.{{name}}" in MOVED:
         return importlib.import_module(f"{{__name__}}.{{name}}")
     raise AttributeError(f"module {{__name__!r}} has no attribute {{name!r}}")
@@ -522,7 +527,7 @@ def run(root: Path, dry_run: bool = False) -> int:
     for name, doc in NEW_PACKAGES.items():
         init = pkg / name / "__init__.py"
         if (pkg / name).is_dir() and not init.exists():
-            init.write_text(f'"""{doc}"""\n', encoding="utf-8")
+            init.write_text('"""' + textwrap.fill(doc, 96) + '"""\n', encoding="utf-8")
             report.append(f"wrote {init.relative_to(root)}")
             touched.add(init)
     for rel, old, new in EDITS:

@@ -20,10 +20,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...parameters import paper_table
-from .calibrate import EXACT, WITHIN
+from .calibrate import WITHIN
 from .ensemble import BASE_SET, Ensemble, ensemble_problem, ensemble_space
 from .problem import ModalProblem, make_problem
-from .solver import batched_lm, polish
+from .solver import EXACT, batched_lm, polish
 from .space import ParameterSpace, Variable
 from .targets import ModeTarget, TargetSet
 
