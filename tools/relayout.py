@@ -140,6 +140,21 @@ EDITS: tuple[tuple[str, str, str], ...] = (
     ("src/dctvib/linear/design_sweep/run.py",
      '"excitation", "analysis", "linear/design_sweep"',
      '"excitation", "results", "linear", "linear/design_sweep"'),
+    # the contributors' list of the layers
+    ("CONTRIBUTING.md",
+     "4. `analysis/` — one module per analysis, each returning a typed frozen-dataclass result\n"
+     "   with `.to_dataframe()` (and/or `.to_xarray()`) and `.plot()`. `.plot()` imports\n"
+     "   `dctvib.plotting.<module>` lazily; no matplotlib in numerics.\n",
+     "4. The analyses, one module (or a package shaped like `timedomain/transient/`: inputs,\n"
+     "   kernel, result) per analysis, each returning a typed frozen-dataclass result with\n"
+     "   `.to_dataframe()` (and/or `.to_xarray()`) and `.plot()` (which imports\n"
+     "   `dctvib.plotting.<module>` lazily; no matplotlib in numerics), in layers: `results/`\n"
+     "   (what every result shares), `linear/` (modal, steady state, Campbell, torque\n"
+     "   reversal, design sweeps), `nonlinear/` (harmonic balance) beside `timedomain/`\n"
+     "   (transient, engagement, rattle and their kernels), then `calibration/` and\n"
+     "   `findings/` (the paper's findings and their verdicts).\n"),
+    ("CONTRIBUTING.md", "`tools/relayout.py` moves the modules of `analysis/` into",
+     "`tools/relayout.py` moved the modules of `analysis/` into"),
 )
 
 SHIM_FILE = "src/dctvib/analysis/__init__.py"
