@@ -492,8 +492,9 @@ def run(root: Path, dry_run: bool = False) -> int:
     old_to_new_file = {(pkg / o).resolve(): pkg / n for o, n in moves.items()}
     pat, repl = _text_pattern(names, moves) if names else (None, None)
     changed: dict[Path, str] = {}
+    own = {Path(__file__).resolve(), (root / "tests" / "test_relayout.py").resolve()}
     for f in _text_files(root):
-        if f.resolve() == Path(__file__).resolve() or f.resolve() == shim.resolve() and \
+        if f.resolve() in own or f.resolve() == shim.resolve() and \
                 "Written by tools/relayout.py" in f.read_text(errors="replace"):
             continue
         try:
