@@ -381,13 +381,13 @@ def layers_markdown(layers: dict, modules: dict) -> str:
         if rank != min(by_rank):
             art.append(" " * (width // 2) + " |  imports only downwards")
             art.append(" " * (width // 2) + " v")
-    table = ["| rank | folder or module | holds | may import ranks |",
+    table = ["| rank | folder or module | holds | may import |",
              "|---:|---|---|---|"]
     for k, (rank, what) in layers.items():
         table.append(f"| {rank} | `{'dctvib/' + k if k else 'dctvib/*.py'}` | {what} | "
-                     f"0-{rank} |")
+                     f"rank <= {rank} |")
     for k, (rank, what) in modules.items():
-        table.append(f"| {rank} | `{k}` | {what} | 0-{rank} |")
+        table.append(f"| {rank} | `{k}` | {what} | rank <= {rank} |")
     return ("```text\n" + "\n".join(art) + "\n```\n\n" + "\n".join(table) + "\n")
 
 
