@@ -85,6 +85,7 @@ nav:
   - Getting started: getting-started.md
   - Units: units.md
   - Driveline files: driveline-files.md
+  - Architecture: architecture.md
   - How-to guides:
       - Your own parameter file: how-to/own-parameters.md
       - Your own torsional network: how-to/own-network.md
