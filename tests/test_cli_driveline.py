@@ -123,7 +123,7 @@ def test_campbell_and_simulate_on_a_driveline_use_its_roles(run_cli):
 
 
 def test_powertrain_repr_of_a_driveline():
-    pt = powertrain(driveline=THREE, gear=2, grounded=True)
+    pt = powertrain(driveline=THREE, gear=2, vehicle="grounded")
     assert repr(pt) == ("Powertrain(three-mass, gear 2 (i = 2), vehicle grounded, set "
                         "'three-mass')")
 

@@ -21,7 +21,7 @@ def test_synchronizer_role_reaches_the_library(run_cli):
     r = run_cli(*BASE, "--synchronizer-role", "S", "--model", "dual")
     assert r.code == 0, r.err
     got = json.loads(r.out)
-    want = engagement(powertrain=powertrain("dual", grounded=True), synchronizer_role="S",
+    want = engagement(powertrain=powertrain("dual"), synchronizer_role="S",
                       harmonics=False, sample_interval=None).summary
     for k in ("sync_time_s", "friction_work_j", "initial_slip_rad_s"):
         assert got[k] == pytest.approx(want[k], rel=1e-12), k
@@ -51,8 +51,7 @@ def test_the_roles_mechanism_is_the_default_set(run_cli, monkeypatch):
     def pt_with_own_set(model, params, gear, vehicle, overrides):
         from dataclasses import replace
 
-        pt = powertrain(model, params, gear, grounded=vehicle == "grounded",
-                        overrides=overrides)
+        pt = powertrain(model, params, gear, vehicle=vehicle, overrides=overrides)
 
         class Own(type(pt)):
             @property
@@ -61,7 +60,7 @@ def test_the_roles_mechanism_is_the_default_set(run_cli, monkeypatch):
                 return replace(base, synchronizers=(SynchronizerRole(
                     "S", hub="synchronizer", mechanism="typical-dct-synchronizer"),))
 
-        built["pt"] = Own(pt.transmission, pt.parameters, pt.grounded, pt.meshes)
+        built["pt"] = Own(pt.driveline, pt.parameters, pt.grounded, pt.meshes)
         return built["pt"]
 
     monkeypatch.setattr(engage_cmd, "_powertrain", pt_with_own_set)

@@ -36,7 +36,8 @@ def reference_system(model, gear, grounded, overrides=None, meshes=None):
     if grounded:
         net = net.grounded(VEHICLE)
     meta = {"model": model, "gear": gear, "grounded": grounded,
-            "parameter_set": params.set_name, "flexible_meshes": [m for m, _ in specs]}
+            "parameter_set": params.set_name, "flexible_meshes": [m for m, _ in specs],
+            "synchronizer_hubs": ["synchronizer"]}
     return assemble(net, coords=params.varying(), meta=meta)
 
 
@@ -60,7 +61,7 @@ def same_system(s, r):
 @pytest.mark.parametrize("gear", [1, 2, 3, 4, 5, 6])
 def test_file_built_system_equals_builder(model, gear, grounded):
     for meshes in MESHES:
-        pt = powertrain(model, gear=gear, grounded=grounded, meshes=meshes)
+        pt = powertrain(model, gear=gear, vehicle="grounded" if grounded else "free", meshes=meshes)
         ref = reference_system(model, gear, grounded, meshes=meshes)
         same_system(pt.system, ref)
         a, b = modal_analysis(pt.system), modal_analysis(ref)
@@ -84,7 +85,7 @@ def test_transient_equals_builder(model):
 
     pt = powertrain(model, gear=2, meshes={"i1": "default"})
     ref = reference_system(model, 2, False, meshes={"i1": "default"})
-    loads = powertrain_loads(pt, "inline4", 100.0, 100.0, incline=0.02)
+    loads = powertrain_loads(pt, "inline4", speed=100.0, torque=100.0, incline=0.02)
     a = simulate(pt.system, loads, 0.05, sample_interval=1e-3)
     b = simulate(ref, loads, 0.05, sample_interval=1e-3)
     close(a.time_s, b.time_s)
@@ -96,7 +97,7 @@ def test_transient_equals_builder(model):
 def test_roles_from_the_file_are_the_papers(model):
     pt = powertrain(model)
     assert pt.roles == PAPER_ROLES[Transmission(model)]
-    assert powertrain(model, grounded=True).roles == PAPER_ROLES[model].without_vehicle()
+    assert powertrain(model, vehicle="grounded").roles == PAPER_ROLES[model].without_vehicle()
     assert pt.transmission is Transmission(model) and pt.model == model
 
 
@@ -109,10 +110,10 @@ def test_params_still_override_the_file(tmp_path):
 
 
 def test_repr_and_description_as_before():
-    assert repr(powertrain("single", grounded=True)) == (
+    assert repr(powertrain("single", vehicle="grounded")) == (
         "Powertrain(single lay-shaft, gear 4 (i1 = 1), vehicle grounded, set "
         "'walker2014-table1-fit')")
-    assert powertrain("dual", grounded=True).description == (
+    assert powertrain("dual", vehicle="grounded").description == (
         "dual lay-shaft DCT (Walker & Zhang 2014, Fig. 5, Eqs. 7-12), vehicle grounded "
         "(Eqs. 16-18)")
 

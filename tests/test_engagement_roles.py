@@ -56,7 +56,7 @@ def test_renamed_paper_driveline_engages_as_the_preset(vehicle, damper):
 def test_preset_passed_as_powertrain_equals_the_model_arguments():
     """``powertrain=`` with the paper's preset gives the engagement of ``model``/``gear``
     exactly (bit for bit: the same rebuilt networks), the Monte Carlo and the map too."""
-    pt = powertrain("dual", gear=3, grounded=True)
+    pt = powertrain("dual", gear=3, vehicle="grounded")
     a = prepare("dual", 3, vehicle="grounded")
     b = prepare(powertrain=pt)
     for k in ("y0", "pr", "Minv", "K", "C", "ge", "X"):

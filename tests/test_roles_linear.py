@@ -23,20 +23,21 @@ from dctvib.presets.dampers import damper, damper_coupling, damper_stiffness, da
 
 def test_operating_point_and_loads_on_the_roles():
     ref, pt = powertrain("single"), renamed_single()
-    a = operating_point(ref, 100.0, 100.0)
-    b = operating_point(pt, 100.0, 100.0)
+    a = operating_point(ref, speed=100.0, torque=100.0)
+    b = operating_point(pt, speed=100.0, torque=100.0)
     for k in ("wheel_speed", "speed_ratio", "wheel_torque", "incline", "road_load"):
         assert getattr(b, k) == pytest.approx(getattr(a, k), rel=1e-12), k
-    loads = powertrain_loads(pt, "inline4", 100.0, 100.0, incline=b.incline)
+    loads = powertrain_loads(pt, "inline4", speed=100.0, torque=100.0, incline=b.incline)
     assert [ld.target for ld in loads] == ["T_crank", "T_road"]
-    grounded = powertrain_loads(renamed_single(grounded=True), "inline4", 100.0, 100.0)
+    grounded = powertrain_loads(renamed_single(grounded=True), "inline4", speed=100.0,
+                                torque=100.0)
     assert [ld.target for ld in grounded] == ["T_crank"]
     with pytest.raises(ModelError):
-        operating_point(renamed_single(grounded=True), 100.0, 100.0)
+        operating_point(renamed_single(grounded=True), speed=100.0, torque=100.0)
 
 
 def test_damper_on_the_damper_role():
-    ref, pt = powertrain("single", grounded=True), renamed_single(grounded=True)
+    ref, pt = powertrain("single", vehicle="grounded"), renamed_single(grounded=True)
     assert damper_coupling(pt) == "damper_spring"
     assert damper_stiffness(pt) == ref.parameters["K1"]
     d = damper("alt1", damper_stiffness(pt))
@@ -49,7 +50,7 @@ def test_damper_on_the_damper_role():
 
 
 def test_steady_state_and_campbell_at_the_hub_of_a_renamed_driveline():
-    ref, pt = powertrain("single", grounded=True), renamed_single(grounded=True)
+    ref, pt = powertrain("single", vehicle="grounded"), renamed_single(grounded=True)
     a = steady_state(ref.system, "inline4", 150.0, 100.0)
     b = steady_state(pt.system, "inline4", 150.0, 100.0, input="T_crank")
     assert synchronizer_hubs(b) == ("hub_S5",)

@@ -35,7 +35,7 @@ def test_a_damper_too_stiff_to_integrate_is_refused_before_it_starts(run_cli, tm
                            "tangent (N m/rad) would make the time integration take about ")
     # |lambda| at least the stage on the lightest inertia it joins: sqrt(1e30 / J) 1/s
     lam = float(line.split("|lambda| = ")[1].split()[0])
-    pt = powertrain("single", grounded=True)
+    pt = powertrain("single", vehicle="grounded")
     J1, J2 = pt.parameters["J1"], pt.parameters["J2"]
     assert lam >= np.sqrt(1e30 / max(J1, J2))
     assert lam == pytest.approx(np.sqrt(1e30 * (1 / J1 + 1 / J2)), rel=0.05)
@@ -45,7 +45,7 @@ def test_a_damper_too_stiff_to_integrate_is_refused_before_it_starts(run_cli, tm
 @pytest.mark.parametrize("model", ["single", "dual"])
 @pytest.mark.parametrize("kind", ["alt1", "alt2", "alt3", "alt4"])
 def test_the_shipped_dampers_are_far_inside_the_limit(model, kind):
-    pt = powertrain(model, grounded=True)
+    pt = powertrain(model, vehicle="grounded")
     ns = nonlinear_system(damper_system(pt, damper(kind, pt.parameters["K1"])))
     T = 2 * np.pi / 30.0  # the longest period of a plausible engine speed, s
     tr._check_step_count(ns, T * 1000.0 / 2.0, 0.01, 10.0)  # passes with 500x margin

@@ -51,7 +51,10 @@ ORDER = {"model": 0, "system": 0, "pt": 0, "gear": 1, "engine": 2, "speed": 3,
 #: (qualified name, parameter) -> why it keeps a banned spelling. Each entry must still
 #: be needed (a stale exemption fails), so the list cannot grow silently.
 EXEMPT = {
-    ("dctvib.presets.powertrain.Powertrain", "grounded"):
+    ("dctvib.driveline.driveline.Driveline", "parameter_set"):
+        "the driveline file's own record of the parameter set it names (a loaded set, "
+        "[driveline] parameter_set), not the params argument of a function",
+    ("dctvib.driveline.powertrain.Powertrain", "grounded"):
         "the record's boolean attribute (pt.grounded), built by powertrain(vehicle=...); "
         "its constructor is not the entry point",
     ("dctvib.analysis.transient.scenario.OperatingPoint", "engine_speed"):
