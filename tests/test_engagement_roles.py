@@ -230,3 +230,18 @@ def test_a_driveline_without_gear_table_needs_the_target_speed_ratio():
         "S5", hub="hub_S5", target_speed_ratio=0.9),))
     setup = prepare(powertrain=ratio)
     assert setup.info["target_speed_ratio"] == 0.9 and setup.info["target_gear"] is None
+
+
+def test_a_powertrain_is_a_fixed_value_of_a_map_and_must_be_one():
+    from dctvib.analysis.engagement import engagement_map, prepare
+    from dctvib.errors import InputError
+
+    with pytest.raises(InputError) as exc:
+        engagement_map({"powertrain": [1]}, 2)
+    assert exc.value.field == "grid"
+    with pytest.raises(InputError) as exc:
+        engagement_map({"gear": [2, 3]}, 2, powertrain=powertrain("single"))
+    assert (exc.value.field, exc.value.value) == ("grid", "gear")
+    with pytest.raises(InputError) as exc:
+        prepare(powertrain=1)
+    assert exc.value.field == "powertrain"

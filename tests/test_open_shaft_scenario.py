@@ -125,3 +125,11 @@ def test_cli_open_shaft_on_engage_and_engage_map(run_cli):
     one = json.loads(r.out)["cells"][0]
     assert one["sync_time_mean_s"] == pytest.approx(cells[1]["sync_time_mean_s"],
                                                     rel=1e-12)
+
+
+def test_open_shaft_option_and_a_varied_open_shaft_together_are_refused(run_cli):
+    r = run_cli("engage-map", "--vary", "open_shaft=dragged,coasting", "--samples", "2",
+                "--open-shaft", "coasting")
+    assert r.code == 2
+    assert r.err.strip() == ("dctvib: error: --open-shaft = 'coasting': give either "
+                             "--open-shaft or --vary open_shaft=...")

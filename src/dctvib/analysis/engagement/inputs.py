@@ -314,7 +314,22 @@ def _target_ratio(pt, role, target_gear: int | None, hub: str) -> float:
         raise ModelError(f"synchronizer {role.name!r}: the driveline has no gear-ratio role "
                          "to engage its target gear with; give its target_speed_ratio",
                          field="roles.gear_ratio", value=None)
-    return _speed_ratio(_freed(pt, {gr: pt.parameters.values[f"gear{target_gear}"]}), hub)
+    if gr not in pt.parameters.values:
+        from ...errors import ModelError
+
+        raise ModelError("the gear-ratio role names no parameter of the driveline",
+                         field="roles.gear_ratio", value=gr)
+    r_t = _speed_ratio(_freed(pt, {gr: pt.parameters.values[f"gear{target_gear}"]}), hub)
+    r_now = _speed_ratio(_freed(pt), hub)
+    if (abs(r_t - r_now) <= 1e-12 * abs(r_now)
+            and pt.parameters.values[f"gear{target_gear}"] != pt.parameters.values[gr]):
+        from ...errors import ModelError
+
+        raise ModelError(f"synchronizer {role.name!r}: its hub's speed does not depend on "
+                         f"the gear-ratio parameter {gr!r} (a hub before the gear mesh?); "
+                         "give its target_speed_ratio", field=f"synchronizers.{role.name}.hub",
+                         value=hub)
+    return r_t
 
 
 def _previous_gear(gear: int, target_gear: int, gears=range(1, 7)) -> int:
@@ -442,6 +457,10 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         pt = preset_powertrain(model, params, gear, vehicle=vehicle or Vehicle.FREE,
                                overrides=overrides)
     else:
+        if not (hasattr(powertrain, "roles") and hasattr(powertrain, "system")
+                and hasattr(powertrain, "parameters")):
+            raise InputError("must be a Powertrain (dctvib.powertrain(...) or a driveline "
+                             "file's)", field="powertrain", value=type(powertrain).__name__)
         pt = powertrain
         if overrides:
             pt = replace(pt, parameters=pt.parameters.with_values(overrides))

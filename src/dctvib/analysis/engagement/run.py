@@ -56,7 +56,7 @@ def summarize(SM: np.ndarray, setup: EngagementSetup) -> dict[str, np.ndarray]:
     clash_threshold = 2.0 * v / Ld
     clash_index = np.abs(g["slip_dog"]) / clash_threshold
     min_lr = np.where(g["min_lr"] > 1e299, np.nan, g["min_lr"])
-    sync_work = g["w_sync"] - g["w_contact"]
+    sync_work = np.where(np.isnan(g["t_sync"]), np.nan, g["w_sync"] - g["w_contact"])
     return dict(
         status=g["status"].astype(int),
         contact_time_s=g["t_contact"], slip_at_sync_start_rad_s=g["slip_contact"],
@@ -461,7 +461,10 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
                          field="grid", value=grid)
     keys = list(grid)
     for k in keys:
-        _check_coord(k)
+        _check_grid_coord(k)
+        if "powertrain" in fixed and k in ("model", "gear", "params", "vehicle"):
+            raise InputError("the fixed powertrain sets it: vary it with powertrain "
+                             "objects in separate maps", field="grid", value=k)
         v = grid[k]  # a list, tuple, range, array or Series of values
         if isinstance(v, str | bytes | Mapping) or not (hasattr(v, "__len__")
                                                          and hasattr(v, "__iter__")):
@@ -514,6 +517,14 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
 _PREP = {"model", "gear", "engine", "speed", "torque", "target_gear", "vehicle", "damper",
          "powertrain", "synchronizer_role", "open_shaft"}
 _SWITCH = {"harmonics", "drag"}
+
+
+def _check_grid_coord(k):
+    """A coordinate the grid may vary: a powertrain object is a fixed value only."""
+    if k == "powertrain":
+        raise InputError("a powertrain is a fixed value of the map (powertrain=...), not a "
+                         "grid coordinate", field="grid", value=k)
+    _check_coord(k)
 
 
 def _check_coord(k):

@@ -375,9 +375,12 @@ def engage_map(vary, synchronizer_role, samples, seed, scheduler, max_clash, out
     if "synchronizer_role" in grid and fixed:
         raise InputError("give either --synchronizer-role or --vary synchronizer_role=...",
                          field="--synchronizer-role", value=synchronizer_role)
+    if "open_shaft" not in grid:
+        fixed["open_shaft"] = open_shaft
+    elif open_shaft != "dragged":
+        raise InputError("give either --open-shaft or --vary open_shaft=...",
+                         field="--open-shaft", value=open_shaft)
     with Progress("engage-map", None, "cells", quiet=quiet) as bar:
-        if "open_shaft" not in grid:
-            fixed["open_shaft"] = open_shaft
         res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=bar,
                              **fixed)
     df = res.to_dataframe()
