@@ -72,8 +72,9 @@ class OpenShaft(StrEnum):
     carried a gear, the one two below the target on an upshift's pre-selection (gear 3
     when gear 4 drives and 5 is selected), two above on a downshift's, the vehicle's
     speed unchanged since: ``w_in = Omega r_gear / r_previous``, ``r`` the synchronizer's
-    speed over the engine's in each gear. After an upshift this is the usual case
-    (docs/how-to/engagement.md, "The default synchronizer and its scenario").
+    speed over the engine's in each gear: the largest slip a pre-selection meets, right
+    after the previous gear is released (docs/how-to/engagement.md, "The default
+    synchronizer and its scenario").
     """
 
     DRAGGED = "dragged"
