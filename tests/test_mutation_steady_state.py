@@ -169,7 +169,7 @@ def test_shapes_that_do_not_broadcast_named():
     with pytest.raises(ExcitationError) as exc:
         steady_state(oscillator(), ONE, np.ones(3), np.ones(4))
     assert exc.value.field == "shapes"
-    assert exc.value.value == {"system": (), "speed": (3,), "engine": (), "mean_torque": (4,)}
+    assert exc.value.value == {"system": (), "speed": (3,), "engine": (), "torque": (4,)}
     assert "do not broadcast" in exc.value.message
 
 

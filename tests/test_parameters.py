@@ -235,6 +235,9 @@ def test_gear_outside_1_to_6(gear):
     with pytest.raises(ParameterError) as info:
         load_parameter_set(SET).resolve("single", gear)
     assert_error(info, ParameterError, "gear", gear)
+    if gear is None:  # powertrain(gear=None): the driveline's default gear (fourth)
+        assert powertrain("dual", gear=gear).parameters.gear == 4
+        return
     with pytest.raises(ParameterError) as info:
         powertrain("dual", gear=gear)
     assert_error(info, ParameterError, "gear", gear)

@@ -36,7 +36,7 @@ def test_rattle_reports_simulated_time_and_takes_quiet(run_cli, monkeypatch):
 def test_response_time_method_reports_its_periods_and_takes_quiet(run_cli, monkeypatch):
     monkeypatch.setenv("DCTVIB_PROGRESS_INTERVAL", "0")
     argv = ["response", "--speed", "100", "--damper", "alt3", "--method", "time",
-            "--format", "json"]
+            "--vehicle", "grounded", "--format", "json"]
     r = run_cli(*argv)
     assert r.code == 0, r.err
     lines = _lines(r.err, "response")
@@ -59,10 +59,11 @@ def test_response_linear_takes_quiet_and_prints_no_progress(run_cli, monkeypatch
 
 @pytest.fixture(scope="module")
 def rattle_case():
-    pt = powertrain("single", "walker2014-table1-fit", 4, False, {},
+    pt = powertrain("single", "walker2014-table1-fit", 4, "free", {},
                     {"i1": {"backlash": 0.001}})
-    op = operating_point(pt, 100.0, 100.0, balance="incline")
-    return pt.system, powertrain_loads(pt, "inline4", 100.0, 100.0, incline=op.incline)
+    op = operating_point(pt, speed=100.0, torque=100.0, balance="incline")
+    return pt.system, powertrain_loads(pt, "inline4", speed=100.0, torque=100.0,
+                                       incline=op.incline)
 
 
 def test_rattle_in_chunks_is_the_one_shot_run(rattle_case, monkeypatch):

@@ -27,7 +27,7 @@ def test_a_damper_too_stiff_to_integrate_is_refused_before_it_starts(run_cli, tm
                                                                      no_integration):
     f = tmp_path / "d.toml"
     f.write_text("stages = [1e-30, 1e30]\nbreakpoints = [0.0]\n")
-    r = run_cli("response", "--speed", "100", "--damper", str(f))
+    r = run_cli("response", "--speed", "100", "--damper", str(f), "--vehicle", "grounded")
     assert r.code == 2
     assert len(r.err_lines) == 1, r.err
     line = r.err_lines[0]

@@ -87,6 +87,7 @@ MOVES: dict[str, str] = {
     "analysis/periodic.py": "linear/periodic.py",
     "analysis/waveform.py": "linear/waveform.py",
     "analysis/campbell.py": "linear/campbell.py",
+    "analysis/hubs.py": "linear/hubs.py",  # synchronizer hubs of a system (roles)
     "analysis/static_torque.py": "linear/static_torque.py",
     "analysis/transmitted_torque.py": "linear/transmitted_torque.py",
     "analysis/torque_reversal.py": "linear/torque_reversal.py",

@@ -158,7 +158,8 @@ def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque
 
     if vehicle != "grounded":
         raise InputError("a nonlinear damper or --method time needs the grounded model "
-                         "(Eqs. 16-18)", field="--vehicle", value=vehicle)
+                         "(Eqs. 16-18): add --vehicle grounded", field="--vehicle",
+                         value=vehicle)
 
     speed = check_speed(speed, "--speed")
     if speed <= 0:
