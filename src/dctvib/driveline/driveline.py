@@ -34,10 +34,17 @@ from .schema import (
 )
 
 __all__ = ["Parameter", "Driveline", "DrivelineParameters", "GROUND", "VEHICLE_QUANTITY",
-           "ELEMENT_FIELDS", "bound_of"]
+           "ELEMENT_FIELDS", "ENGINE_PRESETS", "bound_of"]
 
 #: The node name a shaft's ``to`` gives for ground.
 GROUND = "ground"
+
+#: The engine names ``[engine] preset`` may give: the paper's Table 2
+#: (:data:`dctvib.excitation.ENGINES`) and the slider-crank presets
+#: (:data:`dctvib.excitation.slider_crank.presets.PHYSICAL_ENGINES`), written out here because
+#: the excitation layer sits above this one (a test keeps the two equal).
+ENGINE_PRESETS = ("inline4", "inline6", "v8", "si-inline4", "si-inline6", "si-v8",
+                  "diesel-inline6")
 
 #: [vehicle] symbol -> quantity (the road load of Eq. 13).
 VEHICLE_QUANTITY = {"mV": Quantity.MASS, "rT": Quantity.LENGTH, "CR": Quantity.COEFFICIENT,
@@ -127,7 +134,7 @@ class Driveline:
     gears : GearTable, optional
         Gear ratios 1..N and the parameter the engaged gear sets.
     engine : str
-        Default engine preset.
+        The file's engine preset (informative: commands take ``--engine``).
     vehicle : dict, optional
         Road-load symbol (mV, rT, CR, CD, AV, rho, g, phi) -> number or parameter name.
     roles : Roles
@@ -271,7 +278,7 @@ class Driveline:
 
         net = TorsionalNetwork(name=self.label or self.name)
         for i in self.inertias:
-            net = net.add_inertia(i.name, val(i.inertia), i.label)
+            net = net.add_inertia(i.name, val(i.inertia), i.label or i.name)
         for m in self.meshes:
             k = None if m.stiffness is None else val(m.stiffness)
             c = 0.0 if m.damping is None else val(m.damping)

@@ -8,6 +8,7 @@ Every refusal is one :class:`~dctvib.errors.ModelError` or
 from __future__ import annotations
 
 import functools
+import math
 import re
 from importlib import resources
 from pathlib import Path
@@ -20,13 +21,14 @@ from ..parameters.parameter_set import _line_of
 from ..parameters.symbols import SYMBOLS
 from .driveline import (
     ELEMENT_FIELDS,
+    ENGINE_PRESETS,
     GROUND,
     VEHICLE_QUANTITY,
     Driveline,
     Parameter,
     bound_of,
 )
-from .quantities import BOUNDS, SI_UNIT, UNITS, Quantity, quantity_of, to_si
+from .quantities import SI_UNIT, UNITS, Quantity, quantity_of, to_si
 from .schema import DrivelineFile
 
 __all__ = ["load_driveline", "shipped_drivelines", "driveline_path"]
@@ -225,6 +227,8 @@ def _build(df: DrivelineFile, f: _File) -> Driveline:
     _check_nodes(df, f)
     _check_numbers(df, f)
     _check_gears(df, f)
+    _check_engine(df, f)
+    _check_mechanisms(df, f)
     roles = _roles(df, f)
     if df.roles.road_load_input is not None and df.vehicle is None:
         raise f.error(ModelError, "a road load needs the [vehicle] table (mV, rT, ...)",
@@ -390,15 +394,48 @@ def _check_nodes(df: DrivelineFile, f: _File) -> None:
 
 
 def _check_numbers(df: DrivelineFile, f: _File) -> None:
-    """Inline numbers: SI units, checked against their quantity's range."""
+    """Inline numbers (elements and [vehicle]): SI units, finite, checked against their
+    quantity's range (the incline phi: within (-pi/2, pi/2))."""
+
+    def check(v, q, field, loc, incline=False):
+        if not isinstance(v, float):
+            return
+        bound = bound_of(q, incline)
+        if not math.isfinite(v):
+            raise f.error(ParameterError, f"must be finite ({SI_UNIT[q]})", field, v, loc)
+        if not bound.admits(v):
+            raise f.error(ParameterError, f"{_a(q)} must be {bound.value} ({SI_UNIT[q]})",
+                          field, v, loc)
+
     for kind, fields in ELEMENT_FIELDS.items():
         for k, el in enumerate(getattr(df, kind)):
             for key, q in fields.items():
-                v = getattr(el, key)
-                if isinstance(v, float) and not BOUNDS[q].admits(v):
-                    raise f.error(ParameterError, f"{_a(q)} must be "
-                                  f"{BOUNDS[q].value} ({SI_UNIT[q]})", f"{kind}.{el.name}.{key}",
-                                  v, (kind, k, key))
+                check(getattr(el, key), q, f"{kind}.{el.name}.{key}", (kind, k, key))
+    for sym, v in (df.vehicle.model_dump() if df.vehicle else {}).items():
+        check(v, VEHICLE_QUANTITY[sym], f"vehicle.{sym}", ("vehicle", sym), sym == "phi")
+
+
+def _check_engine(df: DrivelineFile, f: _File) -> None:
+    """``[engine] preset``: a shipped engine (:data:`ENGINE_PRESETS`, modifiers after
+    ``:`` are checked where the engine is built) or an existing TOML file."""
+    preset = df.engine.preset
+    base = preset.split(":")[0]
+    if base not in ENGINE_PRESETS and not Path(base).is_file():
+        raise f.error(ModelError, "no such engine preset or file (presets: "
+                      f"{', '.join(ENGINE_PRESETS)})", "engine.preset", preset,
+                      ("engine", "preset"))
+
+
+def _check_mechanisms(df: DrivelineFile, f: _File) -> None:
+    """Every ``[[synchronizer]] mechanism`` loads (:func:`dctvib.synchronizer.load_synchronizer`)."""
+    from ..synchronizer import load_synchronizer
+
+    for k, s in enumerate(df.synchronizer):
+        try:
+            load_synchronizer(s.mechanism)
+        except DctvibError as exc:
+            raise f.error(ModelError, exc.message, f"synchronizer.{s.name}.mechanism",
+                          s.mechanism, ("synchronizer", k, "mechanism")) from None
 
 
 def _check_gears(df: DrivelineFile, f: _File) -> None:
