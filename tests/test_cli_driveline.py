@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -70,6 +71,69 @@ def test_check_refuses_a_bad_file_in_one_line(run_cli, tmp_path):
     assert r.err.endswith(f"(in {p}, line 41)\n") and r.err.count("\n") == 1
 
 
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "driveline-files.md"
+#: The edits the Errors section of docs/driveline-files.md describes, in its order.
+DOC_EDITS = [('to = "wheel"', 'to = "whee1"'), ('unit = "kN m/rad"', 'unit = "kg m^2"'),
+             ('follows = "gear"', 'follows = "input"')]
+
+
+def test_the_docs_error_examples_are_what_check_prints(run_cli, tmp_path, monkeypatch):
+    """Each example line of the Errors section is, to the character, what ``dctvib
+    driveline check three-mass.toml`` prints for its edit of the page's own file."""
+    text = DOCS.read_text(encoding="utf-8")
+    block = re.search(r"^```toml\n(# three-mass\.toml\n.*?)^```", text, re.S | re.M).group(1)
+    shown = re.findall(r"^    (dctvib: error: .*)$", text.split("## Errors")[1], re.M)
+    assert len(shown) == len(DOC_EDITS)
+    monkeypatch.chdir(tmp_path)
+    for (old, new), line in zip(DOC_EDITS, shown, strict=True):
+        assert block.count(old) == 1
+        Path("three-mass.toml").write_text(block.replace(old, new))
+        r = run_cli("driveline", "check", "three-mass.toml")
+        assert (r.code, r.out, r.err) == (2, "", line + "\n")
+
+
+@pytest.mark.parametrize("old,new,line", [
+    ("mV = 1100.0", "mV = -1000", "vehicle.mV = -1000.0: a mass must be > 0 (kg) (in {p}, "
+     "line 58)"),
+    ("stiffness = 2000.0", "stiffness = inf", "shaft.axle.stiffness = inf: must be finite "
+     "(N m/rad) (in {p}, line 42)"),
+    ("[roles]", '[engine]\npreset = "inline5"\n[roles]', "engine.preset = 'inline5': no "
+     "such engine preset or file (presets: inline4, inline6, v8, si-inline4, si-inline6, "
+     "si-v8, diesel-inline6) (in {p}, line 62)"),
+])
+def test_check_refuses_bad_numbers_and_names_in_one_line(run_cli, tmp_path, old, new, line):
+    p = tmp_path / "bad.toml"
+    p.write_text(THREE.read_text().replace(old, new, 1))
+    r = run_cli("driveline", "check", p)
+    assert (r.code, r.out, r.err) == (2, "", "dctvib: error: " + line.format(p=p) + "\n")
+
+
+@pytest.mark.parametrize("params", ["walker2014-table1-fit", "my-set.toml"])
+def test_params_with_a_driveline_of_its_own_values_is_refused(run_cli, params):
+    r = run_cli("modal", "--driveline", THREE, "--params", params)
+    assert (r.code, r.out) == (2, "")
+    assert r.err == (f"dctvib: error: --params = {params!r}: the driveline carries its own "
+                     "values ([parameters]): change them with --set, not --params\n")
+
+
+def test_params_default_is_the_sets_own_for_model_and_a_driveline_on_a_set(run_cli):
+    a = run_cli("modal", "--model", "dual", "--format", "json")
+    b = run_cli("modal", "--model", "dual", "--params", "walker2014-table1-fit",
+                "--format", "json")
+    c = run_cli("modal", "--driveline", "walker2014-dual", "--params",
+                "walker2014-table1-fit", "--format", "json")
+    assert a.code == b.code == c.code == 0 and a.out == b.out == c.out
+    assert json.loads(a.out)["modes"]
+    bad = run_cli("modal", "--model", "dual", "--params", "no-such-set")
+    assert bad.code == 2 and bad.err.startswith("dctvib: error: ")
+
+
+def test_modal_names_unlabelled_inertias_by_their_names(run_cli):
+    r = run_cli("modal", "--driveline", THREE)
+    assert r.code == 0
+    assert "elements engine=engine, gear=gear, wheel=wheel\n" in r.out
+
+
 def test_modal_with_a_shipped_driveline_equals_model(run_cli):
     a = run_cli("modal", "--driveline", "walker2014-dual", "--vehicle", "free",
                 "--format", "json")
@@ -79,7 +143,7 @@ def test_modal_with_a_shipped_driveline_equals_model(run_cli):
 
 def test_modal_on_a_driveline_file(run_cli):
     r = run_cli("modal", "--driveline", THREE, "--set", "k_d=6000", "--gear", "2",
-                "--format", "json")
+                "--vehicle", "grounded", "--format", "json")
     assert r.code == 0
     p = json.loads(r.out)
     ref = modal_analysis(load_driveline(THREE).powertrain(

@@ -162,6 +162,30 @@ REFUSALS = [  # (old, new, error, field, value, reason, text on the line named)
      "inertia.gear.inertia needs an inertia (kg m^2, g m^2, kg cm^2, kg mm^2)", "J_g = "),
     ('range = [1500.0, 2500.0]', 'range = [2100.0, 2500.0]', ParameterError,
      "parameters.J_e", 2000.0, "value outside its range", "J_e = "),
+    # [vehicle] numbers against their quantity's range, every inline number finite
+    ("mV = 1100.0", "mV = -1000", ParameterError, "vehicle.mV", -1000.0,
+     "a mass must be > 0 (kg)", "mV = -1000"),
+    ("rT = 0.3", "rT = 0", ParameterError, "vehicle.rT", 0.0, "a length must be > 0 (m)",
+     "rT = 0"),
+    ("rT = 0.3", "rT = 0.3\nCR = -0.5", ParameterError, "vehicle.CR", -0.5,
+     "a coefficient must be >= 0 (1)", "CR = -0.5"),
+    ("rT = 0.3", "rT = 0.3\nrho = -1.2", ParameterError, "vehicle.rho", -1.2,
+     "a density must be >= 0 (kg/m^3)", "rho = -1.2"),
+    ("rT = 0.3", "rT = 0.3\nphi = 1.6", ParameterError, "vehicle.phi", 1.6,
+     "an angle must be in (-pi/2, pi/2) (rad)", "phi = 1.6"),
+    ("stiffness = 2000.0", "stiffness = inf", ParameterError, "shaft.axle.stiffness",
+     math.inf, "must be finite (N m/rad)", "stiffness = inf"),
+    ("inertia = 0.05", "inertia = -inf", ParameterError, "inertia.input.inertia", -math.inf,
+     "must be finite (kg m^2)", "inertia = -inf"),
+    ("mV = 1100.0", "mV = inf", ParameterError, "vehicle.mV", math.inf,
+     "must be finite (kg)", "mV = inf"),
+    # [engine] preset and [[synchronizer]] mechanism must exist
+    ("[roles]", '[engine]\npreset = "v12"\n[roles]', ModelError, "engine.preset", "v12",
+     "no such engine preset or file (presets: inline4, inline6, v8, si-inline4, si-inline6, "
+     "si-v8, diesel-inline6)", 'preset = "v12"'),
+    ("target_gear = 2", 'target_gear = 2\nmechanism = "nope"', ModelError,
+     "synchronizer.S2.mechanism", "nope", "no such synchronizer set or file (shipped: ",
+     'mechanism = "nope"'),
 ]
 
 
@@ -237,3 +261,27 @@ def test_the_incline_may_be_negative_and_a_road_load_needs_the_vehicle(tmp_path)
         load_driveline(q)
     assert (e.value.field, e.value.value) == ("roles.road_load_input", "road")
     assert e.value.message.startswith("a road load needs the [vehicle] table")
+
+
+def test_engine_presets_are_the_excitation_layers_names(tmp_path):
+    """The names [engine] preset takes are exactly those the engine lookup knows; a
+    slider-crank modifier and an engine file are taken too."""
+    from dctvib.driveline.driveline import ENGINE_PRESETS
+    from dctvib.excitation import ENGINES
+    from dctvib.excitation.slider_crank.presets import PHYSICAL_ENGINES
+
+    assert ENGINE_PRESETS == (*ENGINES, *PHYSICAL_ENGINES)
+    eng = tmp_path / "my-engine.toml"
+    eng.write_text("orders = [2.0]\namplitudes = [1.0]\n")
+    for preset in ["v8", "si-inline4:misfire=3", str(eng)]:
+        p = bad(tmp_path, "[roles]", f"[engine]\npreset = {preset!r}\n[roles]")
+        assert load_driveline(p).engine == preset
+    assert load_driveline(THREE).engine == "inline4"
+
+
+def test_an_inertias_label_defaults_to_its_name(tmp_path):
+    assert load_driveline(THREE).powertrain().system.labels == ("engine", "gear", "wheel")
+    p = bad(tmp_path, 'name = "wheel"\ninertia = 100.0',
+            'name = "wheel"\ninertia = 100.0\nlabel = "vehicle (element 7)"')
+    assert load_driveline(p).powertrain().system.labels == ("engine", "gear",
+                                                            "vehicle (element 7)")

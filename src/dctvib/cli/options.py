@@ -98,8 +98,10 @@ def model_options(func=None, *, grounded_flag: bool = True, driveline: bool = Fa
             click.option("--model", "model", type=click.Choice(["single", "dual"]),
                          default="single", show_default=True,
                          help="Transmission: single or dual lay-shaft."),
-            click.option("--params", "params", default=DEFAULT_SET, show_default=True,
-                         help="Shipped parameter set name or a TOML file."),
+            click.option("--params", "params", default=None,
+                         help="Shipped parameter set name or a TOML file (default: the "
+                              f"model's set, {DEFAULT_SET}; refused with a --driveline "
+                              "that carries its own values)."),
             click.option("--gear", "gear", type=int, default=4, show_default=True,
                          help="Engaged gear, 1-6 (sets i1); with --driveline a gear of "
                               "its table (default: its default gear)."),
@@ -124,7 +126,8 @@ def model_options(func=None, *, grounded_flag: bool = True, driveline: bool = Fa
 
 def _driveline_into_model(f):
     """Wrap command ``f``: ``--driveline FILE`` loaded and passed on as ``model``;
-    refused together with an explicit ``--model``."""
+    refused together with an explicit ``--model``, and with ``--params`` when the file
+    carries its own values."""
     import functools
 
     @functools.wraps(f)
@@ -138,6 +141,10 @@ def _driveline_into_model(f):
             from ..driveline import load_driveline
 
             d = load_driveline(driveline)
+            if kwargs.get("params") is not None and d.parameter_set is None:
+                raise InputError("the driveline carries its own values ([parameters]): "
+                                 "change them with --set, not --params", field="--params",
+                                 value=kwargs["params"])
             kwargs["model"] = d
             if source("gear") is not click.core.ParameterSource.COMMANDLINE:
                 kwargs["gear"] = d.default_gear
