@@ -427,7 +427,8 @@ def _check_engine(df: DrivelineFile, f: _File) -> None:
 
 
 def _check_mechanisms(df: DrivelineFile, f: _File) -> None:
-    """Every ``[[synchronizer]] mechanism`` loads (:func:`dctvib.synchronizer.load_synchronizer`)."""
+    """Every ``[[synchronizer]] mechanism`` loads
+    (:func:`dctvib.synchronizer.load_synchronizer`)."""
     from ..synchronizer import load_synchronizer
 
     for k, s in enumerate(df.synchronizer):
