@@ -179,6 +179,12 @@ REFUSALS = [  # (old, new, error, field, value, reason, text on the line named)
      "must be finite (kg m^2)", "inertia = -inf"),
     ("mV = 1100.0", "mV = inf", ParameterError, "vehicle.mV", math.inf,
      "must be finite (kg)", "mV = inf"),
+    ("mV = 1100.0", "mV = true", ModelError, "vehicle.mV", True,
+     "must be a number or a parameter name, not true/false", "mV = true"),
+    ('ratios = ["ratio1", "ratio2"]', 'ratios = ["ratio1", inf]', ParameterError,
+     "gears.ratios[1]", math.inf, "a gear ratio must be finite and != 0", "ratios = "),
+    ('ratios = ["ratio1", "ratio2"]', 'ratios = [0, "ratio2"]', ParameterError,
+     "gears.ratios[0]", 0.0, "a gear ratio must be finite and != 0", "ratios = "),
     # [engine] preset and [[synchronizer]] mechanism must exist
     ("[roles]", '[engine]\npreset = "v12"\n[roles]', ModelError, "engine.preset", "v12",
      "no such engine preset or file (presets: inline4, inline6, v8, si-inline4, si-inline6, "

@@ -453,9 +453,9 @@ def _check_gears(df: DrivelineFile, f: _File) -> None:
         raise f.error(ModelError, f"default gear must be from 1 to {len(g.ratios)}",
                       "gears.default", g.default, ("gears", "default"))
     for k, r in enumerate(g.ratios):
-        if not isinstance(r, str) and r == 0:
-            raise f.error(ParameterError, "a gear ratio must be != 0", f"gears.ratios[{k}]",
-                          r, ("gears", "ratios"))
+        if not isinstance(r, str) and not (math.isfinite(r) and r != 0):
+            raise f.error(ParameterError, "a gear ratio must be finite and != 0",
+                          f"gears.ratios[{k}]", r, ("gears", "ratios"))
 
 
 def _roles(df: DrivelineFile, f: _File) -> Roles:

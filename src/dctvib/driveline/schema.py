@@ -157,6 +157,8 @@ class VehicleTable(_Strict):
     rho: Value = 1.2
     g: Value = 9.81
     phi: Value = 0.0
+    not_bool = field_validator("mV", "rT", "CR", "CD", "AV", "rho", "g", "phi",
+                               mode="before")(_no_bool)
 
 
 class RolesTable(_Strict):
