@@ -125,15 +125,23 @@ def _layshaft_driveline(name: str, p: Mapping, inertias: Mapping, shafts: Mappin
 
 
 def two_synchronizer_network(p: Mapping) -> TorsionalNetwork:
-    """A lay-shaft carrying two synchronizer hubs at different nodes::
+    """Two lay-shafts, a synchronizer hub on each, both driving the final drive (each
+    through its own output pinion, as in a dual-clutch transmission)::
 
-        clutch -K2- input_gear = i1 * gear -K3- hub_S1 -K3b- hub_S2 -K4- pinion
+        clutch -K2- input_gear = i1 * gear -K3- hub_S1 -K4- pinion = i2 * final_drive
+        pinion_b = i2b * final_drive, pinion_b -K4b- hub_S2
+
+    In the rigid-body mode the first hub turns at Omega / i1, the second at
+    i2b / (i1 i2) Omega: two different speeds (i2b != i2).
     """
-    return _layshaft_driveline(
-        "two synchronizers on one lay-shaft", p,
-        {"input_gear": p["J3A"], "gear": p["J3B"], "hub_S1": p["J4"], "hub_S2": p["J4b"]},
+    net = _layshaft_driveline(
+        "two synchronizers on two lay-shafts", p,
+        {"input_gear": p["J3A"], "gear": p["J3B"], "hub_S1": p["J4"]},
         {"K2": ("clutch", "input_gear", p["K2"]), "K3": ("gear", "hub_S1", p["K3"]),
-         "K3b": ("hub_S1", "hub_S2", p["K3b"]), "K4": ("hub_S2", "pinion", p["K4"])})
+         "K4": ("hub_S1", "pinion", p["K4"])})
+    return (net.add_inertia("pinion_b", p["J5A"]).add_inertia("hub_S2", p["J4b"])
+            .gear("i2b", "pinion_b", "final_drive", p["i2b"])
+            .couple("K4b", "pinion_b", "hub_S2", p["K4b"]))
 
 
 TWO_SYNC_ROLES = Roles(engine="engine", engine_input="engine", vehicle="vehicle",
@@ -144,10 +152,11 @@ TWO_SYNC_ROLES = Roles(engine="engine", engine_input="engine", vehicle="vehicle"
 
 def two_synchronizers(gear: int = 2, grounded: bool = False) -> CustomPowertrain:
     """:func:`two_synchronizer_network` on the default set's values in ``gear``; the
-    second hub 0.8 times the paper's J4, the shaft between the hubs 4 K3 (assumed)."""
+    second hub 0.8 times the paper's J4, its shaft 2 K4 and its output pinion's ratio
+    i2b = 0.75 i2 (assumed)."""
     base = paper_values(gear)
     v = base.values
-    p = replace(base, values=dict(v, J4b=0.8 * v["J4"], K3b=4 * v["K3"]))
+    p = replace(base, values=dict(v, J4b=0.8 * v["J4"], K4b=2 * v["K4"], i2b=0.75 * v["i2"]))
     return CustomPowertrain(two_synchronizer_network, p, TWO_SYNC_ROLES, grounded,
                             "two synchronizers")
 

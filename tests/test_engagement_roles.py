@@ -3,7 +3,7 @@ and target from the driveline's roles (:class:`dctvib.model.Roles`), not the pap
 names.
 
 Drivelines are built in Python (``tests/custom_drivelines.py``): the paper's single
-lay-shaft model with every name changed, a lay-shaft with two synchronizers, and a
+lay-shaft model with every name changed, two lay-shafts with a synchronizer each, and a
 synchronizer on the input shaft.
 """
 
@@ -76,24 +76,39 @@ def test_preset_passed_as_powertrain_equals_the_model_arguments():
     assert cells["sync_time_mean_s"].iloc[0] == ref["sync_time_mean_s"].iloc[0]
 
 
+def _two_sync_ratios(pt, name, gear_ratio):
+    """Closed form of the hub's rigid-mode speed ratio to the engine with the lay-shaft
+    gear ``gear_ratio`` engaged (tests/custom_drivelines.py): S1 on the first lay-shaft
+    1 / i, S2 behind the final drive and its own pinion i2b / (i i2), rad/rad."""
+    v = pt.parameters.values
+    return 1 / gear_ratio if name == "S1" else v["i2b"] / (gear_ratio * v["i2"])
+
+
 @pytest.mark.parametrize("name", ["S1", "S2"])
-def test_two_synchronizers_on_one_layshaft_each_engage_its_own_target(name):
+def test_two_synchronizers_on_two_layshafts_each_engage_its_own_target(name):
     """Mean torque only, vehicle free: the powertrain starts in its rigid-body mode, the
-    lay-shaft (both hubs) at Omega / i1, and the target at r_t w_in with r_t = 1 / i_t of
-    the role's target gear: initial slip = (1/i_t - 1/i1) Omega (closed form, 1e-12:
-    round-off of the rigid mode only)."""
+    hub at r_h Omega, the target at r_t w_in (w_in = Omega, dragged), r_h and r_t the
+    hub's speed ratio with i1 and with the role's target gear (closed forms of
+    :func:`_two_sync_ratios`): initial slip = (r_t - r_h) Omega (1e-12: round-off of
+    the rigid mode only). The two hubs turn at different speeds, so a ratio taken at
+    the other hub fails this."""
     pt = two_synchronizers(gear=2)
     role = TWO_SYNC_ROLES.synchronizer(name)
-    i1 = pt.parameters["i1"]
-    it = pt.parameters[f"gear{role.target_gear}"]
+    v = pt.parameters.values
+    r_h = _two_sync_ratios(pt, name, v["i1"])
+    r_t = _two_sync_ratios(pt, name, v[f"gear{role.target_gear}"])
+    assert abs(_two_sync_ratios(pt, "S1", v["i1"]) - _two_sync_ratios(pt, "S2", v["i1"])) \
+        > 0.1 * r_h
     setup = prepare(powertrain=pt, synchronizer_role=name, harmonics=False, engine="inline4",
                     speed=SPEED, torque=TORQUE)
-    assert setup.dofs[setup.i4] == role.hub
+    assert setup.dofs[setup.i4] == role.hub and setup.info["hub_node"] == role.hub
     assert setup.info["target_gear"] == role.target_gear
-    assert setup.info["hub_speed_ratio"] == pytest.approx(1 / i1, rel=1e-12)
-    assert setup.info["target_speed_ratio"] == pytest.approx(1 / it, rel=1e-12)
+    assert setup.info["hub_speed_ratio"] == pytest.approx(r_h, rel=1e-12)
+    assert setup.info["target_speed_ratio"] == pytest.approx(r_t, rel=1e-12)
+    assert setup.info["hub_mean_speed_rad_s"] == pytest.approx(r_h * SPEED, rel=1e-12)
+    assert setup.info["target_initial_speed_rad_s"] == pytest.approx(r_t * SPEED, rel=1e-12)
     s = engagement(setup=setup, compare=False, sample_interval=None).summary
-    assert s["initial_slip_rad_s"] == pytest.approx((1 / it - 1 / i1) * SPEED, rel=1e-12)
+    assert s["initial_slip_rad_s"] == pytest.approx((r_t - r_h) * SPEED, rel=1e-12)
     assert s["complete_time_s"] > s["sync_time_s"] > 0
     scale = abs(s["engine_work_j"]) + abs(s["actuator_work_j"])
     assert abs(s["energy_residual_j"]) <= 1e-6 * scale
