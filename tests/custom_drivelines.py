@@ -93,6 +93,29 @@ def renamed_single(gear: int = 4, grounded: bool = False) -> CustomPowertrain:
                             RENAMED_ROLES, grounded, "single renamed")
 
 
+#: The damper coupling's stiffness of :func:`stiff_damper_single`, times the set's K1.
+DAMPER_STIFFNESS_FACTOR = 1.5
+
+
+def stiff_damper_single(grounded: bool = False, keep_k1: bool = True) -> CustomPowertrain:
+    """:func:`renamed_single` in fourth gear whose damper coupling (``damper_spring``) is
+    :data:`DAMPER_STIFFNESS_FACTOR` times the set's K1, read from a parameter of its own,
+    ``K_damper`` (assumed); the set's ``K1`` kept unused (``keep_k1``) or left out."""
+    p = powertrain("single", gear=4).parameters
+    k1 = p.values["K1"]
+    values = dict(p.values, K_damper=DAMPER_STIFFNESS_FACTOR * k1)
+    if not keep_k1:
+        del values["K1"]
+
+    def build(v):
+        net = single_layshaft_network(dict(v, K1=k1))
+        return renamed(net, RENAMES, INPUT_RENAMES).with_coupling(
+            "damper_spring", stiffness=v["K_damper"])
+
+    return CustomPowertrain(build, replace(p, model="custom", values=values),
+                            RENAMED_ROLES, grounded, "single, stiffer damper")
+
+
 def paper_values(gear: int = 4, **extra) -> Parameters:
     """The default set's single lay-shaft values (vehicle and gear table included) with
     ``extra`` symbols added (SI units)."""

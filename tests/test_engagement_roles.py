@@ -16,17 +16,21 @@ import numpy as np
 import pytest
 
 from custom_drivelines import (
+    DAMPER_STIFFNESS_FACTOR,
     INPUT_SHAFT_RATIO,
     TWO_SYNC_ROLES,
     input_shaft_synchronizer,
     renamed_single,
+    stiff_damper_single,
     two_synchronizers,
 )
 from dctvib import powertrain
 from dctvib.analysis.engagement import engagement, engagement_map, monte_carlo, prepare
+from dctvib.analysis.law_kernel import pack_law
 from dctvib.analysis.steady_state import steady_state
 from dctvib.errors import InputError, ModelError
 from dctvib.model import Roles, SynchronizerRole
+from dctvib.presets.dampers import damper, damper_stiffness
 
 SPEED, TORQUE = 100.0, 100.0  # rad/s, N m
 ENGAGED = ("sync_time_s", "friction_work_j", "dog_contact_slip_rad_s", "initial_slip_rad_s",
@@ -245,3 +249,29 @@ def test_a_driveline_without_gear_table_needs_the_target_speed_ratio():
         "S5", hub="hub_S5", target_speed_ratio=0.9),))
     setup = prepare(powertrain=ratio)
     assert setup.info["target_speed_ratio"] == 0.9 and setup.info["target_gear"] is None
+
+
+@pytest.mark.parametrize("keep_k1", [True, False])
+def test_the_damper_is_built_on_its_couplings_stiffness(keep_k1):
+    """The nonlinear damper's K (k1a of Eq. 20) is the damper coupling's stiffness, not
+    the set's ``K1``: on a driveline whose damper coupling is 1.5 K1 (its own parameter;
+    K1 kept unused, or absent) alt1's law is Eq. 20 on 1.5 K1 (packed law exact), and the
+    engagement equals the renamed paper driveline's with K1 set to 1.5 K1 (the same
+    network and numbers, 1e-12) and differs from it with K1 (by far more)."""
+    pt = stiff_damper_single(grounded=True, keep_k1=keep_k1)
+    k1 = powertrain("single", gear=4).parameters["K1"]
+    k = DAMPER_STIFFNESS_FACTOR * k1
+    assert ("K1" in pt.parameters.values) == keep_k1
+    assert damper_stiffness(pt) == k
+    setup = prepare(powertrain=pt, damper="alt1", engine="inline4", speed=SPEED,
+                    torque=TORQUE)
+    np.testing.assert_array_equal(setup.lw, pack_law(damper("alt1", k).law))
+    assert not np.array_equal(setup.lw, pack_law(damper("alt1", k1).law))
+    got = engagement(setup=setup, compare=False, sample_interval=None).summary
+    same = _run(powertrain=renamed_single(grounded=True), damper="alt1",
+                overrides={"K1": k})
+    with_k1 = _run(powertrain=renamed_single(grounded=True), damper="alt1")
+    for key in ENGAGED:
+        assert got[key] == pytest.approx(same[key], rel=1e-12, abs=0.0), key
+    assert got["initial_slip_rad_s"] != pytest.approx(with_k1["initial_slip_rad_s"],
+                                                      rel=1e-6)
