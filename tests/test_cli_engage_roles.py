@@ -9,12 +9,16 @@ import json
 
 import pytest
 
+from custom_drivelines import TWO_SYNC_ROLES, two_synchronizers
 from dctvib import powertrain
 from dctvib.analysis.engagement import engagement, engagement_map
 from dctvib.cli.commands import engage as engage_cmd
 from dctvib.model import SynchronizerRole
 
 BASE = ("engage", "--harmonics", "off", "--format", "json")
+#: The two-synchronizer driveline's run (second gear: S1 engages gear 1, S2 gear 3).
+RUN = ("--gear", "2", "--engine", "inline4", "--speed", "100", "--torque", "100")
+LIB = dict(engine="inline4", speed=100.0, torque=100.0)
 
 
 def test_synchronizer_role_reaches_the_library(run_cli):
@@ -80,3 +84,36 @@ def test_engage_map_varies_the_synchronizer_role(run_cli):
                           synchronizer_role="S").table.iloc[0]
     assert cell["synchronizer_role"] == "S"
     assert cell["sync_time_mean_s"] == pytest.approx(want["sync_time_mean_s"], rel=1e-12)
+
+
+@pytest.mark.parametrize("name, hub", [(None, "hub_S1"), ("S1", "hub_S1"), ("S2", "hub_S2")])
+def test_synchronizer_role_picks_the_hub_of_a_two_synchronizer_driveline(run_cli,
+                                                                         monkeypatch,
+                                                                         name, hub):
+    """The command on tests/custom_drivelines.py's two lay-shafts (hubs at different
+    speeds): --synchronizer-role S2 engages at hub_S2 with S2's target (the JSON's
+    hub_node, synchronizer_role, target_gear, hub speed ratio), the same numbers as the
+    library's engagement of that role (1e-12: the same arithmetic); no name: the first."""
+    built = {}
+
+    def two(model, params, gear, vehicle, overrides):
+        built["pt"] = two_synchronizers(gear=gear, grounded=str(vehicle) == "grounded")
+        return built["pt"]
+
+    monkeypatch.setattr(engage_cmd, "_powertrain", two)
+    r = run_cli(*BASE, *RUN, *(("--synchronizer-role", name) if name else ()))
+    assert r.code == 0, r.err
+    got = json.loads(r.out)
+    role = TWO_SYNC_ROLES.synchronizer(name)
+    assert got["hub_node"] == hub and got["synchronizer_role"] == role.name
+    assert got["target_gear"] == role.target_gear
+    want = engagement(powertrain=built["pt"], synchronizer_role=name, harmonics=False,
+                      sample_interval=None, **LIB)
+    assert want.info["hub_node"] == hub
+    for k in ("hub_speed_ratio", "target_speed_ratio", "sync_time_s", "friction_work_j",
+              "initial_slip_rad_s"):
+        assert got[k] == pytest.approx({**want.info, **want.summary}[k], rel=1e-12), k
+    other = "S1" if role.name == "S2" else "S2"
+    assert got["hub_speed_ratio"] != pytest.approx(engagement(
+        powertrain=built["pt"], synchronizer_role=other, harmonics=False,
+        sample_interval=None, **LIB).info["hub_speed_ratio"], rel=1e-3)

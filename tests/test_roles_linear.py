@@ -65,7 +65,7 @@ def test_steady_state_and_campbell_at_the_hub_of_a_renamed_driveline():
 
 def test_two_synchronizers_each_hub_reported():
     """Both hubs are the system's synchronizer hubs; the first is the default DOF; the
-    two respond differently (a shaft of finite stiffness lies between them)."""
+    two respond differently (on two lay-shafts, at different speeds)."""
     pt = two_synchronizers(grounded=True)
     assert synchronizer_hubs(pt.system) == ("hub_S1", "hub_S2")
     assert synchronizer_hub(pt.system) == "hub_S1"
