@@ -82,7 +82,7 @@ def test_simplification_verdict_equals_scalar_linear_theory(members_and_files):
                                 eng.complex_amplitudes(100.0), eng.orders * op.engine_speed,
                                 extra)[:, s.dofs.index("synchronizer")]
             G = _grounded_reference(powertrain(m, f, 4, vehicle="grounded").system, eng,
-                                    op.engine_speed, 100.0)
+                                    op.engine_speed, 100.0, "synchronizer")
             worst = max(worst, float(np.max(np.abs(X - G) / np.abs(G))))
         # a relative difference of two responses (3e-5 to 1e-4): its round-off is
         # absolute, 4e-11 to 1.2e-10 relative per ulp on the members (measured 2026-12-17)
