@@ -54,7 +54,7 @@ def test_check_prints_dofs_roles_and_modes(run_cli):
     assert (p["vehicle"]["mV"], p["vehicle"]["rT"], p["vehicle"]["g"]) == (1100.0, 0.3, 9.81)
     assert p["models"]["free"]["rigid_body_modes"] == 1
     assert p["models"]["grounded"]["rigid_body_modes"] == 0
-    ref = modal_analysis(load_driveline(THREE).powertrain(grounded=True).system)
+    ref = modal_analysis(load_driveline(THREE).powertrain(vehicle="grounded").system)
     np.testing.assert_allclose(p["models"]["grounded"]["frequency_hz"], ref.frequency_hz,
                                rtol=1e-14)
     text = run_cli("driveline", "check", THREE)
@@ -147,7 +147,7 @@ def test_modal_on_a_driveline_file(run_cli):
     assert r.code == 0
     p = json.loads(r.out)
     ref = modal_analysis(load_driveline(THREE).powertrain(
-        gear=2, grounded=True, overrides={"k_d": 6000.0}).system)
+        gear=2, vehicle="grounded", overrides={"k_d": 6000.0}).system)
     np.testing.assert_allclose([m["frequency_hz"] for m in p["modes"]], ref.frequency_hz,
                                rtol=1e-14)
     assert (p["model"], p["gear"], p["i"], p["gear_label"]) == ("three-mass", 2, 2.0,

@@ -39,7 +39,7 @@ HERE = Path(__file__).resolve().parent
 
 
 def _paper(model, grounded=False, **kw):
-    pt = dctvib.powertrain(model, grounded=grounded, **kw)
+    pt = dctvib.powertrain(model, vehicle="grounded" if grounded else "free", **kw)
     return pt.network, pt.roles
 
 

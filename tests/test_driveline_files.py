@@ -69,7 +69,7 @@ def test_a_driveline_of_ones_own_builds_its_powertrain():
     assert pt.parameters["i"] == 3.5 and pt.model == "three-mass"
     assert pt.roles.synchronizer("S2").target_gear == 2
     assert d.powertrain(gear=2).parameters["i"] == 2.0
-    g = d.powertrain(grounded=True)
+    g = d.powertrain(vehicle="grounded")
     assert g.system.dofs == ("engine", "gear") and g.roles.vehicle is None
     assert "vehicle grounded" in g.description
     with pytest.raises(ModelError, match="not one of the paper's"):
@@ -107,7 +107,7 @@ def test_export_round_trip_of_the_shipped_drivelines(tmp_path, name):
     p.write_text(export_driveline(d))
     e = load_driveline(p)
     assert e == d and e.parameter_set is None
-    a, b = d.powertrain(gear=3, grounded=True), e.powertrain(gear=3, grounded=True)
+    a, b = d.powertrain(gear=3, vehicle="grounded"), e.powertrain(gear=3, vehicle="grounded")
     np.testing.assert_array_equal(a.system.K, b.system.K)
     np.testing.assert_array_equal(a.system.J, b.system.J)
 
@@ -215,8 +215,8 @@ def test_grounding_a_driveline_without_vehicle_is_refused(tmp_path):
     p = tmp_path / "chain.toml"
     p.write_text(chain_text(3))
     with pytest.raises(ModelError) as e:
-        load_driveline(p).powertrain(grounded=True)
-    assert (e.value.field, e.value.message) == ("grounded",
+        load_driveline(p).powertrain(vehicle="grounded")
+    assert (e.value.field, e.value.message) == ("vehicle",
                                                 "driveline 'chain' names no vehicle to ground")
 
 

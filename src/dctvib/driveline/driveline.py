@@ -17,11 +17,13 @@ from typing import Any
 
 import numpy as np
 
+from ..deprecation import renamed
 from ..errors import ModelError, ParameterError
 from ..model import Backlash, Roles, TorsionalNetwork
 from ..parameters import Parameters, ParameterSet, load_parameter_set
 from ..parameters.parameter_set import check_broadcast, check_number
 from ..parameters.symbols import Bound
+from ..vocabulary import grounded_to_vehicle
 from .mesh_spec import MeshSpec, parse_specs
 from .quantities import BOUNDS, SI_UNIT, Quantity
 from .schema import (
@@ -321,7 +323,8 @@ class Driveline:
             sorted(m.name for m in self.meshes)) + ")", field="mesh", value=name)
 
     # -- the powertrain ---------------------------------------------------------------------
-    def powertrain(self, gear: int | None = None, grounded: bool = False,
+    @renamed(grounded=("vehicle", grounded_to_vehicle))
+    def powertrain(self, gear: int | None = None, vehicle: str = "free",
                    overrides: Mapping[str, Any] | None = None,
                    meshes: Mapping[str, Any] | None = None,
                    params: str | ParameterSet | None = None):
@@ -331,8 +334,9 @@ class Driveline:
         ----------
         gear : int, optional
             Engaged gear of the gear table (None: the file's default).
-        grounded : bool
-            Vehicle node held fixed (Eq. 16); refused when the driveline has no vehicle.
+        vehicle : {"free", "grounded"}
+            ``grounded``: the vehicle node held fixed (Eq. 16), refused when the driveline
+            has no vehicle (``grounded=True`` is its deprecated spelling).
         overrides : mapping, optional
             Parameter name -> value (scalar or array, SI units).
         meshes : mapping, optional
@@ -341,13 +345,13 @@ class Driveline:
             A parameter set replacing the file's ``parameter_set`` (only for a driveline
             on one).
         """
-        from ..validate import flag
+        from ..vocabulary import Vehicle, vehicle_of
         from .powertrain import Powertrain
 
-        grounded = flag(grounded, "grounded")
+        grounded = vehicle_of(vehicle) is Vehicle.GROUNDED
         if grounded and self.roles.vehicle is None:
             raise ModelError(f"driveline {self.name!r} names no vehicle to ground",
-                             field="grounded", value=True)
+                             field="vehicle", value="grounded")
         specs = parse_specs(meshes)
         for name, spec in specs.items():
             self._flexible(name, spec)

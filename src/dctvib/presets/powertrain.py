@@ -90,15 +90,16 @@ def powertrain(model: str | Transmission | Driveline = "single",
         warn_renamed("powertrain()", "a bool (grounded) in place of vehicle",
                      "vehicle='grounded' or 'free'", stacklevel=4)  # the caller's line
         vehicle = grounded_to_vehicle(vehicle)
-    grounded = vehicle_of(vehicle) is Vehicle.GROUNDED
     if driveline is not None or isinstance(model, Driveline):
         d = load_driveline(driveline if driveline is not None else model)
         own = d.parameter_set is None and isinstance(params, str | Path) and \
             str(params) == DEFAULT_SET
-        return d.powertrain(gear, grounded, overrides, meshes, None if own else params)
+        return d.powertrain(gear, vehicle_of(vehicle).value, overrides, meshes,
+                            None if own else params)
     kind = Transmission(check_model(model))
     from .meshes import parse_mesh_specs
 
     parse_mesh_specs(meshes)  # the paper's mesh names (i1, i2, i3) checked first
-    return load_driveline(PAPER_DRIVELINES[kind]).powertrain(gear, grounded, overrides,
+    return load_driveline(PAPER_DRIVELINES[kind]).powertrain(gear, vehicle_of(vehicle).value,
+                                                             overrides,
                                                              meshes, params)

@@ -42,7 +42,7 @@ def list_cmd(fmt):
 
 
 def _n_dofs(d, grounded: bool) -> int:
-    return len(d.powertrain(grounded=grounded).system.dofs)
+    return len(d.powertrain(vehicle="grounded" if grounded else "free").system.dofs)
 
 
 @driveline_cmd.command("export")
@@ -104,7 +104,7 @@ def check_payload(d) -> dict:
     for label, grounded in (("free", False), ("grounded", True)):
         if grounded and r.vehicle is None:
             continue
-        sys_ = d.powertrain(grounded=grounded).system
+        sys_ = d.powertrain(vehicle="grounded" if grounded else "free").system
         m = modal_analysis(sys_)
         osc = m.kind != 0
         out["models"][label] = {

@@ -46,7 +46,7 @@ def resolve_source(source: str, vehicle: str | None):
         raise InputError("no such driveline (known: " + ", ".join(
             (*SOURCES, *shipped_drivelines())) + ", or a driveline file)", field="SOURCE",
             value=source) from None
-    pt = d.powertrain(grounded=vehicle == "grounded")
+    pt = d.powertrain(vehicle=vehicle or "free")
     return pt.network, pt.roles
 
 
