@@ -151,8 +151,12 @@ def cycles(edges: dict[str, list[tuple[str, str, int]]]) -> list[list[str]]:
              if b in index and kind != TYPING}
     if not pairs:
         return []
-    rows, cols = (np.array(x) for x in zip(*sorted(pairs), strict=True))
-    adjacency = coo_array((np.ones(len(rows)), (rows, cols)), shape=(len(names),) * 2)
+    # 32-bit indices: scipy 1.11's csgraph (our lower bound) takes no others
+    rows, cols = (np.array(x, dtype=np.int32) for x in zip(*sorted(pairs), strict=True))
+    adjacency = coo_array((np.ones(len(rows)), (rows, cols)),
+                          shape=(len(names),) * 2).tocsr()
+    adjacency.indices = adjacency.indices.astype(np.int32)
+    adjacency.indptr = adjacency.indptr.astype(np.int32)
     count, labels = connected_components(adjacency, directed=True, connection="strong")
     groups = [[names[i] for i in np.flatnonzero(labels == k)] for k in range(count)]
     return sorted(g for g in groups if len(g) > 1)
