@@ -352,8 +352,49 @@ class Driveline:
         if grounded and self.roles.vehicle is None:
             raise ModelError(f"driveline {self.name!r} names no vehicle to ground",
                              field="vehicle", value="grounded")
-        specs = parse_specs(meshes)
+        parameters = self.parameters_for(gear, overrides, params)
+        specs = parse_specs(self.completed_mesh_specs(meshes, parameters.values))
         for name, spec in specs.items():
             self._flexible(name, spec)
-        parameters = self.parameters_for(gear, overrides, params)
         return Powertrain(self, parameters, grounded, tuple(sorted(specs.items())))
+
+    def flexible_meshes(self, values: Mapping[str, Any] | None = None) -> dict[str, dict]:
+        """The meshes flexible in the file: name -> ``{"stiffness": N m/rad, "damping":
+        N m s/rad, "backlash": rad, "smoothing": rad}`` and ``"contact_damping"`` (N m
+        s/rad) where the file gives one (as the network models them: no damping given is
+        0, no backlash 0, no contact damping the damping), with parameter names resolved in ``values`` (None: the file's
+        default gear's)."""
+        if values is None:
+            values = self.parameters_for().values
+
+        def val(v):
+            return values[v] if isinstance(v, str) else v
+
+        out = {}
+        for m in self.meshes:
+            if m.stiffness is None:
+                continue
+            c = 0.0 if m.damping is None else val(m.damping)
+            spec = {"stiffness": val(m.stiffness), "damping": c,
+                    "backlash": 0.0 if m.backlash is None else val(m.backlash),
+                    "smoothing": 0.0 if m.smoothing is None else val(m.smoothing)}
+            if m.contact_damping is not None:  # else it follows the damping
+                spec["contact_damping"] = val(m.contact_damping)
+            out[m.name] = spec
+        return out
+
+    def completed_mesh_specs(self, meshes: Mapping[str, Any] | None,
+                             values: Mapping[str, Any]) -> dict:
+        """``meshes`` (``powertrain(meshes=...)``) with every setting a mapping leaves out
+        of a mesh flexible in the file taken from the file (``{"g": {"backlash": 2e-3}}``
+        changes only the clearance of flexible mesh ``g``); names checked (ParameterError
+        listing the meshes)."""
+        out = dict(meshes or {})
+        own = None
+        for name, spec in out.items():
+            self.mesh(name)
+            if isinstance(spec, Mapping):
+                own = self.flexible_meshes(values) if own is None else own
+                if name in own:
+                    out[name] = {**own[name], **spec}
+        return out

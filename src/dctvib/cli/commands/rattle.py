@@ -20,7 +20,7 @@ __all__ = ["rattle_cmd"]
 
 
 @click.command("rattle")
-@model_options(grounded_flag=False)
+@model_options(grounded_flag=False, driveline=True)
 @mesh_option
 @click.option("--engine", "engine_name", default="inline4", show_default=True,
               metavar=ENGINE_METAVAR,
@@ -43,13 +43,14 @@ __all__ = ["rattle_cmd"]
 @quiet_option
 def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, duration,
                settle, out, plot, fmt, quiet):
-    """Rattle of the meshes given --mesh NAME:backlash=RAD (vehicle free, road load at
-    the incline that balances the mean torque)."""
+    """Rattle of the meshes with backlash (vehicle free, road load at the incline that
+    balances the mean torque): --mesh NAME:backlash=RAD, or with --driveline the file's
+    flexible meshes with backlash (--mesh NAME:... changes one of them by name, the
+    settings not given kept from the file)."""
 
     from ...analysis.rattle import rattle
-    from ...analysis.torque_reversal import torque_reversal
+    from ...analysis.rattle.linear_check import linear_reversal
     from ...analysis.transient import operating_point, powertrain_loads
-    from ...presets import powertrain
 
     check_output_path(out, "--out", (".csv",))
     check_output_path(plot, "--plot", (".png", ".pdf", ".svg"))
@@ -58,10 +59,7 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
     if not (math.isfinite(settle) and 0 <= settle < duration):
         raise InputError("must be >= 0 and below --duration", field="--settle", value=settle)
     specs = parse_meshes(meshes)
-    if not any(isinstance(s, dict) and s.get("backlash", 0) > 0 for s in specs.values()):
-        raise InputError("give at least one mesh with backlash, e.g. --mesh i1:backlash=0.001",
-                         field="--mesh", value=list(meshes))
-    pt = powertrain(model, params, gear, "free", parse_sets(sets), specs)
+    pt = rattle_powertrain(model, params, gear, sets, specs, meshes)
     op = operating_point(pt, speed=speed, torque=torque, balance="incline")
     loads = powertrain_loads(pt, engine_name, speed=speed, torque=torque, incline=op.incline)
     _check_window(engine_name, speed, torque, duration, settle)
@@ -69,14 +67,13 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
         res = rattle(pt.system, loads, duration, initial="periodic",
                      sample_interval=min(2e-4, duration / 2000), progress=bar)
     metrics = res.metrics(t_from=settle)
-    lin = torque_reversal(powertrain(model, params, gear, "grounded", parse_sets(sets)),
-                          engine_name, speed, torque)
+    lin = linear_reversal(pt, engine_name, speed, torque)
     if out is not None:
         df = res.to_dataframe()
         atomic_write(out, lambda tmp: df.to_csv(tmp, index=False), field="--out")
     if plot is not None:
         plot_to_file(res.plot, plot)
-    payload = {"model": model, "gear": gear, "engine": engine_name, "speed_rad_s": speed,
+    payload = {"model": pt.model, "gear": pt.parameters.gear, "engine": engine_name, "speed_rad_s": speed,
                "mean_torque_nm": torque, "duration_s": duration, "settle_s": settle,
                "incline_rad": op.incline, "meshes": metrics.to_dict(orient="records"),
                "linear_torque_reversal": lin.as_dict(), "solver": res.stats}
@@ -85,13 +82,40 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
     elif fmt == "csv":
         emit_csv(metrics)
     else:
-        click.echo(f"{pt.description}, gear {gear}, {engine_name}, {torque:g} N m, "
+        click.echo(f"{pt.description}, gear {pt.parameters.gear}, {engine_name}, {torque:g} N m, "
                    f"{speed:g} rad/s, {duration:g} s (metrics from {settle:g} s)")
         emit_table(metrics)
         rev = lin.reversing
-        click.echo("linear model (rigid meshes): torque reverses in " + (
+        click.echo("linear model (meshes with backlash rigid): torque reverses in " + (
             ", ".join(rev) if rev else "no coupling or mesh"))
 
+
+
+def rattle_powertrain(model, params, gear, sets, specs, items):
+    """The free powertrain of ``dctvib rattle``: ``model`` ("single", "dual" or a
+    :class:`~dctvib.driveline.Driveline`) with the ``--mesh`` settings ``specs``; refused
+    (one line) when a --mesh names no mesh of the driveline or no mesh has backlash."""
+    from ...analysis.rattle.linear_check import backlash_meshes
+    from ...presets import powertrain
+
+    if not isinstance(model, str):
+        known = [m.name for m in model.meshes]
+        for name in specs:
+            if name not in known:
+                raise InputError(f"driveline {model.name!r} has no such gear mesh (its "
+                                 f"meshes: {', '.join(known) or 'none'})", field="--mesh",
+                                 value=name)
+    elif not any(isinstance(s, dict) and s.get("backlash", 0) > 0 for s in specs.values()):
+        raise InputError("give at least one mesh with backlash, e.g. --mesh i1:backlash=0.001",
+                         field="--mesh", value=list(items))
+    pt = powertrain(model, params, gear, "free", parse_sets(sets), specs)
+    if not isinstance(model, str) and not backlash_meshes(pt):
+        known = ", ".join(m.name for m in model.meshes) or "none"
+        raise InputError(f"no gear mesh of driveline {model.name!r} has backlash: give "
+                         "one with --mesh NAME:backlash=RAD (its meshes: "
+                         f"{known}; a rigid one also needs stiffness= or a base_radius)",
+                         field="--mesh", value=list(items))
+    return pt
 
 
 def _check_window(engine_name, speed: float, torque: float, duration: float,
