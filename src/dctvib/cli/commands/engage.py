@@ -334,12 +334,59 @@ def _vary_values(key: str, val: str) -> list:
     return nums
 
 
+def _map_powertrain(driveline, gear, sets, grid) -> dict:
+    """The values engage-map fixes from --driveline, --gear and --set: the driveline's
+    powertrain (vehicle free; the engagement frees or grounds it as each cell says) and
+    the synchronizer values; refused with a --vary that the powertrain fixes."""
+    from ...synchronizer import SYNCHRONIZER_KEYS
+
+    values = parse_sets(sets)
+    sync = {k: v for k, v in values.items() if k in SYNCHRONIZER_KEYS}
+    clash = sorted(set(sync) & set(grid))
+    if clash:
+        raise InputError("a value is both fixed (--set) and varied (--vary)", field="--set",
+                         value=clash[0])
+    if driveline is None:
+        if gear is not None:
+            raise InputError("--gear fixes the gear of a --driveline; vary the paper's "
+                             "gear with --vary gear=...", field="--gear", value=gear)
+        rest = sorted(set(values) - set(sync))
+        if rest:
+            raise InputError("not a synchronizer value (" + ", ".join(SYNCHRONIZER_KEYS)
+                             + "); a powertrain value is fixed with --driveline, or varied "
+                             "with --vary", field="--set", value=rest[0])
+        return sync
+    for key in ("model", "gear", "params", "vehicle"):
+        if key in grid:
+            raise InputError(f"the --driveline fixes the powertrain: {key} cannot be varied "
+                             "(--gear and --set fix its gear and values)", field="--vary",
+                             value=key)
+    from ...driveline import load_driveline
+    from ...presets import powertrain
+
+    d = load_driveline(driveline)
+    pt_values = {k: v for k, v in values.items() if k not in SYNCHRONIZER_KEYS}
+    pt = powertrain(d, gear=d.default_gear if gear is None else gear, overrides=pt_values)
+    return {"powertrain": pt, **sync}
+
+
 @click.command("engage-map")
 @click.option("--vary", "vary", multiple=True, required=True, metavar="KEY=V1,V2|LOW:HIGH:N",
               help="A grid coordinate: model, gear, engine, speed (rad/s), torque (N m), "
                    "actuator_force (N), damper (linear,alt1,...,alt4), K1, C1, harmonics "
                    "(on,off), synchronizer_role (the driveline's synchronizers), or a "
                    "synchronizer value.")
+@click.option("--driveline", "driveline", default=None, metavar="FILE",
+              help="A driveline file or shipped name (dctvib driveline list): every cell "
+                   "engages its synchronizer (--synchronizer-role) instead of the paper's "
+                   "models; --vary model/gear/vehicle then refused, --gear and --set fix "
+                   "them.")
+@click.option("--gear", "gear", type=int, default=None,
+              help="With --driveline: the engaged gear of its table (default: its "
+                   "default gear).")
+@click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
+              help="Fix a value in every cell (SI units): a synchronizer value, or with "
+                   "--driveline one of its parameters.")
 @click.option("--synchronizer-role", "synchronizer_role", default=None, metavar="NAME",
               help="Which of the driveline's synchronizers engages in every cell "
                    "(default: the only or the first).")
@@ -357,9 +404,10 @@ def _vary_values(key: str, val: str) -> list:
 @_OPEN_SHAFT_OPTION
 @format_option(choices=("table", "json", "csv"))
 @quiet_option
-def engage_map(vary, synchronizer_role, samples, seed, scheduler, max_clash, out, plot,
-               open_shaft, fmt, quiet):
-    """Engagement statistics over a grid of designs and operating points."""
+def engage_map(vary, driveline, gear, sets, synchronizer_role, samples, seed, scheduler,
+               max_clash, out, plot, open_shaft, fmt, quiet):
+    """Engagement statistics over a grid of designs and operating points (the paper's
+    models, or a --driveline's synchronizer)."""
     from ...analysis.engagement import engagement_map
 
     out_path = check_output_path(out, "--out", (".csv",))
@@ -372,6 +420,7 @@ def engage_map(vary, synchronizer_role, samples, seed, scheduler, max_clash, out
         check_address(scheduler)
     grid = parse_vary(vary)
     fixed = {} if synchronizer_role is None else {"synchronizer_role": synchronizer_role}
+    fixed.update(_map_powertrain(driveline, gear, sets, grid))
     if "synchronizer_role" in grid and fixed:
         raise InputError("give either --synchronizer-role or --vary synchronizer_role=...",
                          field="--synchronizer-role", value=synchronizer_role)
