@@ -93,7 +93,7 @@ def model_options(func=None, *, grounded_flag: bool = True, driveline: bool = Fa
 
     def wrap(f):
         if driveline:
-            f = _driveline_into_model(f)
+            f = driveline_into_model(f)
         opts = [
             click.option("--model", "model", type=click.Choice(["single", "dual"]),
                          default="single", show_default=True,
@@ -124,7 +124,7 @@ def model_options(func=None, *, grounded_flag: bool = True, driveline: bool = Fa
     return wrap(func) if func is not None else wrap
 
 
-def _driveline_into_model(f):
+def driveline_into_model(f):
     """Wrap command ``f``: ``--driveline FILE`` loaded and passed on as ``model``;
     refused together with an explicit ``--model``, and with ``--params`` when the file
     carries its own values."""

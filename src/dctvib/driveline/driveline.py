@@ -212,6 +212,24 @@ class Driveline:
             return Quantity.RATIO
         return VEHICLE_QUANTITY.get(name, Quantity.COEFFICIENT)
 
+    def check_value(self, key: str, value: Any, settable=None):
+        """``value`` (SI units, scalar or array) checked as a value of settable name
+        ``key`` (its quantity's range); ParameterError naming the driveline's names for
+        an unknown ``key``."""
+        settable = set(self.settable) if settable is None else settable
+        if key not in settable:
+            raise ParameterError(f"unknown parameter of driveline {self.name!r} (known: "
+                                 f"{', '.join(sorted(settable))})", field="parameter",
+                                 value=key)
+        q = self._quantity_of(key)
+        phi = (self.vehicle or {}).get("phi")  # the incline: a parameter or inline
+        incline = key == phi or (key == "phi" and not isinstance(phi, str))
+        return check_number(key, value, bound_of(q, incline), SI_UNIT[q])
+
+    def quantity_of(self, name: str) -> Quantity:
+        """What settable value ``name`` is (inertia, stiffness, ratio, ...)."""
+        return self._quantity_of(name)
+
     def resolve(self, gear: int | None = None,
                 overrides: Mapping[str, Any] | None = None) -> DrivelineParameters:
         """The values of this driveline in ``gear`` (None: the default) with
@@ -230,14 +248,7 @@ class Driveline:
         prov = {n: p.provenance for n, p in self.parameters.items()}
         notes = {n: p.note for n, p in self.parameters.items() if p.note}
         for key, val in overrides.items():
-            if key not in settable:
-                raise ParameterError(f"unknown parameter of driveline {self.name!r} (known: "
-                                     f"{', '.join(sorted(settable))})", field="parameter",
-                                     value=key)
-            q = self._quantity_of(key)
-            phi = (self.vehicle or {}).get("phi")  # the incline: a parameter or inline
-            incline = key == phi or (key == "phi" and not isinstance(phi, str))
-            values[key] = check_number(key, val, bound_of(q, incline), SI_UNIT[q])
+            values[key] = self.check_value(key, val, settable)
             prov[key] = "override"
         if self.gears:
             gp = self.gears.parameter

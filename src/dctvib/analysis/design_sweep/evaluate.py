@@ -43,7 +43,7 @@ ALL_DOFS = "all"
 class ChunkSpec:
     """Everything a worker needs besides the sampled values (picklable)."""
 
-    model: str
+    model: object  # "single", "dual" or a Driveline
     params: str
     gear: int
     engine: object  # preset name or EngineModel

@@ -20,8 +20,8 @@ __all__ = ["design_sweep"]
 
 
 @renamed(engine_name="engine", mean_torque="torque")
-def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
-                 params: str = DEFAULT_SET, gear: int = 4, engine="inline4",
+def design_sweep(model, space: DesignSpace, n_samples: int, *,
+                 params: str = DEFAULT_SET, gear: int | None = 4, engine="inline4",
                  speed: float = 100.0, torque: float = 100.0, dof: str = "synchronizer",
                  speed_range=None, sampling: Sampling = Sampling.LHS, seed: int = 0,
                  chunk_size: int = 2048, client=None,
@@ -32,8 +32,11 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
 
     Parameters
     ----------
-    model : {"single", "dual"}
-        Transmission.
+    model : {"single", "dual"} or Driveline
+        Transmission, or a driveline (:func:`dctvib.load_driveline`): then ``space``
+        names its values (``Dimension.parse("k_d=3000:9000", driveline)``), ``gear`` is
+        one of its table (None: its default) and ``params`` stays the default for a
+        driveline with values of its own.
     space : DesignSpace
         Varied parameters and ranges.
     n_samples : int
@@ -76,12 +79,20 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
     """
     from ... import validate
 
-    model = check_model(model)
-    gear = check_gear(gear)
+    from ...driveline import Driveline
+
+    if isinstance(model, Driveline):
+        gear = model.default_gear if gear is None else model.check_gear(gear)
+    else:
+        model = check_model(model)
+        gear = check_gear(4 if gear is None else gear)
     if not isinstance(space, DesignSpace):
         raise InputError("must be a DesignSpace", field="space", value=type(space).__name__)
     space.check_model(model)
-    _check_used(space, gear)
+    if isinstance(model, Driveline):
+        _check_used_driveline(model, space, gear)
+    else:
+        _check_used(space, gear)
     seed = validate.seed(seed, "seed", optional=False)
     chunk_size = validate.integer(chunk_size, "chunk_size", low=1)
     # a slider-crank engine's spectrum at the operating point (Table 2: fixed ratios)
@@ -151,7 +162,7 @@ def design_sweep(model: str, space: DesignSpace, n_samples: int, *,
         for fut in as_completed(futures, loop=client.loop):  # client need not be the default
             finish(index[fut.key], fut.result())
     metrics = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
-    meta = {"model": model, "gear": gear, "params": str(params), "engine": eng.name,
+    meta = {"model": model if isinstance(model, str) else model.name, "gear": gear, "params": str(params), "engine": eng.name,
             "speed_rad_s": spec.speed_rad_s, "mean_torque_nm": spec.mean_torque_nm,
             "dof": dof, "sampling": Sampling(sampling).value, "seed": seed,
             "chunks": len(chunks), "scheduler": "local" if client is None else "dask",
@@ -172,6 +183,27 @@ def _check_used(space: DesignSpace, gear: int) -> None:
         if unused:
             raise InputError(f"the sweep's model (vehicle grounded, gear {gear}) does not "
                              "use this parameter", field="--vary", value=d.symbol)
+
+
+def _check_used_driveline(d, space: DesignSpace, gear: int) -> None:
+    """Refuse a varied value of driveline ``d`` that its grounded model (vehicle node
+    held, Eq. 16) does not use: the road load's, the vehicle's inertia, the ratios of
+    the gears not engaged, parameters no element names."""
+    vehicle = d.roles.vehicle
+    used = set()
+    for i in d.inertias:
+        if i.name != vehicle:
+            used.add(i.inertia)
+    for e in (*d.shafts, *d.meshes):
+        used.update(vars(e).values())
+    if d.gears:
+        used.add(d.gears.parameter)
+        used.add(d.gears.ratios[gear - 1])
+    for dim in space.dimensions:
+        if dim.symbol not in used:
+            raise InputError(f"the sweep's model (vehicle grounded, gear {gear}) does not "
+                             f"use this value of driveline {d.name!r}", field="--vary",
+                             value=dim.symbol)
 
 
 def _bounded_chunk(space: DesignSpace, n_samples, sampling, chunk_size: int,
@@ -231,10 +263,19 @@ def _fingerprint(spec: ChunkSpec, space: DesignSpace, n_samples, sampling, seed,
 
     eng = spec.engine
     values = powertrain(spec.model, spec.params, spec.gear, "grounded").parameters.values
+    model, file = spec.model, {}
+    if not isinstance(model, str):  # a driveline: its file and a hash of its content
+        import hashlib
+
+        from ...driveline import export_driveline
+
+        digest = hashlib.sha256(export_driveline(model).encode()).hexdigest()
+        file = {"driveline": f"{model.origin or model.name} (content sha256 {digest[:16]})"}
+        model = model.name
     return {
         "dctvib_version": __version__,
         "code": source_fingerprint(_CODE, skip=("store.py",)),
-        "model": spec.model, "params": spec.params, "gear": spec.gear,
+        "model": model, **file, "params": spec.params, "gear": spec.gear,
         "parameter_values": {k: float(v) for k, v in sorted(values.items())},
         "engine": {"name": eng.name, "orders": [float(x) for x in eng.orders],
                    "amplitudes": [float(x) for x in eng.amplitudes],

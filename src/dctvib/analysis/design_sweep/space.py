@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import StrEnum
 
 import numpy as np
@@ -34,23 +34,32 @@ class Sampling(StrEnum):
 
 @dataclass(frozen=True)
 class Dimension:
-    """One varied parameter: ``symbol`` from ``low`` to ``high`` (SI units of the symbol)."""
+    """One varied parameter: ``symbol`` from ``low`` to ``high`` (SI units of the symbol).
+
+    ``driveline`` (a :class:`~dctvib.driveline.Driveline`, optional): ``symbol`` names one
+    of its values (a ``[parameters]`` name, its gear parameter or a road-load symbol,
+    :attr:`~dctvib.driveline.Driveline.settable`), checked against that value's quantity;
+    None: one of the paper's symbols (Table 1)."""
 
     symbol: str
     low: float
     high: float
     scale: Scale = Scale.LINEAR
+    driveline: object = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
-        if self.symbol not in SYMBOLS:
+        if self.driveline is not None:
+            self._check_driveline()
+        elif self.symbol not in SYMBOLS:
             raise InputError(f"unknown parameter (known: {', '.join(SYMBOLS)})",
                              field="--vary", value=self.symbol)
-        for v in (self.low, self.high):
-            check_value(self.symbol, v)
-        if SYMBOLS[self.symbol].bound is Bound.NONZERO and self.low <= 0:
-            raise InputError("a gear ratio's range must be > 0 (the paper's ratios are "
-                             "magnitudes; a range through 0 reaches a singular model)",
-                             field=self.symbol, value=self.low)
+        if self.driveline is None:
+            for v in (self.low, self.high):
+                check_value(self.symbol, v)
+            if SYMBOLS[self.symbol].bound is Bound.NONZERO and self.low <= 0:
+                raise InputError("a gear ratio's range must be > 0 (the paper's ratios are "
+                                 "magnitudes; a range through 0 reaches a singular model)",
+                                 field=self.symbol, value=self.low)
         if not self.low < self.high:
             raise InputError("LOW must be smaller than HIGH", field=self.symbol,
                              value=f"{self.low}:{self.high}")
@@ -59,9 +68,26 @@ class Dimension:
         if scale is Scale.LOG and self.low <= 0:
             raise InputError("a log range needs LOW > 0", field=self.symbol, value=self.low)
 
+    def _check_driveline(self) -> None:
+        """The symbol a value of the driveline, ``low`` and ``high`` in its range."""
+        from ...driveline.quantities import Quantity
+        from ...errors import DctvibError
+
+        d = self.driveline
+        try:
+            for v in (self.low, self.high):
+                d.check_value(self.symbol, v)
+        except DctvibError as e:
+            raise InputError(e.message, field="--vary" if e.field == "parameter" else e.field,
+                             value=e.value) from None
+        if d.quantity_of(self.symbol) is Quantity.RATIO and self.low <= 0:
+            raise InputError("a gear ratio's range must be > 0 (a range through 0 reaches "
+                             "a singular model)", field=self.symbol, value=self.low)
+
     @classmethod
-    def parse(cls, text: str) -> Dimension:
-        """Parse ``SYMBOL=LOW:HIGH[:log|linear]``, e.g. ``K1=500:50000:log``."""
+    def parse(cls, text: str, driveline=None) -> Dimension:
+        """Parse ``SYMBOL=LOW:HIGH[:log|linear]``, e.g. ``K1=500:50000:log``; with
+        ``driveline`` SYMBOL names one of its values."""
         sym, sep, rng = text.partition("=")
         parts = rng.split(":")
         if not sep or len(parts) not in (2, 3):
@@ -75,7 +101,7 @@ class Dimension:
         scale = parts[2] if len(parts) == 3 else "linear"
         if scale not in {s.value for s in Scale}:
             raise InputError("scale must be log or linear", field="--vary", value=text)
-        return cls(sym.strip(), low, high, Scale(scale))
+        return cls(sym.strip(), low, high, Scale(scale), driveline)
 
     def from_unit(self, u: np.ndarray) -> np.ndarray:
         """Map unit-interval samples ``u`` to values of the symbol."""
@@ -103,8 +129,14 @@ class DesignSpace:
         """The varied symbols."""
         return tuple(d.symbol for d in self.dimensions)
 
-    def check_model(self, model: str) -> None:
-        """Raise InputError if a varied symbol does not belong to ``model``."""
+    def check_model(self, model) -> None:
+        """Raise InputError if a varied symbol does not belong to ``model`` ("single",
+        "dual" or a :class:`~dctvib.driveline.Driveline`)."""
+        if not isinstance(model, str):
+            for d in self.dimensions:
+                if d.driveline is None or d.driveline != model:
+                    Dimension(d.symbol, d.low, d.high, d.scale, model)  # checked on it
+            return
         allowed = set(MODEL_SYMBOLS[model]) | set(VEHICLE_SYMBOLS) | {
             f"gear{g}" for g in range(1, 7)}
         for d in self.dimensions:

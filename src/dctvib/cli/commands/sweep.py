@@ -12,25 +12,32 @@ from ...analysis.design_sweep import DesignSpace, Dimension, Sampling, design_sw
 from ...errors import InputError
 from ...parameters import DEFAULT_SET
 from ...progress import Progress
-from ..options import format_option, parse_range, parse_sets, quiet_option
+from ..options import driveline_into_model, format_option, parse_range, parse_sets, quiet_option
 from ..output import atomic_write_bytes, check_output_path, emit_json, emit_table, plot_to_file
 from ..units import SPEED
 from ..vehicle_option import grounded_only_vehicle_option
 from .response import engine_option, torque_option
 
 
-def sweep_label(gear: int, fixed: dict, space: DesignSpace) -> str:
-    """What the header says about the gear: ``gear 4`` unless i1 (or that gear's ratio)
-    is varied (``varying K1, i1``) or fixed by --set (``i1 = 2 (custom)``); the varied
-    parameters are always named."""
+def _gear_parameter(model) -> str:
+    """The parameter the engaged gear sets (the paper's i1)."""
+    if isinstance(model, str):
+        return "i1"
+    return model.roles.gear_ratio or (model.gears.parameter if model.gears else "i1")
+
+
+def sweep_label(gear: int, fixed: dict, space: DesignSpace, ratio_key: str = "i1") -> str:
+    """What the header says about the gear: ``gear 4`` unless the gear's parameter
+    ``ratio_key`` (the paper's i1, or that gear's ratio) is varied (``varying K1, i1``)
+    or fixed by --set (``i1 = 2 (custom)``); the varied parameters are always named."""
     varied = list(space.symbols)
     gkey = f"gear{gear}"
-    ratio = next((k for k in ("i1", gkey) if k in varied), None)
+    ratio = next((k for k in (ratio_key, gkey) if k in varied), None)
     if ratio is not None:
         head = f"{ratio} varied (gear {gear} not used)"
-    elif "i1" in fixed or gkey in fixed:
-        v = fixed.get("i1", fixed.get(gkey))
-        head = f"i1 = {float(v):g} (custom)"
+    elif ratio_key in fixed or gkey in fixed:
+        v = fixed.get(ratio_key, fixed.get(gkey))
+        head = f"{ratio_key} = {float(v):g} (custom)"
     else:
         head = f"gear {gear}"
     return f"{head}, varying {', '.join(varied)}"
@@ -39,15 +46,25 @@ def sweep_label(gear: int, fixed: dict, space: DesignSpace) -> str:
 @click.command()
 @click.option("--model", type=click.Choice(["single", "dual"]), default="single",
               show_default=True, help="Transmission: single or dual lay-shaft.")
-@click.option("--params", default=DEFAULT_SET, show_default=True,
-              help="Parameter set name or TOML file (values not varied).")
-@click.option("--gear", type=int, default=4, show_default=True, help="Engaged gear, 1-6.")
+@click.option("--driveline", "driveline", default=None, metavar="FILE",
+              help="A driveline file or shipped name (dctvib driveline list) instead of "
+                   "--model: --vary and --set then name its values as in the file (a "
+                   "[parameters] name, its gear parameter, a [vehicle] symbol; dctvib "
+                   "driveline check FILE lists them).")
+@click.option("--params", default=None,
+              help=f"Parameter set name or TOML file (values not varied; default "
+                   f"{DEFAULT_SET}; refused with a --driveline that carries its own "
+                   "values).")
+@click.option("--gear", type=int, default=4, show_default=True,
+              help="Engaged gear, 1-6; with --driveline a gear of its table (default: its "
+                   "default gear).")
 @grounded_only_vehicle_option
 @click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
               help="Fix one parameter (SI units) for every design.")
 @click.option("--vary", "vary", multiple=True, required=True,
               metavar="SYMBOL=LOW:HIGH[:log]",
-              help="A varied parameter and its range, e.g. --vary K1=500:50000:log.")
+              help="A varied parameter and its range (SI units), e.g. --vary "
+                   "K1=500:50000:log; with --driveline a value named in the file.")
 @click.option("--samples", type=click.IntRange(min=1), default=10_000, show_default=True,
               help="Number of designs (points per dimension with --sampling grid).")
 @click.option("--sampling", type=click.Choice([s.value for s in Sampling]), default="lhs",
@@ -59,9 +76,11 @@ def sweep_label(gear: int, fixed: dict, space: DesignSpace) -> str:
 @torque_option
 @click.option("--speed-range", "speed_range", default=None, metavar="LOW:HIGH[:N]",
               help="Also the worst case over this engine speed range (rad/s).")
-@click.option("--dof", default="synchronizer", show_default=True,
+@click.option("--dof", default=None,
               help="Degree of freedom whose motion is the metric ('all': the "
-                   "peak-to-peak of every DOF; default metric then on the synchronizer).")
+                   "peak-to-peak of every DOF; default metric then on the synchronizer). "
+                   "Default: the synchronizer (with --driveline: its first synchronizer's "
+                   "hub, else its last DOF).")
 @click.option("--metric", default=None,
               help="Metric to rank and plot (default: <dof>_acceleration_p2p_rad_s2).")
 @click.option("--chunk", "chunk", type=click.IntRange(min=1), default=2048, show_default=True,
@@ -81,12 +100,27 @@ def sweep_label(gear: int, fixed: dict, space: DesignSpace) -> str:
                    "missing or corrupt ones computed (refused for another sweep's store).")
 @format_option(choices=("table", "json"))
 @quiet_option
+@driveline_into_model
 def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name, speed,
           torque, speed_range, dof, metric, chunk, scheduler, out, plot, store, resume, fmt,
           quiet):
     """Sweep a design space: natural frequencies and the steady-state motion of a DOF."""
-    space = DesignSpace(tuple(Dimension.parse(v) for v in vary))
+    driveline = None if isinstance(model, str) else model
+    if params is None:
+        params = DEFAULT_SET
+    space = DesignSpace(tuple(Dimension.parse(v, driveline) for v in vary))
     fixed = parse_sets(sets)
+    if driveline is not None:
+        for key, value in fixed.items():
+            driveline.check_value(key, value)
+    hub = "synchronizer"
+    if driveline is not None:
+        from ...presets import powertrain
+        from .simulate import hub_dof
+
+        pt = powertrain(driveline, params, gear, "grounded", fixed)
+        hub = hub_dof(pt, pt.system.dofs)
+    dof = hub if dof is None else dof
     overlap = set(fixed) & set(space.symbols)
     if overlap:
         raise InputError("a parameter is both fixed (--set) and varied (--vary)",
@@ -121,7 +155,7 @@ def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name,
             client.close()
         if cluster is not None:
             cluster.close()
-    metric = metric or f"{'synchronizer' if dof == 'all' else dof}_acceleration_p2p_rad_s2"
+    metric = metric or f"{hub if dof == 'all' else dof}_acceleration_p2p_rad_s2"
     sens = result.sensitivity(metric)
     if out:
         if Path(out).suffix.lower() == ".csv":  # as check_output_path: x.CSV is a CSV
@@ -131,7 +165,7 @@ def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name,
             atomic_write_bytes(out, result.to_xarray().to_netcdf(), field="--out")
     if plot:
         plot_to_file(lambda: result.plot(metric), plot)
-    label = sweep_label(gear, fixed, space)
+    label = sweep_label(gear, fixed, space, _gear_parameter(model))
     if fmt == "json":
         df = result.to_dataframe()
         emit_json({"meta": dict(result.meta, gear_label=label,
@@ -143,7 +177,8 @@ def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name,
                    "best": result.best(metric, 5).to_dict(orient="records"),
                    "torque_reversal": _reversal_summary(result)})
         return
-    click.echo(f"{result.n_designs} designs, {model} lay-shaft, {label}; "
+    what = f"{model} lay-shaft" if driveline is None else (driveline.label or driveline.name)
+    click.echo(f"{result.n_designs} designs, {what}, {label}; "
                f"{result.meta['engine']} at {speed:g} rad/s ({speed * 30 / math.pi:.0f} "
                f"rpm), {torque:g} N m ({result.meta['chunks']} chunks, "
                f"{result.meta['scheduler']})")
