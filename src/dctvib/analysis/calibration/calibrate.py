@@ -140,17 +140,21 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
 
     Parameters
     ----------
-    model : {"single", "dual"} or callable
-        A preset, or ``build(values) -> TorsionalNetwork`` for a network of your own
-        (then ``base`` gives the values of the parameters not varied).
+    model : {"single", "dual"}, Driveline or callable
+        A preset; a driveline (:func:`dctvib.load_driveline`: ``vary`` and ``fixed``
+        name its values, ``gear`` None its default gear); or ``build(values) ->
+        TorsionalNetwork`` for a network of your own (then ``base`` gives the values of
+        the parameters not varied).
     targets : str, path or TargetSet
-        ``"table1"`` (the paper's Table 1 for ``model``) or a target TOML file.
+        ``"table1"`` (the paper's Table 1 for ``model``; for a driveline only one on the
+        paper's parameter sets), a target TOML file or a TargetSet
+        (:func:`.targets.frequency_targets`).
     vary : Variables, ``"NAME=LOW:HIGH[:log|:lin]"`` strings, or ``{name: (low, high)}``
         The fitted parameters with bounds (SI units); log-scaled by default.
     params : str or ParameterSet, optional
         Base set for a preset (default ``walker2014-table1-fit``).
-    gear : int
-        Engaged gear 1-6 of a preset.
+    gear : int or None
+        Engaged gear 1-6 of a preset, or of a driveline's gear table.
     vehicle : {"free", "grounded"}
         Vehicle side of a preset (:class:`dctvib.vocabulary.Vehicle`; ``grounded=`` is
         its deprecated spelling).
@@ -188,7 +192,7 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
 
     seed = check_seed(seed)
     starts = integer(starts, "starts", low=1, high=10_000)
-    tset = load_targets(targets, model if isinstance(model, str) else "single")
+    tset = load_targets(targets, _target_model(model, targets))
     space = ParameterSpace.of(vary)
     from ...limits import check_work, estimate_calibration_work
 
@@ -227,6 +231,24 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
                                f_all[q, :n_t], zeta_all[q, :n_t], float(err[i]), float(cost[i]))
                  for q, i in enumerate(keep))
     ident = identifiability(problem, x[keep[0]], rank_tol=rank_tol)
-    name = model if isinstance(model, str) else "network"
-    return CalibrationResult(name, int(gear), tset, space.variables, sets, x, err, ident,
+    name = model if isinstance(model, str) else getattr(model, "name", "network")
+    return CalibrationResult(name, int(problem.gear), tset, space.variables, sets, x, err, ident,
                              dict(problem.base))
+
+
+def _target_model(model, targets) -> str:
+    """The paper's model whose shipped targets (``table1``) ``targets`` names: the
+    preset's, or a driveline's on the paper's parameter sets; refused for another
+    driveline."""
+    if isinstance(model, str) or callable(model):
+        return model if isinstance(model, str) else "single"
+    from .targets import SHIPPED_TARGETS
+
+    ref = getattr(model, "parameter_set", None)
+    if ref is not None and ref.model in ("single", "dual"):
+        return ref.model
+    if isinstance(targets, str) and targets in SHIPPED_TARGETS:
+        raise InputError(f"{targets!r} are the paper's targets; give the driveline's own "
+                         "(a target file, or --target HZ[:TOL])", field="--targets",
+                         value=targets)
+    return "single"

@@ -218,6 +218,10 @@ def make_problem(model, space: ParameterSpace, targets: TargetSet, *, params=Non
         vals = dict(base or {})
         vals.update(fixed)
         return ModalProblem(model, space, targets, vals)
+    from ...driveline import Driveline
+
+    if isinstance(model, Driveline):
+        return _driveline_problem(model, space, targets, params, gear, vehicle, fixed)
     from ...parameters import (
         DEFAULT_SET,
         MODEL_SYMBOLS,
@@ -243,3 +247,24 @@ def make_problem(model, space: ParameterSpace, targets: TargetSet, *, params=Non
     vals.update(fixed)
     return ModalProblem(model, space, targets, vals, gear, vehicle_of(vehicle), pset)
 
+
+
+def _driveline_problem(d, space: ParameterSpace, targets: TargetSet, params, gear, vehicle,
+                       fixed: Mapping[str, float]) -> ModalProblem:
+    """:func:`make_problem` of a :class:`~dctvib.driveline.Driveline`: the varied and
+    fixed names are its values (``settable``), checked against their quantities' ranges;
+    the base is its values in ``gear`` (None: its default)."""
+    gear = d.default_gear if gear is None else d.check_gear(gear)
+    for name, v in fixed.items():
+        d.check_value(name, v)
+    for var in space.variables:
+        d.check_value(var.name, var.low)
+        d.check_value(var.name, var.high)
+    from ...parameters import DEFAULT_SET
+
+    own = d.parameter_set is None and (params is None or str(params) == DEFAULT_SET)
+    resolved = d.parameters_for(gear, None, None if own else params).values
+    vals = {k: float(resolved[k]) for k in d.settable if k in resolved}
+    vals.update(fixed)
+    return ModalProblem(d, space, targets, vals, gear, vehicle_of(vehicle),
+                        DEFAULT_SET if own else params)

@@ -39,7 +39,7 @@ import numpy as np
 
 from ...errors import InputError
 
-__all__ = ["ModeTarget", "TargetSet", "load_targets", "SHIPPED_TARGETS"]
+__all__ = ["ModeTarget", "TargetSet", "load_targets", "frequency_targets", "SHIPPED_TARGETS"]
 
 #: Shipped target names -> file stem per model (``{model}`` is replaced).
 SHIPPED_TARGETS = {"table1": "walker2014-table1-{model}"}
@@ -284,3 +284,11 @@ def load_targets(source: str | Path | TargetSet, model: str = "single") -> Targe
 
     data = load_toml(path, "--targets")  # a regular file, size-limited, parsed
     return targets_from_dict(data, path.stem)
+
+
+def frequency_targets(frequencies_hz, tolerances_hz, name: str = "command line") -> TargetSet:
+    """Targets of the lowest elastic modes from frequencies (Hz, ascending) and their
+    tolerances (Hz, > 0), checked as a target file's (:func:`targets_from_dict`)."""
+    modes = [{"frequency_hz": f, "frequency_tolerance_hz": t}
+             for f, t in zip(frequencies_hz, tolerances_hz, strict=True)]
+    return targets_from_dict({"meta": {"name": name}, "mode": modes}, name)

@@ -62,8 +62,28 @@ def _ensemble(model, members, seed, out, vary, joint, quiet=False):
         click.echo(f"wrote {path}: {ens.size} {m} sets (joint: member k pairs with member k)")
 
 
+def _command_line_targets(items):
+    """``--target HZ[:TOL_HZ]`` items -> TargetSet (tolerance default 0.5 Hz)."""
+    from ...analysis.calibration.targets import frequency_targets
+
+    freqs, tols = [], []
+    for item in items:
+        f, _, t = str(item).partition(":")
+        try:
+            freqs.append(float(f))
+            tols.append(float(t) if t.strip() else TARGET_TOLERANCE_HZ)
+        except ValueError:
+            raise InputError("expected HZ or HZ:TOLERANCE_HZ (numbers)", field="--target",
+                             value=item) from None
+    return frequency_targets(freqs, tols, "command line")
+
+
+#: Tolerance of a --target without one, Hz (the printed precision of Table 1's).
+TARGET_TOLERANCE_HZ = 0.5
+
+
 @click.command(name="calibrate")
-@model_options(grounded_flag=False)
+@model_options(grounded_flag=False, driveline=True)
 @click.option("--vehicle", "vehicle", type=click.Choice(list(VEHICLES)), default=None,
               help="The model the targets belong to: grounded (Eqs. 16-18) or free (the "
                    "full model). Default: the target file's [meta] vehicle (Table 1: free), "
@@ -73,8 +93,12 @@ def _ensemble(model, members, seed, out, vary, joint, quiet=False):
               help="Target modes: 'table1' (the paper's Table 1 for --model) or a TOML file "
                    "of [[mode]] tables (frequency_hz, frequency_tolerance_hz, optional "
                    "damping_ratio, damping_tolerance).")
+@click.option("--target", "target", multiple=True, metavar="HZ[:TOL_HZ]",
+              help="A target natural frequency (damped, Hz) of the next elastic mode, "
+                   "lowest first, +- TOL_HZ (default 0.5 Hz); instead of --targets.")
 @click.option("--vary", "vary", multiple=True, metavar="NAME=LOW:HIGH[:log|:lin]",
-              help="A fitted parameter with bounds (SI units); log-scaled by default.")
+              help="A fitted parameter with bounds (SI units); log-scaled by default; with "
+                   "--driveline a value named in the file.")
 @click.option("--ensemble", "ensemble", type=click.IntRange(1, 100_000), default=None,
               help="Instead of one fit: sample this many sets reproducing Table 1 within "
                    "the documented plausible bounds (dctvib.analysis.calibration.ensemble) "
@@ -100,8 +124,8 @@ def _ensemble(model, members, seed, out, vary, joint, quiet=False):
                    "running scheduler (tcp://host:8786). Same result as in-process.")
 @format_option()
 @quiet_option
-def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, vary, ensemble,
-                  start, starts, seed, loss, out, fmt, quiet=False, scheduler=None,
+def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, target, vary,
+                  ensemble, start, starts, seed, loss, out, fmt, quiet=False, scheduler=None,
                   joint=False):
     """Fit parameters to target natural frequencies (Hz) and damping ratios.
 
@@ -110,8 +134,17 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, v
     Parameters not named by --vary keep the --params set's values (or --set values).
     """
     if ensemble is not None:
+        if not isinstance(model, str):
+            raise InputError("--ensemble samples the paper's models (Table 1): use "
+                             "--model", field="--ensemble", value=ensemble)
         _ensemble(model, ensemble, seed, out, vary, joint, quiet)
         return
+    if target:
+        src = click.get_current_context().get_parameter_source("targets")
+        if src is click.core.ParameterSource.COMMANDLINE:
+            raise InputError("give --targets or --target, not both", field="--target",
+                             value=target[0])
+        targets = _command_line_targets(target)
     if joint:
         raise InputError("--joint needs --ensemble N", field="--joint", value=True)
     if not vary:
@@ -122,7 +155,10 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, v
     if vehicle is None:  # the targets say which model they belong to
         from ...analysis.calibration.targets import load_targets
 
-        vehicle = load_targets(targets, model).vehicle or DEFAULT_VEHICLE
+        from ...analysis.calibration.calibrate import _target_model
+
+        vehicle = load_targets(targets, _target_model(model, targets)).vehicle or \
+            DEFAULT_VEHICLE
     if scheduler is not None:
         from ...cluster import check_address
 
@@ -147,7 +183,8 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, v
     if fmt == "csv":
         emit_csv(res.to_dataframe())
         return
-    click.echo(f"{model} lay-shaft, gear {gear}: {len(res.sets)} distinct set(s) within the "
+    what = f"{model} lay-shaft" if isinstance(model, str) else (model.label or model.name)
+    click.echo(f"{what}, gear {res.gear}: {len(res.sets)} distinct set(s) within the "
                f"tolerances of {res.targets.name} from {starts} starts")
     emit_table(res.to_dataframe(), floatfmt="{:.5g}")
     click.echo("\nIdentifiability at set 1 (d(target/tolerance)/d log(parameter)):")
