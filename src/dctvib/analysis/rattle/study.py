@@ -34,7 +34,7 @@ from ..figure import returns_figure
 from ..result_repr import result_repr, result_repr_html
 
 __all__ = ["RattleStudyGrid", "RattleStudyResult", "rattle_study", "shipped_study",
-           "study_fingerprint", "STUDY_COMMAND", "rattles", "floats"]
+           "study_fingerprint", "study_meshes", "STUDY_COMMAND", "rattles", "floats"]
 
 #: How the shipped study is regenerated.
 STUDY_COMMAND = ("dctvib rattle-study --workers 2 --out "
@@ -55,8 +55,12 @@ class RattleStudyGrid:
     speeds_rad_s : tuple of float
         Engine speeds, rad/s (> 0); given as strings they carry their unit
         (``("1000rpm", "2000rpm")``), stored converted to rad/s.
-    backlash_rad : float
-        Total clearance of each mesh, rad (ASSUMED).
+    backlash_rad : float or None
+        Total clearance of each mesh, rad (ASSUMED); None (a driveline only): each
+        mesh's clearance in the file.
+    meshes : tuple of str
+        The meshes given the clearance; empty: the paper's (``i1``, on the dual also
+        ``i3``), or a driveline's meshes with backlash in its file.
     mean_torque_nm : float
         Mean engine torque T_E0, N m.
     duration_s, settle_s : float
@@ -71,14 +75,21 @@ class RattleStudyGrid:
     dampers: tuple[str, ...] = ("linear", "alt1", "alt2", "alt3", "alt4")
     speeds_rad_s: tuple[float, ...] = (60.0, 80.0, 100.0, 130.0, 170.0, 220.0, 290.0,
                                        380.0, 480.0, 600.0)
-    backlash_rad: float = 1e-3
+    backlash_rad: float | None = 1e-3
     mean_torque_nm: float = 100.0
     duration_s: float = 0.5
     settle_s: float = 0.2
+    meshes: tuple[str, ...] = ()
 
     def __post_init__(self):
+        if isinstance(self.meshes, str) or not all(isinstance(m, str) for m in self.meshes):
+            raise InputError("must be a sequence of mesh names", field="meshes",
+                             value=self.meshes)
+        object.__setattr__(self, "meshes", tuple(self.meshes))
         for name in ("backlash_rad", "mean_torque_nm", "duration_s"):
             v = getattr(self, name)
+            if name == "backlash_rad" and v is None:  # a driveline's own clearances
+                continue
             if not (isinstance(v, int | float) and not isinstance(v, bool)
                     and np.isfinite(v) and v > 0):
                 raise InputError("must be a finite number > 0", field=name, value=v)
@@ -114,11 +125,14 @@ class RattleStudyGrid:
 
     def as_dict(self) -> dict:
         """JSON-able description."""
-        return {"models": list(self.models), "engines": list(self.engines),
+        out = {"models": list(self.models), "engines": list(self.engines),
                 "gears": list(self.gears), "dampers": list(self.dampers),
                 "speeds_rad_s": list(self.speeds_rad_s), "backlash_rad": self.backlash_rad,
                 "mean_torque_nm": self.mean_torque_nm, "duration_s": self.duration_s,
                 "settle_s": self.settle_s}
+        if self.meshes:  # left out when empty: the shipped study's fingerprint kept
+            out["meshes"] = list(self.meshes)
+        return out
 
 
 @dataclass(frozen=True)
@@ -208,13 +222,15 @@ def _case(args) -> list[dict]:
     from .run import rattle
 
     T0 = grid.mean_torque_nm
-    meshes = {m: {"backlash": grid.backlash_rad} for m in MESHES[model]}
-    pt = powertrain(model, params, gear, "free", None, meshes)
+    names = study_meshes(model, grid)
+    gap = {} if grid.backlash_rad is None else {"backlash": grid.backlash_rad}
+    pt = powertrain(model, params, gear, "free", None, {m: gap for m in names})
     bal = balance_point(pt, speed=w, torque=T0, balance="incline")
     loads = powertrain_loads(pt, eng, speed=w, torque=T0, incline=bal.incline)
-    s0 = damper_system(pt, damper(dname, damper_stiffness(pt)))
+    s0 = pt.system if dname == "linear" else damper_system(
+        pt, damper(dname, damper_stiffness(pt)))
     laws = list(s0.laws)
-    for nm in MESHES[model]:  # the same meshes permanently closed: linear contacts
+    for nm in names:  # the same meshes permanently closed: linear contacts
         c = s0.couplings.index(nm)
         laws[c] = Backlash(0.0, laws[c].contact_stiffness, laws[c].contact_damping)
     closed = replace(s0, laws=tuple(laws))
@@ -222,15 +238,20 @@ def _case(args) -> list[dict]:
     for s in (s0, closed):
         r = rattle(s, loads, grid.duration_s, initial="periodic", sample_interval=2e-4)
         keep = r.time_s >= grid.settle_s
-        p2p.append(float(np.ptp(r.speed_rad_s[keep, r.dofs.index(
-            pt.roles.synchronizer().hub)])))
+        p2p.append(float(np.ptp(r.speed_rad_s[keep, r.dofs.index(_hub(pt, r.dofs))])))
         res = res or r
-    lin = torque_reversal(powertrain(model, params, gear, vehicle="grounded"), eng, w,
-                          T0).as_dict()
+    if isinstance(model, str):  # the paper's linear model: grounded, rigid meshes
+        lin = torque_reversal(powertrain(model, params, gear, vehicle="grounded"), eng, w,
+                              T0).as_dict()
+    else:  # grounded when it has a vehicle, the meshes with backlash rigid
+        from .linear_check import linear_reversal
+
+        lin = linear_reversal(pt, eng, w, T0).as_dict()
+    label = model if isinstance(model, str) else model.name
     rows = []
     for _, row in res.metrics(t_from=grid.settle_s).iterrows():
         mesh = row["coupling"]
-        rows.append({"model": model, "engine": eng, "gear": gear, "damper": dname,
+        rows.append({"model": label, "engine": eng, "gear": gear, "damper": dname,
                      "speed_rad_s": w, "mesh": mesh,
                      "contact_loss_fraction": float(row["contact_loss_fraction"]),
                      "impacts_per_s": float(row["impacts_per_s"]),
@@ -244,8 +265,51 @@ def _case(args) -> list[dict]:
     return rows
 
 
+def _hub(pt, dofs) -> str:
+    """The DOF whose speed the study follows: the first synchronizer's hub (the paper's
+    element 4), else the last DOF."""
+    syncs = pt.roles.synchronizers
+    return syncs[0].hub if syncs and syncs[0].hub in dofs else dofs[-1]
+
+
+def study_meshes(model, grid: RattleStudyGrid) -> tuple[str, ...]:
+    """The meshes given the clearance: ``grid.meshes``, else the paper's (:data:`MESHES`)
+    or a driveline's meshes with backlash in its file.
+
+    Raises
+    ------
+    InputError
+        A mesh the model does not have (the message lists its meshes), a driveline with
+        no mesh to rattle, or ``backlash_rad`` None for a mesh without a clearance of its
+        own (or for the paper's models).
+    """
+    if isinstance(model, str):
+        known = ("i1", "i2", "i3") if model == "dual" else ("i1", "i2")
+        names = grid.meshes or MESHES[model]
+        own = {}
+    else:
+        known = tuple(m.name for m in model.meshes)
+        own = {k: v for k, v in model.flexible_meshes().items() if v["backlash"] > 0}
+        names = grid.meshes or tuple(own)
+    for m in names:
+        if m not in known:
+            raise InputError(f"the {model if isinstance(model, str) else model.name} model "
+                             f"has no such gear mesh (its meshes: {', '.join(known)})",
+                             field="meshes", value=m)
+    if not names:
+        raise InputError(f"no mesh of driveline {model.name!r} has backlash: name the "
+                         f"meshes to give a clearance (its meshes: {', '.join(known)})",
+                         field="meshes", value=list(names))
+    if grid.backlash_rad is None:
+        bare = [m for m in names if m not in own]
+        if bare:
+            raise InputError("has no clearance of its own in the file: give backlash_rad for it",
+                             field="meshes", value=bare[0])
+    return tuple(names)
+
+
 def rattle_study(params: str = "walker2014-table1-fit", grid: RattleStudyGrid | None = None,
-                 *, workers: int = 1, progress=None) -> RattleStudyResult:
+                 *, workers: int = 1, progress=None, driveline=None) -> RattleStudyResult:
     """Run the rattle study (module docstring) over ``grid``.
 
     Parameters
@@ -259,11 +323,36 @@ def rattle_study(params: str = "walker2014-table1-fit", grid: RattleStudyGrid | 
         Worker processes (>= 1); 1 runs in this process.
     progress : callable, optional
         ``progress(done, total)`` after each case.
+    driveline : Driveline, str or Path, optional
+        Study this driveline (:func:`dctvib.load_driveline`) instead of the paper's
+        models: ``grid.models`` is then its name alone, ``grid.gears`` gears of its
+        table, ``grid.meshes`` its mesh names (empty: its meshes with backlash),
+        ``grid.backlash_rad`` None keeps each mesh's own clearance, and a damper other
+        than ``linear`` needs its damper role. ``params`` stays the default for a
+        driveline with values of its own.
     """
     grid = grid or RattleStudyGrid()
     if not (isinstance(workers, int) and not isinstance(workers, bool) and workers >= 1):
         raise InputError("must be an integer >= 1", field="workers", value=workers)
-    cases = [(str(params), *c, grid) for c in grid.cases()]
+    models: dict = {m: m for m in grid.models}
+    if driveline is not None:
+        from ...driveline import load_driveline
+
+        d = load_driveline(driveline)
+        if tuple(grid.models) != (d.name,):
+            raise InputError(f"with a driveline the grid's models are its name alone "
+                             f"(({d.name!r},))", field="models", value=grid.models)
+        for g in grid.gears:
+            d.check_gear(g)
+        models = {d.name: d}
+    else:
+        for m in grid.models:
+            if m not in MESHES:
+                raise InputError("unknown model (single, dual; or give driveline=)",
+                                 field="models", value=m)
+    for m in models.values():
+        study_meshes(m, grid)  # fail fast, before any worker starts
+    cases = [(str(params), models[c[0]], *c[1:], grid) for c in grid.cases()]
     rows: list[dict] = []
     if workers == 1:
         for k, c in enumerate(cases):
@@ -277,19 +366,27 @@ def rattle_study(params: str = "walker2014-table1-fit", grid: RattleStudyGrid | 
                 if progress:
                     progress(k + 1, len(cases))
     table = pd.DataFrame(rows)
-    return RattleStudyResult(table, grid, str(params),
-                             {"fingerprint": study_fingerprint(str(params), grid)})
+    fp = study_fingerprint(str(params), grid, driveline=models.get(grid.models[0])
+                           if driveline is not None else None)
+    return RattleStudyResult(table, grid, str(params), {"fingerprint": fp})
 
 
-def study_fingerprint(params: str, grid: RattleStudyGrid) -> str:
+def study_fingerprint(params: str, grid: RattleStudyGrid, driveline=None) -> str:
     """SHA-256 of the study's inputs: the grid, the parameter values (12 significant
-    digits), the mesh defaults and the damper defaults."""
+    digits), the mesh defaults and the damper defaults; with ``driveline`` (a
+    Driveline) also its content (its export)."""
     from ...presets import meshes, powertrain
     from ...presets.dampers import DEFAULTS
 
     h = hashlib.sha256(json.dumps(grid.as_dict(), sort_keys=True).encode())
+    if driveline is not None:
+        from ...driveline import export_driveline
+
+        h.update(export_driveline(driveline).encode())
     for model in grid.models:
-        vals = powertrain(model, params, 4, "free").parameters.values
+        m = model if driveline is None else driveline
+        vals = powertrain(m, params, None if driveline is not None else 4,
+                          "free").parameters.values
         h.update(",".join(f"{k}={float(v):.12g}" for k, v in sorted(vals.items())).encode())
     h.update(repr((meshes.C_GAMMA_N_M2, meshes.FACE_WIDTH_M, sorted(meshes.BASE_RADIUS_M.items()),
                    meshes.MESH_DAMPING_RATIO)).encode())

@@ -27,14 +27,40 @@ def _names(text: str, known: tuple[str, ...], field: str) -> tuple[str, ...]:
     return out
 
 
-def _gears(text: str) -> tuple[int, ...]:
+def _gears(text: str, n: int = 6) -> tuple[int, ...]:
     try:
         out = tuple(int(t) for t in text.split(",") if t.strip())
     except ValueError:
         out = ()
-    if not out or any(g < 1 or g > 6 for g in out):
-        raise InputError("expected gears 1-6, comma-separated", field="--gears", value=text)
+    if not out or any(g < 1 or g > n for g in out):
+        raise InputError(f"expected gears 1-{n}, comma-separated", field="--gears", value=text)
     return out
+
+
+def _driveline_grid(driveline, params, gears, dampers):
+    """(driveline, models, gears, dampers, params) of a --driveline study: refused with
+    --models or --params (a driveline with its own values) given; its gears by default."""
+    from ...driveline import load_driveline
+
+    ctx = click.get_current_context()
+    given = {k for k in ("models", "params", "gears", "dampers")
+             if ctx.get_parameter_source(k) is click.core.ParameterSource.COMMANDLINE}
+    if "models" in given:
+        raise InputError("give --models or --driveline, not both", field="--driveline",
+                         value=driveline)
+    d = load_driveline(driveline)
+    if "params" in given and d.parameter_set is None:
+        raise InputError("the driveline carries its own values ([parameters])",
+                         field="--params", value=params)
+    n = max(d.n_gears, 1)
+    out_gears = _gears(gears, n) if "gears" in given else tuple(range(1, n + 1))
+    out_dampers = _names(dampers, _DAMPERS, "--dampers") if "dampers" in given else \
+        ("linear",)
+    if d.parameter_set is None:
+        from ...parameters import DEFAULT_SET
+
+        params = DEFAULT_SET  # its own values
+    return d, (d.name,), out_gears, out_dampers, params
 
 
 @click.command("rattle-study")
@@ -50,8 +76,16 @@ def _gears(text: str) -> tuple[int, ...]:
               show_default=True, help="Dampers (Eqs. 20-21), comma-separated.")
 @click.option("--speed-range", "speed_range", default=None, metavar="LOW:HIGH[:N]",
               help="Engine speeds, rad/s (or rpm); default ten speeds from 60 to 600 rad/s.")
-@click.option("--backlash", "backlash", type=float, default=1e-3, show_default=True,
-              metavar="RAD", help="Total clearance of each mesh, rad (ASSUMED).")
+@click.option("--driveline", "driveline", default=None, metavar="FILE",
+              help="Study a driveline file or shipped name instead of --models: its gears "
+                   "(all by default), the linear damper unless --dampers names others "
+                   "(on its damper role), its meshes with backlash unless --meshes.")
+@click.option("--meshes", "meshes", default=None, metavar="NAME,...",
+              help="Meshes given the clearance (default: i1, on the dual also i3; with "
+                   "--driveline its meshes with backlash).")
+@click.option("--backlash", "backlash", type=float, default=None, metavar="RAD",
+              help="Total clearance of each mesh, rad (ASSUMED; default 0.001, with "
+                   "--driveline each mesh's own in the file).")
 @click.option("--torque", "torque", type=float, default=100.0, show_default=True,
               metavar="NM", help="Mean engine torque T_E0, N m.")
 @click.option("--duration", "duration", type=float, default=0.5, show_default=True,
@@ -64,30 +98,49 @@ def _gears(text: str) -> tuple[int, ...]:
               help="Write the study (CSV with a JSON header line), atomically.")
 @format_option(choices=("table", "json", "csv"))
 @quiet_option
-def rattle_study_cmd(params, models, engines, gears, dampers, speed_range, backlash, torque,
-                     duration, settle, workers, out, fmt, quiet):
-    """Rattle over engine speed: meshes with a clearance (i1; dual also i3), both
-    transmissions, the engines, gears and dampers asked for; per point the contact-loss
+def rattle_study_cmd(params, models, engines, gears, dampers, speed_range, driveline, meshes,
+                     backlash, torque, duration, settle, workers, out, fmt, quiet):
+    """Rattle over engine speed: meshes with a clearance (i1; dual also i3; or a
+    --driveline's meshes), both transmissions (or the driveline), the engines, gears and
+    dampers asked for; per point the contact-loss
     fraction, impacts/s, largest impact speed (rad/s), rattle index (W) and element 4's
     speed peak-to-peak with the clearance and with the meshes closed (rad/s), next to the
     linear model's minimum mesh torque (N m). Vehicle free at the balancing incline.
     """
-    from ...analysis.rattle.study import RattleStudyGrid, rattle_study, write_study
+    from ...analysis.rattle.study import (
+        RattleStudyGrid,
+        rattle_study,
+        study_meshes,
+        write_study,
+    )
 
     kw = {}
     if speed_range is not None:
         kw["speeds_rad_s"] = tuple(float(w) for w in parse_range(speed_range, "--speed-range",
                                                                   default_n=10))
+    d = None
+    if driveline is not None:
+        d, model_names, gear_list, damper_list, params = _driveline_grid(
+            driveline, params, gears, dampers)
+    else:
+        model_names = _names(models, _MODELS, "--models")
+        gear_list, damper_list = _gears(gears), _names(dampers, _DAMPERS, "--dampers")
+    if backlash is None and d is None:
+        backlash = 1e-3
+    if meshes is not None:
+        kw["meshes"] = tuple(t.strip() for t in meshes.split(",") if t.strip())
     try:
-        grid = RattleStudyGrid(models=_names(models, _MODELS, "--models"),
+        grid = RattleStudyGrid(models=model_names,
                                engines=_names(engines, _ENGINES, "--engines"),
-                               gears=_gears(gears),
-                               dampers=_names(dampers, _DAMPERS, "--dampers"),
+                               gears=gear_list, dampers=damper_list,
                                backlash_rad=backlash, mean_torque_nm=torque,
                                duration_s=duration, settle_s=settle, **kw)
+        study_meshes(d if d is not None else model_names[0], grid)
+        for m in model_names[1:] if d is None else ():
+            study_meshes(m, grid)
     except InputError as e:
         options = {"backlash_rad": "--backlash", "mean_torque_nm": "--torque",
-                   "duration_s": "--duration", "settle_s": "--settle"}
+                   "duration_s": "--duration", "settle_s": "--settle", "meshes": "--meshes"}
         message = e.message
         for name, option in options.items():  # the metrics window names both
             message = message.replace(f" {name} ", f" {option} ")
@@ -95,7 +148,7 @@ def rattle_study_cmd(params, models, engines, gears, dampers, speed_range, backl
     check_output_path(out, "--out", (".csv",))
     n = len(grid.cases())
     with Progress("rattle-study", float(n), "points", quiet=quiet) as bar:
-        res = rattle_study(params, grid, workers=workers, progress=bar)
+        res = rattle_study(params, grid, workers=workers, progress=bar, driveline=d)
     if out:
         write_study(res, out)
     table = res.to_dataframe()
@@ -108,6 +161,8 @@ def rattle_study_cmd(params, models, engines, gears, dampers, speed_range, backl
     if fmt == "csv":
         emit_csv(table)
         return
-    click.echo(f"Rattle study: {n} points ({res.params}), clearance {backlash:g} rad, "
+    gap = "each mesh's own" if backlash is None else f"{backlash:g} rad"
+    click.echo(f"Rattle study: {n} points ({d.name if d is not None else res.params}), "
+               f"clearance {gap}, "
                f"{torque:g} N m; metrics from {settle:g} s to {duration:g} s")
     emit_table(res.summary())
