@@ -78,7 +78,6 @@ def design_sweep(model, space: DesignSpace, n_samples: int, *,
     SweepResult
     """
     from ... import validate
-
     from ...driveline import Driveline
 
     if isinstance(model, Driveline):
@@ -162,7 +161,8 @@ def design_sweep(model, space: DesignSpace, n_samples: int, *,
         for fut in as_completed(futures, loop=client.loop):  # client need not be the default
             finish(index[fut.key], fut.result())
     metrics = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
-    meta = {"model": model if isinstance(model, str) else model.name, "gear": gear, "params": str(params), "engine": eng.name,
+    meta = {"model": model if isinstance(model, str) else model.name, "gear": gear,
+            "params": str(params), "engine": eng.name,
             "speed_rad_s": spec.speed_rad_s, "mean_torque_nm": spec.mean_torque_nm,
             "dof": dof, "sampling": Sampling(sampling).value, "seed": seed,
             "chunks": len(chunks), "scheduler": "local" if client is None else "dask",

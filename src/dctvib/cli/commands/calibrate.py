@@ -153,9 +153,8 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, t
     variables = _variables(vary, start)
     vehicle = resolve_vehicle(vehicle, grounded_alias)
     if vehicle is None:  # the targets say which model they belong to
-        from ...analysis.calibration.targets import load_targets
-
         from ...analysis.calibration.calibrate import _target_model
+        from ...analysis.calibration.targets import load_targets
 
         vehicle = load_targets(targets, _target_model(model, targets)).vehicle or \
             DEFAULT_VEHICLE

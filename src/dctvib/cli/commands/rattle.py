@@ -73,7 +73,8 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
         atomic_write(out, lambda tmp: df.to_csv(tmp, index=False), field="--out")
     if plot is not None:
         plot_to_file(res.plot, plot)
-    payload = {"model": pt.model, "gear": pt.parameters.gear, "engine": engine_name, "speed_rad_s": speed,
+    payload = {"model": pt.model, "gear": pt.parameters.gear, "engine": engine_name,
+               "speed_rad_s": speed,
                "mean_torque_nm": torque, "duration_s": duration, "settle_s": settle,
                "incline_rad": op.incline, "meshes": metrics.to_dict(orient="records"),
                "linear_torque_reversal": lin.as_dict(), "solver": res.stats}
