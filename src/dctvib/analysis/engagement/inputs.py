@@ -237,7 +237,11 @@ def _freed(pt, values=None):
 
 
 def _gears(pt) -> list[int]:
-    """The gears of ``pt``'s gear table (parameters ``gear1``, ``gear2``, ...)."""
+    """The gears of ``pt``'s gear table: its driveline file's ``[gears]``, else the
+    parameters ``gear1``, ``gear2``, ..."""
+    table = getattr(getattr(pt, "driveline", None), "gears", None)
+    if table is not None:
+        return list(range(1, len(table.ratios) + 1))
     out = []
     for key in pt.parameters.values:
         if key.startswith("gear") and key[4:].isdigit():
@@ -245,12 +249,22 @@ def _gears(pt) -> list[int]:
     return sorted(out)
 
 
+def _gear_ratio(pt, gear: int) -> float:
+    """Ratio of ``gear`` of ``pt``'s gear table (the driveline file's ``[gears]`` entry,
+    a number or a parameter name; else the parameter ``gear<N>``), rad/rad."""
+    table = getattr(getattr(pt, "driveline", None), "gears", None)
+    if table is None:
+        return pt.parameters.values[f"gear{gear}"]
+    r = table.ratios[gear - 1]
+    return pt.parameters.values[r] if isinstance(r, str) else float(r)
+
+
 def _driveline_name(pt) -> str:
     """What ``info["model"]`` says: the paper's ``single``/``dual``, or the driveline's
     name."""
-    kind = getattr(pt, "transmission", None)
-    if kind is not None:
-        return str(getattr(kind, "value", kind))
+    model = getattr(pt, "model", None)  # a Powertrain's (its transmission raises on others)
+    if isinstance(model, str):
+        return model
     return str(getattr(pt, "name", None) or pt.parameters.model)
 
 
@@ -320,10 +334,10 @@ def _target_ratio(pt, role, target_gear: int | None, hub: str) -> float:
 
         raise ModelError("the gear-ratio role names no parameter of the driveline",
                          field="roles.gear_ratio", value=gr)
-    r_t = _speed_ratio(_freed(pt, {gr: pt.parameters.values[f"gear{target_gear}"]}), hub)
+    r_t = _speed_ratio(_freed(pt, {gr: _gear_ratio(pt, target_gear)}), hub)
     r_now = _speed_ratio(_freed(pt), hub)
     if (abs(r_t - r_now) <= 1e-12 * abs(r_now)
-            and pt.parameters.values[f"gear{target_gear}"] != pt.parameters.values[gr]):
+            and _gear_ratio(pt, target_gear) != pt.parameters.values[gr]):
         from ...errors import ModelError
 
         raise ModelError(f"synchronizer {role.name!r}: its hub's speed does not depend on "
@@ -506,7 +520,7 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
                              "open_shaft_speed", field="open_shaft", value="coasting")
         prev = _previous_gear(gear, target_gear, gears)
         r_prev = _speed_ratio(_freed(pt, {pt.roles.gear_ratio:
-                                          pt.parameters.values[f"gear{prev}"]}), hub_dof)
+                                          _gear_ratio(pt, prev)}), hub_dof)
         w_in = speed * r_now / r_prev
     else:
         w_in = speed

@@ -63,6 +63,11 @@ def _driveline_grid(driveline, params, gears, dampers):
     return d, (d.name,), out_gears, out_dampers, params
 
 
+def _records(df) -> list[dict]:
+    """Rows of ``df`` for JSON, NaN (a summary's median over no reversing point) as null."""
+    return df.astype(object).where(df.notna(), None).to_dict(orient="records")
+
+
 @click.command("rattle-study")
 @click.option("--params", "params", default="walker2014-table1-fit", show_default=True,
               help="Shipped parameter set name or a TOML file.")
@@ -155,8 +160,7 @@ def rattle_study_cmd(params, models, engines, gears, dampers, speed_range, drive
     if fmt == "json":
         emit_json({"params": res.params, "grid": grid.as_dict(),
                    "fingerprint": res.info["fingerprint"],
-                   "points": table.to_dict(orient="records"),
-                   "summary": res.summary().to_dict(orient="records")})
+                   "points": _records(table), "summary": _records(res.summary())})
         return
     if fmt == "csv":
         emit_csv(table)
