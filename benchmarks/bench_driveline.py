@@ -12,6 +12,19 @@ from their files against the Python builders they replaced.
    same from ``presets/single_layshaft.py`` (the old path: parameter set resolved, network
    built, assembled). Required >= 0.9: not measurably slower (the machine is shared; best
    of ``REPEATS``).
+3. ``per DOF: 20-DOF file vs the paper's single`` (issue 25: "every analysis on a 20-DOF
+   driveline as fast per DOF as on the paper's models"): fast = the time per DOF of
+   ``modal_analysis`` + a 1 s ``simulate`` + a 1 s ``rattle`` on a generated 20-DOF
+   driveline file (:func:`twenty_dof_text`: the paper's single lay-shaft with its input
+   shaft, lay-shaft and drive shaft each split into sections, the split keeping each
+   shaft's compliance, section inertias chosen so that its highest mode, 2.24 kHz, is
+   near the paper's with the flexible mesh, 2.14 kHz); baseline = the same per DOF on
+   ``powertrain("single")`` (7 DOF). Both with mesh i1 flexible (the ISO 6336 default
+   stiffness of the paper's i1): linear for modal and transient, 1 mrad of backlash for the
+   rattle; inline-4 at 100 rad/s, 100 N m, the balancing incline. Required >= 1.0 (as fast
+   per DOF). Each analysis's own per-DOF ratio and step counts are printed; the
+   integrators' cost is steps x work per step, and the step count follows the stiffest
+   mode, not the DOFs. Best of ``PER_DOF_REPEATS``, interleaved.
 """
 
 from __future__ import annotations
@@ -54,6 +67,99 @@ def chain_builder(n: int):
     for i in range(n - 1):
         net = net.couple(f"s{i}", f"n{i}", f"n{i + 1}", 1e4 + i, 0.5)
     return assemble(net.add_input("engine", "n0"))
+
+
+PER_DOF_REPEATS = 3
+
+
+def twenty_dof_text() -> str:
+    """A driveline file of 21 inertias and the rigid final-drive mesh i2: 20 DOF (SI
+    values of the paper's single lay-shaft, walker2014-table1-fit, gear 4; the section
+    inertias assumed). Input shaft K2 in 4 sections (3 inner discs 2 g m^2), lay-shaft K3
+    and K4 in 3 each (discs 4 and 6 g m^2), drive shaft K5 in 7 (discs 50 g m^2); mesh i1
+    flexible with the paper's i1 base radius, 30 mm."""
+    pieces = {"K2": ("clutch", "input_gear", 12800.0, 0.0, 4, 0.002),
+              "K3": ("gear", "synchronizer", 34000.0, 0.0, 3, 0.004),
+              "K4": ("synchronizer", "pinion", 82000.0, 0.0, 3, 0.006),
+              "K5": ("final_drive", "vehicle", 1270.0, 25.7, 7, 0.05)}
+    inertias = [("engine", 0.17), ("clutch", 0.19), ("input_gear", 0.0024), ("gear", 0.014),
+                ("synchronizer", 0.012), ("pinion", 0.0024), ("final_drive", 0.54),
+                ("vehicle", 135.0)]
+    shafts = [("K1", "engine", "clutch", 4500.0, 4.7)]
+    for name, (a, b, k, c, n, j) in pieces.items():
+        nodes = [a] + [f"{name}_{q}" for q in range(1, n)] + [b]
+        inertias += [(x, j) for x in nodes[1:-1]]
+        shafts += [(f"{name}s{q}", nodes[q], nodes[q + 1], n * k, n * c) for q in range(n)]
+    out = ['[driveline]\nname = "twenty-dof"\ntitle = "20-DOF benchmark driveline"\n']
+    out += [f'[[inertia]]\nname = "{x}"\ninertia = {j!r}' for x, j in inertias]
+    out += [f'[[shaft]]\nname = "{n}"\nfrom = "{a}"\nto = "{b}"\nstiffness = {k!r}\n'
+            f'damping = {c!r}' for n, a, b, k, c in shafts]
+    out += ['[[mesh]]\nname = "i1"\ngear = "input_gear"\nfollows = "gear"\nratio = "i1"\n'
+            'base_radius = 0.03',
+            '[[mesh]]\nname = "i2"\ngear = "pinion"\nfollows = "final_drive"\nratio = 4.4',
+            '[[input]]\nname = "engine"\nnode = "engine"',
+            '[[input]]\nname = "road_load"\nnode = "vehicle"',
+            '[gears]\nparameter = "i1"\nratios = [3.9, 2.4, 1.44, 1.0, 0.85, 0.69]\n'
+            'default = 4',
+            '[vehicle]\nmV = 1500.0\nrT = 0.3\nCR = 0.015\nCD = 0.3\nAV = 2.2\n'
+            'rho = 1.2\ng = 9.81\nphi = 0.0',
+            '[roles]\nengine = "engine"\nvehicle = "vehicle"\nroad_load_input = "road_load"'
+            '\ndamper = "K1"',
+            '[[synchronizer]]\nname = "S"\nhub = "synchronizer"']
+    return "\n".join(out) + "\n"
+
+
+def _analyses(pt_linear, pt_backlash):
+    """(modal, transient, rattle) callables on the two powertrains; inline-4 at 100 rad/s,
+    100 N m, the incline that balances it; 1 s each."""
+    from dctvib.analysis.rattle import rattle
+    from dctvib.analysis.transient import operating_point, powertrain_loads, simulate
+
+    def loads(pt):
+        op = operating_point(pt, speed=100.0, torque=100.0, balance="incline")
+        return powertrain_loads(pt, "inline4", speed=100.0, torque=100.0, incline=op.incline)
+
+    lin, gap = loads(pt_linear), loads(pt_backlash)
+    return (lambda: modal_analysis(pt_linear.system),
+            lambda: simulate(pt_linear.system, lin, 1.0),
+            lambda: rattle(pt_backlash.system, gap, 1.0, initial="periodic"))
+
+
+def _per_dof() -> dict:
+    from dctvib.analysis.rattle import rattle  # noqa: F401 - compiled in the warm-up
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "twenty.toml"
+        path.write_text(twenty_dof_text())
+        d = load_driveline(path)
+        big = (d.powertrain(meshes={"i1": {"backlash": 0.0, "damping": None}}),
+               d.powertrain(meshes={"i1": {"backlash": 0.001, "damping": None}}))
+    small = (powertrain("single", meshes={"i1": "default"}),
+             powertrain("single", meshes={"i1": {"backlash": 0.001}}))
+    n_big, n_small = big[0].system.n, small[0].system.n
+    fns_big, fns_small = _analyses(*big), _analyses(*small)
+    names = ("modal", "transient 1 s", "rattle 1 s")
+    best = [np.inf] * 6
+    for f in (*fns_big, *fns_small):
+        f()  # warm-up: compile or load the kernels
+    for _ in range(PER_DOF_REPEATS):
+        for k, f in enumerate((*fns_big, *fns_small)):
+            t0 = time.perf_counter()
+            f()
+            best[k] = min(best[k], time.perf_counter() - t0)
+    steps = [fns_big[1]().stats.n_steps, fns_small[1]().stats.n_steps,
+             fns_big[2]().stats["steps"], fns_small[2]().stats["steps"]]
+    fmax = [float(modal_analysis(p.system).frequency_hz.max()) for p in (big[0], small[0])]
+    per = ", ".join(f"{nm} {1e3 * best[k] / n_big:.3g} vs {1e3 * best[k + 3] / n_small:.3g} "
+                    f"ms/DOF (ratio {(best[k + 3] / n_small) / (best[k] / n_big):.2f})"
+                    for k, nm in enumerate(names))
+    return {"name": f"per DOF: {n_big}-DOF file vs the paper's single ({n_small} DOF), "
+                    "modal + 1 s transient + 1 s rattle",
+            "fast_s": sum(best[:3]) / n_big, "baseline_s": sum(best[3:]) / n_small,
+            "required_ratio": 1.0,
+            "extra": f"{per}; steps transient {steps[0]} vs {steps[1]}, rattle {steps[2]} vs "
+                     f"{steps[3]}; highest mode {fmax[0]:.0f} vs {fmax[1]:.0f} Hz; "
+                     "per DOF = best time / DOFs (machine shared, 6 engineers)"}
 
 
 def _best(*fns) -> list[float]:
@@ -102,4 +208,5 @@ def run() -> list[dict]:
         {"name": 'powertrain("single") + modal, gears 1-6', "fast_s": fast2,
          "baseline_s": base2, "required_ratio": 0.9,
          "extra": f"file-built vs builder frequencies equal: {np.array_equal(f1, f2)}"},
+        _per_dof(),
     ]
