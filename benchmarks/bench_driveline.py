@@ -24,7 +24,8 @@ from their files against the Python builders they replaced.
    rattle; inline-4 at 100 rad/s, 100 N m, the balancing incline. Required >= 1.0 (as fast
    per DOF). Each analysis's own per-DOF ratio and step counts are printed; the
    integrators' cost is steps x work per step, and the step count follows the stiffest
-   mode, not the DOFs. Best of ``PER_DOF_REPEATS``, interleaved.
+   mode, not the DOFs. Best of ``PER_DOF_REPEATS``, interleaved (modal: of
+   ``MODAL_CALLS`` calls each, its time per call).
 """
 
 from __future__ import annotations
@@ -70,6 +71,8 @@ def chain_builder(n: int):
 
 
 PER_DOF_REPEATS = 3
+#: modal_analysis calls per timing (one takes about 1 ms: too short to time alone).
+MODAL_CALLS = 20
 
 
 def twenty_dof_text() -> str:
@@ -120,8 +123,9 @@ def _analyses(pt_linear, pt_backlash):
         return powertrain_loads(pt, "inline4", speed=100.0, torque=100.0, incline=op.incline)
 
     lin, gap = loads(pt_linear), loads(pt_backlash)
-    return (lambda: modal_analysis(pt_linear.system),
-            lambda: simulate(pt_linear.system, lin, 1.0),
+    system = pt_linear.system
+    return (lambda: [modal_analysis(system) for _ in range(MODAL_CALLS)],
+            lambda: simulate(system, lin, 1.0),
             lambda: rattle(pt_backlash.system, gap, 1.0, initial="periodic"))
 
 
@@ -147,6 +151,8 @@ def _per_dof() -> dict:
             t0 = time.perf_counter()
             f()
             best[k] = min(best[k], time.perf_counter() - t0)
+    best[0] /= MODAL_CALLS
+    best[3] /= MODAL_CALLS
     steps = [fns_big[1]().stats.n_steps, fns_small[1]().stats.n_steps,
              fns_big[2]().stats["steps"], fns_small[2]().stats["steps"]]
     fmax = [float(modal_analysis(p.system).frequency_hz.max()) for p in (big[0], small[0])]
