@@ -285,3 +285,29 @@ def test_calibrate_bad_input_is_one_line(run_cli):
     _one_line(run_cli(*base, "--target", "4", "--targets", "table1", "--vary",
                       "k_d=2000:20000"), "--targets or --target")
     _one_line(run_cli(*base, "--ensemble", "3", "--out", "x.toml"), "--ensemble")
+
+
+# -- the Python path the commands call ------------------------------------------------------
+
+def test_python_analyses_take_a_driveline():
+    from dctvib.analysis.calibration import calibrate
+    from dctvib.analysis.calibration.targets import frequency_targets
+    from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
+    from dctvib.errors import InputError
+
+    d = load_driveline(BACKLASH)
+    space = DesignSpace((Dimension.parse("k_d=3000:9000", d),))
+    res = design_sweep(d, space, 4, gear=None)
+    assert res.meta["model"] == "three-mass" and res.meta["gear"] == 1
+    k = res.samples["k_d"]
+    f = modal_analysis(powertrain(driveline=d, vehicle="grounded",
+                                  overrides={"k_d": k}).system).frequency_hz
+    np.testing.assert_allclose(res.metrics["mode2_frequency_hz"], f[:, 1], rtol=1e-12)
+    with pytest.raises(InputError) as e:
+        Dimension.parse("K1=1:2", d)
+    assert e.value.field == "--vary" and "k_d" in e.value.message
+    cal = calibrate(d, frequency_targets([4.0], [0.01]), ["k_d=2000:20000"], gear=None,
+                    vehicle="grounded", starts=2)
+    got = modal_analysis(powertrain(driveline=d, vehicle="grounded",
+                                    overrides=cal.best.parameters).system).frequency_hz[0]
+    assert abs(got - 4.0) <= 0.01 and cal.model == "three-mass"

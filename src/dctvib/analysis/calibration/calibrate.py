@@ -154,7 +154,8 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
     params : str or ParameterSet, optional
         Base set for a preset (default ``walker2014-table1-fit``).
     gear : int or None
-        Engaged gear 1-6 of a preset, or of a driveline's gear table.
+        Engaged gear 1-6 of a preset, or of a driveline's gear table (None: its
+        default gear).
     vehicle : {"free", "grounded"}
         Vehicle side of a preset (:class:`dctvib.vocabulary.Vehicle`; ``grounded=`` is
         its deprecated spelling).

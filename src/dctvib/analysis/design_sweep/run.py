@@ -50,7 +50,8 @@ def design_sweep(model, space: DesignSpace, n_samples: int, *,
     torque : float
         Mean engine torque T_E0, N m.
     dof : str
-        Degree of freedom whose motion is the metric (default the synchronizer); its
+        Degree of freedom whose motion is the metric (default the synchronizer; on a
+        driveline without a node of that name its first synchronizer's hub); its
         peak-to-peak alone is computed. ``"all"``: the peak-to-peak of every DOF.
     speed_range : array_like, optional
         Engine speeds (rad/s; a list of strings carries its unit, ``["1000rpm", ...]``)
@@ -90,6 +91,10 @@ def design_sweep(model, space: DesignSpace, n_samples: int, *,
     space.check_model(model)
     if isinstance(model, Driveline):
         _check_used_driveline(model, space, gear)
+        syncs = model.roles.synchronizers
+        if dof == "synchronizer" and syncs and "synchronizer" not in {
+                i.name for i in model.inertias}:
+            dof = syncs[0].hub  # the paper's synchronizer is its hub: the driveline's
     else:
         _check_used(space, gear)
     seed = validate.seed(seed, "seed", optional=False)
