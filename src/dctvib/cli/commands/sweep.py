@@ -49,8 +49,8 @@ def sweep_label(gear: int, fixed: dict, space: DesignSpace, ratio_key: str = "i1
 @click.option("--driveline", "driveline", default=None, metavar="FILE",
               help="A driveline file or shipped name (dctvib driveline list) instead of "
                    "--model: --vary and --set then name its values as in the file (a "
-                   "[parameters] name, its gear parameter, a [vehicle] symbol; dctvib "
-                   "driveline check FILE lists them).")
+                   "[parameters] name, its gear parameter, a [vehicle] symbol given as "
+                   "a number; an unknown name is refused listing them).")
 @click.option("--params", default=None,
               help=f"Parameter set name or TOML file (values not varied; default "
                    f"{DEFAULT_SET}; refused with a --driveline that carries its own "
