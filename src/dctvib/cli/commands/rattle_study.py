@@ -107,9 +107,9 @@ def rattle_study_cmd(params, models, engines, gears, dampers, speed_range, drive
                      backlash, torque, duration, settle, workers, out, fmt, quiet):
     """Rattle over engine speed: meshes with a clearance (i1; dual also i3; or a
     --driveline's meshes), both transmissions (or the driveline), the engines, gears and
-    dampers asked for; per point the contact-loss
-    fraction, impacts/s, largest impact speed (rad/s), rattle index (W) and element 4's
-    speed peak-to-peak with the clearance and with the meshes closed (rad/s), next to the
+    dampers asked for; per point the contact-loss fraction, impacts/s, largest impact
+    speed (rad/s), rattle index (W) and the first synchronizer hub's (element 4's) speed
+    peak-to-peak with the clearance and with the meshes closed (rad/s), next to the
     linear model's minimum mesh torque (N m). Vehicle free at the balancing incline.
     """
     from ...analysis.rattle.study import (
@@ -140,8 +140,7 @@ def rattle_study_cmd(params, models, engines, gears, dampers, speed_range, drive
                                gears=gear_list, dampers=damper_list,
                                backlash_rad=backlash, mean_torque_nm=torque,
                                duration_s=duration, settle_s=settle, **kw)
-        study_meshes(d if d is not None else model_names[0], grid)
-        for m in model_names[1:] if d is None else ():
+        for m in (d,) if d is not None else model_names:  # before any simulation
             study_meshes(m, grid)
     except InputError as e:
         options = {"backlash_rad": "--backlash", "mean_torque_nm": "--torque",
