@@ -236,18 +236,28 @@ def _freed(pt, values=None):
     return replace(pt, **changes)
 
 
+def _gear_ratios(pt) -> dict[int, float]:
+    """Gear -> ratio of ``pt``'s gear table: a driveline file's ``[gears]`` (its ratios,
+    numbers or parameter names), else the parameters ``gear1``, ``gear2``, ..."""
+    values = pt.parameters.values
+    table = getattr(getattr(pt, "driveline", None), "gears", None)
+    if table is not None:
+        return {g: values[r] if isinstance(r, str) else float(r)
+                for g, r in enumerate(table.ratios, start=1)}
+    return {int(k[4:]): v for k, v in values.items() if k.startswith("gear") and k[4:].isdigit()}
+
+
 def _gears(pt) -> list[int]:
-    """The gears of ``pt``'s gear table (parameters ``gear1``, ``gear2``, ...)."""
-    out = []
-    for key in pt.parameters.values:
-        if key.startswith("gear") and key[4:].isdigit():
-            out.append(int(key[4:]))
-    return sorted(out)
+    """The gears of ``pt``'s gear table (:func:`_gear_ratios`)."""
+    return sorted(_gear_ratios(pt))
 
 
 def _driveline_name(pt) -> str:
     """What ``info["model"]`` says: the paper's ``single``/``dual``, or the driveline's
     name."""
+    model = getattr(pt, "model", None)  # a driveline's Powertrain: single/dual or its name
+    if isinstance(model, str):
+        return model
     kind = getattr(pt, "transmission", None)
     if kind is not None:
         return str(getattr(kind, "value", kind))
@@ -320,10 +330,10 @@ def _target_ratio(pt, role, target_gear: int | None, hub: str) -> float:
 
         raise ModelError("the gear-ratio role names no parameter of the driveline",
                          field="roles.gear_ratio", value=gr)
-    r_t = _speed_ratio(_freed(pt, {gr: pt.parameters.values[f"gear{target_gear}"]}), hub)
+    r_t = _speed_ratio(_freed(pt, {gr: _gear_ratios(pt)[target_gear]}), hub)
     r_now = _speed_ratio(_freed(pt), hub)
     if (abs(r_t - r_now) <= 1e-12 * abs(r_now)
-            and pt.parameters.values[f"gear{target_gear}"] != pt.parameters.values[gr]):
+            and _gear_ratios(pt)[target_gear] != pt.parameters.values[gr]):
         from ...errors import ModelError
 
         raise ModelError(f"synchronizer {role.name!r}: its hub's speed does not depend on "
@@ -506,7 +516,7 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
                              "open_shaft_speed", field="open_shaft", value="coasting")
         prev = _previous_gear(gear, target_gear, gears)
         r_prev = _speed_ratio(_freed(pt, {pt.roles.gear_ratio:
-                                          pt.parameters.values[f"gear{prev}"]}), hub_dof)
+                                          _gear_ratios(pt)[prev]}), hub_dof)
         w_in = speed * r_now / r_prev
     else:
         w_in = speed
