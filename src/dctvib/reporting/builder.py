@@ -33,7 +33,12 @@ class ReportResult:
     categories: tuple[str, ...] = ()
 
 
-def _render(sections: list[Section], params: str) -> str:
+def _render(sections: list[Section], params: str, template: str = "report.html",
+            assets: dict[str, str] | None = None, **extra) -> str:
+    """The page of ``sections`` in ``template`` (``templates/``, extending ``base.html``);
+    ``assets``: file name (``NAME.csv``, ``NAME.png``) -> what the page links instead (a
+    ``data:`` URI for a page on its own), else the file beside the page; ``extra``: the
+    template's own variables."""
     import jinja2
     import markupsafe
 
@@ -46,6 +51,9 @@ def _render(sections: list[Section], params: str) -> str:
     )
     from .glance import anchor, glance
 
+    def link(name: str) -> str:
+        return (assets or {}).get(name, name)
+
     summary = glance(sections)
     listed = {r["anchor"] for r in summary["headline"]} | {
         r["anchor"] for g in summary["groups"] for r in g["rows"]}
@@ -55,6 +63,7 @@ def _render(sections: list[Section], params: str) -> str:
         for t in s.tables:
             d = dict(t.html or table_html(t))
             d["html"] = markupsafe.Markup(d["html"])
+            d["href"] = link(f"{t.name}.csv")
             tables.append(d)
         findings = [{"anchor": anchor(s, i), "statement": f.statement,
                      "evidence": f.evidence, "holds": f.holds, "verdict": f.category,
@@ -63,11 +72,12 @@ def _render(sections: list[Section], params: str) -> str:
                     for i, f in enumerate(s.findings)]
         view.append({"key": s.key, "title": s.title, "paragraphs": s.paragraphs,
                      "findings": findings, "tables": tables,
-                     "figures": [{"name": f.name, "caption": f.caption} for f in s.figures]})
-    tpl = env.get_template("report.html")
+                     "figures": [{"name": f.name, "caption": f.caption,
+                                  "src": link(f"{f.name}.png")} for f in s.figures]})
+    tpl = env.get_template(template)
     return tpl.render(sections=view, params=params, version=__version__,
                       glance=summary, categories=CATEGORIES,
-                      generated=datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"))
+                      generated=datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"), **extra)
 
 
 #: Marker file of a folder written by dctvib (only such a folder is replaced).

@@ -1,0 +1,86 @@
+"""Driveline report section: the steady-state forced response at every synchronizer hub
+(the roles' ``synchronizers``) over the engine speed range, order by order (Eq. 19,
+:func:`dctvib.analysis.campbell.campbell` at the hub's DOF)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..document import Figure, Finding, Section, Table
+from .resonances import sweep
+
+TITLE = "Forced response at every synchronizer hub"
+
+
+def order_table(ctx, role, res) -> pd.DataFrame:
+    """One row per engine order at ``role``'s hub: velocity (rad/s) and acceleration
+    (rad/s^2) amplitude at the operating speed (interpolated on the sweep), the peak over
+    the speed range and the speed of that peak."""
+    rows = []
+    w = res.speed_rad_s
+    for k, order in enumerate(res.orders):
+        v = res.velocity_amplitude_rad_s[:, k]
+        a = res.acceleration_amplitude_rad_s2[:, k]
+        j = int(np.argmax(a))
+        rows.append({"synchronizer": role.name, "hub": role.hub, "order": float(order),
+                     "velocity_amplitude_at_speed_rad_s": float(np.interp(ctx.speed, w, v)),
+                     "acceleration_amplitude_at_speed_rad_s2": float(
+                         np.interp(ctx.speed, w, a)),
+                     "peak_acceleration_amplitude_rad_s2": float(a[j]),
+                     "peak_speed_rad_s": float(w[j]),
+                     "peak_speed_rpm": float(w[j] * 30 / np.pi)})
+    return pd.DataFrame(rows)
+
+
+def build(ctx) -> Section:
+    """Per hub: the order table, the dominant order, the amplitude curves."""
+    import matplotlib.pyplot as plt
+
+    pt = ctx.powertrain
+    sec = Section("forced-response", TITLE)
+    roles = pt.roles.synchronizers
+    if not roles:
+        sec.paragraphs.append("The driveline names no synchronizer (no [[synchronizer]] "
+                              "role): there is no hub whose forced response to show.")
+        return sec
+    sec.paragraphs.append(
+        f"Steady-state response of each synchronizer hub to the {ctx.engine} engine's "
+        f"orders at {ctx.torque:g} N m, engine speed {ctx.speeds[0]:g}-{ctx.speeds[-1]:g} "
+        "rad/s (the linear system, orders superposed with their phases for the "
+        "peak-to-peak). Amplitudes are single-sided: velocity rad/s, acceleration rad/s^2.")
+    frames = []
+    n = len(roles)
+    fig, axes = plt.subplots(n, 1, figsize=(9, 2.9 * n + 0.6), sharex=True, squeeze=False)
+    for role, ax in zip(roles, axes[:, 0], strict=True):
+        res = sweep(ctx, role.hub)
+        tab = order_table(ctx, role, res)
+        frames.append(tab)
+        top = tab.loc[tab.acceleration_amplitude_at_speed_rad_s2.idxmax()]
+        share = top.acceleration_amplitude_at_speed_rad_s2 / \
+            tab.acceleration_amplitude_at_speed_rad_s2.sum()
+        sec.findings.append(Finding(
+            f"At {ctx.speed:g} rad/s the acceleration of synchronizer {role.name}'s hub "
+            f"({role.hub}) is dominated by engine order {top.order:g}.",
+            f"order {top.order:g}: {top.acceleration_amplitude_at_speed_rad_s2:.4g} rad/s^2, "
+            f"{100 * share:.0f} % of the sum of the orders' amplitudes; its largest over "
+            f"the range {top.peak_acceleration_amplitude_rad_s2:.4g} rad/s^2 at "
+            f"{top.peak_speed_rad_s:.4g} rad/s", None))
+        for k, order in enumerate(res.orders):
+            ax.semilogy(res.speed_rad_s, res.acceleration_amplitude_rad_s2[:, k],
+                        label=f"order {order:g}")
+        ax.axvline(ctx.speed, color="0.5", lw=0.8, ls=":")
+        ax.set_ylabel("acceleration\namplitude (rad/s^2)")
+        ax.set_title(f"{ctx.label}, {ctx.engine}: synchronizer {role.name} hub ({role.hub})",
+                     fontsize=9)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+    axes[-1, 0].set_xlabel("engine speed (rad/s)")
+    fig.subplots_adjust(left=0.12, right=0.82, top=1 - 0.45 / fig.get_figheight(),
+                        bottom=0.55 / fig.get_figheight(), hspace=0.35)
+    sec.tables.append(Table("hub_orders", "Each hub's amplitude per engine order at the "
+                            "operating speed and its peak over the speed range",
+                            pd.concat(frames, ignore_index=True)))
+    sec.figures.append(Figure("hub_response", f"{ctx.label}: acceleration amplitude of "
+                              "every synchronizer hub per engine order (dotted: the "
+                              "operating speed)", fig))
+    return sec
