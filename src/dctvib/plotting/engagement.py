@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
+from .labels import model_label
 
 __all__ = ["plot_engagement", "plot_monte_carlo", "plot_ecdf", "plot_map",
            "plot_sobol"]
@@ -101,7 +102,7 @@ def plot_engagement(result, ax=None):
     info = result.info
     steps = "; ".join(f"{k + 1} {_STEP_SHORT.get(p['name'], p['name'])}"
                       for k, p in enumerate(result.phases))
-    ax_s.set_title(f"{info.get('model', '')} lay-shaft, {info.get('engine', '')}, gear "
+    ax_s.set_title(f"{model_label(info.get('model'))}, {info.get('engine', '')}, gear "
                    f"{info.get('gear', '')} -> {info.get('target_gear', '')}, crank angle "
                    f"{info.get('crank_angle_rad', 0.0):.3g} rad\nsteps: {steps}",
                    fontsize=8, pad=14)
@@ -151,7 +152,7 @@ def plot_monte_carlo(result, ax=None):
     _hist(axes[1], df["friction_work_j"], None if b is None else b["friction_work_j"]["mean"],
           "cone friction work", "J", "C1")
     st, info = result.statistics, result.info
-    axes[0].set_title(f"{info.get('model', '')} lay-shaft, {info.get('engine', '')}, gear "
+    axes[0].set_title(f"{model_label(info.get('model'))}, {info.get('engine', '')}, gear "
                       f"{info.get('gear', '')} -> {info.get('target_gear', '')}, "
                       f"{len(df)} engagements", fontsize=8)
     axes[1].set_title(f"P(premature unblock) = {st['premature_unblock_probability']:.3g}, "

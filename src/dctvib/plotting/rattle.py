@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from .labels import model_label
+
 
 def plot_rattle(res, ax=None, coupling: int = 0):
     """Twist of one backlash coupling (rad) against time with the flanks ``+-g/2`` and
@@ -57,7 +59,7 @@ def plot_rattle_study(study, model: str = "single", engine: str = "inline4",
     a1.set_ylabel(f"{mesh} contact-loss fraction, -")
     a2.set_ylabel("element 4 speed p2p change, %")
     a2.set_xlabel("engine speed, rad/s")
-    a1.set_title(f"{model} lay-shaft, {engine}, damper {damper}\nfilled: the linear "
+    a1.set_title(f"{model_label(model)}, {engine}, damper {damper}\nfilled: the linear "
                  "torque reverses", fontsize=10)
     if legend:
         a1.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)

@@ -271,8 +271,9 @@ def build_driveline_report(powertrain, engine: str | None = None, speed=100.0,
         Engine speed of the operating point, rad/s, or with a unit (``"1500rpm"``).
     torque : float
         Mean engine torque, N m.
-    speed_range : (float, float)
-        Engine speeds of the Campbell chart and the forced response, rad/s.
+    speed_range : (float, float) or array_like
+        Engine speeds of the Campbell chart and the forced response, rad/s: (LOW, HIGH)
+        (:data:`N_SPEEDS` evenly spaced) or the increasing speeds themselves.
     samples, seed : int
         Monte Carlo engagements per synchronizer, seed.
     members, member_samples : int
@@ -307,14 +308,17 @@ def build_driveline_report(powertrain, engine: str | None = None, speed=100.0,
     speed = check_speed(speed, "speed")
     torque = check_torque(torque, "torque")
     try:
-        lo, hi = (check_speed(v, "speed_range") for v in speed_range)
-    except (TypeError, ValueError):
-        raise InputError("give (LOW, HIGH) in rad/s", field="speed_range",
+        grid = np.array([check_speed(v, "speed_range") for v in np.ravel(speed_range)])
+    except TypeError:
+        raise InputError("give (LOW, HIGH) or increasing speeds, rad/s", field="speed_range",
                          value=speed_range) from None
-    if not lo < hi:
-        raise InputError("LOW must be below HIGH", field="speed_range", value=speed_range)
+    if grid.size < 2 or grid[0] <= 0 or np.any(np.diff(grid) <= 0):
+        raise InputError("give (LOW, HIGH) or increasing speeds, rad/s, above 0",
+                         field="speed_range", value=speed_range)
+    if grid.size == 2:
+        grid = np.linspace(grid[0], grid[1], N_SPEEDS)
     ctx = DrivelineContext(
-        powertrain, str(engine), speed, torque, np.linspace(lo, hi, N_SPEEDS),
+        powertrain, str(engine), speed, torque, grid,
         va.integer(samples, "samples", low=2, high=100_000), va.seed(seed),
         va.integer(members, "members", low=0, high=4096),
         va.integer(member_samples, "member_samples", low=2, high=100_000))

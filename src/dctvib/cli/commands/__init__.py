@@ -17,6 +17,7 @@ REGISTRY = {
     "response": ("response", "response"),
     "campbell": ("campbell", "campbell"),
     "reproduce": ("reproduce", "reproduce"),
+    "report": ("report", "report"),  # issue 25
     "simulate": ("simulate", "simulate_cmd"),
     "sweep": ("sweep", "sweep"),
     "sweep-speed": ("sweep_speed", "sweep_speed"),

@@ -27,6 +27,8 @@ from ..document import Figure, Finding, Section, Table
 from ..sections.engagement import _stats_row
 
 TITLE = "Synchronizer engagement under engine harmonics"
+#: What a verdict without the ensemble rests on.
+VALUES_BASIS = "the driveline's and synchronizer set's values"
 #: The metrics compared with and without harmonics (paired, on the same random inputs).
 METRICS = ("sync_time_s", "friction_work_j", "peak_specific_friction_power_w_mm2")
 #: The single engagement's columns (crank angle 0), with and without harmonics.
@@ -168,12 +170,13 @@ def build(ctx) -> Section:
         hi = max(mc.statistics["premature_unblock_probability_ci95"][1],
                  mc.statistics["clash_probability_ci95"][1])
         ens = ensemble(ctx, role, setup)
-        label = {"change": None, "no_unblock_no_clash": None}
+        label = {"change": VALUES_BASIS, "no_unblock_no_clash": VALUES_BASIS}
         if ens is not None:
             for key, (h, m) in verdicts(ens).items():
                 label[key] = (f"synchronizer ensemble of {h.size}: "
                               f"{robustness_label(int(h.sum()), h.size)} (metric "
-                              f"{np.min(m):.3g} to {np.max(m):.3g})" if h.size else None)
+                              f"{np.min(m):.3g} to {np.max(m):.3g})" if h.size
+                              else VALUES_BASIS)
                 robust.append({"synchronizer": role.name, "finding": key,
                                "members": int(h.size), "holds_in": int(h.sum()),
                                "verdict": robustness_label(int(h.sum()), h.size)

@@ -36,7 +36,8 @@ def role_table(pt) -> pd.DataFrame:
         ("gear-ratio parameter", r.gear_ratio)) if v]
     for s in r.synchronizers:
         target = (f"gear {s.target_gear}" if s.target_gear is not None
-                  else f"speed ratio {s.target_speed_ratio:g}")
+                  else f"speed ratio {s.target_speed_ratio:g}"
+                  if s.target_speed_ratio is not None else "the next gear up")
         rows.append({"role": f"synchronizer {s.name}",
                      "points_to": f"hub {s.hub}, target {target}, mechanism {s.mechanism}, "
                                   f"open shaft: {s.open_shaft}"})

@@ -11,6 +11,7 @@ from ...analysis.rattle import rattle
 from ...analysis.torque_reversal import torque_reversal
 from ...analysis.transient import operating_point as balance_point
 from ...analysis.transient import powertrain_loads
+from ...errors import DctvibError
 from ...model.backlash import Backlash
 from ..document import Figure, Finding, Section, Table
 
@@ -60,7 +61,15 @@ def build(ctx) -> Section:
                               "backlash = ... in the file): there is no rattle to simulate.")
         return sec
     rev = reversal_table(ctx)
-    res = simulate(ctx)
+    sec.tables.append(Table("torque_reversal", "Linear model: torque of each element over "
+                            "the engine cycle (N m) and whether it reverses", rev))
+    try:
+        res = simulate(ctx)
+    except DctvibError as exc:
+        sec.paragraphs.append(f"Elements with backlash: {', '.join(names)}; the linear "
+                              "torque-reversal check below. The rattle simulation did not "
+                              f"run: {exc}.")
+        return sec
     met = res.metrics(SETTLE_S)
     sec.paragraphs.append(
         f"Elements with backlash: {', '.join(names)}. First the linear check (the "
@@ -69,8 +78,6 @@ def build(ctx) -> Section:
         f"mesh with backlash separates. Then {DURATION_S:g} s simulated with event-located "
         f"contacts from the periodic linear state at {ctx.operating_point}; metrics from "
         f"{SETTLE_S:g} s on.")
-    sec.tables.append(Table("torque_reversal", "Linear model: torque of each element over "
-                            "the engine cycle (N m) and whether it reverses", rev))
     sec.tables.append(Table("rattle_metrics", "Rattle of each element with backlash: "
                             "clearance (rad), contact-loss fraction, impacts, impacts per "
                             "second, impact speeds (rad/s) and rattle index (W)", met))

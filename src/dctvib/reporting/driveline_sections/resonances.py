@@ -58,7 +58,7 @@ def build(ctx) -> Section:
          "no crossing in the speed range" if not len(cross) else
          "; ".join(f"order {r.order:g} x mode {r.mode} ({r.natural_frequency_hz:.4g} Hz) "
                    f"at {r.speed_rad_s:.4g} rad/s" for r in near.itertuples())),
-        len(near) == 0, headline=True))
+        len(near) == 0, verdict="the driveline's values", headline=True))
     fig, axes = plt.subplots(2, 1, figsize=(9, 7.5), sharex=True)
     res.plot(axes=axes)
     axes[0].set_title(f"Campbell chart, {ctx.engine}, {ctx.label}")
