@@ -1,0 +1,273 @@
+"""``dctvib report --driveline FILE`` and :func:`dctvib.reporting.build_driveline_report`:
+every number the report shows is its own analysis's, on a paper driveline and on others;
+the page is well-formed and self-contained; bad input is one line, exit 2, nothing
+written."""
+
+from __future__ import annotations
+
+import base64
+import re
+from html.parser import HTMLParser
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dctvib.analysis.campbell import campbell
+from dctvib.analysis.engagement import engagement, monte_carlo
+from dctvib.analysis.modal import modal_analysis
+from dctvib.analysis.steady_state import steady_state
+from dctvib.driveline import load_driveline
+from dctvib.reporting.driveline_report import build_driveline_report
+
+DATA = Path(__file__).parent / "data"
+THREE = DATA / "three-mass-driveline.toml"
+TWENTY = DATA / "twenty-dof-driveline.toml"
+#: The operating speed, rad/s, put on the sweep's grid so that the table's value at it is
+#: the steady state there (no interpolation).
+SPEEDS = np.array([50.0, 75.0, 100.0, 150.0, 300.0, 600.0])
+SMALL = {"samples": 24, "members": 2, "member_samples": 4, "speed_range": SPEEDS}
+
+
+@pytest.fixture(scope="module")
+def single():
+    pt = load_driveline("walker2014-single").powertrain()
+    return pt, build_driveline_report(pt, "inline4", 100.0, 100.0, **SMALL)
+
+
+@pytest.fixture(scope="module")
+def three():
+    pt = load_driveline(THREE).powertrain()
+    return pt, build_driveline_report(pt, "v8", 150.0, 80.0, **SMALL)
+
+
+def _tables(report) -> dict:
+    return {t.name: t.frame for s in report.sections for t in s.tables}
+
+
+def _section(report, key):
+    return next(s for s in report.sections if s.key == key)
+
+
+@pytest.mark.parametrize("case", ["single", "three"])
+def test_modes_are_the_modal_analysis(case, request):
+    pt, rep = request.getfixturevalue(case)
+    tabs = _tables(rep)
+    ref = modal_analysis(pt.system)
+    # the same call on the same system: equal to round-off (1e-12 relative)
+    np.testing.assert_allclose(tabs["modes"].frequency_hz, ref.frequency_hz, rtol=1e-12)
+    np.testing.assert_allclose(tabs["modes"].damping_ratio, ref.damping_ratio, rtol=1e-12,
+                               atol=1e-15)
+    shapes = tabs["mode_shapes"].drop(columns="dof").to_numpy()
+    np.testing.assert_allclose(shapes, ref.signed_shapes(), rtol=1e-12, atol=1e-14)
+    assert list(tabs["mode_shapes"].dof) == list(pt.system.dofs)
+
+
+@pytest.mark.parametrize("case", ["single", "three"])
+def test_campbell_crossings_and_hub_response_are_their_analyses(case, request):
+    pt, rep = request.getfixturevalue(case)
+    ctx = rep.context
+    tabs = _tables(rep)
+    role = pt.roles.synchronizers[0]
+    ref = campbell(pt.system, ctx.engine, SPEEDS, ctx.torque, dof=role.hub)
+    got = tabs["campbell_crossings"]
+    np.testing.assert_allclose(got.speed_rad_s, ref.resonances().speed_rad_s, rtol=1e-12)
+    assert list(got.order) == list(ref.resonances().order)
+    # independent: the steady state at the operating speed, order by order (Eq. 19)
+    ss = steady_state(pt.system, ctx.engine, ctx.speed, ctx.torque)
+    j = ss.dof_index(role.hub)
+    acc = np.abs(np.asarray(ss.acceleration_rad_s2))[..., j].reshape(-1)
+    hub = tabs["hub_orders"][tabs["hub_orders"].synchronizer == role.name]
+    np.testing.assert_allclose(hub.acceleration_amplitude_at_speed_rad_s2, acc, rtol=1e-9)
+    # the dominant order of the finding is the largest of them
+    top = hub.order.to_numpy()[np.argmax(acc)]
+    finding = _section(rep, "forced-response").findings[0]
+    assert f"engine order {top:g}." in finding.statement
+    peak = np.max(ref.acceleration_amplitude_rad_s2, axis=0)
+    np.testing.assert_allclose(hub.peak_acceleration_amplitude_rad_s2, peak, rtol=1e-12)
+
+
+@pytest.mark.parametrize("case", ["single", "three"])
+def test_engagement_rows_are_the_engagement_of_that_role(case, request):
+    pt, rep = request.getfixturevalue(case)
+    ctx = rep.context
+    tabs = _tables(rep)
+    for role in pt.roles.synchronizers:
+        opts = {"engine": ctx.engine, "speed": ctx.speed, "torque": ctx.torque,
+                "powertrain": pt, "synchronizer_role": role.name}
+        ref = engagement(compare=True, sample_interval=None, **opts).summary
+        rows = tabs["engagement_single"][tabs["engagement_single"].synchronizer == role.name]
+        on, off = rows[rows.harmonics].iloc[0], rows[~rows.harmonics].iloc[0]
+        for k in ("sync_time_s", "friction_work_j", "peak_specific_friction_power_w_mm2"):
+            # the same deterministic engagement: equal to the integrator's round-off
+            assert on[k] == pytest.approx(ref[k], rel=1e-12)
+            assert off[k] == pytest.approx(ref["without_harmonics"][k], rel=1e-12)
+        assert bool(on.clash) == bool(ref["clash"])
+        mc = monte_carlo(samples=ctx.samples, seed=ctx.seed, **opts)
+        st = tabs["engagement_statistics"]
+        st = st[(st.synchronizer == role.name)]
+        with_h, without = st[st.harmonics].iloc[0], st[~st.harmonics].iloc[0]
+        assert with_h.sync_time_p95_s == pytest.approx(mc.statistics["sync_time_s"]["p95"],
+                                                       rel=1e-12)
+        assert without.friction_work_mean_j == pytest.approx(
+            mc.baseline["friction_work_j"]["mean"], rel=1e-12)
+        assert with_h.clash_probability_high == pytest.approx(
+            mc.statistics["clash_probability_ci95"][1], rel=1e-12)
+        cmp = tabs["engagement_comparison"]
+        cmp = cmp[(cmp.synchronizer == role.name) & (cmp.metric == "sync_time_s")
+                  & (cmp.statistic == "p95")].iloc[0]
+        assert cmp.relative == pytest.approx(
+            (mc.statistics["sync_time_s"]["p95"] - mc.baseline["sync_time_s"]["p95"])
+            / mc.baseline["sync_time_s"]["p95"], rel=1e-9)
+
+
+def test_robustness_counts_the_members_and_labels_the_findings(three):
+    pt, rep = three
+    rob = _tables(rep)["engagement_robustness"]
+    assert set(rob.finding) == {"change", "no_unblock_no_clash"}
+    assert (rob.members == SMALL["members"]).all()
+    assert ((rob.holds_in >= 0) & (rob.holds_in <= rob.members)).all()
+    for f in _section(rep, "engagement").findings:
+        assert f.basis.startswith(f"synchronizer ensemble of {SMALL['members']}: ")
+        row = rob[rob.finding == ("change" if "change" in f.key else "no_unblock_no_clash")]
+        assert row.verdict.iloc[0] in f.basis
+
+
+def test_driveline_section_shows_every_value_with_its_provenance(three):
+    pt, rep = three
+    par = _tables(rep)["driveline_parameters"].set_index("parameter")
+    d = pt.driveline
+    assert set(par.index) == set(d.parameters)
+    assert par.loc["J_e", "value_si"] == pytest.approx(0.2, rel=1e-12)  # 2000 kg cm^2
+    assert par.loc["J_e", "provenance"] == "measured"
+    assert (par.loc["J_e", "range_low_si"], par.loc["J_e", "range_high_si"]) == \
+        pytest.approx((0.15, 0.25), rel=1e-12)
+    assert par.loc["k_d", "source"] == "data sheet"
+    dofs = _tables(rep)["driveline_dofs"]
+    assert list(dofs.dof) == list(pt.system.dofs)
+    np.testing.assert_allclose(dofs.inertia_kg_m2, np.diag(pt.system.J), rtol=0)
+    assert dofs.set_index("dof").loc["gear", "role"] == "synchronizer S2 hub"
+
+
+def test_no_lay_shaft_or_paper_in_a_users_figures_and_text(three):
+    _, rep = three
+    html = rep.html(assets={})
+    text = re.sub(r"<[^>]+>", " ", html)
+    assert "lay-shaft" not in text and "paper" not in text.lower()
+    # the figures' titles: drawn from the driveline's label (model_label)
+    from dctvib.plotting.labels import model_label
+
+    assert model_label("three-mass") == "three-mass"
+    assert model_label("single") == "single lay-shaft"
+
+
+class _Checker(HTMLParser):
+    """Tags opened and closed in order (void elements excepted)."""
+
+    VOID = {"meta", "img", "br", "hr", "link", "input", "col", "area", "base", "source"}
+
+    def __init__(self):
+        super().__init__()
+        self.stack, self.errors, self.images, self.links = [], [], [], []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "img":
+            self.images.append(a.get("src", ""))
+        if tag == "a" and a.get("href", "").startswith("data:"):
+            self.links.append(a["href"])
+        if tag not in self.VOID:
+            self.stack.append(tag)
+
+    def handle_endtag(self, tag):
+        if tag in self.VOID:
+            return
+        if not self.stack or self.stack[-1] != tag:
+            self.errors.append(f"</{tag}> closes {self.stack[-1:] or 'nothing'}")
+        else:
+            self.stack.pop()
+
+
+def test_page_is_well_formed_and_self_contained(three, tmp_path):
+    _, rep = three
+    out = rep.write(tmp_path / "page.html")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["page.html"]
+    c = _Checker()
+    c.feed(out.read_text(encoding="utf-8"))
+    assert not c.errors and not c.stack
+    n_fig = sum(len(s.figures) for s in rep.sections)
+    n_tab = sum(len(s.tables) for s in rep.sections)
+    assert len(c.images) == n_fig and all(s.startswith("data:image/png;base64,")
+                                          for s in c.images)
+    assert base64.b64decode(c.images[0].split(",", 1)[1])[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len(c.links) == n_tab
+    csv = base64.b64decode(c.links[0].split(",", 1)[1]).decode()
+    first = rep.sections[0].tables[0]
+    assert csv == first.frame.to_csv(index=False)
+
+
+def test_folder_holds_the_page_and_every_csv_and_png(three, tmp_path):
+    _, rep = three
+    out = rep.write(tmp_path / "rep")
+    names = {p.name for p in (tmp_path / "rep").iterdir()}
+    want = {f"{t.name}.csv" for s in rep.sections for t in s.tables} | {
+        f"{f.name}.png" for s in rep.sections for f in s.figures}
+    assert want | {"index.html", ".dctvib-report"} == names
+    page = out.read_text(encoding="utf-8")
+    assert 'src="driveline.png"' in page and 'href="modes.csv"' in page
+
+
+def test_a_driveline_without_synchronizers_says_so(tmp_path):
+    text = THREE.read_text(encoding="utf-8")
+    cut = text[:text.index("[[synchronizer]]")]
+    f = tmp_path / "no-sync.toml"
+    f.write_text(cut, encoding="utf-8")
+    rep = build_driveline_report(f, samples=4, members=0, speed_range=SPEEDS)
+    eng = _section(rep, "engagement")
+    assert eng.tables == [] and eng.findings == []
+    assert eng.paragraphs == ["The driveline names no synchronizer (no [[synchronizer]] "
+                              "role): no engagement to simulate."]
+    assert _section(rep, "forced-response").paragraphs[0].startswith(
+        "The driveline names no synchronizer")
+    rat = _section(rep, "rattle")
+    assert len(rat.paragraphs) == 1 and "no rattle to simulate" in rat.paragraphs[0]
+
+
+@pytest.mark.slow
+def test_twenty_dof_driveline_with_four_synchronizers_and_backlash():
+    pt = load_driveline(TWENTY).powertrain()
+    rep = build_driveline_report(pt, samples=8, members=0, speed_range=SPEEDS)
+    tabs = _tables(rep)
+    assert set(tabs["engagement_single"].synchronizer) == {"S13", "S57", "S24", "S_in"}
+    assert set(tabs["hub_orders"].hub) == {"hub13", "hub57", "hub24", "in3"}
+    met = tabs["rattle_metrics"]
+    assert list(met.coupling) == ["i4"]
+    assert met.clearance_rad.iloc[0] == pytest.approx(1e-3, rel=1e-12)
+    rev = tabs["torque_reversal"].set_index("element")
+    f = next(x for x in _section(rep, "rattle").findings)
+    predicted = bool(rev.loc["i4", "torque_reversal"])
+    assert f.holds == (predicted == (met.contact_loss_fraction.iloc[0] > 0))
+
+
+def test_cli_writes_the_page_and_refuses_bad_input(run_cli, tmp_path):
+    out = tmp_path / "r.html"
+    r = run_cli("report", "--driveline", THREE, "--out", out, "--samples", "4",
+                "--members", "0", "--speed-range", "50:600:20", "--quiet")
+    assert r.code == 0, r.err
+    assert out.is_file() and f"report written to {out}" in r.out
+    # an unknown file: one line, exit 2, nothing written
+    bad = tmp_path / "nope.toml"
+    out2 = tmp_path / "r2.html"
+    r = run_cli("report", "--driveline", bad, "--out", out2, "--quiet")
+    assert r.code == 2 and r.err.count("\n") == 1 and r.err.startswith("dctvib: error: ")
+    assert "nope.toml" in r.err and not out2.exists()
+    # --out in a missing folder
+    r = run_cli("report", "--driveline", THREE, "--out", tmp_path / "missing" / "r.html",
+                "--quiet")
+    assert r.code == 2 and r.err == (
+        f"dctvib: error: --out = {str(tmp_path / 'missing' / 'r.html')!r}: parent "
+        "directory does not exist\n")
+    # a bad engine, checked before any work
+    r = run_cli("report", "--driveline", THREE, "--out", out2, "--engine", "w16", "--quiet")
+    assert r.code == 2 and r.err.count("\n") == 1 and not out2.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.html"]
