@@ -97,6 +97,7 @@ nav:
       - State space and python-control: how-to/state-space.md
       - Calibration: how-to/calibration.md
       - The reproduction report: how-to/report.md
+      - The report of your driveline: how-to/driveline-report.md
       - Limits and refusals: how-to/limits.md
   - Example gallery: gallery/index.md
   - API reference:

@@ -271,3 +271,35 @@ def test_cli_writes_the_page_and_refuses_bad_input(run_cli, tmp_path):
     r = run_cli("report", "--driveline", THREE, "--out", out2, "--engine", "w16", "--quiet")
     assert r.code == 2 and r.err.count("\n") == 1 and not out2.exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r.html"]
+
+
+@pytest.mark.slow
+def test_page_fits_in_a_browser_and_every_table_fits_its_box(three, tmp_path):
+    """The headless-browser check of the reproduction report (tests/test_report_browser.py)
+    on the self-contained page: nothing overflows at 1 280 px, every image loads, no table
+    scrolls in its 1 100 px box."""
+    from test_report_browser import ARGS, CHROMIUM, OVERFLOW_JS, VIEWPORT, _browser, _check
+
+    sync_playwright = _browser()
+    _, rep = three
+    url = rep.write(tmp_path / "page.html").resolve().as_uri()
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        try:
+            page = browser.new_page(viewport=VIEWPORT)
+            layout, images = _check(page, url)
+            assert len(images) == sum(len(s.figures) for s in rep.sections)
+            assert all(i["complete"] and i["width"] > 0 for i in images), images
+            assert layout["scrollWidth"] <= layout["clientWidth"], layout
+            assert layout["nbad"] == 0, layout["bad"]
+            page.evaluate("() => document.querySelectorAll('details')"
+                          ".forEach(x => x.open = true)")
+            opened = page.evaluate(OVERFLOW_JS)
+            assert opened["nbad"] == 0, opened["bad"]
+            scrolled = page.evaluate(
+                "() => Array.from(document.querySelectorAll('.table-wrap'))"
+                ".filter(w => w.scrollWidth > w.clientWidth + 1)"
+                ".map(w => (w.querySelector('caption') || w).textContent.slice(0, 80))")
+            assert not scrolled, scrolled
+        finally:
+            browser.close()

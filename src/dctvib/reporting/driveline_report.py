@@ -36,7 +36,7 @@ DEFAULT_SAMPLES = 200
 #: Members of the robustness ensemble (a scrambled Sobol' sequence over the ranges of the
 #: synchronizer set's assumed values) and engagements per member (the same random inputs
 #: in every member: common random numbers).
-DEFAULT_MEMBERS = 16
+DEFAULT_MEMBERS = 8
 DEFAULT_MEMBER_SAMPLES = 32
 
 

@@ -39,7 +39,7 @@ from ..vehicle_option import vehicle_option
                                            "forced response, rad/s (or 1000rpm:6000rpm).")
 @click.option("--samples", "samples", type=click.IntRange(2, 100_000), default=200,
               show_default=True, help="Monte Carlo engagements per synchronizer.")
-@click.option("--members", "members", type=click.IntRange(0, 4096), default=16,
+@click.option("--members", "members", type=click.IntRange(0, 4096), default=8,
               show_default=True, help="Synchronizers of the robustness ensemble over the "
                                       "set's ranges (0: none).")
 @click.option("--seed", "seed", type=click.IntRange(0, 2**63 - 1), default=0,

@@ -31,6 +31,10 @@ TITLE = "Synchronizer engagement under engine harmonics"
 VALUES_BASIS = "the driveline's and synchronizer set's values"
 #: The metrics compared with and without harmonics (paired, on the same random inputs).
 METRICS = ("sync_time_s", "friction_work_j", "peak_specific_friction_power_w_mm2")
+#: The comparison's columns the page shows (the CSV has them all).
+COMPARISON_SHOWN = ("synchronizer", "metric", "statistic", "with_harmonics",
+                    "without_harmonics", "relative", "relative_low", "relative_high",
+                    "detectable")
 #: The single engagement's columns (crank angle 0), with and without harmonics.
 SINGLE = ("sync_time_s", "friction_work_j", "peak_specific_friction_power_w_mm2",
           "premature_unblock", "clash", "min_lock_ratio")
@@ -222,7 +226,9 @@ def build(ctx) -> Section:
         sec.tables.append(Table("engagement_comparison", "With against without harmonics "
                                 "on the same inputs: each statistic, the difference and "
                                 "the relative difference with 95 % paired-bootstrap "
-                                "intervals", pd.concat(cmps, ignore_index=True)))
+                                "intervals (the CSV adds each value's own interval and "
+                                "the absolute difference)", pd.concat(cmps, ignore_index=True),
+                                shown=COMPARISON_SHOWN))
     if robust:
         sec.paragraphs.append(
             f"Robustness: each finding re-evaluated on {ctx.members} synchronizers sampled "
