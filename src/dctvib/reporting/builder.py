@@ -146,20 +146,43 @@ def _alive(pid: int) -> bool:
     return True
 
 
-def _build(out: Path, params: str, sections, progress, workers: int, pool
-           ) -> tuple[list[Section], list[str]]:
-    """Build every section into a temporary folder beside ``out`` and move it into place
-    (see :func:`build_report`); ``pool``: started workers, or None for one process (a
-    single section is built in this process either way)."""
-    from .parallel import build_section, run_parallel, write_section
-    from .sections import SECTIONS
-
+def write_folder(out: Path, fill: Callable[[Path], object]):
+    """Write a report folder: ``fill(tmp)`` writes into a temporary folder beside ``out``
+    (holding :data:`MARKER`), which then replaces ``out`` as a whole; on any failure the
+    temporary folder is removed and ``out`` left as it was. Returns what ``fill`` returns."""
     parent = out.parent if str(out.parent) else Path(".")
     _clean_leftovers(out, parent)
-    builders = list(SECTIONS if sections is None else sections)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
     try:
         (tmp / MARKER).write_text(f"dctvib report\npid {os.getpid()}\n", encoding="utf-8")
+        result = fill(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it 0700; a report is for sharing
+        old = None
+        if out.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
+            os.replace(out, old / "report")
+        os.replace(tmp, out)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return result
+
+
+def _build(out: Path, params: str, sections, progress, workers: int, pool
+           ) -> tuple[list[Section], list[str]]:
+    """Build every section into a temporary folder beside ``out`` and move it into place
+    (see :func:`build_report`, :func:`write_folder`); ``pool``: started workers, or None
+    for one process (a single section is built in this process either way)."""
+    from .parallel import build_section, run_parallel, write_section
+    from .sections import SECTIONS
+
+    builders = list(SECTIONS if sections is None else sections)
+
+    def fill(tmp: Path):
         done: list[Section] = []
         files: list[str] = ["index.html"]
         if pool is not None and len(builders) > 1:
@@ -174,20 +197,9 @@ def _build(out: Path, params: str, sections, progress, workers: int, pool
                 done.append(sec)
                 files.extend(written)
         (tmp / "index.html").write_text(_render(done, params), encoding="utf-8")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it 0700; a report is for sharing
-        old = None
-        if out.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
-            os.replace(out, old / "report")
-        os.replace(tmp, out)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return done, files
+        return done, files
+
+    return write_folder(out, fill)
 
 
 def build_report(out: str | Path = "dctvib-report", params: str = "walker2014-table1-fit",

@@ -167,35 +167,17 @@ class DrivelineReport:
         return path / "index.html"
 
     def _write_folder(self, out: Path) -> None:
-        import shutil
-        import tempfile
+        from .builder import write_folder
 
-        from .builder import MARKER, _clean_leftovers
-
-        parent = out.parent if str(out.parent) else Path(".")
-        _clean_leftovers(out, parent)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
-        try:
-            (tmp / MARKER).write_text(f"dctvib report\npid {os.getpid()}\n", encoding="utf-8")
+        def fill(tmp: Path) -> None:
             for sec in self.sections:
                 for t in sec.tables:
                     t.frame.to_csv(tmp / f"{t.name}.csv", index=False)
                 for f in sec.figures:
                     (tmp / f"{f.name}.png").write_bytes(_png(f))
             (tmp / "index.html").write_text(self.html(assets={}), encoding="utf-8")
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o777 & ~umask)
-            old = None
-            if out.exists():
-                old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
-                os.replace(out, old / "report")
-            os.replace(tmp, out)
-            if old is not None:
-                shutil.rmtree(old, ignore_errors=True)
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
+
+        write_folder(out, fill)
 
 
 def _png(fig) -> bytes:

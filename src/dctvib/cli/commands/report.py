@@ -29,7 +29,7 @@ from ..vehicle_option import vehicle_option
 @vehicle_option
 @click.option("--engine", "engine_name", default=None, metavar=ENGINE_METAVAR,
               help="Engine preset or TOML file (default: the driveline file's [engine]).")
-@click.option("--speed", "speed", type=SPEED, default="100", show_default=True,
+@click.option("--speed", "speed", type=SPEED, default=100.0, show_default=True,
               metavar="RAD_S|Nrpm", help="Engine speed of the operating point, rad/s, or "
                                          "in rpm: 1500rpm.")
 @click.option("--torque", "torque", type=float, default=100.0, show_default=True,

@@ -25,6 +25,7 @@ from ...analysis.intervals import BOOTSTRAP_RESAMPLES
 from ...errors import DctvibError
 from ..document import Figure, Finding, Section, Table
 from ..sections.engagement import _stats_row
+from .overview import without_synchronizers
 
 TITLE = "Synchronizer engagement under engine harmonics"
 #: What a verdict without the ensemble rests on.
@@ -57,16 +58,6 @@ def change_of(stats_on: dict, stats_off: dict) -> tuple[bool, float]:
     probs = any(stats_on[p] != stats_off[p] for p in ("premature_unblock_probability",
                                                       "clash_probability"))
     return bool(rel > CHANGE_FRACTION or probs), float(rel)
-
-
-def _flat(st: dict) -> dict:
-    """A Monte Carlo's statistics as :func:`change_of` reads them."""
-    return {"sync_time_mean_s": st["sync_time_s"]["mean"],
-            "sync_time_p95_s": st["sync_time_s"]["p95"],
-            "friction_work_mean_j": st["friction_work_j"]["mean"],
-            "friction_work_p95_j": st["friction_work_j"]["p95"],
-            "premature_unblock_probability": st["premature_unblock_probability"],
-            "clash_probability": st["clash_probability"]}
 
 
 def ensemble(ctx, role, setup) -> pd.DataFrame | None:
@@ -133,9 +124,7 @@ def build(ctx) -> Section:
     sec = Section("engagement", TITLE)
     roles = pt.roles.synchronizers
     if not roles:
-        sec.paragraphs.append("The driveline names no synchronizer (no [[synchronizer]] "
-                              "role): no engagement to simulate.")
-        return sec
+        return without_synchronizers(sec, "no engagement to simulate")
     sec.paragraphs.append(
         f"Each synchronizer engages its target at {ctx.operating_point}: one engagement "
         f"at crank angle 0, then {ctx.samples} engagements over a random start crank "
@@ -168,7 +157,7 @@ def build(ctx) -> Section:
         cmp = mc.comparison(METRICS, resamples=BOOTSTRAP_RESAMPLES, seed=ctx.seed)
         cmp.insert(0, "synchronizer", role.name)
         cmps.append(cmp)
-        holds, rel = change_of(_flat(mc.statistics), _flat(mc.baseline))
+        holds, rel = change_of(_stats_row(mc.statistics), _stats_row(mc.baseline))
         worst = max(mc.statistics["premature_unblock_probability"],
                     mc.statistics["clash_probability"])
         hi = max(mc.statistics["premature_unblock_probability_ci95"][1],

@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 
 from ..document import Figure, Finding, Section, Table
+from .overview import without_synchronizers
 from .resonances import sweep
 
 TITLE = "Forced response at every synchronizer hub"
@@ -41,9 +42,7 @@ def build(ctx) -> Section:
     sec = Section("forced-response", TITLE)
     roles = pt.roles.synchronizers
     if not roles:
-        sec.paragraphs.append("The driveline names no synchronizer (no [[synchronizer]] "
-                              "role): there is no hub whose forced response to show.")
-        return sec
+        return without_synchronizers(sec, "there is no hub whose forced response to show")
     sec.paragraphs.append(
         f"Steady-state response of each synchronizer hub to the {ctx.engine} engine's "
         f"orders at {ctx.torque:g} N m, engine speed {ctx.speeds[0]:g}-{ctx.speeds[-1]:g} "

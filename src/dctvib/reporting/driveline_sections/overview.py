@@ -10,6 +10,13 @@ from ..document import Figure, Section, Table
 TITLE = "The driveline"
 
 
+def without_synchronizers(sec: Section, what: str) -> Section:
+    """``sec`` saying in one line that the driveline names no synchronizer, so ``what``."""
+    sec.paragraphs.append("The driveline names no synchronizer (no [[synchronizer]] role): "
+                          f"{what}.")
+    return sec
+
+
 def dof_table(pt) -> pd.DataFrame:
     """One row per degree of freedom of the assembled system: its name, inertia
     (kg m^2, reflected through rigid meshes) and the roles that name it."""
