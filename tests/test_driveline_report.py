@@ -238,7 +238,13 @@ def test_twenty_dof_driveline_with_four_synchronizers_and_backlash():
     pt = load_driveline(TWENTY).powertrain()
     rep = build_driveline_report(pt, samples=8, members=0, speed_range=SPEEDS)
     tabs = _tables(rep)
-    assert set(tabs["engagement_single"].synchronizer) == {"S13", "S57", "S24", "S_in"}
+    # S13's sleeve stays on the chamfer past the time limit in one of the random starts
+    # (150 N): the role is listed as not simulated, with the reason, not dropped silently
+    assert set(tabs["engagement_single"].synchronizer) == {"S57", "S24", "S_in"}
+    skipped = [p for p in _section(rep, "engagement").paragraphs
+               if p.startswith("Not simulated: ")]
+    assert len(skipped) == 1 and skipped[0].startswith("Not simulated: S13: ")
+    assert "did not finish within the time limit" in skipped[0]
     assert set(tabs["hub_orders"].hub) == {"hub13", "hub57", "hub24", "in3"}
     met = tabs["rattle_metrics"]
     assert list(met.coupling) == ["i4"]
@@ -303,3 +309,17 @@ def test_page_fits_in_a_browser_and_every_table_fits_its_box(three, tmp_path):
             assert not scrolled, scrolled
         finally:
             browser.close()
+
+
+def test_engagement_reads_a_driveline_files_gear_table_by_name():
+    """The three-mass file's gear table names its ratios (``ratio1`` = 3.5, ``ratio2`` =
+    2.0) and its hub ``gear`` follows the input through the mesh ``g``: in the rigid-body
+    mode the hub turns at 1 / 3.5 of the engine in gear 1 and, with the target gear 2
+    engaged, at 1 / 2 (closed form)."""
+    from dctvib.analysis.engagement import prepare
+
+    pt = load_driveline(THREE).powertrain()
+    info = prepare(powertrain=pt, synchronizer_role="S2").info
+    assert info["model"] == "three-mass" and info["target_gear"] == 2
+    assert info["hub_speed_ratio"] == pytest.approx(1 / 3.5, rel=1e-12)
+    assert info["target_speed_ratio"] == pytest.approx(1 / 2.0, rel=1e-12)
