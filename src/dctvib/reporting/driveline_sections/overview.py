@@ -69,8 +69,6 @@ def parameter_table(pt) -> pd.DataFrame:
 
 def build(ctx) -> Section:
     """The drawing, the DOF, role and parameter tables."""
-    import matplotlib.pyplot as plt
-
     from ...plotting.driveline import draw_driveline
 
     pt = ctx.powertrain
@@ -88,8 +86,7 @@ def build(ctx) -> Section:
         "range), the others as their provenance says.")
     if d.source:
         sec.paragraphs.append(f"Source: {d.source}.")
-    fig, ax = plt.subplots(figsize=(11, 5.5))
-    draw_driveline(pt.network, pt.roles, ax=ax, title=ctx.label)
+    fig = draw_driveline(pt.network, pt.roles, title=ctx.label)  # sized to its layout
     sec.figures.append(Figure("driveline", f"{ctx.label}: the driveline as drawn from its "
                               "file (shafts as rows, meshes to the rows below)", fig))
     sec.tables.append(Table("driveline_dofs", "Degrees of freedom: inertia on the diagonal "
