@@ -32,6 +32,8 @@ UNIT_SUFFIXES: dict[str, str] = {
     "_nm_per_rad": "N m/rad",
     "_nm_s_per_rad": "N m s/rad",
     "_kg_m2": "kg m²",
+    "_w_mm2": "W/mm²",
+    "_j_mm2": "J/mm²",
     "_s": "s",
     "_ms": "ms",
     "_w": "W",

@@ -177,9 +177,10 @@ def build(ctx) -> Section:
                                "metric_min": float(np.min(m)) if h.size else None,
                                "metric_max": float(np.max(m)) if h.size else None})
         p95 = cmp[(cmp.metric == "sync_time_s") & (cmp.statistic == "p95")].iloc[0]
+        towards = (f"gear {pt.parameters.gear} -> {target}" if target is not None else
+                   f"target speed ratio {setup.info['target_speed_ratio']:.4g}")
         sec.findings.append(Finding(
-            f"Engine harmonics change synchronizer {role.name}'s engagement (gear "
-            f"{pt.parameters.gear} -> {target}).",
+            f"Engine harmonics change synchronizer {role.name}'s engagement ({towards}).",
             f"largest relative difference of a mean or p95 of sync time or friction work "
             f"{100 * rel:.3g} % (threshold {100 * CHANGE_FRACTION:.0f} %); p95 sync time "
             f"{p95.with_harmonics:.4g} s with, {p95.without_harmonics:.4g} s without "

@@ -91,7 +91,8 @@ def build(ctx) -> Section:
             f"(minimum {rev.set_index('element').min_torque_nm.get(row.coupling, float('nan')):.4g}"
             f" N m); simulation with backlash: contact lost {100 * row.contact_loss_fraction:.3g}"
             f" % of the time, {row.impacts_per_s:.4g} impacts/s",
-            predicted == (row.contact_loss_fraction > 0), headline=True))
+            predicted == (row.contact_loss_fraction > 0), verdict="the driveline's values",
+            headline=True))
     fig, ax = plt.subplots(figsize=(9, 3.8))
     res.plot(ax)
     ax.set_xlim(SETTLE_S, min(SETTLE_S + 0.1, DURATION_S))
