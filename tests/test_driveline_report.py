@@ -18,7 +18,7 @@ from dctvib.analysis.engagement import engagement, monte_carlo
 from dctvib.analysis.modal import modal_analysis
 from dctvib.analysis.steady_state import steady_state
 from dctvib.driveline import load_driveline
-from dctvib.reporting.driveline_report import build_driveline_report
+from dctvib.reporting import build_driveline_report
 
 DATA = Path(__file__).parent / "data"
 THREE = DATA / "three-mass-driveline.toml"
@@ -33,6 +33,12 @@ SMALL = {"samples": 24, "members": 2, "member_samples": 4, "speed_range": SPEEDS
 def single():
     pt = load_driveline("walker2014-single").powertrain()
     return pt, build_driveline_report(pt, "inline4", 100.0, 100.0, **SMALL)
+
+
+@pytest.fixture(scope="module")
+def twenty():
+    pt = load_driveline(TWENTY).powertrain()
+    return pt, build_driveline_report(pt, samples=8, members=0, speed_range=SPEEDS)
 
 
 @pytest.fixture(scope="module")
@@ -234,9 +240,8 @@ def test_a_driveline_without_synchronizers_says_so(tmp_path):
 
 
 @pytest.mark.slow
-def test_twenty_dof_driveline_with_four_synchronizers_and_backlash():
-    pt = load_driveline(TWENTY).powertrain()
-    rep = build_driveline_report(pt, samples=8, members=0, speed_range=SPEEDS)
+def test_twenty_dof_driveline_with_four_synchronizers_and_backlash(twenty):
+    pt, rep = twenty
     tabs = _tables(rep)
     # S13's sleeve stays on the chamfer past the time limit in one of the random starts
     # (150 N): the role is listed as not simulated, with the reason, not dropped silently
@@ -280,14 +285,15 @@ def test_cli_writes_the_page_and_refuses_bad_input(run_cli, tmp_path):
 
 
 @pytest.mark.slow
-def test_page_fits_in_a_browser_and_every_table_fits_its_box(three, tmp_path):
+@pytest.mark.parametrize("case", ["three", "twenty"])
+def test_page_fits_in_a_browser_and_every_table_fits_its_box(case, request, tmp_path):
     """The headless-browser check of the reproduction report (tests/test_report_browser.py)
     on the self-contained page: nothing overflows at 1 280 px, every image loads, no table
     scrolls in its 1 100 px box."""
     from test_report_browser import ARGS, CHROMIUM, OVERFLOW_JS, VIEWPORT, _browser, _check
 
     sync_playwright = _browser()
-    _, rep = three
+    _, rep = request.getfixturevalue(case)
     url = rep.write(tmp_path / "page.html").resolve().as_uri()
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
