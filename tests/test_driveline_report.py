@@ -160,11 +160,20 @@ def test_no_lay_shaft_or_paper_in_a_users_figures_and_text(three):
     html = rep.html(assets={})
     text = re.sub(r"<[^>]+>", " ", html)
     assert "lay-shaft" not in text and "paper" not in text.lower()
-    # the figures' titles: drawn from the driveline's label (model_label)
-    from dctvib.plotting.labels import model_label
+    # the figures' titles: every section built again with its figures kept
+    import matplotlib.pyplot as plt
 
-    assert model_label("three-mass") == "three-mass"
-    assert model_label("single") == "single lay-shaft"
+    from dctvib.reporting.driveline_sections import SECTIONS
+
+    titles = []
+    for build in SECTIONS:
+        for f in build(rep.context).figures:
+            titles += [t for ax in f.figure.axes for t in (ax.get_title(), f.figure._suptitle
+                                                            and f.figure._suptitle.get_text())
+                       if t]
+            plt.close(f.figure)
+    assert any(t.startswith("three-mass, v8, gear 1 -> 2") for t in titles), titles
+    assert not [t for t in titles if "lay-shaft" in t or "paper" in t.lower()], titles
 
 
 class _Checker(HTMLParser):

@@ -78,7 +78,7 @@ def build(ctx) -> Section:
     assumed = par[par.provenance == "assumed"]
     ranged = assumed[assumed.range_low_si.notna()]
     sec.paragraphs.append(
-        f"{d.title or d.name} ({pt.description}; file {d.origin or d.name}). "
+        f"{pt.description} (file {d.origin or d.name}). "
         f"{pt.system.n} degrees of freedom after the rigid meshes are eliminated, "
         f"{len(pt.roles.synchronizers)} synchronizer"
         f"{'s' if len(pt.roles.synchronizers) != 1 else ''}. "
