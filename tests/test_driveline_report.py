@@ -252,13 +252,16 @@ def test_a_driveline_without_synchronizers_says_so(tmp_path):
 def test_twenty_dof_driveline_with_four_synchronizers_and_backlash(twenty):
     pt, rep = twenty
     tabs = _tables(rep)
-    # S13's sleeve stays on the chamfer past the time limit in one of the random starts
-    # (150 N): the role is listed as not simulated, with the reason, not dropped silently
+    # S13's sleeve stays on the chamfer past the time limit (150 N) at crank angle 0: a
+    # finding that fails, with the reason, not a role dropped silently
     assert set(tabs["engagement_single"].synchronizer) == {"S57", "S24", "S_in"}
-    skipped = [p for p in _section(rep, "engagement").paragraphs
-               if p.startswith("Not simulated: ")]
-    assert len(skipped) == 1 and skipped[0].startswith("Not simulated: S13: ")
-    assert "did not finish within the time limit" in skipped[0]
+    assert set(tabs["engagement_statistics"].synchronizer) == {"S57", "S24", "S_in"}
+    eng = _section(rep, "engagement")
+    stuck = [f for f in eng.findings if f.key == "engagement_finishes_S13"]
+    assert len(stuck) == 1 and stuck[0].holds is False and stuck[0].headline
+    assert stuck[0].evidence.startswith("not at crank angle 0: criteria_time_limit = 0.5")
+    assert "did not finish within the time limit" in stuck[0].evidence
+    assert not [p for p in eng.paragraphs if p.startswith("Not simulated")]
     assert set(tabs["hub_orders"].hub) == {"hub13", "hub57", "hub24", "in3"}
     met = tabs["rattle_metrics"]
     assert list(met.coupling) == ["i4"]
@@ -338,3 +341,28 @@ def test_engagement_reads_a_driveline_files_gear_table_by_name():
     assert info["model"] == "three-mass" and info["target_gear"] == 2
     assert info["hub_speed_ratio"] == pytest.approx(1 / 3.5, rel=1e-12)
     assert info["target_speed_ratio"] == pytest.approx(1 / 2.0, rel=1e-12)
+
+
+def test_a_synchronizer_that_cannot_be_engaged_is_listed_with_the_reason(tmp_path):
+    """A hub ahead of the gear mesh (on the engine) turns at the engine's speed in every
+    gear: no target gear can be synchronized there; a hub on a node a rigid mesh ties to
+    another is no DOF. Each section says why, in one line."""
+    text = THREE.read_text(encoding="utf-8")
+    f = tmp_path / "hub-on-engine.toml"
+    f.write_text(text.replace('hub = "gear"', 'hub = "engine"'), encoding="utf-8")
+    rep = build_driveline_report(f, samples=4, members=0, speed_range=SPEEDS)
+    eng = _section(rep, "engagement")
+    assert eng.tables == [] and eng.findings == []
+    (line,) = [p for p in eng.paragraphs if p.startswith("Not simulated: ")]
+    assert line.startswith("Not simulated: S2: synchronizers.S2.hub = 'engine': ")
+    assert "does not depend on the gear-ratio parameter" in line
+    f = tmp_path / "hub-on-input.toml"
+    f.write_text(text.replace('hub = "gear"', 'hub = "input"'), encoding="utf-8")
+    rep = build_driveline_report(f, samples=4, members=0, speed_range=SPEEDS)
+    forced = _section(rep, "forced-response")
+    assert forced.tables == [] and forced.paragraphs[-1] == (
+        "Not shown: S2: hub input is no degree of freedom (a rigid mesh ties it to another "
+        "node).")
+    (line,) = [p for p in _section(rep, "engagement").paragraphs
+               if p.startswith("Not simulated: ")]
+    assert "hub is no degree of freedom of the driveline" in line

@@ -22,7 +22,7 @@ from ...analysis.engagement import engagement, monte_carlo, prepare
 from ...analysis.engagement.run import _samples, _without_harmonics
 from ...analysis.engagement.sync_ensemble import CHANGE_FRACTION, _case_stats, design
 from ...analysis.intervals import BOOTSTRAP_RESAMPLES
-from ...errors import DctvibError
+from ...errors import DctvibError, SolverError
 from ..document import Figure, Finding, Section, Table
 from ..sections.engagement import _stats_row
 from .overview import without_synchronizers
@@ -139,13 +139,25 @@ def build(ctx) -> Section:
     for role in roles:
         try:
             setup = setup_of(ctx, role)
-            res = engagement(setup=setup, compare=True, sample_interval=None)
-            mc = monte_carlo(setup, ctx.samples, ctx.seed)
         except DctvibError as exc:
             skipped.append(f"{role.name}: {exc}")
             continue
-        single.extend(_single_rows(role, res))
         target = setup.info["target_gear"]
+        towards = (f"gear {pt.parameters.gear} -> {target}" if target is not None else
+                   f"target speed ratio {setup.info['target_speed_ratio']:.4g}")
+        where = "crank angle 0"
+        try:
+            res = engagement(setup=setup, compare=True, sample_interval=None)
+            single.extend(_single_rows(role, res))
+            where = f"every one of {ctx.samples} random starts"
+            mc = monte_carlo(setup, ctx.samples, ctx.seed)
+        except SolverError as exc:  # an engagement that does not finish is a finding
+            sec.findings.append(Finding(
+                f"Every engagement of synchronizer {role.name} ({towards}) finishes within "
+                "the synchronizer set's time limit.", f"not at {where}: {exc}", False,
+                verdict=VALUES_BASIS, key=f"engagement_finishes_{role.name}",
+                headline=True))
+            continue
         for h, st in ((True, mc.statistics), (False, mc.baseline)):
             if st is not None:
                 stats.append({"synchronizer": role.name, "hub": role.hub,
@@ -177,8 +189,6 @@ def build(ctx) -> Section:
                                "metric_min": float(np.min(m)) if h.size else None,
                                "metric_max": float(np.max(m)) if h.size else None})
         p95 = cmp[(cmp.metric == "sync_time_s") & (cmp.statistic == "p95")].iloc[0]
-        towards = (f"gear {pt.parameters.gear} -> {target}" if target is not None else
-                   f"target speed ratio {setup.info['target_speed_ratio']:.4g}")
         sec.findings.append(Finding(
             f"Engine harmonics change synchronizer {role.name}'s engagement ({towards}).",
             f"largest relative difference of a mean or p95 of sync time or friction work "

@@ -43,7 +43,15 @@ def build(ctx) -> Section:
     roles = pt.roles.synchronizers
     if not roles:
         return without_synchronizers(sec, "there is no hub whose forced response to show")
-    sec.paragraphs.append(
+    gone = [r for r in roles if r.hub not in pt.system.dofs]
+    if gone:
+        sec.paragraphs.append("Not shown: " + "; ".join(
+            f"{r.name}: hub {r.hub} is no degree of freedom (a rigid mesh ties it to "
+            "another node)" for r in gone) + ".")
+    roles = [r for r in roles if r.hub in pt.system.dofs]
+    if not roles:
+        return sec
+    sec.paragraphs.insert(0,
         f"Steady-state response of each synchronizer hub to the {ctx.engine} engine's "
         f"orders at {ctx.torque:g} N m, engine speed {ctx.speeds[0]:g}-{ctx.speeds[-1]:g} "
         "rad/s (the linear system, orders superposed with their phases for the "

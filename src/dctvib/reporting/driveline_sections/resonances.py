@@ -14,9 +14,10 @@ NEAR_FRACTION = 0.10
 
 
 def response_dof(pt) -> str:
-    """The DOF the chart's lower panel shows: the first synchronizer hub, else the
-    engine."""
-    return pt.roles.synchronizers[0].hub if pt.roles.synchronizers else pt.roles.engine
+    """The DOF the chart's lower panel shows: the first synchronizer hub that is a degree
+    of freedom (not eliminated by a rigid mesh), else the engine."""
+    dofs = pt.system.dofs
+    return next((s.hub for s in pt.roles.synchronizers if s.hub in dofs), pt.roles.engine)
 
 
 def sweep(ctx, dof: str):
