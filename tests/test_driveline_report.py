@@ -302,7 +302,15 @@ def test_page_fits_in_a_browser_and_every_table_fits_its_box(case, request, tmp_
     """The headless-browser check of the reproduction report (tests/test_report_browser.py)
     on the self-contained page: nothing overflows at 1 280 px, every image loads, no table
     scrolls in its 1 100 px box."""
-    from test_report_browser import ARGS, CHROMIUM, OVERFLOW_JS, VIEWPORT, _browser, _check
+    from test_report_browser import (
+        ARGS,
+        CHROMIUM,
+        OVERFLOW_JS,
+        SCROLLED_JS,
+        VIEWPORT,
+        _browser,
+        _check,
+    )
 
     sync_playwright = _browser()
     _, rep = request.getfixturevalue(case)
@@ -320,10 +328,7 @@ def test_page_fits_in_a_browser_and_every_table_fits_its_box(case, request, tmp_
                           ".forEach(x => x.open = true)")
             opened = page.evaluate(OVERFLOW_JS)
             assert opened["nbad"] == 0, opened["bad"]
-            scrolled = page.evaluate(
-                "() => Array.from(document.querySelectorAll('.table-wrap'))"
-                ".filter(w => w.scrollWidth > w.clientWidth + 1)"
-                ".map(w => (w.querySelector('caption') || w).textContent.slice(0, 80))")
+            scrolled = page.evaluate(SCROLLED_JS)
             assert not scrolled, scrolled
         finally:
             browser.close()

@@ -43,6 +43,12 @@ OVERFLOW_JS = """() => {
           bad: bad.slice(0, 20), nbad: bad.length};
 }"""
 
+#: Tables that scroll in their box (``.table-wrap``, 1 100 px): caption and widths.
+SCROLLED_JS = ("() => Array.from(document.querySelectorAll('.table-wrap'))"
+               ".filter(w => w.scrollWidth > w.clientWidth + 1)"
+               ".map(w => (w.querySelector('caption') || w).textContent.slice(0, 80)"
+               " + ': ' + w.scrollWidth + ' px in ' + w.clientWidth)")
+
 IMAGES_JS = """() => Array.from(document.images).map(i => ({src: i.getAttribute('src'),
   complete: i.complete, width: i.naturalWidth}))"""
 
@@ -139,11 +145,7 @@ def test_report_has_no_overflow_and_no_broken_image(report_dir):
                 page.evaluate("() => document.querySelectorAll('.finding:not(.restated)')"
                               ".length")
             # no table hides columns behind a scroll in its 1 100 px box (issue 24 item 12)
-            scrolled = page.evaluate(
-                "() => Array.from(document.querySelectorAll('.table-wrap'))"
-                ".filter(w => w.scrollWidth > w.clientWidth + 1)"
-                ".map(w => (w.querySelector('caption') || w).textContent.slice(0, 80)"
-                " + ': ' + w.scrollWidth + ' px in ' + w.clientWidth)")
+            scrolled = page.evaluate(SCROLLED_JS)
             assert not scrolled, scrolled
             if not os.environ.get("DCTVIB_BROWSER_REPORT"):
                 assert n_details >= 1  # the 40-row parameter table is collapsed
