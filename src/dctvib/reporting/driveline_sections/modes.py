@@ -51,8 +51,11 @@ def build(ctx) -> Section:
     sec.tables.append(Table("mode_shapes", "Mode shapes (magnitude with the sign of the "
                             "real part, each mode scaled to its largest 1)", shape_table(res)))
     n = min(len(freq), 6)
-    fig, ax = plt.subplots(figsize=(12, 4.6))
+    fig, ax = plt.subplots(figsize=(12, 5.2))
     res.plot(ax=ax, modes=list(range(1, n + 1)))
+    if len(res.dofs) > 8:  # the DOF names, slanted so that long ones do not overlap
+        ax.set_xticks(range(len(res.dofs)), res.dofs, rotation=40, ha="right", fontsize=8)
+        fig.subplots_adjust(bottom=0.28, right=0.8)
     ax.set_title(f"{ctx.label}: mode shapes of the first {n} modes")
     sec.figures.append(Figure("mode_shapes", f"{ctx.label}: the first {n} mode shapes", fig))
     return sec
