@@ -38,8 +38,9 @@ __all__ = ["njit", "cache_key", "cache_dir", "COMPILED_SOURCES"]
 COMPILED_SOURCES = (
     "compiled.py",
     "analysis/law_kernel.py",
+    "analysis/stepper/dop853.py",
+    "analysis/stepper/tableau.py",
     "analysis/transient/kernel.py",
-    "analysis/transient/_dop853_tableau.py",
     "analysis/rattle/kernel.py",
     "analysis/engagement/dynamics.py",
     "analysis/engagement/integrate.py",

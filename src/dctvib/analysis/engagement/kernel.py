@@ -11,7 +11,8 @@ with f the applied forces: powertrain (engine Eq. 15, road load Eq. 13, springs 
 dampers, Eq. 14), oil drag on the target, the actuator on the sleeve, the cone friction
 ``T_c = kappa mu F_a`` (kappa = n R / sin(alpha)) and the index torque ``T_i = k_i F_a``.
 The constraints of a phase are constant, so ``A p'' = 0`` holds exactly. Phase changes
-are events located on the 7th-order dense output of DOP853 by bisection to round-off;
+are events located on the 7th-order dense output of the shared DOP853 stepper
+(:mod:`..stepper.dop853`) by bisection to round-off;
 at a contact the velocities are projected onto the new constraints (a perfectly plastic
 impact) and the kinetic energy lost is booked.
 
@@ -38,15 +39,28 @@ import numpy as np
 
 from ...compiled import njit
 from ..law_kernel import LAW_SIZE, law_torque
-from ..transient.kernel import TABLEAU
+from ..stepper.dop853 import dense_eval, make_stepper
 from .dynamics import _deriv, _energy, _events, _fires, _operator, _project
 from .layout import COMPLETE, N_ACC, N_DIAG, N_PAR, N_SUM, STATUS_TEXT, P, S
 from .layout import EPS as _EPS
 from .propagate import _walk
 from .transitions import _track, _transition
 
-__all__ = ["run", "P", "S", "N_PAR", "N_SUM", "N_ACC", "N_DIAG", "TABLEAU", "STATUS_TEXT",
+__all__ = ["run", "P", "S", "N_PAR", "N_SUM", "N_ACC", "N_DIAG", "STATUS_TEXT",
            "law_torque", "LAW_SIZE"]
+
+
+@njit(cache=True)
+def _deriv_args(t, y, out, a):
+    """:func:`.dynamics._deriv` in the stepper's form, ``a = (lam, diag, md, pr, Minv, K,
+    C, ge, gv, orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)`` (``lam`` and
+    ``diag`` are written, as by every call of ``_deriv``)."""
+    _deriv(t, y, out, *a)
+
+
+_STEPPER = make_stepper(_deriv_args)
+_step = _STEPPER.step
+_dense_stages = _STEPPER.dense
 
 
 @njit(cache=True)
@@ -65,7 +79,6 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
     instead of by DOP853; the energy accumulators other than the cone's are then NaN and
     ``sm[S["exact_steps"]]`` counts those steps.
     """
-    A_, B_, C_, E3, E5, Dd = TABLEAU
     pr = pr.copy()  # the dog offset and its reference angle change at a re-contact
     n = K.shape[0]
     N = n + 3
@@ -93,6 +106,8 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
     scratch = np.empty(NY)
     DX = 2 * N + 2 * orders.shape[0] + 3
     Zx = np.empty((5, DX))
+    a = (lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB, R, fs, n,
+         i4, lw, dl)
     fast = xE.shape[0] > 0 and t_out.shape[0] == 0
     x_steps = 0
     for k in range(sm.shape[0]):
@@ -189,66 +204,9 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
         h_next = h_abs
         if k_hit < 0:
             # ---- one DOP853 step ---------------------------------------------------------
-            rejected = False
-            t_new = t
-            h = 0.0
-            h_next = h_abs
-            while True:
-                min_step = 10.0 * _EPS * max(abs(t), 1e-300)
-                if h_abs < min_step:
-                    status = 1
-                    break
-                t_new = min(t + h_abs, tlim)
-                h = t_new - t
-                h_abs = abs(h)
-                for i in range(NY):
-                    Ks[0, i] = fy[i]
-                for s in range(1, 12):
-                    for i in range(NY):
-                        acc = 0.0
-                        for j in range(s):
-                            acc += A_[s, j] * Ks[j, i]
-                        ytmp[i] = y[i] + h * acc
-                    _deriv(t + C_[s] * h, ytmp, Ks[s], lam, diag, md, pr, Minv, K, C, ge, gv,
-                           orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
-                for i in range(NY):
-                    acc = 0.0
-                    for j in range(12):
-                        acc += B_[j] * Ks[j, i]
-                    ynew[i] = y[i] + h * acc
-                _deriv(t_new, ynew, Ks[12], lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
-                       phases, at, af, MB, R, fs, n, i4, lw, dl)
-                e5 = 0.0
-                e3 = 0.0
-                finite = True
-                for i in range(2 * N):
-                    a5 = 0.0
-                    a3 = 0.0
-                    for j in range(13):
-                        a5 += E5[j] * Ks[j, i]
-                        a3 += E3[j] * Ks[j, i]
-                    sc = atol[i] + max(abs(y[i]), abs(ynew[i])) * rtol
-                    e5 += (a5 / sc) ** 2
-                    e3 += (a3 / sc) ** 2
-                    if not math.isfinite(ynew[i]):
-                        finite = False
-                if e5 == 0.0 and e3 == 0.0:
-                    err = 0.0
-                else:
-                    err = h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * (2 * N))
-                if not finite or not math.isfinite(err):
-                    status = 2
-                    break
-                if err < 1.0:
-                    factor = 10.0 if err == 0.0 else min(10.0, 0.9 * err ** (-1.0 / 8.0))
-                    if rejected:
-                        factor = min(1.0, factor)
-                    h_next = h_abs * factor
-                    status = -1
-                    break
-                h_abs *= max(0.2, 0.9 * err ** (-1.0 / 8.0))
-                rejected = True
-            if status != -1:
+            status, t_new, h, h_abs, h_next, _rej = _step(t, tlim, y, fy, h_abs, 2 * N, rtol,
+                                                          atol, a, Ks, ytmp, ynew)
+            if status != 0:
                 break
             steps += 1
             # ---- events inside (t, t_new] ----------------------------------------------------
@@ -262,24 +220,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                 _track(t_new, ynew, md, pr, lam, diag, sm, n)
             need_dense = any_fire or (i_out < n_out and t_out[i_out] <= t_new)
             if need_dense:
-                for s in range(13, 16):
-                    for i in range(NY):
-                        acc = 0.0
-                        for j in range(s):
-                            acc += A_[s, j] * Ks[j, i]
-                        ytmp[i] = y[i] + h * acc
-                    _deriv(t + C_[s] * h, ytmp, Ks[s], lam, diag, md, pr, Minv, K, C, ge, gv,
-                           orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
-                for i in range(NY):
-                    dy = ynew[i] - y[i]
-                    Fd[0, i] = dy
-                    Fd[1, i] = h * Ks[0, i] - dy
-                    Fd[2, i] = 2.0 * dy - h * (Ks[12, i] + Ks[0, i])
-                    for r in range(4):
-                        acc = 0.0
-                        for j in range(16):
-                            acc += Dd[r, j] * Ks[j, i]
-                        Fd[3 + r, i] = h * acc
+                _dense_stages(t, h, y, ynew, Ks, ytmp, Fd, a)
             t_hit = t_new
             k_hit = -1
             theta_hit = 1.0
@@ -291,7 +232,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                     hi = 1.0
                     for _it in range(60):
                         mid = 0.5 * (lo + hi)
-                        _dense(Fd, y, mid, scratch, NY)
+                        dense_eval(Fd, y, mid, scratch)
                         _deriv(t + mid * h, scratch, ytmp, lam, diag, md, pr, Minv, K, C, ge, gv,
                                orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
                         _events(scratch, lam, diag, md, pr, n, i4, gt)
@@ -308,7 +249,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                         theta_hit = hi
             # samples up to the hit
             while i_out < n_out and t_out[i_out] <= t_hit:
-                _dense(Fd, y, (t_out[i_out] - t) / h, scratch, NY)
+                dense_eval(Fd, y, (t_out[i_out] - t) / h, scratch)
                 for i in range(NY):
                     y_out[i_out, i] = scratch[i]
                 _deriv(t_out[i_out], scratch, ytmp, lam, diag, md, pr, Minv, K, C, ge, gv,
@@ -317,7 +258,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                     d_out[i_out, k] = diag[k]
                 i_out += 1
             if k_hit >= 0:
-                _dense(Fd, y, theta_hit, scratch, NY)
+                dense_eval(Fd, y, theta_hit, scratch)
                 for i in range(NY):
                     y[i] = scratch[i]
                 t = t_hit
@@ -357,18 +298,4 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
     sm[29] = steps
     sm[31] = x_steps
     return status, i_out, n_log
-
-
-@njit(cache=True)
-def _dense(Fd, y, x, out, NY):
-    for i in range(NY):
-        v = 0.0
-        for k in range(7):
-            v += Fd[6 - k, i]
-            if k % 2 == 0:
-                v *= x
-            else:
-                v *= 1.0 - x
-        out[i] = v + y[i]
-
 

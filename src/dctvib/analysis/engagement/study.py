@@ -61,7 +61,7 @@ STUDY_COMMAND = "python -m dctvib.analysis.engagement.study"
 FINGERPRINT_DIGITS = 9
 #: Sources the kernel's results depend on beyond its numeric inputs.
 _CODE = ("analysis/engagement", "analysis/law_kernel.py",
-         "analysis/transient/_dop853_tableau.py")
+         "analysis/stepper")
 #: Columns of the samples file that say which case a row belongs to.
 CASE_COLUMNS = ("study", "model", "engine", "gear", "harmonics")
 

@@ -5,7 +5,8 @@ Between contact changes the system is linear: the transient kernel's right-hand 
 coordinates ``z = V^T q``) plus, for each backlash coupling j in contact on flank
 ``s_j = +-1``, the torque ``T_j = k_j (delta_j - s_j h_j) + c_j delta_j'`` on the twist
 ``delta_j = D_j q``. The flank angles ``delta_j = +-h_j`` are events located on the
-7th-order dense output by bisection to round-off; at each the contact state changes, an
+7th-order dense output of the shared DOP853 stepper (:mod:`..stepper.dop853`) by
+bisection to round-off; at each the contact state changes, an
 entry is logged as an impact with its twist rate.
 
 Status codes: 0 done, 1 step size below round-off, 2 non-finite state, 3 step limit,
@@ -20,11 +21,11 @@ import numpy as np
 
 from ...compiled import njit
 from ..law_kernel import law_torque
-from ..transient.kernel import TABLEAU, rhs
+from ..stepper.dop853 import EPS as _EPS
+from ..stepper.dop853 import dense_eval, make_stepper
+from ..transient.kernel import rhs
 
-__all__ = ["integrate_rattle", "rattle_rhs", "TABLEAU"]
-
-_EPS = 2.220446049250313e-16
+__all__ = ["integrate_rattle", "rattle_rhs"]
 
 
 @njit(cache=True)
@@ -81,16 +82,15 @@ def _fires(gp, gn):
 
 
 @njit(cache=True)
-def _dense(Fd, y, x, out, NY):
-    for i in range(NY):
-        v = 0.0
-        for k in range(7):
-            v += Fd[6 - k, i]
-            if k % 2 == 0:
-                v *= x
-            else:
-                v *= 1.0 - x
-        out[i] = v + y[i]
+def _rhs_args(t, y, out, a):
+    """:func:`rattle_rhs` in the stepper's form, ``a = (P, Dz, MD, kb, cb, hb, sig, n, L,
+    lw, dlz, mdl)``."""
+    rattle_rhs(t, y, out, *a)
+
+
+_STEPPER = make_stepper(_rhs_args)
+_step = _STEPPER.step
+_dense = _STEPPER.dense
 
 
 @njit(cache=True)
@@ -103,7 +103,6 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
 
     Returns ``(status, t, i_out)``.
     """
-    A_, B_, C_, E3, E5, Dd = TABLEAU
     NY = y.shape[0]
     nb = Dz.shape[0]
     Ks = np.zeros((16, NY))
@@ -115,7 +114,8 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
     g = np.empty(2 * nb)
     gp = np.empty(2 * nb)
     gt = np.empty(2 * nb)
-    rattle_rhs(t, y, fy, P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl)
+    a = (P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl)
+    rattle_rhs(t, y, fy, *a)
     _events(y, Dz, hb, sig, n, gp)
     n_out = t_out.shape[0]
     i_out = 0
@@ -129,58 +129,12 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
     while t < t_end:
         if stats[0] >= max_steps:
             return 3, t, i_out
-        rejected = False
-        h_next = h_abs
-        while True:
-            if h_abs < 10.0 * _EPS * max(abs(t), 1e-300):
-                return 1, t, i_out
-            t_new = min(t + h_abs, t_end)
-            h = t_new - t
-            h_abs = abs(h)
-            for i in range(NY):
-                Ks[0, i] = fy[i]
-            for s in range(1, 12):
-                for i in range(NY):
-                    acc = 0.0
-                    for j in range(s):
-                        acc += A_[s, j] * Ks[j, i]
-                    ytmp[i] = y[i] + h * acc
-                rattle_rhs(t + C_[s] * h, ytmp, Ks[s], P, Dz, MD, kb, cb, hb, sig, n, L, lw,
-                           dlz, mdl)
-            for i in range(NY):
-                acc = 0.0
-                for j in range(12):
-                    acc += B_[j] * Ks[j, i]
-                ynew[i] = y[i] + h * acc
-            rattle_rhs(t_new, ynew, Ks[12], P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl)
-            stats[2] += 12
-            e5 = 0.0
-            e3 = 0.0
-            finite = True
-            for i in range(2 * n):
-                a5 = 0.0
-                a3 = 0.0
-                for j in range(13):
-                    a5 += E5[j] * Ks[j, i]
-                    a3 += E3[j] * Ks[j, i]
-                sc = atol[i] + max(abs(y[i]), abs(ynew[i])) * rtol
-                e5 += (a5 / sc) ** 2
-                e3 += (a3 / sc) ** 2
-                if not math.isfinite(ynew[i]):
-                    finite = False
-            err = 0.0 if (e5 == 0.0 and e3 == 0.0) else \
-                h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * (2 * n))
-            if not finite or not math.isfinite(err):
-                return 2, t, i_out
-            if err < 1.0:
-                factor = 10.0 if err == 0.0 else min(10.0, 0.9 * err ** (-1.0 / 8.0))
-                if rejected:
-                    factor = min(1.0, factor)
-                h_next = h_abs * factor
-                break
-            h_abs *= max(0.2, 0.9 * err ** (-1.0 / 8.0))
-            rejected = True
-            stats[1] += 1
+        status, t_new, h, h_abs, h_next, rejected = _step(t, t_end, y, fy, h_abs, 2 * n, rtol,
+                                                          atol, a, Ks, ytmp, ynew)
+        stats[1] += rejected
+        if status != 0:
+            return status, t, i_out
+        stats[2] += 12 * (rejected + 1)
         stats[0] += 1
         _events(ynew, Dz, hb, sig, n, g)
         fire = False
@@ -188,25 +142,8 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
             if _fires(gp[k], g[k]):
                 fire = True
         if fire or (i_out < n_out and t_out[i_out] <= t_new):
-            for s in range(13, 16):
-                for i in range(NY):
-                    acc = 0.0
-                    for j in range(s):
-                        acc += A_[s, j] * Ks[j, i]
-                    ytmp[i] = y[i] + h * acc
-                rattle_rhs(t + C_[s] * h, ytmp, Ks[s], P, Dz, MD, kb, cb, hb, sig, n, L, lw,
-                           dlz, mdl)
+            _dense(t, h, y, ynew, Ks, ytmp, Fd, a)
             stats[2] += 3
-            for i in range(NY):
-                dy = ynew[i] - y[i]
-                Fd[0, i] = dy
-                Fd[1, i] = h * Ks[0, i] - dy
-                Fd[2, i] = 2.0 * dy - h * (Ks[12, i] + Ks[0, i])
-                for r in range(4):
-                    acc = 0.0
-                    for j in range(16):
-                        acc += Dd[r, j] * Ks[j, i]
-                    Fd[3 + r, i] = h * acc
         k_hit = -1
         th_hit = 1.0
         if fire:
@@ -217,7 +154,7 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
                 hi = 1.0
                 for _it in range(60):
                     mid = 0.5 * (lo + hi)
-                    _dense(Fd, y, mid, scratch, NY)
+                    dense_eval(Fd, y, mid, scratch)
                     _events(scratch, Dz, hb, sig, n, gt)
                     if _fires(gp[k], gt[k]):
                         hi = mid
@@ -230,14 +167,14 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
                     k_hit = k
         t_hit = t + th_hit * h if k_hit >= 0 else t_new
         while i_out < n_out and t_out[i_out] <= t_hit:
-            _dense(Fd, y, (t_out[i_out] - t) / h, scratch, NY)
+            dense_eval(Fd, y, (t_out[i_out] - t) / h, scratch)
             for i in range(NY):
                 y_out[i_out, i] = scratch[i]
             for j in range(nb):
                 s_out[i_out, j] = sig[j]
             i_out += 1
         if k_hit >= 0:
-            _dense(Fd, y, th_hit, scratch, NY)
+            dense_eval(Fd, y, th_hit, scratch)
             for i in range(NY):
                 y[i] = scratch[i]
             t = t_hit
@@ -258,7 +195,7 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
             stats[3] += 1
             if stats[3] >= 50 * max_ev:
                 return 5, t, i_out
-            rattle_rhs(t, y, fy, P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl)
+            rattle_rhs(t, y, fy, *a)
             _events(y, Dz, hb, sig, n, gp)
             for k in range(2 * nb):
                 if abs(gp[k]) <= 1e-15:

@@ -223,7 +223,7 @@ def simulate(system: AssembledSystem, loads: Sequence[Load], duration: float, *,
 
 
 def _run_numba(dyn, y0, t_out, rtol, atol_vec, max_steps, n_chunks, progress):
-    from .kernel import STATUS_TEXT, TABLEAU, initial_step, integrate_chunk, rhs
+    from .kernel import STATUS_TEXT, initial_step, integrate_chunk, rhs
 
     p = dyn.plan
     Minv, K, C, G = dyn.integrator_matrices()
@@ -247,7 +247,7 @@ def _run_numba(dyn, y0, t_out, rtol, atol_vec, max_steps, n_chunks, progress):
     bounds = np.linspace(t0, t1, max(int(n_chunks), 1) + 1)[1:]
     for tb in bounds:
         status, t, h, i_out = integrate_chunk(t, float(tb), y, f, h, t_out, Y, i_out, rtol,
-                                              atol_vec, max_steps, stats, P, *TABLEAU)
+                                              atol_vec, max_steps, stats, P)
         if status != 0:
             raise SolverError(f"integration failed at t = {t:.6g} s: {STATUS_TEXT[status]}",
                               field="time_s", value=float(t))
