@@ -33,8 +33,6 @@ Chamfers slide without friction; chamfer friction enters through the index torqu
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from ...compiled import njit

@@ -15,8 +15,6 @@ Status codes: 0 done, 1 step size below round-off, 2 non-finite state, 3 step li
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from ...compiled import njit

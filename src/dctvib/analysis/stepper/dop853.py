@@ -20,7 +20,8 @@ estimate (:data:`STATUS_TEXT`).
 from __future__ import annotations
 
 import math
-from typing import Any, Callable, NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import numpy as np
 
