@@ -39,6 +39,7 @@ COMPILED_SOURCES = (
     "compiled.py",
     "analysis/law_kernel.py",
     "analysis/stepper/dop853.py",
+    "analysis/stepper/events.py",
     "analysis/stepper/tableau.py",
     "analysis/transient/kernel.py",
     "analysis/rattle/kernel.py",

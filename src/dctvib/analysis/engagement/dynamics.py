@@ -10,6 +10,7 @@ import numpy as np
 
 from ...compiled import njit
 from ..law_kernel import law_torque
+from ..stepper.events import fires as _fires
 from .layout import (
     AT_STOP,
     BUTTING,
@@ -286,11 +287,6 @@ def _events(y, lam, diag, md, pr, n, i4, g):
         g[1] = -(y[N + it] - y[N + i4]) if psi > 0 else (y[N + it] - y[N + i4])
     elif ph == ENGAGING:
         g[0] = x - pr[11]
-
-
-@njit(cache=True)
-def _fires(gp, gn):
-    return (gp < 0.0 and gn >= 0.0) or (gp == 0.0 and gn > 0.0)
 
 
 @njit(cache=True)

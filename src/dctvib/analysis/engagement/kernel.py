@@ -38,9 +38,9 @@ import numpy as np
 from ...compiled import njit
 from ..law_kernel import LAW_SIZE, law_torque
 from ..stepper.dop853 import dense_eval, make_stepper
+from ..stepper.events import make_locator
 from .dynamics import _deriv, _energy, _events, _fires, _operator, _project
 from .layout import COMPLETE, N_ACC, N_DIAG, N_PAR, N_SUM, STATUS_TEXT, P, S
-from .layout import EPS as _EPS
 from .propagate import _walk
 from .transitions import _track, _transition
 
@@ -56,9 +56,21 @@ def _deriv_args(t, y, out, a):
     _deriv(t, y, out, *a)
 
 
+@njit(cache=True)
+def _events_args(t, x, g, ea):
+    """:func:`.dynamics._events` at ``(t, x)`` in the locator's form, ``ea = (scratch,
+    a)`` with ``a`` as for :func:`_deriv_args`: the constraint forces and diagnostics the
+    events read are those of ``_deriv`` at that state (its derivative goes to
+    ``scratch``)."""
+    scratch, a = ea
+    _deriv(t, x, scratch, *a)
+    _events(x, a[0], a[1], a[2], a[3], a[17], a[18], g)
+
+
 _STEPPER = make_stepper(_deriv_args)
 _step = _STEPPER.step
 _dense_stages = _STEPPER.dense
+_locate = make_locator(_events_args)
 
 
 @njit(cache=True)
@@ -226,20 +238,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                 for k in range(4):
                     if not _fires(gp[k], g[k]):
                         continue
-                    lo = 0.0
-                    hi = 1.0
-                    for _it in range(60):
-                        mid = 0.5 * (lo + hi)
-                        dense_eval(Fd, y, mid, scratch)
-                        _deriv(t + mid * h, scratch, ytmp, lam, diag, md, pr, Minv, K, C, ge, gv,
-                               orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
-                        _events(scratch, lam, diag, md, pr, n, i4, gt)
-                        if _fires(gp[k], gt[k]):
-                            hi = mid
-                        else:
-                            lo = mid
-                        if (hi - lo) * h <= 4.0 * _EPS * max(abs(t), 1e-12):
-                            break
+                    hi = _locate(k, gp[k], Fd, y, t, h, scratch, gt, (ytmp, a))
                     th = t + hi * h
                     if th < t_hit or k_hit < 0:
                         t_hit = th

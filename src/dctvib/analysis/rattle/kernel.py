@@ -19,8 +19,9 @@ import numpy as np
 
 from ...compiled import njit
 from ..law_kernel import law_torque
-from ..stepper.dop853 import EPS as _EPS
 from ..stepper.dop853 import dense_eval, make_stepper
+from ..stepper.events import fires as _fires
+from ..stepper.events import make_locator
 from ..transient.kernel import rhs
 
 __all__ = ["integrate_rattle", "rattle_rhs"]
@@ -75,20 +76,22 @@ def _events(y, Dz, hb, sig, n, g):
 
 
 @njit(cache=True)
-def _fires(gp, gn):
-    return (gp < 0.0 and gn >= 0.0) or (gp == 0.0 and gn > 0.0)
-
-
-@njit(cache=True)
 def _rhs_args(t, y, out, a):
     """:func:`rattle_rhs` in the stepper's form, ``a = (P, Dz, MD, kb, cb, hb, sig, n, L,
     lw, dlz, mdl)``."""
     rattle_rhs(t, y, out, *a)
 
 
+@njit(cache=True)
+def _events_args(t, x, g, a):
+    """:func:`_events` in the locator's form, ``a`` as for :func:`_rhs_args`."""
+    _events(x, a[1], a[5], a[6], a[7], g)
+
+
 _STEPPER = make_stepper(_rhs_args)
 _step = _STEPPER.step
 _dense = _STEPPER.dense
+_locate = make_locator(_events_args)
 
 
 @njit(cache=True)
@@ -148,18 +151,7 @@ def integrate_rattle(t, t_end, y, h_abs, t_out, y_out, s_out, rtol, atol, P, Dz,
             for k in range(2 * nb):
                 if not _fires(gp[k], g[k]):
                     continue
-                lo = 0.0
-                hi = 1.0
-                for _it in range(60):
-                    mid = 0.5 * (lo + hi)
-                    dense_eval(Fd, y, mid, scratch)
-                    _events(scratch, Dz, hb, sig, n, gt)
-                    if _fires(gp[k], gt[k]):
-                        hi = mid
-                    else:
-                        lo = mid
-                    if (hi - lo) * h <= 4.0 * _EPS * max(abs(t), 1e-12):
-                        break
+                hi = _locate(k, gp[k], Fd, y, t, h, scratch, gt, a)
                 if k_hit < 0 or hi < th_hit:
                     th_hit = hi
                     k_hit = k
