@@ -112,6 +112,7 @@ nav:
       - dctvib.analysis.design_sweep: api/design_sweep.md
       - dctvib.analysis.engagement: api/engagement.md
       - dctvib.analysis.rattle: api/rattle.md
+      - dctvib.analysis.stepper: api/stepper.md
       - dctvib.analysis.torque_reversal: api/torque_reversal.md
       - dctvib.analysis.calibration: api/calibration.md
       - dctvib.analysis.waveform: api/waveform.md
