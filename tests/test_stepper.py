@@ -79,6 +79,31 @@ def test_a_damped_oscillator_matches_its_matrix_exponential():
     assert len(steps) > 20  # it did step (the oscillation limits the step)
 
 
+def test_the_steps_are_scipys_dop853_steps():
+    """SciPy's DOP853 (the same method, error norm and step-size control, written
+    independently in numpy) from the same first step takes the same steps: as many,
+    at times equal to 1e-7 relative. The error estimate is a sum of stages cancelling
+    down to ~rtol of the state, so its round-off (the sums are ordered differently) is
+    ~eps / rtol = 1e-8 relative, the step's (err^(-1/8)) ~1e-9, measured 2e-8 at most;
+    an error coefficient off by a factor changes the steps by percent."""
+    from scipy.integrate import DOP853
+
+    M = _oscillator(f_hz=3.0, zeta=0.1)
+    y0 = np.array([1.0, -2.0])
+    rtol, atol = 1e-8, 1e-10
+    _, steps, rejected = _integrate(M, y0, 2.0, rtol, atol)
+    ours = np.array([t for t, _, _ in steps[1:]] + [2.0])
+    first = steps[0][1]
+    solver = DOP853(lambda t, y: M @ y, 0.0, y0, 2.0, rtol=rtol, atol=atol, first_step=first)
+    theirs = []
+    while solver.status == "running":
+        solver.step()
+        theirs.append(solver.t)
+    assert len(ours) > 20
+    assert len(theirs) == len(ours)
+    np.testing.assert_allclose(theirs, ours, rtol=1e-7, atol=0.0)
+
+
 @pytest.mark.parametrize("h", [0.1, 0.05])
 def test_the_local_error_is_of_order_nine(h):
     """One step of h and of h/2 from the same state (tolerances so loose the first try
