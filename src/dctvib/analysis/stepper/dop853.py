@@ -135,16 +135,6 @@ def make_stepper(rhs: Any) -> Stepper:
         return min(100.0 * h0, h1, span)
 
     @njit
-    def stage(s, t, h, y, K, ytmp, args):
-        """Stage ``s``: its state into ``ytmp``, its derivative into ``K[s]``."""
-        for i in range(y.shape[0]):
-            acc = 0.0
-            for j in range(s):
-                acc += _A[s, j] * K[j, i]
-            ytmp[i] = y[i] + h * acc
-        rhs(t + _C[s] * h, ytmp, K[s], args)
-
-    @njit
     def step(t, t_end, y, f, h_abs, n_err, rtol, atol, args, K, ytmp, ynew):
         N = y.shape[0]
         min_step = 10.0 * EPS * max(abs(t), 1e-300)
@@ -160,7 +150,12 @@ def make_stepper(rhs: Any) -> Stepper:
             for i in range(N):
                 K[0, i] = f[i]
             for s in range(1, N_STAGES):
-                stage(s, t, h, y, K, ytmp, args)
+                for i in range(N):
+                    acc = 0.0
+                    for j in range(s):
+                        acc += _A[s, j] * K[j, i]
+                    ytmp[i] = y[i] + h * acc
+                rhs(t + _C[s] * h, ytmp, K[s], args)
             for i in range(N):
                 acc = 0.0
                 for j in range(N_STAGES):
@@ -202,7 +197,12 @@ def make_stepper(rhs: Any) -> Stepper:
     def dense(t, h, y, ynew, K, ytmp, F, args):
         N = y.shape[0]
         for s in range(N_STAGES + 1, N_STAGES_EXTENDED):
-            stage(s, t, h, y, K, ytmp, args)
+            for i in range(N):
+                acc = 0.0
+                for j in range(s):
+                    acc += _A[s, j] * K[j, i]
+                ytmp[i] = y[i] + h * acc
+            rhs(t + _C[s] * h, ytmp, K[s], args)
         for i in range(N):
             dy = ynew[i] - y[i]
             F[0, i] = dy
