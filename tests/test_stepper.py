@@ -16,9 +16,8 @@ from dctvib.analysis.stepper.dop853 import STATUS_TEXT
 
 
 @numba.njit
-def _linear(t, y, out, a):
-    """out = M y, ``a = (M,)``."""
-    M = a[0]
+def _linear(t, y, out, M):
+    """out = M y (the stepper's ``args = (M,)``)."""
     for i in range(M.shape[0]):
         s = 0.0
         for j in range(M.shape[1]):
@@ -27,7 +26,7 @@ def _linear(t, y, out, a):
 
 
 @numba.njit
-def _blows_up(t, y, out, a):
+def _blows_up(t, y, out, _M):
     """A derivative that is infinite away from the start."""
     for i in range(y.shape[0]):
         out[i] = np.inf if t > 0.0 else 1.0

@@ -49,25 +49,18 @@ __all__ = ["run", "P", "S", "N_PAR", "N_SUM", "N_ACC", "N_DIAG", "STATUS_TEXT",
 
 
 @njit(cache=True)
-def _deriv_args(t, y, out, a):
-    """:func:`.dynamics._deriv` in the stepper's form, ``a = (lam, diag, md, pr, Minv, K,
-    C, ge, gv, orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)`` (``lam`` and
-    ``diag`` are written, as by every call of ``_deriv``)."""
-    _deriv(t, y, out, *a)
+def _events_args(t, x, g, scratch, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
+                 phases, at, af, MB, R, fs, n, i4, lw, dl):
+    """:func:`.dynamics._events` at ``(t, x)`` in the locator's form, after ``scratch``
+    the arguments of ``_deriv`` after ``(t, y, out)``: the constraint forces and
+    diagnostics the events read are those of ``_deriv`` at that state (its derivative
+    goes to ``scratch``)."""
+    _deriv(t, x, scratch, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
+           af, MB, R, fs, n, i4, lw, dl)
+    _events(x, lam, diag, md, pr, n, i4, g)
 
 
-@njit(cache=True)
-def _events_args(t, x, g, ea):
-    """:func:`.dynamics._events` at ``(t, x)`` in the locator's form, ``ea = (scratch,
-    a)`` with ``a`` as for :func:`_deriv_args`: the constraint forces and diagnostics the
-    events read are those of ``_deriv`` at that state (its derivative goes to
-    ``scratch``)."""
-    scratch, a = ea
-    _deriv(t, x, scratch, *a)
-    _events(x, a[0], a[1], a[2], a[3], a[17], a[18], g)
-
-
-_STEPPER = make_stepper(_deriv_args)
+_STEPPER = make_stepper(_deriv)
 _step = _STEPPER.step
 _dense_stages = _STEPPER.dense
 _locate = make_locator(_events_args)
@@ -118,6 +111,8 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
     Zx = np.empty((5, DX))
     a = (lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB, R, fs, n,
          i4, lw, dl)
+    ea = (ytmp, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB, R,
+          fs, n, i4, lw, dl)
     fast = xE.shape[0] > 0 and t_out.shape[0] == 0
     x_steps = 0
     for k in range(sm.shape[0]):
@@ -238,7 +233,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
                 for k in range(4):
                     if not _fires(gp[k], g[k]):
                         continue
-                    hi = _locate(k, gp[k], Fd, y, t, h, scratch, gt, (ytmp, a))
+                    hi = _locate(k, gp[k], Fd, y, t, h, scratch, gt, ea)
                     th = t + hi * h
                     if th < t_hit or k_hit < 0:
                         t_hit = th

@@ -76,19 +76,12 @@ def _events(y, Dz, hb, sig, n, g):
 
 
 @njit(cache=True)
-def _rhs_args(t, y, out, a):
-    """:func:`rattle_rhs` in the stepper's form, ``a = (P, Dz, MD, kb, cb, hb, sig, n, L,
-    lw, dlz, mdl)``."""
-    rattle_rhs(t, y, out, *a)
+def _events_args(t, x, g, P, Dz, MD, kb, cb, hb, sig, n, L, lw, dlz, mdl):
+    """:func:`_events` in the locator's form (the arguments of :func:`rattle_rhs`)."""
+    _events(x, Dz, hb, sig, n, g)
 
 
-@njit(cache=True)
-def _events_args(t, x, g, a):
-    """:func:`_events` in the locator's form, ``a`` as for :func:`_rhs_args`."""
-    _events(x, a[1], a[5], a[6], a[7], g)
-
-
-_STEPPER = make_stepper(_rhs_args)
+_STEPPER = make_stepper(rattle_rhs)
 _step = _STEPPER.step
 _dense = _STEPPER.dense
 _locate = make_locator(_events_args)

@@ -16,7 +16,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ...compiled import njit
-from .dop853 import EPS, dense_eval
+from .dop853 import EPS, dense_eval, n_args
 
 __all__ = ["fires", "make_locator", "MAX_BISECTIONS"]
 
@@ -32,9 +32,10 @@ def fires(g_start, g_end):
 
 
 def make_locator(event: Any) -> Callable[..., float]:
-    """Compile the bisection for the event function ``event(t, x, g, args)`` (an
-    ``@njit`` function writing every event's value at time ``t``, s, and state ``x``
-    into ``g``).
+    """Compile the bisection for the event function ``event(t, x, g, *args)`` (an
+    ``@njit`` function of fixed arguments writing every event's value at time ``t``, s,
+    and state ``x`` into ``g``; ``locate`` takes ``args`` as one tuple and unpacks it
+    once a call, as the step of :func:`.dop853.make_stepper` does).
 
     Returns
     -------
@@ -46,20 +47,27 @@ def make_locator(event: Any) -> Callable[..., float]:
         the last point tried).
     """
 
-    @njit
-    def locate(k, g_start, F, y, t, h, x, g, args):
-        lo = 0.0
-        hi = 1.0
-        for _it in range(MAX_BISECTIONS):
-            mid = 0.5 * (lo + hi)
-            dense_eval(F, y, mid, x)
-            event(t + mid * h, x, g, args)
-            if fires(g_start, g[k]):
-                hi = mid
-            else:
-                lo = mid
-            if (hi - lo) * h <= 4.0 * EPS * max(abs(t), 1e-12):
-                break
-        return hi
+    names = [f"arg{k}" for k in range(n_args(event))]
+    unpack = f"    {', '.join(names)}, = args\n" if names else ""
+    call = "".join(", " + a for a in names)
+    namespace = {"event": event, "dense_eval": dense_eval, "fires": fires}
+    exec(_LOCATE_SOURCE.format(unpack=unpack, call=call, n=MAX_BISECTIONS, eps=repr(EPS)),
+         namespace)  # noqa: S102 - the bisection below, with ``args`` unpacked once a call
+    return njit(namespace["locate"])
 
-    return locate
+
+_LOCATE_SOURCE = """def locate(k, g_start, F, y, t, h, x, g, args):
+{unpack}    lo = 0.0
+    hi = 1.0
+    for _it in range({n}):
+        mid = 0.5 * (lo + hi)
+        dense_eval(F, y, mid, x)
+        event(t + mid * h, x, g{call})
+        if fires(g_start, g[k]):
+            hi = mid
+        else:
+            lo = mid
+        if (hi - lo) * h <= 4.0 * {eps} * max(abs(t), 1e-12):
+            break
+    return hi
+"""

@@ -88,7 +88,7 @@ _dense = _STEPPER.dense
 @njit(cache=True)
 def initial_step(t, y, f, rtol, atol, span, P):
     """First step size (s) by the algorithm of Hairer, Norsett & Wanner (Sec. II.4)."""
-    return _initial_step(t, y, f, rtol, atol, span, P)
+    return _initial_step(t, y, f, rtol, atol, span, (P,))
 
 
 @njit(cache=True)
@@ -116,14 +116,14 @@ def integrate_chunk(t, t_end, y, f, h_abs, t_out, y_out, i_out, rtol, atol, max_
         if stats[0] >= max_steps:
             return 3, t, h_abs, i_out
         status, t_new, h, h_abs, h_next, rejected = _step(t, t_end, y, f, h_abs, N, rtol,
-                                                          atol, P, Ks, ytmp, ynew)
+                                                          atol, (P,), Ks, ytmp, ynew)
         stats[1] += rejected
         if status != 0:
             return status, t, h_abs, i_out
         stats[2] += 12 * (rejected + 1)
         # accepted step: samples inside (t, t_new] by the 7th-order dense output
         if i_out < n_out and t_out[i_out] <= t_new:
-            _dense(t, h, y, ynew, Ks, ytmp, F, P)
+            _dense(t, h, y, ynew, Ks, ytmp, F, (P,))
             stats[2] += 3
             while i_out < n_out and t_out[i_out] <= t_new:
                 dense_eval(F, y, (t_out[i_out] - t) / h, y_out[i_out])
