@@ -84,6 +84,8 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - Units: units.md
+  - Driveline files: driveline-files.md
+  - Architecture: architecture.md
   - How-to guides:
       - Your own parameter file: how-to/own-parameters.md
       - Your own torsional network: how-to/own-network.md
@@ -99,7 +101,9 @@ nav:
   - Example gallery: gallery/index.md
   - API reference:
       - dctvib: api/dctvib.md
+      - Vocabulary (names, defaults, order): api/vocabulary.md
       - dctvib.model: api/model.md
+      - dctvib.driveline: api/driveline.md
       - dctvib.presets: api/presets.md
       - dctvib.parameters: api/parameters.md
       - dctvib.excitation: api/excitation.md
@@ -116,3 +120,4 @@ nav:
       - dctvib.analysis.torque_reversal: api/torque_reversal.md
       - dctvib.analysis.calibration: api/calibration.md
       - dctvib.analysis.waveform: api/waveform.md
+      - dctvib.plotting: api/plotting.md

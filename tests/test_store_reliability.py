@@ -124,7 +124,7 @@ def test_a_chunk_carries_the_sweeps_id_not_its_whole_fingerprint(tmp_path):
     carries the sweep's SHA-256 and a summary instead, and a foreign one is still named."""
     import pyarrow.parquet as pq
 
-    kw = dict(chunk_size=8, engine_name="si-inline4")
+    kw = dict(chunk_size=8, engine="si-inline4")
     a, b = tmp_path / "A", tmp_path / "B"
     for st, seed in ((a, 4), (b, 5)):
         design_sweep("single", SPACE, 16, store=st, seed=seed,
@@ -220,7 +220,8 @@ def test_a_killed_writers_temporary_is_removed_by_the_next_write(run_cli, tmp_pa
     proc.wait()
     assert tmp.exists()  # as kill -9 left it
     _as_next_process(monkeypatch)
-    r = run_cli("engage", "--harmonics", "off", "--drag", "off", "--hub", "fixed",
+    r = run_cli("engage", "--vehicle", "grounded", "--harmonics", "off", "--drag", "off", "--hub",
+                "fixed",
                 "--out", str(out))
     assert r.code == 0, r.err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["X.csv"]
@@ -395,7 +396,7 @@ LONG = "a" * 300 + ".csv"
 
 @pytest.mark.parametrize("args", [
     ISSUE_SWEEP,
-    ["engage", "--harmonics", "off", "--drag", "off", "--hub", "fixed"],
+    ["engage", "--vehicle", "grounded", "--harmonics", "off", "--drag", "off", "--hub", "fixed"],
     ["engage-map", "--vary", "speed=80:300:2", "--samples", "10"],
     ["rattle", "--mesh", "i1:backlash=0.001", "--duration", "0.1", "--settle", "0.05"],
 ])

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..deprecation import renamed
 from ..errors import ExcitationError
 from ..model import AssembledSystem
 from .engine_speeds import engine_for_speeds
@@ -99,7 +100,7 @@ class CampbellResult:
     def torque_reversal(self):
         """The transmitted torque of every coupling and mesh over the speeds, a
         :class:`~dctvib.analysis.torque_reversal.TorqueReversal` of batch shape (S,)."""
-        from .torque_reversal import TorqueReversal
+        from .torque_reversal_result import TorqueReversal
 
         S = self.speed_rad_s.size
         mean = np.broadcast_to(self.element_mean_torque_nm, (S, len(self.element_names)))
@@ -187,25 +188,28 @@ class CampbellResult:
 SPEED_BLOCK = 20_000
 
 
-def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
-             dof: str = "synchronizer", input: str = "engine",
+@renamed(mean_torque="torque")
+def campbell(system: AssembledSystem, engine, speeds, torque=100.0,
+             dof: str | None = None, input: str = "engine",
              progress=None) -> CampbellResult:
     """Sweep the engine speed: amplitudes per order at ``dof`` and resonances crossed.
 
     Parameters
     ----------
-    system : AssembledSystem
-        One system (no parameter batch), normally the grounded preset (Eqs. 16-18).
+    system : AssembledSystem or Powertrain
+        One system (no parameter batch), normally the grounded preset (Eqs. 16-18); a
+        powertrain's roles name its synchronizer hub.
     engine : EngineModel or str
         Engine (Table 2 preset name, TOML file or model); a slider-crank engine
         (``si-inline4``, ...) has its order spectrum evaluated at every speed.
     speeds : array_like
         Engine speeds, rad/s (>= 0, at least two, strictly increasing); a list of strings
         carries its unit (``["1000rpm", "2000rpm"]``; or ``dctvib.rpm(array)``).
-    mean_torque : float
+    torque : float
         Mean engine torque T_E0, N m.
-    dof : str
-        Degree of freedom whose response is swept (default the synchronizer, element 4).
+    dof : str, optional
+        Degree of freedom whose response is swept (default the synchronizer hub, the
+        paper's element 4, :func:`dctvib.analysis.hubs.synchronizer_hub`).
     input : str
         Input on which the engine torque acts.
     progress : callable, optional
@@ -222,8 +226,9 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
         exactly on an undamped resonance.
     """
     from ..validate import system_of
+    from .hubs import synchronizer_hub
 
-    system = system_of(system)  # a Powertrain gives its .system
+    given, system = system, system_of(system)  # a Powertrain gives its .system
     if system.batch_shape:
         raise ExcitationError("a Campbell sweep needs a single system, not a batch",
                               field="batch_shape", value=system.batch_shape)
@@ -234,8 +239,9 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
     if spd.size < 2 or np.any(np.diff(spd) <= 0):
         raise ExcitationError("needs at least two strictly increasing speeds (rad/s)",
                               field="speed_range", value=spd[:4].tolist())
-    se = engine_for_speeds(engine, spd, mean_torque)
+    se = engine_for_speeds(engine, spd, torque)
     eng = se.at(0)
+    dof = synchronizer_hub(given, dof)
     j = system.dof_index(dof)
     modes = modal_analysis(system)
     osc = modes.kind == OSCILLATORY
@@ -248,10 +254,10 @@ def campbell(system: AssembledSystem, engine, speeds, mean_torque=100.0,
         sl = slice(s, s + SPEED_BLOCK)
         if se.speed_dependent:
             block = se.engine[sl]
-            res = steady_state(system, block, spd[sl], mean_torque, input=input,
+            res = steady_state(system, block, spd[sl], torque, input=input,
                                engine_index=np.arange(len(block)))
         else:
-            res = steady_state(system, se.engine, spd[sl], mean_torque, input=input)
+            res = steady_state(system, se.engine, spd[sl], torque, input=input)
         X[sl] = res.angle_rad[..., j]
         amp_t[sl] = np.broadcast_to(res.torque_amplitude_nm, X[sl].shape)
         # peak-to-peak over one period of the one DOF swept (speeds are > 0, checked above)

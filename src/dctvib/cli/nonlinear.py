@@ -3,13 +3,15 @@ system, and the JSON of a nonlinear periodic response (``dctvib response --dampe
 
 from __future__ import annotations
 
+import dataclasses
+
 import click
 import numpy as np
 
 from ..analysis.harmonic_balance import periodic_response
 from ..analysis.harmonic_balance.fourier import evaluate, samples
 from ..presets import powertrain
-from ..presets.dampers import DamperKind, damper, damper_system
+from ..presets.dampers import DAMPER_COUPLING, DamperKind, damper, damper_system
 from .options import parse_sets
 
 __all__ = ["damper_option", "method_option", "mean_torque_option", "build_damped",
@@ -51,18 +53,29 @@ def mean_torque_option(f):
 def build_damped(model, params, gear, sets, damper_name, meshes=None):
     """(grounded powertrain, Damper, assembled system with the damper's law); ``meshes``
     as :func:`dctvib.powertrain` takes them."""
-    pt = powertrain(model, params, gear, grounded=True, overrides=parse_sets(sets),
+    pt = powertrain(model, params, gear, vehicle="grounded", overrides=parse_sets(sets),
                     meshes=meshes)
-    K1 = float(pt.parameters.values["K1"])
-    d = damper(damper_name, K1)
+    role = pt.roles.damper
+    if role is None:
+        from ..errors import ModelError
+
+        raise ModelError("the driveline names no torsional damper ([roles] damper)",
+                         field="--damper", value=str(damper_name))
+    d = damper(damper_name, float(pt.network.coupling(role).stiffness))
+    if d.coupling != role and d.coupling == DAMPER_COUPLING:
+        d = dataclasses.replace(d, coupling=role)  # the driveline's damper shaft
     return pt, d, damper_system(pt, d)
 
 
-def solve_nonlinear(system, eng, speed, torque, method="auto", include_mean=None):
+def solve_nonlinear(system, eng, speed, torque, method="auto", include_mean=None,
+                    progress=None):
     """The periodic steady state (HBM or time integration), PeriodicResponse;
-    ``include_mean`` None: the library's default (on for a damper with stages)."""
-    return periodic_response(system, eng, torque, speed, method=method,
-                             include_mean=include_mean)
+    ``include_mean`` None: the library's default (on for a damper with stages);
+    ``progress`` reports the time integration's periods (``--method time``, or auto's
+    fallback on it)."""
+    extra = {} if progress is None else {"progress": progress}
+    return periodic_response(system, eng, speed=speed, torque=torque, method=method,
+                             include_mean=include_mean, **extra)
 
 
 def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int = 721
@@ -115,7 +128,7 @@ def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int =
         sync = [float(J4 * dofs["synchronizer"]["orders"][i]["acceleration_amplitude_rad_s2"])
                 for i in range(len(hs))]
     return {
-        "model": pt.transmission.value, "gear": pt.parameters.gear, "grounded": pt.grounded,
+        "model": pt.model, "gear": pt.parameters.gear, "grounded": pt.grounded,
         "parameter_set": pt.parameters.set_name, "method": res.method,
         "engine": eng.name, "speed_rad_s": float(res.speed_rad_s),
         "mean_torque_nm": float(res.meta.get("mean_torque_nm", 0.0)),
@@ -131,7 +144,8 @@ def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int =
 
 def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque,
                            revolutions, points, fmt, plot, damper_name, method,
-                           vehicle: str = "grounded", meshes=None, include_mean=None):
+                           vehicle: str = "grounded", meshes=None, include_mean=None,
+                           quiet: bool = False):
     """``dctvib response --damper ... [--method ...]``: the periodic steady state with the
     damper's law, written as JSON (the linear response's keys plus method, harmonics,
     residual, stable), CSV or a table, and optionally the figure of element 4.
@@ -144,16 +158,20 @@ def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque
 
     if vehicle != "grounded":
         raise InputError("a nonlinear damper or --method time needs the grounded model "
-                         "(Eqs. 16-18)", field="--vehicle", value=vehicle)
+                         "(Eqs. 16-18): add --vehicle grounded", field="--vehicle",
+                         value=vehicle)
 
     speed = check_speed(speed, "--speed")
     if speed <= 0:
         raise ExcitationError("must be > 0 rad/s for a steady-state response",
                               field="--speed", value=speed)
     torque = check_torque(torque, "--torque")
-    eng = engine(engine_name, speed=speed, mean_torque=torque)
+    eng = engine(engine_name, speed=speed, torque=torque)
     pt, dmp, system = build_damped(model, params, gear, sets, damper_name, meshes)
-    res = solve_nonlinear(system, eng, speed, torque, method, include_mean)
+    from ..progress import Progress
+
+    with Progress("response", None, "periods", quiet=quiet) as bar:
+        res = solve_nonlinear(system, eng, speed, torque, method, include_mean, bar)
     if plot:
         plot_to_file(lambda: res.plot(dof="synchronizer"), plot)
     if fmt == "json":

@@ -25,7 +25,7 @@ from .schema import Entry, ParameterFile
 from .symbols import GEAR_KEYS, GEARS, MODEL_SYMBOLS, SYMBOLS, VEHICLE_SYMBOLS
 
 __all__ = ["ParameterSet", "Parameters", "shipped_sets", "load_parameter_set", "MODELS",
-           "DEFAULT_SET"]
+           "DEFAULT_SET", "check_number", "check_broadcast"]
 
 MODELS = ("single", "dual")
 
@@ -79,6 +79,14 @@ def check_value(symbol: str, value: Any) -> float | np.ndarray:
     if symbol not in SYMBOLS:
         raise ParameterError(f"unknown parameter (known: {', '.join(SYMBOLS)})",
                              field="parameter", value=symbol)
+    return check_number(symbol, value, SYMBOLS[symbol].bound, SYMBOLS[symbol].unit)
+
+
+def check_number(field: str, value: Any, bound, unit: str) -> float | np.ndarray:
+    """Check a value (scalar or array) of ``field``: a finite number within the
+    magnitudes double precision handles and admitted by ``bound`` (a
+    :class:`~dctvib.parameters.symbols.Bound`; ``unit`` for the message)."""
+    symbol = field
     try:
         if np.asarray(value).dtype == bool:
             raise TypeError  # True is not 1.0
@@ -95,12 +103,22 @@ def check_value(symbol: str, value: Any) -> float | np.ndarray:
         raise ParameterError(f"magnitude outside {MIN_MAGNITUDE:g} .. {MAX_MAGNITUDE:g} (SI "
                              "units): products of such values over- or underflow in double "
                              "precision", field=symbol, value=float(flat[bad][0]))
-    bound = SYMBOLS[symbol].bound
     for x in flat:
         if not bound.admits(float(x)):
-            raise ParameterError(f"must be {bound.value} ({SYMBOLS[symbol].unit})",
-                                 field=symbol, value=float(x))
+            raise ParameterError(f"must be {bound.value} ({unit})", field=symbol,
+                                 value=float(x))
     return float(arr) if arr.ndim == 0 else arr
+
+
+def check_broadcast(values: Mapping[str, Any]) -> None:
+    """Raise ParameterError if the array-valued ``values`` do not broadcast together."""
+    try:
+        np.broadcast_shapes(*(np.shape(v) for v in values.values()))
+    except ValueError:
+        raise ParameterError("parameter arrays do not broadcast together",
+                             field="parameters",
+                             value={k: np.shape(v) for k, v in values.items()
+                                    if np.ndim(v)}) from None
 
 
 @dataclass(frozen=True)
@@ -175,13 +193,7 @@ class Parameters:
         if gkey in overrides and "i1" not in overrides:
             values["i1"] = values[gkey]
             prov["i1"] = "override"
-        try:
-            np.broadcast_shapes(*(np.shape(v) for v in values.values()))
-        except ValueError:
-            raise ParameterError("parameter arrays do not broadcast together",
-                                 field="parameters",
-                                 value={k: np.shape(v) for k, v in values.items()
-                                        if np.ndim(v)}) from None
+        check_broadcast(values)
         return Parameters(self.model, self.gear, values, prov, self.set_name, self.citation,
                           self.notes)
 

@@ -12,23 +12,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...deprecation import renamed
 from ...errors import ConvergenceError, InputError
+from ...vocabulary import DEFAULT_VEHICLE, grounded_to_vehicle
 from ..figure import returns_figure
 from ..result_repr import result_repr, result_repr_html
 from .identifiability import Identifiability, identifiability
-from .problem import ModalProblem, make_problem
-from .solver import batched_lm, polish
+from .problem import make_problem
+from .solver import LOSSES, fit_starts
 from .space import ParameterSpace, Variable
 from .targets import TargetSet, load_targets
 
 __all__ = ["CalibratedSet", "CalibrationResult", "calibrate", "fit_starts", "LOSSES"]
 
-#: Loss functions of ``scipy.optimize.least_squares`` offered (robust ones besides linear).
-LOSSES = ("linear", "soft_l1", "huber", "cauchy", "arctan")
 #: A set within this many tolerances is "within tolerance" (round-off margin).
 WITHIN = 1.0 + 1e-9
-#: A start whose batched fit reached this cost is exact to round-off: no polish needed.
-EXACT = 1e-20
 
 
 @dataclass(frozen=True)
@@ -131,29 +129,10 @@ class CalibrationResult:
         return plot_calibration(self, axes=axes)
 
 
-def fit_starts(problem: ModalProblem, z0: np.ndarray, centers: np.ndarray | None = None,
-               loss: str = "linear", do_polish: bool = True) -> tuple[np.ndarray, np.ndarray]:
-    """Fit every start: batched Levenberg-Marquardt, then SciPy ``least_squares`` polish
-    (for every start with a robust loss; with the linear loss for those not yet exact).
-
-    Returns the end points (unit coordinates, (S, n_var)) and residuals against the
-    problem's own targets ((S, n_targets), in tolerances).
-    """
-    if loss not in LOSSES:
-        raise InputError(f"loss must be one of {', '.join(LOSSES)}", field="--loss", value=loss)
-    z0 = np.atleast_2d(z0)
-    c = None if centers is None else np.atleast_2d(centers)
-    z, cost = batched_lm(problem, z0, c)
-    if do_polish:
-        for s in range(len(z)):
-            if loss != "linear" or cost[s] > EXACT:
-                z[s], _, _ = polish(problem, z[s], None if c is None else c[s], loss=loss)
-    return z, problem.residual(z)
-
-
+@renamed(grounded=("vehicle", grounded_to_vehicle))
 def calibrate(model="single", targets: str | TargetSet = "table1",
               vary: Iterable[Variable | str] | Mapping = (), *, params=None, gear: int = 4,
-              grounded: bool = False, fixed: Mapping[str, float] | None = None,
+              vehicle: str = DEFAULT_VEHICLE, fixed: Mapping[str, float] | None = None,
               base: Mapping[str, float] | None = None, starts: int = 20,
               seed: int | None = 0, loss: str = "linear",
               rank_tol: float = 1e-6, scheduler=None, progress=None) -> CalibrationResult:
@@ -170,7 +149,11 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
         The fitted parameters with bounds (SI units); log-scaled by default.
     params : str or ParameterSet, optional
         Base set for a preset (default ``walker2014-table1-fit``).
-    gear, grounded : preset options.
+    gear : int
+        Engaged gear 1-6 of a preset.
+    vehicle : {"free", "grounded"}
+        Vehicle side of a preset (:class:`dctvib.vocabulary.Vehicle`; ``grounded=`` is
+        its deprecated spelling).
     fixed : mapping, optional
         Parameters held at given values (SI units) instead of the base set's.
     starts : int
@@ -211,7 +194,7 @@ def calibrate(model="single", targets: str | TargetSet = "table1",
 
     check_work("starts", starts, estimate_calibration_work(starts, len(space.names)),
                "give fewer starts")
-    problem = make_problem(model, space, tset, params=params, gear=gear, grounded=grounded,
+    problem = make_problem(model, space, tset, params=params, gear=gear, vehicle=vehicle,
                            fixed=fixed, base=base)
     z0 = space.starts(int(starts), problem.base, seed)
     if loss not in LOSSES:

@@ -20,10 +20,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...parameters import paper_table
-from .calibrate import EXACT, WITHIN
+from .calibrate import WITHIN
 from .ensemble import BASE_SET, Ensemble, ensemble_problem, ensemble_space
 from .problem import ModalProblem, make_problem
-from .solver import batched_lm, polish
+from .solver import EXACT, batched_lm, polish
 from .space import ParameterSpace, Variable
 from .targets import ModeTarget, TargetSet
 
@@ -49,7 +49,7 @@ class JointProblem:
         self.space = ParameterSpace(base_space.variables + (Variable("i1", *I1_RANGE),))
         self.full = ensemble_problem(model, base_space)
         self.grounded = make_problem(model, self.space, table3_targets(model), params=BASE_SET,
-                                     grounded=True)
+                                     vehicle="grounded")
         self.values = np.concatenate([self.full.values, self.grounded.values])
         self.tolerances = np.concatenate([self.full.tolerances, self.grounded.tolerances])
         self.is_damping = np.concatenate([self.full.is_damping, self.grounded.is_damping])

@@ -6,10 +6,9 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from ...errors import InputError, SolverError
 from .inputs import EngagementSetup, prepare
@@ -17,6 +16,9 @@ from .integrate import Method, batch_tables, method_used, run_batch, run_one
 from .kernel import STATUS_TEXT, S
 from .phases import STEP_NAMES, Phase
 from .result import EngagementMap, EngagementResult, MonteCarloResult
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["engagement", "monte_carlo", "engagement_map", "summarize", "DEFAULT_SAMPLE"]
 
@@ -34,17 +36,27 @@ def summarize(SM: np.ndarray, setup: EngagementSetup) -> dict[str, np.ndarray]:
     cone torque itself has reversed (the slip passed through zero, e.g. driven by the
     hub's vibration at the end of synchronization) and turns the ring toward unblocking
     with the index torque. NaN when the ring never blocked. ``premature_unblock_time_s``
-    is NaN (JSON null) when the ring did not unblock before synchronization.
+    is NaN (JSON null) when the ring did not unblock before synchronization. Every time
+    of an event (contact, synchronization, ring pass, dog contact, engaged, complete) is
+    NaN (JSON null) when the engagement did not reach it, and so are the values taken
+    there (the sync time, the slip at the ring pass, the dog-contact slip, sleeve speed
+    and clash index): NaN means "not reached", never a number standing for it (the
+    kernel's -1 is only a flag).
     """
     g = {k: SM[..., v] for k, v in S.items()}
+    for k in ("t_contact", "t_sync", "t_pass", "t_dog", "t_engaged", "t_done"):
+        g[k] = np.where(g[k] >= 0.0, g[k], np.nan)  # -1: not reached
+    for k, at in (("slip_contact", "t_contact"), ("slip_pass", "t_pass"),
+                  ("slip_dog", "t_dog"), ("v_dog", "t_dog")):
+        g[k] = np.where(np.isnan(g[at]), np.nan, g[k])
     sv = setup.synchronizer.values
     area_mm2 = setup.pr[27] * 1e6
     Ld = setup.synchronizer.dog_chamfer_lead
-    v = np.maximum(g["v_dog"], 1e-300)
+    v = np.maximum(g["v_dog"], 1e-300)  # NaN stays NaN (no dog contact)
     clash_threshold = 2.0 * v / Ld
     clash_index = np.abs(g["slip_dog"]) / clash_threshold
     min_lr = np.where(g["min_lr"] > 1e299, np.nan, g["min_lr"])
-    sync_work = g["w_sync"] - g["w_contact"]
+    sync_work = np.where(np.isnan(g["t_sync"]), np.nan, g["w_sync"] - g["w_contact"])
     return dict(
         status=g["status"].astype(int),
         contact_time_s=g["t_contact"], slip_at_sync_start_rad_s=g["slip_contact"],
@@ -103,7 +115,8 @@ def engagement(model: str = "single", gear: int = 4, engine: Any = "inline4",
                speed: float = 100.0, torque: float = 100.0, *, compare: bool = True,
                sample_interval: float | None = DEFAULT_SAMPLE, setup: EngagementSetup |
                None = None, **options) -> EngagementResult:
-    """Simulate one synchronizer engagement (paper steps 1-6) on a preset powertrain.
+    """Simulate one synchronizer engagement (paper steps 1-6) on a preset powertrain, or
+    on any driveline's (``powertrain=``, ``synchronizer_role=``).
 
     Parameters
     ----------
@@ -119,7 +132,9 @@ def engagement(model: str = "single", gear: int = 4, engine: Any = "inline4",
     **options
         Passed to :func:`.inputs.prepare` (``target_gear``, ``synchronizer``,
         ``sync_overrides``, ``actuator``, ``harmonics``, ``drag``, ``hub``, ``vehicle``,
-        ``crank_angle``, ``dog_offset``, ``overrides``, ``params``, ...).
+        ``crank_angle``, ``dog_offset``, ``overrides``, ``params``, ``powertrain`` (a
+        ready powertrain of any driveline), ``synchronizer_role`` (which of its
+        synchronizers), ...).
 
     Returns
     -------
@@ -214,8 +229,9 @@ def _check_engagement_args(gear, compare, sample_interval, setup, options) -> No
         if name not in known:
             raise InputError(f"unknown option (known: {', '.join(sorted(known))})",
                              field=name, value=options[name])
-    va.integer(gear, "gear", low=1, high=6)
-    va.integer(options.get("target_gear"), "target_gear", low=1, high=6, optional=True)
+    if options.get("powertrain") is None:  # else prepare checks them on its gear table
+        va.integer(gear, "gear", low=1, high=6)
+        va.integer(options.get("target_gear"), "target_gear", low=1, high=6, optional=True)
     for name in ("harmonics", "drag"):
         if name in options:
             va.flag(options[name], name)
@@ -345,6 +361,8 @@ def _mc_stats(setup, theta, psi, progress=None, method=Method.EXACT):
                           f"({STATUS_TEXT.get(int(d['status'][bad[0]]), 'failed')}), the "
                           f"first at crank angle {theta[bad[0]]:.4g} rad",
                           field="criteria_time_limit", value=float(setup.pr[25]))
+    import pandas as pd  # here, not at start-up (dctvib engage without samples)
+
     table = pd.DataFrame({"crank_angle_rad": theta, "dog_offset_rad": psi,
                           **{k: d[k] for k in ("sync_time_s", "sync_friction_work_j",
                                                "premature_unblock", "clash",
@@ -404,7 +422,8 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
         Coordinate -> values. Coordinates: ``model``, ``gear``, ``engine``, ``speed``
         (rad/s), ``torque`` (N m), ``actuator_force`` (N), ``damper`` (``linear``,
         ``alt1``-``alt4``), ``K1`` (N m/rad), ``C1`` (N m s/rad), ``harmonics`` (bool),
-        and any synchronizer value name.
+        ``synchronizer_role`` (a synchronizer of the driveline), and any synchronizer
+        value name.
     samples, seed
         Monte Carlo per cell (the same seed in every cell: common random numbers).
     scheduler : str, optional
@@ -414,7 +433,8 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
         ``progress(done, total)`` (cells) as each cell finishes; True: a
         :class:`dctvib.progress.Progress` line on standard error.
     **fixed
-        Values held fixed (same names as ``grid``).
+        Values held fixed (same names as ``grid``, and ``powertrain``: a ready powertrain
+        of any driveline, :func:`.inputs.prepare`).
 
     Returns
     -------
@@ -441,7 +461,10 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
                          field="grid", value=grid)
     keys = list(grid)
     for k in keys:
-        _check_coord(k)
+        _check_grid_coord(k)
+        if "powertrain" in fixed and k in ("model", "gear", "params", "vehicle"):
+            raise InputError("the fixed powertrain sets it: vary it with powertrain "
+                             "objects in separate maps", field="grid", value=k)
         v = grid[k]  # a list, tuple, range, array or Series of values
         if isinstance(v, str | bytes | Mapping) or not (hasattr(v, "__len__")
                                                          and hasattr(v, "__iter__")):
@@ -484,13 +507,24 @@ def engagement_map(grid: Mapping[str, Sequence], samples: int = 200, seed: int =
                 rows.append(_cell(j))
                 if report:
                     report(len(rows), len(jobs))
+    import pandas as pd
+
     table = pd.DataFrame([{**c, **r} for c, r in zip(cells, rows, strict=True)])
     return EngagementMap(table, {"coords": keys, "samples": samples, "seed": seed,
                                  "fixed": fixed})
 
 
-_PREP = {"model", "gear", "engine", "speed", "torque", "target_gear", "vehicle", "damper"}
+_PREP = {"model", "gear", "engine", "speed", "torque", "target_gear", "vehicle", "damper",
+         "powertrain", "synchronizer_role", "open_shaft"}
 _SWITCH = {"harmonics", "drag"}
+
+
+def _check_grid_coord(k):
+    """A coordinate the grid may vary: a powertrain object is a fixed value only."""
+    if k == "powertrain":
+        raise InputError("a powertrain is a fixed value of the map (powertrain=...), not a "
+                         "grid coordinate", field="grid", value=k)
+    _check_coord(k)
 
 
 def _check_coord(k):
@@ -500,8 +534,9 @@ def _check_coord(k):
             k in SYNCHRONIZER_KEYS:
         return
     raise InputError("unknown map coordinate (model, gear, engine, speed, torque, "
-                     "target_gear, vehicle, damper, harmonics, drag, actuator_force, K1, C1, "
-                     "or a synchronizer value)", field="grid", value=k)
+                     "target_gear, vehicle, damper, synchronizer_role, powertrain, open_shaft, "
+                     "harmonics, drag, actuator_force, K1, C1, or a synchronizer value)",
+                     field="grid", value=k)
 
 
 def _cell(job) -> dict:

@@ -28,12 +28,12 @@ from typing import Any
 
 import numpy as np
 
+from ...deprecation import renamed
 from ...errors import InputError
 from ...excitation import RoadLoad
 from ...excitation import engine as engine_preset
 from ...parameters import DEFAULT_SET
-from ...presets import ENGINE_INPUT, powertrain
-from ...presets.names import SYNCHRONIZER
+from ...presets import powertrain
 from ..figure import returns_figure
 from .integrate import simulate
 from .scenario import operating_point, powertrain_loads
@@ -186,12 +186,16 @@ def direct_response(system, b, F, omegas, extra_damping=None) -> np.ndarray:
     return np.linalg.solve(Z, rhs[..., None])[..., 0]
 
 
+@renamed(mean_torque="torque")
 def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 4,
-                         engine="inline4", mean_torque: float = 100.0,
-                         speed: float = 100.0, duration: float = 10.0,
+                         engine="inline4", *, speed: float | str = 100.0,
+                         torque: float = 100.0, duration: float = 10.0,
                          fit_time: float = 1.0, rtol: float = 1e-10,
                          atol: float = 1e-10) -> SimplificationCheck:
     """Run the check at the balanced operating point (see module docstring).
+
+    ``speed``, ``torque`` and what follows are keyword-only (torque came before speed in
+    dctvib 0.1; ``mean_torque=`` is the deprecated spelling).
 
     Parameters
     ----------
@@ -202,10 +206,11 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
         Engaged gear.
     engine : str or EngineModel
         Engine (default the inline 4 of Table 2).
-    mean_torque : float
+    speed : float or str
+        Engine speed Omega, rad/s (or ``"3000rpm"``); the incline is solved so that the
+        load balances.
+    torque : float
         T_E0, N m.
-    speed : float
-        Engine speed Omega, rad/s; the incline is solved so that the load balances.
     duration : float
         Simulated time, s (long enough for the transients to die).
     fit_time : float
@@ -215,10 +220,11 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
     """
     eng = engine_preset(engine)
     pt = powertrain(model, params, gear)
-    grd = powertrain(model, params, gear, grounded=True)
+    grd = powertrain(model, params, gear, vehicle="grounded")
     road = RoadLoad.from_parameters(pt.parameters)
-    op = operating_point(pt, mean_torque, speed, road=road, balance="incline")
-    loads = powertrain_loads(pt, eng, mean_torque, speed, incline=op.incline, road=road)
+    op = operating_point(pt, speed=speed, torque=torque, road=road, balance="incline")
+    loads = powertrain_loads(pt, eng, speed=speed, torque=torque, incline=op.incline,
+                             road=road)
     period = 2 * math.pi / (eng.fundamental_order() * op.engine_speed)
     n_per = int(math.floor(fit_time / period + 1e-9))
     if n_per < 1 or n_per * period >= duration:
@@ -231,22 +237,25 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
     t_from = duration - n_per * period
     # the samples of the window; one period's end sample would be counted twice
     mask = (res.time_s >= t_from - 1e-12) & (res.time_s < duration - 1e-12 * duration)
-    i4 = res.dof(SYNCHRONIZER)
+    roles = pt.roles
+    hub = roles.synchronizer().hub
+    i4 = res.dof(hub)
     w = eng.orders * op.engine_speed
     Z, resid = fit_orders(res.time_s[mask], res.angle_rad[mask, i4], w)
 
-    F = eng.complex_amplitudes(mean_torque)
+    F = eng.complex_amplitudes(torque)
     s = pt.system
-    iv = s.dofs.index("vehicle")
+    iv = s.dofs.index(roles.vehicle)
     extra = np.zeros((s.n, s.n))
     extra[iv, iv] = road.dtorque_dspeed(op.wheel_speed)
-    b = s.B[:, s.input_index(ENGINE_INPUT)]
+    b = s.B[:, s.input_index(roles.engine_input)]
     X_full = direct_response(s, b, F, w, extra)
-    full = X_full[:, s.dofs.index(SYNCHRONIZER)]
-    ratio = X_full[:, iv] / X_full[:, s.dofs.index("final_drive")]
-    grounded = _grounded_reference(grd.system, eng, op.engine_speed, mean_torque)
+    full = X_full[:, s.dofs.index(hub)]
+    ratio = X_full[:, iv] / X_full[:, s.dofs.index(_vehicle_neighbour(pt.network,
+                                                                        roles.vehicle))]
+    grounded = _grounded_reference(grd.system, eng, op.engine_speed, torque, hub)
     return SimplificationCheck(
-        model=pt.transmission.value, gear=int(gear), mean_torque_nm=float(mean_torque),
+        model=pt.transmission.value, gear=int(gear), mean_torque_nm=float(torque),
         engine_speed_rad_s=op.engine_speed, wheel_speed_rad_s=op.wheel_speed,
         incline_rad=op.incline, orders=eng.orders.astype(float), omega_rad_s=w,
         simulated=Z, full_linear=full, grounded=grounded,
@@ -255,9 +264,20 @@ def simplification_check(model: str = "single", params=DEFAULT_SET, gear: int = 
         result=res)
 
 
-def _grounded_reference(system, eng, speed, mean_torque) -> np.ndarray:
-    """Element 4's phasors (rad) of the grounded model's linear steady state (Eq. 19)."""
+def _vehicle_neighbour(network, vehicle: str) -> str:
+    """The node the vehicle's shaft connects to (the paper's final drive, element 5B)."""
+    for c in network.couplings:
+        if vehicle in (c.a, c.b) and c.b is not None:
+            return c.b if c.a == vehicle else c.a
+    from ...errors import ModelError
+
+    raise ModelError("no shaft connects the vehicle", field="roles.vehicle", value=vehicle)
+
+
+def _grounded_reference(system, eng, speed, torque, hub: str) -> np.ndarray:
+    """The synchronizer hub's phasors (rad; the paper's element 4) of the grounded
+    model's linear steady state (Eq. 19)."""
     from ..steady_state import steady_state
 
-    r = steady_state(system, eng, speed, mean_torque)
-    return np.asarray(r.angle_rad)[:, system.dofs.index(SYNCHRONIZER)]
+    r = steady_state(system, eng, speed, torque)
+    return np.asarray(r.angle_rad)[:, system.dofs.index(hub)]

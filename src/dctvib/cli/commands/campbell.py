@@ -6,6 +6,7 @@ import click
 
 from ...analysis.campbell import campbell as campbell_sweep
 from ...analysis.engine_speeds import is_speed_dependent
+from ...errors import InputError
 from ...excitation import check_torque
 from ...presets import powertrain
 from ...progress import Progress
@@ -21,7 +22,7 @@ def campbell_payload(pt, result) -> dict:
     """The JSON object of ``dctvib campbell --format json``."""
     res = result.resonances()
     return {
-        "model": pt.transmission.value,
+        "model": pt.model,
         "gear": pt.parameters.gear,
         "grounded": pt.grounded,
         "parameter_set": pt.parameters.set_name,
@@ -60,18 +61,18 @@ def _reversal_payload(result) -> dict:
 
 
 @click.command()
-@model_options(grounded_flag=False)
+@model_options(grounded_flag=False, driveline=True)
 @mesh_option
 @vehicle_option
 @engine_option
 @click.option("--speed-range", "speed_range", required=True, metavar="LOW:HIGH[:N]",
               help="Engine speeds, rad/s (or rpm: 1000rpm:6000rpm): N (default 200) evenly "
                    "spaced from LOW to HIGH.")
-@click.option("--dof", "dof", default="synchronizer", show_default=True,
-              type=click.Choice(["engine", "clutch", "gear", "synchronizer", "final_drive",
-                                 "vehicle"]),
-              help="Degree of freedom whose response is swept (synchronizer = element 4; "
-                   "vehicle only with --vehicle free).")
+@click.option("--dof", "dof", default=None,
+              help="Degree of freedom whose response is swept (the paper's: engine, clutch, "
+                   "gear, synchronizer = element 4, final_drive, vehicle only with --vehicle "
+                   "free; a driveline's: its DOF names). Default: the synchronizer's hub "
+                   "([[synchronizer]] of a driveline; synchronizer for the paper's).")
 @torque_option
 @format_option()
 @plot_option
@@ -80,7 +81,8 @@ def campbell(model, params, gear, sets, meshes, vehicle, engine_name, speed_rang
              fmt, plot, quiet):
     """Engine speed sweep: order-resolved amplitude at a DOF and the Campbell chart.
 
-    Vehicle grounded by default (the paper's simplified model, Eqs. 16-19). Lists every
+    --vehicle grounded for the paper's simplified model (Eqs. 16-19; the default is the
+    full model, free, as everywhere). Lists every
     resonance crossed: engine order n meets a mode of f Hz at 2 pi f / n rad/s.
     """
     speeds = parse_range(speed_range, "--speed-range")
@@ -88,8 +90,14 @@ def campbell(model, params, gear, sets, meshes, vehicle, engine_name, speed_rang
     eng = load_engine(engine_name, float(speeds[0]), torque)  # checks the name early
     if is_speed_dependent(engine_name):
         eng = engine_name  # a slider-crank engine: its spectrum at every speed
-    pt = powertrain(model, params, gear, grounded=(vehicle == "grounded"),
+    pt = powertrain(model, params, gear, vehicle=vehicle,
                     overrides=parse_sets(sets), meshes=parse_meshes(meshes))
+    if dof is None:
+        syncs = pt.roles.synchronizers
+        dof = syncs[0].hub if syncs else pt.system.dofs[-1]
+    elif dof not in pt.system.dofs:
+        raise InputError(f"unknown degree of freedom (known: {', '.join(pt.system.dofs)})",
+                         field="--dof", value=dof)
     with Progress("campbell", float(len(speeds)), "speed", quiet=quiet) as bar:
         result = campbell_sweep(pt.system, eng, speeds, torque, dof=dof, progress=bar)
     if plot:

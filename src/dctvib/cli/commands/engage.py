@@ -7,7 +7,6 @@ from __future__ import annotations
 import math
 
 import click
-import pandas as pd
 
 from ...errors import InputError
 from ...files import atomic_write
@@ -24,12 +23,17 @@ __all__ = ["engage", "engage_map"]
 _ON_OFF = click.Choice(["on", "off"])
 
 
-def _split_sets(sets, model: str):
+def _split_sets(sets, model):
     """``--set`` items -> (powertrain overrides, synchronizer overrides); a key that is
-    neither is refused with both lists."""
+    neither is refused with both lists (with ``--driveline``, ``model`` a
+    :class:`~dctvib.driveline.Driveline`: the driveline refuses a key it does not know,
+    listing its parameters)."""
     from ...parameters.symbols import GEAR_KEYS, MODEL_SYMBOLS, VEHICLE_SYMBOLS
 
     values = parse_sets(sets)
+    if not isinstance(model, str):
+        return ({k: v for k, v in values.items() if k not in SYNCHRONIZER_KEYS},
+                {k: v for k, v in values.items() if k in SYNCHRONIZER_KEYS})
     powertrain = sorted({*MODEL_SYMBOLS[model], *VEHICLE_SYMBOLS, *GEAR_KEYS})
     for key in values:
         if key not in SYNCHRONIZER_KEYS and key not in powertrain:
@@ -56,6 +60,15 @@ def _actuator(force, ramp_time, table, sync_values):
     return ramp(f, r)
 
 
+_OPEN_SHAFT_OPTION = click.option(
+    "--open-shaft", "open_shaft", type=click.Choice(["dragged", "coasting"]),
+    default="dragged", show_default=True,
+    help="The open input shaft at the start: dragged to engine speed by its open clutch, "
+         "or coasting at the speed of the gear it last carried (gear 3 when 4 drives and 5 "
+         "is selected; with --set target_open_input_inertia=0.020 and --actuator-force 120 "
+         "it synchronizes in 0.12-0.14 s).")
+
+
 def common_options(f):
     """Options of one engagement (shared by engage and engage-map)."""
     opts = [
@@ -70,12 +83,19 @@ def common_options(f):
                      metavar="NM", help="Mean engine torque T_E0, N m."),
         click.option("--vehicle", "vehicle", type=click.Choice(list(VEHICLES)),
                      default=DEFAULT_VEHICLE, show_default=True,
-                     help="grounded (the default of every command): the paper's simplified "
-                          "model, the synchronizer hub's side held by the vehicle (Eqs. "
-                          "16-19); free: the full model, road load at the incline that "
-                          "balances T_E0 (Eq. 13)."),
-        click.option("--synchronizer", "synchronizer", default=DEFAULT_SYNCHRONIZER,
-                     show_default=True, help="Synchronizer set name or TOML file."),
+                     help="free (the default of every command): the full model, road "
+                          "load at the incline that balances T_E0 (Eq. 13); grounded: the "
+                          "paper's simplified model, the synchronizer hub's side held by "
+                          "the vehicle (Eqs. 16-19)."),
+        click.option("--synchronizer", "synchronizer", default=None,
+                     metavar="NAME|FILE.toml",
+                     help="Synchronizer set name or TOML file (default: the engaging "
+                          "synchronizer's own set, the paper's "
+                          f"{DEFAULT_SYNCHRONIZER})."),
+        click.option("--synchronizer-role", "synchronizer_role", default=None,
+                     metavar="NAME",
+                     help="Which of the driveline's synchronizers engages (its hub, target "
+                          "gear and set; default: the only or the first)."),
         click.option("--harmonics", "harmonics", type=_ON_OFF, default="on",
                      show_default=True, help="off: the mean engine torque only."),
         click.option("--drag", "drag", type=_ON_OFF, default="on", show_default=True,
@@ -86,9 +106,10 @@ def common_options(f):
         click.option("--drag-reference", "drag_reference",
                      type=click.Choice(["housing", "slip"]), default="housing",
                      show_default=True, help="Speed the drag law depends on."),
+        _OPEN_SHAFT_OPTION,
         click.option("--open-shaft-speed", "open_shaft_speed", type=SPEED, default=None,
                      metavar="RAD_S", help="Open input shaft speed at the start, rad/s "
-                                           "(default: the engine speed)."),
+                                           "(default: as --open-shaft says)."),
         click.option("--actuator-force", "actuator_force", type=float, default=None,
                      metavar="N", help="Constant sleeve force, N (default: the set's)."),
         click.option("--actuator-ramp", "actuator_ramp", type=float, default=None,
@@ -108,24 +129,39 @@ def common_options(f):
     return f
 
 
+def _powertrain(model, params, gear, vehicle, overrides):
+    """The engaging powertrain, built as the other commands build theirs."""
+    from ...presets import powertrain
+
+    return powertrain(model, params, gear, vehicle=vehicle, overrides=overrides)
+
+
 def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
-                    vehicle, synchronizer, harmonics, drag, hub, drag_reference,
-                    open_shaft_speed, actuator_force, actuator_ramp, actuator_table, rtol,
-                    damper):
+                    vehicle, synchronizer, synchronizer_role, harmonics, drag, hub,
+                    drag_reference, open_shaft_speed, actuator_force, actuator_ramp,
+                    actuator_table, rtol, damper, open_shaft="dragged"):
+    """:func:`~dctvib.analysis.engagement.prepare`'s arguments of the command line: the
+    powertrain built, its synchronizer ``synchronizer_role`` with its own set unless
+    ``--synchronizer`` names one."""
+    from ...analysis.engagement.inputs import engaging_synchronizer
     from ...synchronizer import load_synchronizer
 
     pt_sets, sync_sets = _split_sets(sets, model)
+    pt = _powertrain(model, params, gear, vehicle, pt_sets)
+    role = engaging_synchronizer(pt, synchronizer_role, "--synchronizer-role")
+    if synchronizer is None:
+        synchronizer = role.mechanism
     sync = load_synchronizer(synchronizer, sync_sets)
     act = _actuator(actuator_force, actuator_ramp, actuator_table, sync.values)
-    return dict(model=model, gear=gear, engine=engine_name, speed=speed, torque=torque,
-                target_gear=target_gear, params=params, overrides=pt_sets,
-                synchronizer=sync, actuator=act, harmonics=harmonics == "on",
-                drag=drag == "on", hub=hub, vehicle=vehicle, drag_reference=drag_reference,
-                open_shaft_speed=open_shaft_speed, rtol=rtol, damper=damper)
+    return dict(powertrain=pt, synchronizer_role=synchronizer_role, engine=engine_name,
+                speed=speed, torque=torque, target_gear=target_gear, synchronizer=sync,
+                actuator=act, harmonics=harmonics == "on", drag=drag == "on", hub=hub,
+                drag_reference=drag_reference, open_shaft_speed=open_shaft_speed,
+                rtol=rtol, damper=damper, open_shaft=open_shaft)
 
 
 @click.command("engage")
-@model_options(grounded_flag=False)
+@model_options(grounded_flag=False, driveline=True)
 @common_options
 @click.option("--crank-angle", "crank_angle", type=float, default=0.0, show_default=True,
               metavar="RAD", help="Crank angle at which the engagement starts, rad.")
@@ -144,9 +180,9 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
 @format_option(choices=("table", "json", "csv"))
 @quiet_option
 def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, vehicle,
-           synchronizer, harmonics, drag, hub, drag_reference, open_shaft_speed,
-           actuator_force, actuator_ramp, actuator_table, rtol, damper, crank_angle,
-           dog_offset, samples, seed, out, plot, fmt, quiet):
+           synchronizer, synchronizer_role, harmonics, drag, hub, drag_reference,
+           open_shaft, open_shaft_speed, actuator_force, actuator_ramp, actuator_table,
+           rtol, damper, crank_angle, dog_offset, samples, seed, out, plot, fmt, quiet):
     """One synchronizer engagement under the engine's harmonics (or a Monte Carlo).
 
     Synchronizer values are set like parameters: --set cone_mu_dynamic=0.08.
@@ -158,9 +194,9 @@ def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, v
     if not math.isfinite(crank_angle):
         raise InputError("must be finite, rad", field="--crank-angle", value=crank_angle)
     kw = _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, torque,
-                         vehicle, synchronizer, harmonics, drag, hub, drag_reference,
-                         open_shaft_speed, actuator_force, actuator_ramp, actuator_table,
-                         rtol, damper)
+                         vehicle, synchronizer, synchronizer_role, harmonics, drag, hub,
+                         drag_reference, open_shaft_speed, actuator_force, actuator_ramp,
+                         actuator_table, rtol, damper, open_shaft)
     setup = prepare(**kw, crank_angle=crank_angle, dog_offset=dog_offset)
     result = engagement(setup=setup, sample_interval=1e-4 if (out_path or plot_path or
                                                                 fmt == "csv") else None)
@@ -187,10 +223,13 @@ def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, v
 
 def _print_table(p, result):
     info = result.info
-    click.echo(f"{info['model']} lay-shaft, gear {info['gear']} -> {info['target_gear']}, "
+    model = info["model"] + (" lay-shaft" if info["model"] in ("single", "dual") else "")
+    target = info["target_gear"] if info["target_gear"] is not None else "its target"
+    click.echo(f"{model}, gear {info['gear']} -> {target}, "
                f"{info['engine']}, {info['engine_speed_rad_s']:g} rad/s, "
                f"{info['mean_torque_nm']:g} N m, harmonics {'on' if p['harmonics'] else 'off'}"
-               f", hub {info['hub']}, vehicle {info['vehicle']}")
+               f", hub {info['hub']}, vehicle {info['vehicle']}, synchronizer "
+               f"{info['synchronizer_role']} on {info['hub_node']}")
     keys = [("target_inertia_kg_m2", "kg m^2"), ("initial_slip_rad_s", "rad/s"),
             ("slip_at_sync_start_rad_s", "rad/s"), ("cone_torque_nm", "N m"),
             ("lock_ratio", "1"), ("sync_time_s", "s"), ("sync_friction_work_j", "J"),
@@ -204,7 +243,10 @@ def _print_table(p, result):
     for k, unit in keys:
         rows.append({"quantity": k, "value": p.get(k), "unit": unit,
                      "without_harmonics": p.get("without_harmonics", {}).get(k, "")})
-    emit_table(pd.DataFrame(rows))
+    emit_table(rows)
+    if any(_missing(r["value"]) or _missing(r["without_harmonics"]) for r in rows):
+        click.echo("-: not reached, or not defined for this engagement (NaN in --format "
+                   "csv, null in --format json)")
     click.echo("phases: " + ", ".join(f"{ph['name']} {ph['start_s']:.4g}-{ph['end_s']:.4g} s"
                                       for ph in p["phases"]))
     if "monte_carlo" in p:
@@ -219,7 +261,11 @@ def _print_table(p, result):
                    f"{m['friction_work_j']['p95']:.4g} J")
 
 
-_TEXT_COORDS = {"model", "engine", "vehicle", "damper"}
+def _missing(value) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value))
+
+
+_TEXT_COORDS = {"model", "engine", "vehicle", "damper", "synchronizer_role", "open_shaft"}
 _INT_COORDS = {"gear", "target_gear"}
 _BOOL_COORDS = {"harmonics", "drag"}
 
@@ -292,7 +338,11 @@ def _vary_values(key: str, val: str) -> list:
 @click.option("--vary", "vary", multiple=True, required=True, metavar="KEY=V1,V2|LOW:HIGH:N",
               help="A grid coordinate: model, gear, engine, speed (rad/s), torque (N m), "
                    "actuator_force (N), damper (linear,alt1,...,alt4), K1, C1, harmonics "
-                   "(on,off), or a synchronizer value.")
+                   "(on,off), synchronizer_role (the driveline's synchronizers), or a "
+                   "synchronizer value.")
+@click.option("--synchronizer-role", "synchronizer_role", default=None, metavar="NAME",
+              help="Which of the driveline's synchronizers engages in every cell "
+                   "(default: the only or the first).")
 @click.option("--samples", "samples", type=int, default=200, show_default=True,
               help="Monte Carlo engagements per grid cell.")
 @click.option("--seed", "seed", type=int, default=0, show_default=True)
@@ -304,9 +354,11 @@ def _vary_values(key: str, val: str) -> list:
 @click.option("--out", "out", default=None, metavar="FILE.csv", help="Write the grid.")
 @click.option("--plot", "plot", default=None, metavar="FILE.png",
               help="Plot clash probability against the first numeric coordinate.")
+@_OPEN_SHAFT_OPTION
 @format_option(choices=("table", "json", "csv"))
 @quiet_option
-def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt, quiet):
+def engage_map(vary, synchronizer_role, samples, seed, scheduler, max_clash, out, plot,
+               open_shaft, fmt, quiet):
     """Engagement statistics over a grid of designs and operating points."""
     from ...analysis.engagement import engagement_map
 
@@ -319,8 +371,18 @@ def engage_map(vary, samples, seed, scheduler, max_clash, out, plot, fmt, quiet)
 
         check_address(scheduler)
     grid = parse_vary(vary)
+    fixed = {} if synchronizer_role is None else {"synchronizer_role": synchronizer_role}
+    if "synchronizer_role" in grid and fixed:
+        raise InputError("give either --synchronizer-role or --vary synchronizer_role=...",
+                         field="--synchronizer-role", value=synchronizer_role)
+    if "open_shaft" not in grid:
+        fixed["open_shaft"] = open_shaft
+    elif open_shaft != "dragged":
+        raise InputError("give either --open-shaft or --vary open_shaft=...",
+                         field="--open-shaft", value=open_shaft)
     with Progress("engage-map", None, "cells", quiet=quiet) as bar:
-        res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=bar)
+        res = engagement_map(grid, samples, seed, scheduler=scheduler, progress=bar,
+                             **fixed)
     df = res.to_dataframe()
     if max_clash is not None:
         df["meets_max_clash"] = df["clash_probability"] <= max_clash

@@ -23,7 +23,7 @@ from ..nonlinear import (
     method_option,
     run_nonlinear_response,
 )
-from ..options import format_option, model_options, parse_sets
+from ..options import format_option, model_options, parse_sets, quiet_option
 from ..output import emit_csv, emit_json, emit_table, plot_to_file
 from ..units import SPEED
 from ..vehicle_option import vehicle_option
@@ -37,7 +37,7 @@ __all__ = ["response", "excitation_options", "history_options", "engine_option",
 def load_engine(text: str, speed: float | None = None, torque: float | None = None):
     """An engine preset (Table 2 or slider-crank, the latter at ``speed`` rad/s and
     ``torque`` N m) or a TOML file; ExcitationError otherwise."""
-    return engine(text, speed=speed, mean_torque=torque)
+    return engine(text, speed=speed, torque=torque)
 
 
 def engine_option(f):
@@ -96,7 +96,7 @@ def build_linear(model, params, gear, sets, engine_name, speed, torque, vehicle=
     engine and the linear steady state (Eq. 19)."""
     speed, torque = check_excitation(speed, torque)
     eng = load_engine(engine_name, speed, torque)
-    pt = powertrain(model, params, gear, grounded=(vehicle == "grounded"),
+    pt = powertrain(model, params, gear, vehicle=vehicle,
                     overrides=parse_sets(sets), meshes=parse_meshes(meshes))
     return pt, eng, steady_state(pt.system, eng, speed, torque)
 
@@ -148,9 +148,9 @@ def response_payload(pt, eng, result, history, method: str = "linear") -> dict:
             if d["kind"] != "coupling":
                 meshes[name] = dict(extra, kind=d["kind"])
     return {
-        "model": pt.transmission.value,
+        "model": pt.model,
         "gear": pt.parameters.gear,
-        "gear_label": gear_label(pt.parameters),
+        "gear_label": gear_label(pt.parameters, pt.roles.gear_ratio),
         "grounded": pt.grounded,
         "parameter_set": pt.parameters.set_name,
         "method": method,
@@ -204,7 +204,7 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
     if plot:
         dof = "synchronizer" if "synchronizer" in result.dofs else result.dofs[-1]
         plot_to_file(lambda: result.plot(dof=dof, revolutions=revolutions, points=points),
-                     plot, title=f"{pt.transmission.value} lay-shaft, {eng.name}, "
+                     plot, title=f"{pt.label}, {eng.name}, "
                                  f"{float(result.speed_rad_s):g} rad/s, "
                                  f"{float(result.mean_torque_nm):g} N m: element "
                                  f"{result.labels[result.dof_index(dof)]}")
@@ -216,7 +216,7 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
         emit_csv(df)
         return
     w = float(result.speed_rad_s)
-    click.echo(f"{pt.description}, {gear_label(pt.parameters)}, parameters "
+    click.echo(f"{pt.description}, {gear_label(pt.parameters, pt.roles.gear_ratio)}, parameters "
                f"{pt.parameters.set_name}; {method} steady state, engine {eng.name}, "
                f"{w:g} rad/s ({w * 30 / math.pi:.0f} rpm), mean torque "
                f"{float(result.mean_torque_nm):g} N m")
@@ -237,7 +237,7 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
 
 
 @click.command()
-@model_options(grounded_flag=False)
+@model_options(grounded_flag=False, driveline=True)
 @mesh_option
 @vehicle_option
 @excitation_options
@@ -247,18 +247,22 @@ def emit_result(pt, eng, result, revolutions, points, fmt, plot, method="linear"
 @damper_option()
 @method_option
 @mean_torque_option
+@quiet_option
 def response(model, params, gear, sets, meshes, vehicle, engine_name, speed, torque,
-             revolutions, points, fmt, plot, damper_name, method, include_mean=None):
+             revolutions, points, fmt, plot, damper_name, method, include_mean=None,
+             quiet=False):
     """Steady-state response to the engine harmonics (Eqs. 15, 19).
 
-    By default uses the paper's simplified model: the vehicle is grounded (Eqs. 16-18)
-    and only the oscillating engine torque drives it (Eq. 19). Linear superposition of
+    --vehicle grounded: the paper's simplified model (Eqs. 16-18), needed by --damper
+    and --method time; the default is the full model (free, as every command). Only the
+    oscillating engine torque drives it (Eq. 19). Linear superposition of
     one exact harmonic solution per engine order. SI units: rad, rad/s, rad/s^2, N m.
     """
     if damper_name != "linear" or method == "time":  # nonlinear damper: periodic state
         run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque,
                                revolutions, points, fmt, plot, damper_name, method, vehicle,
-                               meshes=parse_meshes(meshes), include_mean=include_mean)
+                               meshes=parse_meshes(meshes), include_mean=include_mean,
+                               quiet=quiet)
         return
     pt, eng, result = build_linear(model, params, gear, sets, engine_name, speed, torque,
                                    vehicle, meshes)
