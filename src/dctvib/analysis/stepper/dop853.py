@@ -93,11 +93,15 @@ def make_stepper(rhs: Any) -> Stepper:
     rhs
         An ``@njit`` function ``rhs(t, y, out, *args)`` of fixed arguments writing dy/dt
         at time ``t`` (s) and state ``y`` into ``out``. The functions below take ``args``
-        as one tuple, unpack it once a call and call ``rhs`` directly with its items.
-        Their source is generated from the tableau, each stage written out with its
-        coefficients as constants (no loop over the stages; with a stage helper called
-        per stage and a wrapper unpacking ``args`` per call the kernels ran about 2x
-        slower than the hand-written steps before).
+        as one tuple, unpack it once a call and call ``rhs`` directly with its items
+        (:data:`_SOURCE`, with the argument list filled in). The stages are the loops
+        over the tableau's arrays of the hand-written steps they replace (the same
+        arithmetic in the same order, so results are bit-identical); ``step`` and
+        ``dense`` are compiled without numba's reference counting (``_nrt=False``: they
+        allocate nothing and keep no array, the caller holds every one), which saves the
+        two atomic counter updates per array argument per call (about 50 a step in the
+        engagement kernel, 6 % of its time). Unrolling the stages with the coefficients
+        as constants was measured 1.4x slower (benchmarks/bench_stepper.py).
 
     Returns
     -------
@@ -120,9 +124,16 @@ def make_stepper(rhs: Any) -> Stepper:
         ``F`` (7 x N) for :func:`dense_eval`.
     """
 
-    namespace = {"rhs": rhs, "math": math, "np": np, "rms": rms}
-    exec(_step_source(n_args(rhs)), namespace)  # noqa: S102 - source generated from the tableau
-    return Stepper(*(njit(namespace[name]) for name in ("initial_step", "step", "dense")))
+    names = [f"arg{k}" for k in range(n_args(rhs))]  # no clash with the locals
+    unpack = f"    {', '.join(names)}, = args\n" if names else ""
+    namespace = {"rhs": rhs, "math": math, "np": np, "rms": rms, "_A": _A, "_B": _B,
+                 "_C": _C, "_E3": _E3, "_E5": _E5, "_D": _D}
+    exec(_SOURCE.format(unpack=unpack, call="".join(", " + a for a in names), eps=repr(EPS),
+                        safety=_SAFETY, min_factor=_MIN_FACTOR, max_factor=_MAX_FACTOR,
+                        exponent=repr(_EXPONENT), ns=N_STAGES, ne=N_STAGES_EXTENDED),
+         namespace)  # noqa: S102 - the functions below, with the argument list filled in
+    return Stepper(njit(namespace["initial_step"]), njit(_nrt=False)(namespace["step"]),
+                   njit(_nrt=False)(namespace["dense"]))
 
 
 def n_args(fn: Any) -> int:
@@ -130,117 +141,104 @@ def n_args(fn: Any) -> int:
     return len(inspect.signature(getattr(fn, "py_func", fn)).parameters) - 3
 
 
-def _num(x: float) -> str:
-    """``x`` as Python source that reads back as the same float64."""
-    return repr(float(x))
+#: Source of ``initial_step``, ``step`` and ``dense`` (documented in :func:`make_stepper`);
+#: ``{unpack}`` unpacks ``args`` into ``arg0, arg1, ...`` and ``{call}`` passes them on.
+_SOURCE = """def initial_step(t, y, f, rtol, atol, span, args):
+{unpack}    N = y.shape[0]
+    scale = np.empty(N)
+    for i in range(N):
+        scale[i] = atol[i] + abs(y[i]) * rtol
+    d0 = rms(y, scale)
+    d1 = rms(f, scale)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, span)
+    y1 = y + h0 * f
+    f1 = np.empty(N)
+    rhs(t + h0, y1, f1{call})
+    d2 = rms(f1 - f, scale) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+    return min(100.0 * h0, h1, span)
 
 
-def _stage(s: int, pad: str, extra: str) -> list[str]:
-    """Source of stage ``s``: its state into ``ytmp``, its derivative into ``K[s]``, the
-    sum over the earlier stages unrolled with the tableau's coefficients as literals (in
-    the order, and with the zeros, of the loop ``acc += A[s, j] * K[j, i]``)."""
-    lines = [f"{pad}for i in range(N):", f"{pad}    acc = 0.0"]
-    lines += [f"{pad}    acc += {_num(_A[s, j])} * K[{j}, i]" for j in range(s)]
-    lines += [f"{pad}    ytmp[i] = y[i] + h * acc",
-              f"{pad}rhs(t + {_num(_C[s])} * h, ytmp, K[{s}]{extra})"]
-    return lines
+def step(t, t_end, y, f, h_abs, n_err, rtol, atol, args, K, ytmp, ynew):
+{unpack}    N = y.shape[0]
+    min_step = 10.0 * {eps} * max(abs(t), 1e-300)
+    rejected = 0
+    h = 0.0
+    t_new = t
+    while True:
+        if h_abs < min_step:
+            return 1, t_new, h, h_abs, h_abs, rejected
+        t_new = min(t + h_abs, t_end)
+        h = t_new - t
+        h_abs = abs(h)
+        for i in range(N):
+            K[0, i] = f[i]
+        for s in range(1, {ns}):
+            for i in range(N):
+                acc = 0.0
+                for j in range(s):
+                    acc += _A[s, j] * K[j, i]
+                ytmp[i] = y[i] + h * acc
+            rhs(t + _C[s] * h, ytmp, K[s]{call})
+        for i in range(N):
+            acc = 0.0
+            for j in range({ns}):
+                acc += _B[j] * K[j, i]
+            ynew[i] = y[i] + h * acc
+        rhs(t_new, ynew, K[{ns}]{call})
+        e5 = 0.0
+        e3 = 0.0
+        finite = True
+        for i in range(n_err):
+            a5 = 0.0
+            a3 = 0.0
+            for j in range({ns} + 1):
+                a5 += _E5[j] * K[j, i]
+                a3 += _E3[j] * K[j, i]
+            sc = atol[i] + max(abs(y[i]), abs(ynew[i])) * rtol
+            e5 += (a5 / sc) ** 2
+            e3 += (a3 / sc) ** 2
+            if not math.isfinite(ynew[i]):
+                finite = False
+        if e5 == 0.0 and e3 == 0.0:
+            err = 0.0
+        else:
+            err = h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * n_err)
+        if not finite or not math.isfinite(err):
+            return 2, t_new, h, h_abs, h_abs, rejected
+        if err < 1.0:
+            if err == 0.0:
+                factor = {max_factor}
+            else:
+                factor = min({max_factor}, {safety} * err ** {exponent})
+            if rejected > 0:
+                factor = min(1.0, factor)
+            return 0, t_new, h, h_abs, h_abs * factor, rejected
+        h_abs *= max({min_factor}, {safety} * err ** {exponent})
+        rejected += 1
 
 
-def _sum(coef, n: int, name: str, pad: str) -> list[str]:
-    """``name = sum_j coef[j] * K[j, i]`` for ``j < n``, unrolled in the loop's order."""
-    return [f"{pad}{name} = 0.0"] + [f"{pad}{name} += {_num(coef[j])} * K[{j}, i]"
-                                     for j in range(n)]
-
-
-def _step_source(n_extra: int) -> str:
-    """Source of ``initial_step``, ``step`` and ``dense`` (documented in
-    :func:`make_stepper`) for a right-hand side of ``n_extra`` arguments after
-    ``(t, y, out)``: each stage written out with its coefficients as constants, and
-    ``args`` unpacked once a call, so numba compiles no loop over the stages, no load of
-    a coefficient and no unpacking of ``args`` for each stage."""
-    p8, p12, p16 = " " * 8, " " * 12, " " * 16
-    names = [f"arg{k}" for k in range(n_extra)]  # no clash with the locals
-    extra = "".join(", " + a for a in names)
-    unpack = [f"    {', '.join(names)}, = args"] if names else []
-    src = ["def initial_step(t, y, f, rtol, atol, span, args):"] + unpack + [
-           "    N = y.shape[0]",
-           "    scale = np.empty(N)",
-           "    for i in range(N):",
-           "        scale[i] = atol[i] + abs(y[i]) * rtol",
-           "    d0 = rms(y, scale)",
-           "    d1 = rms(f, scale)",
-           "    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1",
-           "    h0 = min(h0, span)",
-           "    y1 = y + h0 * f",
-           "    f1 = np.empty(N)",
-           f"    rhs(t + h0, y1, f1{extra})",
-           "    d2 = rms(f1 - f, scale) / h0",
-           "    if d1 <= 1e-15 and d2 <= 1e-15:",
-           "        h1 = max(1e-6, h0 * 1e-3)",
-           "    else:",
-           "        h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)",
-           "    return min(100.0 * h0, h1, span)",
-           "",
-           "def step(t, t_end, y, f, h_abs, n_err, rtol, atol, args, K, ytmp, ynew):"] + unpack + [
-           "    N = y.shape[0]",
-           f"    min_step = 10.0 * {_num(EPS)} * max(abs(t), 1e-300)",
-           "    rejected = 0",
-           "    h = 0.0",
-           "    t_new = t",
-           "    while True:",
-           "        if h_abs < min_step:",
-           "            return 1, t_new, h, h_abs, h_abs, rejected",
-           "        t_new = min(t + h_abs, t_end)",
-           "        h = t_new - t",
-           "        h_abs = abs(h)",
-           "        for i in range(N):",
-           "            K[0, i] = f[i]"]
-    for s in range(1, N_STAGES):
-        src += _stage(s, p8, extra)
-    src += [f"{p8}for i in range(N):"] + _sum(_B, N_STAGES, "acc", p12)
-    src += [f"{p12}ynew[i] = y[i] + h * acc",
-            f"{p8}rhs(t_new, ynew, K[{N_STAGES}]{extra})",
-            f"{p8}e5 = 0.0",
-            f"{p8}e3 = 0.0",
-            f"{p8}finite = True",
-            f"{p8}for i in range(n_err):",
-            f"{p12}a5 = 0.0",
-            f"{p12}a3 = 0.0"]
-    for j in range(N_STAGES + 1):
-        src += [f"{p12}a5 += {_num(_E5[j])} * K[{j}, i]",
-                f"{p12}a3 += {_num(_E3[j])} * K[{j}, i]"]
-    src += [f"{p12}sc = atol[i] + max(abs(y[i]), abs(ynew[i])) * rtol",
-            f"{p12}e5 += (a5 / sc) ** 2",
-            f"{p12}e3 += (a3 / sc) ** 2",
-            f"{p12}if not math.isfinite(ynew[i]):",
-            f"{p16}finite = False",
-            f"{p8}if e5 == 0.0 and e3 == 0.0:",
-            f"{p12}err = 0.0",
-            f"{p8}else:",
-            f"{p12}err = h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * n_err)",
-            f"{p8}if not finite or not math.isfinite(err):",
-            f"{p12}return 2, t_new, h, h_abs, h_abs, rejected",
-            f"{p8}if err < 1.0:",
-            f"{p12}if err == 0.0:",
-            f"{p16}factor = {_num(_MAX_FACTOR)}",
-            f"{p12}else:",
-            f"{p16}factor = min({_num(_MAX_FACTOR)}, {_num(_SAFETY)} * err ** {_num(_EXPONENT)})",
-            f"{p12}if rejected > 0:",
-            f"{p16}factor = min(1.0, factor)",
-            f"{p12}return 0, t_new, h, h_abs, h_abs * factor, rejected",
-            f"{p8}h_abs *= max({_num(_MIN_FACTOR)}, {_num(_SAFETY)} * err ** {_num(_EXPONENT)})",
-            f"{p8}rejected += 1",
-            "",
-            "def dense(t, h, y, ynew, K, ytmp, F, args):"] + unpack + [
-            "    N = y.shape[0]"]
-    for s in range(N_STAGES + 1, N_STAGES_EXTENDED):
-        src += _stage(s, " " * 4, extra)
-    src += ["    for i in range(N):",
-            f"{p8}dy = ynew[i] - y[i]",
-            f"{p8}F[0, i] = dy",
-            f"{p8}F[1, i] = h * K[0, i] - dy",
-            f"{p8}F[2, i] = 2.0 * dy - h * (K[{N_STAGES}, i] + K[0, i])"]
-    for r in range(4):
-        src += _sum(_D[r], N_STAGES_EXTENDED, "acc", p8) + [f"{p8}F[{3 + r}, i] = h * acc"]
-    return "\n".join(src) + "\n"
-
+def dense(t, h, y, ynew, K, ytmp, F, args):
+{unpack}    N = y.shape[0]
+    for s in range({ns} + 1, {ne}):
+        for i in range(N):
+            acc = 0.0
+            for j in range(s):
+                acc += _A[s, j] * K[j, i]
+            ytmp[i] = y[i] + h * acc
+        rhs(t + _C[s] * h, ytmp, K[s]{call})
+    for i in range(N):
+        dy = ynew[i] - y[i]
+        F[0, i] = dy
+        F[1, i] = h * K[0, i] - dy
+        F[2, i] = 2.0 * dy - h * (K[{ns}, i] + K[0, i])
+        for r in range(4):
+            acc = 0.0
+            for j in range({ne}):
+                acc += _D[r, j] * K[j, i]
+            F[3 + r, i] = h * acc
+"""

@@ -35,7 +35,8 @@ def make_locator(event: Any) -> Callable[..., float]:
     """Compile the bisection for the event function ``event(t, x, g, *args)`` (an
     ``@njit`` function of fixed arguments writing every event's value at time ``t``, s,
     and state ``x`` into ``g``; ``locate`` takes ``args`` as one tuple and unpacks it
-    once a call, as the step of :func:`.dop853.make_stepper` does).
+    once a call and is compiled without reference counting, as the step of
+    :func:`.dop853.make_stepper` is).
 
     Returns
     -------
@@ -53,7 +54,7 @@ def make_locator(event: Any) -> Callable[..., float]:
     namespace = {"event": event, "dense_eval": dense_eval, "fires": fires}
     exec(_LOCATE_SOURCE.format(unpack=unpack, call=call, n=MAX_BISECTIONS, eps=repr(EPS)),
          namespace)  # noqa: S102 - the bisection below, with ``args`` unpacked once a call
-    return njit(namespace["locate"])
+    return njit(_nrt=False)(namespace["locate"])
 
 
 _LOCATE_SOURCE = """def locate(k, g_start, F, y, t, h, x, g, args):

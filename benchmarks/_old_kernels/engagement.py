@@ -1,0 +1,390 @@
+"""Compiled (numba) event-driven integrator of a synchronizer engagement.
+
+Coordinates ``p = [q (n powertrain DOFs), theta_t (target), theta_r (ring), x (sleeve)]``
+(rad, rad, rad, m). Each phase (:class:`.phases.Phase`) holds a set of linear velocity
+constraints ``A p' = 0`` with contact forces along ``B^T lambda``; within a phase the
+accelerations follow from
+
+    p'' = M^-1 (f + B^T lambda),   A p'' = 0   =>   lambda = -(A M^-1 B^T)^-1 A M^-1 f,
+
+with f the applied forces: powertrain (engine Eq. 15, road load Eq. 13, springs and
+dampers, Eq. 14), oil drag on the target, the actuator on the sleeve, the cone friction
+``T_c = kappa mu F_a`` (kappa = n R / sin(alpha)) and the index torque ``T_i = k_i F_a``.
+The constraints of a phase are constant, so ``A p'' = 0`` holds exactly. Phase changes
+are events located on the 7th-order dense output of DOP853 by bisection to round-off;
+at a contact the velocities are projected onto the new constraints (a perfectly plastic
+impact) and the kinetic energy lost is booked.
+
+Constraint rows (velocity form):
+    RH ring with hub        w_r - w_4 = 0
+    SF sleeve fixed         x' = 0
+    CS cone stuck           w_t - w_r = 0
+    CH ring chamfer         w_r - w_4 + (sigma / L_r) x' = 0, force B = -sigma L_r A
+                            (+ sigma_s kappa mu_d (e_r - e_t) while the cone slips)
+    DC dog chamfer          w_t - w_4 - (d / L_d) x' = 0,     force B = d L_d A
+                            (a contact that would throw the sleeve back, or a sleeve
+                            pushed back to the chamfers' start, goes to BUTTING: SF with
+                            the gear free, until the next tooth's chamfer or this one)
+    TH dogs engaged         w_t - w_4 = 0
+Chamfers slide without friction; chamfer friction enters through the index torque
+``T_i`` of the blocking test (research notes section 1).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from dctvib.analysis.engagement.dynamics import (
+    _deriv,
+    _energy,
+    _events,
+    _fires,
+    _operator,
+    _project,
+)
+from dctvib.analysis.engagement.layout import (
+    COMPLETE,
+    N_ACC,
+    N_DIAG,
+    N_PAR,
+    N_SUM,
+    STATUS_TEXT,
+    P,
+    S,
+)
+from dctvib.analysis.engagement.layout import EPS as _EPS
+from dctvib.analysis.engagement.propagate import _walk
+from dctvib.analysis.engagement.transitions import _track, _transition
+from dctvib.analysis.law_kernel import LAW_SIZE, law_torque
+from dctvib.analysis.stepper.dop853 import TABLEAU
+from dctvib.compiled import njit
+
+__all__ = ["run", "P", "S", "N_PAR", "N_SUM", "N_ACC", "N_DIAG", "TABLEAU", "STATUS_TEXT",
+           "law_torque", "LAW_SIZE"]
+
+
+@njit(cache=True)
+def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, atol,
+        t_out, y_out, d_out, log_ph, log_t, sm, max_steps, max_events, lw, dl, xE, xcfg,
+        xh, xt, xF):
+    """Integrate one engagement from ``t = 0`` and state ``y`` (modified in place).
+
+    Samples at ``t_out`` go to ``y_out`` and ``d_out`` (diagnostics); phase entries to
+    ``log_ph``/``log_t``; the summary to ``sm`` (slots :data:`S`). Returns the status
+    (0 complete, see :data:`STATUS_TEXT`).
+
+    With exponentials ``xE`` and operators ``xF`` (configurations ``xcfg``, step ``xh``,
+    force constant from ``xt``; :mod:`.exact`; an empty ``xE`` turns it off) and no
+    samples, a covered phase after ``xt`` is stepped exactly (:func:`.propagate._walk`)
+    instead of by DOP853; the energy accumulators other than the cone's are then NaN and
+    ``sm[S["exact_steps"]]`` counts those steps.
+    """
+    A_, B_, C_, E3, E5, Dd = TABLEAU
+    pr = pr.copy()  # the dog offset and its reference angle change at a re-contact
+    n = K.shape[0]
+    N = n + 3
+    NY = 2 * N + N_ACC
+    A = np.zeros((3, N))
+    Bm = np.zeros((3, N))
+    MB = np.zeros((N, 3))
+    R = np.zeros((3, N))
+    Sinv = np.zeros((3, 3))
+    lam = np.zeros(3)
+    diag = np.zeros(N_DIAG)
+    fs = np.zeros(N)
+    md = np.zeros(6, dtype=np.int64)
+    md[2] = 1
+    md[3] = 1
+    md[4] = 1
+    g = np.zeros(4)
+    gp = np.zeros(4)
+    gt = np.zeros(4)
+    Ks = np.zeros((16, NY))
+    ytmp = np.empty(NY)
+    ynew = np.empty(NY)
+    Fd = np.empty((7, NY))
+    fy = np.empty(NY)
+    scratch = np.empty(NY)
+    DX = 2 * N + 2 * orders.shape[0] + 3
+    Zx = np.empty((5, DX))
+    fast = xE.shape[0] > 0 and t_out.shape[0] == 0
+    x_steps = 0
+    for k in range(sm.shape[0]):
+        sm[k] = 0.0
+    sm[5] = 1e300
+    sm[0] = -1.0
+    sm[2] = -1.0
+    sm[7] = -1.0
+    sm[9] = -1.0
+    sm[11] = -1.0
+    sm[16] = -1.0
+    sm[27] = -1.0
+    n_log = 0
+    i_out = 0
+    n_out = t_out.shape[0]
+    t = 0.0
+    tlim = pr[25]
+    _operator(md, pr, Minv, A, Bm, MB, R, Sinv, n, i4)
+    sm[17] += _project(y, md, A, MB, Sinv, J, K, pr, n)
+    sm[18] = _energy(y, J, K, pr, n)
+    if n_log < log_ph.shape[0]:
+        log_ph[n_log] = md[0]
+        log_t[n_log] = 0.0
+        n_log += 1
+    _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af,
+           MB, R, fs, n, i4, lw, dl)
+    _events(y, lam, diag, md, pr, n, i4, gp)
+    need_check = True
+    h_abs = 1e-5
+    status = 4
+    steps = 0
+    n_events = 0
+    while True:
+        # ---- immediate transitions at the current state (entry conditions) --------------
+        if need_check:
+            for _rep in range(12):
+                fired = -1
+                for k in range(4):
+                    if gp[k] > 1e-9:
+                        fired = k
+                        break
+                if fired < 0:
+                    break
+                n_events += 1
+                done = _transition(fired, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n,
+                                   i4, lam, diag, sm, fs, C, ge, gv, orders, amps, phases, at,
+                                   af, fy, lw, dl)
+                if n_log < log_ph.shape[0]:
+                    log_ph[n_log] = md[0] + 16 * md[1]
+                    log_t[n_log] = t
+                    n_log += 1
+                if done:
+                    break
+                _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases,
+                       at, af, MB, R, fs, n, i4, lw, dl)
+                _events(y, lam, diag, md, pr, n, i4, gp)
+            for k in range(4):
+                if abs(gp[k]) <= 1e-12:
+                    gp[k] = 0.0
+            need_check = False
+            _track(t, y, md, pr, lam, diag, sm, n)
+        if md[0] == COMPLETE:
+            status = 0
+            break
+        if t >= tlim:
+            status = 4
+            break
+        if steps >= max_steps:
+            status = 3
+            break
+        if n_events >= max_events:
+            status = 5
+            break
+        # ---- exact steps of a linear phase (propagate._walk) -----------------------------
+        k_hit = -1
+        if fast and t >= xt:
+            k_hit, t_x, nx = _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps,
+                                   phases, at, af, MB, R, fs, n, i4, lw, dl, lam, diag, sm,
+                                   xE, xcfg, xh, Zx[0], Zx[1], Zx[2], Zx[3], Zx[4], ytmp,
+                                   fy, g, gt, A, Sinv, xF)
+            x_steps += nx
+            t = t_x
+            if nx > 0 or k_hit >= 0:
+                # the integrator resumes at most at the exact step (its last step size
+                # is from before the exact phase)
+                h_abs = min(h_abs, xh)
+            if k_hit >= 0 or nx > 0:
+                for k in range(N_ACC):
+                    if k != 3:
+                        y[2 * N + k] = np.nan
+                if k_hit < 0:
+                    _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
+                           phases, at, af, MB, R, fs, n, i4, lw, dl)
+        h_next = h_abs
+        if k_hit < 0:
+            # ---- one DOP853 step ---------------------------------------------------------
+            rejected = False
+            t_new = t
+            h = 0.0
+            h_next = h_abs
+            while True:
+                min_step = 10.0 * _EPS * max(abs(t), 1e-300)
+                if h_abs < min_step:
+                    status = 1
+                    break
+                t_new = min(t + h_abs, tlim)
+                h = t_new - t
+                h_abs = abs(h)
+                for i in range(NY):
+                    Ks[0, i] = fy[i]
+                for s in range(1, 12):
+                    for i in range(NY):
+                        acc = 0.0
+                        for j in range(s):
+                            acc += A_[s, j] * Ks[j, i]
+                        ytmp[i] = y[i] + h * acc
+                    _deriv(t + C_[s] * h, ytmp, Ks[s], lam, diag, md, pr, Minv, K, C, ge, gv,
+                           orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
+                for i in range(NY):
+                    acc = 0.0
+                    for j in range(12):
+                        acc += B_[j] * Ks[j, i]
+                    ynew[i] = y[i] + h * acc
+                _deriv(t_new, ynew, Ks[12], lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps,
+                       phases, at, af, MB, R, fs, n, i4, lw, dl)
+                e5 = 0.0
+                e3 = 0.0
+                finite = True
+                for i in range(2 * N):
+                    a5 = 0.0
+                    a3 = 0.0
+                    for j in range(13):
+                        a5 += E5[j] * Ks[j, i]
+                        a3 += E3[j] * Ks[j, i]
+                    sc = atol[i] + max(abs(y[i]), abs(ynew[i])) * rtol
+                    e5 += (a5 / sc) ** 2
+                    e3 += (a3 / sc) ** 2
+                    if not math.isfinite(ynew[i]):
+                        finite = False
+                if e5 == 0.0 and e3 == 0.0:
+                    err = 0.0
+                else:
+                    err = h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * (2 * N))
+                if not finite or not math.isfinite(err):
+                    status = 2
+                    break
+                if err < 1.0:
+                    factor = 10.0 if err == 0.0 else min(10.0, 0.9 * err ** (-1.0 / 8.0))
+                    if rejected:
+                        factor = min(1.0, factor)
+                    h_next = h_abs * factor
+                    status = -1
+                    break
+                h_abs *= max(0.2, 0.9 * err ** (-1.0 / 8.0))
+                rejected = True
+            if status != -1:
+                break
+            steps += 1
+            # ---- events inside (t, t_new] ----------------------------------------------------
+            _events(ynew, lam, diag, md, pr, n, i4, g)
+            any_fire = False
+            for k in range(4):
+                if _fires(gp[k], g[k]):
+                    any_fire = True
+            if not any_fire:
+                # lam and diag are those of Ks[12], the state at t_new
+                _track(t_new, ynew, md, pr, lam, diag, sm, n)
+            need_dense = any_fire or (i_out < n_out and t_out[i_out] <= t_new)
+            if need_dense:
+                for s in range(13, 16):
+                    for i in range(NY):
+                        acc = 0.0
+                        for j in range(s):
+                            acc += A_[s, j] * Ks[j, i]
+                        ytmp[i] = y[i] + h * acc
+                    _deriv(t + C_[s] * h, ytmp, Ks[s], lam, diag, md, pr, Minv, K, C, ge, gv,
+                           orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
+                for i in range(NY):
+                    dy = ynew[i] - y[i]
+                    Fd[0, i] = dy
+                    Fd[1, i] = h * Ks[0, i] - dy
+                    Fd[2, i] = 2.0 * dy - h * (Ks[12, i] + Ks[0, i])
+                    for r in range(4):
+                        acc = 0.0
+                        for j in range(16):
+                            acc += Dd[r, j] * Ks[j, i]
+                        Fd[3 + r, i] = h * acc
+            t_hit = t_new
+            k_hit = -1
+            theta_hit = 1.0
+            if any_fire:
+                for k in range(4):
+                    if not _fires(gp[k], g[k]):
+                        continue
+                    lo = 0.0
+                    hi = 1.0
+                    for _it in range(60):
+                        mid = 0.5 * (lo + hi)
+                        _dense(Fd, y, mid, scratch, NY)
+                        _deriv(t + mid * h, scratch, ytmp, lam, diag, md, pr, Minv, K, C, ge, gv,
+                               orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
+                        _events(scratch, lam, diag, md, pr, n, i4, gt)
+                        if _fires(gp[k], gt[k]):
+                            hi = mid
+                        else:
+                            lo = mid
+                        if (hi - lo) * h <= 4.0 * _EPS * max(abs(t), 1e-12):
+                            break
+                    th = t + hi * h
+                    if th < t_hit or k_hit < 0:
+                        t_hit = th
+                        k_hit = k
+                        theta_hit = hi
+            # samples up to the hit
+            while i_out < n_out and t_out[i_out] <= t_hit:
+                _dense(Fd, y, (t_out[i_out] - t) / h, scratch, NY)
+                for i in range(NY):
+                    y_out[i_out, i] = scratch[i]
+                _deriv(t_out[i_out], scratch, ytmp, lam, diag, md, pr, Minv, K, C, ge, gv,
+                       orders, amps, phases, at, af, MB, R, fs, n, i4, lw, dl)
+                for k in range(N_DIAG):
+                    d_out[i_out, k] = diag[k]
+                i_out += 1
+            if k_hit >= 0:
+                _dense(Fd, y, theta_hit, scratch, NY)
+                for i in range(NY):
+                    y[i] = scratch[i]
+                t = t_hit
+            else:
+                t = t_new
+                for i in range(NY):
+                    y[i] = ynew[i]
+                    fy[i] = Ks[12, i]
+                for k in range(4):
+                    gp[k] = g[k]
+                h_abs = h_next
+        if k_hit >= 0:
+            _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
+                   af, MB, R, fs, n, i4, lw, dl)
+            _track(t, y, md, pr, lam, diag, sm, n)
+            n_events += 1
+            done = _transition(k_hit, t, y, md, pr, Minv, A, Bm, MB, R, Sinv, J, K, n, i4,
+                               lam, diag, sm, fs, C, ge, gv, orders, amps, phases, at, af, fy,
+                               lw, dl)
+            if n_log < log_ph.shape[0]:
+                log_ph[n_log] = md[0] + 16 * md[1]
+                log_t[n_log] = t
+                n_log += 1
+            _deriv(t, y, fy, lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at,
+                   af, MB, R, fs, n, i4, lw, dl)
+            _events(y, lam, diag, md, pr, n, i4, gp)
+            need_check = True
+            h_abs = max(h_next, 1e-9)
+            if done:
+                status = 0
+                break
+    sm[19] = _energy(y, J, K, pr, n)
+    sm[30] = y[2 * N + 3]
+    sm[20] = status
+    sm[21] = n_events
+    sm[26] = t
+    sm[29] = steps
+    sm[31] = x_steps
+    return status, i_out, n_log
+
+
+@njit(cache=True)
+def _dense(Fd, y, x, out, NY):
+    for i in range(NY):
+        v = 0.0
+        for k in range(7):
+            v += Fd[6 - k, i]
+            if k % 2 == 0:
+                v *= x
+            else:
+                v *= 1.0 - x
+        out[i] = v + y[i]
+
+
