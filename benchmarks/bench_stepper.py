@@ -2,10 +2,11 @@
 
 Issue 25 item 5: one compiled stepper for the transient, engagement and rattle kernels,
 "nothing measurably slower than today". The baseline is each kernel as it was before the
-stepper (its own DOP853 loop over the tableau's arrays), kept in ``_old_kernels/`` (the
-files of ``main`` at 766bee1 with absolute imports; the right-hand sides, events and
-transitions they call are the package's own). Both are called on the same inputs through
-the same public path in the same process, alternating, ``REPEATS`` times each:
+stepper (its own DOP853 loop over the tableau's arrays), read from git at
+:data:`OLD_REV` (the last commit of ``main`` before it; a git checkout is needed) with
+absolute imports; the right-hand sides, events and transitions they call are today's.
+Both are called on the same inputs through the same public path in the same process,
+alternating, ``REPEATS`` times each:
 
 - transient default: ``simulate`` of the single lay-shaft model (as ``bench_transient``:
   inline-4 at 100 rad/s, 100 N m, 10 s, 1 ms samples, default tolerances), the old
@@ -27,8 +28,11 @@ counted. Timings on a loaded machine are noisy; the pairs are interleaved for th
 from __future__ import annotations
 
 import importlib.util
+import re
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from contextlib import contextmanager
 from pathlib import Path
@@ -42,12 +46,39 @@ SAMPLE_S = 1e-4
 HERE = Path(__file__).parent
 
 
+#: The last commit of ``main`` with the hand-written steps (before the shared stepper).
+OLD_REV = "766bee1"
+_TAB = "from dctvib.analysis.stepper.dop853 import TABLEAU"
+_OLD_IMPORTS = (  # relative imports of the old kernels -> absolute, tableau moved since
+    (r"^from \.\.\.compiled import", "from dctvib.compiled import"),
+    (r"^from \. import _dop853_tableau as tab",
+     "from dctvib.analysis.stepper import tableau as tab"),
+    (r"^from \.\.transient\.kernel import TABLEAU, rhs",
+     _TAB + "\nfrom dctvib.analysis.transient.kernel import rhs"),
+    (r"^from \.\.transient\.kernel import TABLEAU", _TAB),
+    (r"^from \.\.law_kernel import", "from dctvib.analysis.law_kernel import"),
+    (r"^from \.(\w+) import", r"from dctvib.analysis.engagement.\1 import"),
+)
+
+
 def _old(name):
-    """The pre-stepper kernel module ``_old_kernels/<name>.py``."""
+    """The kernel ``analysis/<name>/kernel.py`` of :data:`OLD_REV`, read from git, its
+    relative imports made absolute (the right-hand sides, events and transitions it calls
+    are today's), written to a folder of the user's cache (kept while unchanged, so that
+    numba's cache of it stays valid) and imported."""
     key = f"_old_kernel_{name}"
     if key in sys.modules:
         return sys.modules[key]
-    spec = importlib.util.spec_from_file_location(key, HERE / "_old_kernels" / f"{name}.py")
+    src = subprocess.run(["git", "show", f"{OLD_REV}:src/dctvib/analysis/{name}/kernel.py"],
+                         cwd=HERE, check=True, capture_output=True, text=True).stdout
+    for pattern, repl in _OLD_IMPORTS:
+        src = re.sub(pattern, repl, src, flags=re.MULTILINE)
+    folder = Path(tempfile.gettempdir()) / f"dctvib-bench-old-kernels-{OLD_REV}"
+    folder.mkdir(exist_ok=True)
+    path = folder / f"{name}.py"
+    if not path.is_file() or path.read_text() != src:
+        path.write_text(src)
+    spec = importlib.util.spec_from_file_location(key, path)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[key] = mod
     spec.loader.exec_module(mod)
