@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import textwrap
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
@@ -126,9 +127,16 @@ def make_stepper(rhs: Any) -> Stepper:
 
     names = [f"arg{k}" for k in range(n_args(rhs))]  # no clash with the locals
     unpack = f"    {', '.join(names)}, = args\n" if names else ""
+    call = "".join(", " + a for a in names)
+
+    def stages(lo, hi, pad):
+        return textwrap.indent(_STAGES.format(lo=lo, hi=hi, call=call), pad)
+
     namespace = {"rhs": rhs, "math": math, "np": np, "rms": rms, "_A": _A, "_B": _B,
                  "_C": _C, "_E3": _E3, "_E5": _E5, "_D": _D}
-    exec(_SOURCE.format(unpack=unpack, call="".join(", " + a for a in names), eps=repr(EPS),
+    exec(_SOURCE.format(unpack=unpack, call=call, eps=repr(EPS),
+                        stages_step=stages(1, N_STAGES, " " * 8),
+                        stages_dense=stages(N_STAGES + 1, N_STAGES_EXTENDED, " " * 4),
                         safety=_SAFETY, min_factor=_MIN_FACTOR, max_factor=_MAX_FACTOR,
                         exponent=repr(_EXPONENT), ns=N_STAGES, ne=N_STAGES_EXTENDED),
          namespace)  # noqa: S102 - the functions below, with the argument list filled in
@@ -141,8 +149,18 @@ def n_args(fn: Any) -> int:
     return len(inspect.signature(getattr(fn, "py_func", fn)).parameters) - 3
 
 
+#: Stages ``lo`` to ``hi - 1``: their states into ``ytmp``, derivatives into ``K[s]``.
+_STAGES = """for s in range({lo}, {hi}):
+    for i in range(N):
+        acc = 0.0
+        for j in range(s):
+            acc += _A[s, j] * K[j, i]
+        ytmp[i] = y[i] + h * acc
+    rhs(t + _C[s] * h, ytmp, K[s]{call})"""
+
 #: Source of ``initial_step``, ``step`` and ``dense`` (documented in :func:`make_stepper`);
-#: ``{unpack}`` unpacks ``args`` into ``arg0, arg1, ...`` and ``{call}`` passes them on.
+#: ``{unpack}`` unpacks ``args`` into ``arg0, arg1, ...``, ``{call}`` passes them on and
+#: ``{stages_step}``, ``{stages_dense}`` are :data:`_STAGES` of the step and the dense output.
 _SOURCE = """def initial_step(t, y, f, rtol, atol, span, args):
 {unpack}    N = y.shape[0]
     scale = np.empty(N)
@@ -177,13 +195,7 @@ def step(t, t_end, y, f, h_abs, n_err, rtol, atol, args, K, ytmp, ynew):
         h_abs = abs(h)
         for i in range(N):
             K[0, i] = f[i]
-        for s in range(1, {ns}):
-            for i in range(N):
-                acc = 0.0
-                for j in range(s):
-                    acc += _A[s, j] * K[j, i]
-                ytmp[i] = y[i] + h * acc
-            rhs(t + _C[s] * h, ytmp, K[s]{call})
+{stages_step}
         for i in range(N):
             acc = 0.0
             for j in range({ns}):
@@ -224,13 +236,7 @@ def step(t, t_end, y, f, h_abs, n_err, rtol, atol, args, K, ytmp, ynew):
 
 def dense(t, h, y, ynew, K, ytmp, F, args):
 {unpack}    N = y.shape[0]
-    for s in range({ns} + 1, {ne}):
-        for i in range(N):
-            acc = 0.0
-            for j in range(s):
-                acc += _A[s, j] * K[j, i]
-            ytmp[i] = y[i] + h * acc
-        rhs(t + _C[s] * h, ytmp, K[s]{call})
+{stages_dense}
     for i in range(N):
         dy = ynew[i] - y[i]
         F[0, i] = dy
