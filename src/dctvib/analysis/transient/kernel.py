@@ -112,18 +112,19 @@ def integrate_chunk(t, t_end, y, f, h_abs, t_out, y_out, i_out, rtol, atol, max_
     ynew = np.empty(N)
     F = np.empty((7, N))
     n_out = t_out.shape[0]
+    a = (P,)  # built once: a tuple built per call would count its references each step
     while t < t_end:
         if stats[0] >= max_steps:
             return 3, t, h_abs, i_out
         status, t_new, h, h_abs, h_next, rejected = _step(t, t_end, y, f, h_abs, N, rtol,
-                                                          atol, (P,), Ks, ytmp, ynew)
+                                                          atol, a, Ks, ytmp, ynew)
         stats[1] += rejected
         if status != 0:
             return status, t, h_abs, i_out
         stats[2] += 12 * (rejected + 1)
         # accepted step: samples inside (t, t_new] by the 7th-order dense output
         if i_out < n_out and t_out[i_out] <= t_new:
-            _dense(t, h, y, ynew, Ks, ytmp, F, (P,))
+            _dense(t, h, y, ynew, Ks, ytmp, F, a)
             stats[2] += 3
             while i_out < n_out and t_out[i_out] <= t_new:
                 dense_eval(F, y, (t_out[i_out] - t) / h, y_out[i_out])
