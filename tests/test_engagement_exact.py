@@ -12,7 +12,7 @@ from dctvib.analysis.engagement import monte_carlo, prepare
 from dctvib.analysis.engagement.dynamics import _deriv, _operator
 from dctvib.analysis.engagement.exact import _configs, augmented_operator, exact_tables
 from dctvib.analysis.engagement.integrate import method_used, run_batch
-from dctvib.analysis.engagement.kernel import N_DIAG, S
+from dctvib.analysis.engagement.kernel import N_DIAG, P, S
 from dctvib.synchronizer import ramp
 
 # on the default walker2014-dct-synchronizer (double cone): sync 0.05-0.4 s, every sample
@@ -26,11 +26,17 @@ def _long(**kw):
     return prepare("single", 4, "inline4", 100.0, 100.0, sync_overrides=LONG, **kw)
 
 
-@pytest.mark.parametrize("drag_reference", ["housing", "slip"])
-def test_operator_is_the_kernels_right_hand_side(drag_reference):
+@pytest.mark.parametrize("drag_reference,vehicle", [("housing", "grounded"),
+                                                    ("slip", "grounded"),
+                                                    ("housing", "free")])
+def test_operator_is_the_kernels_right_hand_side(drag_reference, vehicle):
     """F Z against _deriv at random states, every covered configuration: accelerations
-    and cone power to 1e-12 of their scale (round-off of two sums of the same terms)."""
-    setup = _long(drag_reference=drag_reference)
+    and cone power to 1e-12 of their scale (round-off of two sums of the same terms).
+    Free vehicle: the road load linearised about w0 plus its remainder r (the state the
+    walk holds over a step) is the quadratic law of Eq. 13 exactly."""
+    setup = _long(drag_reference=drag_reference, vehicle=vehicle)
+    if vehicle == "free":
+        assert setup.pr[P["rd"]] > 0 and setup.pr[P["wroad"]] > 0
     n, N = setup.n, setup.n + 3
     H = setup.orders.size
     rng = np.random.default_rng(1)
@@ -57,7 +63,10 @@ def test_operator_is_the_kernels_right_hand_side(drag_reference):
             Z[2 * N + 1:2 * N + 2 * H:2] = np.sin(a)
             w = y[N + n] + setup.pr[30] if drag_reference == "housing" else \
                 y[N + n] - y[N + setup.i4]
-            Z[-3], Z[-2] = 1.0, np.sign(w)
+            wv = setup.gv @ y[N:N + n]
+            w0, rd = setup.pr[P["wroad"]], setup.pr[P["rd"]]
+            Z[-4], Z[-3] = 1.0, np.sign(w)
+            Z[-2] = rd * wv * abs(wv) - rd * (w0 * abs(w0) + 2 * abs(w0) * (wv - w0))
             dZ = Fm @ Z
             scale = np.abs(out[N:2 * N]).max()
             np.testing.assert_allclose(dZ[N:2 * N], out[N:2 * N], rtol=0, atol=1e-12 * scale)

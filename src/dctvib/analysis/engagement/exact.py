@@ -4,14 +4,25 @@ Between events, once the sleeve force is constant (``t >= t_F``, the actuator's 
 point), the engagement is a linear time-invariant system driven by constants and the
 engine orders. With the augmented state
 
-    Z = [p (N), p' (N), cos(w_h t + phi_h), sin(w_h t + phi_h) (per order h), 1, s_d, W_c],
+    Z = [p (N), p' (N), cos(w_h t + phi_h), sin(w_h t + phi_h) (per order h), 1, s_d, r,
+         W_c],
 
-(rad, rad/s, -, -, -, sign of the drag's reference speed, J) the phase's equations
+(rad, rad/s, -, -, -, sign of the drag's reference speed, N m, J) the phase's equations
 (:mod:`.kernel`: ``p'' = P f``, ``P = M^-1 + M^-1 B^T (A M^-1 B^T)^-1 (-A M^-1)``, applied
 forces f affine in Z) read ``Z' = F Z`` and the state after a time s is exactly
 ``Z(t + s) = expm(F s) Z(t)`` (the free modes, the particular solutions of the engine
 orders and of the constant torques at once; Van Loan 1978, matrix exponential of the
-augmented system). This module builds ``F`` for every phase it covers and the
+augmented system). The road load of a free vehicle (Eq. 13, ``T_V = r_s + r_d w_v |w_v|``)
+enters linearised about the mean vehicle speed w_0 (``P["wroad"]``),
+
+    T_V = r_s + r_d (w_0 |w_0| + 2 |w_0| (w_v - w_0)) + r,
+
+and the remainder ``r = r_d (w_v |w_v| - w_0 |w_0| - 2 |w_0| (w_v - w_0))`` (N m,
+``r_d (w_v - w_0)^2`` while w_v and w_0 share a sign) is a state held constant over each
+exact step and set from the state at the step's start (:mod:`.propagate`): ``F Z`` is the
+kernel's right-hand side exactly at the step's start, and the error over a step is that of
+a zero-order hold of r, ``r_d |w_v - w_0| |w_v'| h`` at most (about 1e-9 N m at the
+default; see docs/engagement.md). This module builds ``F`` for every phase it covers and the
 exponentials ``expm(F h 2^-k)``, k = 0..K: a step h between event checks, and the
 halvings of it that locate an event by bisection on the exact solution
 (:mod:`.propagate`).
@@ -20,9 +31,8 @@ Covered phases (cone work ``W_c`` linear in Z): ``at_stop`` (cone slipping or st
 ``on_chamfer`` with the cone stuck, ``swing``, ``free_fly``, ``indexing``, ``engaging``.
 Not covered, left to the integrator: ``neutral``, ``first`` and ``on_chamfer`` with the
 cone slipping (the chamfer's contact force times the slip: quadratic in Z), any time
-before the force is constant, and setups with a nonlinear term: a nonlinear damper law,
-a road load with its quadratic drag (vehicle free, ``road drag != 0``), a quadratic drag
-on the target (``drag_quadratic != 0``). :func:`fast_path` says why not.
+before the force is constant, and setups with a nonlinear term other than the road drag:
+a nonlinear damper law, a quadratic drag on the target (``drag_quadratic != 0``). :func:`fast_path` says why not.
 """
 
 from __future__ import annotations
@@ -78,8 +88,6 @@ def fast_path(setup: EngagementSetup) -> str | None:
     pr = setup.pr
     if setup.lw[0] != 0.0:
         return "a nonlinear damper law"
-    if pr[P["rd"]] != 0.0 and np.any(setup.gv != 0.0):
-        return "the road load's quadratic drag (vehicle free)"
     if pr[P["d2"]] != 0.0:
         return "a quadratic drag on the target"
     return None
@@ -117,8 +125,8 @@ def augmented_operator(setup: EngagementSetup, key) -> np.ndarray:
     N = n + 3
     it, ir, ix = n, n + 1, n + 2
     H = setup.orders.size
-    D = 2 * N + 2 * H + 3
-    iu, isd, iw = 2 * N + 2 * H, 2 * N + 2 * H + 1, 2 * N + 2 * H + 2
+    D = 2 * N + 2 * H + 4
+    iu, isd, ires, iw = (2 * N + 2 * H + k for k in range(4))
     pr = setup.pr
     ph, stuck, sig, sgs, d = key
     md = np.array([ph, stuck, sig, sgs, d, 0], dtype=np.int64)
@@ -137,7 +145,11 @@ def augmented_operator(setup: EngagementSetup, key) -> np.ndarray:
     Fz[:n, iu] += setup.ge * T0 * pr[P["meanon"]]
     for h in range(H):
         Fz[:n, 2 * N + 2 * h + 1] += setup.ge * T0 * setup.amps[h]
-    Fz[:n, iu] -= setup.gv * pr[P["rs"]]
+    # road load linearised about w0, the remainder r held (module docstring)
+    w0, rd = pr[P["wroad"]], pr[P["rd"]]
+    Fz[:n, iu] -= setup.gv * (pr[P["rs"]] + rd * (w0 * abs(w0) - 2.0 * abs(w0) * w0))
+    Fz[:n, N:N + n] -= 2.0 * rd * abs(w0) * np.outer(setup.gv, setup.gv)
+    Fz[:n, ires] -= setup.gv
     Fz[:n, :n] -= setup.K
     Fz[:n, N:N + n] -= setup.C
     # drag Td = d0 s_d + d1 w, w = w_t + w_frame (housing) or w_t - w_4 (slip)

@@ -620,7 +620,7 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
         stol=sv["criteria_slip_tolerance"],
         area=cone_area(sv["cone_radius"], sv["cone_face_width"], sv["cone_faces"]),
         hubfixed=1.0 if hub == Hub.FIXED else 0.0, pitch=sync.dog_pitch, wframe=frame,
-        meanon=mean_on)
+        meanon=mean_on, wroad=float(gv @ v_mean) if gv.size == v_mean.size else 0.0)
     for k, v in vals.items():
         pr[P[k]] = v
     y0 = np.zeros(2 * N + N_ACC)

@@ -91,7 +91,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
     Fd = np.empty((7, NY))
     fy = np.empty(NY)
     scratch = np.empty(NY)
-    DX = 2 * N + 2 * orders.shape[0] + 3
+    DX = 2 * N + 2 * orders.shape[0] + 4
     Zx = np.empty((5, DX))
     fast = xE.shape[0] > 0 and t_out.shape[0] == 0
     x_steps = 0

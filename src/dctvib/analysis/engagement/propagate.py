@@ -31,6 +31,18 @@ def _drag_sign(y, pr, n, i4):
 
 
 @njit(cache=True)
+def _road_rest(Z, gv, pr, n):
+    """The road load's remainder ``r`` (N m) after its linearisation about ``w0 =
+    pr[wroad]`` at the speeds in ``Z`` (:mod:`.exact`); held over the next step."""
+    N = n + 3
+    w = 0.0
+    for i in range(n):
+        w += gv[i] * Z[N + i]
+    w0 = pr[33]
+    return pr[24] * (w * abs(w) - w0 * abs(w0) - 2.0 * abs(w0) * (w - w0))
+
+
+@njit(cache=True)
 def _trig(Z, t, orders, phases, pr, N):
     for h in range(orders.shape[0]):
         a = orders[h] * pr[22] * t + phases[h]
@@ -200,8 +212,8 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
     """
     N = n + 3
     H = orders.shape[0]
-    D = 2 * N + 2 * H + 3
-    iu, isd, iw = 2 * N + 2 * H, 2 * N + 2 * H + 1, 2 * N + 2 * H + 2
+    D = 2 * N + 2 * H + 4
+    iu, isd, ires, iw = 2 * N + 2 * H, 2 * N + 2 * H + 1, 2 * N + 2 * H + 2, 2 * N + 2 * H + 3
     c = cfg[md[0], md[1], (md[2] + 1) // 2, (md[3] + 1) // 2, (md[4] + 1) // 2]
     if c < 0:
         return -1, t, 0
@@ -213,6 +225,7 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
     Z[iu] = 1.0
     sd = _drag_sign(y, pr, n, i4)
     Z[isd] = sd
+    Z[ires] = _road_rest(Z, gv, pr, n)
     Z[iw] = y[2 * N + 3]
     for i in range(y.shape[0]):
         ytmp[i] = y[i]
@@ -285,6 +298,7 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
             t += h
             for i in range(D):
                 Z[i] = Zn[i]
+            Z[ires] = _road_rest(Z, gv, pr, n)
             for k in range(4):
                 gp[k] = g[k]
             rate0 = rate1
