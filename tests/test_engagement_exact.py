@@ -128,6 +128,24 @@ def test_exact_agrees_with_the_integrator(case):
     assert np.all((ts > 0.04) & (ts < 2.0))
 
 
+@pytest.mark.parametrize("model,overrides", [("single", {}), ("dual", {}),
+                                             ("single", LONG)])
+def test_free_vehicle_agrees(model, overrides):
+    """Free vehicle: the road drag r_d w|w| linearised about the mean vehicle speed, its
+    remainder held over each exact step, against the integrator on the quadratic law
+    (1e-9 relative), with every phase of the default stepped exactly (no integrator
+    step at the CLI's default, 150 N from t = 0)."""
+    setup = prepare(model, 4, "inline4", 100.0, 100.0, vehicle="free",
+                    sync_overrides=overrides)
+    assert setup.pr[P["rd"]] > 0 and np.any(setup.gv != 0)
+    rng = np.random.default_rng(5)
+    setups = [setup.at(a, b) for a, b in zip(rng.uniform(0, setup.cycle_angle, 3),
+                                             rng.uniform(-0.05, 0.05, 3), strict=True)]
+    ex, _ = _agree(setups)
+    if not overrides:
+        assert np.all(ex[:, S["steps"]] == 0)  # the integrator took no step
+
+
 def test_todays_default_agrees():
     setup = prepare("single", 4, "inline4", 100.0, 100.0, vehicle="grounded")
     setups = [setup.at(a, 0.02) for a in (0.0, 1.0, 2.5)]
@@ -160,11 +178,14 @@ def test_fallback_is_said():
     """Where a nonlinear term is present the integrator runs and the result says so."""
     assert method_used(_long()) == ("exact", None)
     assert method_used(_long(), "integrator") == ("integrator", None)
-    used, why = method_used(_long(vehicle="free"))
-    assert used == "integrator" and "road load" in why
-    free = prepare("single", 4, "inline4", 100.0, 100.0)
-    mc = monte_carlo(free, 2, seed=0, compare=False)
-    assert mc.info["method"] == "integrator" and "road load" in mc.info["method_note"]
+    assert method_used(_long(vehicle="free")) == ("exact", None)
+    quad = prepare("single", 4, "inline4", 100.0, 100.0,
+                   sync_overrides={"drag_quadratic": 1e-6})
+    used, why = method_used(quad)
+    assert used == "integrator" and "quadratic drag on the target" in why
+    mc = monte_carlo(quad, 2, seed=0, compare=False)
+    assert mc.info["method"] == "integrator" and mc.info["method_note"] == why
+    assert np.all(mc.samples["sync_time_s"] > 0)
     grounded = prepare("single", 4, "inline4", 100.0, 100.0, vehicle="grounded")
     mc = monte_carlo(grounded, 3, seed=0, compare=False)
     assert mc.info["method"] == "exact" and mc.info["method_note"] is None

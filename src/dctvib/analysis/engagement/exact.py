@@ -27,10 +27,10 @@ exponentials ``expm(F h 2^-k)``, k = 0..K: a step h between event checks, and th
 halvings of it that locate an event by bisection on the exact solution
 (:mod:`.propagate`).
 
-Covered phases (cone work ``W_c`` linear in Z): ``at_stop`` (cone slipping or stuck),
-``on_chamfer`` with the cone stuck, ``swing``, ``free_fly``, ``indexing``, ``engaging``.
-Not covered, left to the integrator: ``neutral``, ``first`` and ``on_chamfer`` with the
-cone slipping (the chamfer's contact force times the slip: quadratic in Z), any time
+Covered phases (cone work ``W_c`` linear in Z): ``neutral``, ``first`` (the detent's
+slide force a constant), ``at_stop`` (cone slipping or stuck), ``on_chamfer`` with the
+cone stuck, ``swing``, ``free_fly``, ``indexing``, ``butting``, ``engaging``.
+Not covered, left to the integrator: ``on_chamfer`` with the cone slipping (the chamfer's contact force times the slip: quadratic in Z), any time
 before the force is constant, and setups with a nonlinear term other than the road drag:
 a nonlinear damper law, a quadratic drag on the target (``drag_quadratic != 0``). :func:`fast_path` says why not.
 """
@@ -44,7 +44,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .dynamics import _operator
-from .layout import AT_STOP, ENGAGING, FREE_FLY, INDEXING, ON_CHAMFER, SWING, P
+from .layout import (AT_STOP, BUTTING, ENGAGING, FIRST, FREE_FLY, INDEXING, NEUTRAL,
+                     ON_CHAMFER, SWING, P)
 from .phases import Phase
 
 if TYPE_CHECKING:  # an annotation only: inputs -> warmup -> integrate -> exact, no way back
@@ -109,7 +110,7 @@ def _configs():
                     [(AT_STOP, 1, sig, s, d) for s in (-1, 1) for d in (-1, 1)]))
         out.append(((ON_CHAMFER, 1, sig, 1, 1),
                     [(ON_CHAMFER, 1, sig, s, d) for s in (-1, 1) for d in (-1, 1)]))
-    for ph in (SWING, FREE_FLY, ENGAGING):
+    for ph in (NEUTRAL, FIRST, SWING, FREE_FLY, BUTTING, ENGAGING):
         out.append(((ph, 0, 1, 1, 1), [(ph, st, a, b, d) for st in (0, 1) for a in (-1, 1)
                                        for b in (-1, 1) for d in (-1, 1)]))
     for d in (-1, 1):
@@ -164,6 +165,8 @@ def augmented_operator(setup: EngagementSetup, key) -> np.ndarray:
     if pr[P["dref"]] != 0.0:
         Fz[i4] += Td
     Fz[ix, iu] += F_act
+    if ph == FIRST:
+        Fz[ix, iu] -= pr[P["Fslide"]]
     if ph == AT_STOP:
         Fz[ir, iu] -= sig * pr[P["ki"]] * F_act
         Fz[i4, iu] += sig * pr[P["ki"]] * F_act
