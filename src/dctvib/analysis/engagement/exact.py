@@ -30,9 +30,10 @@ halvings of it that locate an event by bisection on the exact solution
 Covered phases (cone work ``W_c`` linear in Z): ``neutral``, ``first`` (the detent's
 slide force a constant), ``at_stop`` (cone slipping or stuck), ``on_chamfer`` with the
 cone stuck, ``swing``, ``free_fly``, ``indexing``, ``butting``, ``engaging``.
-Not covered, left to the integrator: ``on_chamfer`` with the cone slipping (the chamfer's contact force times the slip: quadratic in Z), any time
-before the force is constant, and setups with a nonlinear term other than the road drag:
-a nonlinear damper law, a quadratic drag on the target (``drag_quadratic != 0``). :func:`fast_path` says why not.
+Not covered, left to the integrator: ``on_chamfer`` with the cone slipping (the chamfer's
+contact force times the slip: quadratic in Z), any time before the force is constant, and
+setups with a nonlinear term other than the road drag: a nonlinear damper law, a quadratic
+drag on the target (``drag_quadratic != 0``). :func:`fast_path` says why not.
 """
 
 from __future__ import annotations
@@ -44,8 +45,18 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .dynamics import _operator
-from .layout import (AT_STOP, BUTTING, ENGAGING, FIRST, FREE_FLY, INDEXING, NEUTRAL,
-                     ON_CHAMFER, SWING, P)
+from .layout import (
+    AT_STOP,
+    BUTTING,
+    ENGAGING,
+    FIRST,
+    FREE_FLY,
+    INDEXING,
+    NEUTRAL,
+    ON_CHAMFER,
+    SWING,
+    P,
+)
 from .phases import Phase
 
 if TYPE_CHECKING:  # an annotation only: inputs -> warmup -> integrate -> exact, no way back
