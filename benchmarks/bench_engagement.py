@@ -22,12 +22,11 @@ the default synchronizer set, crank angle 0, dog offset a quarter pitch.
    - check: sync time, completion time and sync friction work of the baseline against the
      kernel (relative differences printed; both must be within ``AGREE``).
 
-2. ``monte_carlo(setup, 10 000, seed=0, compare=False)``: wall time against the issue's
-   60 s budget (the "baseline" of this row is that budget, not a measurement). A small
-   Monte Carlo first compiles or loads the parallel batch kernel (not counted). The wall
-   time is then split into its parts with manual timers: building the 10 000 setups with
-   ``setup.at(...)`` in Python, stacking them, the compiled ``prange`` batch
-   (``integrate._batch``) and the summary statistics.
+2. The CLI's default Monte Carlo (``dctvib engage --samples 10000``: compare on, 20 000
+   engagements, free vehicle): ``monte_carlo`` on its exact path, wall and CPU against
+   the issue's 10 s goal on 2 cores; exact path vs integrator per engagement in CPU time
+   on the first ``MC_SUBSET`` samples, and the agreement of both with the integrator at
+   rtol 1e-12 on 20 of them; the command itself as a subprocess (wall, CPU).
 
 3. The long case (``LONG`` overrides of the default set, grounded: synchronization
    about 0.05-0.1 s, complete about 0.5 s of simulated time): ``monte_carlo`` of 10 000
@@ -46,7 +45,7 @@ import numpy as np
 
 REQUIRED_SINGLE = 20
 MC_SAMPLES = 10_000
-MC_BUDGET_S = 60.0
+MC_SUBSET = 1000
 FAST_REPEATS = 50
 BASE_REPEATS = 5
 AGREE = 1e-5
@@ -239,76 +238,90 @@ def _single(setup):
 
 
 def _monte_carlo(setup, base_single_s):
-    from dctvib.analysis.engagement import integrate, monte_carlo
-    from dctvib.analysis.engagement import run as er
-
-    t0 = time.perf_counter()
-    monte_carlo(setup, 8, seed=1, compare=False)  # warm-up: compile or load the batch
-    compile_s = time.perf_counter() - t0
-
-    t0 = time.perf_counter()
-    mc = monte_carlo(setup, MC_SAMPLES, seed=0, compare=False)
-    wall_s = time.perf_counter() - t0
-
-    # the same work, part by part (as run._mc_stats and integrate.run_batch do it)
-    parts = {}
-    t0 = time.perf_counter()
-    theta, psi = er._samples(setup, MC_SAMPLES, 0)
-    parts["random samples"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    setups = [setup.at(a, b) for a, b in zip(theta, psi, strict=True)]
-    parts["setup.at() x 10 000 (Python)"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    base = setups[0]
-    rtol, atol = integrate.tolerances(base)
-    Y0 = np.stack([s.y0 for s in setups])
-    PR = np.stack([s.pr for s in setups])
-    PH = np.stack([s.phases for s in setups])
-    SM = np.zeros((len(setups), integrate.N_SUM))
-    parts["np.stack of the inputs"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    xE, xcfg, xh, xt, xF = integrate._tables(base, integrate.Method.EXACT)
-    parts["exact-propagation tables"] = time.perf_counter() - t0
-    c0, t0 = time.process_time(), time.perf_counter()
-    integrate._batch(Y0, PR, PH, base.Minv, base.J, base.K, base.C, base.ge, base.gv,
-                     base.orders, base.amps, base.actuator.time_s, base.actuator.force_n,
-                     base.i4, rtol, atol, SM, base.lw, base.dl, xE, xcfg, xh, xt, xF)
-    parts["compiled batch (prange)"] = time.perf_counter() - t0
-    batch_cpu_s = time.process_time() - c0
-    cores = batch_cpu_s / parts["compiled batch (prange)"]
-    t0 = time.perf_counter()
-    er.summarize(SM, setup)
-    parts["summary statistics"] = time.perf_counter() - t0
-    total = sum(parts.values())
-    ref = mc.samples
-    same = np.allclose(SM[:, 2] - SM[:, 0], ref["sync_time_s"].to_numpy(), rtol=0, atol=0)
-
+    """The CLI's default Monte Carlo, ``monte_carlo(setup, 10 000, seed=0)`` (compare on:
+    20 000 engagements, free vehicle) on the exact path, wall and CPU, against the
+    integrator per engagement on the first ``MC_SUBSET`` of the same samples (CPU time),
+    with the sync-time and friction-work agreement there; then ``dctvib engage --samples
+    10000`` as a user runs it (a subprocess, start-up included, wall and CPU)."""
     import numba
 
-    print(f"engagement Monte Carlo, {MC_SAMPLES} samples, seed 0, compare=False "
-          f"({numba.get_num_threads()} numba threads)")
-    print(f"  monte_carlo() wall {wall_s:.2f} s (budget {MC_BUDGET_S:g} s), "
-          f"{MC_SAMPLES / wall_s:,.0f} engagements/s; batch warm-up {compile_s:.2f} s excluded")
-    print(f"  {'part (timed separately)':<32} {'s':>8} {'share':>7}")
-    for k, v in parts.items():
-        print(f"  {k:<32} {v:>8.3f} {v / total:>7.1%}")
-    print(f"  {'sum':<32} {total:>8.3f}")
-    dominant = max(parts, key=parts.get)
-    print(f"  compiled batch: CPU {batch_cpu_s:.2f} s over {parts['compiled batch (prange)']:.2f}"
-          f" s wall = {cores:.2f} cores busy (of {numba.get_num_threads()} threads), "
-          f"{batch_cpu_s / MC_SAMPLES * 1e3:.2f} ms CPU per engagement")
-    print(f"  dominated by: {dominant}; SciPy baseline extrapolated to {MC_SAMPLES} "
-          f"engagements (serial): {base_single_s * MC_SAMPLES:,.0f} s")
-    extra = (f"baseline = the issue's {MC_BUDGET_S:g} s budget (not a measurement); "
-             + ", ".join(f"{k} {v:.2f} s" for k, v in parts.items())
-             + f"; dominated by {dominant} ({cores:.2f} cores busy, "
-             f"{batch_cpu_s / MC_SAMPLES * 1e3:.2f} ms CPU per engagement); "
-             "part-by-part rerun reproduces the sync times: "
-             f"{'yes' if same else 'NO'}; batch warm-up {compile_s:.2f} s excluded")
-    return {"name": f"engagement Monte Carlo, {MC_SAMPLES} samples (defaults): "
-                    f"monte_carlo() wall time vs {MC_BUDGET_S:g} s budget",
-            "fast_s": wall_s, "baseline_s": MC_BUDGET_S, "required_ratio": 1,
+    from dctvib.analysis.engagement import integrate, monte_carlo
+    from dctvib.analysis.engagement import run as er
+    from dctvib.analysis.engagement.kernel import S
+
+    t0 = time.perf_counter()
+    monte_carlo(setup, 8, seed=1)  # warm-up: compile or load the batch
+    compile_s = time.perf_counter() - t0
+    c0, t0 = time.process_time(), time.perf_counter()
+    mc = monte_carlo(setup, MC_SAMPLES, seed=0)
+    wall_s = time.perf_counter() - t0
+    cpu_s = time.process_time() - c0
+    n_runs = MC_SAMPLES * (1 + (mc.baseline is not None))
+    theta, psi = er._samples(setup, MC_SUBSET, 0)
+    sub = [setup.at(a, b) for a, b in zip(theta, psi, strict=True)]
+    t0 = time.process_time()
+    SM_x = integrate.run_batch(sub, method="exact")
+    exact_s = time.process_time() - t0
+    t0 = time.process_time()
+    SM_i = integrate.run_batch(sub, method="integrator")
+    integ_s = time.process_time() - t0
+    SM_r = integrate.run_batch(sub[:20], rtol=1e-12, method="integrator")
+
+    def rel(col0, col1, a, b):
+        return np.abs((a[:, S[col1]] - a[:, S[col0]]) / (b[:, S[col1]] - b[:, S[col0]]) - 1)
+
+    d_ts = rel("t_contact", "t_sync", SM_x[:20], SM_r).max()
+    d_ws = rel("w_contact", "w_sync", SM_x[:20], SM_r).max()
+    d_int = rel("t_contact", "t_sync", SM_i[:20], SM_r).max()
+    per_x, per_i = exact_s / MC_SUBSET, integ_s / MC_SUBSET
+    cli_wall, cli_cpu = _cli(["engage", "--quiet", "--samples", str(MC_SAMPLES)])
+    print(f"engagement Monte Carlo, CLI default: {MC_SAMPLES} samples, seed 0, compare on "
+          f"({n_runs} engagements), {numba.get_num_threads()} numba threads; method "
+          f"{mc.info['method']}; machine shared (load {_load():.1f})")
+    print(f"  monte_carlo(): wall {wall_s:.2f} s, CPU {cpu_s:.2f} s (goal {LONG_GOAL_S:g} s "
+          f"wall on 2 cores; CPU / 2 = {cpu_s / 2:.2f} s); batch warm-up {compile_s:.2f} s "
+          "excluded")
+    print(f"  dctvib engage --samples {MC_SAMPLES} (subprocess, start-up included): wall "
+          f"{cli_wall:.2f} s, CPU {cli_cpu:.2f} s")
+    print(f"  subset of {MC_SUBSET}, CPU an engagement: exact {per_x * 1e3:.3f} ms, "
+          f"integrator {per_i * 1e3:.3f} ms, ratio {per_i / per_x:.1f}x; exact steps "
+          f"{SM_x[:, S['exact_steps']].mean():.0f}, integrator steps on the exact path "
+          f"{SM_x[:, S['steps']].mean():.1f} an engagement")
+    print(f"  vs integrator at rtol 1e-12 (20 samples): exact sync time {d_ts:.1e}, friction "
+          f"work {d_ws:.1e}; integrator (default rtol) sync time {d_int:.1e}")
+    extra = (f"monte_carlo() {wall_s:.2f} s wall, {cpu_s:.2f} s CPU for {n_runs} "
+             f"engagements (goal {LONG_GOAL_S:g} s wall on 2 cores: CPU / 2 "
+             f"{'met' if cpu_s / 2 <= LONG_GOAL_S else 'NOT met'}); CLI {cli_wall:.2f} s "
+             f"wall, {cli_cpu:.2f} s CPU; CPU an engagement exact {per_x * 1e3:.3f} ms vs "
+             f"integrator {per_i * 1e3:.3f} ms ({MC_SUBSET} samples); agreement vs rtol "
+             f"1e-12: sync time {d_ts:.1e}, work {d_ws:.1e}; SciPy baseline extrapolated "
+             f"to {n_runs} engagements (serial): {base_single_s * n_runs:,.0f} s")
+    return {"name": f"engagement Monte Carlo, CLI default ({MC_SAMPLES} samples, compare "
+                    "on, free vehicle): exact propagation vs integrator, per engagement",
+            "fast_s": per_x * n_runs, "baseline_s": per_i * n_runs, "required_ratio": 1,
             "extra": extra}
+
+
+def _load() -> float:
+    import os
+
+    return os.getloadavg()[0]
+
+
+def _cli(args: list[str]) -> tuple[float, float]:
+    """Wall and CPU (user + system, the child's) of ``dctvib ARGS``, s."""
+    import resource
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    exe = str(Path(sys.executable).with_name("dctvib"))
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run([exe, *args], check=True, stdout=subprocess.DEVNULL)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 # on the default walker2014-dct-synchronizer (double cone): sync about 0.05-0.1 s,

@@ -21,7 +21,7 @@ and the remainder ``r = r_d (w_v |w_v| - w_0 |w_0| - 2 |w_0| (w_v - w_0))`` (N m
 ``r_d (w_v - w_0)^2`` while w_v and w_0 share a sign) is a state held constant over each
 exact step and set from the state at the step's start (:mod:`.propagate`): ``F Z`` is the
 kernel's right-hand side exactly at the step's start, and the error over a step is that of
-a zero-order hold of r, ``r_d |w_v - w_0| |w_v'| h`` at most (about 1e-9 N m at the
+a zero-order hold of r, ``2 r_d |w_v - w_0| |w_v'| h`` at most (4e-9 N m at the
 default; see docs/engagement.md). This module builds ``F`` for every phase it covers and the
 exponentials ``expm(F h 2^-k)``, k = 0..K: a step h between event checks, and the
 halvings of it that locate an event by bisection on the exact solution
