@@ -187,18 +187,19 @@ def test_engage_map_progress_is_plain_lines_on_a_non_terminal(run_cli, monkeypat
     assert q.code == 0 and q.err == "" and q.out == r.out
 
 
-@pytest.mark.parametrize("vehicle", ["free", "grounded"])  # integrator / exact path
-def test_monte_carlo_batches_give_the_same_samples(vehicle):
+@pytest.mark.parametrize("vehicle,method", [("free", "exact"), ("grounded", "exact"),
+                                            ("free", "integrator")])
+def test_monte_carlo_batches_give_the_same_samples(vehicle, method):
     from dctvib.analysis.engagement import monte_carlo, prepare
 
     setup = prepare("single", 4, "inline4", 100.0, 100.0, vehicle=vehicle)
     calls = []
-    a = monte_carlo(setup, 150, 3, compare=False)
-    b = monte_carlo(setup, 150, 3, compare=False, progress=lambda d, t: calls.append((d, t)))
+    a = monte_carlo(setup, 150, 3, compare=False, method=method)
+    b = monte_carlo(setup, 150, 3, compare=False, method=method,
+                    progress=lambda d, t: calls.append((d, t)))
     # each engagement is integrated alone; batching only changes which call runs it
     assert a.to_dataframe().equals(b.to_dataframe())
-    assert a.info["method"] == b.info["method"] == ("exact" if vehicle == "grounded"
-                                                    else "integrator")
+    assert a.info["method"] == b.info["method"] == method
     assert calls[-1] == (150, 150) and [d for d, _ in calls] == sorted(d for d, _ in calls)
 
 
