@@ -353,11 +353,15 @@ def _long_mc():
 
     setup = _long_setup()
     monte_carlo(setup, 8, seed=1, compare=False)  # warm-up: compile or load
+    # monte_carlo's own work (the batch of setup.at(...)), without its refusal of a run
+    # that has unfinished samples: some here hit the event limit (see below)
     c0, t0 = time.process_time(), time.perf_counter()
-    mc = monte_carlo(setup, MC_SAMPLES, seed=0, compare=False)
+    theta, psi = er._samples(setup, MC_SAMPLES, 0)
+    SM_all = integrate.run_batch([setup.at(a, b) for a, b in zip(theta, psi, strict=True)],
+                                 method="exact")
     wall_s = time.perf_counter() - t0
     cpu_s = time.process_time() - c0
-    theta, psi = er._samples(setup, MC_SAMPLES, 0)
+    done = SM_all[:, S["status"]] == 0
     sub = [setup.at(a, b) for a, b in zip(theta[:LONG_SUBSET], psi[:LONG_SUBSET],
                                           strict=True)]
     # CPU time of this process (the machine is shared: wall time measures the others)
@@ -380,15 +384,17 @@ def _long_mc():
     d_int_ref = rel(ts(SM_i[:20]), ts(SM_r))
     per_x = exact_sub_s / LONG_SUBSET
     per_i = integ_sub_s / LONG_SUBSET
-    t_sync = mc.samples["sync_time_s"].to_numpy()
-    t_done = mc.samples["complete_time_s"].to_numpy()
+    t_sync = ts(SM_all[done])
+    t_done = SM_all[done, S["t_done"]]
     print(f"engagement Monte Carlo, long case ({LONG}, grounded), {MC_SAMPLES} samples, "
           f"{numba.get_num_threads()} numba threads; machine shared (loaded)")
     print(f"  sync time {t_sync.mean():.3f} s mean, complete {t_done.mean():.3f} s mean "
           "(simulated)")
-    print(f"  monte_carlo() exact path: wall {wall_s:.2f} s, CPU {cpu_s:.2f} s (goal "
-          f"{LONG_GOAL_S:g} s wall on 2 cores: CPU / 2 = {cpu_s / 2:.2f} s); method "
-          f"{mc.info['method']}")
+    print(f"  exact path, {MC_SAMPLES} samples: wall {wall_s:.2f} s, CPU {cpu_s:.2f} s (goal "
+          f"{LONG_GOAL_S:g} s wall on 2 cores: CPU / 2 = {cpu_s / 2:.2f} s); "
+          f"{int((~done).sum())} did not finish (status "
+          f"{sorted(set(SM_all[~done, S['status']].astype(int).tolist()))}; 5: event limit, "
+          "a ring that flips between its stop and its chamfer at a zero index force)")
     print(f"  subset of {LONG_SUBSET}, CPU an engagement: exact {per_x * 1e3:.2f} ms, "
           f"integrator {per_i * 1e3:.2f} ms, ratio {per_i / per_x:.1f}x")
     print(f"  sync time, exact vs integrator (default rtol): median {np.median(d_int):.1e}, "
