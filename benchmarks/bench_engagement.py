@@ -245,7 +245,7 @@ def _monte_carlo(setup, base_single_s):
     10000`` as a user runs it (a subprocess, start-up included, wall and CPU)."""
     import numba
 
-    from dctvib.analysis.engagement import integrate, monte_carlo
+    from dctvib.analysis.engagement import monte_carlo
     from dctvib.analysis.engagement import run as er
     from dctvib.analysis.engagement.kernel import S
 
@@ -259,13 +259,7 @@ def _monte_carlo(setup, base_single_s):
     n_runs = MC_SAMPLES * (1 + (mc.baseline is not None))
     theta, psi = er._samples(setup, MC_SUBSET, 0)
     sub = [setup.at(a, b) for a, b in zip(theta, psi, strict=True)]
-    t0 = time.process_time()
-    SM_x = integrate.run_batch(sub, method="exact")
-    exact_s = time.process_time() - t0
-    t0 = time.process_time()
-    SM_i = integrate.run_batch(sub, method="integrator")
-    integ_s = time.process_time() - t0
-    SM_r = integrate.run_batch(sub[:20], rtol=1e-12, method="integrator")
+    SM_x, SM_i, SM_r, exact_s, integ_s = _both_methods(sub)
 
     def rel(col0, col1, a, b):
         return np.abs((a[:, S[col1]] - a[:, S[col0]]) / (b[:, S[col1]] - b[:, S[col0]]) - 1)
@@ -300,6 +294,22 @@ def _monte_carlo(setup, base_single_s):
                     "on, free vehicle): exact propagation vs integrator, per engagement",
             "fast_s": per_x * n_runs, "baseline_s": per_i * n_runs, "required_ratio": 1,
             "extra": extra}
+
+
+def _both_methods(sub):
+    """Summaries of ``sub`` by the exact path, by the integrator and (first 20) by the
+    integrator at rtol 1e-12, and the CPU time of the first two, s (CPU time of this
+    process: the machine is shared, wall time measures the others)."""
+    from dctvib.analysis.engagement import integrate
+
+    t0 = time.process_time()
+    SM_x = integrate.run_batch(sub, method="exact")
+    exact_s = time.process_time() - t0
+    t0 = time.process_time()
+    SM_i = integrate.run_batch(sub, method="integrator")
+    integ_s = time.process_time() - t0
+    SM_r = integrate.run_batch(sub[:20], rtol=1e-12, method="integrator")
+    return SM_x, SM_i, SM_r, exact_s, integ_s
 
 
 def _load() -> float:
@@ -364,14 +374,7 @@ def _long_mc():
     done = SM_all[:, S["status"]] == 0
     sub = [setup.at(a, b) for a, b in zip(theta[:LONG_SUBSET], psi[:LONG_SUBSET],
                                           strict=True)]
-    # CPU time of this process (the machine is shared: wall time measures the others)
-    t0 = time.process_time()
-    SM_x = integrate.run_batch(sub, method="exact")
-    exact_sub_s = time.process_time() - t0
-    t0 = time.process_time()
-    SM_i = integrate.run_batch(sub, method="integrator")
-    integ_sub_s = time.process_time() - t0
-    SM_r = integrate.run_batch(sub[:20], rtol=1e-12, method="integrator")
+    SM_x, SM_i, SM_r, exact_sub_s, integ_sub_s = _both_methods(sub)
 
     def ts(sm):
         return sm[:, S["t_sync"]] - sm[:, S["t_contact"]]

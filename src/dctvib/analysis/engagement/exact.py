@@ -45,18 +45,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .dynamics import _operator
-from .layout import (
-    AT_STOP,
-    BUTTING,
-    ENGAGING,
-    FIRST,
-    FREE_FLY,
-    INDEXING,
-    NEUTRAL,
-    ON_CHAMFER,
-    SWING,
-    P,
-)
+from .layout import P
 from .phases import Phase
 
 if TYPE_CHECKING:  # an annotation only: inputs -> warmup -> integrate -> exact, no way back
@@ -113,19 +102,21 @@ def no_configuration() -> np.ndarray:
 def _configs():
     """(phase, stuck, sig, sgs, d) of each covered configuration; keys that do not enter
     the phase's equations share one configuration."""
+    stop, chamfer, indexing = Phase.AT_STOP, Phase.ON_CHAMFER, Phase.INDEXING
     out = []
     for sig in (-1, 1):
         for sgs in (-1, 1):
-            out.append(((AT_STOP, 0, sig, sgs, 1), [(AT_STOP, 0, sig, sgs, d) for d in (-1, 1)]))
-        out.append(((AT_STOP, 1, sig, 1, 1),
-                    [(AT_STOP, 1, sig, s, d) for s in (-1, 1) for d in (-1, 1)]))
-        out.append(((ON_CHAMFER, 1, sig, 1, 1),
-                    [(ON_CHAMFER, 1, sig, s, d) for s in (-1, 1) for d in (-1, 1)]))
-    for ph in (NEUTRAL, FIRST, SWING, FREE_FLY, BUTTING, ENGAGING):
+            out.append(((stop, 0, sig, sgs, 1), [(stop, 0, sig, sgs, d) for d in (-1, 1)]))
+        out.append(((stop, 1, sig, 1, 1),
+                    [(stop, 1, sig, s, d) for s in (-1, 1) for d in (-1, 1)]))
+        out.append(((chamfer, 1, sig, 1, 1),
+                    [(chamfer, 1, sig, s, d) for s in (-1, 1) for d in (-1, 1)]))
+    for ph in (Phase.NEUTRAL, Phase.FIRST, Phase.SWING, Phase.FREE_FLY, Phase.BUTTING,
+               Phase.ENGAGING):
         out.append(((ph, 0, 1, 1, 1), [(ph, st, a, b, d) for st in (0, 1) for a in (-1, 1)
                                        for b in (-1, 1) for d in (-1, 1)]))
     for d in (-1, 1):
-        out.append(((INDEXING, 0, 1, 1, d), [(INDEXING, st, a, b, d) for st in (0, 1)
+        out.append(((indexing, 0, 1, 1, d), [(indexing, st, a, b, d) for st in (0, 1)
                                              for a in (-1, 1) for b in (-1, 1)]))
     return out
 
@@ -176,9 +167,9 @@ def augmented_operator(setup: EngagementSetup, key) -> np.ndarray:
     if pr[P["dref"]] != 0.0:
         Fz[i4] += Td
     Fz[ix, iu] += F_act
-    if ph == FIRST:
+    if ph == Phase.FIRST:
         Fz[ix, iu] -= pr[P["Fslide"]]
-    if ph == AT_STOP:
+    if ph == Phase.AT_STOP:
         Fz[ir, iu] -= sig * pr[P["ki"]] * F_act
         Fz[i4, iu] += sig * pr[P["ki"]] * F_act
         if stuck == 0:
@@ -191,7 +182,7 @@ def augmented_operator(setup: EngagementSetup, key) -> np.ndarray:
         w = setup.orders[h] * pr[P["Om"]]
         Fm[2 * N + 2 * h, 2 * N + 2 * h + 1] = -w   # cos' = -w sin
         Fm[2 * N + 2 * h + 1, 2 * N + 2 * h] = w    # sin' = w cos
-    if ph == AT_STOP and stuck == 0:
+    if ph == Phase.AT_STOP and stuck == 0:
         # W_c' = -T_cone (w_t - w_r), T_cone = -sgs kappa mu_d F
         Fm[iw, N + it] += sgs * pr[P["kmud"]] * F_act
         Fm[iw, N + ir] -= sgs * pr[P["kmud"]] * F_act
