@@ -13,6 +13,7 @@ from dctvib.analysis.engagement.dynamics import _deriv, _operator
 from dctvib.analysis.engagement.exact import _configs, augmented_operator, exact_tables
 from dctvib.analysis.engagement.integrate import method_used, run_batch
 from dctvib.analysis.engagement.kernel import N_DIAG, P, S
+from dctvib.analysis.engagement.propagate import TAYLOR_LEVEL
 from dctvib.synchronizer import ramp
 
 # on the default walker2014-dct-synchronizer (double cone): sync 0.05-0.4 s, every sample
@@ -83,6 +84,26 @@ def test_exponentials_equal_scipy_expm():
         for k in (0, 3, 20):
             ref = expm(Fm * x.h * 2.0 ** -k)
             assert np.abs(x.E[c, k] - ref).max() <= 1e-13 * np.abs(ref).max()
+
+
+@pytest.mark.parametrize("vehicle", ["free", "grounded"])
+def test_taylor_series_at_the_refinement_level(vehicle):
+    """Where the event refinement switches to the degree-5 Taylor series of the state
+    (h 2^-TAYLOR_LEVEL), the series equals the exponential there to round-off, 1e-15 of
+    the state's scale, every configuration (its truncation is about 1e-18)."""
+    setup = _long(vehicle=vehicle)
+    x = exact_tables(setup)
+    s = x.h * 2.0 ** -TAYLOR_LEVEL
+    Z = np.abs(np.concatenate([setup.y0[:2 * (setup.n + 3)],
+                               np.ones(x.F.shape[1] - 2 * (setup.n + 3))])) + 1e-3
+    for c in range(x.F.shape[0]):
+        term = np.diag(Z)
+        acc = term.copy()
+        for j in range(1, 6):
+            term = x.F[c] @ term * s / j
+            acc += term
+        ref = x.E[c, TAYLOR_LEVEL] @ np.diag(Z)
+        assert np.abs(acc - ref).max() <= 1e-15 * np.abs(ref).max()
 
 
 def _agree(setups, rtol=1e-12):

@@ -20,7 +20,7 @@ from .transitions import _track
 
 __all__ = ["_walk", "TAYLOR_LEVEL"]
 
-TAYLOR_LEVEL = 12  # bisection levels before the Illinois refinement (h 2^-12 < 1e-7 s)
+TAYLOR_LEVEL = 8  # bisection levels before the Illinois refinement (h 2^-8 < 1e-6 s)
 
 
 @njit(cache=True)
@@ -103,8 +103,9 @@ def _bisect(mode, k, tcap, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps, p
 
     Dyadic bisection, ``Z(lo + h 2^-j) = E_j Z(lo)``; for an event (``mode`` 0, no cap)
     from ``h 2^-TAYLOR_LEVEL`` on, the Illinois method on the event function with the
-    state by its Taylor series about ``lo`` (degree 5: ``||F s|| < 1e-3`` there, below
-    round-off) down to the round-off of t. ``gend``: the event function at the step's end.
+    state by its Taylor series about ``lo`` (degree 5: its truncation about 1e-18 of the
+    state there on the paper's models, below round-off; tests/test_engagement_exact.py)
+    down to the round-off of t. ``gend``: the event function at the step's end.
     """
     N = n + 3
     D = Z.shape[0]
