@@ -335,7 +335,8 @@ def _cli(args: list[str]) -> tuple[float, float]:
 
 
 # on the default walker2014-dct-synchronizer (double cone): sync about 0.05-0.1 s,
-# complete about 0.5 s; every sample completes (tests/test_engagement_exact.py's LONG)
+# complete about 0.4 s (tests/test_engagement_exact.py's LONG); 3.6 % of 10 000 samples end at the
+# event limit, a ring flipping between stop and chamfer (on main as well; docs)
 LONG = {"actuator_force": 300.0, "target_open_input_inertia": 0.4, "criteria_time_limit": 2.0}
 LONG_SUBSET = 500
 LONG_GOAL_S = 10.0
