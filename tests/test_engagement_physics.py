@@ -107,10 +107,11 @@ def test_monte_carlo_reproducible_and_batched_equals_single_runs():
     setups = [setup.at(th, ps) for th, ps in zip(a.samples["crank_angle_rad"][:6],
                                                   a.samples["dog_offset_rad"][:6],
                                                   strict=True)]
-    SM = run_batch(setups)
-    for k, s in enumerate(setups):
-        sm = run_one(s, None)[1]
-        np.testing.assert_array_equal(SM[k], sm)  # same arithmetic, bit for bit
+    for method in ("integrator", "exact"):
+        SM = run_batch(setups, method=method)
+        for k, s in enumerate(setups):
+            sm = run_one(s, None, method=method)[1]
+            np.testing.assert_array_equal(SM[k], sm)  # same arithmetic, bit for bit
 
 
 def test_crank_angle_matters_only_with_harmonics():
