@@ -12,7 +12,8 @@ from dctvib.analysis.engagement import monte_carlo, prepare
 from dctvib.analysis.engagement.dynamics import _deriv, _operator
 from dctvib.analysis.engagement.exact import _configs, augmented_operator, exact_tables
 from dctvib.analysis.engagement.integrate import method_used, run_batch
-from dctvib.analysis.engagement.kernel import N_DIAG, S
+from dctvib.analysis.engagement.kernel import N_DIAG, P, S
+from dctvib.analysis.engagement.propagate import TAYLOR_LEVEL
 from dctvib.synchronizer import ramp
 
 # on the default walker2014-dct-synchronizer (double cone): sync 0.05-0.4 s, every sample
@@ -26,11 +27,17 @@ def _long(**kw):
     return prepare("single", 4, "inline4", 100.0, 100.0, sync_overrides=LONG, **kw)
 
 
-@pytest.mark.parametrize("drag_reference", ["housing", "slip"])
-def test_operator_is_the_kernels_right_hand_side(drag_reference):
+@pytest.mark.parametrize("drag_reference,vehicle", [("housing", "grounded"),
+                                                    ("slip", "grounded"),
+                                                    ("housing", "free")])
+def test_operator_is_the_kernels_right_hand_side(drag_reference, vehicle):
     """F Z against _deriv at random states, every covered configuration: accelerations
-    and cone power to 1e-12 of their scale (round-off of two sums of the same terms)."""
-    setup = _long(drag_reference=drag_reference)
+    and cone power to 1e-12 of their scale (round-off of two sums of the same terms).
+    Free vehicle: the road load linearised about w0 plus its remainder r (the state the
+    walk holds over a step) is the quadratic law of Eq. 13 exactly."""
+    setup = _long(drag_reference=drag_reference, vehicle=vehicle)
+    if vehicle == "free":
+        assert setup.pr[P["rd"]] > 0 and setup.pr[P["wroad"]] > 0
     n, N = setup.n, setup.n + 3
     H = setup.orders.size
     rng = np.random.default_rng(1)
@@ -57,7 +64,10 @@ def test_operator_is_the_kernels_right_hand_side(drag_reference):
             Z[2 * N + 1:2 * N + 2 * H:2] = np.sin(a)
             w = y[N + n] + setup.pr[30] if drag_reference == "housing" else \
                 y[N + n] - y[N + setup.i4]
-            Z[-3], Z[-2] = 1.0, np.sign(w)
+            wv = setup.gv @ y[N:N + n]
+            w0, rd = setup.pr[P["wroad"]], setup.pr[P["rd"]]
+            Z[-4], Z[-3] = 1.0, np.sign(w)
+            Z[-2] = rd * wv * abs(wv) - rd * (w0 * abs(w0) + 2 * abs(w0) * (wv - w0))
             dZ = Fm @ Z
             scale = np.abs(out[N:2 * N]).max()
             np.testing.assert_allclose(dZ[N:2 * N], out[N:2 * N], rtol=0, atol=1e-12 * scale)
@@ -74,6 +84,26 @@ def test_exponentials_equal_scipy_expm():
         for k in (0, 3, 20):
             ref = expm(Fm * x.h * 2.0 ** -k)
             assert np.abs(x.E[c, k] - ref).max() <= 1e-13 * np.abs(ref).max()
+
+
+@pytest.mark.parametrize("vehicle", ["free", "grounded"])
+def test_taylor_series_at_the_refinement_level(vehicle):
+    """Where the event refinement switches to the degree-5 Taylor series of the state
+    (h 2^-TAYLOR_LEVEL), the series equals the exponential there to round-off, 1e-15 of
+    the state's scale, every configuration (its truncation is about 1e-18)."""
+    setup = _long(vehicle=vehicle)
+    x = exact_tables(setup)
+    s = x.h * 2.0 ** -TAYLOR_LEVEL
+    Z = np.abs(np.concatenate([setup.y0[:2 * (setup.n + 3)],
+                               np.ones(x.F.shape[1] - 2 * (setup.n + 3))])) + 1e-3
+    for c in range(x.F.shape[0]):
+        term = np.diag(Z)
+        acc = term.copy()
+        for j in range(1, 6):
+            term = x.F[c] @ term * s / j
+            acc += term
+        ref = x.E[c, TAYLOR_LEVEL] @ np.diag(Z)
+        assert np.abs(acc - ref).max() <= 1e-15 * np.abs(ref).max()
 
 
 def _agree(setups, rtol=1e-12):
@@ -119,6 +149,24 @@ def test_exact_agrees_with_the_integrator(case):
     assert np.all((ts > 0.04) & (ts < 2.0))
 
 
+@pytest.mark.parametrize("model,overrides", [("single", {}), ("dual", {}),
+                                             ("single", LONG)])
+def test_free_vehicle_agrees(model, overrides):
+    """Free vehicle: the road drag r_d w|w| linearised about the mean vehicle speed, its
+    remainder held over each exact step, against the integrator on the quadratic law
+    (1e-9 relative), with every phase of the default stepped exactly (no integrator
+    step at the CLI's default, 150 N from t = 0)."""
+    setup = prepare(model, 4, "inline4", 100.0, 100.0, vehicle="free",
+                    sync_overrides=overrides)
+    assert setup.pr[P["rd"]] > 0 and np.any(setup.gv != 0)
+    rng = np.random.default_rng(5)
+    setups = [setup.at(a, b) for a, b in zip(rng.uniform(0, setup.cycle_angle, 3),
+                                             rng.uniform(-0.05, 0.05, 3), strict=True)]
+    ex, _ = _agree(setups)
+    if not overrides:
+        assert np.all(ex[:, S["steps"]] == 0)  # the integrator took no step
+
+
 def test_todays_default_agrees():
     setup = prepare("single", 4, "inline4", 100.0, 100.0, vehicle="grounded")
     setups = [setup.at(a, 0.02) for a in (0.0, 1.0, 2.5)]
@@ -151,11 +199,14 @@ def test_fallback_is_said():
     """Where a nonlinear term is present the integrator runs and the result says so."""
     assert method_used(_long()) == ("exact", None)
     assert method_used(_long(), "integrator") == ("integrator", None)
-    used, why = method_used(_long(vehicle="free"))
-    assert used == "integrator" and "road load" in why
-    free = prepare("single", 4, "inline4", 100.0, 100.0)
-    mc = monte_carlo(free, 2, seed=0, compare=False)
-    assert mc.info["method"] == "integrator" and "road load" in mc.info["method_note"]
+    assert method_used(_long(vehicle="free")) == ("exact", None)
+    quad = prepare("single", 4, "inline4", 100.0, 100.0,
+                   sync_overrides={"drag_quadratic": 1e-6})
+    used, why = method_used(quad)
+    assert used == "integrator" and "quadratic drag on the target" in why
+    mc = monte_carlo(quad, 2, seed=0, compare=False)
+    assert mc.info["method"] == "integrator" and mc.info["method_note"] == why
+    assert np.all(mc.samples["sync_time_s"] > 0)
     grounded = prepare("single", 4, "inline4", 100.0, 100.0, vehicle="grounded")
     mc = monte_carlo(grounded, 3, seed=0, compare=False)
     assert mc.info["method"] == "exact" and mc.info["method_note"] is None

@@ -107,7 +107,7 @@ def run(y, pr, Minv, J, K, C, ge, gv, orders, amps, phases, at, af, i4, rtol, at
     Fd = np.empty((7, NY))
     fy = np.empty(NY)
     scratch = np.empty(NY)
-    DX = 2 * N + 2 * orders.shape[0] + 3
+    DX = 2 * N + 2 * orders.shape[0] + 4
     Zx = np.empty((5, DX))
     a = (lam, diag, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB, R, fs, n,
          i4, lw, dl)

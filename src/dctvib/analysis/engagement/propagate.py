@@ -20,7 +20,7 @@ from .transitions import _track
 
 __all__ = ["_walk", "TAYLOR_LEVEL"]
 
-TAYLOR_LEVEL = 12  # bisection levels before the Illinois refinement (h 2^-12 < 1e-7 s)
+TAYLOR_LEVEL = 8  # bisection levels before the Illinois refinement (h 2^-8 < 1e-6 s)
 
 
 @njit(cache=True)
@@ -28,6 +28,18 @@ def _drag_sign(y, pr, n, i4):
     N = n + 3
     w = y[N + n] + pr[30] if pr[20] == 0.0 else y[N + n] - y[N + i4]
     return 1.0 if w > 0 else (-1.0 if w < 0 else 0.0)
+
+
+@njit(cache=True)
+def _road_rest(Z, gv, pr, n):
+    """The road load's remainder ``r`` (N m) after its linearisation about ``w0 =
+    pr[wroad]`` at the speeds in ``Z`` (:mod:`.exact`); held over the next step."""
+    N = n + 3
+    w = 0.0
+    for i in range(n):
+        w += gv[i] * Z[N + i]
+    w0 = pr[33]
+    return pr[24] * (w * abs(w) - w0 * abs(w0) - 2.0 * abs(w0) * (w - w0))
 
 
 @njit(cache=True)
@@ -91,8 +103,9 @@ def _bisect(mode, k, tcap, t, Z, gp, md, pr, Minv, K, C, ge, gv, orders, amps, p
 
     Dyadic bisection, ``Z(lo + h 2^-j) = E_j Z(lo)``; for an event (``mode`` 0, no cap)
     from ``h 2^-TAYLOR_LEVEL`` on, the Illinois method on the event function with the
-    state by its Taylor series about ``lo`` (degree 5: ``||F s|| < 1e-3`` there, below
-    round-off) down to the round-off of t. ``gend``: the event function at the step's end.
+    state by its Taylor series about ``lo`` (degree 5: its truncation about 1e-18 of the
+    state there on the paper's models, below round-off; tests/test_engagement_exact.py)
+    down to the round-off of t. ``gend``: the event function at the step's end.
     """
     N = n + 3
     D = Z.shape[0]
@@ -200,8 +213,8 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
     """
     N = n + 3
     H = orders.shape[0]
-    D = 2 * N + 2 * H + 3
-    iu, isd, iw = 2 * N + 2 * H, 2 * N + 2 * H + 1, 2 * N + 2 * H + 2
+    D = 2 * N + 2 * H + 4
+    iu, isd, ires, iw = 2 * N + 2 * H, 2 * N + 2 * H + 1, 2 * N + 2 * H + 2, 2 * N + 2 * H + 3
     c = cfg[md[0], md[1], (md[2] + 1) // 2, (md[3] + 1) // 2, (md[4] + 1) // 2]
     if c < 0:
         return -1, t, 0
@@ -213,6 +226,7 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
     Z[iu] = 1.0
     sd = _drag_sign(y, pr, n, i4)
     Z[isd] = sd
+    Z[ires] = _road_rest(Z, gv, pr, n)
     Z[iw] = y[2 * N + 3]
     for i in range(y.shape[0]):
         ytmp[i] = y[i]
@@ -285,6 +299,7 @@ def _walk(t, y, gp, md, pr, Minv, K, C, ge, gv, orders, amps, phases, at, af, MB
             t += h
             for i in range(D):
                 Z[i] = Zn[i]
+            Z[ires] = _road_rest(Z, gv, pr, n)
             for k in range(4):
                 gp[k] = g[k]
             rate0 = rate1
