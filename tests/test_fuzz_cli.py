@@ -29,6 +29,8 @@ from hypothesis import strategies as st
 from dctvib.cli.main import main
 
 MESSAGE = re.compile(r"^dctvib: error: \S[^=]* = .+: .+$")
+#: A progress line (dctvib.progress: "dctvib: COMMAND: done/total ..."), not an error.
+PROGRESS = re.compile(r"^dctvib: (?!error:)[\w-]+: ")
 NONFINITE = re.compile(r"(?<![A-Za-z_])(nan|NaN|inf|Infinity|-inf)(?![A-Za-z_])")
 
 HOSTILE = ["", " ", "nan", "inf", "-inf", "-1", "0", "1e308", "-1e308", "1e-320", "1e999",
@@ -163,8 +165,11 @@ def check_contract(argv, folder):
     after = _snapshot(folder)
     changed = {k for k in set(before) | set(after) if before.get(k) != after.get(k)}
     if code == 2:
-        assert len(lines) == 1, (argv, err)
-        assert MESSAGE.match(lines[0]), (argv, lines[0])
+        # one error line, last; before it only the progress lines of a run that failed
+        # after its work began (calibrate: no start reached the targets), never for bad
+        # input (refused before any progress: test_calibrate_refuses_before_progress)
+        assert all(PROGRESS.match(x) for x in lines[:-1]), (argv, err)
+        assert MESSAGE.match(lines[-1]), (argv, lines[-1])
         assert not changed, (argv, changed)  # a refusal writes nothing
         return code
     assert changed <= named, (argv, changed - named)
@@ -233,3 +238,25 @@ def test_fuzz_reaches_both_outcomes():
     refused_ = [c for c, codes in CODES.items() if 2 in codes]
     assert len(succeeded) >= len(COMMANDS) - 2, CODES
     assert len(refused_) >= len(COMMANDS) - 1, CODES
+
+
+def test_calibrate_refuses_before_progress(folder, monkeypatch):
+    """With a progress line at every update, bad input to calibrate is still one line
+    (validated before the fit reports progress); a fit that reaches no target (K1 alone
+    cannot move mode 5 to Table 1's 561 Hz) reports its progress, then one error line,
+    last: the flake of test_fuzz_command_options[calibrate] under load (a fit past the
+    5 s progress interval)."""
+    monkeypatch.setenv("DCTVIB_PROGRESS_INTERVAL", "0")
+    _clean(folder)
+    code, _, err = _run(["calibrate", "--vary", "KX=1000:10000", "--starts", "20"], folder)
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert MESSAGE.match(err.strip()) and "parameter = 'KX'" in err, err
+    code, _, err = _run(["calibrate", "--vary", "K1=1000:10000", "--starts", "20",
+                         "--format", "json"], folder)
+    lines = err.splitlines()
+    assert code == 2 and len(lines) >= 2, err
+    assert all(PROGRESS.match(x) for x in lines[:-1]), err
+    assert lines[-2].startswith("dctvib: calibrate: 20/20 starts"), err
+    assert MESSAGE.match(lines[-1]) and "targets = " in lines[-1], err
+    assert check_contract(["calibrate", "--vary", "K1=1000:10000", "--starts", "20"],
+                          folder) == 2
