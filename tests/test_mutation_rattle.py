@@ -1,0 +1,449 @@
+"""What a user of the rattle analysis reads beyond the headline metrics (issue 24 item 14,
+the mutation run of the newer code): each refusal of ``rattle()``, ``backlash_couplings``,
+``check_metrics_window``, ``RattleResult.metrics``, ``RattleStudyGrid`` and
+``rattle_study`` names its field and value and says why, with the thresholds tested at and
+beside their value; the study's classification and summary against tables written out
+here; a study row against an independent computation with ``rattle()``; the study file
+round trip."""
+
+from __future__ import annotations
+
+import math
+import zipfile
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from dctvib.analysis.rattle import rattle
+from dctvib.analysis.rattle import study as study_mod
+from dctvib.analysis.rattle.result import check_metrics_window
+from dctvib.analysis.rattle.run import backlash_couplings
+from dctvib.analysis.rattle.study import (
+    RattleStudyGrid,
+    RattleStudyResult,
+    floats,
+    rattle_study,
+    rattles,
+    read_study,
+    write_study,
+)
+from dctvib.analysis.torque_reversal import torque_reversal
+from dctvib.analysis.transient import given, operating_point, powertrain_loads
+from dctvib.errors import DctvibError, InputError, SolverError
+from dctvib.model import Backlash, TorsionalNetwork, assemble
+from dctvib.presets import powertrain
+from dctvib.presets.dampers import damper, damper_stiffness, damper_system
+
+PARAMS = "walker2014-table1-fit"
+
+
+def _error(exc, field, value, words):
+    """The error names ``field`` and ``value`` and says ``words``."""
+    assert exc.value.field == field, exc.value
+    if isinstance(value, float) and math.isnan(value):
+        assert math.isnan(exc.value.value)
+    else:
+        assert exc.value.value == value, exc.value
+    assert words in exc.value.message, exc.value.message
+
+
+def _pair(laws=None):
+    """Two free inertias joined by a clearance of 0.02 rad (contact stiffness 5e3)."""
+    net = (TorsionalNetwork(name="pair").add_inertia("a", 0.02).add_inertia("b", 0.06)
+           .couple("gap", "a", "b", stiffness=5e3,
+                   law=Backlash(0.02, 5e3, 0.0, 0.0) if laws is None else laws))
+    return assemble(net)
+
+
+def _start(s):
+    return given(s, [0.0, 0.0], [3.0 * 0.75, -3.0 * 0.25])
+
+
+# --- rattle(): every argument's refusal -------------------------------------------------
+
+@pytest.mark.parametrize("kw,field,value,words", [
+    (dict(duration=0.0), "duration", 0.0, "must be > 0 s"),
+    (dict(duration=-1.0), "duration", -1.0, "must be > 0 s"),
+    (dict(rtol=0.0), "rtol", 0.0, "must be > 0"),
+    (dict(rtol=-1e-3), "rtol", -1e-3, "must be > 0"),
+    (dict(rtol=0.6), "rtol", 0.6, "must be <= 0.5"),
+    (dict(atol=0.0), "atol", 0.0, "must be > 0"),
+    (dict(atol=-1e-3), "atol", -1e-3, "must be > 0"),
+    (dict(atol=0.6), "atol", 0.6, "must be <= 0.5"),
+    (dict(speed=-5.0), "speed", -5.0, "must be a finite speed >= 0 rad/s"),
+    (dict(sample_interval=0.0), "sample_interval", 0.0, "must be > 0 s"),
+    (dict(max_steps=0), "max_steps", 0, "must be a whole number >= 1"),
+    (dict(max_impacts=0), "max_impacts", 0, "must be a whole number >= 1"),
+    (dict(max_impacts=100_000_001), "max_impacts", 100_000_001,
+     "must be a whole number <= 100000000"),
+    (dict(initial="moving"), "initial", "moving", "must be periodic, steady, rest"),
+])
+def test_rattle_refuses_each_argument_naming_it(kw, field, value, words):
+    s = _pair()
+    args = dict(duration=0.05, initial=_start(s))
+    args.update(kw)
+    with pytest.raises(DctvibError) as exc:
+        rattle(s, [], args.pop("duration"), **args)
+    _error(exc, field, value, words)
+
+
+@pytest.mark.parametrize("loads,value", [("engine", "str"), (5, "int"), (b"x", "bytes")])
+def test_rattle_refuses_loads_that_are_not_a_sequence(loads, value):
+    with pytest.raises(InputError) as exc:
+        rattle(_pair(), loads, 0.05)
+    _error(exc, "loads", value, "must be a sequence of loads (engine, road load, torques)")
+
+
+def test_rattle_refuses_a_batch_naming_its_shape():
+    pt = powertrain("single", PARAMS, 4, "free", {"K1": np.array([500.0, 1000.0])},
+                    {"i1": {"backlash": 1e-3}})
+    with pytest.raises(InputError) as exc:
+        rattle(pt.system, [], 0.05, initial="rest")
+    _error(exc, "batch", (2,), "one parameter variant at a time")
+
+
+def test_rattle_step_budget_is_checked_against_the_limit(monkeypatch):
+    monkeypatch.setenv("DCTVIB_MAX_STEPS", "1000")
+    s = _pair()
+    with pytest.raises(InputError) as exc:
+        rattle(s, [], 0.05, initial=_start(s), max_steps=1001)
+    _error(exc, "max_steps", 1001, "give fewer steps")
+    assert "above the limit of 1e+03" in exc.value.message
+    # the documented default (5 000 000 steps) is inside a limit of exactly that
+    monkeypatch.setenv("DCTVIB_MAX_STEPS", "5000000")
+    rattle(s, [], 0.01, initial=_start(s))
+
+
+def test_one_step_and_one_impact_are_accepted_budgets():
+    """max_steps = 1 and max_impacts = 1 are valid inputs (>= 1): the first runs out of
+    steps (a solver error naming the time), the second records the first impact only."""
+    s = _pair()
+    with pytest.raises(SolverError) as exc:
+        rattle(s, [], 0.05, initial=_start(s), max_steps=1)
+    assert exc.value.field == "time_s" and "step limit reached" in exc.value.message
+    # from the gap centre at 3 rad/s the first impact is at g / 2 / v0 = 1/300 s
+    try:
+        r = rattle(s, [], 0.005, initial=_start(s), max_impacts=1)
+    except SolverError as e:  # the event budget spent: refused by the solver, not input
+        assert "event limit" in e.message
+    else:
+        assert r.event_time_s.size == 1
+        assert r.event_time_s[0] == pytest.approx(0.02 / 2 / 3.0, rel=1e-9)
+
+
+def test_rattle_speed_in_rpm_is_the_speed_in_rad_s():
+    """``speed`` sets the steady start (the pre-wind at that engine speed): "1800rpm"
+    gives the run of 60 pi rad/s, another speed another start."""
+    pt = powertrain("single", PARAMS, 4, "free", {}, {"i1": {"backlash": 1e-3}})
+    w = 1800 * math.pi / 30
+    op = operating_point(pt, speed=w, torque=100.0, balance="incline")
+    loads = powertrain_loads(pt, "inline4", speed=w, torque=100.0, incline=op.incline)
+    a = rattle(pt.system, loads, 0.004, speed="1800rpm", sample_interval=1e-3)
+    b = rattle(pt.system, loads, 0.004, speed=w, sample_interval=1e-3)
+    c = rattle(pt.system, loads, 0.004, speed=100.0, sample_interval=1e-3)
+    np.testing.assert_allclose(a.speed_rad_s, b.speed_rad_s, rtol=1e-12, atol=0.0)
+    # the steady start spins every element at the engine speed over its gear ratio
+    assert np.max(np.abs(a.speed_rad_s[0] - c.speed_rad_s[0])) > 1.0
+
+
+# --- backlash_couplings -----------------------------------------------------------------
+
+def _laws_net(n_dampers, smoothing=0.0, backlash=True):
+    from dctvib.model.laws import LinearStiffness
+
+    net = (TorsionalNetwork(name="laws").add_inertia("a", 0.02).add_inertia("b", 0.06)
+           .add_inertia("c", 0.04).add_inertia("d", 0.05))
+    law = Backlash(0.02, 5e3, 0.0, smoothing) if backlash else None
+    net = net.couple("gap", "a", "b", stiffness=5e3, law=law)
+    spring = LinearStiffness(1e3)
+    net = net.couple("d1", "b", "c", stiffness=1e3, law=spring if n_dampers >= 1 else None)
+    net = net.couple("d2", "c", "d", stiffness=1e3, law=spring if n_dampers >= 2 else None)
+    return assemble(net)
+
+
+def test_backlash_couplings_index_and_refusals():
+    assert backlash_couplings(_laws_net(1)) == [0]  # one damper law beside it is allowed
+    with pytest.raises(InputError) as exc:  # two are not: the second is named
+        backlash_couplings(_laws_net(2))
+    _error(exc, "d2", "law", "one damper law at most besides backlash")
+    with pytest.raises(InputError) as exc:
+        backlash_couplings(_laws_net(0, smoothing=1e-4))
+    _error(exc, "gap.smoothing", 1e-4, "the event-located integrator uses the exact law")
+    with pytest.raises(InputError) as exc:
+        backlash_couplings(_laws_net(0, backlash=False))
+    _error(exc, "backlash", None, "no coupling or mesh has backlash")
+
+
+# --- check_metrics_window ---------------------------------------------------------------
+
+def test_metrics_window_of_exactly_one_period_is_accepted():
+    # order 2 at pi rad/s: the period is 2 pi / (2 pi) = 1 s
+    check_metrics_window([2.0, 4.0], math.pi, 1.5, 0.5)
+    with pytest.raises(InputError) as exc:
+        check_metrics_window([4.0, 2.0], math.pi, 1.49, 0.5, ("--duration", "--settle"))
+    _error(exc, "--duration", 1.49, "the metrics window --duration - --settle = 0.99 s is "
+           "shorter than one period of the lowest engine order, 1 s at 3.14159 rad/s")
+    with pytest.raises(InputError) as exc:  # the default names
+        check_metrics_window((2,), math.pi, 0.9, 0.0)
+    _error(exc, "duration", 0.9, "the metrics window duration - settle = 0.9 s")
+
+
+@pytest.mark.parametrize("orders,speed,refused", [
+    ([2.0], 0.5, True),       # period 2 pi s at 0.5 rad/s: a window of 1 s is short
+    ([1.0], 2.0, True),       # order 1 at 2 rad/s: pi s
+    ([0.5, 2.0], 4.0, True),  # the lowest order counts: 2 pi / 2 = pi s
+    ([2.0], 0.0, False),      # no speed, no period: nothing to check
+    ([], 100.0, False),       # no orders
+    ([0.0, 2.0], 100.0, False),  # an order 0 (a mean) has no period
+    ([-1.0], 100.0, False),
+])
+def test_metrics_window_periods(orders, speed, refused):
+    if refused:
+        with pytest.raises(InputError):
+            check_metrics_window(orders, speed, 1.0, 0.0)
+    else:
+        assert check_metrics_window(orders, speed, 1.0, 0.0) is None
+
+
+def test_cli_rattle_refuses_a_window_shorter_than_a_period(run_cli):
+    # inline4 (orders 2, 4) at 100 rad/s: pi / 100 = 0.0314 s; a window of 0.03 s is short
+    r = run_cli("rattle", "--mesh", "i1:backlash=0.001", "--speed", "100", "--duration",
+                "0.05", "--settle", "0.02")
+    assert r.code == 2
+    assert r.err.strip() == ("dctvib: error: --duration = 0.05: the metrics window "
+                             "--duration - --settle = 0.03 s is shorter than one period "
+                             "of the lowest engine order, 0.03142 s at 100 rad/s")
+
+
+# --- RattleResult.metrics refusals ------------------------------------------------------
+
+def test_metrics_t_from_refusals_name_the_series():
+    from test_rattle_outputs import _result
+
+    r = _result()
+    with pytest.raises(InputError) as exc:
+        r.metrics(t_from=-1.0)
+    _error(exc, "t_from", -1.0, "must be >= 0")
+    with pytest.raises(InputError) as exc:
+        r.metrics(t_from=10.0)
+    _error(exc, "t_from", 10.0, "leaves less than two samples: the series ends at 10 s")
+    assert len(r.metrics(t_from=9.0)) == 2  # two samples (9 s, 10 s) are a window
+
+
+# --- RattleStudyGrid --------------------------------------------------------------------
+
+SMALL = dict(models=("single",), engines=("inline4",), gears=(4,), dampers=("linear",))
+
+
+@pytest.mark.parametrize("name", ["backlash_rad", "mean_torque_nm", "duration_s"])
+@pytest.mark.parametrize("bad", [0.0, -1.0, float("inf"), True])
+def test_grid_positive_fields(name, bad):
+    with pytest.raises(InputError) as exc:
+        RattleStudyGrid(**SMALL, **{name: bad})
+    _error(exc, name, bad, "must be a finite number > 0")
+
+
+def test_grid_settle_range():
+    assert RattleStudyGrid(**SMALL, settle_s=0.0).settle_s == 0.0  # 0 is the start
+    for bad in (0.5, 0.6, -0.1):  # duration_s = 0.5
+        with pytest.raises(InputError) as exc:
+            RattleStudyGrid(**SMALL, settle_s=bad)
+        _error(exc, "settle_s", bad, "must be in [0, duration_s)")
+
+
+@pytest.mark.parametrize("speeds,words", [
+    ("100", "must be a non-empty sequence of speeds"),
+    ((), "must be a non-empty sequence of speeds"),
+    (5.0, "must be a non-empty sequence of speeds"),
+    ((100.0, 0.0), "speeds must be > 0 rad/s"),
+])
+def test_grid_speeds_refused(speeds, words):
+    with pytest.raises(InputError) as exc:
+        RattleStudyGrid(**SMALL, speeds_rad_s=speeds)
+    _error(exc, "speeds_rad_s", speeds, words)
+
+
+def test_grid_speeds_in_rpm_and_below_one_rad_s():
+    with pytest.raises(DctvibError) as exc:
+        RattleStudyGrid(**SMALL, speeds_rad_s=(100.0, -3.0))
+    _error(exc, "speeds_rad_s", -3.0, "must be a finite speed >= 0 rad/s")
+    g = RattleStudyGrid(**SMALL, speeds_rad_s=("600rpm", 100.0))
+    assert g.speeds_rad_s == pytest.approx((20 * math.pi, 100.0), rel=1e-15)
+    # 0.5 rad/s is a speed (> 0); order 2 has a period of 2 pi s there
+    g = RattleStudyGrid(**SMALL, speeds_rad_s=(0.5,), duration_s=7.0, settle_s=0.0)
+    assert g.speeds_rad_s == (0.5,)
+
+
+def test_grid_window_is_checked_at_the_lowest_speed():
+    # inline4 at 60 rad/s: pi / 60 = 0.0524 s; a window of 0.05 s is short
+    with pytest.raises(InputError) as exc:
+        RattleStudyGrid(**SMALL, speeds_rad_s=(300.0, 60.0), duration_s=0.1, settle_s=0.05)
+    _error(exc, "duration_s", 0.1, "the metrics window duration_s - settle_s = 0.05 s")
+    assert "0.05236 s at 60 rad/s" in exc.value.message
+    RattleStudyGrid(**SMALL, speeds_rad_s=(300.0, 60.0), duration_s=0.1, settle_s=0.04)
+
+
+# --- rattles, floats, summary (tables written out here) ----------------------------------
+
+def _table():
+    """Two groups: ("z", mesh i1) first, then ("a", mesh i1); values at the thresholds."""
+    return pd.DataFrame({
+        "model": ["z", "z", "z", "z", "a", "a"],
+        "engine": ["inline4"] * 6, "damper": ["linear"] * 6, "mesh": ["i1"] * 6,
+        "contact_loss_fraction": [0.01, 0.02, 0.02, 0.5, 0.0, 0.3],
+        "impacts_per_s": [5.0, 0.5, 0.0, 1.0, 0.0, 0.0],
+        "sync_p2p_change": [0.1, -0.4, 0.2, 0.3, 0.05, -0.02],
+        "linear_reversal": [True, True, False, False, False, False]})
+
+
+def test_rattles_and_floats_at_their_thresholds():
+    t = _table()
+    # loss must exceed 1 % (0.01 is not), with impacts (> 0, 0.5 per second counts)
+    assert rattles(t).tolist() == [False, True, False, True, False, False]
+    # loss above 1 % without any impact
+    assert floats(t).tolist() == [False, False, True, False, False, True]
+
+
+def test_summary_by_hand():
+    res = RattleStudyResult(_table(), RattleStudyGrid(**SMALL), PARAMS)
+    s = res.summary()
+    assert s.model.tolist() == ["z", "a"]  # in the order of the table
+    z, a = s.iloc[0], s.iloc[1]
+    assert z.points == 4 and a.points == 2
+    assert z.rattle_share == 0.5 and z.floating_share == 0.25
+    assert z.linear_reversal_share == 0.5
+    # reversing rows |0.1|, |-0.4|: median 0.25, max 0.4; not reversing |0.2|, |0.3|
+    assert z.median_sync_change_reversing == pytest.approx(0.25, rel=1e-15)
+    assert z.max_sync_change_reversing == 0.4
+    assert z.median_sync_change_not_reversing == pytest.approx(0.25, rel=1e-15)
+    assert a.rattle_share == 0.0 and a.floating_share == 0.5
+    assert a.linear_reversal_share == 0.0
+    assert math.isnan(a.median_sync_change_reversing)
+    assert math.isnan(a.max_sync_change_reversing)
+    assert a.median_sync_change_not_reversing == pytest.approx(0.035, rel=1e-14)
+    assert list(s.columns) == ["model", "engine", "damper", "mesh", "points", "rattle_share",
+                               "floating_share", "linear_reversal_share",
+                               "median_sync_change_reversing", "max_sync_change_reversing",
+                               "median_sync_change_not_reversing"]
+
+
+# --- the study: a row against rattle() itself, workers, progress, the file ---------------
+
+TINY = RattleStudyGrid(**SMALL, speeds_rad_s=(100.0, 300.0), mean_torque_nm=60.0,
+                       duration_s=0.08, settle_s=0.03)
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    calls = []
+    res = rattle_study(PARAMS, TINY, progress=lambda k, n: calls.append((k, n)))
+    return res, calls
+
+
+def test_study_progress_counts_the_cases(tiny):
+    assert tiny[1] == [(1, 2), (2, 2)]
+
+
+def test_study_runs_in_this_process_by_default(monkeypatch):
+    class NoPool:
+        def __init__(self, *a, **k):
+            raise AssertionError("a worker pool with workers=1")
+
+    monkeypatch.setattr(study_mod, "ProcessPoolExecutor", NoPool)
+    grid = replace(TINY, speeds_rad_s=(300.0,))
+    assert len(rattle_study(PARAMS, grid).table) == 1
+    assert len(rattle_study(PARAMS, grid, workers=1).table) == 1
+
+
+@pytest.mark.parametrize("bad", [0, -1, True, 1.5, "2"])
+def test_study_workers_refused(bad):
+    with pytest.raises(InputError) as exc:
+        rattle_study(PARAMS, TINY, workers=bad)
+    _error(exc, "workers", bad, "must be an integer >= 1")
+
+
+def test_study_row_is_rattle_itself(tiny):
+    """The row at 100 rad/s recomputed from its documented definition: the free
+    powertrain at the incline balancing the mean torque, the periodic start, 2e-4 s
+    sampling, metrics and element 4's speed peak-to-peak from settle_s on, the same
+    meshes closed (zero clearance), the linear grounded model's torque reversal."""
+    res, _ = tiny
+    w, T0 = 100.0, TINY.mean_torque_nm
+    pt = powertrain("single", PARAMS, 4, "free", None, {"i1": {"backlash": 1e-3}})
+    op = operating_point(pt, speed=w, torque=T0, balance="incline")
+    loads = powertrain_loads(pt, "inline4", speed=w, torque=T0, incline=op.incline)
+    s0 = damper_system(pt, damper("linear", damper_stiffness(pt)))
+    c = s0.couplings.index("i1")
+    laws = list(s0.laws)
+    laws[c] = Backlash(0.0, laws[c].contact_stiffness, laws[c].contact_damping)
+    hub = pt.roles.synchronizer().hub
+    p2p = []
+    for s in (s0, replace(s0, laws=tuple(laws))):
+        r = rattle(s, loads, TINY.duration_s, initial="periodic", sample_interval=2e-4)
+        keep = r.time_s >= TINY.settle_s
+        p2p.append(np.ptp(r.speed_rad_s[keep, r.dofs.index(hub)]))
+        if len(p2p) == 1:
+            m = r.metrics(t_from=TINY.settle_s).iloc[0]
+    lin = torque_reversal(powertrain("single", PARAMS, 4, vehicle="grounded"), "inline4",
+                          w, T0).as_dict()["i1"]
+    row = res.table[res.table.speed_rad_s == w].iloc[0]
+    assert (row.model, row.engine, row.gear, row.damper, row.mesh) == (
+        "single", "inline4", 4, "linear", "i1")
+    for k in ("contact_loss_fraction", "impacts_per_s", "max_impact_speed_rad_s",
+              "rattle_index_w"):
+        assert row[k] == pytest.approx(m[k], rel=1e-12, abs=0.0), k  # same arithmetic
+    assert row.sync_speed_p2p_rad_s == pytest.approx(p2p[0], rel=1e-12)
+    assert row.closed_sync_speed_p2p_rad_s == pytest.approx(p2p[1], rel=1e-12)
+    assert row.sync_p2p_change == pytest.approx(p2p[0] / p2p[1] - 1.0, rel=1e-12)
+    assert row.linear_min_torque_nm == pytest.approx(lin["min_torque_nm"], rel=1e-12)
+    assert row.linear_reversal == lin["torque_reversal"]
+    # the operating point rattles (the inline 4 reverses the mean of 60 N m)
+    assert row.impacts_per_s > 0 and row.linear_reversal
+    # at 300 rad/s the mesh stays closed: the clearance changes nothing (up to the
+    # integration tolerance, rtol 1e-10: 2.7e-11 seen)
+    quiet = res.table[res.table.speed_rad_s == 300.0].iloc[0]
+    assert quiet.impacts_per_s == 0 and abs(quiet.sync_p2p_change) <= 1e-9
+    for _, x in res.table.iterrows():  # the documented ratio minus one, to the last bit
+        assert x.sync_p2p_change == x.sync_speed_p2p_rad_s / x.closed_sync_speed_p2p_rad_s - 1
+    assert 0 < quiet.closed_sync_speed_p2p_rad_s < 1.0
+
+
+def test_study_file_round_trip(tiny, tmp_path):
+    res, _ = tiny
+    f = tmp_path / "study.csv"
+    write_study(res, f)
+    text = f.read_text(encoding="utf-8")
+    header, columns = text.splitlines()[:2]
+    assert header.startswith("# {") and '"params": "walker2014-table1-fit"' in header
+    assert columns.split(",")[0] == "model"  # no index column
+    # 12 significant digits
+    x = float(res.table.rattle_index_w.iloc[0])
+    assert f"{x:.12g}" in text and f"{x:.17g}" not in text
+    for path in (f, str(f)):
+        back = read_study(path)
+        assert back.params == PARAMS and back.grid == TINY
+        assert back.info == {"fingerprint": res.info["fingerprint"], "source": str(f)}
+        assert back.table.linear_reversal.dtype == bool
+        assert list(back.table.columns) == list(res.table.columns)
+        np.testing.assert_allclose(back.table.rattle_index_w, res.table.rattle_index_w,
+                                   rtol=1e-11)
+    # a file inside an archive (an object with read_text, not a path): read as it is
+    z = tmp_path / "study.zip"
+    with zipfile.ZipFile(z, "w") as zf:
+        zf.writestr("study.csv", text)
+    back = read_study(zipfile.Path(z, "study.csv"))
+    assert back.grid == TINY and len(back.table) == len(res.table)
+
+
+def test_study_file_refusals(tmp_path):
+    f = tmp_path / "plain.csv"
+    f.write_text("a,b\n1,2\n", encoding="utf-8")
+    with pytest.raises(InputError) as exc:
+        read_study(f)
+    _error(exc, "path", str(f), "not a rattle study file (no header line)")
+    res = RattleStudyResult(_table(), RattleStudyGrid(**SMALL), PARAMS)
+    with pytest.raises(DctvibError) as exc:
+        write_study(res, tmp_path / "no-such-dir" / "x.csv")
+    assert exc.value.field == "--out"
