@@ -447,3 +447,69 @@ def test_study_file_refusals(tmp_path):
     with pytest.raises(DctvibError) as exc:
         write_study(res, tmp_path / "no-such-dir" / "x.csv")
     assert exc.value.field == "--out"
+
+
+# --- the steady and periodic starts (closed forms) --------------------------------------
+
+def _driven(mesh_gap=0.02, idler=False):
+    """Inertia a (0.02 kg m^2), driven at input u, meets b (0.06) across a clearance
+    (contact stiffness 5e3 N m/rad, damping 2 N m s/rad); b is held by a spring of
+    2e4 N m/rad and a damper of 5 N m s/rad to the ground. With ``idler``: an idler c
+    (1e-3) hangs on b across a second clearance and carries no torque."""
+    net = (TorsionalNetwork(name="driven").add_inertia("a", 0.02).add_inertia("b", 0.06)
+           .couple("gap", "a", "b", stiffness=5e3, law=Backlash(mesh_gap, 5e3, 2.0, 0.0))
+           .couple("hold", "b", None, stiffness=2e4, damping=5.0).add_input("u", "a"))
+    if idler:
+        net = (net.add_inertia("c", 1e-3)
+               .couple("idle", "b", "c", stiffness=1e3, law=Backlash(0.01, 1e3, 0.1, 0.0)))
+    return assemble(net)
+
+
+def test_steady_start_closes_the_loaded_clearance_on_its_flank():
+    """20 N m through the clearance: the contact twist is 20 / 5e3 = 4 mrad beyond the
+    flank at half the gap, 10 mrad, so the twist is 14 mrad (sign of the load); the
+    spring twists 20 / 2e4 = 1 mrad. Started there the system stays at rest (no impact,
+    no motion); the unloaded idler clearance starts at its centre."""
+    from dctvib.analysis.transient import ConstantTorque
+
+    s = _driven(idler=True)
+    r = rattle(s, [ConstantTorque(20.0, "u")], 0.05, initial="steady")
+    tw = r.twist_rad[0]
+    assert abs(tw[0]) == pytest.approx(0.014, rel=1e-9)
+    assert tw[1] == pytest.approx(0.0, abs=1e-12)
+    b = r.dofs.index("b")
+    assert abs(r.angle_rad[0, b]) == pytest.approx(0.001, rel=1e-9)
+    assert r.event_time_s.size == 0
+    assert np.ptp(r.twist_rad[:, 0]) <= 1e-9 * 0.014
+    assert np.max(np.abs(r.speed_rad_s)) <= 1e-9
+    # the other sign of the load: the other flank
+    r2 = rattle(s, [ConstantTorque(-20.0, "u")], 0.01, initial="steady")
+    assert r2.twist_rad[0, 0] == pytest.approx(-tw[0], rel=1e-9)
+
+
+def test_periodic_start_is_periodic_from_the_first_sample():
+    """The closed-contact linear system under two engine orders with phases: started on
+    its periodic response (``initial="periodic"``) the state after one period of the
+    lowest order equals the start (mean 200 N m keeps the contact closed: a twist of
+    40 mrad beyond the flank against an oscillation of a few mrad); the steady start
+    without the oscillation is not periodic."""
+    from dctvib.analysis.transient import EngineTorque
+    from dctvib.excitation import EngineModel, Harmonic
+
+    s = _driven(mesh_gap=0.002)
+    eng = EngineModel("shaker", (Harmonic(1.0, 0.05, 0.3), Harmonic(2.0, 0.03, -1.1)))
+    w = 150.0
+    T = 2 * math.pi / w
+    loads = [EngineTorque(eng, mean_torque=200.0, speed=w, target="u")]
+    r = rattle(s, loads, 2 * T, initial="periodic", sample_interval=T / 40)
+    assert r.event_time_s.size == 0  # never opens
+    i = int(round(T / (T / 40)))
+    scale_v = np.max(np.abs(r.speed_rad_s))
+    assert scale_v > 0.1  # it oscillates
+    np.testing.assert_allclose(r.speed_rad_s[i], r.speed_rad_s[0], rtol=0, atol=1e-7 * scale_v)
+    np.testing.assert_allclose(r.speed_rad_s[2 * i], r.speed_rad_s[0], rtol=0,
+                               atol=1e-7 * scale_v)
+    np.testing.assert_allclose(r.angle_rad[i], r.angle_rad[0], rtol=0,
+                               atol=1e-7 * np.max(np.abs(r.angle_rad)))
+    st = rattle(s, loads, 2 * T, initial="steady", sample_interval=T / 40)
+    assert np.max(np.abs(st.speed_rad_s[i] - st.speed_rad_s[0])) > 1e-3 * scale_v

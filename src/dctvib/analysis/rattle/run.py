@@ -140,7 +140,7 @@ def rattle(system: AssembledSystem, loads: Sequence, duration: float, *,
         plan_lin = compile_loads(lin, list(loads))
         init = _closed_flanks(system, idx, steady(lin, plan_lin, speed))
         if initial == "periodic":
-            init = _with_linear_oscillation(lin, plan_lin, init)
+            init = _with_linear_oscillation(system, plan_lin, init)
     elif initial == "rest":
         init = from_rest(system)
     else:
@@ -259,12 +259,7 @@ def _closed_flanks(system, idx, init):
         F += law.contact_stiffness * law.half_gap * np.sign(tw) * D[c]
     if not F.any():
         return init
-    from ...model.laws import reference_stiffness
-
-    K = np.asarray(system.stiffness_matrix(exclude_laws=True), float)
-    for c, law in enumerate(system.laws):
-        if law is not None:
-            K = K + reference_stiffness(law) * np.outer(D[c], D[c])
+    K, _ = _closed_matrices(system)
     _, V = rigid_basis(system)
     V = np.asarray(V, float)
     dq = V @ np.linalg.solve(V.T @ K @ V, V.T @ F)
@@ -272,22 +267,33 @@ def _closed_flanks(system, idx, init):
                         init.description + ", loaded clearances closed on their flank")
 
 
-def _with_linear_oscillation(lin, plan, init):
-    """``init`` plus the linear steady oscillation at the engine orders (time form)."""
+def _closed_matrices(system):
+    """Stiffness (N m/rad) and damping (N m s/rad) matrices of the system with every
+    contact closed: each law at its reference stiffness, each backlash contact's damping
+    added (the preset meshes carry their damping in the contact law alone, the coupling's
+    own damping being 0 there)."""
+    from ...model.laws import reference_stiffness
+
+    D = np.asarray(system.D, float)
+    K = np.asarray(system.stiffness_matrix(exclude_laws=True), float)
+    C = np.asarray(system.C, float)
+    for c, law in enumerate(system.laws):
+        if law is not None:
+            K = K + reference_stiffness(law) * np.outer(D[c], D[c])
+        if isinstance(law, Backlash):
+            C = C + law.contact_damping * np.outer(D[c], D[c])
+    return K, C
+
+
+def _with_linear_oscillation(system, plan, init):
+    """``init`` plus the steady oscillation at the engine orders (time form) of the
+    closed-contact linear system (:func:`_closed_matrices`; Eq. 19 in the time domain)."""
     from ..transient.inputs import KIND_ENGINE_TIME
 
     q = np.array(init.angles, float)
     v = np.array(init.speeds, float)
-    J = np.asarray(lin.J, float)
-    K = np.asarray(lin.stiffness_matrix(exclude_laws=True), float)
-    C = np.asarray(lin.C, float)
-    # closed contacts and damper laws linearised at their reference stiffness
-    from ...model.laws import reference_stiffness
-
-    for c, law in enumerate(lin.laws):
-        if law is not None:
-            d = np.asarray(lin.D, float)[c]
-            K = K + reference_stiffness(law) * np.outer(d, d)
+    J = np.asarray(system.J, float)
+    K, C = _closed_matrices(system)
     for m in range(len(plan.loads)):
         if plan.kind[m] != KIND_ENGINE_TIME:
             continue
