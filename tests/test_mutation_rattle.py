@@ -513,3 +513,28 @@ def test_periodic_start_is_periodic_from_the_first_sample():
                                atol=1e-7 * np.max(np.abs(r.angle_rad)))
     st = rattle(s, loads, 2 * T, initial="steady", sample_interval=T / 40)
     assert np.max(np.abs(st.speed_rad_s[i] - st.speed_rad_s[0])) > 1e-3 * scale_v
+
+
+def test_floats_at_the_contact_loss_threshold():
+    t = pd.DataFrame({"contact_loss_fraction": [0.01, 0.0100001, 0.5],
+                      "impacts_per_s": [0.0, 0.0, 0.0]})
+    assert floats(t).tolist() == [False, True, True]  # more than 1 %, not 1 % itself
+    assert not rattles(t).any()
+
+
+def test_shipped_study_answers_only_its_own_parameter_values(tmp_path):
+    """The shipped study is returned for its parameter values under any name (a copy of
+    the set) and not for other values (K2 changed in one file)."""
+    from importlib import resources
+
+    from dctvib.analysis.rattle.study import shipped_study
+
+    text = resources.files("dctvib").joinpath(
+        "data", "parameters", "walker2014-table1-fit.toml").read_text(encoding="utf-8")
+    same, other = tmp_path / "same.toml", tmp_path / "other.toml"
+    same.write_text(text, encoding="utf-8")
+    assert "K2 = { value = 12800.0," in text
+    other.write_text(text.replace("K2 = { value = 12800.0,", "K2 = { value = 13000.0,"),
+                     encoding="utf-8")
+    assert shipped_study(str(same)) is not None
+    assert shipped_study(str(other)) is None

@@ -221,3 +221,23 @@ def test_study_p2p_needs_every_gear(tmp_path, monkeypatch):
     assert exc.value.field == "gear5" and exc.value.value is None
     assert "missing gear ratio in set 'walker2014-table1-fit' (Fig. 9 needs gears 1-6)" in \
         exc.value.message
+
+
+def test_metric_distribution_counts_up_to_six_values_else_quantiles():
+    from dctvib.analysis.calibration.verdicts import FindingVerdict
+
+    def dist(metric):
+        m = np.asarray(metric, float)
+        return FindingVerdict("k", "s", "m", np.ones(m.size, bool), m).distribution()
+
+    assert dist([1, 2, 3, 4, 5, 6, 6]) == "1: 1, 2: 1, 3: 1, 4: 1, 5: 1, 6: 2"
+    # seven values: min, 5 %, median, 95 %, max (linear interpolation, numpy's default)
+    m = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 60.0]
+    assert dist(m) == "min 0, 5 % 0.3, median 3, 95 % 43.5, max 60"
+
+
+def test_unknown_finding_is_a_key_error_naming_it():
+    res = vd.EnsembleVerdicts((), 0)
+    with pytest.raises(KeyError) as exc:
+        res["fig12"]
+    assert exc.value.args == ("fig12",)
