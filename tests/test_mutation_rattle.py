@@ -331,47 +331,31 @@ def test_summary_by_hand():
 
 # --- the study: a row against rattle() itself, workers, progress, the file ---------------
 
-TINY = RattleStudyGrid(**SMALL, speeds_rad_s=(100.0, 300.0), mean_torque_nm=60.0,
-                       duration_s=0.08, settle_s=0.03)
+TINY = RattleStudyGrid(**{**SMALL, "gears": (5,)}, speeds_rad_s=(100.0, 300.0),
+                       mean_torque_nm=60.0, duration_s=0.08, settle_s=0.03)
 
 
-@pytest.fixture(scope="module")
-def tiny():
-    calls = []
-    res = rattle_study(PARAMS, TINY, progress=lambda k, n: calls.append((k, n)))
-    return res, calls
+def _other_params(folder):
+    """The shipped set with the single lay-shaft's K3 at 36 000 instead of 34 000 N m/rad
+    (neither the default set nor the default gear, so that both are read)."""
+    from importlib import resources
+
+    text = resources.files("dctvib").joinpath(
+        "data", "parameters", "walker2014-table1-fit.toml").read_text(encoding="utf-8")
+    old = 'K3 = { value = 34000.0, provenance = "fitted", note = "lay-shaft, gear to'
+    assert text.count(old) == 1
+    f = folder / "k3.toml"
+    f.write_text(text.replace(old, old.replace("34000.0", "36000.0")), encoding="utf-8")
+    return str(f)
 
 
-def test_study_progress_counts_the_cases(tiny):
-    assert tiny[1] == [(1, 2), (2, 2)]
-
-
-def test_study_runs_in_this_process_by_default(monkeypatch):
-    class NoPool:
-        def __init__(self, *a, **k):
-            raise AssertionError("a worker pool with workers=1")
-
-    monkeypatch.setattr(study_mod, "ProcessPoolExecutor", NoPool)
-    grid = replace(TINY, speeds_rad_s=(300.0,))
-    assert len(rattle_study(PARAMS, grid).table) == 1
-    assert len(rattle_study(PARAMS, grid, workers=1).table) == 1
-
-
-@pytest.mark.parametrize("bad", [0, -1, True, 1.5, "2"])
-def test_study_workers_refused(bad):
-    with pytest.raises(InputError) as exc:
-        rattle_study(PARAMS, TINY, workers=bad)
-    _error(exc, "workers", bad, "must be an integer >= 1")
-
-
-def test_study_row_is_rattle_itself(tiny):
-    """The row at 100 rad/s recomputed from its documented definition: the free
-    powertrain at the incline balancing the mean torque, the periodic start, 2e-4 s
-    sampling, metrics and element 4's speed peak-to-peak from settle_s on, the same
-    meshes closed (zero clearance), the linear grounded model's torque reversal."""
-    res, _ = tiny
-    w, T0 = 100.0, TINY.mean_torque_nm
-    pt = powertrain("single", PARAMS, 4, "free", None, {"i1": {"backlash": 1e-3}})
+def _row_by_definition(params, w):
+    """One study row recomputed from its documented definition: the free powertrain at
+    the incline balancing the mean torque, the periodic start, 2e-4 s sampling, metrics
+    and element 4's speed peak-to-peak from settle_s on, the same meshes closed (zero
+    clearance), the linear grounded model's torque reversal."""
+    T0, gear = TINY.mean_torque_nm, TINY.gears[0]
+    pt = powertrain("single", params, gear, "free", None, {"i1": {"backlash": 1e-3}})
     op = operating_point(pt, speed=w, torque=T0, balance="incline")
     loads = powertrain_loads(pt, "inline4", speed=w, torque=T0, incline=op.incline)
     s0 = damper_system(pt, damper("linear", damper_stiffness(pt)))
@@ -386,44 +370,61 @@ def test_study_row_is_rattle_itself(tiny):
         p2p.append(np.ptp(r.speed_rad_s[keep, r.dofs.index(hub)]))
         if len(p2p) == 1:
             m = r.metrics(t_from=TINY.settle_s).iloc[0]
-    lin = torque_reversal(powertrain("single", PARAMS, 4, vehicle="grounded"), "inline4",
+    lin = torque_reversal(powertrain("single", params, gear, vehicle="grounded"), "inline4",
                           w, T0).as_dict()["i1"]
-    row = res.table[res.table.speed_rad_s == w].iloc[0]
-    assert (row.model, row.engine, row.gear, row.damper, row.mesh) == (
-        "single", "inline4", 4, "linear", "i1")
-    for k in ("contact_loss_fraction", "impacts_per_s", "max_impact_speed_rad_s",
-              "rattle_index_w"):
-        assert row[k] == pytest.approx(m[k], rel=1e-12, abs=0.0), k  # same arithmetic
-    assert row.sync_speed_p2p_rad_s == pytest.approx(p2p[0], rel=1e-12)
-    assert row.closed_sync_speed_p2p_rad_s == pytest.approx(p2p[1], rel=1e-12)
-    assert row.sync_p2p_change == pytest.approx(p2p[0] / p2p[1] - 1.0, rel=1e-12)
-    assert row.linear_min_torque_nm == pytest.approx(lin["min_torque_nm"], rel=1e-12)
-    assert row.linear_reversal == lin["torque_reversal"]
-    # the operating point rattles (the inline 4 reverses the mean of 60 N m)
-    assert row.impacts_per_s > 0 and row.linear_reversal
-    # at 300 rad/s the mesh stays closed: the clearance changes nothing (up to the
-    # integration tolerance, rtol 1e-10: 2.7e-11 seen)
-    quiet = res.table[res.table.speed_rad_s == 300.0].iloc[0]
-    assert quiet.impacts_per_s == 0 and abs(quiet.sync_p2p_change) <= 1e-9
-    for _, x in res.table.iterrows():  # the documented ratio minus one, to the last bit
-        assert x.sync_p2p_change == x.sync_speed_p2p_rad_s / x.closed_sync_speed_p2p_rad_s - 1
-    assert 0 < quiet.closed_sync_speed_p2p_rad_s < 1.0
+    return m, p2p, lin
 
 
-def test_study_file_round_trip(tiny, tmp_path):
-    res, _ = tiny
+def test_study_rows_progress_workers_and_file(tmp_path):
+    """In one test (one study computed, so that every test covering the study's code
+    checks its rows): each row against :func:`_row_by_definition`, the progress, the
+    same rows from two worker processes, the file round trip."""
+    params = _other_params(tmp_path)
+    calls = []
+    res = rattle_study(params, TINY, progress=lambda k, n: calls.append((k, n)))
+    assert calls == [(1, 2), (2, 2)]
+    assert res.params == params and res.grid == TINY
+    assert res.info["fingerprint"] == study_mod.study_fingerprint(params, TINY)
+    assert res.info["fingerprint"] != study_mod.study_fingerprint(PARAMS, TINY)
+    assert len(res.table) == 2
+    for w in TINY.speeds_rad_s:
+        m, p2p, lin = _row_by_definition(params, w)
+        row = res.table[res.table.speed_rad_s == w].iloc[0]
+        assert (row.model, row.engine, row.gear, row.damper, row.mesh) == (
+            "single", "inline4", 5, "linear", "i1")
+        for k in ("contact_loss_fraction", "impacts_per_s", "max_impact_speed_rad_s",
+                  "rattle_index_w"):
+            assert row[k] == pytest.approx(m[k], rel=1e-12, abs=0.0), (w, k)
+        assert row.sync_speed_p2p_rad_s == pytest.approx(p2p[0], rel=1e-12)
+        assert row.closed_sync_speed_p2p_rad_s == pytest.approx(p2p[1], rel=1e-12)
+        assert row.sync_p2p_change == pytest.approx(p2p[0] / p2p[1] - 1.0, rel=1e-12,
+                                                    abs=1e-15)
+        # the documented ratio minus one, to the last bit
+        assert row.sync_p2p_change == (row.sync_speed_p2p_rad_s /
+                                       row.closed_sync_speed_p2p_rad_s - 1.0)
+        assert row.linear_min_torque_nm == pytest.approx(lin["min_torque_nm"], rel=1e-12)
+        assert row.linear_reversal == lin["torque_reversal"]
+    # gear 5 rattles at 100 rad/s (the inline 4 reverses the mean of 60 N m there)
+    slow = res.table.iloc[0]
+    assert slow.impacts_per_s > 0 and slow.linear_reversal and slow.sync_p2p_change != 0
+    # two worker processes: the same rows in the same order, the same progress
+    calls.clear()
+    two = rattle_study(params, TINY, workers=2, progress=lambda k, n: calls.append((k, n)))
+    assert calls == [(1, 2), (2, 2)]
+    pd.testing.assert_frame_equal(two.table, res.table, check_exact=False, rtol=1e-12)
+    assert two.info == res.info and two.params == params
+    # the file: a JSON header line, no index column, 12 significant digits
     f = tmp_path / "study.csv"
     write_study(res, f)
     text = f.read_text(encoding="utf-8")
     header, columns = text.splitlines()[:2]
-    assert header.startswith("# {") and '"params": "walker2014-table1-fit"' in header
-    assert columns.split(",")[0] == "model"  # no index column
-    # 12 significant digits
+    assert header.startswith("# {") and f'"params": "{params}"' in header
+    assert columns.split(",")[0] == "model"
     x = float(res.table.rattle_index_w.iloc[0])
     assert f"{x:.12g}" in text and f"{x:.17g}" not in text
     for path in (f, str(f)):
         back = read_study(path)
-        assert back.params == PARAMS and back.grid == TINY
+        assert back.params == params and back.grid == TINY
         assert back.info == {"fingerprint": res.info["fingerprint"], "source": str(f)}
         assert back.table.linear_reversal.dtype == bool
         assert list(back.table.columns) == list(res.table.columns)
@@ -435,6 +436,33 @@ def test_study_file_round_trip(tiny, tmp_path):
         zf.writestr("study.csv", text)
     back = read_study(zipfile.Path(z, "study.csv"))
     assert back.grid == TINY and len(back.table) == len(res.table)
+
+
+def test_study_runs_in_this_process_by_default(monkeypatch):
+    class NoPool:
+        def __init__(self, *a, **k):
+            raise AssertionError("a worker pool with workers=1")
+
+    monkeypatch.setattr(study_mod, "ProcessPoolExecutor", NoPool)
+    grid = replace(TINY, speeds_rad_s=(300.0,))
+    assert len(rattle_study(PARAMS, grid).table) == 1
+    assert len(rattle_study(PARAMS, grid, workers=1).table) == 1
+
+
+def test_study_default_grid_is_the_documented_one(monkeypatch):
+    """Without a grid: both transmissions, three engines, gears 1-6, five dampers, ten
+    speeds (the cases are counted, not run: each case is replaced by an empty one)."""
+    monkeypatch.setattr(study_mod, "_case", lambda c: [])
+    seen = []
+    res = rattle_study(PARAMS, progress=lambda k, n: seen.append(n))
+    assert res.grid == RattleStudyGrid() and seen[-1] == 2 * 3 * 6 * 5 * 10
+
+
+@pytest.mark.parametrize("bad", [0, -1, True, 1.5, "2"])
+def test_study_workers_refused(bad):
+    with pytest.raises(InputError) as exc:
+        rattle_study(PARAMS, TINY, workers=bad)
+    _error(exc, "workers", bad, "must be an integer >= 1")
 
 
 def test_study_file_refusals(tmp_path):

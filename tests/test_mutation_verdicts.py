@@ -159,15 +159,33 @@ def test_tables_a_user_reads(monkeypatch):
                                                                    rel=1e-15)
 
 
-def test_study_p2p_is_each_variant_on_its_own():
-    """Two sets (K2 and J1 of each model changed); every variant of every study is one
-    steady-state solution of the grounded model (Eqs. 16-19) at the paper's operating
-    point, element 4's peak-to-peak of angle, velocity and acceleration."""
+def _other_params(folder):
+    """The shipped set with both models' K3 raised by 5 % and gear 1's ratio changed (a
+    set that is not the default, so that the one given is read)."""
+    from importlib import resources
+
+    text = resources.files("dctvib").joinpath(
+        "data", "parameters", "walker2014-table1-fit.toml").read_text(encoding="utf-8")
+    for old, new in (("K3 = { value = 34000.0,", "K3 = { value = 35700.0,"),
+                     ("K3 = { value = 34440.0,", "K3 = { value = 36162.0,")):
+        assert text.count(old) == 1
+        text = text.replace(old, new)
+    f = folder / "k3.toml"
+    f.write_text(text, encoding="utf-8")
+    return str(f)
+
+
+def test_study_p2p_is_each_variant_on_its_own(tmp_path):
+    """Two sets (K2 and J1 of each model changed) of a set not the default; every variant
+    of every study is one steady-state solution of the grounded model (Eqs. 16-19) at the
+    paper's operating point, element 4's peak-to-peak of angle, velocity and
+    acceleration."""
+    params = _other_params(tmp_path)
     members = {"single": {"K2": np.array([9000.0, 14000.0]), "J1": np.array([0.2, 0.3])},
                "dual": {"K2": np.array([10000.0, 13000.0]), "J1": np.array([0.25, 0.2])}}
-    got = study_p2p(members)
+    got = study_p2p(members, params)
     op = operating_point()
-    ps = load_parameter_set("walker2014-table1-fit")
+    ps = load_parameter_set(params)
     ratios = [ps.gear_ratios[f"gear{g}"].value for g in GEARS]
     variants = {"fig7": [("engine", e) for e in ("inline4", "inline6", "v8")],
                 "fig9": [("i1", x) for x in ratios],
@@ -186,8 +204,8 @@ def test_study_p2p_is_each_variant_on_its_own():
                         eng = x
                     else:
                         over[name] = float(x)
-                    pt = powertrain(m, "walker2014-table1-fit", op["gear"],
-                                    vehicle="grounded", overrides=over)
+                    pt = powertrain(m, params, op["gear"], vehicle="grounded",
+                                    overrides=over)
                     res = steady_state(pt.system, eng, op["engine_speed_rad_s"],
                                        op["mean_torque_nm"])
                     for q in QUANTITIES:
