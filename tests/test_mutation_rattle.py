@@ -566,3 +566,65 @@ def test_shipped_study_answers_only_its_own_parameter_values(tmp_path):
                      encoding="utf-8")
     assert shipped_study(str(same)) is not None
     assert shipped_study(str(other)) is None
+
+
+def _chain(first_idle=True):
+    """a -gap1- b -gap2- c -hold- ground, input at a; with ``first_idle`` an unloaded
+    idler clearance (b -idle- d) is the first coupling of all."""
+    net = (TorsionalNetwork(name="chain").add_inertia("a", 0.02).add_inertia("b", 0.06)
+           .add_inertia("c", 0.05).add_inertia("d", 1e-3))
+    if first_idle:
+        net = net.couple("idle", "b", "d", stiffness=1e3, law=Backlash(0.01, 1e3, 0.1, 0.0))
+    net = (net.couple("gap1", "a", "b", stiffness=5e3, law=Backlash(0.02, 5e3, 2.0, 0.0))
+           .couple("gap2", "b", "c", stiffness=8e3, law=Backlash(0.006, 8e3, 2.0, 0.0))
+           .couple("hold", "c", None, stiffness=2e4, damping=5.0).add_input("u", "a"))
+    if not first_idle:
+        net = net.couple("idle", "b", "d", stiffness=1e3, law=Backlash(0.01, 1e3, 0.1, 0.0))
+    return assemble(net)
+
+
+@pytest.mark.parametrize("first_idle", [True, False])
+def test_steady_start_closes_every_loaded_clearance(first_idle):
+    """Two loaded clearances in series, the unloaded one listed before or after them:
+    each loaded one sits T/k beyond its flank (20/5e3 + 0.01, 20/8e3 + 0.003 rad)."""
+    from dctvib.analysis.transient import ConstantTorque
+
+    s = _chain(first_idle)
+    r = rattle(s, [ConstantTorque(20.0, "u")], 0.01, initial="steady")
+    tw = dict(zip(r.couplings, np.abs(r.twist_rad[0]), strict=True))
+    assert tw["gap1"] == pytest.approx(0.004 + 0.01, rel=1e-9)
+    assert tw["gap2"] == pytest.approx(0.0025 + 0.003, rel=1e-9)
+    assert tw["idle"] == pytest.approx(0.0, abs=1e-12)
+    assert r.event_time_s.size == 0
+
+
+@pytest.mark.parametrize("twist", [1e-8, 1e-10])
+def test_any_static_torque_closes_the_flank(twist):
+    """A clearance carrying any static torque is closed on its flank: even a twist of
+    1e-8 or 1e-10 rad of the closed contact (far above the 1e-9 half-gap round-off
+    limit, 1e-11 rad here) puts it at the flank, half the gap (10 mrad) on."""
+    from dctvib.analysis.transient import ConstantTorque
+
+    s = _driven()
+    r = rattle(s, [ConstantTorque(5e3 * twist, "u")], 0.002, initial="steady")
+    assert abs(r.twist_rad[0, 0]) == pytest.approx(0.01 + twist, rel=1e-12)
+
+
+def test_periodic_start_with_a_constant_load_listed_first():
+    """The oscillation of each engine load is added whatever comes before it in the
+    loads: a constant torque first, then the engine (the same 200 N m mean split 50 +
+    150): periodic from the first sample."""
+    from dctvib.analysis.transient import ConstantTorque, EngineTorque
+    from dctvib.excitation import EngineModel, Harmonic
+
+    s = _driven(mesh_gap=0.002)
+    eng = EngineModel("shaker", (Harmonic(1.0, 0.05, 0.3),))
+    w = 150.0
+    T = 2 * math.pi / w
+    loads = [ConstantTorque(50.0, "u"), EngineTorque(eng, mean_torque=150.0, speed=w,
+                                                     target="u")]
+    r = rattle(s, loads, T, initial="periodic", sample_interval=T / 40)
+    scale_v = np.max(np.abs(r.speed_rad_s))
+    assert scale_v > 0.1
+    np.testing.assert_allclose(r.speed_rad_s[-1], r.speed_rad_s[0], rtol=0,
+                               atol=1e-7 * scale_v)
