@@ -628,3 +628,12 @@ def test_periodic_start_with_a_constant_load_listed_first():
     assert scale_v > 0.1
     np.testing.assert_allclose(r.speed_rad_s[-1], r.speed_rad_s[0], rtol=0,
                                atol=1e-7 * scale_v)
+
+
+def test_rattle_refuses_user_torque_functions():
+    from dctvib.analysis.transient.inputs import TorqueFunction
+
+    s = _driven()
+    with pytest.raises(InputError) as exc:
+        rattle(s, [TorqueFunction(lambda t, q, v: 1.0, "u")], 0.01, initial="rest")
+    _error(exc, "loads", "python", "user torque functions are not supported here")
