@@ -637,3 +637,40 @@ def test_rattle_refuses_user_torque_functions():
     with pytest.raises(InputError) as exc:
         rattle(s, [TorqueFunction(lambda t, q, v: 1.0, "u")], 0.01, initial="rest")
     _error(exc, "loads", "python", "user torque functions are not supported here")
+
+
+def _with_damper_law(law):
+    """a -gap- b -d1- c -hold- ground, input at a; d1 declared 1e3 N m/rad, with ``law``
+    (or none) carrying its torque."""
+    net = (TorsionalNetwork(name="law").add_inertia("a", 0.02).add_inertia("b", 0.06)
+           .add_inertia("c", 0.05)
+           .couple("gap", "a", "b", stiffness=5e3, law=Backlash(0.02, 5e3, 2.0, 0.0))
+           .couple("d1", "b", "c", stiffness=1e3 if law is not None else 2e3, damping=1.0,
+                   law=law)
+           .couple("hold", "c", None, stiffness=2e4, damping=5.0).add_input("u", "a"))
+    return assemble(net)
+
+
+def test_a_linear_damper_law_is_the_linear_spring():
+    """A damper law LinearStiffness(2e3) on a coupling declared 1e3 N m/rad carries
+    2e3 N m/rad: the steady start under 20 N m is at rest with that coupling twisted
+    20 / 2e3 = 10 mrad, and a run from a kick equals the run of the plain 2e3 N m/rad
+    spring (same equations: 1e-7 of the largest twist rate)."""
+    from dctvib.analysis.transient import ConstantTorque
+    from dctvib.model.laws import LinearStiffness
+
+    s = _with_damper_law(LinearStiffness(2e3))
+    r = rattle(s, [ConstantTorque(20.0, "u")], 0.01, initial="steady")
+    d = s.couplings.index("d1")
+    tw = np.asarray(s.D, float)[d] @ r.angle_rad[0]
+    assert abs(tw) == pytest.approx(0.01, rel=1e-9)
+    assert np.max(np.abs(r.speed_rad_s)) <= 1e-9 and r.event_time_s.size == 0
+    plain = _with_damper_law(None)
+    kick = [given(x, [0.0, 0.0, 0.0], [3.0, -1.0, 0.5]) for x in (s, plain)]
+    a = rattle(s, [], 0.05, initial=kick[0], sample_interval=1e-3)
+    b = rattle(plain, [], 0.05, initial=kick[1], sample_interval=1e-3)
+    assert a.event_time_s.size >= 2  # it rattles
+    scale = np.max(np.abs(b.twist_rate_rad_s))
+    np.testing.assert_allclose(a.twist_rate_rad_s, b.twist_rate_rad_s, rtol=0,
+                               atol=1e-7 * scale)
+    np.testing.assert_allclose(a.event_time_s, b.event_time_s, rtol=1e-7)
