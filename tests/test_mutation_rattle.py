@@ -674,3 +674,16 @@ def test_a_linear_damper_law_is_the_linear_spring():
     np.testing.assert_allclose(a.twist_rate_rad_s, b.twist_rate_rad_s, rtol=0,
                                atol=1e-7 * scale)
     np.testing.assert_allclose(a.event_time_s, b.event_time_s, rtol=1e-7)
+
+
+def test_sampling_default_and_its_limit():
+    """Default sampling: 2000 intervals over the duration (2001 samples, the last at
+    the duration); more than 5 000 000 samples are refused before they are allocated."""
+    s = _pair()
+    r = rattle(s, [], 0.02, initial=_start(s))
+    assert r.time_s.size == 2001
+    assert r.time_s[1] == pytest.approx(1e-5, rel=1e-12)
+    assert r.time_s[-1] == pytest.approx(0.02, rel=1e-12)
+    with pytest.raises(InputError) as exc:
+        rattle(s, [], 1.0, initial=_start(s), sample_interval=1e-7)
+    _error(exc, "sample_interval", 1e-7, "more than 5 000 000 samples; raise sample_interval")
