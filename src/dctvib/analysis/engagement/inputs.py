@@ -39,11 +39,24 @@ from ...synchronizer import (
 )
 from ...vocabulary import Vehicle  # free: road load at the balancing incline (Eq. 13)
 from ..law_kernel import LAW_SIZE, pack_law
-from ..transient.initial import rigid_mode, steady
+from ..transient.initial import steady
 from ..transient.inputs import compile_loads
 from ..transient.scenario import operating_point, powertrain_loads
 from .kernel import N_ACC, N_PAR, P
+from .target import (
+    OpenShaft,
+    check_gear,
+    check_hub,
+    driveline_name,
+    engaging_synchronizer,
+    freed,
+    gear_table,
+    open_shaft_start_speed,
+    speed_ratio,
+    target_ratio,
+)
 
+#: OpenShaft and engaging_synchronizer live in :mod:`.target` (re-exported here)
 __all__ = ["Vehicle", "Hub", "DragReference", "OpenShaft", "EngagementSetup", "prepare",
            "engaging_synchronizer"]
 
@@ -62,23 +75,6 @@ class DragReference(StrEnum):
 
     HOUSING = "housing"
     SLIP = "slip"
-
-
-class OpenShaft(StrEnum):
-    """Speed of the open input shaft (the target gear's) when the engagement starts.
-
-    ``dragged`` (the default): dragged to engine speed by its open wet clutch (a shaft
-    left in neutral long enough). ``coasting``: still at the speed it had when it last
-    carried a gear, the one two below the target on an upshift's pre-selection (gear 3
-    when gear 4 drives and 5 is selected), two above on a downshift's, the vehicle's
-    speed unchanged since: ``w_in = Omega r_gear / r_previous``, ``r`` the synchronizer's
-    speed over the engine's in each gear: the largest slip a pre-selection meets, right
-    after the previous gear is released (docs/how-to/engagement.md, "The default
-    synchronizer and its scenario").
-    """
-
-    DRAGGED = "dragged"
-    COASTING = "coasting"
 
 
 @dataclass(frozen=True)
@@ -211,139 +207,6 @@ def _check_inertia_spread(inertias: dict[str, float]) -> None:
                      "cannot resolve the locked ring", field=worst, value=vals[worst])
 
 
-def _speed_ratio(pt, hub: str) -> float:
-    """Hub speed / engine speed of the free powertrain ``pt`` (its rigid-body mode driven
-    by the engine input, ``pt.roles.engine_input``), rad/rad."""
-    s = pt.system
-    r = rigid_mode(s, s.B[:, s.inputs.index(pt.roles.engine_input)])
-    if r is None:
-        from ...errors import ModelError
-
-        raise ModelError("the free driveline has no rigid-body mode: the hub's speed ratio "
-                         "to the engine is undefined (give the synchronizer's "
-                         "target_speed_ratio)", field="hub", value=hub)
-    return float(r[s.dof_index(hub)])
-
-
-def _freed(pt, values=None):
-    """``pt`` with its vehicle free and, optionally, other parameter values (a rebuilt
-    copy: ``pt`` is a dataclass with ``parameters`` and ``grounded`` fields, as
-    :class:`dctvib.presets.Powertrain`)."""
-    changes = {"grounded": False}
-    if values is not None:
-        changes["parameters"] = replace(pt.parameters,
-                                        values=dict(pt.parameters.values, **values))
-    return replace(pt, **changes)
-
-
-def _gears(pt) -> list[int]:
-    """The gears of ``pt``'s gear table (parameters ``gear1``, ``gear2``, ...)."""
-    out = []
-    for key in pt.parameters.values:
-        if key.startswith("gear") and key[4:].isdigit():
-            out.append(int(key[4:]))
-    return sorted(out)
-
-
-def _driveline_name(pt) -> str:
-    """What ``info["model"]`` says: the paper's ``single``/``dual``, or the driveline's
-    name."""
-    kind = getattr(pt, "transmission", None)
-    if kind is not None:
-        return str(getattr(kind, "value", kind))
-    return str(getattr(pt, "name", None) or pt.parameters.model)
-
-
-def _check_gear(value, gears, field, other=None):
-    if not gears:
-        from ...errors import ModelError
-
-        raise ModelError("the driveline has no gear table (parameters gear1, gear2, ...) "
-                         "to engage a gear from; give the synchronizer's target_speed_ratio",
-                         field=field, value=value)
-    ok = isinstance(value, int | np.integer) and int(value) in gears and value != other
-    if not ok:
-        span = f"{gears[0]}-{gears[-1]}" if gears == list(range(gears[0], gears[-1] + 1)) \
-            else ", ".join(map(str, gears))
-        rest = f" other than the engaged gear {other}" if other is not None else ""
-        raise InputError(f"must be a gear {span}{rest}", field=field, value=value)
-    return int(value)
-
-
-def engaging_synchronizer(pt, name: str | None = None, field: str = "synchronizer_role"):
-    """The :class:`~dctvib.model.SynchronizerRole` of ``pt`` called ``name`` (None: the
-    only, or the first).
-
-    Raises
-    ------
-    ModelError
-        If the driveline names no synchronizer, or none of that name (``field`` named).
-    """
-    from ...errors import ModelError
-
-    try:
-        return pt.roles.synchronizer(name)
-    except ModelError as exc:
-        raise ModelError(exc.message, field=field, value=name) from None
-
-
-def _hub_dof(pt, role) -> str:
-    """The synchronizer's hub, checked to be a degree of freedom of ``pt.system``."""
-    from ...errors import ModelError
-
-    if role.hub not in pt.system.dofs:
-        raise ModelError(f"synchronizer {role.name!r}: hub is no degree of freedom of the "
-                         f"driveline (DOFs: {', '.join(pt.system.dofs)})",
-                         field=f"synchronizers.{role.name}.hub", value=role.hub)
-    return role.hub
-
-
-def _target_ratio(pt, role, target_gear: int | None, hub: str) -> float:
-    """r_t: target gear speed / open input shaft speed, rad/rad (the role's
-    ``target_speed_ratio``, else the hub's rigid-mode speed ratio to the engine with the
-    target gear engaged: the gear-ratio parameter set to ``gear<target>``)."""
-    if role.target_speed_ratio is not None:
-        r = role.target_speed_ratio
-        if not (isinstance(r, float | int) and math.isfinite(r) and r != 0):
-            raise InputError("must be a finite, non-zero speed ratio (rad/rad)",
-                             field=f"synchronizers.{role.name}.target_speed_ratio", value=r)
-        return float(r)
-    gr = pt.roles.gear_ratio
-    if gr is None:
-        from ...errors import ModelError
-
-        raise ModelError(f"synchronizer {role.name!r}: the driveline has no gear-ratio role "
-                         "to engage its target gear with; give its target_speed_ratio",
-                         field="roles.gear_ratio", value=None)
-    if gr not in pt.parameters.values:
-        from ...errors import ModelError
-
-        raise ModelError("the gear-ratio role names no parameter of the driveline",
-                         field="roles.gear_ratio", value=gr)
-    r_t = _speed_ratio(_freed(pt, {gr: pt.parameters.values[f"gear{target_gear}"]}), hub)
-    r_now = _speed_ratio(_freed(pt), hub)
-    if (abs(r_t - r_now) <= 1e-12 * abs(r_now)
-            and pt.parameters.values[f"gear{target_gear}"] != pt.parameters.values[gr]):
-        from ...errors import ModelError
-
-        raise ModelError(f"synchronizer {role.name!r}: its hub's speed does not depend on "
-                         f"the gear-ratio parameter {gr!r} (a hub before the gear mesh?); "
-                         "give its target_speed_ratio", field=f"synchronizers.{role.name}.hub",
-                         value=hub)
-    return r_t
-
-
-def _previous_gear(gear: int, target_gear: int, gears=range(1, 7)) -> int:
-    """The gear the open shaft last carried (:class:`OpenShaft` ``coasting``): two below
-    the target on an upshift's pre-selection, two above on a downshift's."""
-    prev = target_gear - 2 if target_gear > gear else target_gear + 2
-    if prev not in gears or prev == gear:
-        raise InputError(f"the open shaft has no gear it last carried before gear {gear} "
-                         f"drove toward {target_gear} (gears 1-6, on the target's shaft); "
-                         "give open_shaft_speed", field="open_shaft", value="coasting")
-    return prev
-
-
 def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             speed: float = 100.0, torque: float = 100.0, *, target_gear: int | None = None,
             params=DEFAULT_SET, overrides: dict | None = None, synchronizer=None,
@@ -453,7 +316,7 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     if powertrain is None:
         model = check_model(model)
         gears = list(range(1, 7))
-        gear = _check_gear(gear, gears, "gear")
+        gear = check_gear(gear, gears, "gear")
         grounded = vehicle == Vehicle.GROUNDED
         pt = preset_powertrain(model, params, gear, vehicle=vehicle or Vehicle.FREE,
                                overrides=overrides)
@@ -470,20 +333,20 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
             raise InputError(f"the powertrain's vehicle is "
                              f"{'grounded' if grounded else 'free'}", field="vehicle",
                              value=vehicle.value)
-        model = _driveline_name(pt)
-        gears = _gears(pt)
+        model = driveline_name(pt)
+        gears = gear_table(pt)
         gear = int(pt.parameters.gear)
     vehicle = Vehicle.GROUNDED if grounded else Vehicle.FREE
     roles = pt.roles
     roles.check(pt.network)
     role = engaging_synchronizer(pt, synchronizer_role)
-    hub_dof = _hub_dof(pt, role)
+    hub_dof = check_hub(pt, role)
     if target_gear is None:
         target_gear = role.target_gear
     if target_gear is None and role.target_speed_ratio is None:
         target_gear = gear + 1 if gear < max(gears, default=gear) else gear - 1
     if target_gear is not None:
-        target_gear = _check_gear(target_gear, gears, "target_gear", other=gear)
+        target_gear = check_gear(target_gear, gears, "target_gear", other=gear)
     if synchronizer is None and role.mechanism != DEFAULT_SYNCHRONIZER:
         synchronizer = role.mechanism
     sync = load_synchronizer(synchronizer, sync_overrides)
@@ -491,25 +354,11 @@ def prepare(model: str = "single", gear: int = 4, engine: Any = "inline4",
     if actuator is None:
         actuator = ramp(sv["actuator_force"], sv["actuator_ramp_time"])
     eng = engine_preset(engine, speed=speed, torque=T0)
-    r_now = _speed_ratio(_freed(pt) if grounded else pt, hub_dof)
-    r_t = _target_ratio(pt, role, target_gear, hub_dof)
+    r_now = speed_ratio(freed(pt) if grounded else pt, hub_dof)
+    r_t = target_ratio(pt, role, target_gear, hub_dof, r_now)
     open_shaft = _enum(OpenShaft, open_shaft, "open_shaft")
-    if open_shaft_speed is not None:
-        if open_shaft == OpenShaft.COASTING:
-            raise InputError("give either open_shaft='coasting' or an open_shaft_speed",
-                             field="open_shaft_speed", value=open_shaft_speed)
-        w_in = check_speed(open_shaft_speed, "open_shaft_speed")
-    elif open_shaft == OpenShaft.COASTING:
-        if target_gear is None or pt.roles.gear_ratio is None:
-            raise InputError("the coasting scenario needs a gear table and a target gear "
-                             "(the gear the open shaft last carried); give "
-                             "open_shaft_speed", field="open_shaft", value="coasting")
-        prev = _previous_gear(gear, target_gear, gears)
-        r_prev = _speed_ratio(_freed(pt, {pt.roles.gear_ratio:
-                                          pt.parameters.values[f"gear{prev}"]}), hub_dof)
-        w_in = speed * r_now / r_prev
-    else:
-        w_in = speed
+    w_in = open_shaft_start_speed(pt, open_shaft, open_shaft_speed, speed, r_now, hub_dof,
+                                  gear, target_gear, gears)
     Jt = sv["target_gear_inertia"] + sv["target_open_input_inertia"] / r_t**2
     w_hub_mean = r_now * speed
     w_t0 = r_t * w_in
