@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 import dctvib
+import dctvib.analysis.law_kernel as law_kernel
 from dctvib import compiled
 
 PKG = Path(dctvib.__file__).resolve().parent
@@ -62,7 +63,7 @@ def test_a_cached_caller_runs_the_edited_callee_of_another_file(tmp_path):
     copy = _copy_package(tmp_path)
     assert _run_caller(tmp_path) == (-1.5, 0)      # compiled, cache written
     assert _run_caller(tmp_path) == (-1.5, 1)      # the cache is used when nothing changed
-    law = copy / "analysis" / "law_kernel.py"
+    law = copy / Path(law_kernel.__file__).resolve().relative_to(PKG)
     src = law.read_text()
     assert src.count("T = lw[10] * s") == 1
     law.write_text(src.replace("T = lw[10] * s", "T = 2.0 * lw[10] * s"))

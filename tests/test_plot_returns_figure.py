@@ -1,14 +1,12 @@
 """Issue 24 item 13: ``plot()`` returns one documented type across results, the
 :class:`matplotlib.figure.Figure` it drew on (it returned an Axes here, an array of
 Axes there, a tuple elsewhere). Every result class with a ``plot`` method (in
-``dctvib.analysis`` and ``dctvib.excitation``: the slider-crank spectra and crank torques)
+dctvib's numerics, tests/package_modules.py: the slider-crank spectra and crank torques too)
 is listed below and checked; a new one that is not fails the inventory test."""
 
 from __future__ import annotations
 
-import importlib
 import inspect
-import pkgutil
 
 import matplotlib
 
@@ -18,9 +16,8 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-import dctvib.analysis  # noqa: E402
-import dctvib.excitation  # noqa: E402
 from dctvib import modal_analysis, powertrain  # noqa: E402
+from package_modules import numerics_modules  # noqa: E402
 
 
 def _modal():
@@ -192,9 +189,7 @@ CASES.update({"OrderSpectrum": _order_spectrum, "CrankTorque": _crank_torque})
 
 def _classes_with_plot() -> set[str]:
     names = set()
-    for mod in [*pkgutil.walk_packages(dctvib.analysis.__path__, "dctvib.analysis."),
-                *pkgutil.walk_packages(dctvib.excitation.__path__, "dctvib.excitation.")]:
-        m = importlib.import_module(mod.name)
+    for m in numerics_modules():
         for name, cls in inspect.getmembers(m, inspect.isclass):
             if cls.__module__ == m.__name__ and callable(getattr(cls, "plot", None)):
                 names.add(name)

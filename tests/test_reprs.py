@@ -3,16 +3,12 @@ numbers) and a small HTML repr for notebooks."""
 
 from __future__ import annotations
 
-import importlib
 import inspect
-import pkgutil
 import re
 
 import numpy as np
 import pytest
 
-import dctvib.analysis
-import dctvib.excitation
 from dctvib import powertrain
 from dctvib.analysis import modal_analysis, undamped_modes
 from dctvib.analysis.campbell import campbell
@@ -20,18 +16,17 @@ from dctvib.analysis.result_repr import MAX_LINES, result_repr
 from dctvib.analysis.steady_state import steady_state
 from dctvib.analysis.waveform import waveform_shape
 from dctvib.model import Backlash, TorsionalNetwork, assemble
+from package_modules import numerics_modules
 
 
 def _result_classes():
-    """Every ``class ...Result`` defined under dctvib.analysis and dctvib.excitation."""
+    """Every ``class ...Result`` defined in dctvib's numerics (every layer below plotting)."""
     found = {}
-    for pkg in (dctvib.analysis, dctvib.excitation):
-        for info in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + "."):
-            mod = importlib.import_module(info.name)
-            for name, obj in vars(mod).items():
-                if (inspect.isclass(obj) and name.endswith("Result")
-                        and obj.__module__ == mod.__name__):
-                    found[name] = obj
+    for mod in numerics_modules():
+        for name, obj in vars(mod).items():
+            if (inspect.isclass(obj) and name.endswith("Result")
+                    and obj.__module__ == mod.__name__):
+                found[name] = obj
     return found
 
 

@@ -105,6 +105,7 @@ MOVES: dict[str, str] = {
     "analysis/harmonic_balance/": "nonlinear/harmonic_balance/",
     # the time domain
     "analysis/law_kernel.py": "timedomain/law_kernel.py",
+    "analysis/stepper/": "timedomain/stepper/",  # the DOP853 stepper they share (branch stepper)
     "analysis/transient/": "timedomain/transient/",
     "analysis/engagement/": "timedomain/engagement/",
     "analysis/rattle/": "timedomain/rattle/",
@@ -157,6 +158,21 @@ EDITS: tuple[tuple[str, str, str], ...] = (
     ("CONTRIBUTING.md", "`tools/relayout.py` moves the modules of `analysis/` into",
      "`tools/relayout.py` moved the modules of `analysis/` into"),
 )
+
+# The shipped results whose code fingerprints the move makes stale (every moved file's
+# imports change; the numbers do not), in the order CONTRIBUTING.md ("Shipped results")
+# gives: (module run with ``python -m``, its arguments, what it regenerates). Printed after
+# a move with the modules' new names.
+REGENERATE: tuple[tuple[str, str, str], ...] = (
+    ("dctvib.analysis.engagement.study", "", "the engagement study (data/engagement/)"),
+    ("dctvib.analysis.engagement.sync_ensemble", "",
+     "the synchronizer ensemble (data/engagement/)"),
+    ("dctvib.analysis.calibration.verdict_store", "",
+     "the ensemble verdicts (data/ensembles/*-verdicts.json.gz), last: it fingerprints "
+     "every source and data file"),
+)
+# the nonlinear ensemble caches' numbers stay: only their code_fingerprint lines change
+NONLINEAR = "dctvib.analysis.calibration.nonlinear_ensemble"
 
 SHIM_FILE = "src/dctvib/analysis/__init__.py"
 TEXT_SUFFIXES = {".py", ".md", ".toml", ".yml", ".yaml", ".txt", ".diff", ".cfg", ".sh", ".json",
@@ -478,6 +494,23 @@ def _exports(text: str) -> list[str]:
     return []
 
 
+def regeneration_commands(names: dict[str, str]) -> list[str]:
+    """The commands that refresh the shipped results' fingerprints after the move, in
+    order, run from the repository's root (module names as ``names`` maps them)."""
+    nle = names.get(NONLINEAR, NONLINEAR)
+    out = [
+        "python -c \"import re, pathlib, " + nle + " as n; [p.write_text(re.sub("
+        "r'^code_fingerprint = .*$', 'code_fingerprint = \\\"%s\\\"' % n.code_fingerprint(), "
+        "p.read_text(), count=1, flags=re.M)) for p in "
+        "pathlib.Path('src/dctvib/data/ensembles').glob('*-nonlinear-*.toml')]\""
+        "   # the nonlinear ensemble caches' code_fingerprint lines (numbers unchanged; "
+        f"or all of it: python -m {nle} --workers 2, minutes)"]
+    for module, args, what in REGENERATE:
+        out.append(f"python -m {names.get(module, module)}{' ' + args if args else ''}"
+                   f"   # {what}")
+    return out
+
+
 def run(root: Path, dry_run: bool = False) -> int:
     pkg = root / PKG
     moves = plan(root) if (pkg / "analysis").is_dir() else {}
@@ -594,6 +627,10 @@ def run(root: Path, dry_run: bool = False) -> int:
                        check=False)
         report.append(f"sorted the imports of {len(py)} files (ruff)")
     print("\n".join(report) if report else "relayout: nothing to do (already laid out)")
+    if moves:
+        print("\nThe shipped results' code fingerprints are stale now (CONTRIBUTING.md, "
+              "\"Shipped results\"): regenerate them, in this order:\n  "
+              + "\n  ".join(regeneration_commands(names)))
     return 0
 
 
