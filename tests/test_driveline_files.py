@@ -291,3 +291,25 @@ def test_an_inertias_label_defaults_to_its_name(tmp_path):
             'name = "wheel"\ninertia = 100.0\nlabel = "vehicle (element 7)"')
     assert load_driveline(p).powertrain().system.labels == ("engine", "gear",
                                                             "vehicle (element 7)")
+
+
+def test_a_synchronizer_table_holds_every_field_of_the_role_and_no_other(tmp_path):
+    """``[[synchronizer]]`` (driveline/schema.py) is derived from SynchronizerRole: every
+    field of the role can be written in the file and reaches the role, its defaults are
+    the role's, and a key the role lacks is refused naming it."""
+    from dataclasses import fields
+
+    from dctvib.model import SynchronizerRole
+
+    given = dict(name="S2", hub="gear", target_gear=2, mechanism="walker2014-dct-synchronizer",
+                 target_speed_ratio=0.5, open_shaft="second input shaft")
+    assert set(given) == {f.name for f in fields(SynchronizerRole)}
+    table = "\n".join(f"{k} = {v!r}".replace("'", '"') for k, v in given.items())
+    p = tmp_path / "s.toml"
+    p.write_text(BASE.replace('name = "S2"\nhub = "gear"\ntarget_gear = 2', table, 1))
+    assert load_driveline(p).roles.synchronizers == (SynchronizerRole(**given),)
+    assert load_driveline(THREE).roles.synchronizers == (SynchronizerRole("S2", "gear", 2),)
+    with pytest.raises(ModelError) as exc:
+        load_driveline(bad(tmp_path, 'hub = "gear"\ntarget_gear = 2',
+                           'hub = "gear"\ntarget_gear = 2\nratio = 0.5'))
+    assert "ratio" in str(exc.value)

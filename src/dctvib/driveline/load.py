@@ -467,8 +467,7 @@ def _roles(df: DrivelineFile, f: _File) -> Roles:
             raise f.error(ModelError, f"target gear must be a gear of the gear table (1 to "
                           f"{n_gears})", f"synchronizer.{s.name}.target_gear", s.target_gear,
                           ("synchronizer", k, "target_gear"))
-        syncs.append(SynchronizerRole(s.name, s.hub, s.target_gear, s.mechanism,
-                                      s.target_speed_ratio, s.open_shaft))
+        syncs.append(SynchronizerRole(**s.model_dump()))  # the same fields (schema.py)
     return Roles(engine=r.engine, engine_input=r.engine_input, vehicle=r.vehicle,
                  road_load_input=r.road_load_input, damper=r.damper,
                  gear_ratio=df.gears.parameter if df.gears else None,

@@ -23,8 +23,12 @@ with a model here and a builder in :data:`dctvib.driveline.driveline.ELEMENT_KIN
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from dataclasses import MISSING, fields
+from typing import get_type_hints
 
+from pydantic import BaseModel, ConfigDict, Field, create_model, field_validator
+
+from ..model.roles import SynchronizerRole
 from ..parameters.schema import Entry, Provenance, bare_numbers
 
 __all__ = ["Provenance", "ParameterEntry", "DrivelineMeta", "InertiaElement", "ShaftElement",
@@ -171,15 +175,20 @@ class RolesTable(_Strict):
     damper: str | None = None
 
 
-class SynchronizerElement(_Strict):
-    """A synchronizer (:class:`dctvib.model.SynchronizerRole`)."""
+def _from_dataclass(cls, doc: str) -> type[_Strict]:
+    """A strict model with the fields of the dataclass ``cls``: their names, order, types
+    and defaults (one definition: the file's table cannot drift from the object)."""
+    hints = get_type_hints(cls)
+    return create_model(cls.__name__.removesuffix("Role") + "Element", __base__=_Strict,
+                        __doc__=doc, __module__=__name__,
+                        **{f.name: (hints[f.name], ... if f.default is MISSING else f.default)
+                           for f in fields(cls)})
 
-    name: str
-    hub: str
-    target_gear: int | None = None
-    mechanism: str = "walker2014-dct-synchronizer"
-    target_speed_ratio: float | None = None
-    open_shaft: str = "open input shaft"
+
+#: A synchronizer: the fields of :class:`dctvib.model.SynchronizerRole` (name, hub,
+#: target_gear, mechanism, target_speed_ratio, open_shaft).
+SynchronizerElement = _from_dataclass(
+    SynchronizerRole, "A synchronizer (:class:`dctvib.model.SynchronizerRole`, its fields).")
 
 
 class DrivelineFile(_Strict):
