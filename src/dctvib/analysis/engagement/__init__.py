@@ -9,10 +9,11 @@ start crank angles and dog-tooth offsets, ``engagement_map`` the statistics over
 of designs.
 """
 
+from .design_map import engagement_map
 from .inputs import DragReference, EngagementSetup, Hub, Vehicle, prepare
 from .phases import STEP_NAMES, Phase
 from .result import EngagementMap, EngagementResult, MonteCarloResult
-from .run import engagement, engagement_map, monte_carlo, summarize
+from .run import engagement, monte_carlo, summarize
 from .target import OpenShaft
 
 __all__ = ["DragReference", "EngagementSetup", "Hub", "OpenShaft", "Vehicle", "prepare",
