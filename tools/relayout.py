@@ -118,6 +118,7 @@ MOVES: dict[str, str] = {
     "analysis/calibration/ensemble_findings.py": "findings/ensemble_findings.py",
     "analysis/calibration/nonlinear_ensemble.py": "findings/nonlinear_ensemble.py",
     "analysis/engagement/sync_ensemble.py": "findings/sync_ensemble.py",
+    "analysis/engagement/sensitivity.py": "findings/sensitivity.py",  # its Sobol' design
 }
 
 # __init__.py of the packages the moves create (a package moved whole keeps its own)
