@@ -158,6 +158,26 @@ EDITS: tuple[tuple[str, str, str], ...] = (
      "   `findings/` (the paper's findings and their verdicts).\n"),
     ("CONTRIBUTING.md", "`tools/relayout.py` moves the modules of `analysis/` into",
      "`tools/relayout.py` moved the modules of `analysis/` into"),
+    # the layer page's prose: what sits where after the move
+    ("docs/architecture.md",
+     "- **Analyses** and above: see the table. Each analysis package is shaped like\n"
+     "  `transient/`: its inputs, its kernel, its result (a frozen dataclass with\n"
+     "  `.to_dataframe()` and `.plot()`).\n",
+     "- **What results share**: `results/` (`returns_figure`, the concise repr, confidence\n"
+     "  intervals, rank correlations).\n"
+     "- **Linear analyses**: `linear/` (modal, steady state, Campbell, torque reversal,\n"
+     "  transmitted torque, design sweeps).\n"
+     "- **Nonlinear periodic steady state** beside **the time domain**: `nonlinear/`\n"
+     "  (harmonic balance, continuation, Floquet stability) and `timedomain/` (transient,\n"
+     "  engagement, rattle, the damper-law kernel and the one compiled DOP853 stepper they\n"
+     "  share, `timedomain/stepper/`). Each analysis package is shaped like\n"
+     "  `timedomain/transient/`: its inputs, its kernel, its result (a frozen dataclass\n"
+     "  with `.to_dataframe()` and `.plot()`).\n"
+     "- **Calibration** (`calibration/`: to target modes, identifiability, ensembles of\n"
+     "  sets) and **findings** (`findings/`: the paper's findings and their verdicts over\n"
+     "  the ensembles, the synchronizer ensemble).\n"),
+    ("docs/architecture.md", "`tools/relayout.py` moves modules into the layered layout",
+     "`tools/relayout.py` moved the modules of `analysis/` into the layered layout"),
 )
 
 # The shipped results whose code fingerprints the move makes stale (every moved file's
