@@ -203,7 +203,10 @@ def _clean(folder):
 
 
 @pytest.mark.parametrize("command", sorted(COMMANDS))
-def test_fuzz_command_options(command, folder):
+def test_fuzz_command_options(command, folder, monkeypatch):
+    # no progress lines on a loaded machine (a calibrate of 30 s prints some before its
+    # refusal): the contract's one line of stderr does not depend on the machine's speed
+    monkeypatch.setenv("DCTVIB_PROGRESS_INTERVAL", "1e9")
     spec = COMMANDS[command]
     required = {"sweep": "--vary", "engage-map": "--vary", "calibrate": "--vary",
                 "rattle": "--mesh"}.get(command)
