@@ -25,8 +25,9 @@ It prints every move and every file it rewrote. What it does, in order:
    (:func:`layers_markdown`), then sorts the imports of the files it touched
    (``ruff check --select I --fix``) when ruff is installed.
 
-Shipped results carry code fingerprints over the moved files: regenerate them afterwards
-(CONTRIBUTING.md, "Shipped data").
+Shipped results carry code fingerprints over the moved files: after a move the script
+prints the commands that regenerate them, in order, with the modules' new names
+(:data:`REGENERATE`; CONTRIBUTING.md, "Shipped results").
 """
 
 from __future__ import annotations
