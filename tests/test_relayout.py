@@ -52,6 +52,13 @@ def test_relayout_moves_every_analysis_and_is_idempotent(moved):
     assert sorted(p.name for p in (root / "src/dctvib/analysis").iterdir()
                   if p.name != "__pycache__") == ["__init__.py"]
     assert "moved src/dctvib/analysis/modal.py -> src/dctvib/linear/modal.py" in out
+    # the stale fingerprints' regeneration, in CONTRIBUTING's order, under the new names
+    cmds = [line.split("#")[0].strip() for line in out.split("regenerate them, in this "
+                                                              "order:")[1].splitlines()]
+    assert [c for c in cmds if c.startswith("python -m")] == [
+        "python -m dctvib.timedomain.engagement.study",
+        "python -m dctvib.findings.sync_ensemble", "python -m dctvib.findings.verdict_store"]
+    assert "dctvib.findings.nonlinear_ensemble as n" in cmds[1]
     again = _run([sys.executable, "tools/relayout.py", "--root", str(root)], root)
     assert again.returncode == 0, again.stderr
     assert again.stdout.strip() == "relayout: nothing to do (already laid out)"
