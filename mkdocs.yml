@@ -109,16 +109,16 @@ nav:
       - dctvib.parameters: api/parameters.md
       - dctvib.excitation: api/excitation.md
       - dctvib.synchronizer: api/synchronizer.md
-      - dctvib.analysis (modal): api/modal.md
-      - dctvib.analysis.steady_state: api/steady_state.md
-      - dctvib.analysis.campbell: api/campbell.md
-      - dctvib.analysis.transient: api/transient.md
-      - dctvib.analysis.harmonic_balance: api/harmonic_balance.md
-      - dctvib.analysis.design_sweep: api/design_sweep.md
-      - dctvib.analysis.engagement: api/engagement.md
-      - dctvib.analysis.rattle: api/rattle.md
-      - dctvib.analysis.stepper: api/stepper.md
-      - dctvib.analysis.torque_reversal: api/torque_reversal.md
-      - dctvib.analysis.calibration: api/calibration.md
-      - dctvib.analysis.waveform: api/waveform.md
+      - dctvib.linear (modal): api/modal.md
+      - dctvib.linear.steady_state: api/steady_state.md
+      - dctvib.linear.campbell: api/campbell.md
+      - dctvib.timedomain.transient: api/transient.md
+      - dctvib.nonlinear.harmonic_balance: api/harmonic_balance.md
+      - dctvib.linear.design_sweep: api/design_sweep.md
+      - dctvib.timedomain.engagement: api/engagement.md
+      - dctvib.timedomain.rattle: api/rattle.md
+      - dctvib.timedomain.stepper: api/stepper.md
+      - dctvib.linear.torque_reversal: api/torque_reversal.md
+      - dctvib.calibration: api/calibration.md
+      - dctvib.linear.waveform: api/waveform.md
       - dctvib.plotting: api/plotting.md

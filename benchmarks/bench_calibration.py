@@ -26,9 +26,9 @@ LOOP_SETS = 5
 
 
 def _calibration() -> dict:
-    from dctvib.analysis.calibration import fit_starts
-    from dctvib.analysis.calibration.ensemble import ensemble_problem
-    from dctvib.analysis.calibration.solver import solve_one_by_one
+    from dctvib.calibration import fit_starts
+    from dctvib.calibration.ensemble import ensemble_problem
+    from dctvib.calibration.solver import solve_one_by_one
 
     prob = ensemble_problem("single")
     z0 = np.random.default_rng(7).random((STARTS, prob.space.n))
@@ -52,8 +52,8 @@ def _calibration() -> dict:
 
 
 def _verdicts() -> list[dict]:
-    from dctvib.analysis.calibration.ensemble import load_ensemble, parameter_set_toml
-    from dctvib.analysis.calibration.verdicts import evaluate_findings
+    from dctvib.calibration.ensemble import load_ensemble, parameter_set_toml
+    from dctvib.findings.verdicts import evaluate_findings
     from dctvib.reporting.sections import forced_response as fr
 
     ens = {m: load_ensemble(m) for m in ("single", "dual")}

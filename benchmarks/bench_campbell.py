@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 
 from dctvib import powertrain
-from dctvib.analysis.campbell import campbell
-from dctvib.analysis.modal import modal_analysis
-from dctvib.analysis.steady_state import steady_state
+from dctvib.linear.campbell import campbell
+from dctvib.linear.modal import modal_analysis
+from dctvib.linear.steady_state import steady_state
 
 SPEEDS = np.linspace(50.0, 600.0, 200)
 REPEATS = 5

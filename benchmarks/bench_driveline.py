@@ -115,8 +115,8 @@ def twenty_dof_text() -> str:
 def _analyses(pt_linear, pt_backlash):
     """(modal, transient, rattle) callables on the two powertrains; inline-4 at 100 rad/s,
     100 N m, the incline that balances it; 1 s each."""
-    from dctvib.analysis.rattle import rattle
-    from dctvib.analysis.transient import operating_point, powertrain_loads, simulate
+    from dctvib.timedomain.rattle import rattle
+    from dctvib.timedomain.transient import operating_point, powertrain_loads, simulate
 
     def loads(pt):
         op = operating_point(pt, speed=100.0, torque=100.0, balance="incline")
@@ -130,7 +130,7 @@ def _analyses(pt_linear, pt_backlash):
 
 
 def _per_dof() -> dict:
-    from dctvib.analysis.rattle import rattle  # noqa: F401 - compiled in the warm-up
+    from dctvib.timedomain.rattle import rattle  # noqa: F401 - compiled in the warm-up
 
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "twenty.toml"

@@ -53,7 +53,7 @@ MAX_PHASE_SEGMENTS = 1000
 
 
 def _setup():
-    from dctvib.analysis.engagement import prepare
+    from dctvib.timedomain.engagement import prepare
 
     return prepare("single", 4, "inline4", 100.0, 100.0)
 
@@ -62,8 +62,8 @@ def _scipy_engagement(setup):
     """One engagement with ``solve_ivp`` (DOP853) between events; returns ``(sm, y, nfev)``."""
     from scipy.integrate import solve_ivp
 
-    from dctvib.analysis.engagement import integrate
-    from dctvib.analysis.engagement import kernel as kn
+    from dctvib.timedomain.engagement import integrate
+    from dctvib.timedomain.engagement import kernel as kn
 
     rtol, atol = integrate.tolerances(setup)
     n, i4 = setup.n, int(setup.i4)
@@ -174,7 +174,7 @@ def _scipy_engagement(setup):
 
 
 def _quantities(sm):
-    from dctvib.analysis.engagement.kernel import S
+    from dctvib.timedomain.engagement.kernel import S
 
     return {"sync time": sm[S["t_sync"]] - sm[S["t_contact"]],
             "completion time": sm[S["t_done"]],
@@ -191,8 +191,8 @@ def _best(f, repeats):
 
 
 def _single(setup):
-    from dctvib.analysis.engagement import engagement, integrate
-    from dctvib.analysis.engagement.kernel import S
+    from dctvib.timedomain.engagement import engagement, integrate
+    from dctvib.timedomain.engagement.kernel import S
 
     t0 = time.perf_counter()
     integrate.run_one(setup, None)  # warm-up: compile or load the numba kernel
@@ -245,9 +245,9 @@ def _monte_carlo(setup, base_single_s):
     10000`` as a user runs it (a subprocess, start-up included, wall and CPU)."""
     import numba
 
-    from dctvib.analysis.engagement import monte_carlo
-    from dctvib.analysis.engagement import run as er
-    from dctvib.analysis.engagement.kernel import S
+    from dctvib.timedomain.engagement import monte_carlo
+    from dctvib.timedomain.engagement import run as er
+    from dctvib.timedomain.engagement.kernel import S
 
     t0 = time.perf_counter()
     monte_carlo(setup, 8, seed=1)  # warm-up: compile or load the batch
@@ -300,7 +300,7 @@ def _both_methods(sub):
     """Summaries of ``sub`` by the exact path, by the integrator and (first 20) by the
     integrator at rtol 1e-12, and the CPU time of the first two, s (CPU time of this
     process: the machine is shared, wall time measures the others)."""
-    from dctvib.analysis.engagement import integrate
+    from dctvib.timedomain.engagement import integrate
 
     t0 = time.process_time()
     SM_x = integrate.run_batch(sub, method="exact")
@@ -343,7 +343,7 @@ LONG_GOAL_S = 10.0
 
 
 def _long_setup():
-    from dctvib.analysis.engagement import prepare
+    from dctvib.timedomain.engagement import prepare
 
     return prepare("single", 4, "inline4", 100.0, 100.0, sync_overrides=LONG,
                    vehicle="grounded")
@@ -358,9 +358,9 @@ def _long_mc():
     two on that subset and of both with the integrator at rtol 1e-12 on 20 of them."""
     import numba
 
-    from dctvib.analysis.engagement import integrate, monte_carlo
-    from dctvib.analysis.engagement import run as er
-    from dctvib.analysis.engagement.kernel import S
+    from dctvib.timedomain.engagement import integrate, monte_carlo
+    from dctvib.timedomain.engagement import run as er
+    from dctvib.timedomain.engagement.kernel import S
 
     setup = _long_setup()
     monte_carlo(setup, 8, seed=1, compare=False)  # warm-up: compile or load

@@ -21,9 +21,9 @@ LOOP_SETS = 2
 
 
 def run() -> list[dict]:
-    from dctvib.analysis.calibration import nonlinear_ensemble as nle
-    from dctvib.analysis.calibration.all_verdicts import evaluate_all, nonlinear_from_cache
-    from dctvib.analysis.calibration.ensemble import load_ensemble
+    from dctvib.calibration.ensemble import load_ensemble
+    from dctvib.findings import nonlinear_ensemble as nle
+    from dctvib.findings.all_verdicts import evaluate_all, nonlinear_from_cache
 
     ens = {m: load_ensemble(m) for m in ("single", "dual")}
     n = min(e.size for e in ens.values())

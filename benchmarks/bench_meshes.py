@@ -23,7 +23,7 @@ import time
 import numpy as np
 
 from dctvib import powertrain
-from dctvib.analysis.steady_state import steady_state
+from dctvib.linear.steady_state import steady_state
 
 N = 20_000
 N_LOOP = 1_000

@@ -34,7 +34,7 @@ from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from dctvib.analysis.harmonic_balance import continue_speed, periodic_response  # noqa: E402
+from dctvib.nonlinear.harmonic_balance import continue_speed, periodic_response  # noqa: E402
 from dctvib.presets import powertrain  # noqa: E402
 from dctvib.presets.dampers import damper, damper_system  # noqa: E402
 

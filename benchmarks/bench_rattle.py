@@ -45,7 +45,7 @@ MAX_SEGMENTS = 100_000
 
 def _case():
     from dctvib import powertrain
-    from dctvib.analysis.transient import operating_point, powertrain_loads
+    from dctvib.timedomain.transient import operating_point, powertrain_loads
 
     pt = powertrain("single", meshes={"i1": {"backlash": 0.001}})
     op = operating_point(pt, speed=100.0, torque=100.0, balance="incline")
@@ -56,10 +56,10 @@ def _case():
 def _matrices(system, loads):
     """P, Dz, MD, kb, cb, hb, the initial integrator state and contact states, V and the
     twist operator D, exactly as ``rattle.run.rattle`` builds them."""
-    from dctvib.analysis.rattle.run import _linearised, backlash_couplings
-    from dctvib.analysis.transient.dynamics import Dynamics
-    from dctvib.analysis.transient.initial import steady
-    from dctvib.analysis.transient.inputs import compile_loads
+    from dctvib.timedomain.rattle.run import _linearised, backlash_couplings
+    from dctvib.timedomain.transient.dynamics import Dynamics
+    from dctvib.timedomain.transient.initial import steady
+    from dctvib.timedomain.transient.inputs import compile_loads
 
     idx = backlash_couplings(system)
     plan = compile_loads(system, list(loads))
@@ -97,15 +97,15 @@ def _law_args(system, V, Minv_z):
     ``rattle.run.rattle`` builds them."""
     import inspect
 
-    from dctvib.analysis.rattle import kernel as kn
+    from dctvib.timedomain.rattle import kernel as kn
 
     tail = list(inspect.signature(kn.rattle_rhs.py_func).parameters)[12:]
     if not tail:
         return ()
     if tail != ["lw", "dlz", "mdl"]:
         raise RuntimeError(f"bench_rattle does not know rattle_rhs's arguments {tail}")
-    from dctvib.analysis.law_kernel import LAW_SIZE, pack_law
     from dctvib.model import Backlash
+    from dctvib.timedomain.law_kernel import LAW_SIZE, pack_law
 
     n = system.n
     lw, dlz, mdl = np.zeros(LAW_SIZE), np.zeros(n), np.zeros(n)
@@ -122,7 +122,7 @@ def _scipy_rattle(m, duration, rtol, atol):
     with the final state ``x = [z, z']`` (integrator coordinates)."""
     from scipy.integrate import solve_ivp
 
-    from dctvib.analysis.rattle import kernel as kn
+    from dctvib.timedomain.rattle import kernel as kn
 
     P, Dz, MD, kb, cb, hb = m["P"], m["Dz"], m["MD"], m["kb"], m["cb"], m["hb"]
     n, L, extra = m["n"], m["L"], m["extra"]
@@ -208,7 +208,7 @@ def _best(f, repeats):
 def run() -> list[dict]:
     import inspect
 
-    from dctvib.analysis.rattle import rattle
+    from dctvib.timedomain.rattle import rattle
 
     defaults = inspect.signature(rattle).parameters
     rtol, atol = defaults["rtol"].default, defaults["atol"].default

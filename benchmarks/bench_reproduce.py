@@ -36,9 +36,9 @@ def _time(args: list[str]) -> float:
 def run() -> list[dict]:
     fast = _time([])
     base = _time(["--workers", "1"])
-    from dctvib.analysis.calibration import verdict_store
-    from dctvib.analysis.calibration.ensemble import BASE_SET
-    from dctvib.analysis.engagement.study import engagement_study
+    from dctvib.calibration.ensemble import BASE_SET
+    from dctvib.findings import verdict_store
+    from dctvib.timedomain.engagement.study import engagement_study
 
     source = engagement_study()[0].info["source"]
     stored = verdict_store.read(verdict_store.shipped_members()[2], BASE_SET, BASE_SET)

@@ -21,10 +21,10 @@ import time
 import numpy as np
 
 from dctvib import powertrain
-from dctvib.analysis.engine_batch import EngineBatch
-from dctvib.analysis.periodic import peak_to_peak_grid
-from dctvib.analysis.steady_state import steady_state
 from dctvib.excitation import ENGINES
+from dctvib.excitation.engine_batch import EngineBatch
+from dctvib.linear.periodic import peak_to_peak_grid
+from dctvib.linear.steady_state import steady_state
 
 N = 100_000
 N_LOOP = 5_000

@@ -48,16 +48,16 @@ HERE = Path(__file__).parent
 
 #: The last commit of ``main`` with the hand-written steps (before the shared stepper).
 OLD_REV = "766bee1"
-_TAB = "from dctvib.analysis.stepper.dop853 import TABLEAU"
+_TAB = "from dctvib.timedomain.stepper.dop853 import TABLEAU"
 _OLD_IMPORTS = (  # relative imports of the old kernels -> absolute, tableau moved since
     (r"^from \.\.\.compiled import", "from dctvib.compiled import"),
     (r"^from \. import _dop853_tableau as tab",
-     "from dctvib.analysis.stepper import tableau as tab"),
+     "from dctvib.timedomain.stepper import tableau as tab"),
     (r"^from \.\.transient\.kernel import TABLEAU, rhs",
-     _TAB + "\nfrom dctvib.analysis.transient.kernel import rhs"),
+     _TAB + "\nfrom dctvib.timedomain.transient.kernel import rhs"),
     (r"^from \.\.transient\.kernel import TABLEAU", _TAB),
-    (r"^from \.\.law_kernel import", "from dctvib.analysis.law_kernel import"),
-    (r"^from \.(\w+) import", r"from dctvib.analysis.engagement.\1 import"),
+    (r"^from \.\.law_kernel import", "from dctvib.timedomain.law_kernel import"),
+    (r"^from \.(\w+) import", r"from dctvib.timedomain.engagement.\1 import"),
 )
 
 
@@ -98,9 +98,9 @@ def _swapped(module, **attrs):
 
 
 def _transient_case():
-    from dctvib.analysis.stepper.dop853 import TABLEAU
-    from dctvib.analysis.transient import kernel, operating_point, powertrain_loads, simulate
     from dctvib.presets import powertrain
+    from dctvib.timedomain.stepper.dop853 import TABLEAU
+    from dctvib.timedomain.transient import kernel, operating_point, powertrain_loads, simulate
 
     pt = powertrain("single")
     op = operating_point(pt, speed=100.0, torque=100.0)
@@ -121,7 +121,7 @@ def _transient_case():
 
 
 def _engagement_case(sample):
-    from dctvib.analysis.engagement import integrate, prepare
+    from dctvib.timedomain.engagement import integrate, prepare
 
     setup = prepare("single", 4, "inline4", 100.0, 100.0)
     old = _old("engagement")
@@ -138,9 +138,9 @@ def _engagement_case(sample):
 
 def _rattle_case():
     from dctvib import powertrain
-    from dctvib.analysis.rattle import rattle
-    from dctvib.analysis.rattle import run as rr
-    from dctvib.analysis.transient import operating_point, powertrain_loads
+    from dctvib.timedomain.rattle import rattle
+    from dctvib.timedomain.rattle import run as rr
+    from dctvib.timedomain.transient import operating_point, powertrain_loads
 
     pt = powertrain("single", meshes={"i1": {"backlash": 0.001}})
     op = operating_point(pt, speed=100.0, torque=100.0, balance="incline")

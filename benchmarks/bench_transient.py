@@ -29,8 +29,8 @@ DT = 1e-3
 
 
 def _setup():
-    from dctvib.analysis.transient import operating_point, powertrain_loads
     from dctvib.presets import powertrain
+    from dctvib.timedomain.transient import operating_point, powertrain_loads
 
     pt = powertrain("single")
     op = operating_point(pt, speed=100.0, torque=100.0)
@@ -59,7 +59,7 @@ def _baseline_rhs(pt, loads):
 def run() -> list[dict]:
     from scipy.integrate import solve_ivp
 
-    from dctvib.analysis.transient import simulate
+    from dctvib.timedomain.transient import simulate
 
     pt, loads = _setup()
     t0 = time.perf_counter()

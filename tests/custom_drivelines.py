@@ -3,7 +3,7 @@
 main's :class:`dctvib.presets.Powertrain` builds only the paper's two networks; until the
 driveline files land, :class:`CustomPowertrain` is the smallest object the analyses take
 as a ``powertrain``: ``parameters``, ``grounded``, ``network``, ``system`` (its meta
-naming the synchronizer hubs, :data:`dctvib.analysis.hubs.HUBS_META`) and ``roles``, a
+naming the synchronizer hubs, :data:`dctvib.linear.hubs.HUBS_META`) and ``roles``, a
 frozen dataclass (the engagement rebuilds it with ``dataclasses.replace`` to free the
 vehicle or engage another gear).
 """
@@ -15,7 +15,7 @@ from dataclasses import dataclass, replace
 from functools import cached_property
 
 from dctvib import powertrain
-from dctvib.analysis.hubs import HUBS_META
+from dctvib.linear.hubs import HUBS_META
 from dctvib.model import (
     Coupling,
     GearMesh,

@@ -109,7 +109,7 @@ def test_parameter_magnitudes_outside_double_precision_refused(value):
 
 
 def test_steady_state_refuses_booleans_and_accepts_a_powertrain(pt):
-    from dctvib.analysis.steady_state import steady_state
+    from dctvib.linear.steady_state import steady_state
 
     _refused(lambda: steady_state(pt.system, "inline4", True), "speed")
     _refused(lambda: steady_state(pt.system, "inline4", 100.0, True), "mean_torque")
@@ -124,7 +124,7 @@ def test_steady_state_refuses_booleans_and_accepts_a_powertrain(pt):
     ({"n_points": True}, "n_points"), ({"htol": math.nan}, "htol"),
     ({"stability": "no"}, "stability")])
 def test_continue_speed_refuses_nonsense(dsys, kw, field):
-    from dctvib.analysis.harmonic_balance import continue_speed
+    from dctvib.nonlinear.harmonic_balance import continue_speed
 
     _refused(lambda: continue_speed(dsys, "inline4", 50.0, 100.0, torque=100.0, **kw), field)
 
@@ -133,7 +133,7 @@ def test_continue_speed_refuses_nonsense(dsys, kw, field):
     ({"harmonics": 0}, "harmonics"), ({"rtol": -1.0}, "rtol"), ({"htol": 0.0}, "htol"),
     ({"max_harmonics": 0}, "max_harmonics"), ({"subharmonic": True}, "subharmonic")])
 def test_periodic_response_refuses_nonsense(dsys, kw, field):
-    from dctvib.analysis.harmonic_balance import periodic_response
+    from dctvib.nonlinear.harmonic_balance import periodic_response
 
     _refused(lambda: periodic_response(dsys, "inline4", speed=100.0, torque=100.0, **kw), field)
 
@@ -142,14 +142,14 @@ def test_periodic_response_refuses_nonsense(dsys, kw, field):
     ({"seed": -1}, "seed"), ({"seed": 1.5}, "seed"), ({"chunk_size": True}, "chunk_size"),
     ({"speed_range": [0.0, 100.0]}, "speed_range")])
 def test_design_sweep_refuses_nonsense(kw, field):
-    from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
+    from dctvib.linear.design_sweep import DesignSpace, Dimension, design_sweep
 
     space = DesignSpace((Dimension.parse("K1=500:50000"),))
     _refused(lambda: design_sweep("single", space, 4, **kw), field)
 
 
 def test_design_sweep_refuses_a_parameter_its_model_does_not_use():
-    from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
+    from dctvib.linear.design_sweep import DesignSpace, Dimension, design_sweep
 
     for sym in ("mV=1000:2000", "gear2=1:2"):
         space = DesignSpace((Dimension.parse(sym),))
@@ -160,14 +160,14 @@ def test_design_sweep_refuses_a_parameter_its_model_does_not_use():
     ({"duration": 1e308}, "duration"), ({"duration": True}, "duration"),
     ({"rtol": 1e308}, "rtol"), ({"rtol": True}, "rtol"), ({"max_steps": 0}, "max_steps")])
 def test_simulate_refuses_nonsense(pt, kw, field):
-    from dctvib.analysis.transient import simulate
+    from dctvib.timedomain.transient import simulate
 
     args = {"duration": 0.01, **kw}
     _refused(lambda: simulate(pt.system, [], args.pop("duration"), **args), field)
 
 
 def test_monte_carlo_and_engagement_map_refuse_negative_seeds():
-    from dctvib.analysis.engagement import engagement_map, monte_carlo
+    from dctvib.timedomain.engagement import engagement_map, monte_carlo
 
     _refused(lambda: monte_carlo(samples=2, seed=-1), "seed")
     _refused(lambda: engagement_map({"speed": [100.0]}, samples=2, seed=-1), "seed")
@@ -185,7 +185,7 @@ def _gap_system():
 
 
 def _rattle(**kw):
-    from dctvib.analysis.rattle import rattle
+    from dctvib.timedomain.rattle import rattle
 
     args = {"system": _gap_system(), "loads": [], "duration": 0.01, "initial": "rest", **kw}
 
@@ -197,19 +197,19 @@ def _rattle(**kw):
 
 
 def _engagement(**kw):
-    from dctvib.analysis.engagement import engagement
+    from dctvib.timedomain.engagement import engagement
 
     return lambda: engagement(**{"compare": False, "sample_interval": None, **kw})
 
 
 def _map(**kw):
-    from dctvib.analysis.engagement import engagement_map
+    from dctvib.timedomain.engagement import engagement_map
 
     return lambda: engagement_map(**{"grid": {"speed": [100.0]}, "samples": 1, **kw})
 
 
 def _reversal(**kw):
-    from dctvib.analysis.torque_reversal import torque_reversal
+    from dctvib.linear.torque_reversal import torque_reversal
 
     return lambda: torque_reversal(**{"pt": powertrain("single", vehicle="grounded"), **kw})
 

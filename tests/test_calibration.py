@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from dctvib.analysis.calibration import (
+from dctvib.calibration import (
     ModeTarget,
     TargetSet,
     Variable,
@@ -17,7 +17,7 @@ from dctvib.analysis.calibration import (
     make_problem,
     targets_from_dict,
 )
-from dctvib.analysis.calibration.space import ParameterSpace
+from dctvib.calibration.space import ParameterSpace
 from dctvib.errors import ConvergenceError, InputError, ParameterError
 from dctvib.model import TorsionalNetwork
 
@@ -226,7 +226,7 @@ def test_plots_draw():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from dctvib.analysis.calibration.ensemble import load_ensemble
+    from dctvib.calibration.ensemble import load_ensemble
 
     res = calibrate("single", synthetic_targets("single", TRUE), BOUNDS, starts=2, seed=0)
     res.plot()

@@ -7,14 +7,14 @@ import json
 import numpy as np
 import pytest
 
-from dctvib.analysis.calibration import (
+from dctvib.calibration import (
     ModeTarget,
     TargetSet,
     calibrate,
     load_targets,
     make_problem,
 )
-from dctvib.analysis.calibration.space import ParameterSpace
+from dctvib.calibration.space import ParameterSpace
 
 distributed = pytest.importorskip("distributed")
 

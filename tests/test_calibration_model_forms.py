@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dctvib.analysis.calibration.hysteresis import (
+from dctvib.calibration.hysteresis import (
     READINGS,
     DriveCoastHysteresis,
     StageHysteresis,
@@ -84,10 +84,10 @@ def test_bad_readings():
 
 
 def test_phase_ranges_contain_zero_phase_and_shift_invariance():
-    from dctvib.analysis.calibration.model_forms import _phase_grid, phase_ranges
-    from dctvib.analysis.steady_state import steady_state
+    from dctvib.calibration.model_forms import _phase_grid, phase_ranges
     from dctvib.excitation import ENGINES
     from dctvib.excitation.engine import EngineModel, Harmonic
+    from dctvib.linear.steady_state import steady_state
     from dctvib.presets import powertrain
 
     for r in phase_ranges(steps=8, models=("single",)):

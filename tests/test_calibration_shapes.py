@@ -7,14 +7,14 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from dctvib.analysis.calibration import (
+from dctvib.calibration import (
     ModeTarget,
     TargetSet,
     calibrate,
     make_problem,
     targets_from_dict,
 )
-from dctvib.analysis.calibration.space import ParameterSpace
+from dctvib.calibration.space import ParameterSpace
 from dctvib.errors import InputError
 from dctvib.model import TorsionalNetwork
 

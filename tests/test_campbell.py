@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from dctvib import modal_analysis, powertrain
-from dctvib.analysis.campbell import RAD_S_TO_RPM, campbell
-from dctvib.analysis.steady_state import steady_state
 from dctvib.errors import ExcitationError, ModelError
 from dctvib.excitation import ENGINES, EngineModel, Harmonic
+from dctvib.linear.campbell import RAD_S_TO_RPM, campbell
+from dctvib.linear.steady_state import steady_state
 from dctvib.model import TorsionalNetwork, assemble
 
 

@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from dctvib import powertrain  # noqa: E402
-from dctvib.analysis.campbell import campbell  # noqa: E402
+from dctvib.linear.campbell import campbell  # noqa: E402
 
 
 def _boxes(fig):

@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dctvib.analysis import modal_analysis
+from dctvib.linear import modal_analysis
 from dctvib.presets import powertrain
 
 SET = "walker2014-table1-fit"

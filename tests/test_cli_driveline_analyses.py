@@ -14,10 +14,10 @@ import pandas as pd
 import pytest
 
 from dctvib import modal_analysis, powertrain
-from dctvib.analysis.rattle.linear_check import backlash_meshes, linear_reversal
-from dctvib.analysis.steady_state import steady_state
-from dctvib.analysis.torque_reversal import torque_reversal
 from dctvib.driveline import export_driveline, load_driveline
+from dctvib.linear.steady_state import steady_state
+from dctvib.linear.torque_reversal import torque_reversal
+from dctvib.timedomain.rattle.linear_check import backlash_meshes, linear_reversal
 
 DATA = Path(__file__).parent / "data"
 #: Three masses, its mesh g flexible with a 1 mrad clearance (a driveline of no paper).
@@ -175,7 +175,7 @@ def test_engage_map_on_the_paper_file_equals_the_paper_model(run_cli):
 
 
 def test_engage_map_on_a_driveline_of_no_paper(run_cli):
-    from dctvib.analysis.engagement import engagement_map
+    from dctvib.timedomain.engagement import engagement_map
 
     r = run_cli(*MAP, "--driveline", RIGID, "--set", "k_d=6000")
     assert r.code == 0, r.err
@@ -290,10 +290,10 @@ def test_calibrate_bad_input_is_one_line(run_cli):
 # -- the Python path the commands call ------------------------------------------------------
 
 def test_python_analyses_take_a_driveline():
-    from dctvib.analysis.calibration import calibrate
-    from dctvib.analysis.calibration.targets import frequency_targets
-    from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
+    from dctvib.calibration import calibrate
+    from dctvib.calibration.targets import frequency_targets
     from dctvib.errors import InputError
+    from dctvib.linear.design_sweep import DesignSpace, Dimension, design_sweep
 
     d = load_driveline(BACKLASH)
     space = DesignSpace((Dimension.parse("k_d=3000:9000", d),))

@@ -134,7 +134,7 @@ def test_speeds_in_rpm(_run):
 
 
 def test_monte_carlo_output_carries_wilson_intervals_and_null_for_no_unblock(_run):
-    from dctvib.analysis.intervals import wilson_interval
+    from dctvib.results.intervals import wilson_interval
 
     d = json.loads(_run("engage", "--vehicle", "grounded", "--format", "json", "--samples", "8",
                         "--seed", "1").out)
@@ -161,8 +161,8 @@ def test_engage_map_names_the_signed_lock_ratio_and_the_intervals(_run):
 def test_engage_map_json_gives_null_for_a_cell_whose_rings_never_blocked(_run, monkeypatch):
     import pandas as pd
 
-    import dctvib.analysis.engagement as eng
-    from dctvib.analysis.engagement import EngagementMap
+    import dctvib.timedomain.engagement as eng
+    from dctvib.timedomain.engagement import EngagementMap
 
     cells = pd.DataFrame({"actuator_force": [400.0, 500.0], "clash_probability": [0.0, 0.1],
                           "min_cone_to_index_torque_ratio": [1.3, float("nan")]})

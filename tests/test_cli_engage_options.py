@@ -16,8 +16,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dctvib.analysis.engagement import engagement, engagement_map, monte_carlo, prepare
 from dctvib.synchronizer import load_synchronizer, ramp, table
+from dctvib.timedomain.engagement import engagement, engagement_map, monte_carlo, prepare
 
 F_SET = load_synchronizer(None).values["actuator_force"]  # N, the shipped set's
 

@@ -11,9 +11,9 @@ import pytest
 
 from custom_drivelines import TWO_SYNC_ROLES, two_synchronizers
 from dctvib import powertrain
-from dctvib.analysis.engagement import engagement, engagement_map
 from dctvib.cli.commands import engage as engage_cmd
 from dctvib.model import SynchronizerRole
+from dctvib.timedomain.engagement import engagement, engagement_map
 
 BASE = ("engage", "--harmonics", "off", "--format", "json")
 #: The two-synchronizer driveline's run (second gear: S1 engages gear 1, S2 gear 3).

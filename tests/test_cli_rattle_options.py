@@ -12,10 +12,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dctvib.analysis.rattle import rattle
-from dctvib.analysis.rattle.study import RattleStudyGrid, rattle_study
-from dctvib.analysis.transient import operating_point, powertrain_loads
 from dctvib.presets import powertrain
+from dctvib.timedomain.rattle import rattle
+from dctvib.timedomain.rattle.study import RattleStudyGrid, rattle_study
+from dctvib.timedomain.transient import operating_point, powertrain_loads
 
 METRICS = ("contact_loss_fraction", "impacts", "impacts_per_s", "mean_impact_speed_rad_s",
            "max_impact_speed_rad_s", "rattle_index_w", "clearance_rad")

@@ -10,8 +10,8 @@ import pandas as pd
 import pytest
 
 from dctvib import powertrain, undamped_modes
-from dctvib.analysis.steady_state import steady_state
 from dctvib.cli.main import main
+from dctvib.linear.steady_state import steady_state
 
 
 def run(capsys, *args):

@@ -123,8 +123,8 @@ def test_simulate_registered(run_cli):
 
 
 def test_simulate_balance(run_cli):
-    from dctvib.analysis.transient import operating_point
     from dctvib.presets import powertrain
+    from dctvib.timedomain.transient import operating_point
 
     res = run_cli("simulate", "--speed", "100", "--duration", "0.2", "--balance",
                   "--format", "json")

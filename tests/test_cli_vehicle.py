@@ -8,8 +8,8 @@ import re
 
 import pytest
 
-from dctvib.analysis import modal_analysis
 from dctvib.cli.vehicle_option import DEFAULT_VEHICLE
+from dctvib.linear import modal_analysis
 from dctvib.presets import powertrain
 
 COMMANDS = ("modal", "response", "campbell", "engage")
@@ -116,7 +116,7 @@ def test_calibrate_takes_the_targets_model_unless_told(run_cli, tmp_path):
     # Table 1 is the full model: its target file says so, and calibrate follows it
     r = run_cli("calibrate", "--help")
     assert "--vehicle [free|grounded]" in " ".join(r.out.split())
-    from dctvib.analysis.calibration.targets import load_targets
+    from dctvib.calibration.targets import load_targets
 
     assert load_targets("table1", "single").vehicle == "free"
     assert load_targets("table1", "dual").vehicle == "free"

@@ -12,8 +12,8 @@ import math
 import numpy as np
 import pytest
 
-from dctvib.analysis import modal_analysis, undamped_modes
-from dctvib.analysis.modal import OSCILLATORY, OVERDAMPED, RIGID
+from dctvib.linear import modal_analysis, undamped_modes
+from dctvib.linear.modal import OSCILLATORY, OVERDAMPED, RIGID
 from dctvib.model import TorsionalNetwork, assemble
 
 TWO_PI = 2.0 * math.pi

@@ -7,15 +7,15 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from dctvib.analysis.harmonic_balance import continue_speed, periodic_response
-from dctvib.analysis.harmonic_balance.condensation import nonlinear_system
-from dctvib.analysis.harmonic_balance.fourier import evaluate
-from dctvib.analysis.harmonic_balance.solver import forcing_for
-from dctvib.analysis.harmonic_balance.time_reference import equation_of_motion
 from dctvib.errors import InputError
 from dctvib.excitation.engine import EngineModel, Harmonic
 from dctvib.model import TorsionalNetwork, assemble
 from dctvib.model.laws import CubicStiffness
+from dctvib.nonlinear.harmonic_balance import continue_speed, periodic_response
+from dctvib.nonlinear.harmonic_balance.condensation import nonlinear_system
+from dctvib.nonlinear.harmonic_balance.fourier import evaluate
+from dctvib.nonlinear.harmonic_balance.solver import forcing_for
+from dctvib.nonlinear.harmonic_balance.time_reference import equation_of_motion
 from dctvib.presets import powertrain
 from dctvib.presets.dampers import damper, damper_system
 
@@ -78,9 +78,9 @@ def test_stability_agrees_with_time_integration(duffing, duffing_curve):
     speed = 0.5 * (r.speed_rad_s[j1] + r.speed_rad_s[j2])
     # the three solutions at this speed: start Newton from the nearest curve point of each
     # branch (upper stable, middle unstable, lower stable)
-    from dctvib.analysis.harmonic_balance.condensation import linear_part
-    from dctvib.analysis.harmonic_balance.fourier import from_complex
-    from dctvib.analysis.harmonic_balance.solver import assemble_result, newton_solve
+    from dctvib.nonlinear.harmonic_balance.condensation import linear_part
+    from dctvib.nonlinear.harmonic_balance.fourier import from_complex
+    from dctvib.nonlinear.harmonic_balance.solver import assemble_result, newton_solve
 
     ns = nonlinear_system(duffing)
     w, forcing = forcing_for(ENG, F, speed)

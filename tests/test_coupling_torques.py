@@ -8,8 +8,8 @@ import json
 import numpy as np
 import pytest
 
-from dctvib.analysis.steady_state import steady_state
 from dctvib.cli.main import main
+from dctvib.linear.steady_state import steady_state
 from dctvib.presets import powertrain
 
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from scipy.stats import spearmanr
 
-from dctvib.analysis.design_sweep import DesignSpace, Dimension, Sampling, Scale, design_sweep
+from dctvib.linear.design_sweep import DesignSpace, Dimension, Sampling, Scale, design_sweep
 
 # four dimensions, linear and log, different ranges
 DIMS = (Dimension("K1", 500.0, 50_000.0, Scale.LOG), Dimension("C1", 0.0, 10.0),

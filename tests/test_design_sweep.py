@@ -8,7 +8,9 @@ import json
 import numpy as np
 import pytest
 
-from dctvib.analysis.design_sweep import (
+from dctvib.cli.main import main
+from dctvib.errors import InputError
+from dctvib.linear.design_sweep import (
     DesignSpace,
     Dimension,
     Sampling,
@@ -16,9 +18,7 @@ from dctvib.analysis.design_sweep import (
     SweepResult,
     design_sweep,
 )
-from dctvib.analysis.steady_state import steady_state
-from dctvib.cli.main import main
-from dctvib.errors import InputError
+from dctvib.linear.steady_state import steady_state
 from dctvib.presets import powertrain
 from same_numbers import assert_same_metrics
 

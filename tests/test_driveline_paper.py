@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from dctvib import modal_analysis, powertrain
-from dctvib.analysis.steady_state import steady_state
 from dctvib.driveline import load_driveline
+from dctvib.linear.steady_state import steady_state
 from dctvib.model import assemble
 from dctvib.parameters import load_parameter_set
 from dctvib.presets import PAPER_ROLES, PRESETS, Transmission
@@ -81,7 +81,7 @@ def test_batched_overrides_equal_builder():
 
 @pytest.mark.parametrize("model", ["single", "dual"])
 def test_transient_equals_builder(model):
-    from dctvib.analysis.transient import powertrain_loads, simulate
+    from dctvib.timedomain.transient import powertrain_loads, simulate
 
     pt = powertrain(model, gear=2, meshes={"i1": "default"})
     ref = reference_system(model, 2, False, meshes={"i1": "default"})

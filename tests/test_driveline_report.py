@@ -13,12 +13,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dctvib.analysis.campbell import campbell
-from dctvib.analysis.engagement import engagement, monte_carlo
-from dctvib.analysis.modal import modal_analysis
-from dctvib.analysis.steady_state import steady_state
 from dctvib.driveline import load_driveline
+from dctvib.linear.campbell import campbell
+from dctvib.linear.modal import modal_analysis
+from dctvib.linear.steady_state import steady_state
 from dctvib.reporting import build_driveline_report
+from dctvib.timedomain.engagement import engagement, monte_carlo
 
 DATA = Path(__file__).parent / "data"
 THREE = DATA / "three-mass-driveline.toml"
@@ -339,7 +339,7 @@ def test_engagement_reads_a_driveline_files_gear_table_by_name():
     2.0) and its hub ``gear`` follows the input through the mesh ``g``: in the rigid-body
     mode the hub turns at 1 / 3.5 of the engine in gear 1 and, with the target gear 2
     engaged, at 1 / 2 (closed form)."""
-    from dctvib.analysis.engagement import prepare
+    from dctvib.timedomain.engagement import prepare
 
     pt = load_driveline(THREE).powertrain()
     info = prepare(powertrain=pt, synchronizer_role="S2").info

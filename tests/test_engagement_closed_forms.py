@@ -12,8 +12,8 @@ import math
 
 import pytest
 
-from dctvib.analysis.engagement import engagement
 from dctvib.synchronizer import index_torque_per_force, lock_ratio
+from dctvib.timedomain.engagement import engagement
 
 # the shipped default walker2014-dct-synchronizer values, written out independently
 MU, R_C, ALPHA, FACES = 0.10, 0.035, 0.113446, 2

@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from dctvib.analysis.engagement import monte_carlo, prepare
-from dctvib.analysis.engagement.dynamics import _deriv, _operator
-from dctvib.analysis.engagement.exact import _configs, augmented_operator, exact_tables
-from dctvib.analysis.engagement.integrate import method_used, run_batch
-from dctvib.analysis.engagement.kernel import N_DIAG, P, S
-from dctvib.analysis.engagement.propagate import TAYLOR_LEVEL
 from dctvib.synchronizer import ramp
+from dctvib.timedomain.engagement import monte_carlo, prepare
+from dctvib.timedomain.engagement.dynamics import _deriv, _operator
+from dctvib.timedomain.engagement.exact import _configs, augmented_operator, exact_tables
+from dctvib.timedomain.engagement.integrate import method_used, run_batch
+from dctvib.timedomain.engagement.kernel import N_DIAG, P, S
+from dctvib.timedomain.engagement.propagate import TAYLOR_LEVEL
 
 # on the default walker2014-dct-synchronizer (double cone): sync 0.05-0.4 s, every sample
 # complete (a force near the set's 120 N floor with a heavy target chatters to the event

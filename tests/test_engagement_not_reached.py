@@ -10,9 +10,9 @@ import math
 import numpy as np
 import pytest
 
-from dctvib.analysis.engagement import engagement, prepare
-from dctvib.analysis.engagement.layout import N_SUM, S
-from dctvib.analysis.engagement.run import summarize
+from dctvib.timedomain.engagement import engagement, prepare
+from dctvib.timedomain.engagement.layout import N_SUM, S
+from dctvib.timedomain.engagement.run import summarize
 
 TIMES = ("contact_time_s", "sync_end_s", "sync_time_s", "ring_pass_time_s",
          "dog_contact_time_s", "engaged_time_s", "complete_time_s")
@@ -76,7 +76,7 @@ def test_a_default_engagement_reaches_every_event():
 def test_the_table_says_what_a_dash_means(run_cli, monkeypatch):
     """A value the engagement did not reach (here the second bump, replaced by None as
     to_dict gives NaN) shows as '-' with one line saying what that means."""
-    from dctvib.analysis.engagement import result as result_module
+    from dctvib.timedomain.engagement import result as result_module
 
     original = result_module.EngagementResult.to_dict
 

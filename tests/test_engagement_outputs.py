@@ -15,10 +15,10 @@ import math
 import numpy as np
 import pytest
 
-from dctvib.analysis.engagement import engagement
-from dctvib.analysis.engagement.inputs import prepare
-from dctvib.analysis.engagement.run import _samples
 from dctvib.synchronizer import load_synchronizer
+from dctvib.timedomain.engagement import engagement
+from dctvib.timedomain.engagement.inputs import prepare
+from dctvib.timedomain.engagement.run import _samples
 
 SV = load_synchronizer(None).values
 F = 400.0  # N, the actuator force of these runs

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.engagement import engagement, monte_carlo, prepare
-from dctvib.analysis.engagement.integrate import no_exact, run_batch, run_one
+from dctvib.timedomain.engagement import engagement, monte_carlo, prepare
+from dctvib.timedomain.engagement.integrate import no_exact, run_batch, run_one
 
 
 @pytest.mark.parametrize("model,vehicle", [("single", "free"), ("dual", "free"),
@@ -129,8 +129,8 @@ def test_nonlinear_dampers_energy_and_periodic_start(damper):
     """With the paper's nonlinear dampers (Eqs. 20-21) the energy balance still closes
     (the law's work counted), and the fitted start state is the powertrain's periodic
     orbit: integrated one excitation period with the actuator off it comes back."""
-    from dctvib.analysis.engagement.integrate import tolerances
-    from dctvib.analysis.engagement.kernel import N_DIAG, N_SUM, P, run
+    from dctvib.timedomain.engagement.integrate import tolerances
+    from dctvib.timedomain.engagement.kernel import N_DIAG, N_SUM, P, run
 
     setup = prepare("single", 4, "inline4", 100.0, 100.0, damper=damper)
     s = engagement(setup=setup, compare=False, sample_interval=None).summary
@@ -160,7 +160,7 @@ def test_engagement_map_on_dask_equals_in_process():
     """The map's cells evaluated on a dask.distributed cluster equal the in-process ones
     (same seeds: common random numbers in every cell)."""
     distributed = pytest.importorskip("dask.distributed")
-    from dctvib.analysis.engagement import engagement_map
+    from dctvib.timedomain.engagement import engagement_map
 
     grid = {"actuator_force": [200.0, 600.0], "damper": ["linear", "alt1"]}
     local = engagement_map(grid, samples=12, seed=3)

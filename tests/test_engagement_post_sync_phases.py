@@ -29,8 +29,8 @@ import math
 
 import pytest
 
-from dctvib.analysis.engagement import engagement, prepare
 from dctvib.synchronizer import load_synchronizer
+from dctvib.timedomain.engagement import engagement, prepare
 
 F = 150.0
 REL = 1e-7
@@ -213,7 +213,7 @@ def test_time_series_names_the_step_of_every_sample_including_the_dog_tips():
     """to_dataframe's ``step`` column: every sample in a named step of the paper; the
     samples on the dog tips (phase code 9, butting) belong to step 5, hub indexing, and the
     column's step follows the phase code everywhere (STEP_OF_PHASE)."""
-    from dctvib.analysis.engagement.phases import STEP_NAMES, STEP_OF_PHASE, Phase
+    from dctvib.timedomain.engagement.phases import STEP_NAMES, STEP_OF_PHASE, Phase
 
     sync = load_synchronizer()
     setup = prepare("single", 4, "inline4", 100.0, 100.0, harmonics=False, drag=False,

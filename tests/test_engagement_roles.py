@@ -25,12 +25,12 @@ from custom_drivelines import (
     two_synchronizers,
 )
 from dctvib import powertrain
-from dctvib.analysis.engagement import engagement, engagement_map, monte_carlo, prepare
-from dctvib.analysis.law_kernel import pack_law
-from dctvib.analysis.steady_state import steady_state
 from dctvib.errors import InputError, ModelError
+from dctvib.linear.steady_state import steady_state
 from dctvib.model import Roles, SynchronizerRole
 from dctvib.presets.dampers import damper, damper_stiffness
+from dctvib.timedomain.engagement import engagement, engagement_map, monte_carlo, prepare
+from dctvib.timedomain.law_kernel import pack_law
 
 SPEED, TORQUE = 100.0, 100.0  # rad/s, N m
 ENGAGED = ("sync_time_s", "friction_work_j", "dog_contact_slip_rad_s", "initial_slip_rad_s",
@@ -252,8 +252,8 @@ def test_a_driveline_without_gear_table_needs_the_target_speed_ratio():
 
 
 def test_a_powertrain_is_a_fixed_value_of_a_map_and_must_be_one():
-    from dctvib.analysis.engagement import engagement_map, prepare
     from dctvib.errors import InputError
+    from dctvib.timedomain.engagement import engagement_map, prepare
 
     with pytest.raises(InputError) as exc:
         engagement_map({"powertrain": [1]}, 2)

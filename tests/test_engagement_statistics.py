@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from dctvib.analysis.engagement import monte_carlo, prepare
-from dctvib.analysis.engagement.result import MonteCarloResult
-from dctvib.analysis.engagement.run import _mc_stats, _samples, _without_harmonics
-from dctvib.analysis.intervals import wilson_interval
+from dctvib.results.intervals import wilson_interval
+from dctvib.timedomain.engagement import monte_carlo, prepare
+from dctvib.timedomain.engagement.result import MonteCarloResult
+from dctvib.timedomain.engagement.run import _mc_stats, _samples, _without_harmonics
 
 
 @pytest.fixture(scope="module")
@@ -74,13 +74,13 @@ def test_repr_says_its_numbers(mc):
     lo, hi = st["clash_probability_ci95"]
     assert f"P(clash): {st['clash_probability']:.4g} (95 % Wilson [{lo:.3g}, {hi:.3g}])" \
         in text
-    from dctvib.analysis.result_repr import MAX_LINES
+    from dctvib.results.result_repr import MAX_LINES
 
     assert len(text.splitlines()) <= MAX_LINES  # as concise as every result's repr
 
 
 def test_no_premature_unblock_gives_nan_and_json_null():
-    from dctvib.analysis.engagement import engagement
+    from dctvib.timedomain.engagement import engagement
 
     r = engagement("single", 4, "inline4", 100.0, 100.0, sample_interval=None,
                    compare=False)
@@ -119,7 +119,7 @@ def test_without_harmonics_the_crank_angle_does_not_matter_and_the_dog_offset_do
 def test_statistics_of_engagements_whose_rings_never_blocked_give_nan_quietly(mc):
     import warnings
 
-    from dctvib.analysis.engagement.run import statistics
+    from dctvib.timedomain.engagement.run import statistics
 
     tab = mc.samples.copy()
     tab["min_lock_ratio"] = np.nan

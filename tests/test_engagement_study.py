@@ -1,4 +1,4 @@
-"""The report's engagement study shipped as data (dctvib.analysis.engagement.study).
+"""The report's engagement study shipped as data (dctvib.timedomain.engagement.study).
 
 The shipped samples stand in for 6 800 event-driven engagements in ``dctvib reproduce``;
 these tests make sure they are the ones this installation would compute.
@@ -12,11 +12,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dctvib.analysis.engagement import study as S
-from dctvib.analysis.engagement.integrate import run_batch
-from dctvib.analysis.engagement.kernel import S as SLOTS
-from dctvib.analysis.engagement.run import statistics, summarize
 from dctvib.errors import InputError
+from dctvib.timedomain.engagement import study as S
+from dctvib.timedomain.engagement.integrate import run_batch
+from dctvib.timedomain.engagement.kernel import S as SLOTS
+from dctvib.timedomain.engagement.run import statistics, summarize
 
 
 @pytest.fixture(scope="module")
@@ -74,7 +74,7 @@ def test_random_shipped_engagements_recomputed(shipped, current):
                  (row.study, row.model, row.engine, int(row.gear)))
         setup = setups[k]
         if not row.harmonics:
-            from dctvib.analysis.engagement.run import _without_harmonics
+            from dctvib.timedomain.engagement.run import _without_harmonics
 
             setup = _without_harmonics(setup)
         SM = run_batch([setup.at(float(row.crank_angle_rad), float(row.dog_offset_rad))])

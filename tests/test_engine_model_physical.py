@@ -9,7 +9,6 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from dctvib.analysis.steady_state import steady_state
 from dctvib.errors import ExcitationError
 from dctvib.excitation import ENGINES, EngineModel, engine
 from dctvib.excitation.engine import REFERENCE_SPEED_RAD_S, REFERENCE_TORQUE_NM
@@ -18,6 +17,7 @@ from dctvib.excitation.slider_crank.presets import (
     PROVENANCES,
     physical_engine,
 )
+from dctvib.linear.steady_state import steady_state
 from dctvib.presets import powertrain
 
 

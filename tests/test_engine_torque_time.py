@@ -9,8 +9,8 @@ import json
 import numpy as np
 import pytest
 
-from dctvib.analysis.harmonic_balance.condensation import forcing_harmonics
 from dctvib.excitation import ENGINES, EngineModel, Harmonic
+from dctvib.nonlinear.harmonic_balance.condensation import forcing_harmonics
 
 # Table 2, typed in from the paper: orders per crankshaft revolution, amplitudes as a
 # fraction of the mean torque

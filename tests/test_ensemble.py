@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.calibration.ensemble import (
+from dctvib.calibration.ensemble import (
     CHUNK,
     REGENERATION_RTOL,
     ensemble_bounds,
@@ -19,9 +19,9 @@ from dctvib.analysis.calibration.ensemble import (
     regenerate_prefix,
     shipped_ensemble_path,
 )
-from dctvib.analysis.calibration.paired_problem import SHARED
-from dctvib.analysis.calibration.verdicts import FINDINGS, evaluate_findings, robustness_label
+from dctvib.calibration.paired_problem import SHARED
 from dctvib.errors import InputError
+from dctvib.findings.verdicts import FINDINGS, evaluate_findings, robustness_label
 
 MODELS = ("single", "dual")
 
@@ -75,7 +75,7 @@ def test_no_exact_joint_solution_the_columns_are_tied():
     of the damper mode's frequency (rows 2 and 12: Table 1's 33 Hz, with 11.3 % / 11.4 %)
     and of the lowest elastic mode's frequency (rows 0 and 10: 2 Hz); projections > 0.9
     (measured 0.93 and 0.99 on member 0)."""
-    from dctvib.analysis.calibration.solver import central_jacobian
+    from dctvib.calibration.solver import central_jacobian
 
     prob = joint_ensemble_problem()
     ens = {m: load_ensemble(m) for m in MODELS}
@@ -130,7 +130,7 @@ def test_regenerating_the_first_chunk_from_the_seed_gives_the_shipped_prefix(ens
 def test_per_model_sampler_still_regenerates_its_own_prefix(tmp_path):
     """``--model single --ensemble`` (one column, no pairing) is still the nearest-solution
     sampler: its first members regenerate to REGENERATION_RTOL under any BLAS."""
-    from dctvib.analysis.calibration.ensemble import generate_ensemble
+    from dctvib.calibration.ensemble import generate_ensemble
 
     ens = generate_ensemble("single", 3, seed=7)
     assert "joint" not in ens.meta
@@ -142,7 +142,7 @@ def test_per_model_sampler_still_regenerates_its_own_prefix(tmp_path):
 def test_nearest_solution_is_path_independent():
     """Two different solutions of the same targets (two solver paths) move to the same
     nearest point to the start; 1e-6 in unit coordinates (the iteration's floor is 1e-8)."""
-    from dctvib.analysis.calibration.solver import batched_lm, nearest_solution
+    from dctvib.calibration.solver import batched_lm, nearest_solution
 
     prob = ensemble_problem("single")
     rng = np.random.default_rng(3)
@@ -157,7 +157,7 @@ def test_nearest_solution_is_path_independent():
     assert oka[0] and okb[0]
     np.testing.assert_allclose(pa, pb, atol=1e-6)
     # the fixed point: on the targets, and z - z0 orthogonal to the free directions
-    from dctvib.analysis.calibration.solver import central_jacobian
+    from dctvib.calibration.solver import central_jacobian
 
     J = central_jacobian(prob, pa, c)[0]
     _, s, vt = np.linalg.svd(J)
@@ -236,7 +236,7 @@ def test_paired_problem_blocks_are_the_two_models_own():
     model's residuals do not depend on the other's own parameters and elsewhere equals a
     forward difference of the paired residual itself (to 1e-6 of the largest entry: the
     two differ only in batch shape, round-off ~1e-16 / step 1e-7)."""
-    from dctvib.analysis.calibration.problem import ModalProblem
+    from dctvib.calibration.problem import ModalProblem
 
     prob = joint_ensemble_problem()
     assert prob.space.n == 7 + 8 + 10 and len(prob.values) == 20
@@ -263,7 +263,7 @@ def test_the_report_says_how_the_comparative_verdicts_pair_members(ensembles, tm
     shared symbols named), by index only for ensembles sampled one model at a time."""
     from dataclasses import replace
 
-    from dctvib.analysis.calibration.all_verdicts import COMPARATIVE, SECTION_OF
+    from dctvib.findings.all_verdicts import COMPARATIVE, SECTION_OF
     from dctvib.reporting.sections.robustness import pairing
 
     assert set(COMPARATIVE) <= set(SECTION_OF)
@@ -386,7 +386,7 @@ def test_members_at_a_bound_are_counted_as_the_docs_say(ensembles):
     import re
     from pathlib import Path
 
-    from dctvib.analysis.calibration.ensemble import AT_BOUND
+    from dctvib.calibration.ensemble import AT_BOUND
 
     readme = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
     said = re.search(r"(\d+) single and (\d+) dual members have a parameter at a bound",

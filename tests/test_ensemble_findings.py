@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.calibration import ensemble_findings as ef
-from dctvib.analysis.calibration.ensemble import load_ensemble, parameter_set_toml
+from dctvib.calibration.ensemble import load_ensemble, parameter_set_toml
+from dctvib.findings import ensemble_findings as ef
 from dctvib.parameters import operating_point
 
 MODELS = ("single", "dual")
@@ -30,7 +30,7 @@ def members_and_files(tmp_path_factory):
 
 
 def test_campbell_verdict_equals_campbell_resonances_per_member(members_and_files):
-    from dctvib.analysis.campbell import campbell
+    from dctvib.linear.campbell import campbell
     from dctvib.presets import powertrain
 
     members, files = members_and_files
@@ -57,13 +57,13 @@ def test_simplification_verdict_equals_scalar_linear_theory(members_and_files):
     """The report's check, minus the simulation: direct_response of the balanced full model
     (its own operating_point and road-load linearisation) against the grounded reference;
     1e-9 relative: the same linear solves in another batch layout."""
-    from dctvib.analysis.transient.scenario import operating_point as balanced
-    from dctvib.analysis.transient.simplification import (
+    from dctvib.excitation import RoadLoad, engine
+    from dctvib.presets import powertrain
+    from dctvib.timedomain.transient.scenario import operating_point as balanced
+    from dctvib.timedomain.transient.simplification import (
         _grounded_reference,
         direct_response,
     )
-    from dctvib.excitation import RoadLoad, engine
-    from dctvib.presets import powertrain
 
     members, files = members_and_files
     holds, metric = ef.simplification_verdict(members)["transient_simplification"]
@@ -91,7 +91,7 @@ def test_simplification_verdict_equals_scalar_linear_theory(members_and_files):
 
 
 def test_design_sweep_verdict_equals_design_sweep_per_member(members_and_files):
-    from dctvib.analysis.design_sweep import DesignSpace, Dimension, Scale, design_sweep
+    from dctvib.linear.design_sweep import DesignSpace, Dimension, Scale, design_sweep
 
     members, files = members_and_files
     res = ef.design_sweep_verdict(members)
@@ -111,7 +111,7 @@ def test_design_sweep_verdict_equals_design_sweep_per_member(members_and_files):
 
 
 def test_phase_verdict_equals_phase_ranges_per_member(members_and_files):
-    from dctvib.analysis.calibration.model_forms import phase_ranges
+    from dctvib.calibration.model_forms import phase_ranges
 
     members, files = members_and_files
     holds, metric = ef.phase_verdict(members)["phases_ranking_dual"]

@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.calibration import nonlinear_ensemble as nle
-from dctvib.analysis.calibration.ensemble import load_ensemble
+from dctvib.calibration.ensemble import load_ensemble
+from dctvib.findings import nonlinear_ensemble as nle
 
 MODELS = ("single", "dual")
 
@@ -90,7 +90,7 @@ def test_reading_verdicts_equal_the_sections_test_per_set(shipped):
     (model_forms.nonlinear_findings_by_reading on a per-set table)."""
     import pandas as pd
 
-    from dctvib.analysis.calibration.model_forms import nonlinear_findings_by_reading
+    from dctvib.calibration.model_forms import nonlinear_findings_by_reading
 
     members, n, cache = shipped
     rd = nle.load_cached(which="readings")

@@ -8,12 +8,12 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 
-from dctvib.analysis.calibration.all_verdicts import (  # noqa: E402
+from dctvib.findings.all_verdicts import (  # noqa: E402
     COMPARATIVE,
     NONLINEAR_FINDINGS,
 )
-from dctvib.analysis.calibration.ensemble_findings import EXTRA_FINDINGS  # noqa: E402
-from dctvib.analysis.calibration.verdicts import FINDINGS  # noqa: E402
+from dctvib.findings.ensemble_findings import EXTRA_FINDINGS  # noqa: E402
+from dctvib.findings.verdicts import FINDINGS  # noqa: E402
 from dctvib.reporting.document import ReportContext  # noqa: E402
 from dctvib.reporting.sections import SECTIONS, robustness, summary  # noqa: E402
 
@@ -72,7 +72,7 @@ def test_attach_sets_label_and_consistent_holds():
 
 
 def test_sections_carry_the_ensemble_labels():
-    from dctvib.analysis.calibration.verdicts import FINDINGS as LINEAR
+    from dctvib.findings.verdicts import FINDINGS as LINEAR
     from dctvib.reporting.sections import forced_response
 
     ctx = ReportContext(params="walker2014-table1-fit")

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from dctvib.analysis.calibration.ensemble import ensemble_bounds
-from dctvib.analysis.calibration.table3 import I1_RANGE, JointProblem, load_stored
+from dctvib.calibration.ensemble import ensemble_bounds
+from dctvib.calibration.table3 import I1_RANGE, JointProblem, load_stored
 from dctvib.reporting.sections.table3_search import interlacing_margins
 
 
@@ -76,7 +76,7 @@ def test_gear_scan_sentence_follows_the_scan(monkeypatch):
     model's own frequencies at i1 = 1.5 (one scan point), the same finding names that i1."""
     from types import SimpleNamespace
 
-    from dctvib.analysis import modal_analysis
+    from dctvib.linear import modal_analysis
     from dctvib.presets import powertrain
     from dctvib.reporting.sections import free_vibration as fv
 

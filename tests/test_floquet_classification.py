@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from dctvib.analysis.harmonic_balance.condensation import NonlinearSystem
-from dctvib.analysis.harmonic_balance.stability import (
+from dctvib.nonlinear.harmonic_balance.condensation import NonlinearSystem
+from dctvib.nonlinear.harmonic_balance.stability import (
     floquet_multipliers,
     is_stable,
     monodromy,

@@ -188,7 +188,7 @@ def _load_sync(path):
 
 
 def _load_targets(path):
-    from dctvib.analysis.calibration.targets import load_targets
+    from dctvib.calibration.targets import load_targets
 
     return load_targets(str(path), "single")
 

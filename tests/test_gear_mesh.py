@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from dctvib import modal_analysis, powertrain
-from dctvib.analysis.torque_reversal import signal_extremes, torque_reversal
 from dctvib.errors import DctvibError
+from dctvib.linear.torque_reversal import signal_extremes, torque_reversal
 from dctvib.model import Backlash, TorsionalNetwork, assemble, mesh_torsional_stiffness
 
 
@@ -95,7 +95,7 @@ def test_backlash_law_exact_form(s, v, gap, k, c):
 def test_backlash_oscillator_period():
     """An inertia between two springs with a gap: free flight across the gap at speed v0,
     half an oscillation on each flank: T = 2 g / v0 + 2 pi sqrt(J / k)."""
-    from dctvib.analysis.transient import simulate
+    from dctvib.timedomain.transient import simulate
 
     J, k, g, v0 = 0.02, 5e3, 0.02, 3.0
     law = Backlash(g, k)
@@ -103,7 +103,7 @@ def test_backlash_oscillator_period():
            .couple("gap", "x", None, stiffness=k, law=law).add_input("u", "x"))
     s = assemble(net)
     T = 2 * g / v0 + 2 * math.pi * math.sqrt(J / k)
-    from dctvib.analysis.transient import given as given_state
+    from dctvib.timedomain.transient import given as given_state
 
     r = simulate(s, [], 3 * T, initial=given_state(s, [0.0], [v0]), rtol=1e-11,
                  atol=1e-13, sample_interval=T / 2000)
@@ -152,7 +152,7 @@ def test_torque_reversal_flags_the_paper_operating_point():
 def test_torque_reversal_minimum_equals_dense_time_grid():
     """The mesh torque of a rigid mesh rebuilt on a dense time grid from the DOF
     motion: sum of coupling torques into the node minus J theta''."""
-    from dctvib.analysis.steady_state import steady_state
+    from dctvib.linear.steady_state import steady_state
 
     pt = powertrain("single", vehicle="grounded")
     r = torque_reversal(pt, "inline4", 100.0, 100.0)

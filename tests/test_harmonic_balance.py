@@ -6,16 +6,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.harmonic_balance import periodic_response
-from dctvib.analysis.harmonic_balance.balance import evaluate_balance
-from dctvib.analysis.harmonic_balance.condensation import linear_part, nonlinear_system
-from dctvib.analysis.harmonic_balance.fourier import basis
-from dctvib.analysis.harmonic_balance.solver import forcing_for
 from dctvib.errors import ConvergenceError, InputError, SolverError
 from dctvib.excitation import engine
 from dctvib.excitation.engine import EngineModel, Harmonic
 from dctvib.model import TorsionalNetwork, assemble
 from dctvib.model.laws import CombinedLaw, CubicStiffness, Hysteresis, MultiStageStiffness
+from dctvib.nonlinear.harmonic_balance import periodic_response
+from dctvib.nonlinear.harmonic_balance.balance import evaluate_balance
+from dctvib.nonlinear.harmonic_balance.condensation import linear_part, nonlinear_system
+from dctvib.nonlinear.harmonic_balance.fourier import basis
+from dctvib.nonlinear.harmonic_balance.solver import forcing_for
 from dctvib.parameters import operating_point
 from dctvib.presets import powertrain
 from dctvib.presets.dampers import DamperKind, damper, damper_system
@@ -237,7 +237,7 @@ def test_plain_time_integration_until_periods_agree():
 def test_default_applies_mean_torque_only_for_dampers_with_stages():
     """alt1 and alt4 have Eq. 20's two stages: the mean torque is applied by default; the
     linear damper and the hysteresis-only alternatives keep Eq. 19 alone."""
-    from dctvib.analysis.harmonic_balance.mean_torque import has_stages
+    from dctvib.nonlinear.harmonic_balance.mean_torque import has_stages
 
     expected = {"linear": False, "alt1": True, "alt2": False, "alt3": False, "alt4": True}
     for kind, stages in expected.items():

@@ -229,9 +229,9 @@ def test_ring_inertia_far_below_the_others_refused(run_cli, hub):
 
 
 def test_rattle_metrics_need_two_samples():
-    from dctvib.analysis.rattle import rattle
-    from dctvib.analysis.transient import operating_point, powertrain_loads
     from dctvib.presets import powertrain
+    from dctvib.timedomain.rattle import rattle
+    from dctvib.timedomain.transient import operating_point, powertrain_loads
 
     pt = powertrain("single", vehicle="free", meshes={"i1": {"backlash": 0.001}})
     op = operating_point(pt, speed=100.0, torque=100.0, balance="incline")
@@ -246,7 +246,7 @@ def test_rattle_metrics_need_two_samples():
 
 
 def test_inertia_spread_names_the_outlier():
-    from dctvib.analysis.engagement.inputs import MAX_INERTIA_SPREAD, _check_inertia_spread
+    from dctvib.timedomain.engagement.inputs import MAX_INERTIA_SPREAD, _check_inertia_spread
 
     _check_inertia_spread({"ring_inertia": 1e-4, "target_gear_inertia": 1e-4
                            * MAX_INERTIA_SPREAD, "hub_effective_inertia": 0.0})
@@ -302,7 +302,7 @@ def test_rattle_study_window_shorter_than_one_engine_period_refused(run_cli, tmp
                            "--out", out), "--duration = 0.005", "0.03142 s at 100 rad/s")
     assert "--settle" in line
     assert not out.exists()
-    from dctvib.analysis.rattle.study import RattleStudyGrid
+    from dctvib.timedomain.rattle.study import RattleStudyGrid
 
     with pytest.raises(DctvibError) as exc:  # v8: order 4, 15.7 ms at 100 rad/s
         RattleStudyGrid(engines=("v8",), speeds_rad_s=(100.0, 200.0), duration_s=0.215,

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from dctvib import modal_analysis, powertrain
-from dctvib.analysis.steady_state import steady_state
 from dctvib.errors import DctvibError
+from dctvib.linear.steady_state import steady_state
 from dctvib.parameters import load_parameter_set
 
 

@@ -1,10 +1,11 @@
-"""Confidence intervals (dctvib.analysis.intervals): Wilson against scipy and the closed
+"""Confidence intervals (dctvib.results.intervals): Wilson against scipy and the closed
 form, bootstrap coverage on a known distribution, paired differences' identity."""
 
 import numpy as np
 import pytest
 
-from dctvib.analysis.intervals import (
+from dctvib.errors import InputError
+from dctvib.results.intervals import (
     bootstrap_interval,
     paired_difference,
     samples_for_wilson_half_width,
@@ -12,7 +13,6 @@ from dctvib.analysis.intervals import (
     wilson_interval,
     z_value,
 )
-from dctvib.errors import InputError
 
 
 @pytest.mark.parametrize(("k", "n"), [(0, 10), (1, 10), (5, 10), (10, 10), (3, 400),
@@ -116,7 +116,7 @@ def test_paired_difference_is_seeded_and_checks_its_input():
 
 @pytest.mark.parametrize("n", [2, 7, 400, 401])
 def test_statistics_from_one_sort_are_numpys(n):
-    from dctvib.analysis.intervals import _sorted_statistics, statistic
+    from dctvib.results.intervals import _sorted_statistics, statistic
 
     x = np.random.default_rng(n).lognormal(size=n)
     got = _sorted_statistics(np.sort(x), ("mean", "p50", "p95"))
@@ -126,7 +126,7 @@ def test_statistics_from_one_sort_are_numpys(n):
 
 
 def test_paired_statistics_give_each_side_its_own_bootstrap_interval():
-    from dctvib.analysis.intervals import paired_statistics
+    from dctvib.results.intervals import paired_statistics
 
     rng = np.random.default_rng(11)
     a, b = rng.gamma(2.0, size=120), rng.gamma(2.5, size=120)

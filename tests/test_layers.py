@@ -39,23 +39,27 @@ DOCS_PAGE = ROOT / "docs" / "architecture.md"
 LAYERS: dict[str, tuple[int, str]] = {
     "": (0, "foundations: errors, units, limits, atomic files, progress, the numba cache"),
     "model": (1, "driveline description and components: inertias, shafts, meshes, laws, assembly"),
-    "synchronizer": (1, "synchronizer mechanics: parameter sets, cone and index, actuator force"),
+    "synchronizer": (1, "synchronizer mechanics: parameter sets, cone and index, actuator"),
     "parameters": (2, "parameter sets with provenance, the paper's published results"),
     "presets": (2, "the paper's powertrains and dampers built from a parameter set"),
-    "driveline": (2, "driveline files: the shipped drivelines and one's own (branch driveline)"),
-    "excitation": (3, "engine torque (harmonics, slider-crank), road load"),
-    "analysis": (4, "linear analyses and the time domain (today's folder)"),
-    "analysis/calibration": (6, "calibration, ensembles, findings and verdicts (today's folder)"),
-    "plotting": (7, "figures of every result, imported lazily by `.plot()`"),
-    "reporting": (8, "the reproduction report: sections, builder, HTML"),
-    "cli": (9, "the command line, one module per command"),
+    "driveline": (2, "driveline files: the shipped drivelines and one's own"),
+    "excitation": (
+        3, "engine torque (harmonics, slider-crank, batches over engines and speeds), road load"),
+    "results": (3, "what every analysis's result shares: figure, repr, intervals, ranks"),
+    "linear": (4, "linear analyses: modal, steady state, Campbell, torque reversal, design sweeps"),
+    "nonlinear": (5, "nonlinear periodic steady state: harmonic balance, continuation"),
+    "timedomain": (5, "the time domain: transient, engagement, rattle and their kernels"),
+    "calibration": (6, "calibration to target modes, identifiability, ensembles of sets"),
+    "findings": (7, "the paper's findings and their verdicts over the ensembles"),
+    "plotting": (8, "figures of every result, imported lazily by `.plot()`"),
+    "reporting": (9, "the reproduction report: sections, builder, HTML"),
+    "cli": (10, "the command line, one module per command"),
+    "analysis": (11, "deprecated: the old module paths, for one release"),
 }
 # modules placed apart from their folder's layer
 MODULES: dict[str, tuple[int, str]] = {
     "dctvib": (0, "the package root: `__version__`; the public API, imported on first use"),
     "dctvib.validate": (1, "checks of user input (it knows the model's AssembledSystem)"),
-    "dctvib.analysis.engagement.sync_ensemble": (
-        6, "the synchronizer ensemble's findings and verdicts (today in engagement/)"),
 }
 # END LAYERS
 
@@ -193,7 +197,7 @@ def test_graph_sees_every_kind_of_import():
     lazy = [t for es in EDGES.values() for t, kind, _ in es if kind == LAZY]
     assert any(t.startswith("dctvib.plotting.") for t in lazy)  # .plot() imports lazily
     typing = {(n, t) for n, es in EDGES.items() for t, kind, _ in es if kind == TYPING}
-    assert ("dctvib.analysis.engagement.exact", "dctvib.analysis.engagement.inputs") in typing
+    assert ("dctvib.timedomain.engagement.exact", "dctvib.timedomain.engagement.inputs") in typing
 
 
 def test_no_import_circle():

@@ -40,7 +40,7 @@ def test_two_rigid_modes_have_two_independent_shapes():
     gave both rigid modes the same shape)."""
     import numpy as np
 
-    from dctvib.analysis.modal import RIGID, modal_analysis
+    from dctvib.linear.modal import RIGID, modal_analysis
     from dctvib.model import TorsionalNetwork, assemble
 
     net = TorsionalNetwork(name="two pairs", allow_disconnected=True)

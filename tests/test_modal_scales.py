@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from dctvib import modal_analysis, powertrain, undamped_modes
-from dctvib.analysis.modal import OSCILLATORY, RIGID
+from dctvib.linear.modal import OSCILLATORY, RIGID
 
 
 @pytest.mark.parametrize("model,grounded,overrides", [

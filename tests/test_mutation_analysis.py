@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.dynamic_stiffness import AMPLIFICATION_LIMIT, solve_chunk
+from dctvib.linear.dynamic_stiffness import AMPLIFICATION_LIMIT, solve_chunk
 
 
 def test_resonance_flag_uses_the_norm_bound_by_hand():
@@ -49,7 +49,7 @@ def _two_free_pairs(k_ab=1000.0):
 def test_undamped_rigid_shapes_of_two_free_subsystems_are_mass_normalised():
     """Two free pairs: two rigid modes, phi_r^T J phi_r = I, each a rigid rotation of the
     network (K phi_r = 0); the elastic frequencies are the pairs' sqrt(k (1/j1 + 1/j2)) / 2 pi."""
-    from dctvib.analysis import undamped_modes
+    from dctvib.linear import undamped_modes
 
     s = _two_free_pairs()
     u = undamped_modes(s)
@@ -66,7 +66,7 @@ def test_undamped_rigid_shapes_of_two_free_subsystems_are_mass_normalised():
 
 
 def test_undamped_modes_keep_the_batch_coordinates():
-    from dctvib.analysis import undamped_modes
+    from dctvib.linear import undamped_modes
     from dctvib.presets import powertrain
 
     s = powertrain("single", vehicle="grounded", overrides={"K2": [1e4, 2e4]}).system
@@ -78,8 +78,8 @@ def test_undamped_modes_keep_the_batch_coordinates():
 def test_state_matrix_of_one_oscillator_and_of_a_preset():
     """One DOF: A = [[0, 1], [-k/j, -c/j]]; a preset: the eigenvalues of A are the modal
     analysis's poles (another code path: the deflated eigenproblem)."""
-    from dctvib.analysis import modal_analysis
-    from dctvib.analysis.modal import state_matrix
+    from dctvib.linear import modal_analysis
+    from dctvib.linear.modal import state_matrix
     from dctvib.model import TorsionalNetwork, assemble
     from dctvib.presets import powertrain
 
@@ -104,10 +104,10 @@ def test_steady_state_size_refusal_names_the_speeds(monkeypatch):
     """With a memory limit between the need of 1 and of n operating points, n speeds
     are refused naming "speed" and the size of the problem (inline4: 2 orders; grounded
     single lay-shaft model: 5 DOFs)."""
-    from dctvib.analysis.steady_state import steady_state
     from dctvib.errors import InputError
     from dctvib.excitation import ENGINES
     from dctvib.limits import GIB, estimate_steady_state
+    from dctvib.linear.steady_state import steady_state
     from dctvib.presets import powertrain
 
     s = powertrain("single", vehicle="grounded").system
@@ -127,9 +127,9 @@ def test_steady_state_size_refusal_names_the_engine():
     """Orders 0.001 and 9999 per revolution: the period spans 9999 / 0.001 = 9 999 000
     harmonics of the fundamental order, whose grid alone is far above any memory limit,
     at a single speed: the engine is named, not the speed."""
-    from dctvib.analysis.steady_state import steady_state
     from dctvib.errors import InputError
     from dctvib.excitation import EngineModel, Harmonic
+    from dctvib.linear.steady_state import steady_state
     from dctvib.presets import powertrain
 
     e = EngineModel("odd", (Harmonic(0.001, 0.1), Harmonic(9999.0, 0.1)))
@@ -144,9 +144,9 @@ def test_steady_state_mean_torque_arrays_and_their_checks():
     scalar calls give (the response is linear in T_E0: another code path); bad torques are
     refused naming mean_torque: booleans and text are not numbers, NaN is not finite, and a
     scalar above 1e9 N m is too large."""
-    from dctvib.analysis.steady_state import steady_state
     from dctvib.errors import ExcitationError
     from dctvib.excitation import ENGINES
+    from dctvib.linear.steady_state import steady_state
     from dctvib.presets import powertrain
 
     s = powertrain("single", vehicle="grounded").system
@@ -222,7 +222,7 @@ def test_resonance_flag_per_variant_and_pivot_of_one():
 # --- overflow_cause: resonance or values too large (added after the full run) ----------
 
 def _cause(K, J, C, w, bF):
-    from dctvib.analysis.dynamic_stiffness import overflow_cause
+    from dctvib.linear.dynamic_stiffness import overflow_cause
 
     return overflow_cause(np.array(K, float), np.array(J, float), np.array(C, float), w,
                           np.array(bF, complex))

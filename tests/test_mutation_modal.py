@@ -1,4 +1,4 @@
-"""Modal-analysis tests added after the mutation run of dctvib.analysis.modal (issue 15,
+"""Modal-analysis tests added after the mutation run of dctvib.linear.modal (issue 15,
 tools/mutation-modal-verdicts.md); every expectation is written out here: closed forms of
 1- and 2-DOF systems, invariants (mass normalisation, rigid rotations), the state matrix
 typed out by hand."""
@@ -11,9 +11,9 @@ import math
 import numpy as np
 import pytest
 
-from dctvib.analysis import modal_analysis, undamped_modes
-from dctvib.analysis.modal import OSCILLATORY, OVERDAMPED, RIGID
 from dctvib.errors import SolverError
+from dctvib.linear import modal_analysis, undamped_modes
+from dctvib.linear.modal import OSCILLATORY, OVERDAMPED, RIGID
 from dctvib.model import TorsionalNetwork, assemble
 
 TWO_PI = 2.0 * math.pi

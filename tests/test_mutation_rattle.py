@@ -16,11 +16,16 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dctvib.analysis.rattle import rattle
-from dctvib.analysis.rattle import study as study_mod
-from dctvib.analysis.rattle.result import check_metrics_window
-from dctvib.analysis.rattle.run import backlash_couplings
-from dctvib.analysis.rattle.study import (
+from dctvib.errors import DctvibError, InputError, SolverError
+from dctvib.linear.torque_reversal import torque_reversal
+from dctvib.model import Backlash, TorsionalNetwork, assemble
+from dctvib.presets import powertrain
+from dctvib.presets.dampers import damper, damper_stiffness, damper_system
+from dctvib.timedomain.rattle import rattle
+from dctvib.timedomain.rattle import study as study_mod
+from dctvib.timedomain.rattle.result import check_metrics_window
+from dctvib.timedomain.rattle.run import backlash_couplings
+from dctvib.timedomain.rattle.study import (
     RattleStudyGrid,
     RattleStudyResult,
     floats,
@@ -29,12 +34,7 @@ from dctvib.analysis.rattle.study import (
     read_study,
     write_study,
 )
-from dctvib.analysis.torque_reversal import torque_reversal
-from dctvib.analysis.transient import given, operating_point, powertrain_loads
-from dctvib.errors import DctvibError, InputError, SolverError
-from dctvib.model import Backlash, TorsionalNetwork, assemble
-from dctvib.presets import powertrain
-from dctvib.presets.dampers import damper, damper_stiffness, damper_system
+from dctvib.timedomain.transient import given, operating_point, powertrain_loads
 
 PARAMS = "walker2014-table1-fit"
 
@@ -498,7 +498,7 @@ def test_steady_start_closes_the_loaded_clearance_on_its_flank():
     flank at half the gap, 10 mrad, so the twist is 14 mrad (sign of the load); the
     spring twists 20 / 2e4 = 1 mrad. Started there the system stays at rest (no impact,
     no motion); the unloaded idler clearance starts at its centre."""
-    from dctvib.analysis.transient import ConstantTorque
+    from dctvib.timedomain.transient import ConstantTorque
 
     s = _driven(idler=True)
     r = rattle(s, [ConstantTorque(20.0, "u")], 0.05, initial="steady")
@@ -521,8 +521,8 @@ def test_periodic_start_is_periodic_from_the_first_sample():
     lowest order equals the start (mean 200 N m keeps the contact closed: a twist of
     40 mrad beyond the flank against an oscillation of a few mrad); the steady start
     without the oscillation is not periodic."""
-    from dctvib.analysis.transient import EngineTorque
     from dctvib.excitation import EngineModel, Harmonic
+    from dctvib.timedomain.transient import EngineTorque
 
     s = _driven(mesh_gap=0.002)
     eng = EngineModel("shaker", (Harmonic(1.0, 0.05, 0.3), Harmonic(2.0, 0.03, -1.1)))
@@ -555,7 +555,7 @@ def test_shipped_study_answers_only_its_own_parameter_values(tmp_path):
     the set) and not for other values (K2 changed in one file)."""
     from importlib import resources
 
-    from dctvib.analysis.rattle.study import shipped_study
+    from dctvib.timedomain.rattle.study import shipped_study
 
     text = resources.files("dctvib").joinpath(
         "data", "parameters", "walker2014-table1-fit.toml").read_text(encoding="utf-8")
@@ -587,7 +587,7 @@ def _chain(first_idle=True):
 def test_steady_start_closes_every_loaded_clearance(first_idle):
     """Two loaded clearances in series, the unloaded one listed before or after them:
     each loaded one sits T/k beyond its flank (20/5e3 + 0.01, 20/8e3 + 0.003 rad)."""
-    from dctvib.analysis.transient import ConstantTorque
+    from dctvib.timedomain.transient import ConstantTorque
 
     s = _chain(first_idle)
     r = rattle(s, [ConstantTorque(20.0, "u")], 0.01, initial="steady")
@@ -603,7 +603,7 @@ def test_any_static_torque_closes_the_flank(twist):
     """A clearance carrying any static torque is closed on its flank: even a twist of
     1e-8 or 1e-10 rad of the closed contact (far above the 1e-9 half-gap round-off
     limit, 1e-11 rad here) puts it at the flank, half the gap (10 mrad) on."""
-    from dctvib.analysis.transient import ConstantTorque
+    from dctvib.timedomain.transient import ConstantTorque
 
     s = _driven()
     r = rattle(s, [ConstantTorque(5e3 * twist, "u")], 0.002, initial="steady")
@@ -614,8 +614,8 @@ def test_periodic_start_with_a_constant_load_listed_first():
     """The oscillation of each engine load is added whatever comes before it in the
     loads: a constant torque first, then the engine (the same 200 N m mean split 50 +
     150): periodic from the first sample."""
-    from dctvib.analysis.transient import ConstantTorque, EngineTorque
     from dctvib.excitation import EngineModel, Harmonic
+    from dctvib.timedomain.transient import ConstantTorque, EngineTorque
 
     s = _driven(mesh_gap=0.002)
     eng = EngineModel("shaker", (Harmonic(1.0, 0.05, 0.3),))
@@ -631,7 +631,7 @@ def test_periodic_start_with_a_constant_load_listed_first():
 
 
 def test_rattle_refuses_user_torque_functions():
-    from dctvib.analysis.transient.inputs import TorqueFunction
+    from dctvib.timedomain.transient.inputs import TorqueFunction
 
     s = _driven()
     with pytest.raises(InputError) as exc:
@@ -656,8 +656,8 @@ def test_a_linear_damper_law_is_the_linear_spring():
     2e3 N m/rad: the steady start under 20 N m is at rest with that coupling twisted
     20 / 2e3 = 10 mrad, and a run from a kick equals the run of the plain 2e3 N m/rad
     spring (same equations: 1e-7 of the largest twist rate)."""
-    from dctvib.analysis.transient import ConstantTorque
     from dctvib.model.laws import LinearStiffness
+    from dctvib.timedomain.transient import ConstantTorque
 
     s = _with_damper_law(LinearStiffness(2e3))
     r = rattle(s, [ConstantTorque(20.0, "u")], 0.01, initial="steady")

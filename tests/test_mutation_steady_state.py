@@ -1,4 +1,4 @@
-"""Tests aimed at the surviving mutants of dctvib.analysis.steady_state (issue 15).
+"""Tests aimed at the surviving mutants of dctvib.linear.steady_state (issue 15).
 
 Every expectation is independent of the code under test: closed forms of a 1-DOF
 oscillator ``X = b F / (k - w^2 J + i w c)``, the refusal's field and value written out,
@@ -16,10 +16,10 @@ import numpy as np
 import pytest
 
 from dctvib import limits
-from dctvib.analysis import steady_state as ss_mod
-from dctvib.analysis.steady_state import check_speeds, steady_state
 from dctvib.errors import ExcitationError, InputError, ResonanceError
 from dctvib.excitation import EngineModel, Harmonic
+from dctvib.linear import steady_state as ss_mod
+from dctvib.linear.steady_state import check_speeds, steady_state
 from dctvib.model import TorsionalNetwork, assemble
 
 ONE = EngineModel("one", (Harmonic(1.0, 1.0),))          # F = T0, order 1

@@ -1,4 +1,4 @@
-"""The ensemble verdicts (dctvib.analysis.calibration.verdicts) beyond their agreement with
+"""The ensemble verdicts (dctvib.findings.verdicts) beyond their agreement with
 the report's (tests/test_ensemble.py): each finding's verdict and metric against the rule
 written out here set by set, on peak-to-peak tables built to sit on the thresholds
 (ties, 0.35 and 0.65, a ratio of exactly 1); the peak-to-peak of every study variant
@@ -10,15 +10,15 @@ import numpy as np
 import pytest
 
 from dctvib import powertrain
-from dctvib.analysis.calibration import verdicts as vd
-from dctvib.analysis.calibration.verdicts import (
+from dctvib.errors import ParameterError
+from dctvib.findings import verdicts as vd
+from dctvib.findings.verdicts import (
     FINDINGS,
     QUANTITIES,
     evaluate_findings,
     study_p2p,
 )
-from dctvib.analysis.steady_state import steady_state
-from dctvib.errors import ParameterError
+from dctvib.linear.steady_state import steady_state
 from dctvib.parameters import GEARS, load_parameter_set, operating_point
 
 MODELS = ("single", "dual")
@@ -242,7 +242,7 @@ def test_study_p2p_needs_every_gear(tmp_path, monkeypatch):
 
 
 def test_metric_distribution_counts_up_to_six_values_else_quantiles():
-    from dctvib.analysis.calibration.verdicts import FindingVerdict
+    from dctvib.findings.verdicts import FindingVerdict
 
     def dist(metric):
         m = np.asarray(metric, float)

@@ -18,8 +18,8 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from dctvib.analysis import modal_analysis, undamped_modes
-from dctvib.analysis.modal import RIGID
+from dctvib.linear import modal_analysis, undamped_modes
+from dctvib.linear.modal import RIGID
 from dctvib.model import TorsionalNetwork, assemble
 
 SETTINGS = settings(max_examples=40, deadline=None, derandomize=True,

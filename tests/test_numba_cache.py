@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 import dctvib
-import dctvib.analysis.law_kernel as law_kernel
+import dctvib.timedomain.law_kernel as law_kernel
 from dctvib import compiled
 
 PKG = Path(dctvib.__file__).resolve().parent
@@ -26,7 +26,7 @@ PKG = Path(dctvib.__file__).resolve().parent
 # and sum here is exact in binary floating point).
 _CALLER = textwrap.dedent("""
     import numpy as np
-    from dctvib.analysis.rattle.kernel import rattle_rhs
+    from dctvib.timedomain.rattle.kernel import rattle_rhs
     f = np.zeros
     P = (np.eye(1), f((1, 1)), f((1, 1)), f((1, 0)), f(0, np.int64), f(0), f(0), f(0),
          f(0), f(0), f(0), f(0), f(1))
@@ -215,7 +215,7 @@ def test_the_scan_finds_every_way_a_kernel_takes_code_from_another_file(tmp_path
 def test_the_key_changes_with_the_version_and_any_compiled_source(tmp_path, monkeypatch):
     copy = _copy_package(tmp_path)
     out = []
-    for edit in (None, "analysis/engagement/layout.py", "analysis/law_kernel.py"):
+    for edit in (None, "timedomain/engagement/layout.py", "timedomain/law_kernel.py"):
         if edit:
             f = copy / edit
             f.write_text(f.read_text() + "\n# edited\n")

@@ -15,8 +15,8 @@ import math
 import numpy as np
 import pytest
 
-from dctvib.analysis.engagement import OpenShaft, engagement, prepare
 from dctvib.errors import InputError
+from dctvib.timedomain.engagement import OpenShaft, engagement, prepare
 
 POINT = ("single", 4, "inline4", 100.0, 100.0)
 PUBLISHED_SYNC_TIME_S = (0.1, 0.3)  # S8

@@ -10,11 +10,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from dctvib import powertrain
-from dctvib.analysis.engine_batch import EngineBatch
-from dctvib.analysis.periodic import peak_to_peak, peak_to_peak_grid, trig_peak_to_peak
-from dctvib.analysis.steady_state import steady_state
 from dctvib.errors import ExcitationError
 from dctvib.excitation import ENGINES
+from dctvib.excitation.engine_batch import EngineBatch
+from dctvib.linear.periodic import peak_to_peak, peak_to_peak_grid, trig_peak_to_peak
+from dctvib.linear.steady_state import steady_state
 from same_numbers import assert_same_metrics, assert_same_values
 
 DENSE = 1_000_000
@@ -180,7 +180,7 @@ def test_degenerate_inputs():
 
 
 def test_design_sweep_computes_the_dof_asked_for_or_all():
-    from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
+    from dctvib.linear.design_sweep import DesignSpace, Dimension, design_sweep
 
     space = DesignSpace((Dimension.parse("K1=500:50000:log"),))
     one = design_sweep("single", space, 64, chunk_size=16)

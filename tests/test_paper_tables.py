@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dctvib.analysis import modal_analysis
-from dctvib.analysis.modal import OSCILLATORY, RIGID
+from dctvib.linear import modal_analysis
+from dctvib.linear.modal import OSCILLATORY, RIGID
 from dctvib.parameters import DEFAULT_SET, paper_table
 from dctvib.presets import powertrain
 

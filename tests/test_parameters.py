@@ -373,7 +373,7 @@ def test_disconnected_inertia(allow):
 
 
 def modal_analysis_of(net):
-    from dctvib.analysis import modal_analysis
+    from dctvib.linear import modal_analysis
 
     return modal_analysis(assemble(net))
 

@@ -25,25 +25,25 @@ def _modal():
 
 
 def _undamped():
-    from dctvib.analysis.modal import undamped_modes
+    from dctvib.linear.modal import undamped_modes
 
     return undamped_modes(powertrain("single").system)
 
 
 def _steady():
-    from dctvib.analysis.steady_state import steady_state
+    from dctvib.linear.steady_state import steady_state
 
     return steady_state(powertrain("single").system, "inline4", speed=100.0, torque=100.0)
 
 
 def _campbell():
-    from dctvib.analysis.campbell import campbell
+    from dctvib.linear.campbell import campbell
 
     return campbell(powertrain("single").system, "inline4", np.linspace(50, 100, 5), 100.0)
 
 
 def _transient():
-    from dctvib.analysis.transient import powertrain_loads, simulate
+    from dctvib.timedomain.transient import powertrain_loads, simulate
 
     pt = powertrain("single", vehicle="free")
     return simulate(pt.system, powertrain_loads(pt, "inline4", speed=100.0, torque=100.0,
@@ -52,51 +52,51 @@ def _transient():
 
 
 def _simplification():
-    from dctvib.analysis.transient.simplification import simplification_check
+    from dctvib.timedomain.transient.simplification import simplification_check
 
     return simplification_check("single", duration=1.0, fit_time=0.5)
 
 
 def _sweep():
-    from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
+    from dctvib.linear.design_sweep import DesignSpace, Dimension, design_sweep
 
     return design_sweep("single", DesignSpace((Dimension.parse("K1=500:50000:log"),)), 16,
                         seed=1)
 
 
 def _reversal():
-    from dctvib.analysis.torque_reversal import torque_reversal
+    from dctvib.linear.torque_reversal import torque_reversal
 
     return torque_reversal(powertrain("single"))
 
 
 def _engagement():
-    from dctvib.analysis.engagement import engagement
+    from dctvib.timedomain.engagement import engagement
 
     return engagement(sample_interval=1e-4)
 
 
 def _monte_carlo():
-    from dctvib.analysis.engagement import monte_carlo, prepare
+    from dctvib.timedomain.engagement import monte_carlo, prepare
 
     return monte_carlo(prepare("single", 4, "inline4", 100.0, 100.0), 32, 1)
 
 
 def _map():
-    from dctvib.analysis.engagement import engagement_map
+    from dctvib.timedomain.engagement import engagement_map
 
     return engagement_map({"speed": [90.0, 110.0]}, 16, 0)
 
 
 def _study():
-    from dctvib.analysis.engagement.study import read_study, shipped_path
+    from dctvib.timedomain.engagement.study import read_study, shipped_path
 
     return read_study(shipped_path())  # the shipped samples, whatever their fingerprints
 
 
 def _rattle():
-    from dctvib.analysis.rattle import rattle
     from dctvib.model import Backlash, TorsionalNetwork, assemble
+    from dctvib.timedomain.rattle import rattle
 
     net = (TorsionalNetwork(name="gap").add_inertia("x", 0.02)
            .couple("gap", "x", None, stiffness=5e3, law=Backlash(0.02, 5e3, 0.0, 0.0))
@@ -105,7 +105,7 @@ def _rattle():
 
 
 def _rattle_study():
-    from dctvib.analysis.rattle.study import RattleStudyGrid, rattle_study
+    from dctvib.timedomain.rattle.study import RattleStudyGrid, rattle_study
 
     grid = RattleStudyGrid(models=("single",), engines=("inline4",), gears=(4,),
                            dampers=("linear",), speeds_rad_s=(100.0, 300.0))
@@ -113,7 +113,7 @@ def _rattle_study():
 
 
 def _calibration():
-    from dctvib.analysis.calibration import calibrate
+    from dctvib.calibration import calibrate
 
     return calibrate("single", "table1", {"K1": (500, 5e4), "C1": (0.5, 10), "K3": (1e4, 1e5),
                                           "K4": (2e4, 3e5), "J4": (0.004, 0.04),
@@ -121,7 +121,7 @@ def _calibration():
 
 
 def _ensemble():
-    from dctvib.analysis.calibration.ensemble import load_ensemble
+    from dctvib.calibration.ensemble import load_ensemble
 
     return load_ensemble("single")
 
@@ -131,14 +131,14 @@ def _identifiability():
 
 
 def _continuation():
-    from dctvib.analysis.harmonic_balance import continue_speed
+    from dctvib.nonlinear.harmonic_balance import continue_speed
 
     return continue_speed(powertrain("single", vehicle="grounded").system, "inline4", 90.0, 110.0,
                           torque=100.0, n_points=5, stability=False)
 
 
 def _periodic():
-    from dctvib.analysis.harmonic_balance.periodic import periodic_response
+    from dctvib.nonlinear.harmonic_balance.periodic import periodic_response
 
     return periodic_response(powertrain("single", vehicle="grounded").system, "inline4",
                              speed=100.0,
@@ -148,7 +148,7 @@ def _periodic():
 def _sync_ensemble():
     from pathlib import Path
 
-    from dctvib.analysis.engagement import sync_ensemble as se
+    from dctvib.findings import sync_ensemble as se
 
     ranged = Path(__file__).parent / "data" / "synchronizer-with-ranges.toml"
     return se.sync_ensemble(str(ranged), base=2, engagements=3, use_shipped=False)

@@ -190,7 +190,7 @@ def test_engage_map_progress_is_plain_lines_on_a_non_terminal(run_cli, monkeypat
 @pytest.mark.parametrize("vehicle,method", [("free", "exact"), ("grounded", "exact"),
                                             ("free", "integrator")])
 def test_monte_carlo_batches_give_the_same_samples(vehicle, method):
-    from dctvib.analysis.engagement import monte_carlo, prepare
+    from dctvib.timedomain.engagement import monte_carlo, prepare
 
     setup = prepare("single", 4, "inline4", 100.0, 100.0, vehicle=vehicle)
     calls = []

@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.rattle import run as rattle_run
-from dctvib.analysis.transient import operating_point, powertrain_loads
 from dctvib.presets import powertrain
+from dctvib.timedomain.rattle import run as rattle_run
+from dctvib.timedomain.transient import operating_point, powertrain_loads
 
 
 def _lines(err: str, desc: str) -> list[str]:

@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy.stats import qmc, rankdata, spearmanr
 
-from dctvib.analysis.design_sweep.sampling import latin_hypercube
-from dctvib.analysis.ranks import average_ranks, spearman_rho
+from dctvib.linear.design_sweep.sampling import latin_hypercube
+from dctvib.results.ranks import average_ranks, spearman_rho
 
 # few distinct values: many ties; NaN now and then
 _values = st.sampled_from([-1.5, 0.0, 0.0, 2.0, 3.25, 1e9, float("nan")])

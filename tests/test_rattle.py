@@ -9,17 +9,17 @@ import numpy as np
 import pytest
 
 from dctvib import powertrain
-from dctvib.analysis.rattle import rattle
-from dctvib.analysis.torque_reversal import torque_reversal
-from dctvib.analysis.transient import (
+from dctvib.errors import DctvibError
+from dctvib.linear.torque_reversal import torque_reversal
+from dctvib.model import Backlash, TorsionalNetwork, assemble
+from dctvib.timedomain.rattle import rattle
+from dctvib.timedomain.transient import (
     ConstantTorque,
     given,
     operating_point,
     powertrain_loads,
     simulate,
 )
-from dctvib.errors import DctvibError
-from dctvib.model import Backlash, TorsionalNetwork, assemble
 
 
 def _oscillator(J=0.02, k=5e3, g=0.02, c=0.0, smoothing=0.0):
@@ -110,8 +110,8 @@ def test_loose_idle_gear_rattles():
            .couple("drag", "idler", None, stiffness=0.0, damping=2e-3)
            .add_input("u", "shaft"))
     s = assemble(net)
-    from dctvib.analysis.transient import EngineTorque
     from dctvib.excitation import EngineModel, Harmonic
+    from dctvib.timedomain.transient import EngineTorque
 
     eng = EngineModel("shaker", (Harmonic(1.0, 1.0, 0.0),))
     r = rattle(s, [EngineTorque(eng, mean_torque=20.0, speed=300.0, target="u")], 0.5,

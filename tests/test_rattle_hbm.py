@@ -29,9 +29,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.harmonic_balance import periodic_response
 from dctvib.excitation.engine import EngineModel, Harmonic
 from dctvib.model import Backlash, TorsionalNetwork, assemble
+from dctvib.nonlinear.harmonic_balance import periodic_response
 
 CLEARANCE = 1e-3          # rad
 K_CONTACT = 2e4           # N m/rad
@@ -102,8 +102,8 @@ def test_exact_law_loses_contact_too():
     """The same mesh with the exact law (smoothing 0), event-located from rest: after 2 s
     it loses contact for 10-20 % of the time at both amplitudes, and not at all at
     A = 0.9 (where only the smooth law's twist enters its transition zone)."""
-    from dctvib.analysis.rattle import rattle
-    from dctvib.analysis.transient import EngineTorque
+    from dctvib.timedomain.rattle import rattle
+    from dctvib.timedomain.transient import EngineTorque
 
     exact = _rattler(smoothing=0.0)
     for amplitude, low, high in ((0.9, 0.0, 0.0), (1.05, 0.1, 0.2), (1.3, 0.1, 0.2)):

@@ -10,10 +10,10 @@ import math
 import numpy as np
 import pytest
 
-from dctvib.analysis.rattle import rattle
-from dctvib.analysis.rattle.result import RattleResult
-from dctvib.analysis.transient import given
 from dctvib.model import Backlash, TorsionalNetwork, assemble
+from dctvib.timedomain.rattle import rattle
+from dctvib.timedomain.rattle.result import RattleResult
+from dctvib.timedomain.transient import given
 
 
 def _result(**kw) -> RattleResult:

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.rattle.study import (
+from dctvib.timedomain.rattle.study import (
     MESHES,
     RattleStudyGrid,
     rattle_study,

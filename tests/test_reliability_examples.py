@@ -327,7 +327,7 @@ def test_design_sweep_chunks_to_stay_within_the_limit():
     the metrics are the same (each design is solved on its own) and more chunks
     are used."""
     from dctvib import limits
-    from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
+    from dctvib.linear.design_sweep import DesignSpace, Dimension, design_sweep
 
     space = DesignSpace((Dimension.parse("K1=500:50000"),))
     speeds = np.linspace(50.0, 400.0, 20000)
@@ -496,9 +496,9 @@ def test_exact_undamped_resonance_is_reported_as_a_resonance():
     import dataclasses
 
     from dctvib import powertrain
-    from dctvib.analysis.modal import undamped_modes
-    from dctvib.analysis.steady_state import steady_state
     from dctvib.errors import ResonanceError
+    from dctvib.linear.modal import undamped_modes
+    from dctvib.linear.steady_state import steady_state
 
     s = powertrain("single", vehicle="grounded").system
     s0 = dataclasses.replace(s, C=np.zeros_like(s.C))
@@ -516,8 +516,8 @@ def test_overflow_is_reported_as_overflow_not_resonance():
     import dataclasses
 
     from dctvib import powertrain
-    from dctvib.analysis.steady_state import steady_state
     from dctvib.errors import InputError, ResonanceError
+    from dctvib.linear.steady_state import steady_state
 
     s = powertrain("single", vehicle="grounded").system
     tiny = dataclasses.replace(s, K=s.K * 1e-306, J=s.J * 1e-306, C=s.C * 1e-306)
@@ -539,8 +539,8 @@ def test_non_finite_inputs_reported_as_overflow(monkeypatch, where, field):
     import dataclasses
 
     from dctvib import powertrain
-    from dctvib.analysis import steady_state as mod
     from dctvib.errors import InputError, ResonanceError
+    from dctvib.linear import steady_state as mod
 
     s = powertrain("single", vehicle="grounded").system
     if where == "K":

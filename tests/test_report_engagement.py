@@ -14,12 +14,12 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
-from dctvib.analysis.engagement import sync_ensemble as se  # noqa: E402
-from dctvib.analysis.engagement.result import MonteCarloResult  # noqa: E402
-from dctvib.analysis.engagement.run import statistics  # noqa: E402
-from dctvib.analysis.engagement.study import StudyCase  # noqa: E402
+from dctvib.findings import sync_ensemble as se  # noqa: E402
 from dctvib.reporting.document import Finding, Section  # noqa: E402
 from dctvib.reporting.sections import engagement as E  # noqa: E402
+from dctvib.timedomain.engagement.result import MonteCarloResult  # noqa: E402
+from dctvib.timedomain.engagement.run import statistics  # noqa: E402
+from dctvib.timedomain.engagement.study import StudyCase  # noqa: E402
 
 RANGED = Path(__file__).parent / "data" / "synchronizer-with-ranges.toml"
 #: relative effect of the harmonics on every sample, per (model, engine)
@@ -165,7 +165,7 @@ def test_the_new_figures_margins_are_no_tighter_than_tight_layout(study):
 
     runs, _, _, _ = study
     mc = next(v[1] for c, v in runs.items() if c.study == "operating_point")
-    from dctvib.analysis.engagement import EngagementMap
+    from dctvib.timedomain.engagement import EngagementMap
 
     sweep = EngagementMap(pd.DataFrame([
         {"gear": g, "model": m, "harmonics": h, "sync_time_p95_s": 0.01 * g,
@@ -202,7 +202,7 @@ def test_effects_that_lower_the_statistics_are_sized_by_their_magnitude():
 
 
 def test_the_stated_coverage_of_the_p95_intervals_is_what_they_cover():
-    from dctvib.analysis.intervals import bootstrap_interval
+    from dctvib.results.intervals import bootstrap_interval
 
     rng = np.random.default_rng(2024)
     true = -np.log(0.05)  # 95th percentile of the unit exponential
@@ -216,7 +216,7 @@ def test_the_stated_coverage_of_the_p95_intervals_is_what_they_cover():
 
 
 def test_the_summary_does_not_claim_an_ensemble_verdict_that_may_be_missing():
-    from dctvib.analysis.calibration.all_verdicts import NOT_EVALUATED
+    from dctvib.findings.all_verdicts import NOT_EVALUATED
 
     why = next(w for sec, _, w in NOT_EVALUATED if sec == "engagement")
     assert "when its shipped result is current, else on the shipped set only" in why

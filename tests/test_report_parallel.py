@@ -190,7 +190,7 @@ def test_within_one_core_the_floquet_multipliers_use_no_threads(monkeypatch):
 
     import numpy as np
 
-    import dctvib.analysis.harmonic_balance.continuation as CT
+    import dctvib.nonlinear.harmonic_balance.continuation as CT
     from dctvib.limits import one_core, usable_cores
 
     pools = []

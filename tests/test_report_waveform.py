@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.waveform import SAWTOOTH_ASYMMETRY
+from dctvib.linear.waveform import SAWTOOTH_ASYMMETRY
 from dctvib.reporting.sections import forced_response as fr
 
 

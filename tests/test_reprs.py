@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 from dctvib import powertrain
-from dctvib.analysis import modal_analysis, undamped_modes
-from dctvib.analysis.campbell import campbell
-from dctvib.analysis.result_repr import MAX_LINES, result_repr
-from dctvib.analysis.steady_state import steady_state
-from dctvib.analysis.waveform import waveform_shape
+from dctvib.linear import modal_analysis, undamped_modes
+from dctvib.linear.campbell import campbell
+from dctvib.linear.steady_state import steady_state
+from dctvib.linear.waveform import waveform_shape
 from dctvib.model import Backlash, TorsionalNetwork, assemble
+from dctvib.results.result_repr import MAX_LINES, result_repr
 from package_modules import numerics_modules
 
 
@@ -56,8 +56,8 @@ def results():
                                    np.linspace(20.0, 400.0, 50), 100.0),
         "WaveformShapeResult": waveform_shape(ss, labels=["soft", "stiff"]),
     }
-    from dctvib.analysis.rattle import rattle
-    from dctvib.analysis.transient import given, simulate
+    from dctvib.timedomain.rattle import rattle
+    from dctvib.timedomain.transient import given, simulate
 
     net = (TorsionalNetwork(name="gap").add_inertia("x", 0.02)
            .couple("gap", "x", None, stiffness=5e3, law=Backlash(0.02, 5e3))

@@ -13,12 +13,12 @@ import pytest
 
 from custom_drivelines import renamed_single, two_synchronizers
 from dctvib import powertrain
-from dctvib.analysis.campbell import campbell
-from dctvib.analysis.hubs import synchronizer_hub, synchronizer_hubs
-from dctvib.analysis.steady_state import steady_state
-from dctvib.analysis.transient import operating_point, powertrain_loads
 from dctvib.errors import ModelError
+from dctvib.linear.campbell import campbell
+from dctvib.linear.hubs import synchronizer_hub, synchronizer_hubs
+from dctvib.linear.steady_state import steady_state
 from dctvib.presets.dampers import damper, damper_coupling, damper_stiffness, damper_system
+from dctvib.timedomain.transient import operating_point, powertrain_loads
 
 
 def test_operating_point_and_loads_on_the_roles():

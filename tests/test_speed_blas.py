@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from dctvib.analysis.harmonic_balance.threads import _controls, single_blas_thread
+from dctvib.nonlinear.harmonic_balance.threads import _controls, single_blas_thread
 
 
 def test_one_thread_inside_and_restored_after(monkeypatch):

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from dctvib import modal_analysis, powertrain
-from dctvib.analysis.campbell import campbell
-from dctvib.analysis.modal import OSCILLATORY
-from dctvib.analysis.periodic import peak_to_peak_grid
-from dctvib.analysis.steady_state import steady_state
+from dctvib.linear.campbell import campbell
+from dctvib.linear.modal import OSCILLATORY
+from dctvib.linear.periodic import peak_to_peak_grid
+from dctvib.linear.steady_state import steady_state
 
 
 @pytest.mark.parametrize("model,engine,dof", [("single", "inline4", "synchronizer"),

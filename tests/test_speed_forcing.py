@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.harmonic_balance import continue_speed, periodic_response
-from dctvib.analysis.harmonic_balance.condensation import forcing_harmonics
-from dctvib.analysis.harmonic_balance.continuation import linear_speed_curve
-from dctvib.analysis.harmonic_balance.speed_forcing import speed_forcing
-from dctvib.analysis.steady_state import steady_state
 from dctvib.excitation import engine
+from dctvib.linear.steady_state import steady_state
+from dctvib.nonlinear.harmonic_balance import continue_speed, periodic_response
+from dctvib.nonlinear.harmonic_balance.condensation import forcing_harmonics
+from dctvib.nonlinear.harmonic_balance.continuation import linear_speed_curve
+from dctvib.nonlinear.harmonic_balance.speed_forcing import speed_forcing
 from dctvib.presets import powertrain
 from dctvib.presets.dampers import damper, damper_system
 

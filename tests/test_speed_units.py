@@ -49,9 +49,9 @@ def test_bad_speed_text_names_the_field(text):
 
 
 def test_steady_state_and_campbell_take_rpm():
-    from dctvib.analysis.campbell import campbell
-    from dctvib.analysis.steady_state import steady_state
     from dctvib.excitation import engine
+    from dctvib.linear.campbell import campbell
+    from dctvib.linear.steady_state import steady_state
     from dctvib.presets import powertrain
 
     pt = powertrain("single")
@@ -67,7 +67,7 @@ def test_steady_state_and_campbell_take_rpm():
 
 
 def test_engagement_setup_takes_rpm():
-    from dctvib.analysis.engagement import prepare
+    from dctvib.timedomain.engagement import prepare
 
     a = prepare(speed="1500rpm", hub="fixed")
     b = prepare(speed=1500 * math.pi / 30, hub="fixed")
@@ -79,10 +79,10 @@ def test_engagement_setup_takes_rpm():
 
 
 def test_transient_steady_start_takes_rpm():
-    from dctvib.analysis.transient.initial import steady
-    from dctvib.analysis.transient.inputs import compile_loads
-    from dctvib.analysis.transient.scenario import powertrain_loads
     from dctvib.presets import powertrain
+    from dctvib.timedomain.transient.initial import steady
+    from dctvib.timedomain.transient.inputs import compile_loads
+    from dctvib.timedomain.transient.scenario import powertrain_loads
 
     pt = powertrain("single", vehicle="grounded")
     plan = compile_loads(pt.system, powertrain_loads(pt, "inline4", speed=W3000, torque=100.0))
@@ -144,8 +144,8 @@ def test_campbell_and_engage_map_take_rpm(run_cli):
 
 def test_torque_reversal_and_design_sweep_take_rpm():
     import dctvib
-    from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
-    from dctvib.analysis.torque_reversal import torque_reversal
+    from dctvib.linear.design_sweep import DesignSpace, Dimension, design_sweep
+    from dctvib.linear.torque_reversal import torque_reversal
     from dctvib.presets import powertrain
 
     pt = powertrain("single", vehicle="grounded")
@@ -163,7 +163,7 @@ def test_speed_sweep_takes_rpm():
     """continue_speed (the harmonic-balance sweep behind sweep-speed) reads its range
     ends with their unit: the same floats reach the same sweep."""
     import dctvib
-    from dctvib.analysis.harmonic_balance import continue_speed
+    from dctvib.nonlinear.harmonic_balance import continue_speed
     from dctvib.presets import powertrain
 
     pt = powertrain("dual", vehicle="grounded")
@@ -181,7 +181,7 @@ def test_speed_sweep_takes_rpm():
 def test_rattle_study_grid_takes_rpm_and_refuses_what_is_not_a_speed():
     """The grid's speeds in rpm are stored in rad/s; a text, NaN or a bare number was a
     TypeError or accepted (min() of a NaN is not <= 0)."""
-    from dctvib.analysis.rattle.study import RattleStudyGrid
+    from dctvib.timedomain.rattle.study import RattleStudyGrid
 
     g = RattleStudyGrid(speeds_rad_s=("1000rpm", "2000rpm"))
     assert type(g.speeds_rad_s) is tuple

@@ -8,10 +8,10 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from dctvib import powertrain, undamped_modes
-from dctvib.analysis.engine_batch import EngineBatch
-from dctvib.analysis.steady_state import steady_state
 from dctvib.errors import ExcitationError, ModelError, ResonanceError
 from dctvib.excitation import ENGINES, EngineModel, Harmonic
+from dctvib.excitation.engine_batch import EngineBatch
+from dctvib.linear.steady_state import steady_state
 from dctvib.model import TorsionalNetwork, assemble
 
 ONE = EngineModel("one", (Harmonic(1.0, 1.0),))  # a single sinusoid, amplitude T0
@@ -293,7 +293,7 @@ def test_matches_time_integration(model, name):
 
 
 def test_batched_solver_matches_lapack_with_pivoting():
-    from dctvib.analysis.linsolve import solve_batched
+    from dctvib.linear.linsolve import solve_batched
 
     rng = np.random.default_rng(7)
     A = rng.normal(size=(500, 5, 5)) + 1j * rng.normal(size=(500, 5, 5))

@@ -1,4 +1,4 @@
-"""The shared DOP853 stepper alone (analysis/stepper/dop853.py) on y' = A y, a damped
+"""The shared DOP853 stepper alone (timedomain/stepper/dop853.py) on y' = A y, a damped
 oscillator, against its exact solution expm(A t) y0: accuracy, order, dense output,
 step rejection, the error norm's states and the failure statuses."""
 
@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from dctvib.analysis.stepper import dense_eval, make_stepper
-from dctvib.analysis.stepper.dop853 import STATUS_TEXT
+from dctvib.timedomain.stepper import dense_eval, make_stepper
+from dctvib.timedomain.stepper.dop853 import STATUS_TEXT
 
 
 @numba.njit

@@ -24,9 +24,9 @@ import numpy as np
 import pytest
 
 from dctvib import files
-from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
 from dctvib.errors import InputError
 from dctvib.files import atomic_write
+from dctvib.linear.design_sweep import DesignSpace, Dimension, design_sweep
 from same_numbers import assert_same_metrics
 
 SPACE = DesignSpace((Dimension.parse("K1=500:50000"), Dimension.parse("C1=0.5:10")))

@@ -19,8 +19,8 @@ import pytest
 
 import dctvib
 import dctvib.files
-from dctvib.analysis.design_sweep import DesignSpace, Dimension, design_sweep
 from dctvib.errors import InputError
+from dctvib.linear.design_sweep import DesignSpace, Dimension, design_sweep
 from same_numbers import assert_same_csv, assert_same_metrics
 
 CONSOLE = Path(sys.executable).with_name("dctvib")

@@ -9,8 +9,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dctvib.analysis.engagement import sync_ensemble as se
 from dctvib.errors import InputError
+from dctvib.findings import sync_ensemble as se
 from dctvib.synchronizer import load_synchronizer
 
 RANGED = Path(__file__).parent / "data" / "synchronizer-with-ranges.toml"
@@ -173,8 +173,8 @@ def test_the_shipped_ensemble_of_the_default_set_holds_this_codes_numbers():
     Engagements that do not complete are few (the force floor with a heavy open shaft,
     where the ring chatters to the event limit) and the Sobol' table says how many
     blocks it left out."""
-    from dctvib.analysis.engagement import prepare
-    from dctvib.analysis.engagement.run import _samples, _without_harmonics
+    from dctvib.timedomain.engagement import prepare
+    from dctvib.timedomain.engagement.run import _samples, _without_harmonics
 
     sync = load_synchronizer()
     if not sync.ranges:

@@ -7,14 +7,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.engagement import monte_carlo, prepare
-from dctvib.analysis.engagement.study import ENGINES, MODELS, SWEEP_GEARS
 from dctvib.synchronizer import (
     DEFAULT_SYNCHRONIZER,
     load_synchronizer,
     lock_ratio,
     shipped_synchronizers,
 )
+from dctvib.timedomain.engagement import monte_carlo, prepare
+from dctvib.timedomain.engagement.study import ENGINES, MODELS, SWEEP_GEARS
 
 
 def test_default_is_the_walker2014_set_and_the_typical_set_is_still_shipped():

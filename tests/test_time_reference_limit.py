@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.harmonic_balance import time_reference as tr
-from dctvib.analysis.harmonic_balance.condensation import nonlinear_system
+from dctvib.nonlinear.harmonic_balance import time_reference as tr
+from dctvib.nonlinear.harmonic_balance.condensation import nonlinear_system
 from dctvib.presets import powertrain
 from dctvib.presets.dampers import damper, damper_system
 

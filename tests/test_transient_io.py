@@ -8,7 +8,10 @@ import os
 import numpy as np
 import pytest
 
-from dctvib.analysis.transient import (
+from dctvib.errors import DctvibError, ExcitationError, InputError, SolverError
+from dctvib.excitation import RoadLoad, engine
+from dctvib.presets import powertrain
+from dctvib.timedomain.transient import (
     EngineTorque,
     RoadLoadTorque,
     TorqueFunction,
@@ -17,9 +20,6 @@ from dctvib.analysis.transient import (
     powertrain_loads,
     simulate,
 )
-from dctvib.errors import DctvibError, ExcitationError, InputError, SolverError
-from dctvib.excitation import RoadLoad, engine
-from dctvib.presets import powertrain
 
 
 @pytest.fixture(scope="module")

@@ -7,10 +7,10 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from dctvib.analysis.transient import given, powertrain_loads, simulate
 from dctvib.model import assemble
 from dctvib.model.laws_protocol import CouplingLaw
 from dctvib.presets import powertrain
+from dctvib.timedomain.transient import given, powertrain_loads, simulate
 
 
 @dataclass(frozen=True)
@@ -81,8 +81,8 @@ def test_nonlinear_law_energy_and_torque():
 def test_steady_pre_wind_with_nonlinear_law():
     """The pre-wind solves the nonlinear static balance: the K1 law carries the engine's mean
     torque (minus nothing: the loads balance here), and nothing rings."""
-    from dctvib.analysis.transient import operating_point
     from dctvib.excitation import EngineModel, Harmonic
+    from dctvib.timedomain.transient import operating_point
 
     law = Cubic(4500.0, 4.0e8)
     pt, s = with_law(law)

@@ -7,7 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from dctvib.analysis.transient import (
+from dctvib.excitation import EngineModel, Harmonic, RoadLoad, engine
+from dctvib.model import TorsionalNetwork, assemble
+from dctvib.presets import powertrain
+from dctvib.timedomain.transient import (
     ConstantTorque,
     EngineTorque,
     RoadLoadTorque,
@@ -16,9 +19,6 @@ from dctvib.analysis.transient import (
     powertrain_loads,
     simulate,
 )
-from dctvib.excitation import EngineModel, Harmonic, RoadLoad, engine
-from dctvib.model import TorsionalNetwork, assemble
-from dctvib.presets import powertrain
 
 QUIET = EngineModel("quiet", (Harmonic(2.0, 0.0),), "no harmonics (test)")
 
@@ -161,7 +161,7 @@ def test_pre_wind_accounts_for_acceleration(single):
         detr = tq - np.polyval(np.polyfit(t, tq, 4), t)
         assert np.max(np.abs(detr)) <= 5e-6 * abs(tq[0]), (r.couplings[c], detr)
     # every DOF starts at the rigid-body acceleration a r, a = r.f / (r J r)
-    from dctvib.analysis.transient import rigid_mode
+    from dctvib.timedomain.transient import rigid_mode
 
     s = single.system
     rm = rigid_mode(s, s.B[:, 0])

@@ -7,15 +7,15 @@ import math
 import numpy as np
 import pytest
 
-from dctvib.analysis.transient.simplification import (
+from dctvib.excitation import engine
+from dctvib.presets import powertrain
+from dctvib.timedomain.transient.simplification import (
     NUMERICAL_TOL,
     SIMPLIFICATION_TOL,
     direct_response,
     fit_orders,
     simplification_check,
 )
-from dctvib.excitation import engine
-from dctvib.presets import powertrain
 
 
 def test_fit_orders_recovers_amplitudes_with_trend():
@@ -30,7 +30,7 @@ def test_fit_orders_recovers_amplitudes_with_trend():
 
 def test_grounded_reference_matches_direct_solve():
     """The other engineer's steady_state and a direct solve agree on the grounded model."""
-    from dctvib.analysis.steady_state import steady_state
+    from dctvib.linear.steady_state import steady_state
 
     s = powertrain("single", vehicle="grounded").system
     e = engine("inline4")

@@ -7,10 +7,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dctvib.analysis.campbell import campbell
-from dctvib.analysis.steady_state import steady_state
-from dctvib.analysis.torque_reversal import torque_reversal
 from dctvib.excitation import EngineModel, Harmonic
+from dctvib.linear.campbell import campbell
+from dctvib.linear.steady_state import steady_state
+from dctvib.linear.torque_reversal import torque_reversal
 from dctvib.presets import powertrain
 
 PARAMS = "walker2014-table1-fit"
@@ -164,8 +164,8 @@ def test_campbell_carries_the_reversal_of_every_speed():
 
 
 def test_physical_engine_steady_state_over_speeds_equals_per_speed_models():
-    from dctvib.analysis.engine_speeds import engine_for_speeds
     from dctvib.excitation import engine
+    from dctvib.excitation.engine_speeds import engine_for_speeds
 
     pt = powertrain("single", PARAMS, 4, vehicle="grounded")
     w = np.array([80.0, 200.0, 450.0])
@@ -179,8 +179,8 @@ def test_physical_engine_steady_state_over_speeds_equals_per_speed_models():
 
 
 def test_design_sweep_reports_min_torques():
-    from dctvib.analysis.design_sweep import design_sweep
-    from dctvib.analysis.design_sweep.space import DesignSpace, Dimension
+    from dctvib.linear.design_sweep import design_sweep
+    from dctvib.linear.design_sweep.space import DesignSpace, Dimension
 
     space = DesignSpace((Dimension.parse("K1=500:50000"),))
     res = design_sweep("single", space, 8, seed=3)
@@ -199,8 +199,8 @@ def test_a_gear_may_be_first_named_in_several_flexible_meshes():
     # rigid mesh eliminates its first-named gear, so only two rigid ones clash
     from scipy.linalg import eigh
 
-    from dctvib.analysis import undamped_modes
     from dctvib.errors import ModelError
+    from dctvib.linear import undamped_modes
     from dctvib.model import TorsionalNetwork, assemble
 
     Jb, J1, J2, k1, k2, r1, r2 = 2.0, 0.1, 0.05, 4e5, 2e5, 3.0, 5.0
@@ -245,7 +245,7 @@ def _network_case(kind):
 
 @pytest.mark.parametrize("kind", ["grounded-at-gear", "train"])
 def test_user_networks_statics_and_oscillation(kind):
-    from dctvib.analysis.static_torque import static_torques
+    from dctvib.linear.static_torque import static_torques
     from dctvib.model import assemble
 
     net, expect = _network_case(kind)

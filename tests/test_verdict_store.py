@@ -1,4 +1,4 @@
-"""The report's ensemble verdicts shipped as data (dctvib.analysis.calibration.verdict_store).
+"""The report's ensemble verdicts shipped as data (dctvib.findings.verdict_store).
 
 ``dctvib reproduce`` reads them instead of computing them; these tests make sure they are
 what this installation computes, and that anything that does not match is computed.
@@ -12,8 +12,8 @@ import json
 import numpy as np
 import pytest
 
-from dctvib.analysis.calibration import verdict_store as V
-from dctvib.analysis.calibration.ensemble import BASE_SET
+from dctvib.calibration.ensemble import BASE_SET
+from dctvib.findings import verdict_store as V
 from dctvib.reporting.document import ReportContext
 from dctvib.reporting.sections import robustness
 
@@ -44,7 +44,7 @@ def stored(members):
 
 @pytest.fixture
 def code_as_stored(monkeypatch):
-    """:func:`dctvib.analysis.calibration.verdict_store.read` as for a store this code wrote
+    """:func:`dctvib.findings.verdict_store.read` as for a store this code wrote
     (the reading logic under test, whatever has been edited since)."""
     monkeypatch.setattr(V, "code_fingerprint", lambda: _shipped_doc()["code"])
 
@@ -78,7 +78,7 @@ def test_stored_verdicts_are_what_this_code_computes(members, stored, monkeypatc
     # the note says whether the nonlinear cache's code fingerprint is current, which any
     # edit of the harmonic balance changes, right or wrong: compared as for a current
     # cache (tests/test_ensemble_nonlinear.py recomputes the cache's numbers)
-    from dctvib.analysis.calibration import nonlinear_ensemble as nle
+    from dctvib.findings import nonlinear_ensemble as nle
 
     code = nle.load_cached().code
     monkeypatch.setattr(nle, "code_fingerprint", lambda: code)
@@ -149,7 +149,7 @@ def test_code_fingerprint_covers_the_numerics_not_the_report(tmp_path, monkeypat
     """On a package tree of its own: an edit of a numeric source or of the data the
     verdicts read changes the fingerprint; an edit of the report, the plots, the
     engagement study's data or the store itself does not."""
-    files = {"analysis/steady_state.py": "a", "model/assembly.py": "b",
+    files = {"linear/steady_state.py": "a", "model/assembly.py": "b",
              "reporting/sections/x.py": "c", "plotting/y.py": "d", "cli/z.py": "e",
              "data/ensembles/walker2014-nonlinear-findings.toml": "f",
              "data/parameters/set.toml": "g", "data/engagement/study.csv.gz": "h",
@@ -166,7 +166,7 @@ def test_code_fingerprint_covers_the_numerics_not_the_report(tmp_path, monkeypat
         counts[rel] = V.code_fingerprint() != base
         (tmp_path / rel).write_text(text)
     assert V.code_fingerprint() == base
-    assert counts == {"analysis/steady_state.py": True, "model/assembly.py": True,
+    assert counts == {"linear/steady_state.py": True, "model/assembly.py": True,
                       "reporting/sections/x.py": False, "plotting/y.py": False,
                       "cli/z.py": False,
                       "data/ensembles/walker2014-nonlinear-findings.toml": True,

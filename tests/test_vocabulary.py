@@ -3,7 +3,7 @@
 The table below is docs/api/vocabulary.md's: one name, one default and one argument order
 for each concept. The test walks ``inspect.signature`` of every public callable (every
 name in the ``__all__`` of ``dctvib``, of each of its subpackages and of the analyses'
-entry modules ``dctvib.analysis.<name>``) and every option of every ``dctvib`` command,
+entry modules ``dctvib.linear.<name>``) and every option of every ``dctvib`` command,
 and fails on a known concept under another name, a second default, or torque before
 speed. On main before this change (13d4339) the two walks report 21 + 6 problems:
 ``grounded`` (powertrain, calibrate, make_problem, ModalProblem), ``mean_torque``
@@ -57,14 +57,14 @@ EXEMPT = {
     ("dctvib.driveline.powertrain.Powertrain", "grounded"):
         "the record's boolean attribute (pt.grounded), built by powertrain(vehicle=...); "
         "its constructor is not the entry point",
-    ("dctvib.analysis.transient.scenario.OperatingPoint", "engine_speed"):
+    ("dctvib.timedomain.transient.scenario.OperatingPoint", "engine_speed"):
         "a result record beside wheel_speed (two speeds: the engine's and the wheels')",
-    ("dctvib.analysis.transient.simplification.SimplificationCheck", "grounded"):
+    ("dctvib.timedomain.transient.simplification.SimplificationCheck", "grounded"):
         "a result array: the grounded model's phasors beside simulated and full_linear",
-    ("dctvib.analysis.transient.inputs.EngineTorque", "mean_torque"):
+    ("dctvib.timedomain.transient.inputs.EngineTorque", "mean_torque"):
         "EngineTorque.torque(t, theta) is the load's signal; its mean is mean_torque, "
         "keyword-only",
-    ("dctvib.analysis.harmonic_balance.stability.floquet_multipliers", "omega"):
+    ("dctvib.nonlinear.harmonic_balance.stability.floquet_multipliers", "omega"):
         "the response's base frequency (rad/s), not an engine speed",
 }
 
@@ -88,7 +88,7 @@ def _public_modules():
         if m.name.startswith(("dctvib.cli", "dctvib.plotting", "dctvib.reporting.sections")):
             continue
         parent = m.name.rsplit(".", 1)[0]
-        if m.ispkg or parent == "dctvib.analysis" or parent == "dctvib":
+        if m.ispkg or parent == "dctvib.linear" or parent == "dctvib":
             names.append(m.name)
     return names
 
@@ -255,9 +255,9 @@ def test_the_checks_catch_what_they_claim(monkeypatch):
 
 
 def test_deprecated_keywords_warn_and_mean_the_same():
-    from dctvib.analysis.steady_state import steady_state
-    from dctvib.analysis.transient import operating_point
+    from dctvib.linear.steady_state import steady_state
     from dctvib.presets import powertrain
+    from dctvib.timedomain.transient import operating_point
 
     with pytest.warns(DeprecationWarning, match=r"powertrain\(\): grounded= is deprecated"
                                                 r".*use vehicle="):
@@ -293,9 +293,9 @@ def test_old_and_new_spelling_together_is_one_error():
 def test_a_positional_swap_of_speed_and_torque_is_refused_not_silent():
     """Where torque came before speed (0.1), both are keyword-only now: the old
     positional call raises instead of swapping them."""
-    from dctvib.analysis.harmonic_balance import continue_speed, periodic_response
-    from dctvib.analysis.transient import operating_point, powertrain_loads
+    from dctvib.nonlinear.harmonic_balance import continue_speed, periodic_response
     from dctvib.presets import powertrain
+    from dctvib.timedomain.transient import operating_point, powertrain_loads
 
     pt = powertrain("single")
     g = powertrain("single", vehicle="grounded").system
@@ -325,7 +325,7 @@ def test_modal_command_and_python_print_the_same_table_by_default(run_cli):
     in JSON (the same computation: 1e-12 relative)."""
     import json
 
-    from dctvib.analysis import modal_analysis
+    from dctvib.linear import modal_analysis
     from dctvib.presets import powertrain
 
     ref = modal_analysis(powertrain("single").system)

@@ -1,4 +1,4 @@
-"""Waveform shape and phase measures (analysis/waveform.py) on synthetic waveforms with
+"""Waveform shape and phase measures (linear/waveform.py) on synthetic waveforms with
 closed-form answers, and on a steady-state result against its own time history."""
 
 from __future__ import annotations
@@ -8,15 +8,15 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from dctvib.analysis.steady_state import steady_state
-from dctvib.analysis.waveform import (
+from dctvib.errors import ExcitationError
+from dctvib.linear.steady_state import steady_state
+from dctvib.linear.waveform import (
     SAWTOOTH_ASYMMETRY,
     harmonic_ratio,
     rise_fraction,
     waveform_correlation,
     waveform_shape,
 )
-from dctvib.errors import ExcitationError
 from dctvib.presets import powertrain
 
 P = 3600

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from dctvib import powertrain
-from dctvib.analysis.campbell import campbell
+from dctvib.linear.campbell import campbell
 
 pt = powertrain("single", gear=4, vehicle="grounded")
 result = campbell(pt.system, "inline4", np.linspace(50.0, 600.0, 300), torque=100.0)

@@ -11,7 +11,7 @@ Writes: sweep.png, sweep_best.csv
 
 import matplotlib.pyplot as plt
 
-from dctvib.analysis.design_sweep import DesignSpace, Dimension, Scale, design_sweep
+from dctvib.linear.design_sweep import DesignSpace, Dimension, Scale, design_sweep
 
 space = DesignSpace((Dimension("K1", 500.0, 5e4, Scale.LOG),
                      Dimension("C1", 0.0, 10.0),

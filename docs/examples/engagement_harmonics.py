@@ -11,7 +11,7 @@ Writes: engagement.png, engagement_summary.csv
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from dctvib.analysis.engagement import engagement
+from dctvib.timedomain.engagement import engagement
 
 r = engagement("single", gear=4, engine="inline4", speed=100.0, torque=100.0)
 keys = ["sync_time_s", "sync_friction_work_j", "peak_specific_friction_power_w_mm2",

@@ -11,7 +11,7 @@ Writes: monte_carlo.png, monte_carlo_statistics.csv
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from dctvib.analysis.engagement import monte_carlo, prepare
+from dctvib.timedomain.engagement import monte_carlo, prepare
 
 setup = prepare("dual", 4, "v8", 100.0, 100.0)
 mc = monte_carlo(setup, samples=500, seed=1)

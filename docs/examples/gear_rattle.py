@@ -12,8 +12,8 @@ Writes: rattle.png, rattle_metrics.csv
 import matplotlib.pyplot as plt
 
 from dctvib import powertrain
-from dctvib.analysis.rattle import rattle
-from dctvib.analysis.transient import operating_point, powertrain_loads
+from dctvib.timedomain.rattle import rattle
+from dctvib.timedomain.transient import operating_point, powertrain_loads
 
 speed, torque = 100.0, 20.0
 pt = powertrain("single", gear=4, meshes={"i1": {"backlash": 0.001}})

@@ -11,7 +11,7 @@ Writes: nonlinear_damper.png, nonlinear_damper.csv
 import matplotlib.pyplot as plt
 
 from dctvib import powertrain
-from dctvib.analysis.harmonic_balance import continue_speed
+from dctvib.nonlinear.harmonic_balance import continue_speed
 from dctvib.presets.dampers import damper, damper_system
 
 pt = powertrain("single", gear=4, vehicle="grounded")

@@ -14,8 +14,8 @@ __all__ = ["ModalResult", "modal_analysis", "undamped_modes", "DctvibError",
 
 # imported on first use (PEP 562), so that ``import dctvib`` (and the command line's
 # start-up, which an early Ctrl-C may interrupt) does not load the numerical stack
-_LAZY = {"ModalResult": ".analysis", "modal_analysis": ".analysis",
-         "undamped_modes": ".analysis", "TorsionalNetwork": ".model", "assemble": ".model",
+_LAZY = {"ModalResult": ".linear", "modal_analysis": ".linear",
+         "undamped_modes": ".linear", "TorsionalNetwork": ".model", "assemble": ".model",
          "Powertrain": ".presets", "powertrain": ".presets", "load_driveline": ".driveline",
          "rpm": ".units"}
 

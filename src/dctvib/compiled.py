@@ -37,18 +37,18 @@ __all__ = ["njit", "cache_key", "cache_dir", "COMPILED_SOURCES"]
 #: jitted function takes a name from (``tests/test_numba_cache.py`` checks the list).
 COMPILED_SOURCES = (
     "compiled.py",
-    "analysis/law_kernel.py",
-    "analysis/stepper/dop853.py",
-    "analysis/stepper/events.py",
-    "analysis/stepper/tableau.py",
-    "analysis/transient/kernel.py",
-    "analysis/rattle/kernel.py",
-    "analysis/engagement/dynamics.py",
-    "analysis/engagement/integrate.py",
-    "analysis/engagement/kernel.py",
-    "analysis/engagement/layout.py",
-    "analysis/engagement/propagate.py",
-    "analysis/engagement/transitions.py",
+    "timedomain/law_kernel.py",
+    "timedomain/stepper/dop853.py",
+    "timedomain/stepper/events.py",
+    "timedomain/stepper/tableau.py",
+    "timedomain/transient/kernel.py",
+    "timedomain/rattle/kernel.py",
+    "timedomain/engagement/dynamics.py",
+    "timedomain/engagement/integrate.py",
+    "timedomain/engagement/kernel.py",
+    "timedomain/engagement/layout.py",
+    "timedomain/engagement/propagate.py",
+    "timedomain/engagement/transitions.py",
 )
 
 #: Keyed cache folders kept (the current one included) before older ones are removed.

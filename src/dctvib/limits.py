@@ -194,11 +194,11 @@ def one_core():
 
 def estimate_steady_state(n_variants: int, n_orders: int, n_dofs: int,
                           n_harmonics: int) -> float:
-    """Bytes held by a linear steady state (:func:`dctvib.analysis.steady_state`) of
+    """Bytes held by a linear steady state (:func:`dctvib.linear.steady_state`) of
     ``n_variants`` operating points (speeds x designs), ``n_orders`` engine orders and
     ``n_dofs`` degrees of freedom, and by its exact peak-to-peak values over a period of
     ``n_harmonics`` harmonics of the fundamental order (a grid of 8 points a harmonic:
-    :func:`dctvib.analysis.periodic.trig_extremes`).
+    :func:`dctvib.linear.periodic.trig_extremes`).
 
     Complex amplitudes (16 bytes) per variant, order and DOF, about four arrays of them;
     the trigonometric coefficients per variant, DOF and harmonic; the grid of ``8 M`` points
@@ -214,7 +214,7 @@ def estimate_steady_state(n_variants: int, n_orders: int, n_dofs: int,
 
 def estimate_extremes_grid(n_signals: float, n_harmonics: int) -> float:
     """Bytes of the grid of the exact peak-to-peak
-    (:func:`dctvib.analysis.periodic.trig_extremes`): ``8 M`` points per signal (at least
+    (:func:`dctvib.linear.periodic.trig_extremes`): ``8 M`` points per signal (at least
     16) for ``n_signals`` signals, in chunks of 2 million points (or one signal if more),
     about four arrays of a chunk's size (the samples, the FFT's input and temporaries);
     0 without harmonics. Pass ``float("inf")`` signals for the largest chunk."""
@@ -226,7 +226,7 @@ def estimate_extremes_grid(n_signals: float, n_harmonics: int) -> float:
 
 
 def estimate_monodromy(n_steps: int, n_state: int) -> float:
-    """Bytes of a monodromy matrix by sub-steps (:func:`dctvib.analysis.harmonic_balance.
+    """Bytes of a monodromy matrix by sub-steps (:func:`dctvib.nonlinear.harmonic_balance.
     stability.monodromy`): about six stacks of ``n_steps`` state matrices
     ``n_state x n_state`` (floats) held at once (A, its exponential and the Taylor terms,
     the time-varying stiffness and damping)."""
@@ -350,7 +350,7 @@ def check_work(field: str, value, operations: float, hint: str = "give a smaller
 
 def estimate_extremes_work(n_series: float, n_harmonics: int) -> float:
     """Operations of the exact extremes of ``n_series`` periodic signals of
-    ``M = n_harmonics`` harmonics (:func:`dctvib.analysis.periodic.trig_extremes`: each
+    ``M = n_harmonics`` harmonics (:func:`dctvib.linear.periodic.trig_extremes`: each
     signal on a grid of ``8 M`` points by one FFT, then safeguarded Newton steps, each an
     evaluation of the ``M`` harmonics): about ``300 (M + 1)`` operations a signal and
     5e4 a call (measured: 300 signals of 5000 harmonics take about 4.6 s, of 500
@@ -363,7 +363,7 @@ def estimate_extremes_work(n_series: float, n_harmonics: int) -> float:
 
 def estimate_steady_state_work(n_variants: float, n_orders: int, n_dofs: int,
                                n_harmonics: int) -> float:
-    """Operations of a linear steady state (:func:`dctvib.analysis.steady_state`) of
+    """Operations of a linear steady state (:func:`dctvib.linear.steady_state`) of
     ``n_variants`` operating points and ``n_orders`` orders with ``n_dofs`` DOFs: one
     complex elimination (about ``n^3 + 10 n^2``) per variant and order, plus the exact
     peak-to-peak of angles, speeds, accelerations and torques (5 calls of ``N n``
@@ -377,12 +377,12 @@ def estimate_steady_state_work(n_variants: float, n_orders: int, n_dofs: int,
 def estimate_hbm_work(n_points: float, n_harmonics: int, n_dofs: int,
                       iterations: float = 10.0) -> float:
     """Operations of a harmonic-balance continuation
-    (:func:`dctvib.analysis.harmonic_balance.continue_speed`) of ``n_points`` speeds with
+    (:func:`dctvib.nonlinear.harmonic_balance.continue_speed`) of ``n_points`` speeds with
     ``H = n_harmonics`` harmonics and ``m = n_dofs`` nonlinear DOFs, about
     ``iterations`` Newton steps a point. Each step: a dense solve of the
     ``u = m (2H + 1)`` unknowns (``u^3`` flops) and the alternating frequency-time
     Jacobian (``2 m^2 P (2H + 1)^2`` flops over ``P`` time samples, the power of two
-    >= 8H of :func:`dctvib.analysis.harmonic_balance.fourier.basis`), both at BLAS speed
+    >= 8H of :func:`dctvib.nonlinear.harmonic_balance.fourier.basis`), both at BLAS speed
     (about 0.01 operation a flop), plus about 5e6 operations a point of overhead
     (Python, the stability by Floquet multipliers; measured: 200 points of the paper's
     damper with H = 2 take about 16 s)."""
@@ -395,13 +395,13 @@ def estimate_hbm_work(n_points: float, n_harmonics: int, n_dofs: int,
 
 def estimate_engagements_work(n_engagements: float) -> float:
     """Operations of ``n_engagements`` synchronizer engagements
-    (:func:`dctvib.analysis.engagement.monte_carlo`, ``engagement_map``): about 5e5 each
+    (:func:`dctvib.timedomain.engagement.monte_carlo`, ``engagement_map``): about 5e5 each
     (measured: a batch of 100 of the paper's engagements takes about 0.4 s)."""
     return 5e5 * float(n_engagements)
 
 
 def estimate_calibration_work(n_starts: float, n_parameters: int) -> float:
-    """Operations of a calibration (:func:`dctvib.analysis.calibration.calibrate`) from
+    """Operations of a calibration (:func:`dctvib.calibration.calibrate`) from
     ``n_starts`` starts fitting ``n_parameters`` parameters: about ``3e6 (1 + d)`` a start
     (least squares on modal targets; measured: 1000 starts of one parameter take about
     60 s)."""
@@ -410,7 +410,7 @@ def estimate_calibration_work(n_starts: float, n_parameters: int) -> float:
 
 def estimate_design_sweep_work(n_designs: float, n_speeds: int, n_orders: int,
                                n_dofs: int, n_harmonics: int) -> float:
-    """Operations of a design sweep (:func:`dctvib.analysis.design_sweep.design_sweep`)
+    """Operations of a design sweep (:func:`dctvib.linear.design_sweep.design_sweep`)
     of ``n_designs`` designs, each solved at ``n_speeds`` speeds (the operating speed and
     the speed range) for ``n_orders`` orders and ``n_dofs`` DOFs, with the exact
     peak-to-peak of its metrics (about two signals a speed,

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dctvib.analysis import modal_analysis
+from dctvib.linear import modal_analysis
 from dctvib.parameters import DEFAULT_SET
 from dctvib.presets import powertrain
 

@@ -8,8 +8,8 @@ import dataclasses
 import click
 import numpy as np
 
-from ..analysis.harmonic_balance import periodic_response
-from ..analysis.harmonic_balance.fourier import evaluate, samples
+from ..nonlinear.harmonic_balance import periodic_response
+from ..nonlinear.harmonic_balance.fourier import evaluate, samples
 from ..presets import powertrain
 from ..presets.dampers import DAMPER_COUPLING, DamperKind, damper, damper_system
 from .options import parse_sets

@@ -78,7 +78,7 @@ def plot_to_file(draw, path: str | Path, title: str | None = None) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..analysis.figure import figure_of
+    from ..results.figure import figure_of
 
     fig = figure_of(draw())
     if title:

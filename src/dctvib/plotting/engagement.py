@@ -199,7 +199,7 @@ def plot_sobol(table, ax=None, outputs=None, labels=None):
     """Sobol' first-order (S1) and total (ST) indices as grouped bars with their
     confidence intervals, one axis per output. ``table``: rows ``output``,
     ``parameter``, ``S1``, ``S1_conf``, ``ST``, ``ST_conf`` (see
-    :class:`dctvib.analysis.engagement.sync_ensemble.SyncEnsemble`); ``labels``: output ->
+    :class:`dctvib.findings.sync_ensemble.SyncEnsemble`); ``labels``: output ->
     panel title (default the output's name). Returns the axes."""
     outputs = list(outputs or dict.fromkeys(table["output"]))
     if ax is None:

@@ -17,7 +17,7 @@ def _axes(ax, n=1, figsize=(7, 4)):
 
 def plot_periodic_response(result, dof: str = "synchronizer", axes=None, n_points=512):
     """Angle (rad), velocity (rad/s) and acceleration (rad/s^2) of ``dof`` over one period;
-    returns the Figure (what every result's ``plot()`` returns, :mod:`dctvib.analysis.figure`)."""
+    returns the Figure (what every result's ``plot()`` returns, :mod:`dctvib.results.figure`)."""
     axes = _axes(axes, 3, (7, 6))
     k = result.dof(dof)
     t, q, v, a = result.time_history(n_points)

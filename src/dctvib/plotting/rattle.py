@@ -1,4 +1,4 @@
-"""Plot of a :class:`~dctvib.analysis.rattle.RattleResult`."""
+"""Plot of a :class:`~dctvib.timedomain.rattle.RattleResult`."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Plot of the torque ranges of a :class:`~dctvib.analysis.torque_reversal.TorqueReversal`."""
+"""Plot of the torque ranges of a :class:`~dctvib.linear.torque_reversal.TorqueReversal`."""
 
 from __future__ import annotations
 

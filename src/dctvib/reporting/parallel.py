@@ -225,9 +225,9 @@ def run_parallel(builders: Sequence[SectionBuilder], params: str, folder: Path,
     import threading
     from concurrent.futures.process import BrokenProcessPool
 
-    from ..analysis.harmonic_balance.threads import single_blas_thread
     from ..errors import SolverError
     from ..limits import one_core
+    from ..nonlinear.harmonic_balance.threads import single_blas_thread
 
     queue = list(plan(builders))
     lock = threading.Lock()

@@ -2,7 +2,7 @@
 closed-form cone and index mechanics, and the actuator force.
 
 The engagement dynamics that couple the mechanism to a powertrain live in
-:mod:`dctvib.analysis.engagement`.
+:mod:`dctvib.timedomain.engagement`.
 """
 
 from .actuator import ActuatorForce, from_csv, ramp, step, table

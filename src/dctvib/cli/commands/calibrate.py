@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import click
 
-from ...analysis.calibration import LOSSES, ParameterSpace, calibrate, parse_vary
+from ...calibration import LOSSES, ParameterSpace, calibrate, parse_vary
 from ...errors import InputError
 from ...progress import Progress
 from ..options import format_option, model_options, parse_sets, quiet_option
@@ -32,7 +32,7 @@ def _variables(vary, start):
 
 
 def _ensemble(model, members, seed, out, vary, joint, quiet=False):
-    from ...analysis.calibration.ensemble import generate_ensemble, generate_joint_ensemble
+    from ...calibration.ensemble import generate_ensemble, generate_joint_ensemble
 
     if vary:
         raise InputError("--ensemble uses the documented bounds; do not combine with --vary",
@@ -64,7 +64,7 @@ def _ensemble(model, members, seed, out, vary, joint, quiet=False):
 
 def _command_line_targets(items):
     """``--target HZ[:TOL_HZ]`` items -> TargetSet (tolerance default 0.5 Hz)."""
-    from ...analysis.calibration.targets import frequency_targets
+    from ...calibration.targets import frequency_targets
 
     freqs, tols = [], []
     for item in items:
@@ -101,7 +101,7 @@ TARGET_TOLERANCE_HZ = 0.5
                    "--driveline a value named in the file.")
 @click.option("--ensemble", "ensemble", type=click.IntRange(1, 100_000), default=None,
               help="Instead of one fit: sample this many sets reproducing Table 1 within "
-                   "the documented plausible bounds (dctvib.analysis.calibration.ensemble) "
+                   "the documented plausible bounds (dctvib.calibration.ensemble) "
                    "and write them to --out FILE.toml with provenance (seeded by --seed).")
 @click.option("--joint", "joint", is_flag=True, default=False,
               help="With --ensemble: sample both transmissions together, the shared "
@@ -153,8 +153,8 @@ def calibrate_cmd(model, params, gear, sets, vehicle, grounded_alias, targets, t
     variables = _variables(vary, start)
     vehicle = resolve_vehicle(vehicle, grounded_alias)
     if vehicle is None:  # the targets say which model they belong to
-        from ...analysis.calibration.calibrate import _target_model
-        from ...analysis.calibration.targets import load_targets
+        from ...calibration.calibrate import _target_model
+        from ...calibration.targets import load_targets
 
         vehicle = load_targets(targets, _target_model(model, targets)).vehicle or \
             DEFAULT_VEHICLE

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import click
 
-from ...analysis.campbell import campbell as campbell_sweep
-from ...analysis.engine_speeds import is_speed_dependent
 from ...errors import InputError
 from ...excitation import check_torque
+from ...excitation.engine_speeds import is_speed_dependent
+from ...linear.campbell import campbell as campbell_sweep
 from ...presets import powertrain
 from ...progress import Progress
 from ..mesh_option import mesh_option, parse_meshes

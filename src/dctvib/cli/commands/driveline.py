@@ -74,7 +74,7 @@ def check_payload(d) -> dict:
     """What ``dctvib driveline check`` prints: the assembled system free and grounded,
     the roles, the nodes' inertias, rigid-body modes and the lowest natural
     frequencies."""
-    from ...analysis import modal_analysis
+    from ...linear import modal_analysis
 
     pt = d.powertrain()
     s = pt.system

@@ -140,11 +140,11 @@ def _prepare_kwargs(model, params, gear, sets, target_gear, engine_name, speed, 
                     vehicle, synchronizer, synchronizer_role, harmonics, drag, hub,
                     drag_reference, open_shaft_speed, actuator_force, actuator_ramp,
                     actuator_table, rtol, damper, open_shaft="dragged"):
-    """:func:`~dctvib.analysis.engagement.prepare`'s arguments of the command line: the
+    """:func:`~dctvib.timedomain.engagement.prepare`'s arguments of the command line: the
     powertrain built, its synchronizer ``synchronizer_role`` with its own set unless
     ``--synchronizer`` names one."""
-    from ...analysis.engagement.inputs import engaging_synchronizer
     from ...synchronizer import load_synchronizer
+    from ...timedomain.engagement.inputs import engaging_synchronizer
 
     pt_sets, sync_sets = _split_sets(sets, model)
     pt = _powertrain(model, params, gear, vehicle, pt_sets)
@@ -187,7 +187,7 @@ def engage(model, params, gear, sets, target_gear, engine_name, speed, torque, v
 
     Synchronizer values are set like parameters: --set cone_mu_dynamic=0.08.
     """
-    from ...analysis.engagement import engagement, monte_carlo, prepare
+    from ...timedomain.engagement import engagement, monte_carlo, prepare
 
     out_path = check_output_path(out, "--out", (".csv",))
     plot_path = check_output_path(plot, "--plot", (".png", ".pdf", ".svg"))
@@ -408,7 +408,7 @@ def engage_map(vary, driveline, gear, sets, synchronizer_role, samples, seed, sc
                max_clash, out, plot, open_shaft, fmt, quiet):
     """Engagement statistics over a grid of designs and operating points (the paper's
     models, or a --driveline's synchronizer)."""
-    from ...analysis.engagement import engagement_map
+    from ...timedomain.engagement import engagement_map
 
     out_path = check_output_path(out, "--out", (".csv",))
     plot_path = check_output_path(plot, "--plot", (".png", ".pdf", ".svg"))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 import numpy as np
 
-from ...analysis import modal_analysis
+from ...linear import modal_analysis
 from ...presets import powertrain
 from ..mesh_option import mesh_option, parse_meshes
 from ..options import format_option, model_options, parse_sets

@@ -48,9 +48,9 @@ def rattle_cmd(model, params, gear, sets, meshes, engine_name, speed, torque, du
     flexible meshes with backlash (--mesh NAME:... changes one of them by name, the
     settings not given kept from the file)."""
 
-    from ...analysis.rattle import rattle
-    from ...analysis.rattle.linear_check import linear_reversal
-    from ...analysis.transient import operating_point, powertrain_loads
+    from ...timedomain.rattle import rattle
+    from ...timedomain.rattle.linear_check import linear_reversal
+    from ...timedomain.transient import operating_point, powertrain_loads
 
     check_output_path(out, "--out", (".csv",))
     check_output_path(plot, "--plot", (".png", ".pdf", ".svg"))
@@ -96,8 +96,8 @@ def rattle_powertrain(model, params, gear, sets, specs, items):
     """The free powertrain of ``dctvib rattle``: ``model`` ("single", "dual" or a
     :class:`~dctvib.driveline.Driveline`) with the ``--mesh`` settings ``specs``; refused
     (one line) when a --mesh names no mesh of the driveline or no mesh has backlash."""
-    from ...analysis.rattle.linear_check import backlash_meshes
     from ...presets import powertrain
+    from ...timedomain.rattle.linear_check import backlash_meshes
 
     if not isinstance(model, str):
         known = [m.name for m in model.meshes]
@@ -121,10 +121,10 @@ def rattle_powertrain(model, params, gear, sets, specs, items):
 
 def _check_window(engine_name, speed: float, torque: float, duration: float,
                   settle: float) -> None:
-    """:func:`dctvib.analysis.rattle.result.check_metrics_window` of the engine's orders
+    """:func:`dctvib.timedomain.rattle.result.check_metrics_window` of the engine's orders
     at ``speed`` (rad/s) and ``torque`` (N m)."""
-    from ...analysis.rattle.result import check_metrics_window
     from ...excitation import engine
+    from ...timedomain.rattle.result import check_metrics_window
 
     orders = engine(engine_name, speed=speed, torque=torque).orders
     check_metrics_window(orders, speed, duration, settle, ("--duration", "--settle"))

@@ -112,7 +112,7 @@ def rattle_study_cmd(params, models, engines, gears, dampers, speed_range, drive
     peak-to-peak with the clearance and with the meshes closed (rad/s), next to the
     linear model's minimum mesh torque (N m). Vehicle free at the balancing incline.
     """
-    from ...analysis.rattle.study import (
+    from ...timedomain.rattle.study import (
         RattleStudyGrid,
         rattle_study,
         study_meshes,

@@ -12,8 +12,8 @@ import math
 
 import click
 
-from ...analysis.steady_state import steady_state
 from ...excitation import check_speed, check_torque, engine
+from ...linear.steady_state import steady_state
 from ...presets import powertrain
 from ..engine_names import ENGINE_METAVAR, engine_help
 from ..mesh_option import mesh_option, parse_meshes
@@ -174,8 +174,8 @@ def response_payload(pt, eng, result, history, method: str = "linear") -> dict:
 
 def _reversal(pt, eng, result):
     """Mean, minimum and maximum torque of every coupling and mesh over the cycle
-    (:mod:`dctvib.analysis.torque_reversal`), or None for a batch."""
-    from ...analysis.torque_reversal import torque_reversal
+    (:mod:`dctvib.linear.torque_reversal`), or None for a batch."""
+    from ...linear.torque_reversal import torque_reversal
 
     if pt.system.batch_shape:
         return None

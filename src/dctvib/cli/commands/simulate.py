@@ -7,11 +7,11 @@ import math
 import click
 import numpy as np
 
-from ...analysis.transient import ExcitationForm, operating_point, powertrain_loads, simulate
 from ...errors import InputError
 from ...excitation import check_incline, engine
 from ...presets import powertrain
 from ...progress import Progress
+from ...timedomain.transient import ExcitationForm, operating_point, powertrain_loads, simulate
 from ..engine_names import ENGINE_METAVAR, engine_help
 from ..mesh_option import mesh_option, parse_meshes
 from ..options import format_option, model_options, parse_sets, quiet_option

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import click
 
-from ...analysis.design_sweep import DesignSpace, Dimension, Sampling, design_sweep
 from ...errors import InputError
+from ...linear.design_sweep import DesignSpace, Dimension, Sampling, design_sweep
 from ...parameters import DEFAULT_SET
 from ...progress import Progress
 from ..options import driveline_into_model, format_option, parse_range, parse_sets, quiet_option

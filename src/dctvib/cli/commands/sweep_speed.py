@@ -10,11 +10,11 @@ from __future__ import annotations
 import click
 import numpy as np
 
-from ...analysis.engine_speeds import is_speed_dependent
-from ...analysis.harmonic_balance import continue_speed
-from ...analysis.torque_reversal import torque_reversal
 from ...excitation import engine
 from ...excitation.engine import check_torque
+from ...excitation.engine_speeds import is_speed_dependent
+from ...linear.torque_reversal import torque_reversal
+from ...nonlinear.harmonic_balance import continue_speed
 from ...progress import Progress
 from ..engine_names import ENGINE_METAVAR, engine_help
 from ..mesh_option import mesh_option, parse_meshes

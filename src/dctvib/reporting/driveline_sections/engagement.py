@@ -1,14 +1,14 @@
 """Driveline report section: the engagement of every synchronizer role at the operating
-point, with and without the engine harmonics (:mod:`dctvib.analysis.engagement`).
+point, with and without the engine harmonics (:mod:`dctvib.timedomain.engagement`).
 
 For each synchronizer of the roles: one engagement at crank angle 0 (steps 1-6 of the
 paper's "Synchronizer Mechanism Background"), a Monte Carlo over the start crank angle
 and the dog-tooth offset run once with the harmonics (Eq. 15) and once, on the same
-random inputs, on the mean torque alone (:func:`~dctvib.analysis.engagement.monte_carlo`,
-:meth:`~dctvib.analysis.engagement.MonteCarloResult.comparison`: paired differences with
+random inputs, on the mean torque alone (:func:`~dctvib.timedomain.engagement.monte_carlo`,
+:meth:`~dctvib.timedomain.engagement.MonteCarloResult.comparison`: paired differences with
 bootstrap intervals, probabilities with Wilson intervals), and, where the synchronizer set
 gives its assumed values a range, the findings' robustness over an ensemble of those
-values (the members of :func:`~dctvib.analysis.engagement.sync_ensemble.design`'s first
+values (the members of :func:`~dctvib.findings.sync_ensemble.design`'s first
 matrix, a scrambled Sobol' sequence; the same random inputs in every member).
 """
 
@@ -17,12 +17,12 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...analysis.calibration.verdicts import robustness_label
-from ...analysis.engagement import engagement, monte_carlo, prepare
-from ...analysis.engagement.run import _samples, _without_harmonics
-from ...analysis.engagement.sync_ensemble import CHANGE_FRACTION, _case_stats, design
-from ...analysis.intervals import BOOTSTRAP_RESAMPLES
 from ...errors import DctvibError, SolverError
+from ...findings.sync_ensemble import CHANGE_FRACTION, _case_stats, design
+from ...findings.verdicts import robustness_label
+from ...results.intervals import BOOTSTRAP_RESAMPLES
+from ...timedomain.engagement import engagement, monte_carlo, prepare
+from ...timedomain.engagement.run import _samples, _without_harmonics
 from ..document import Figure, Finding, Section, Table
 from ..sections.engagement import _stats_row
 from .overview import without_synchronizers

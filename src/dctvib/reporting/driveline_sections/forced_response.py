@@ -1,6 +1,6 @@
 """Driveline report section: the steady-state forced response at every synchronizer hub
 (the roles' ``synchronizers``) over the engine speed range, order by order (Eq. 19,
-:func:`dctvib.analysis.campbell.campbell` at the hub's DOF)."""
+:func:`dctvib.linear.campbell.campbell` at the hub's DOF)."""
 
 from __future__ import annotations
 

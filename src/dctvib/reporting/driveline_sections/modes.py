@@ -1,12 +1,12 @@
 """Driveline report section: free vibration of the assembled system (Eq. 14): natural
-frequencies, damping ratios and mode shapes (:func:`dctvib.analysis.modal.modal_analysis`)."""
+frequencies, damping ratios and mode shapes (:func:`dctvib.linear.modal.modal_analysis`)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 
-from ...analysis.modal import modal_analysis
+from ...linear.modal import modal_analysis
 from ..document import Figure, Section, Table
 
 TITLE = "Modes: natural frequencies, damping and mode shapes"
@@ -22,7 +22,7 @@ def modes(ctx):
 def shape_table(res) -> pd.DataFrame:
     """Mode shapes, one row per DOF and one column per mode: the magnitude with the sign
     of the real part, each mode scaled to its largest +1
-    (:meth:`~dctvib.analysis.modal_result.ModalResult.signed_shapes`)."""
+    (:meth:`~dctvib.linear.modal_result.ModalResult.signed_shapes`)."""
     shapes = np.asarray(res.signed_shapes())
     out = pd.DataFrame({"dof": list(res.dofs)})
     for m in range(shapes.shape[1]):

@@ -1,18 +1,18 @@
 """Driveline report section: gear rattle, when the driveline has flexible meshes with
-backlash: the linear torque-reversal check (:func:`dctvib.analysis.torque_reversal.
+backlash: the linear torque-reversal check (:func:`dctvib.linear.torque_reversal.
 torque_reversal`) and an event-located simulation of the clearances at the operating
-point (:func:`dctvib.analysis.rattle.rattle`)."""
+point (:func:`dctvib.timedomain.rattle.rattle`)."""
 
 from __future__ import annotations
 
 import pandas as pd
 
-from ...analysis.rattle import rattle
-from ...analysis.torque_reversal import torque_reversal
-from ...analysis.transient import operating_point as balance_point
-from ...analysis.transient import powertrain_loads
 from ...errors import DctvibError
+from ...linear.torque_reversal import torque_reversal
 from ...model.backlash import Backlash
+from ...timedomain.rattle import rattle
+from ...timedomain.transient import operating_point as balance_point
+from ...timedomain.transient import powertrain_loads
 from ..document import Figure, Finding, Section, Table
 
 TITLE = "Gear meshes with backlash: torque reversal and rattle"

@@ -1,11 +1,11 @@
 """Driveline report section: the Campbell diagram over the engine's orders and the
-report's speed range, and the resonances crossed (:func:`dctvib.analysis.campbell.campbell`)."""
+report's speed range, and the resonances crossed (:func:`dctvib.linear.campbell.campbell`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ...analysis.campbell import campbell
+from ...linear.campbell import campbell
 from ..document import Figure, Finding, Section, Table
 
 TITLE = "Campbell diagram: engine orders against natural frequencies"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...analysis.campbell import campbell
+from ...linear.campbell import campbell
 from ...parameters import operating_point
 from ...plotting.layout import fixed_margins
 from ...presets import powertrain

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...analysis.design_sweep import DesignSpace, Dimension, Scale, design_sweep
+from ...linear.design_sweep import DesignSpace, Dimension, Scale, design_sweep
 from ...parameters import operating_point
 from ...plotting.layout import fixed_margins
 from ..document import Figure, Finding, ReportContext, Section, Table

@@ -3,7 +3,7 @@
 Walker & Zhang (2014) ask whether the increased vibration that engine harmonics bring to
 the synchronizer (element 4) has a greater influence on its engagement (steps 1-6 of
 "Synchronizer Mechanism Background"). dctvib answers with
-:mod:`dctvib.analysis.engagement`: at the paper's operating point (Eqs. 13-15, free
+:mod:`dctvib.timedomain.engagement`: at the paper's operating point (Eqs. 13-15, free
 vehicle) the synchronizer pre-selects gear 5 from gear 4, a Monte Carlo over the start
 crank angle and the dog-tooth offset runs once with the engine harmonics (Eq. 15) and
 once, on the same samples, on the mean torque alone; for the three engines and both
@@ -16,9 +16,21 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...analysis.engagement import EngagementMap, engagement
-from ...analysis.engagement import sync_ensemble as se
-from ...analysis.engagement.study import (
+from ...errors import InputError
+from ...findings import sync_ensemble as se
+from ...linear.steady_state import steady_state
+from ...parameters import operating_point
+from ...plotting.layout import fixed_margins
+from ...presets import powertrain
+from ...results.intervals import (
+    BOOTSTRAP_RESAMPLES,
+    samples_for_wilson_half_width,
+    wilson_half_width,
+    wilson_interval,
+)
+from ...synchronizer import load_synchronizer
+from ...timedomain.engagement import EngagementMap, engagement
+from ...timedomain.engagement.study import (
     ENGINES,
     MODELS,
     SAMPLES,
@@ -29,18 +41,6 @@ from ...analysis.engagement.study import (
     EngagementStudy,
     engagement_study,
 )
-from ...analysis.intervals import (
-    BOOTSTRAP_RESAMPLES,
-    samples_for_wilson_half_width,
-    wilson_half_width,
-    wilson_interval,
-)
-from ...analysis.steady_state import steady_state
-from ...errors import InputError
-from ...parameters import operating_point
-from ...plotting.layout import fixed_margins
-from ...presets import powertrain
-from ...synchronizer import load_synchronizer
 from ..document import Figure, Finding, ReportContext, Section, Table
 
 #: A harmonic effect "changes the engagement" when a mean or 95th percentile differs from
@@ -84,12 +84,12 @@ def _stats_row(st: dict) -> dict:
 
 
 def _study(params: str) -> tuple[EngagementStudy, dict]:
-    """The study's Monte Carlo results (:mod:`dctvib.analysis.engagement.study`: shipped
+    """The study's Monte Carlo results (:mod:`dctvib.timedomain.engagement.study`: shipped
     samples when their fingerprints match, else computed): (study, {case: (setup, mc)})."""
     op = operating_point()
     study, setups = engagement_study(params, op["engine_speed_rad_s"], op["mean_torque_nm"],
                                      int(op["gear"]))
-    from ...analysis.engagement.study import cases
+    from ...timedomain.engagement.study import cases
 
     cs = cases(int(op["gear"]))
     return study, {c: (s, study.monte_carlo(c, s)) for c, s in zip(cs, setups, strict=True)}
@@ -402,7 +402,7 @@ def build(ctx: ReportContext) -> Section:
         "'effect' below is the paired relative difference of a statistic with harmonics "
         "against the same statistic of the same engagements without. "
         + ("The engagement samples are read from the study shipped with dctvib "
-           "(dctvib.analysis.engagement.study; its input and code fingerprints match this "
+           "(dctvib.timedomain.engagement.study; its input and code fingerprints match this "
            "installation, so they are the samples this run would compute)."
            if study.info.get("source") == "shipped" else
            "The engagement samples were computed in this run (the shipped study's "

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pandas as pd
 
-from ...analysis.calibration.all_verdicts import INDEPENDENT
 from ...excitation import ENGINES
+from ...findings.all_verdicts import INDEPENDENT
 from ...plotting.layout import fixed_margins
 from ..document import Figure, Finding, ReportContext, Section, Table
 

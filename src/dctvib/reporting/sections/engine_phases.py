@@ -1,7 +1,7 @@
 """Report section: the unknown phases of the engine orders (a model-form alternative).
 
 Table 2 gives no phases; the paper and dctvib use zero. Here every relative phase is swept
-(:func:`dctvib.analysis.calibration.model_forms.phase_ranges`) and the range of element 4's
+(:func:`dctvib.calibration.model_forms.phase_ranges`) and the range of element 4's
 peak-to-peak is shown for the three engines and both transmissions.
 """
 
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from ...analysis.calibration.model_forms import phase_ranges
+from ...calibration.model_forms import phase_ranges
 from ..document import Finding, ReportContext, Section, Table
 from .robustness import attach
 

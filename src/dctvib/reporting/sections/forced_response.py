@@ -1,6 +1,6 @@
 """Report section: steady-state response of element 4, paper Figs. 7, 9, 10 and 11.
 
-Each study is one batched call of :func:`dctvib.analysis.steady_state.steady_state`
+Each study is one batched call of :func:`dctvib.linear.steady_state.steady_state`
 per model on the simplified (vehicle grounded) model, Eqs. 16-19, at the paper's
 operating point (100 N m, 100 rad/s, inline four, fourth gear unless varied).
 """
@@ -12,8 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ...analysis.steady_state import SteadyStateResult, steady_state
-from ...analysis.waveform import SAWTOOTH_ASYMMETRY, waveform_shape
+from ...linear.steady_state import SteadyStateResult, steady_state
+from ...linear.waveform import SAWTOOTH_ASYMMETRY, waveform_shape
 from ...parameters import GEARS, load_parameter_set, operating_point
 from ...plotting.layout import fixed_margins
 from ...presets import powertrain
@@ -56,7 +56,7 @@ class Study:
 
 
 #: The ensemble key of each finding of :func:`_findings`, in order
-#: (:data:`dctvib.analysis.calibration.verdicts.FINDINGS`).
+#: (:data:`dctvib.findings.verdicts.FINDINGS`).
 ENSEMBLE_KEYS = ("fig7_inline4_largest", "fig7c_v8_half", "fig9_gear_trend",
                  "fig10_soft_isolates", "fig10d_stiff_worst", "fig11_c1_increases",
                  "dual_below_single")
@@ -204,7 +204,7 @@ def _shape(study: Study, model: str):
 
 
 def _waveform_findings(st: dict[str, Study]) -> tuple[pd.DataFrame, list[Finding]]:
-    """Figs. 9 and 10 waveform claims judged by :mod:`dctvib.analysis.waveform`."""
+    """Figs. 9 and 10 waveform claims judged by :mod:`dctvib.linear.waveform`."""
     f9, f10 = st["fig9"], st["fig10"]
     w9 = {m: _shape(f9, m) for m in MODELS}
     w10 = {m: _shape(f10, m) for m in MODELS}

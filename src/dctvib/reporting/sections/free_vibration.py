@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...analysis import modal_analysis, undamped_modes
-from ...analysis.calibration.all_verdicts import BY_CONSTRUCTION
 from ...errors import ParameterError
+from ...findings.all_verdicts import BY_CONSTRUCTION
+from ...linear import modal_analysis, undamped_modes
 from ...parameters import GEARS, PAPER_FREQUENCY_PRECISION_HZ, load_parameter_set, paper_table
 from ...plotting.layout import fixed_margins
 from ...presets import powertrain

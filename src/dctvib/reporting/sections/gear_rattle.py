@@ -1,9 +1,9 @@
 """Report section: gear meshes with backlash, torque reversal and rattle (beyond the paper).
 
 The paper's meshes are rigid. dctvib checks, for every coupling and mesh of the linear
-model, the minimum torque over the engine cycle (:mod:`dctvib.analysis.torque_reversal`):
+model, the minimum torque over the engine cycle (:mod:`dctvib.linear.torque_reversal`):
 where it goes below zero a real mesh with backlash separates. At the paper's operating
-point it then simulates the meshes with a clearance (:mod:`dctvib.analysis.rattle`,
+point it then simulates the meshes with a clearance (:mod:`dctvib.timedomain.rattle`,
 event-located contacts) for the three engines, both transmissions and the linear and
 nonlinear dampers, and compares the synchronizer's (element 4) response with the linear
 one. The clearance (1 mrad) and the ISO 6336 mesh stiffness are ASSUMED values
@@ -15,14 +15,14 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...analysis.rattle import rattle
-from ...analysis.rattle.study import STUDY_COMMAND, floats, rattle_study, rattles, shipped_study
-from ...analysis.torque_reversal import torque_reversal
-from ...analysis.transient import operating_point as balance_point
-from ...analysis.transient import powertrain_loads
+from ...linear.torque_reversal import torque_reversal
 from ...parameters import operating_point
 from ...plotting.layout import fixed_margins
 from ...presets import powertrain
+from ...timedomain.rattle import rattle
+from ...timedomain.rattle.study import STUDY_COMMAND, floats, rattle_study, rattles, shipped_study
+from ...timedomain.transient import operating_point as balance_point
+from ...timedomain.transient import powertrain_loads
 from ..document import Figure, Finding, ReportContext, Section, Table
 
 MODELS = ("single", "dual")
@@ -134,7 +134,7 @@ build.title = TITLE
 
 
 def speed_study(params: str):
-    """The rattle study over engine speed (:mod:`dctvib.analysis.rattle.study`): the
+    """The rattle study over engine speed (:mod:`dctvib.timedomain.rattle.study`): the
     shipped one when it answers ``params`` (same input fingerprint), else computed."""
     import os
 

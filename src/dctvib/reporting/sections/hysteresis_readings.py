@@ -2,7 +2,7 @@
 
 Eq. 21 is garbled in the source. Besides dctvib's default reading (hysteresis level set by
 the sign of the twist) two readings are run through the same harmonic balance
-(:mod:`dctvib.analysis.calibration.hysteresis`): drive/coast friction depending on the
+(:mod:`dctvib.calibration.hysteresis`): drive/coast friction depending on the
 relative velocity only, and stage-dependent hysteresis. Only alt3 and alt4 (H1 != H2)
 differ between readings; the default reading's results are reused from the nonlinear
 section when it ran first.
@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import pandas as pd
 
-from ...analysis.calibration.hysteresis import READINGS, STAGE_ANGLE_RAD
-from ...analysis.calibration.model_forms import (
+from ...calibration.hysteresis import READINGS, STAGE_ANGLE_RAD
+from ...calibration.model_forms import (
     NONLINEAR_KINDS,
     hysteresis_readings,
     nonlinear_findings_by_reading,

@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...analysis.harmonic_balance import continue_speed, periodic_response
 from ...excitation import engine
+from ...nonlinear.harmonic_balance import continue_speed, periodic_response
 from ...parameters import operating_point
 from ...plotting.layout import fixed_margins
 from ...presets import powertrain

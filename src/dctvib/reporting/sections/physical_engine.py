@@ -11,10 +11,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...analysis.calibration.all_verdicts import INDEPENDENT
-from ...analysis.steady_state import steady_state
 from ...excitation import ENGINES
 from ...excitation.slider_crank.presets import PHYSICAL_ENGINES, physical_engine
+from ...findings.all_verdicts import INDEPENDENT
+from ...linear.steady_state import steady_state
 from ...parameters import load_parameter_set, operating_point
 from ...plotting.layout import fixed_margins
 from ...presets import powertrain

@@ -1,9 +1,9 @@
 """Report section: the paper's findings on every parameter set consistent with Table 1.
 
-The shipped ensembles (``dctvib.analysis.calibration.ensemble``) hold, per transmission,
+The shipped ensembles (``dctvib.calibration.ensemble``) hold, per transmission,
 sets that reproduce Table 1 within its printed precision and lie within documented
 plausible bounds. Every parameter-dependent finding of the report is evaluated on every
-pair of sets (:func:`dctvib.analysis.calibration.all_verdicts.evaluate_all`: batched
+pair of sets (:func:`dctvib.findings.all_verdicts.evaluate_all`: batched
 linear studies; the nonlinear dampers from a shipped, fingerprinted cache) and labelled
 robust (holds in all, or in none) or parameter-dependent; the findings that need no
 ensemble are listed with the reason. Sections attach the verdict to their own finding
@@ -15,16 +15,16 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...analysis.calibration import verdict_store
-from ...analysis.calibration.all_verdicts import (
+from ...calibration.ensemble import BASE_SET, ensemble_problem
+from ...calibration.identifiability import identifiability
+from ...findings import verdict_store
+from ...findings.all_verdicts import (
     COMPARATIVE,
     NOT_EVALUATED,
     NOT_PARAMETER_DEPENDENT,
     SECTION_OF,
     evaluate_all,
 )
-from ...analysis.calibration.ensemble import BASE_SET, ensemble_problem
-from ...analysis.calibration.identifiability import identifiability
 from ...plotting.layout import fixed_margins
 from ..document import Figure, Finding, ReportContext, Section, Table
 

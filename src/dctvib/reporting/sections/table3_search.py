@@ -1,6 +1,6 @@
 """Report section: can one parameter set give Table 1 and Table 3? (joint search)
 
-Reads the shipped joint-search results (``python -m dctvib.analysis.calibration.table3``)
+Reads the shipped joint-search results (``python -m dctvib.calibration.table3``)
 and re-evaluates each stored set with the current code (one modal analysis each), so a
 stale result is flagged rather than shown.
 """
@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...analysis.calibration.all_verdicts import BY_CONSTRUCTION
-from ...analysis.calibration.table3 import COMMAND, I1_RANGE, load_stored
+from ...calibration.table3 import COMMAND, I1_RANGE, load_stored
+from ...findings.all_verdicts import BY_CONSTRUCTION
 from ...parameters import paper_table
 from ..document import Finding, ReportContext, Section, Table
 

@@ -11,13 +11,13 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...analysis.calibration.all_verdicts import INDEPENDENT
-from ...analysis.transient.simplification import (
+from ...findings.all_verdicts import INDEPENDENT
+from ...plotting.layout import fixed_margins
+from ...timedomain.transient.simplification import (
     NUMERICAL_TOL,
     SIMPLIFICATION_TOL,
     simplification_check,
 )
-from ...plotting.layout import fixed_margins
 from ..document import Figure, Finding, ReportContext, Section, Table
 from .robustness import attach
 
@@ -104,7 +104,7 @@ build.title = "Transient simulation and the simplified model"
 
 def _explanation(ctx: ReportContext, checks) -> str:
     """Why the full and grounded models differ, with this run's numbers."""
-    from ...analysis import modal_analysis
+    from ...linear import modal_analysis
     from ...presets import powertrain
 
     c = checks[0]

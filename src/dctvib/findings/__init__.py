@@ -1,0 +1,1 @@
+"""The paper's findings and their verdicts over the parameter ensembles."""
