@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -275,7 +276,9 @@ def _fingerprint(spec: ChunkSpec, space: DesignSpace, n_samples, sampling, seed,
         from ...driveline import export_driveline
 
         digest = hashlib.sha256(export_driveline(model).encode()).hexdigest()
-        file = {"driveline": f"{model.origin or model.name} (content sha256 {digest[:16]})"}
+        # the file's name, not its path (the refusal's line stays short enough to name it)
+        name = Path(model.origin).name if model.origin else model.name
+        file = {"driveline": f"{name} (content sha256 {digest[:16]})"}
         model = model.name
     return {
         "dctvib_version": __version__,
