@@ -2,7 +2,7 @@
 # Mutation testing of the physics core with mutmut 3; run before a release.
 # MUTATION_SCOPE=newer mutates the second scope instead (tools/mutation-scope-newer.toml).
 # The scope (pyproject.toml [tool.mutmut]): model/{assembly,components}.py, presets/,
-# excitation/{engine,road_load}.py and analysis/{modal,steady_state,dynamic_stiffness}.py,
+# excitation/{engine,road_load}.py and linear/{modal,steady_state,dynamic_stiffness}.py,
 # 3 802 mutants, checked against the core's own tests (the list in
 # pytest_add_cli_args_test_selection). See CONTRIBUTING.md "Mutation testing" for the last
 # score and how long a run takes.

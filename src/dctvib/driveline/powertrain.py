@@ -95,7 +95,7 @@ class Powertrain:
             "grounded": self.grounded,
             "parameter_set": self.parameters.set_name,
             "flexible_meshes": [m for m, _ in self.meshes],
-            # the hubs' DOF names, for results that carry the system's meta (analysis/hubs)
+            # the hubs' DOF names, for results that carry the system's meta (linear/hubs)
             "synchronizer_hubs": [s.hub for s in self.roles.synchronizers],
         }
         return assemble(self.network, coords=self.parameters.varying(), meta=meta)
