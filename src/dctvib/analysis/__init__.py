@@ -143,10 +143,14 @@ class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
 
     def create_module(self, spec):
         _warn(spec.name, MOVED[spec.name])
-        return importlib.import_module(MOVED[spec.name])
+        module = importlib.import_module(MOVED[spec.name])
+        spec.loader_state = module.__spec__  # the import machinery overwrites __spec__
+        return module
 
     def exec_module(self, module):
-        pass
+        # the module keeps its own spec (its new name): importlib.reload of it then
+        # reloads the new module, not the alias
+        module.__spec__ = module.__spec__.loader_state
 
 
 if not any(isinstance(f, _Alias) for f in sys.meta_path):
