@@ -187,6 +187,37 @@ def test_engage_map_on_a_driveline_of_no_paper(run_cli):
                                                        rel=1e-12)
 
 
+def test_engage_map_over_a_drivelines_synchronizer_roles(run_cli):
+    """--vary synchronizer_role=... with --driveline: one cell per role, each the
+    library's map of that role on the driveline's powertrain (1e-12: the same
+    arithmetic); with --synchronizer-role too it is refused, naming that option."""
+    from dctvib.timedomain.engagement import engagement_map
+
+    twenty = DATA / "twenty-dof-driveline.toml"
+    args = ("engage-map", "--driveline", twenty, "--vary", "synchronizer_role=S57,S24",
+            "--samples", "2", "--format", "json", "--quiet")
+    r = run_cli(*args)
+    assert r.code == 0, r.err
+    cells = json.loads(r.out)["cells"]
+    assert [c["synchronizer_role"] for c in cells] == ["S57", "S24"]
+    pt = powertrain(driveline=twenty)
+    want = engagement_map({"synchronizer_role": ["S57", "S24"]}, 2, 0, powertrain=pt,
+                          open_shaft="dragged").to_dataframe()
+    for cell, (_, row) in zip(cells, want.iterrows(), strict=True):
+        for key in ("sync_time_mean_s", "initial_slip_rad_s", "target_inertia_kg_m2"):
+            assert cell[key] == pytest.approx(row[key], rel=1e-12), key
+    _one_line(run_cli(*args, "--synchronizer-role", "S57"), "--synchronizer-role = 'S57'")
+
+
+@pytest.mark.parametrize("driveline", [(), ("--driveline", "walker2014-single")])
+def test_engage_map_refuses_a_value_both_fixed_and_varied(run_cli, driveline):
+    """--set K1=... with --vary K1=...: refused (the --set was silently dropped), with
+    or without --driveline, as sweep does."""
+    r = run_cli("engage-map", *driveline, "--set", "K1=20000", "--vary", "K1=1000",
+                "--samples", "2", "--quiet")
+    _one_line(r, "--set = 'K1'", "both fixed (--set) and varied (--vary)")
+
+
 def test_engage_map_bad_input_is_one_line(run_cli):
     _one_line(run_cli(*MAP, "--driveline", RIGID, "--vary", "gear=1,2"),
               "--vary = 'gear'", "--driveline fixes")

@@ -342,7 +342,7 @@ def _map_powertrain(driveline, gear, sets, grid) -> dict:
 
     values = parse_sets(sets)
     sync = {k: v for k, v in values.items() if k in SYNCHRONIZER_KEYS}
-    clash = sorted(set(sync) & set(grid))
+    clash = sorted(set(values) & set(grid))
     if clash:
         raise InputError("a value is both fixed (--set) and varied (--vary)", field="--set",
                          value=clash[0])
@@ -421,7 +421,7 @@ def engage_map(vary, driveline, gear, sets, synchronizer_role, samples, seed, sc
     grid = parse_vary(vary)
     fixed = {} if synchronizer_role is None else {"synchronizer_role": synchronizer_role}
     fixed.update(_map_powertrain(driveline, gear, sets, grid))
-    if "synchronizer_role" in grid and fixed:
+    if "synchronizer_role" in grid and synchronizer_role is not None:
         raise InputError("give either --synchronizer-role or --vary synchronizer_role=...",
                          field="--synchronizer-role", value=synchronizer_role)
     if "open_shaft" not in grid:
