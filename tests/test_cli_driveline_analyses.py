@@ -124,12 +124,16 @@ def test_rattle_bad_input_is_one_line(run_cli):
 
 # -- rattle-study ---------------------------------------------------------------------------
 
-def test_rattle_study_on_a_driveline_equals_single_rattle_runs(run_cli):
+def test_rattle_study_on_a_driveline_equals_single_rattle_runs(run_cli, tmp_path):
+    csv = tmp_path / "study.csv"
     r = run_cli("rattle-study", "--driveline", BACKLASH, "--engines", "inline4",
                 "--speed-range", "100:160:2", "--duration", "0.3", "--settle", "0.1",
-                "--format", "json", "--quiet")
+                "--out", csv, "--format", "json", "--quiet")
     assert r.code == 0, r.err
     out = json.loads(r.out)
+    # the values are the driveline's own, not the paper's set: its name is recorded
+    assert out["params"] == "three-mass"
+    assert json.loads(csv.read_text().splitlines()[0][2:])["params"] == "three-mass"
     assert out["grid"]["gears"] == [1, 2] and out["grid"]["dampers"] == ["linear"]
     assert out["grid"]["backlash_rad"] is None
     points = pd.DataFrame(out["points"])
@@ -237,6 +241,7 @@ def test_sweep_of_a_driveline_value_equals_the_assembled_system(run_cli, tmp_pat
     assert r.code == 0, r.err
     meta = json.loads(r.out)["meta"]
     assert meta["model"] == "three-mass" and meta["dof"] == "gear" and meta["gear"] == 2
+    assert meta["params"] == "three-mass"  # its own values, not walker2014-table1-fit
     df = pd.read_csv(out)
     k = df.k_d.to_numpy()
     pt = powertrain(driveline=BACKLASH, gear=2, vehicle="grounded",
@@ -328,8 +333,11 @@ def test_python_analyses_take_a_driveline():
 
     d = load_driveline(BACKLASH)
     space = DesignSpace((Dimension.parse("k_d=3000:9000", d),))
-    res = design_sweep(d, space, 4, gear=None)
+    res = design_sweep(d, space, 4)  # the default gear: the driveline's (1 of 2)
     assert res.meta["model"] == "three-mass" and res.meta["gear"] == 1
+    assert res.meta["params"] == "three-mass"
+    paper = design_sweep("single", DesignSpace((Dimension.parse("K1=500:5000"),)), 2)
+    assert paper.meta["gear"] == 4 and paper.meta["params"] == "walker2014-table1-fit"
     k = res.samples["k_d"]
     f = modal_analysis(powertrain(driveline=d, vehicle="grounded",
                                   overrides={"k_d": k}).system).frequency_hz
@@ -337,8 +345,8 @@ def test_python_analyses_take_a_driveline():
     with pytest.raises(InputError) as e:
         Dimension.parse("K1=1:2", d)
     assert e.value.field == "--vary" and "k_d" in e.value.message
-    cal = calibrate(d, frequency_targets([4.0], [0.01]), ["k_d=2000:20000"], gear=None,
-                    vehicle="grounded", starts=2)
+    cal = calibrate(d, frequency_targets([4.0], [0.01]), ["k_d=2000:20000"],
+                    vehicle="grounded", starts=2)  # the default gear: the driveline's
     got = modal_analysis(powertrain(driveline=d, vehicle="grounded",
                                     overrides=cal.best.parameters).system).frequency_hz[0]
-    assert abs(got - 4.0) <= 0.01 and cal.model == "three-mass"
+    assert abs(got - 4.0) <= 0.01 and cal.model == "three-mass" and cal.gear == 1

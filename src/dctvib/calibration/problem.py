@@ -199,7 +199,7 @@ class ModalProblem:
 
 @renamed(grounded=("vehicle", grounded_to_vehicle))
 def make_problem(model, space: ParameterSpace, targets: TargetSet, *, params=None,
-                 gear: int = 4, vehicle: str = DEFAULT_VEHICLE,
+                 gear: int | None = None, vehicle: str = DEFAULT_VEHICLE,
                  fixed: Mapping[str, float] | None = None,
                  base: Mapping[str, float] | None = None) -> ModalProblem:
     """Check names and build a :class:`ModalProblem` (preset or user network).
@@ -231,6 +231,7 @@ def make_problem(model, space: ParameterSpace, targets: TargetSet, *, params=Non
     )
 
     model = check_model(model)
+    gear = 4 if gear is None else gear  # the paper's default gear
     pset = load_parameter_set(params if params is not None else DEFAULT_SET)
     known = MODEL_SYMBOLS[model]
     for name in list(space.names) + list(fixed):

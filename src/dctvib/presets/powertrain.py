@@ -17,7 +17,8 @@ from .dual_layshaft import dual_layshaft_network
 from .names import ENGINE, ENGINE_INPUT, ROAD_LOAD_INPUT, SYNCHRONIZER, VEHICLE, Transmission
 from .single_layshaft import single_layshaft_network
 
-__all__ = ["Powertrain", "powertrain", "PRESETS", "PAPER_ROLES", "PAPER_DRIVELINES"]
+__all__ = ["Powertrain", "powertrain", "values_name", "PRESETS", "PAPER_ROLES",
+           "PAPER_DRIVELINES"]
 
 #: The shipped driveline file of each of the paper's models.
 PAPER_DRIVELINES = {Transmission.SINGLE: "walker2014-single",
@@ -92,8 +93,7 @@ def powertrain(model: str | Transmission | Driveline = "single",
         vehicle = grounded_to_vehicle(vehicle)
     if driveline is not None or isinstance(model, Driveline):
         d = load_driveline(driveline if driveline is not None else model)
-        own = d.parameter_set is None and isinstance(params, str | Path) and \
-            str(params) == DEFAULT_SET
+        own = _own_values(d, params)
         return d.powertrain(gear, vehicle_of(vehicle).value, overrides, meshes,
                             None if own else params)
     kind = Transmission(check_model(model))
@@ -103,3 +103,19 @@ def powertrain(model: str | Transmission | Driveline = "single",
     return load_driveline(PAPER_DRIVELINES[kind]).powertrain(gear, vehicle_of(vehicle).value,
                                                              overrides,
                                                              meshes, params)
+
+
+def _own_values(d: Driveline, params) -> bool:
+    """Whether a powertrain of driveline ``d`` takes its own ``[parameters]``: a file on
+    no parameter set, ``params`` left the default."""
+    return d.parameter_set is None and isinstance(params, str | Path) and \
+        str(params) == DEFAULT_SET
+
+
+def values_name(model, params: str | Path | ParameterSet = DEFAULT_SET) -> str:
+    """The name of the values a powertrain of ``model`` takes, as results record it:
+    ``params`` (the set's name or file), or the driveline's name for a driveline with
+    values of its own (``params`` left the default)."""
+    if isinstance(model, Driveline) and _own_values(model, params):
+        return model.name
+    return params.name if isinstance(params, ParameterSet) else str(params)

@@ -22,7 +22,7 @@ __all__ = ["design_sweep"]
 
 @renamed(engine_name="engine", mean_torque="torque")
 def design_sweep(model, space: DesignSpace, n_samples: int, *,
-                 params: str = DEFAULT_SET, gear: int | None = 4, engine="inline4",
+                 params: str = DEFAULT_SET, gear: int | None = None, engine="inline4",
                  speed: float = 100.0, torque: float = 100.0, dof: str = "synchronizer",
                  speed_range=None, sampling: Sampling = Sampling.LHS, seed: int = 0,
                  chunk_size: int = 2048, client=None,
@@ -43,7 +43,8 @@ def design_sweep(model, space: DesignSpace, n_samples: int, *,
     n_samples : int
         Number of designs (points per dimension for ``Sampling.GRID``).
     params, gear : str, int
-        Parameter set and gear for the parameters not varied.
+        Parameter set and gear for the parameters not varied (gear None: the paper's
+        gear 4, a driveline's default gear).
     engine : str or EngineModel
         Engine (Table 2 preset, TOML file or model).
     speed : float or str
@@ -166,9 +167,11 @@ def design_sweep(model, space: DesignSpace, n_samples: int, *,
         index = {f.key: i for i, f in zip(todo, futures, strict=True)}
         for fut in as_completed(futures, loop=client.loop):  # client need not be the default
             finish(index[fut.key], fut.result())
+    from ...presets.powertrain import values_name
+
     metrics = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     meta = {"model": model if isinstance(model, str) else model.name, "gear": gear,
-            "params": str(params), "engine": eng.name,
+            "params": values_name(model, params), "engine": eng.name,
             "speed_rad_s": spec.speed_rad_s, "mean_torque_nm": spec.mean_torque_nm,
             "dof": dof, "sampling": Sampling(sampling).value, "seed": seed,
             "chunks": len(chunks), "scheduler": "local" if client is None else "dask",

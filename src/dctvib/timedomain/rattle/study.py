@@ -368,7 +368,10 @@ def rattle_study(params: str = "walker2014-table1-fit", grid: RattleStudyGrid | 
     table = pd.DataFrame(rows)
     fp = study_fingerprint(str(params), grid, driveline=models.get(grid.models[0])
                            if driveline is not None else None)
-    return RattleStudyResult(table, grid, str(params), {"fingerprint": fp})
+    from ...presets.powertrain import values_name
+
+    name = values_name(models[grid.models[0]], params) if driveline is not None else str(params)
+    return RattleStudyResult(table, grid, name, {"fingerprint": fp})
 
 
 def study_fingerprint(params: str, grid: RattleStudyGrid, driveline=None) -> str:
