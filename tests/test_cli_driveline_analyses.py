@@ -255,6 +255,22 @@ def test_sweep_of_a_driveline_value_equals_the_assembled_system(run_cli, tmp_pat
     np.testing.assert_allclose(df["gear_acceleration_p2p_rad_s2"], p2p, rtol=1e-10)
 
 
+@pytest.mark.parametrize(("args", "label"), [
+    (("--vary", "ratio1=2:4"), "ratio1 varied (gear 1 not used), varying ratio1"),
+    (("--vary", "k_d=2000:4000", "--set", "ratio1=3"), "i = 3 (custom), varying k_d"),
+    (("--vary", "k_d=2000:4000"), "gear 1, varying k_d"),
+])
+def test_sweep_header_names_the_drivelines_gear_ratio(run_cli, args, label):
+    """The header's gear part from the file's gear table (three-mass: gear 1's ratio is
+    the parameter ratio1, the engaged ratio i), not from the paper's gear1, gear2, ..."""
+    r = run_cli("sweep", "--driveline", RIGID, *args, "--samples", "2", "--format", "json",
+                "--quiet")
+    assert r.code == 0, r.err
+    assert json.loads(r.out)["meta"]["gear_label"] == label
+    table = run_cli("sweep", "--driveline", RIGID, *args, "--samples", "2", "--quiet")
+    assert table.code == 0 and f"2 designs, three-mass, {label};" in table.out
+
+
 def test_sweep_bad_input_is_one_line(run_cli):
     base = ("sweep", "--driveline", BACKLASH, "--samples", "4", "--quiet")
     _one_line(run_cli(*base, "--vary", "K1=1:2"), "--vary = 'K1'", "k_d", "J_e")

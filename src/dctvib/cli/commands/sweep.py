@@ -26,13 +26,26 @@ def _gear_parameter(model) -> str:
     return model.roles.gear_ratio or (model.gears.parameter if model.gears else "i1")
 
 
-def sweep_label(gear: int, fixed: dict, space: DesignSpace, ratio_key: str = "i1") -> str:
+def _gear_ratio_name(model, gear: int) -> str | None:
+    """The parameter holding gear ``gear``'s ratio in the gear table (the paper's
+    ``gear4``, a driveline's ``[gears] ratios`` entry); None for a number there."""
+    table = None if isinstance(model, str) else model.gears
+    if table is None:
+        return f"gear{gear}"
+    ratio = table.ratios[gear - 1]
+    return ratio if isinstance(ratio, str) else None
+
+
+def sweep_label(gear: int, fixed: dict, space: DesignSpace, ratio_key: str = "i1",
+                gear_key: str | None = None) -> str:
     """What the header says about the gear: ``gear 4`` unless the gear's parameter
-    ``ratio_key`` (the paper's i1, or that gear's ratio) is varied (``varying K1, i1``)
-    or fixed by --set (``i1 = 2 (custom)``); the varied parameters are always named."""
+    ``ratio_key`` (the paper's i1) or the gear table's ratio ``gear_key`` of that gear
+    (:func:`_gear_ratio_name`: the paper's gear4, a driveline's own name) is varied
+    (``varying K1, i1``) or fixed by --set (``i1 = 2 (custom)``); the varied parameters
+    are always named."""
     varied = list(space.symbols)
-    gkey = f"gear{gear}"
-    ratio = next((k for k in (ratio_key, gkey) if k in varied), None)
+    gkey = gear_key
+    ratio = next((k for k in (ratio_key, gkey) if k is not None and k in varied), None)
     if ratio is not None:
         head = f"{ratio} varied (gear {gear} not used)"
     elif ratio_key in fixed or gkey in fixed:
@@ -165,7 +178,8 @@ def sweep(model, params, gear, sets, vary, samples, sampling, seed, engine_name,
             atomic_write_bytes(out, result.to_xarray().to_netcdf(), field="--out")
     if plot:
         plot_to_file(lambda: result.plot(metric), plot)
-    label = sweep_label(gear, fixed, space, _gear_parameter(model))
+    label = sweep_label(gear, fixed, space, _gear_parameter(model),
+                        _gear_ratio_name(model, gear))
     if fmt == "json":
         df = result.to_dataframe()
         emit_json({"meta": dict(result.meta, gear_label=label,
