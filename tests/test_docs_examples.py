@@ -144,3 +144,31 @@ def test_cli_command_runs(page, command, before, tmp_path, monkeypatch, run_cli)
     import matplotlib.pyplot as plt
 
     plt.close("all")
+
+
+#: Options the pages name that are no dctvib command's, each with why.
+NOT_DCTVIB_OPTIONS = {
+    "--help": "click's own, on every command",
+    "--dry-run": "tools/relayout.py's (docs/architecture.md)",
+    "--bogus": "the example of an unknown option (docs/how-to/limits.md)",
+}
+
+
+def test_every_option_a_page_names_exists():
+    """Each ``--option`` the pages mention (prose or command) is an option of a dctvib
+    command: a page cannot describe an option that does not exist."""
+    import click
+
+    from dctvib.cli.main import cli
+
+    ctx = click.Context(cli)
+    known, todo = set(NOT_DCTVIB_OPTIONS), [cli]
+    while todo:
+        cmd = todo.pop()
+        known.update(o for p in cmd.params for o in p.opts + p.secondary_opts)
+        if isinstance(cmd, click.Group):
+            todo.extend(cmd.get_command(ctx, n) for n in cmd.list_commands(ctx))
+    unknown = {str(page.relative_to(DOCS)): sorted(set(re.findall(
+        r"(?<![\w-])--[a-z][a-z0-9-]*", page.read_text(encoding="utf-8"))) - known)
+        for page in sorted(DOCS.rglob("*.md"))}
+    assert not {k: v for k, v in unknown.items() if v}, unknown
