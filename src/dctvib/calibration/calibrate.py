@@ -131,7 +131,8 @@ class CalibrationResult:
 
 @renamed(grounded=("vehicle", grounded_to_vehicle))
 def calibrate(model="single", targets: str | TargetSet = "table1",
-              vary: Iterable[Variable | str] | Mapping = (), *, params=None, gear: int | None = None,
+              vary: Iterable[Variable | str] | Mapping = (), *, params=None,
+              gear: int | None = None,
               vehicle: str = DEFAULT_VEHICLE, fixed: Mapping[str, float] | None = None,
               base: Mapping[str, float] | None = None, starts: int = 20,
               seed: int | None = 0, loss: str = "linear",
