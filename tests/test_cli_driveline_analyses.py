@@ -124,12 +124,16 @@ def test_rattle_bad_input_is_one_line(run_cli):
 
 # -- rattle-study ---------------------------------------------------------------------------
 
-def test_rattle_study_on_a_driveline_equals_single_rattle_runs(run_cli):
+def test_rattle_study_on_a_driveline_equals_single_rattle_runs(run_cli, tmp_path):
+    csv = tmp_path / "study.csv"
     r = run_cli("rattle-study", "--driveline", BACKLASH, "--engines", "inline4",
                 "--speed-range", "100:160:2", "--duration", "0.3", "--settle", "0.1",
-                "--format", "json", "--quiet")
+                "--out", csv, "--format", "json", "--quiet")
     assert r.code == 0, r.err
     out = json.loads(r.out)
+    # the values are the driveline's own, not the paper's set: its name is recorded
+    assert out["params"] == "three-mass"
+    assert json.loads(csv.read_text().splitlines()[0][2:])["params"] == "three-mass"
     assert out["grid"]["gears"] == [1, 2] and out["grid"]["dampers"] == ["linear"]
     assert out["grid"]["backlash_rad"] is None
     points = pd.DataFrame(out["points"])
@@ -187,6 +191,37 @@ def test_engage_map_on_a_driveline_of_no_paper(run_cli):
                                                        rel=1e-12)
 
 
+def test_engage_map_over_a_drivelines_synchronizer_roles(run_cli):
+    """--vary synchronizer_role=... with --driveline: one cell per role, each the
+    library's map of that role on the driveline's powertrain (1e-12: the same
+    arithmetic); with --synchronizer-role too it is refused, naming that option."""
+    from dctvib.timedomain.engagement import engagement_map
+
+    twenty = DATA / "twenty-dof-driveline.toml"
+    args = ("engage-map", "--driveline", twenty, "--vary", "synchronizer_role=S57,S24",
+            "--samples", "2", "--format", "json", "--quiet")
+    r = run_cli(*args)
+    assert r.code == 0, r.err
+    cells = json.loads(r.out)["cells"]
+    assert [c["synchronizer_role"] for c in cells] == ["S57", "S24"]
+    pt = powertrain(driveline=twenty)
+    want = engagement_map({"synchronizer_role": ["S57", "S24"]}, 2, 0, powertrain=pt,
+                          open_shaft="dragged").to_dataframe()
+    for cell, (_, row) in zip(cells, want.iterrows(), strict=True):
+        for key in ("sync_time_mean_s", "initial_slip_rad_s", "target_inertia_kg_m2"):
+            assert cell[key] == pytest.approx(row[key], rel=1e-12), key
+    _one_line(run_cli(*args, "--synchronizer-role", "S57"), "--synchronizer-role = 'S57'")
+
+
+@pytest.mark.parametrize("driveline", [(), ("--driveline", "walker2014-single")])
+def test_engage_map_refuses_a_value_both_fixed_and_varied(run_cli, driveline):
+    """--set K1=... with --vary K1=...: refused (the --set was silently dropped), with
+    or without --driveline, as sweep does."""
+    r = run_cli("engage-map", *driveline, "--set", "K1=20000", "--vary", "K1=1000",
+                "--samples", "2", "--quiet")
+    _one_line(r, "--set = 'K1'", "both fixed (--set) and varied (--vary)")
+
+
 def test_engage_map_bad_input_is_one_line(run_cli):
     _one_line(run_cli(*MAP, "--driveline", RIGID, "--vary", "gear=1,2"),
               "--vary = 'gear'", "--driveline fixes")
@@ -206,6 +241,7 @@ def test_sweep_of_a_driveline_value_equals_the_assembled_system(run_cli, tmp_pat
     assert r.code == 0, r.err
     meta = json.loads(r.out)["meta"]
     assert meta["model"] == "three-mass" and meta["dof"] == "gear" and meta["gear"] == 2
+    assert meta["params"] == "three-mass"  # its own values, not walker2014-table1-fit
     df = pd.read_csv(out)
     k = df.k_d.to_numpy()
     pt = powertrain(driveline=BACKLASH, gear=2, vehicle="grounded",
@@ -217,6 +253,22 @@ def test_sweep_of_a_driveline_value_equals_the_assembled_system(run_cli, tmp_pat
     ss = steady_state(pt.system, "inline4", 100.0, 100.0)
     p2p = ss.peak_to_peak("acceleration", ["gear"])[..., 0]
     np.testing.assert_allclose(df["gear_acceleration_p2p_rad_s2"], p2p, rtol=1e-10)
+
+
+@pytest.mark.parametrize(("args", "label"), [
+    (("--vary", "ratio1=2:4"), "ratio1 varied (gear 1 not used), varying ratio1"),
+    (("--vary", "k_d=2000:4000", "--set", "ratio1=3"), "i = 3 (custom), varying k_d"),
+    (("--vary", "k_d=2000:4000"), "gear 1, varying k_d"),
+])
+def test_sweep_header_names_the_drivelines_gear_ratio(run_cli, args, label):
+    """The header's gear part from the file's gear table (three-mass: gear 1's ratio is
+    the parameter ratio1, the engaged ratio i), not from the paper's gear1, gear2, ..."""
+    r = run_cli("sweep", "--driveline", RIGID, *args, "--samples", "2", "--format", "json",
+                "--quiet")
+    assert r.code == 0, r.err
+    assert json.loads(r.out)["meta"]["gear_label"] == label
+    table = run_cli("sweep", "--driveline", RIGID, *args, "--samples", "2", "--quiet")
+    assert table.code == 0 and f"2 designs, three-mass, {label};" in table.out
 
 
 def test_sweep_bad_input_is_one_line(run_cli):
@@ -297,8 +349,11 @@ def test_python_analyses_take_a_driveline():
 
     d = load_driveline(BACKLASH)
     space = DesignSpace((Dimension.parse("k_d=3000:9000", d),))
-    res = design_sweep(d, space, 4, gear=None)
+    res = design_sweep(d, space, 4)  # the default gear: the driveline's (1 of 2)
     assert res.meta["model"] == "three-mass" and res.meta["gear"] == 1
+    assert res.meta["params"] == "three-mass"
+    paper = design_sweep("single", DesignSpace((Dimension.parse("K1=500:5000"),)), 2)
+    assert paper.meta["gear"] == 4 and paper.meta["params"] == "walker2014-table1-fit"
     k = res.samples["k_d"]
     f = modal_analysis(powertrain(driveline=d, vehicle="grounded",
                                   overrides={"k_d": k}).system).frequency_hz
@@ -306,8 +361,8 @@ def test_python_analyses_take_a_driveline():
     with pytest.raises(InputError) as e:
         Dimension.parse("K1=1:2", d)
     assert e.value.field == "--vary" and "k_d" in e.value.message
-    cal = calibrate(d, frequency_targets([4.0], [0.01]), ["k_d=2000:20000"], gear=None,
-                    vehicle="grounded", starts=2)
+    cal = calibrate(d, frequency_targets([4.0], [0.01]), ["k_d=2000:20000"],
+                    vehicle="grounded", starts=2)  # the default gear: the driveline's
     got = modal_analysis(powertrain(driveline=d, vehicle="grounded",
                                     overrides=cal.best.parameters).system).frequency_hz[0]
-    assert abs(got - 4.0) <= 0.01 and cal.model == "three-mass"
+    assert abs(got - 4.0) <= 0.01 and cal.model == "three-mass" and cal.gear == 1
