@@ -250,12 +250,13 @@ def build_driveline_report(powertrain, engine: str | None = None, speed=100.0,
     engine : str, optional
         Engine preset or TOML file (default: the driveline file's ``[engine]``).
     speed : float or str
-        Engine speed of the operating point, rad/s, or with a unit (``"1500rpm"``).
+        Engine speed of the operating point, rad/s (> 0), or with a unit (``"1500rpm"``).
     torque : float
         Mean engine torque, N m.
     speed_range : (float, float) or array_like
         Engine speeds of the Campbell chart and the forced response, rad/s: (LOW, HIGH)
-        (:data:`N_SPEEDS` evenly spaced) or the increasing speeds themselves.
+        (:data:`N_SPEEDS` evenly spaced) or the increasing speeds themselves; extended to
+        include ``speed`` when it lies outside.
     samples, seed : int
         Monte Carlo engagements per synchronizer, seed.
     members, member_samples : int
@@ -286,9 +287,12 @@ def build_driveline_report(powertrain, engine: str | None = None, speed=100.0,
         raise InputError("the report is of one powertrain, not a batch of variants",
                          field="powertrain", value=powertrain.parameters.batch_shape)
     engine = powertrain.driveline.engine if engine is None else engine
-    engine_preset(engine)  # a bad name or file fails here, before any work
     speed = check_speed(speed, "speed")
+    if speed <= 0:  # as dctvib engage: no engine orders, no engagement at rest
+        raise InputError("must be > 0 rad/s", field="speed", value=speed)
     torque = check_torque(torque, "torque")
+    # a bad name or file, or an engine that refuses this operating point, fails here
+    engine_preset(engine, speed=speed, torque=torque)
     try:
         grid = np.array([check_speed(v, "speed_range") for v in np.ravel(speed_range)])
     except TypeError:
@@ -297,8 +301,10 @@ def build_driveline_report(powertrain, engine: str | None = None, speed=100.0,
     if grid.size < 2 or grid[0] <= 0 or np.any(np.diff(grid) <= 0):
         raise InputError("give (LOW, HIGH) or increasing speeds, rad/s, above 0",
                          field="speed_range", value=speed_range)
-    if grid.size == 2:
-        grid = np.linspace(grid[0], grid[1], N_SPEEDS)
+    if grid.size == 2:  # (LOW, HIGH), extended to the operating speed
+        grid = np.linspace(min(grid[0], speed), max(grid[1], speed), N_SPEEDS)
+    elif not grid[0] <= speed <= grid[-1]:
+        grid = np.union1d(grid, [speed])  # the operating speed joins the given speeds
     ctx = DrivelineContext(
         powertrain, str(engine), speed, torque, grid,
         va.integer(samples, "samples", low=2, high=100_000), va.seed(seed),

@@ -36,6 +36,9 @@ METRICS = ("sync_time_s", "friction_work_j", "peak_specific_friction_power_w_mm2
 COMPARISON_SHOWN = ("synchronizer", "metric", "statistic", "with_harmonics",
                     "without_harmonics", "relative", "relative_low", "relative_high",
                     "detectable")
+#: What each robustness verdict's metric is (shown in percent).
+ROBUST_METRIC = {"change": "largest relative difference",
+                 "no_unblock_no_clash": "largest probability of unblocking or clash"}
 #: The single engagement's columns (crank angle 0), with and without harmonics.
 SINGLE = ("sync_time_s", "friction_work_j", "peak_specific_friction_power_w_mm2",
           "premature_unblock", "clash", "min_lock_ratio")
@@ -179,15 +182,18 @@ def build(ctx) -> Section:
         if ens is not None:
             for key, (h, m) in verdicts(ens).items():
                 label[key] = (f"synchronizer ensemble of {h.size}: "
-                              f"{robustness_label(int(h.sum()), h.size)} (metric "
-                              f"{np.min(m):.3g} to {np.max(m):.3g})" if h.size
-                              else VALUES_BASIS)
+                              f"{robustness_label(int(h.sum()), h.size)} "
+                              f"({ROBUST_METRIC[key]} {100 * np.min(m):.3g} to "
+                              f"{100 * np.max(m):.3g} %)" if h.size else VALUES_BASIS)
                 robust.append({"synchronizer": role.name, "finding": key,
                                "members": int(h.size), "holds_in": int(h.sum()),
                                "verdict": robustness_label(int(h.sum()), h.size)
                                if h.size else "no member finished",
-                               "metric_min": float(np.min(m)) if h.size else None,
-                               "metric_max": float(np.max(m)) if h.size else None})
+                               "metric": ROBUST_METRIC[key],
+                               "metric_min_percent": 100 * float(np.min(m)) if h.size
+                               else None,
+                               "metric_max_percent": 100 * float(np.max(m)) if h.size
+                               else None})
         p95 = cmp[(cmp.metric == "sync_time_s") & (cmp.statistic == "p95")].iloc[0]
         sec.findings.append(Finding(
             f"Engine harmonics change synchronizer {role.name}'s engagement ({towards}).",
@@ -199,10 +205,10 @@ def build(ctx) -> Section:
             holds, verdict=label["change"], key=f"engagement_change_{role.name}",
             headline=True))
         sec.findings.append(Finding(
-            f"The harmonics cause neither premature ring unblocking nor clash at "
-            f"synchronizer {role.name}.",
-            f"largest probability with harmonics {worst:.3g} of {ctx.samples} engagements "
-            f"(95 % Wilson upper end {hi:.3g})", worst == 0,
+            f"With the harmonics, every sampled engagement of synchronizer {role.name} is "
+            "free of premature ring unblocking and of clash.",
+            f"largest probability of either with harmonics {100 * worst:.3g} % over "
+            f"{ctx.samples} engagements (95 % Wilson upper end {100 * hi:.3g} %)", worst == 0,
             verdict=label["no_unblock_no_clash"], key=f"engagement_safe_{role.name}",
             headline=True))
         fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
@@ -236,7 +242,7 @@ def build(ctx) -> Section:
             f"{ctx.member_samples} engagements each with and without harmonics.")
         sec.tables.append(Table("engagement_robustness", "Each finding over the "
                                 "synchronizer ensemble: members in which it holds and the "
-                                "metric's range", pd.DataFrame(robust)))
+                                "range of its metric over them (%)", pd.DataFrame(robust)))
     elif single:
         sec.paragraphs.append("No robustness ensemble: the synchronizer sets give no "
                               "assumed value a range (or the ensemble was switched off); "

@@ -14,24 +14,64 @@ from .resonances import sweep
 TITLE = "Forced response at every synchronizer hub"
 
 
+def at_speed(ctx):
+    """The linear steady state at the operating speed itself (Eq. 19,
+    :func:`~dctvib.linear.steady_state.steady_state`, the function behind ``dctvib
+    response``), kept in ``ctx.cache``."""
+    from ...excitation import engine
+    from ...linear.steady_state import steady_state
+
+    if "steady_state" not in ctx.cache:
+        pt = ctx.powertrain
+        eng = engine(ctx.engine, speed=ctx.speed, torque=ctx.torque)
+        ctx.cache["steady_state"] = steady_state(pt.system, eng, ctx.speed, ctx.torque,
+                                                 input=pt.roles.engine_input)
+    return ctx.cache["steady_state"]
+
+
 def order_table(ctx, role, res) -> pd.DataFrame:
     """One row per engine order at ``role``'s hub: velocity (rad/s) and acceleration
-    (rad/s^2) amplitude at the operating speed (interpolated on the sweep), the peak over
-    the speed range and the speed of that peak."""
+    (rad/s^2) amplitude at the operating speed (the steady state there, :func:`at_speed`),
+    the peak over the speed range (the sweep ``res``) and the speed of that peak."""
+    ss = at_speed(ctx)
+    i = ss.dof_index(role.hub)
+    v_at = np.abs(np.asarray(ss.velocity_rad_s))[..., i].reshape(-1)
+    a_at = np.abs(np.asarray(ss.acceleration_rad_s2))[..., i].reshape(-1)
+    if not np.array_equal(np.ravel(ss.orders), np.asarray(res.orders)):
+        raise RuntimeError("steady state and sweep disagree on the engine orders")
     rows = []
     w = res.speed_rad_s
     for k, order in enumerate(res.orders):
-        v = res.velocity_amplitude_rad_s[:, k]
         a = res.acceleration_amplitude_rad_s2[:, k]
         j = int(np.argmax(a))
         rows.append({"synchronizer": role.name, "hub": role.hub, "order": float(order),
-                     "velocity_amplitude_at_speed_rad_s": float(np.interp(ctx.speed, w, v)),
-                     "acceleration_amplitude_at_speed_rad_s2": float(
-                         np.interp(ctx.speed, w, a)),
+                     "velocity_amplitude_at_speed_rad_s": float(v_at[k]),
+                     "acceleration_amplitude_at_speed_rad_s2": float(a_at[k]),
                      "peak_acceleration_amplitude_rad_s2": float(a[j]),
                      "peak_speed_rad_s": float(w[j]),
                      "peak_speed_rpm": float(w[j] * 30 / np.pi)})
     return pd.DataFrame(rows)
+
+
+def dominant_order(ctx, role, tab) -> Finding:
+    """The engine order with the largest acceleration amplitude at ``role``'s hub at the
+    operating speed (``tab``: :func:`order_table`); with every amplitude zero (no
+    excitation) none dominates and the finding says so."""
+    a = tab.acceleration_amplitude_at_speed_rad_s2
+    if not np.any(a > 0):
+        return Finding(
+            f"At {ctx.speed:g} rad/s no engine order excites synchronizer {role.name}'s hub "
+            f"({role.hub}).", f"every order's acceleration amplitude is 0 rad/s^2 (mean "
+            f"engine torque {ctx.torque:g} N m: no harmonic torque)", None)
+    top = tab.loc[a.idxmax()]
+    share = top.acceleration_amplitude_at_speed_rad_s2 / a.sum()
+    return Finding(
+        f"At {ctx.speed:g} rad/s the acceleration of synchronizer {role.name}'s hub "
+        f"({role.hub}) is dominated by engine order {top.order:g}.",
+        f"order {top.order:g}: {top.acceleration_amplitude_at_speed_rad_s2:.4g} rad/s^2, "
+        f"{100 * share:.0f} % of the sum of the orders' amplitudes; its largest over "
+        f"the range {top.peak_acceleration_amplitude_rad_s2:.4g} rad/s^2 at "
+        f"{top.peak_speed_rad_s:.4g} rad/s", None)
 
 
 def build(ctx) -> Section:
@@ -63,19 +103,12 @@ def build(ctx) -> Section:
         res = sweep(ctx, role.hub)
         tab = order_table(ctx, role, res)
         frames.append(tab)
-        top = tab.loc[tab.acceleration_amplitude_at_speed_rad_s2.idxmax()]
-        share = top.acceleration_amplitude_at_speed_rad_s2 / \
-            tab.acceleration_amplitude_at_speed_rad_s2.sum()
-        sec.findings.append(Finding(
-            f"At {ctx.speed:g} rad/s the acceleration of synchronizer {role.name}'s hub "
-            f"({role.hub}) is dominated by engine order {top.order:g}.",
-            f"order {top.order:g}: {top.acceleration_amplitude_at_speed_rad_s2:.4g} rad/s^2, "
-            f"{100 * share:.0f} % of the sum of the orders' amplitudes; its largest over "
-            f"the range {top.peak_acceleration_amplitude_rad_s2:.4g} rad/s^2 at "
-            f"{top.peak_speed_rad_s:.4g} rad/s", None))
+        sec.findings.append(dominant_order(ctx, role, tab))
+        positive = np.any(res.acceleration_amplitude_rad_s2 > 0)  # else no log axis
         for k, order in enumerate(res.orders):
-            ax.semilogy(res.speed_rad_s, res.acceleration_amplitude_rad_s2[:, k],
-                        label=f"order {order:g}")
+            (ax.semilogy if positive else ax.plot)(
+                res.speed_rad_s, res.acceleration_amplitude_rad_s2[:, k],
+                label=f"order {order:g}")
         ax.axvline(ctx.speed, color="0.5", lw=0.8, ls=":")
         ax.set_ylabel("acceleration\namplitude (rad/s^2)")
         ax.set_title(f"{ctx.label}, {ctx.engine}: synchronizer {role.name} hub ({role.hub})",

@@ -1,16 +1,16 @@
 """Driveline report section: gear rattle, when the driveline has flexible meshes with
-backlash: the linear torque-reversal check (:func:`dctvib.linear.torque_reversal.
-torque_reversal`) and an event-located simulation of the clearances at the operating
-point (:func:`dctvib.timedomain.rattle.rattle`)."""
+backlash: the linear torque-reversal check of ``dctvib rattle``
+(:func:`dctvib.timedomain.rattle.linear_check.linear_reversal`) and an event-located
+simulation of the clearances at the operating point (:func:`dctvib.timedomain.rattle.rattle`)."""
 
 from __future__ import annotations
 
 import pandas as pd
 
 from ...errors import DctvibError
-from ...linear.torque_reversal import torque_reversal
 from ...model.backlash import Backlash
 from ...timedomain.rattle import rattle
+from ...timedomain.rattle.linear_check import linear_reversal
 from ...timedomain.transient import operating_point as balance_point
 from ...timedomain.transient import powertrain_loads
 from ..document import Figure, Finding, Section, Table
@@ -27,9 +27,10 @@ def backlash_elements(pt) -> list[str]:
 
 
 def reversal_table(ctx) -> pd.DataFrame:
-    """Linear model: mean, minimum and maximum torque of every coupling and mesh over the
-    engine cycle (N m) at the operating point, and whether it reverses."""
-    r = torque_reversal(ctx.powertrain, ctx.engine, ctx.speed, ctx.torque)
+    """Linear model (vehicle grounded, meshes with backlash rigid: ``dctvib rattle``'s):
+    mean, minimum and maximum torque of every coupling and mesh over the engine cycle
+    (N m) at the operating point, and whether it reverses."""
+    r = linear_reversal(ctx.powertrain, ctx.engine, ctx.speed, ctx.torque)
     return pd.DataFrame({"element": r.names, "kind": r.kinds,
                          "mean_torque_nm": r.mean_torque_nm, "min_torque_nm": r.min_torque_nm,
                          "max_torque_nm": r.max_torque_nm,
@@ -61,8 +62,9 @@ def build(ctx) -> Section:
                               "backlash = ... in the file): there is no rattle to simulate.")
         return sec
     rev = reversal_table(ctx)
-    sec.tables.append(Table("torque_reversal", "Linear model: torque of each element over "
-                            "the engine cycle (N m) and whether it reverses", rev))
+    sec.tables.append(Table("torque_reversal", "Linear model (vehicle grounded, meshes with "
+                            "backlash rigid): torque of each element over the engine cycle "
+                            "(N m) and whether it reverses", rev))
     try:
         res = simulate(ctx)
     except DctvibError as exc:
@@ -73,8 +75,9 @@ def build(ctx) -> Section:
     met = res.metrics(SETTLE_S)
     sec.paragraphs.append(
         f"Elements with backlash: {', '.join(names)}. First the linear check (the "
-        "clearances closed): the torque of every coupling and mesh over the engine cycle, "
-        "mean plus the steady oscillation at the engine orders; where it changes sign a "
+        "clearances closed: meshes with backlash rigid, vehicle grounded): the torque "
+        "of every coupling and mesh over the engine cycle, mean plus the steady "
+        "oscillation at the engine orders; where it changes sign a "
         f"mesh with backlash separates. Then {DURATION_S:g} s simulated with event-located "
         f"contacts from the periodic linear state at {ctx.operating_point}; metrics from "
         f"{SETTLE_S:g} s on.")

@@ -30,6 +30,47 @@ def sweep(ctx, dof: str):
     return ctx.cache[key]
 
 
+def all_crossings(res):
+    """Every crossing of an engine order with a mode, whatever the swept range: order n
+    meets the mode of damped natural frequency f at 2 pi f / n rad/s (``res``: a
+    :class:`~dctvib.linear.campbell.CampbellResult`). Columns ``order``, ``mode``,
+    ``natural_frequency_hz``, ``speed_rad_s``; modes at 0 Hz (rigid) left out."""
+    import pandas as pd
+
+    f = np.asarray(res.natural_frequency_hz, float)
+    keep = f > 0
+    speed = 2 * np.pi * f[None, keep] / np.asarray(res.orders, float)[:, None]
+    o, m = np.indices(speed.shape).reshape(2, -1)
+    return pd.DataFrame({"order": np.asarray(res.orders)[o],
+                         "mode": np.asarray(res.mode_index)[keep][m],
+                         "natural_frequency_hz": f[keep][m],
+                         "speed_rad_s": speed[o, m]})
+
+
+def near_finding(ctx, res) -> Finding:
+    """Whether the operating speed lies more than :data:`NEAR_FRACTION` of a crossing's
+    speed from every crossing (:func:`all_crossings`, inside the swept range or not)."""
+    cross = all_crossings(res)
+    gap = np.abs(cross.speed_rad_s - ctx.speed)
+    near = cross[gap <= NEAR_FRACTION * cross.speed_rad_s]
+    if len(near):
+        evidence = "resonance near it: " + "; ".join(
+            f"order {r.order:g} x mode {r.mode} ({r.natural_frequency_hz:.4g} Hz) at "
+            f"{r.speed_rad_s:.4g} rad/s" for r in near.itertuples())
+    elif len(cross):
+        r = list(cross.itertuples())[int(np.argmin(gap))]
+        evidence = (f"the nearest crossing is order {r.order:g} x mode {r.mode} "
+                    f"({r.natural_frequency_hz:.4g} Hz) at {r.speed_rad_s:.4g} rad/s, "
+                    f"{100 * abs(r.speed_rad_s - ctx.speed) / r.speed_rad_s:.0f} % away")
+    else:
+        evidence = "the driveline has no mode of non-zero frequency"
+    return Finding(
+        f"The operating speed ({ctx.speed:g} rad/s) is more than "
+        f"{100 * NEAR_FRACTION:.0f} % away from every resonance of the {ctx.engine} "
+        "engine's orders (order n meets a mode of frequency f at 2 pi f / n rad/s).",
+        evidence, len(near) == 0, verdict="the driveline's values", headline=True)
+
+
 def build(ctx) -> Section:
     """Chart, crossings and whether one lies near the operating speed."""
     import matplotlib.pyplot as plt
@@ -48,18 +89,7 @@ def build(ctx) -> Section:
     sec.tables.append(Table("campbell_crossings", f"Resonances crossed between {lo:g} and "
                             f"{hi:g} rad/s: order, mode, natural frequency (Hz), damping "
                             "ratio and the engine speed of the crossing", cross))
-    near = cross[np.abs(cross.speed_rad_s - ctx.speed) <= NEAR_FRACTION * cross.speed_rad_s]
-    sec.findings.append(Finding(
-        f"No resonance of the {ctx.engine} engine's orders lies within "
-        f"{100 * NEAR_FRACTION:.0f} % of the operating speed ({ctx.speed:g} rad/s).",
-        ("none: the nearest crossing is order "
-         f"{cross.order[np.argmin(np.abs(cross.speed_rad_s - ctx.speed))]:g} at "
-         f"{cross.speed_rad_s[np.argmin(np.abs(cross.speed_rad_s - ctx.speed))]:.4g} rad/s"
-         if len(cross) and not len(near) else
-         "no crossing in the speed range" if not len(cross) else
-         "; ".join(f"order {r.order:g} x mode {r.mode} ({r.natural_frequency_hz:.4g} Hz) "
-                   f"at {r.speed_rad_s:.4g} rad/s" for r in near.itertuples())),
-        len(near) == 0, verdict="the driveline's values", headline=True))
+    sec.findings.append(near_finding(ctx, res))
     fig, axes = plt.subplots(2, 1, figsize=(9, 7.5), sharex=True)
     res.plot(axes=axes)
     axes[0].set_title(f"Campbell chart, {ctx.engine}, {ctx.label}")

@@ -66,18 +66,27 @@ def _vibration(params, gear, engines, speed, torque, model):
             np.asarray(res.acceleration_p2p_rad_s2)[:, j])
 
 
+def _interval(p: float, ci: list) -> tuple[float, float]:
+    """A probability's interval with its exact ends: 0 where none of the samples has
+    the event, 1 where all have it (the Wilson formula leaves round-off there)."""
+    low, high = ci
+    return (0.0 if p == 0 else float(low)), (1.0 if p == 1 else float(high))
+
+
 def _stats_row(st: dict) -> dict:
+    pu = _interval(st["premature_unblock_probability"],
+                   st["premature_unblock_probability_ci95"])
+    cl = _interval(st["clash_probability"], st["clash_probability_ci95"])
     return {"sync_time_mean_s": st["sync_time_s"]["mean"],
             "sync_time_p95_s": st["sync_time_s"]["p95"],
             "friction_work_mean_j": st["friction_work_j"]["mean"],
             "friction_work_p95_j": st["friction_work_j"]["p95"],
             "premature_unblock_probability": st["premature_unblock_probability"],
-            "premature_unblock_probability_low": st["premature_unblock_probability_ci95"][0],
-            "premature_unblock_probability_high":
-                st["premature_unblock_probability_ci95"][1],
+            "premature_unblock_probability_low": pu[0],
+            "premature_unblock_probability_high": pu[1],
             "clash_probability": st["clash_probability"],
-            "clash_probability_low": st["clash_probability_ci95"][0],
-            "clash_probability_high": st["clash_probability_ci95"][1],
+            "clash_probability_low": cl[0],
+            "clash_probability_high": cl[1],
             "min_lock_ratio": st["min_lock_ratio"],
             "dog_contact_slip_mean_rad_s": st["dog_contact_slip_rad_s"]["mean"],
             "dog_contact_slip_p95_rad_s": st["dog_contact_slip_rad_s"]["p95"]}
@@ -211,7 +220,7 @@ def _rel_text(row) -> str:
 
 
 def _wilson_text(k: int, n: int) -> str:
-    lo, hi = wilson_interval(k, n)
+    lo, hi = _interval(k / n, wilson_interval(k, n))
     return f"{k / n:.3g} [{lo:.3g}, {hi:.3g}]"
 
 
