@@ -371,3 +371,156 @@ def test_a_synchronizer_that_cannot_be_engaged_is_listed_with_the_reason(tmp_pat
     (line,) = [p for p in _section(rep, "engagement").paragraphs
                if p.startswith("Not simulated: ")]
     assert "hub is no degree of freedom of the driveline" in line
+
+
+# --- review findings (branch fixrep): each test fails on the report before the fix ---
+
+BACKLASH = DATA / "three-mass-backlash.toml"
+
+
+def _sections(*names):
+    from dctvib.reporting import driveline_sections as ds
+
+    return [getattr(ds, n).build for n in names]
+
+
+def _crossing_rad_s(pt) -> float:
+    """THREE's highest crossing with the v8's orders: order 4 meets the 55.7 Hz mode at
+    2 pi f / 4 rad/s (its 4.07 Hz mode crosses below 7 rad/s)."""
+    f = modal_analysis(pt.system).frequency_hz
+    return float(2 * np.pi * np.max(f) / 4)
+
+
+@pytest.mark.parametrize("speed", ["between", 700.0])
+def test_hub_amplitudes_are_the_response_commands_steady_state_at_the_speed(
+        speed, run_cli):
+    import json
+
+    pt = load_driveline(THREE).powertrain()
+    # a speed between the sweep's grid points, next to the resonance; or above the range
+    w = 1.01 * _crossing_rad_s(pt) if speed == "between" else speed
+    rep = build_driveline_report(pt, "v8", w, 80.0, speed_range=(50.0, 600.0),
+                                 sections=_sections("resonances", "forced_response"))
+    assert not np.any(np.isclose(rep.context.speeds, w, rtol=1e-9)) or w == 700.0
+    assert rep.context.speeds[-1] == (700.0 if w == 700.0 else 600.0)  # range extended
+    r = run_cli("response", "--driveline", THREE, "--engine", "v8", "--speed", repr(w),
+                "--torque", "80", "--format", "json")
+    assert r.code == 0, r.err
+    ref = {o["order"]: o for o in json.loads(r.out)["dofs"]["gear"]["orders"]}
+    hub = _tables(rep)["hub_orders"].set_index("order")
+    assert set(ref) <= set(hub.index) and ref
+    for order, o in ref.items():
+        # the same function on the same system at the same speed: equal to round-off
+        assert hub.loc[order, "acceleration_amplitude_at_speed_rad_s2"] == pytest.approx(
+            o["acceleration_amplitude_rad_s2"], rel=1e-12)
+        assert hub.loc[order, "velocity_amplitude_at_speed_rad_s"] == pytest.approx(
+            o["velocity_amplitude_rad_s"], rel=1e-12)
+    top = max(ref, key=lambda k: ref[k]["acceleration_amplitude_rad_s2"])
+    finding = _section(rep, "forced-response").findings[0]
+    assert f"engine order {top:g}." in finding.statement
+    share = ref[top]["acceleration_amplitude_rad_s2"] / sum(
+        o["acceleration_amplitude_rad_s2"] for o in ref.values())
+    assert f"{100 * share:.0f} % of the sum" in finding.evidence
+
+
+def test_without_torque_no_order_dominates_and_nothing_warns(capfd):
+    import warnings
+
+    pt = load_driveline(THREE).powertrain()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rep = build_driveline_report(pt, "v8", 150.0, 0.0, speed_range=SPEEDS,
+                                     sections=_sections("resonances", "forced_response"))
+    assert capfd.readouterr().err == ""
+    hub = _tables(rep)["hub_orders"]
+    assert (hub.acceleration_amplitude_at_speed_rad_s2 == 0).all()
+    (f,) = _section(rep, "forced-response").findings
+    assert f.statement == "At 150 rad/s no engine order excites synchronizer S2's hub (gear)."
+    assert "nan" not in f.evidence.lower() and "dominated" not in f.statement
+
+
+def test_resonance_near_the_speed_is_found_outside_the_speed_range():
+    pt = load_driveline(THREE).powertrain()
+    cross = _crossing_rad_s(pt)
+    # 8 % above the crossing, the range starting above both: the crossing is not swept
+    rep = build_driveline_report(pt, "v8", 1.08 * cross, 80.0, speed_range=(200.0, 600.0),
+                                 sections=_sections("resonances"))
+    sec = _section(rep, "campbell")
+    assert sec.tables[0].frame.empty  # no crossing inside the swept range
+    (f,) = sec.findings
+    assert f.holds is False and f.category == "not borne out"
+    assert f.statement.startswith(f"The operating speed ({1.08 * cross:g} rad/s) is more "
+                                  "than 10 % away from every resonance")
+    assert "order 4 x mode" in f.evidence and f"at {cross:.4g} rad/s" in f.evidence
+    # 12 % above: clear of it, the nearest crossing named with its distance
+    rep = build_driveline_report(pt, "v8", 1.12 * cross, 80.0, speed_range=(200.0, 600.0),
+                                 sections=_sections("resonances"))
+    (f,) = _section(rep, "campbell").findings
+    assert f.holds is True and "the nearest crossing is order 4" in f.evidence
+    assert "12 % away" in f.evidence
+
+
+@pytest.mark.parametrize(("option", "value", "message"), [
+    ("--speed", "0", "speed = 0.0: must be > 0 rad/s"),
+    ("--speed", "-5", "--speed = '-5': must be a finite speed >= 0 rad/s"),
+    ("--torque", "nan", "torque = nan: must be a finite torque in N m")])
+def test_a_bad_operating_point_is_one_line_and_nothing_written(option, value, message,
+                                                              run_cli, tmp_path):
+    out = tmp_path / "r.html"
+    r = run_cli("report", "--driveline", THREE, "--out", out, option, value, "--quiet")
+    assert r.code == 2 and r.err == f"dctvib: error: {message}\n"
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_rattle_table_is_the_rattle_commands_linear_check(run_cli, monkeypatch):
+    import json
+
+    from dctvib.errors import DctvibError
+    from dctvib.reporting.driveline_sections import rattle as section
+
+    r = run_cli("rattle", "--driveline", BACKLASH, "--format", "json", "--quiet")
+    assert r.code == 0, r.err
+    ref = json.loads(r.out)
+    lin = ref["linear_torque_reversal"]
+
+    def no_simulation(ctx):  # the table is the linear check's, before any simulation
+        raise DctvibError("not simulated in this test")
+
+    monkeypatch.setattr(section, "simulate", no_simulation)
+    pt = load_driveline(BACKLASH).powertrain()
+    rep = build_driveline_report(pt, ref["engine"], ref["speed_rad_s"],
+                                 ref["mean_torque_nm"], speed_range=SPEEDS,
+                                 sections=[section.build])
+    tab = _tables(rep)["torque_reversal"].set_index("element")
+    assert list(tab.index) == list(lin)
+    for name, d in lin.items():
+        assert tab.loc[name, "kind"] == d["kind"]
+        assert bool(tab.loc[name, "torque_reversal"]) is d["torque_reversal"]
+        for k in ("mean_torque_nm", "min_torque_nm", "max_torque_nm"):
+            # the same function on the same powertrain: equal to round-off
+            assert tab.loc[name, k] == pytest.approx(d[k], rel=1e-12), (name, k)
+    assert tab.loc["g", "kind"] == "rigid mesh"  # the mesh with backlash closed rigid
+
+
+def test_wilson_ends_are_exact_and_the_robustness_metric_is_in_percent(three):
+    from dctvib.reporting.sections.engagement import _stats_row, _wilson_text
+    from dctvib.results.intervals import wilson_interval
+
+    assert _wilson_text(0, 20) == "0 [0, 0.161]"  # not 1.39e-17
+    assert _wilson_text(20, 20) == "1 [0.839, 1]"
+    st = {q: {"mean": 1.0, "p95": 1.0} for q in ("sync_time_s", "friction_work_j",
+                                                 "dog_contact_slip_rad_s")}
+    st.update(premature_unblock_probability=0.0, clash_probability=1.0, min_lock_ratio=1.0,
+              premature_unblock_probability_ci95=list(wilson_interval(0, 20)),
+              clash_probability_ci95=list(wilson_interval(20, 20)))
+    row = _stats_row(st)
+    assert row["premature_unblock_probability_low"] == 0.0
+    assert row["clash_probability_high"] == 1.0
+    assert row["premature_unblock_probability_high"] == pytest.approx(0.16113, rel=1e-4)
+    _, rep = three
+    rob = _tables(rep)["engagement_robustness"].set_index("finding")
+    for f in _section(rep, "engagement").findings:
+        r = rob.loc["change" if "change" in f.key else "no_unblock_no_clash"]
+        assert (f"{r.metric} {r.metric_min_percent:.3g} to {r.metric_max_percent:.3g} %)"
+                in f.basis)
+        assert " % " in f.evidence
