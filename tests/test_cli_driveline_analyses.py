@@ -366,3 +366,41 @@ def test_python_analyses_take_a_driveline():
     got = modal_analysis(powertrain(driveline=d, vehicle="grounded",
                                     overrides=cal.best.parameters).system).frequency_hz[0]
     assert abs(got - 4.0) <= 0.01 and cal.model == "three-mass" and cal.gear == 1
+
+
+# -- the engine input a driveline names ------------------------------------------------------
+
+@pytest.mark.parametrize("args", [
+    ("response", "--speed", "100", "--vehicle", "grounded"),
+    ("response", "--speed", "100", "--vehicle", "grounded", "--damper", "alt1"),
+    ("campbell", "--speed-range", "50:300:6", "--quiet"),
+    ("sweep", "--vary", "k_d=1000:2000", "--samples", "3", "--quiet"),
+    ("sweep-speed", "--speed-range", "50:300:6", "--quiet"),
+], ids=lambda a: " ".join(a[:3]))
+def test_an_engine_input_of_another_name_gives_the_same_results(run_cli, tmp_path, args):
+    """The engine's torque enters where ``[roles] engine_input`` says: the three-mass rig
+    with its engine input renamed 'crank' prints what the rig with 'engine' prints (before,
+    these commands looked for an input called 'engine' and refused the file)."""
+    text = RIGID.read_text()
+    assert 'name = "engine"\nnode = "engine"' in text and "[roles]\n" in text
+    crank = tmp_path / "crank.toml"
+    crank.write_text(text.replace('name = "engine"\nnode = "engine"',
+                                  'name = "crank"\nnode = "engine"')
+                     .replace("[roles]\n", '[roles]\nengine_input = "crank"\n'))
+    ref = run_cli(args[0], "--driveline", RIGID, *args[1:], "--format", "json")
+    got = run_cli(args[0], "--driveline", crank, *args[1:], "--format", "json")
+    assert ref.code == 0 and got.code == 0, (ref.err, got.err)
+    a, b = json.loads(ref.out), json.loads(got.out)
+    a.pop("driveline", None), b.pop("driveline", None)
+    assert _numbers(a) == pytest.approx(_numbers(b), rel=1e-12, abs=1e-300)
+
+
+def _numbers(obj) -> list[float]:
+    """Every number in a JSON payload, in order (names and file paths left out)."""
+    if isinstance(obj, dict):
+        return [x for k in sorted(obj) for x in _numbers(obj[k])]
+    if isinstance(obj, list):
+        return [x for v in obj for x in _numbers(v)]
+    if isinstance(obj, bool) or obj is None or isinstance(obj, str):
+        return []
+    return [float(obj)]

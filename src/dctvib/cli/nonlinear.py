@@ -68,14 +68,14 @@ def build_damped(model, params, gear, sets, damper_name, meshes=None):
 
 
 def solve_nonlinear(system, eng, speed, torque, method="auto", include_mean=None,
-                    progress=None):
+                    progress=None, input_name: str = "engine"):
     """The periodic steady state (HBM or time integration), PeriodicResponse;
     ``include_mean`` None: the library's default (on for a damper with stages);
     ``progress`` reports the time integration's periods (``--method time``, or auto's
     fallback on it)."""
     extra = {} if progress is None else {"progress": progress}
     return periodic_response(system, eng, speed=speed, torque=torque, method=method,
-                             include_mean=include_mean, **extra)
+                             include_mean=include_mean, input_name=input_name, **extra)
 
 
 def nonlinear_payload(pt, eng, dmp, res, revolutions: float = 2.0, points: int = 721
@@ -171,7 +171,8 @@ def run_nonlinear_response(model, params, gear, sets, engine_name, speed, torque
     from ..progress import Progress
 
     with Progress("response", None, "periods", quiet=quiet) as bar:
-        res = solve_nonlinear(system, eng, speed, torque, method, include_mean, bar)
+        res = solve_nonlinear(system, eng, speed, torque, method, include_mean, bar,
+                              pt.roles.engine_input)
     if plot:
         plot_to_file(lambda: res.plot(dof="synchronizer"), plot)
     if fmt == "json":

@@ -104,11 +104,13 @@ def torque_reversal(pt, engine="inline4", speed=100.0, torque: float = 100.0,
                          value=float(np.min(spd)) if spd.size else speed)
     sys_osc = system if system is not None else pt.system
     se = engine_for_speeds(engine, spd, torque)  # slider-crank: a spectrum per speed
+    # the driveline's engine input (its roles), "engine" on the paper's models
+    inp = getattr(getattr(pt, "roles", None), "engine_input", None) or "engine"
     if se.speed_dependent:
         ss = steady_state(sys_osc, list(se.engine), spd, torque,
-                          engine_index=se.engine_index)
+                          engine_index=se.engine_index, input=inp)
     else:
-        ss = steady_state(sys_osc, se.engine, spd, torque)
+        ss = steady_state(sys_osc, se.engine, spd, torque, input=inp)
     res = ss.transmitted_torque()
     return TorqueReversal(res.names, res.kinds, res.mean_torque_nm, res.min_torque_nm,
                           res.max_torque_nm, res.torque_reversal,

@@ -99,7 +99,8 @@ def campbell(model, params, gear, sets, meshes, vehicle, engine_name, speed_rang
         raise InputError(f"unknown degree of freedom (known: {', '.join(pt.system.dofs)})",
                          field="--dof", value=dof)
     with Progress("campbell", float(len(speeds)), "speed", quiet=quiet) as bar:
-        result = campbell_sweep(pt.system, eng, speeds, torque, dof=dof, progress=bar)
+        result = campbell_sweep(pt.system, eng, speeds, torque, dof=dof, progress=bar,
+                                input=pt.roles.engine_input)
     if plot:
         plot_to_file(result.plot, plot)
     if fmt == "json":

@@ -98,7 +98,7 @@ def build_linear(model, params, gear, sets, engine_name, speed, torque, vehicle=
     eng = load_engine(engine_name, speed, torque)
     pt = powertrain(model, params, gear, vehicle=vehicle,
                     overrides=parse_sets(sets), meshes=parse_meshes(meshes))
-    return pt, eng, steady_state(pt.system, eng, speed, torque)
+    return pt, eng, steady_state(pt.system, eng, speed, torque, input=pt.roles.engine_input)
 
 
 def response_payload(pt, eng, result, history, method: str = "linear") -> dict:

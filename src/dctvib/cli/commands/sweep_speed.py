@@ -113,7 +113,7 @@ def sweep_speed(model, params, gear, sets, meshes, engine_name, torque, damper_n
         res = continue_speed(system, spec, float(speeds[0]), float(speeds[-1]), torque=torque,
                              n_points=len(speeds), linear_system=pt.system,
                              include_mean=include_mean, subharmonic=subharmonic,
-                             progress=bar)
+                             progress=bar, input_name=pt.roles.engine_input)
     res.dof(dof)
     # the linear model's torque reversal over the comparison grid (rigid meshes, grounded)
     reversal = torque_reversal(pt, engine_name if is_speed_dependent(engine_name) else eng,

@@ -66,7 +66,8 @@ def evaluate_chunk(spec: ChunkSpec, values: dict[str, np.ndarray]) -> dict[str, 
     modes = modal_analysis(system)
     for m in range(modes.n_modes):
         out[f"mode{m + 1}_frequency_hz"] = modes.frequency_hz[..., m]
-    ss = steady_state(system, spec.engine, spec.speed_rad_s, spec.mean_torque_nm)
+    ss = steady_state(system, spec.engine, spec.speed_rad_s, spec.mean_torque_nm,
+                      input=pt.roles.engine_input)
     # peak-to-peak only of the DOFs asked for (the synchronizer by default; "all": every one)
     names = system.dofs if spec.dof == ALL_DOFS else (spec.dof,)
     for quantity, unit in (("angle", "rad"), ("velocity", "rad_s"),
@@ -86,9 +87,11 @@ def evaluate_chunk(spec: ChunkSpec, values: dict[str, np.ndarray]) -> dict[str, 
                               for k, v in overrides.items()}).system
         if spec.range_engines:  # one spectrum per speed
             sweep = steady_state(batched, list(spec.range_engines), speeds,
-                                 spec.mean_torque_nm, engine_index=np.arange(speeds.size))
+                                 spec.mean_torque_nm, engine_index=np.arange(speeds.size),
+                                 input=pt.roles.engine_input)
         else:
-            sweep = steady_state(batched, spec.engine, speeds, spec.mean_torque_nm)
+            sweep = steady_state(batched, spec.engine, speeds, spec.mean_torque_nm,
+                                 input=pt.roles.engine_input)
         acc = np.abs(sweep.acceleration_rad_s2[..., j])  # (designs, speeds, K)
         bound = 2.0 * np.where(sweep.order_mask, acc, 0.0).sum(axis=-1)
         k = np.argmax(bound, axis=-1)
