@@ -404,3 +404,30 @@ def _numbers(obj) -> list[float]:
     if isinstance(obj, bool) or obj is None or isinstance(obj, str):
         return []
     return [float(obj)]
+
+
+def test_the_free_vehicles_static_balance_uses_the_road_load_input_the_driveline_names(
+        tmp_path):
+    """A free vehicle's mean torques balance the engine against the road load on the input
+    ``[roles] road_load_input`` names (the three-mass rig's is called 'road'): the same
+    mean torques as the rig with that input called 'road_load' (before, a free vehicle
+    whose road-load input had another name was balanced by accelerating it)."""
+    from dctvib.linear.static_torque import static_torques
+    from dctvib.linear.steady_state import steady_state
+
+    text = RIGID.read_text()
+    assert 'name = "road"\nnode = "wheel"' in text and 'road_load_input = "road"' in text
+    renamed = tmp_path / "renamed.toml"
+    renamed.write_text(text.replace('name = "road"\nnode = "wheel"',
+                                    'name = "road_load"\nnode = "wheel"')
+                       .replace('road_load_input = "road"', 'road_load_input = "road_load"'))
+    a, b = (powertrain(driveline=f, vehicle="free") for f in (RIGID, renamed))
+    sa, sb = static_torques(a.system), static_torques(b.system)
+    assert sa.balance == sb.balance == "road_load"
+    assert np.allclose(sa.coupling_torque_nm, sb.coupling_torque_nm, rtol=1e-12, atol=0)
+    # the engine's mean torque passes the damper whole: no share of it accelerates the rig
+    damper = a.system.couplings.index("damper")
+    assert sa.coupling_torque_nm[damper] == pytest.approx(1.0, rel=1e-9)
+    ta = steady_state(a.system, "inline4", 100.0, 100.0).transmitted_torque()
+    tb = steady_state(b.system, "inline4", 100.0, 100.0).transmitted_torque()
+    assert np.allclose(ta.mean_torque_nm, tb.mean_torque_nm, rtol=1e-12, atol=0)

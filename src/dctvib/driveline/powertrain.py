@@ -97,6 +97,9 @@ class Powertrain:
             "flexible_meshes": [m for m, _ in self.meshes],
             # the hubs' DOF names, for results that carry the system's meta (linear/hubs)
             "synchronizer_hubs": [s.hub for s in self.roles.synchronizers],
+            # the input the road load acts on, for the free vehicle's static balance
+            # (linear/static_torque)
+            "road_load_input": self.roles.road_load_input,
         }
         return assemble(self.network, coords=self.parameters.varying(), meta=meta)
 

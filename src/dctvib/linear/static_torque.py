@@ -4,7 +4,8 @@ At a steady operating point every node turns at its constant speed, so twist rat
 vanish and the mean torques follow from statics, ``K q = f``:
 
 - grounded vehicle (Eqs. 16-18): ``f = b T_E0``, K is regular;
-- free vehicle with a ``road_load`` input: the road load balances the engine on the
+- free vehicle with a road-load input (``system.meta["road_load_input"]``, a driveline
+  file's ``[roles] road_load_input``; else ``road_load``): the road load balances the engine on the
   rigid-body mode R (the balancing incline of the operating point),
   ``f = b T_E0 + b_r lambda`` with ``R^T f = 0``;
 - any other free system: it accelerates uniformly (d'Alembert),
@@ -74,8 +75,10 @@ def static_torques(system: AssembledSystem, input: str = "engine") -> StaticTorq
     balance = "grounded"
     if R.shape[-1]:
         Rb = np.einsum("...nr,...n->...r", R, b)
-        if "road_load" in system.inputs:
-            br = np.asarray(system.B)[..., :, system.input_index("road_load")]
+        # the road load's input: the driveline's role (system.meta), else "road_load"
+        road = system.meta.get("road_load_input") or "road_load"
+        if road in system.inputs:
+            br = np.asarray(system.B)[..., :, system.input_index(road)]
             Rr = np.einsum("...nr,...n->...r", R, br)
             if R.shape[-1] == 1 and np.all(np.abs(Rr[..., 0]) > 0):
                 lam = -Rb[..., 0] / Rr[..., 0]
