@@ -37,7 +37,8 @@ def reference_system(model, gear, grounded, overrides=None, meshes=None):
         net = net.grounded(VEHICLE)
     meta = {"model": model, "gear": gear, "grounded": grounded,
             "parameter_set": params.set_name, "flexible_meshes": [m for m, _ in specs],
-            "synchronizer_hubs": ["synchronizer"]}
+            "synchronizer_hubs": ["synchronizer"],
+            "road_load_input": None if grounded else "road_load"}
     return assemble(net, coords=params.varying(), meta=meta)
 
 
