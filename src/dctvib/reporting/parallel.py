@@ -416,16 +416,19 @@ def start_pool(workers: int):
     Ctrl-C meanwhile reaches this process when they have started (or, if it came first,
     when multiprocessing's resource tracker has, which unblocks SIGINT itself), and stops
     them."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-    from multiprocessing import resource_tracker
-
     pool = None
     try:
         # the variables are read as the workers start, and the pool starts a worker per
         # submission; the pool's queues need multiprocessing's resource tracker, which
         # unblocks SIGINT once it has started its own process
         with _single_threaded_children(), _interrupts_blocked() as blocked:
+            # imported with the signals blocked: an interrupt in the middle of
+            # multiprocessing's first import leaves multiprocessing.context half made
+            # (its reduction module keeps it), and every later pool fails on it
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+            from multiprocessing import resource_tracker
+
             resource_tracker.ensure_running()
             blocked.block()
             pool = ProcessPoolExecutor(max_workers=workers - 1,
