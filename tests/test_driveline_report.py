@@ -428,7 +428,13 @@ def test_without_torque_no_order_dominates_and_nothing_warns(capfd):
 
     pt = load_driveline(THREE).powertrain()
     with warnings.catch_warnings():
-        warnings.simplefilter("error")
+        # what zero amplitudes could raise: numpy's invalid division (RuntimeWarning) and
+        # matplotlib's log axis without positive data (UserWarning); a third party's
+        # DeprecationWarning (old matplotlib under a new pyparsing: a UserWarning too) is
+        # none of ours (the filter added last is checked first)
+        warnings.simplefilter("error", RuntimeWarning)
+        warnings.simplefilter("error", UserWarning)
+        warnings.simplefilter("ignore", DeprecationWarning)
         rep = build_driveline_report(pt, "v8", 150.0, 0.0, speed_range=SPEEDS,
                                      sections=_sections("resonances", "forced_response"))
     assert capfd.readouterr().err == ""
